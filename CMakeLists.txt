@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.25)
+project(metamorph VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(METAMORPH_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(METAMORPH_BUILD_BENCH "Build the benchmark program" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CGAL REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# Warnings and language level are set per target through this interface library, never globally.
+add_library(metamorph_warnings INTERFACE)
+target_compile_options(metamorph_warnings INTERFACE -Wall -Wextra -Wshadow -Wpedantic)
+target_compile_features(metamorph_warnings INTERFACE cxx_std_20)
+
+add_subdirectory(src)
+add_subdirectory(app)
+
+if(METAMORPH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(METAMORPH_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,126 @@
+// metamorph: morph one triangle mesh into another of different connectivity by progressive
+// connectivity transformation (Lin & Lee, IEEE TVCG 11(1), 2005).
+//
+// Exit codes: 0 done, 1 bad input (the message names the file), 2 bad usage, 3 internal error.
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "core/errors.h"
+#include "mesh/generate.h"
+#include "mesh/mesh_io.h"
+#include "pipeline/morph_job.h"
+
+namespace {
+
+void print_progress(int done, int total) {
+  const int width = 40;
+  const int filled = total > 0 ? width * done / total : width;
+  std::fprintf(stderr, "\r  frames [%.*s%*s] %d/%d", filled, "########################################",
+               width - filled, "", done, total);
+  if (done == total) std::fprintf(stderr, "\n");
+  std::fflush(stderr);
+}
+
+int run(int argc, char** argv) {
+  using namespace metamorph;
+  CLI::App app{"metamorph: morphs one triangle mesh into another of different connectivity by progressive\n"
+               "connectivity transformation (VRO, VSO and ESO scheduled by feature priorities).",
+               "metamorph"};
+  app.set_version_flag("--version", std::string("metamorph ") + METAMORPH_VERSION);
+  app.require_subcommand(1);
+
+  MorphJob job;
+  std::string source, target, output, pairs, format = "ply", pcf = "ease";
+  std::vector<std::string> pcf_vs, pcf_es, pcf_vt, pcf_et;
+  bool quiet = false, check = false, no_second_pass = false;
+  CLI::App* morph = app.add_subcommand("morph", "Morph SOURCE into TARGET and write the frames into a folder");
+  morph->add_option("source", source, "Source mesh (OBJ, OFF, PLY or STL)")->required();
+  morph->add_option("target", target, "Target mesh (OBJ, OFF, PLY or STL)")->required();
+  morph->add_option("-o,--output", output, "Output folder (created; replaced if it exists)")->required();
+  morph->add_option("--pairs", pairs,
+                    "Corresponding vertex pairs, one 'source_index target_index' per line (0-based, '#' comments); "
+                    "for disks: >= 3 boundary vertices in the same cyclic order. Default: chosen automatically");
+  morph->add_option("--frames", job.frames, "Number of frame intervals N: writes t = i/N for i = 0..N")
+      ->check(CLI::Range(1, 1000000))
+      ->default_val(50);
+  morph->add_option("--at", job.at, "Write only the frame at this time in [0, 1] (repeatable)")
+      ->check(CLI::Range(0.0, 1.0));
+  morph->add_option("--format", format, "Frame format")->check(CLI::IsMember({"obj", "off", "ply"}))->default_val("ply");
+  morph->add_option("--pcf", pcf, "Priority control preset: linear, ease, split, subdivide")
+      ->check(CLI::IsMember(priority_control_presets()))
+      ->default_val("ease");
+  const std::string curve_help = " priority control curve as x:y control points, e.g. 0:0,0.5:0.2,1:1";
+  morph->add_option("--pcf-vs", pcf_vs, "Source-vertex (VRO order)" + curve_help)->expected(1);
+  morph->add_option("--pcf-es", pcf_es, "Source-edge (dissolve order)" + curve_help)->expected(1);
+  morph->add_option("--pcf-vt", pcf_vt, "Target-vertex (VSO order)" + curve_help)->expected(1);
+  morph->add_option("--pcf-et", pcf_et, "Target-edge (creation order)" + curve_help)->expected(1);
+  morph->add_flag("--check", check, "Validate the triangulation after every operation (slower)");
+  morph->add_flag("--no-second-pass", no_second_pass, "Skip SecondPassEdgeSwap in the frames");
+  morph->add_flag("-q,--quiet", quiet, "No progress output");
+
+  std::string gen_output;
+  int gen_vertices = 1000;
+  std::uint64_t gen_seed = 1;
+  CLI::App* generate = app.add_subcommand("generate", "Write a random disk mesh (for experiments without data)");
+  generate->add_option("output", gen_output, "Mesh file to write (.obj, .off or .ply)")->required();
+  generate->add_option("--vertices", gen_vertices, "Approximate vertex count")->check(CLI::Range(16, 10000000));
+  generate->add_option("--seed", gen_seed, "Random seed");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+
+  if (*generate) {
+    write_mesh(gen_output, make_random_disk(gen_vertices, gen_seed));
+    return 0;
+  }
+
+  job.source = source;
+  job.target = target;
+  job.output = output;
+  if (!pairs.empty()) job.pairs = pairs;
+  job.format = mesh_format_from_path("x." + format);
+  job.preset = pcf;
+  job.control = priority_control_preset(pcf);
+  if (!pcf_vs.empty()) job.control.source_vertices = PriorityCurve::parse(pcf_vs.back());
+  if (!pcf_es.empty()) job.control.source_edges = PriorityCurve::parse(pcf_es.back());
+  if (!pcf_vt.empty()) job.control.target_vertices = PriorityCurve::parse(pcf_vt.back());
+  if (!pcf_et.empty()) job.control.target_edges = PriorityCurve::parse(pcf_et.back());
+  if (!pcf_vs.empty() || !pcf_es.empty() || !pcf_vt.empty() || !pcf_et.empty()) job.preset += "+custom";
+  job.check_level = check ? CheckLevel::local : CheckLevel::none;
+  job.second_pass = !no_second_pass;
+  if (!quiet && ::isatty(STDERR_FILENO)) job.progress = print_progress;
+  const nlohmann::json stats = run_morph_job(job);
+  if (!quiet)
+    std::cout << "metamorph: " << stats["frames"].size() << " frames in " << output << " ("
+              << stats["source"]["vertices"] << " -> " << stats["target"]["vertices"] << " vertices, "
+              << stats["matched_vertices"] << " matched, " << stats["vro"] << " VRO, " << stats["vso"] << " VSO, "
+              << stats["seconds"]["total"].get<double>() << " s)\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const metamorph::InputError& e) {
+    std::cerr << "metamorph: error: " << e.what() << '\n';
+    return 1;
+  } catch (const metamorph::UsageError& e) {
+    std::cerr << "metamorph: usage error: " << e.what() << '\n';
+    return 2;
+  } catch (const metamorph::InternalError& e) {
+    std::cerr << "metamorph: internal error (a bug, please report it): " << e.what() << '\n';
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "metamorph: unexpected error: " << e.what() << '\n';
+    return 3;
+  }
+}

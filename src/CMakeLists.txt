@@ -1,0 +1,34 @@
+add_library(metamorph_lib
+  core/predicates.cpp
+  mesh/mesh_io.cpp
+  mesh/mesh_topology.cpp
+  mesh/generate.cpp
+  embedding/boundary_layout.cpp
+  embedding/disk_corners.cpp
+  embedding/disk_domain.cpp
+  embedding/embedding.cpp
+  embedding/principal_frame.cpp
+  embedding/surface_map.cpp
+  matching/point_grid.cpp
+  matching/vertex_matching.cpp
+  priority/priority_calculation.cpp
+  priority/priority_control.cpp
+  transform/triangulation.cpp
+  transform/operation_log.cpp
+  transform/transform_context.cpp
+  transform/edge_swap.cpp
+  transform/vertex_split.cpp
+  transform/vertex_removal.cpp
+  transform/first_pass_edge_swap.cpp
+  transform/progressive_transformation.cpp
+  frames/second_pass_edge_swap.cpp
+  frames/frame_builder.cpp
+  pipeline/morph_pipeline.cpp
+  pipeline/morph_job.cpp
+)
+set_target_properties(metamorph_lib PROPERTIES OUTPUT_NAME metamorph)
+target_include_directories(metamorph_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(metamorph_lib
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE CGAL::CGAL metamorph_warnings)
+target_compile_features(metamorph_lib PUBLIC cxx_std_20)

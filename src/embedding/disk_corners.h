@@ -1,0 +1,55 @@
+#pragma once
+// The corners of a disk patch pair (paper section 3.1 for one patch): corresponding boundary
+// vertices, from the user's --pairs file or chosen automatically, ordered along the boundary
+// loops and made safe for a straight-sided domain (no dividing edge on either mesh).
+
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+#include "embedding/boundary_layout.h"
+#include "mesh/mesh_topology.h"
+#include "mesh/triangle_mesh.h"
+
+namespace metamorph {
+
+struct VertexPair {
+  int source = -1;
+  int target = -1;
+};
+
+/// Reads "source_index target_index" lines (0-based; '#' starts a comment).
+/// \throw InputError naming the file and line: unreadable, malformed, index out of range,
+///        a vertex used twice.
+std::vector<VertexPair> read_vertex_pairs(const std::filesystem::path& file, int source_vertices,
+                                          int target_vertices);
+
+/// Four corresponding boundary vertices chosen deterministically: both meshes are aligned by
+/// their principal frames, the loop vertex facing a common reference direction starts corner 0,
+/// and the others follow at quarter arc lengths of the loop.
+std::vector<VertexPair> choose_disk_corners(const TriangleMesh& source, const std::vector<int>& source_loop,
+                                            const TriangleMesh& target, const std::vector<int>& target_loop);
+
+struct DiskCorners {
+  std::vector<VertexPair> corners;  ///< in the loops' cyclic order
+  BoundaryLayout source_layout;
+  BoundaryLayout target_layout;
+  int added_corners = 0;  ///< corners added to break dividing edges
+};
+
+struct DiskCornerInput {
+  const TriangleMesh* mesh = nullptr;
+  const MeshTopology* topology = nullptr;
+  std::filesystem::path file;
+};
+
+/// Orders and checks the pairs (or chooses corners when `pairs` is empty), then adds corner
+/// pairs until neither mesh has an interior edge joining two vertices of one side.
+/// \throw InputError (naming `pairs_file`) when a pair is not on the boundary, fewer than 3
+///        pairs are given, or the cyclic orders differ; InputError when dividing edges cannot
+///        be broken.
+DiskCorners prepare_disk_corners(const DiskCornerInput& source, const DiskCornerInput& target,
+                                 const std::optional<std::vector<VertexPair>>& pairs,
+                                 const std::filesystem::path& pairs_file);
+
+}  // namespace metamorph

@@ -1,0 +1,114 @@
+#include "embedding/embedding.h"
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseLU>
+#include <cmath>
+#include <string>
+
+#include "core/errors.h"
+
+namespace metamorph {
+namespace {
+
+using SparseMatrix = Eigen::SparseMatrix<double>;
+
+// tan(theta/2) of the angle between a and b, in the form that stays accurate for small angles.
+double tan_half_angle(const Vec3& a, const Vec3& b) {
+  const double cross = a.cross(b).norm();
+  const double denom = a.norm() * b.norm() + a.dot(b);
+  return denom > 0.0 ? cross / denom : 1e300;
+}
+
+std::vector<Point2> solve(const TriangleMesh& mesh, const BoundaryLayout& layout,
+                          const DiskDomain& domain, EmbeddingWeights weights) {
+  const int nv = mesh.num_vertices();
+  std::vector<Point2> pos(nv);
+  std::vector<int> unknown(nv, -1);
+  int unknowns = 0;
+  for (int v = 0; v < nv; ++v) {
+    if (layout.is_boundary(v)) {
+      const int c = layout.corner_index_of[v];
+      pos[v] = c >= 0 ? domain.corner(c) : domain.point_on_side(layout.side_of[v], layout.param_of[v]);
+    } else {
+      unknown[v] = unknowns++;
+    }
+  }
+  if (unknowns == 0) return pos;
+  std::vector<Eigen::Triplet<double>> triplets;
+  triplets.reserve(mesh.faces.size() * 6);
+  for (const Face& f : mesh.faces) {
+    for (int i = 0; i < 3; ++i) {
+      const int a = f[i], b = f[(i + 1) % 3], c = f[(i + 2) % 3];
+      if (unknown[a] < 0) continue;
+      const Vec3 eb = mesh.positions[b] - mesh.positions[a];
+      const Vec3 ec = mesh.positions[c] - mesh.positions[a];
+      double wb = 1.0, wc = 1.0;
+      if (weights == EmbeddingWeights::mean_value) {
+        const double t = tan_half_angle(eb, ec);
+        wb = t / eb.norm();
+        wc = t / ec.norm();
+      } else {
+        wb = wc = 0.5;  // each interior edge is seen from two faces
+      }
+      triplets.emplace_back(unknown[a], unknown[a], wb + wc);
+      triplets.emplace_back(unknown[a], b, -wb);  // column index = vertex for now
+      triplets.emplace_back(unknown[a], c, -wc);
+    }
+  }
+  // Move known (boundary) columns to the right-hand side.
+  std::vector<Eigen::Triplet<double>> system;
+  system.reserve(triplets.size());
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(unknowns, 2);
+  for (std::size_t i = 0; i < triplets.size(); ++i) {
+    const auto& t = triplets[i];
+    const bool diagonal = i % 3 == 0;
+    if (diagonal) {
+      system.push_back(t);
+    } else if (unknown[t.col()] >= 0) {
+      system.emplace_back(t.row(), unknown[t.col()], t.value());
+    } else {
+      rhs(t.row(), 0) -= t.value() * pos[t.col()].x;
+      rhs(t.row(), 1) -= t.value() * pos[t.col()].y;
+    }
+  }
+  SparseMatrix matrix(unknowns, unknowns);
+  matrix.setFromTriplets(system.begin(), system.end());
+  matrix.makeCompressed();
+  Eigen::SparseLU<SparseMatrix, Eigen::COLAMDOrdering<int>> lu;
+  lu.compute(matrix);
+  if (lu.info() != Eigen::Success) throw InternalError("embedding system could not be factorized");
+  Eigen::MatrixXd x = lu.solve(rhs);
+  // One step of iterative refinement: the residual of nearly degenerate patches matters when
+  // exact predicates judge the result.
+  const Eigen::MatrixXd residual = rhs - matrix * x;
+  x += lu.solve(residual);
+  for (int v = 0; v < nv; ++v)
+    if (unknown[v] >= 0) pos[v] = {x(unknown[v], 0), x(unknown[v], 1)};
+  return pos;
+}
+
+}  // namespace
+
+int first_folded_face(const std::vector<Face>& faces, const std::vector<Point2>& positions) {
+  for (std::size_t f = 0; f < faces.size(); ++f) {
+    const Face& t = faces[f];
+    if (orient2d(positions[t[0]], positions[t[1]], positions[t[2]]) <= 0) return static_cast<int>(f);
+  }
+  return -1;
+}
+
+Embedding embed_disk(const TriangleMesh& mesh, const BoundaryLayout& layout,
+                     const DiskDomain& domain, const std::filesystem::path& file) {
+  int folded = -1;
+  for (EmbeddingWeights weights : {EmbeddingWeights::mean_value, EmbeddingWeights::uniform}) {
+    Embedding e;
+    e.positions = solve(mesh, layout, domain, weights);
+    e.weights_used = weights;
+    folded = first_folded_face(mesh.faces, e.positions);
+    if (folded < 0) return e;
+  }
+  throw InputError(file, "the disk embedding folds over at face " + std::to_string(folded) +
+                             " even with uniform weights (the patch is too degenerate)");
+}
+
+}  // namespace metamorph

@@ -1,0 +1,66 @@
+#include "frames/frame_builder.h"
+
+#include <algorithm>
+
+#include "core/errors.h"
+#include "frames/second_pass_edge_swap.h"
+
+namespace metamorph {
+
+FrameBuilder::FrameBuilder(const MorphProblem& problem, const OperationLog& log, FrameOptions options)
+    : problem_(problem), log_(log), options_(options) {
+  std::vector<Point2> positions;
+  positions.reserve(problem.vertices.size());
+  for (const MorphVertex& v : problem.vertices) positions.push_back(v.domain);
+  initial_ = Triangulation(std::move(positions), problem.source_faces);
+  replay_ = initial_;
+}
+
+const Triangulation& FrameBuilder::connectivity_at(double t) {
+  const std::size_t end = log_.end_of_time(t);
+  if (end < applied_) {
+    replay_ = initial_;
+    applied_ = 0;
+  }
+  for (; applied_ < end; ++applied_) log_.apply(applied_, replay_);
+  return replay_;
+}
+
+Frame FrameBuilder::frame_at(double t) {
+  if (!(t >= 0.0 && t <= 1.0)) throw UsageError("frame time must lie in [0, 1]");
+  Triangulation frame = connectivity_at(t);
+  std::vector<Vec3> positions(problem_.vertices.size(), Vec3::Zero());
+  for (int v = 0; v < frame.vertex_capacity(); ++v)
+    if (frame.has_vertex(v)) positions[v] = problem_.position_at(v, t);
+  Frame out;
+  out.t = t;
+  if (options_.second_pass) out.second_pass_swaps = second_pass_edge_swap(frame, problem_, t, positions);
+
+  // Output order: morph id order (the source order at t = 0); at t = 1 the target's own order,
+  // so the last frame is the target file vertex for vertex.
+  std::vector<int>& ids = out.morph_ids;
+  for (int v = 0; v < frame.vertex_capacity(); ++v)
+    if (frame.has_vertex(v)) ids.push_back(v);
+  if (t == 1.0) {
+    for (int v : ids)
+      if (problem_.vertices[v].target_index < 0) throw InternalError("a source-only vertex survives to t = 1");
+    std::sort(ids.begin(), ids.end(), [&](int a, int b) {
+      return problem_.vertices[a].target_index < problem_.vertices[b].target_index;
+    });
+  }
+  std::vector<int> index_of(problem_.vertices.size(), -1);
+  out.mesh.positions.reserve(ids.size());
+  for (int i = 0; i < static_cast<int>(ids.size()); ++i) {
+    index_of[ids[i]] = i;
+    out.mesh.positions.push_back(positions[ids[i]]);
+  }
+  out.mesh.faces.reserve(frame.alive_triangle_count());
+  for (int tri = 0; tri < frame.triangle_capacity(); ++tri) {
+    if (!frame.is_alive(tri)) continue;
+    const auto& v = frame.triangle(tri).v;
+    out.mesh.faces.push_back({index_of[v[0]], index_of[v[1]], index_of[v[2]]});
+  }
+  return out;
+}
+
+}  // namespace metamorph

@@ -1,0 +1,47 @@
+#pragma once
+// Interpolation(M(t)) and Output(M(t)) of the paper: the frame at time t replays every logged
+// operation stamped <= t on the source triangulation, places each present vertex at
+// (1 - t) * source + t * target (exactly the source at t = 0, exactly the target at t = 1), and
+// runs SecondPassEdgeSwap on its own copy. A frame therefore depends on t alone.
+
+#include <vector>
+
+#include "mesh/triangle_mesh.h"
+#include "transform/morph_problem.h"
+#include "transform/operation_log.h"
+#include "transform/triangulation.h"
+
+namespace metamorph {
+
+struct Frame {
+  double t = 0.0;
+  TriangleMesh mesh;
+  int second_pass_swaps = 0;
+  /// morph vertex id of each output vertex (frame vertex i is morph vertex ids[i])
+  std::vector<int> morph_ids;
+};
+
+struct FrameOptions {
+  bool second_pass = true;
+};
+
+class FrameBuilder {
+ public:
+  FrameBuilder(const MorphProblem& problem, const OperationLog& log, FrameOptions options = {});
+
+  /// Connectivity after every operation stamped <= t (before the second pass), for inspection.
+  const Triangulation& connectivity_at(double t);
+
+  /// The frame at time t in [0, 1]. Cheapest when called with non-decreasing t.
+  Frame frame_at(double t);
+
+ private:
+  const MorphProblem& problem_;
+  const OperationLog& log_;
+  FrameOptions options_;
+  Triangulation initial_;
+  Triangulation replay_;
+  std::size_t applied_ = 0;
+};
+
+}  // namespace metamorph

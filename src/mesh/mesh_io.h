@@ -1,0 +1,36 @@
+#pragma once
+// Reading and writing triangle meshes: OBJ, OFF, PLY (ascii, binary little/big endian), STL
+// (ascii and binary). Coordinates are parsed into double exactly (std::from_chars) and written
+// with the shortest representation that reads back to the same double (std::to_chars), so a
+// frame written at t = 0 re-reads bit for bit equal to the source file.
+
+#include <filesystem>
+#include <string>
+
+#include "mesh/triangle_mesh.h"
+
+namespace metamorph {
+
+enum class MeshFormat { obj, off, ply, stl };
+
+/// Format from the file extension (case-insensitive).
+/// \throw InputError for an unknown extension.
+MeshFormat mesh_format_from_path(const std::filesystem::path& path);
+
+/// File extension (without dot) of a format.
+std::string extension_of(MeshFormat format);
+
+/// Reads a mesh. Polygons are an error (metamorph morphs triangle meshes only). STL's triangle
+/// soup is welded by identical coordinates; in the indexed formats two vertices at identical
+/// coordinates stay two vertices.
+/// \throw InputError naming the file: unreadable, empty, truncated, malformed, not triangles.
+TriangleMesh read_mesh(const std::filesystem::path& path);
+
+/// Writes a mesh; the format follows the extension (obj, off, ply; ply is binary).
+/// \throw InputError when the file cannot be written.
+void write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh);
+
+/// Shortest decimal text that reads back to exactly `value`.
+std::string format_double(double value);
+
+}  // namespace metamorph

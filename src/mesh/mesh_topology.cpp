@@ -1,0 +1,211 @@
+#include "mesh/mesh_topology.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <string>
+#include <unordered_map>
+
+#include "core/errors.h"
+#include "core/predicates.h"
+
+namespace metamorph {
+namespace {
+
+std::uint64_t edge_key(int a, int b) {
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
+         static_cast<std::uint32_t>(b);
+}
+
+struct UnionFind {
+  std::vector<int> parent;
+  explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int find(int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void unite(int a, int b) { parent[find(a)] = find(b); }
+};
+
+// A triangle has zero area in 3D exactly when its three projections onto the coordinate planes
+// are all degenerate; deciding that with exact 2D orientation avoids tolerance guesses.
+bool zero_area(const Vec3& a, const Vec3& b, const Vec3& c) {
+  return orient2d({a.x(), a.y()}, {b.x(), b.y()}, {c.x(), c.y()}) == 0 &&
+         orient2d({a.y(), a.z()}, {b.y(), b.z()}, {c.y(), c.z()}) == 0 &&
+         orient2d({a.z(), a.x()}, {b.z(), b.x()}, {c.z(), c.x()}) == 0;
+}
+
+std::vector<std::vector<int>> trace_boundary_loops(const TriangleMesh& mesh,
+                                                   const std::vector<std::uint64_t>& directed) {
+  // A directed edge a->b is on the boundary when b->a does not exist.
+  std::unordered_map<int, int> next;  // boundary successor of each boundary vertex
+  for (const Face& f : mesh.faces) {
+    for (int i = 0; i < 3; ++i) {
+      const int a = f[i], b = f[(i + 1) % 3];
+      if (!std::binary_search(directed.begin(), directed.end(), edge_key(b, a))) next[a] = b;
+    }
+  }
+  std::vector<int> starts;
+  starts.reserve(next.size());
+  for (const auto& [a, b] : next) starts.push_back(a);
+  std::sort(starts.begin(), starts.end());
+  std::vector<std::vector<int>> loops;
+  std::unordered_map<int, bool> used;
+  for (int s : starts) {
+    if (used[s]) continue;
+    std::vector<int> loop;
+    int v = s;
+    while (!used[v]) {
+      used[v] = true;
+      loop.push_back(v);
+      v = next.at(v);
+    }
+    loops.push_back(std::move(loop));
+  }
+  return loops;
+}
+
+}  // namespace
+
+std::vector<std::array<int, 2>> unique_edges(const TriangleMesh& mesh) {
+  std::vector<std::array<int, 2>> edges;
+  edges.reserve(mesh.faces.size() * 3);
+  for (const Face& f : mesh.faces)
+    for (int i = 0; i < 3; ++i) {
+      int a = f[i], b = f[(i + 1) % 3];
+      if (a > b) std::swap(a, b);
+      edges.push_back({a, b});
+    }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  return edges;
+}
+
+MeshTopology analyze_topology(const TriangleMesh& mesh) {
+  std::vector<std::uint64_t> directed;
+  directed.reserve(mesh.faces.size() * 3);
+  for (const Face& f : mesh.faces)
+    for (int i = 0; i < 3; ++i) directed.push_back(edge_key(f[i], f[(i + 1) % 3]));
+  std::sort(directed.begin(), directed.end());
+  MeshTopology topo;
+  topo.vertices = mesh.num_vertices();
+  topo.faces = mesh.num_faces();
+  topo.edges = static_cast<int>(unique_edges(mesh).size());
+  topo.euler_characteristic = topo.vertices - topo.edges + topo.faces;
+  topo.boundary_loops = trace_boundary_loops(mesh, directed);
+  topo.genus = (2 - topo.euler_characteristic - static_cast<int>(topo.boundary_loops.size())) / 2;
+  return topo;
+}
+
+MeshTopology validate_mesh(const TriangleMesh& mesh, const std::filesystem::path& file) {
+  const int nv = mesh.num_vertices();
+  if (nv == 0) throw InputError(file, "the mesh has no vertices");
+  if (mesh.faces.empty()) throw InputError(file, "the mesh has no faces");
+  for (int v = 0; v < nv; ++v) {
+    const Vec3& p = mesh.positions[v];
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
+      throw InputError(file, "vertex " + std::to_string(v) + " has a NaN or infinite coordinate");
+  }
+  std::vector<int> valence(nv, 0);
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    const Face& face = mesh.faces[f];
+    for (int i = 0; i < 3; ++i) {
+      if (face[i] < 0 || face[i] >= nv)
+        throw InputError(file, "face " + std::to_string(f) + " refers to vertex " +
+                                   std::to_string(face[i]) + ", which does not exist");
+      ++valence[face[i]];
+    }
+    if (face[0] == face[1] || face[1] == face[2] || face[0] == face[2])
+      throw InputError(file, "face " + std::to_string(f) + " repeats a vertex (degenerate face)");
+  }
+  for (int v = 0; v < nv; ++v)
+    if (valence[v] == 0)
+      throw InputError(file, "vertex " + std::to_string(v) + " is isolated (in no face)");
+
+  // Edges: each undirected edge in at most two faces, and then once in each direction.
+  struct Half {
+    std::uint64_t undirected;
+    int from;
+    int face;
+  };
+  std::vector<Half> halves;
+  halves.reserve(mesh.faces.size() * 3);
+  for (int f = 0; f < mesh.num_faces(); ++f)
+    for (int i = 0; i < 3; ++i) {
+      const int a = mesh.faces[f][i], b = mesh.faces[f][(i + 1) % 3];
+      halves.push_back({edge_key(std::min(a, b), std::max(a, b)), a, f});
+    }
+  std::sort(halves.begin(), halves.end(), [](const Half& x, const Half& y) {
+    return x.undirected != y.undirected ? x.undirected < y.undirected : x.face < y.face;
+  });
+  for (std::size_t i = 0; i < halves.size();) {
+    std::size_t j = i;
+    while (j < halves.size() && halves[j].undirected == halves[i].undirected) ++j;
+    const int a = static_cast<int>(halves[i].undirected >> 32);
+    const int b = static_cast<int>(halves[i].undirected & 0xffffffffu);
+    const std::string edge = "edge (" + std::to_string(a) + ", " + std::to_string(b) + ")";
+    if (j - i > 2)
+      throw InputError(file, "non-manifold " + edge + " is shared by " + std::to_string(j - i) +
+                                 " faces");
+    if (j - i == 2 && halves[i].from == halves[i + 1].from) {
+      if (halves[i].face == halves[i + 1].face)
+        throw InputError(file, "face " + std::to_string(halves[i].face) + " is degenerate");
+      throw InputError(file, "inconsistent orientation: faces " + std::to_string(halves[i].face) +
+                                 " and " + std::to_string(halves[i + 1].face) + " traverse " +
+                                 edge + " in the same direction");
+    }
+    i = j;
+  }
+
+  // Vertices: the faces around each vertex must form a single fan.
+  std::vector<int> offsets(nv + 1, 0);
+  for (const Face& f : mesh.faces)
+    for (int v : f) ++offsets[v + 1];
+  std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
+  std::vector<int> incident(offsets.back());
+  std::vector<int> fill(offsets.begin(), offsets.end() - 1);
+  for (int f = 0; f < mesh.num_faces(); ++f)
+    for (int v : mesh.faces[f]) incident[fill[v]++] = f;
+  for (int v = 0; v < nv; ++v) {
+    const int begin = offsets[v], count = offsets[v + 1] - offsets[v];
+    std::vector<int> comp(count);
+    std::iota(comp.begin(), comp.end(), 0);
+    auto find = [&](int x) {
+      while (comp[x] != x) x = comp[x] = comp[comp[x]];
+      return x;
+    };
+    for (int i = 0; i < count; ++i)
+      for (int j = i + 1; j < count; ++j) {
+        const Face& fi = mesh.faces[incident[begin + i]];
+        const Face& fj = mesh.faces[incident[begin + j]];
+        for (int x : fi)
+          if (x != v && (x == fj[0] || x == fj[1] || x == fj[2])) comp[find(i)] = find(j);
+      }
+    int fans = 0;
+    for (int i = 0; i < count; ++i) fans += find(i) == i;
+    if (fans > 1)
+      throw InputError(file, "non-manifold vertex " + std::to_string(v) + " joins " +
+                                 std::to_string(fans) + " separate fans of faces");
+  }
+
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    const Face& face = mesh.faces[f];
+    if (zero_area(mesh.positions[face[0]], mesh.positions[face[1]], mesh.positions[face[2]]))
+      throw InputError(file, "face " + std::to_string(f) + " has zero area");
+  }
+
+  UnionFind components(nv);
+  for (const Face& f : mesh.faces) {
+    components.unite(f[0], f[1]);
+    components.unite(f[1], f[2]);
+  }
+  int count = 0;
+  for (int v = 0; v < nv; ++v) count += components.find(v) == v;
+  if (count > 1)
+    throw InputError(file, "the mesh has " + std::to_string(count) +
+                               " connected components; metamorph needs exactly one");
+  return analyze_topology(mesh);
+}
+
+}  // namespace metamorph

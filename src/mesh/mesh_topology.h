@@ -1,0 +1,36 @@
+#pragma once
+// Validation and topological facts of an input mesh (boundary loops, genus, edges).
+
+#include <filesystem>
+#include <vector>
+
+#include "mesh/triangle_mesh.h"
+
+namespace metamorph {
+
+struct MeshTopology {
+  int vertices = 0;
+  int edges = 0;
+  int faces = 0;
+  int euler_characteristic = 0;
+  int genus = 0;
+  /// Each loop lists its vertices in the direction of the boundary half-edges, so the mesh
+  /// interior lies to the left of every step.
+  std::vector<std::vector<int>> boundary_loops;
+};
+
+/// Checks that `mesh` is a clean, consistently oriented, connected triangle 2-manifold and
+/// returns its topology.
+/// \throw InputError naming `file` and the first problem found: face index out of range,
+///        degenerate (repeated-vertex) face, non-manifold edge, inconsistent orientation,
+///        non-manifold vertex, zero-area face, isolated vertex, several components,
+///        NaN/inf coordinate, empty mesh.
+MeshTopology validate_mesh(const TriangleMesh& mesh, const std::filesystem::path& file);
+
+/// Topology of a mesh already known to be valid (no checks beyond what counting needs).
+MeshTopology analyze_topology(const TriangleMesh& mesh);
+
+/// Sorted, de-duplicated undirected edges (a < b) of the mesh.
+std::vector<std::array<int, 2>> unique_edges(const TriangleMesh& mesh);
+
+}  // namespace metamorph

@@ -1,0 +1,169 @@
+#include "pipeline/morph_job.h"
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <system_error>
+#include <unistd.h>
+
+#include "core/errors.h"
+#include "pipeline/morph_pipeline.h"
+
+namespace metamorph {
+namespace fs = std::filesystem;
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+nlohmann::json mesh_counts(const MeshTopology& t) {
+  return {{"vertices", t.vertices}, {"edges", t.edges}, {"faces", t.faces}};
+}
+
+/// A temporary folder beside the output that is removed unless committed.
+class StagingFolder {
+ public:
+  explicit StagingFolder(const fs::path& output) : output_(fs::absolute(output)) {
+    path_ = output_.parent_path() / (output_.filename().string() + ".tmp-" + std::to_string(::getpid()));
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+    if (!fs::create_directories(path_, ec) || ec)
+      throw InputError(output, "cannot create the output folder (" + ec.message() + ")");
+  }
+  ~StagingFolder() {
+    if (!committed_) {
+      std::error_code ec;
+      fs::remove_all(path_, ec);
+    }
+  }
+  const fs::path& path() const { return path_; }
+  void commit() {
+    std::error_code ec;
+    fs::path old;
+    if (fs::exists(output_, ec)) {
+      old = output_.parent_path() / (output_.filename().string() + ".old-" + std::to_string(::getpid()));
+      fs::rename(output_, old, ec);
+      if (ec) throw InputError(output_, "cannot replace the existing output folder (" + ec.message() + ")");
+    }
+    fs::rename(path_, output_, ec);
+    if (ec) throw InputError(output_, "cannot move the finished output into place (" + ec.message() + ")");
+    committed_ = true;
+    if (!old.empty()) fs::remove_all(old, ec);
+  }
+
+ private:
+  fs::path output_;
+  fs::path path_;
+  bool committed_ = false;
+};
+
+}  // namespace
+
+std::string frame_file_name(const MorphJob& job, int index, double t) {
+  char name[64];
+  if (job.at.empty()) std::snprintf(name, sizeof name, "frame_%04d.%s", index, extension_of(job.format).c_str());
+  else std::snprintf(name, sizeof name, "frame_t%.6f.%s", t, extension_of(job.format).c_str());
+  return name;
+}
+
+nlohmann::json run_morph_job(const MorphJob& job) {
+  if (job.frames < 1) throw UsageError("--frames must be at least 1");
+  for (double t : job.at)
+    if (!(t >= 0.0 && t <= 1.0)) throw UsageError("--at " + format_double(t) + " is outside [0, 1]");
+  {
+    std::error_code ec;
+    if (fs::exists(job.output, ec) && !fs::is_directory(job.output, ec))
+      throw UsageError("output " + job.output.string() + " exists and is not a folder");
+  }
+  const auto start = Clock::now();
+  nlohmann::json seconds;
+
+  auto t0 = Clock::now();
+  const InputMesh source = load_input_mesh(job.source);
+  const InputMesh target = load_input_mesh(job.target);
+  std::optional<std::vector<VertexPair>> pairs;
+  if (job.pairs) pairs = read_vertex_pairs(*job.pairs, source.mesh.num_vertices(), target.mesh.num_vertices());
+  seconds["load"] = seconds_since(t0);
+
+  t0 = Clock::now();
+  const DiskPatchPair pair = embed_disk_pair(source, target, pairs, job.pairs.value_or(fs::path()));
+  seconds["embed"] = seconds_since(t0);
+
+  t0 = Clock::now();
+  const VertexMatching matching = match_disk_pair(source, target, pair);
+  seconds["match"] = seconds_since(t0);
+
+  t0 = Clock::now();
+  const MorphProblem problem = make_morph_problem(source, target, pair, matching, job.control);
+  const Transformation transformation = build_transformation(problem, {job.check_level});
+  seconds["schedule"] = seconds_since(t0);
+
+  t0 = Clock::now();
+  StagingFolder staging(job.output);
+  std::vector<double> times = job.at;
+  if (times.empty())
+    for (int i = 0; i <= job.frames; ++i) times.push_back(i == job.frames ? 1.0 : static_cast<double>(i) / job.frames);
+  std::vector<std::size_t> order(times.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return times[a] < times[b]; });
+  FrameBuilder builder(problem, transformation.log, {job.second_pass});
+  nlohmann::json frames = nlohmann::json::array();
+  std::vector<nlohmann::json> frame_rows(times.size());
+  long long second_pass_swaps = 0;
+  int done = 0;
+  for (std::size_t k : order) {
+    const Frame frame = builder.frame_at(times[k]);
+    write_mesh(staging.path() / frame_file_name(job, static_cast<int>(k), times[k]), frame.mesh);
+    second_pass_swaps += frame.second_pass_swaps;
+    frame_rows[k] = {{"t", times[k]}, {"vertices", frame.mesh.num_vertices()}, {"faces", frame.mesh.num_faces()}};
+    if (job.progress) job.progress(++done, static_cast<int>(times.size()));
+  }
+  for (auto& row : frame_rows) frames.push_back(std::move(row));
+  seconds["frames"] = seconds_since(t0);
+
+  const TransformationStats& st = transformation.stats;
+  nlohmann::json stats;
+  stats["source"] = mesh_counts(source.topology);
+  stats["target"] = mesh_counts(target.topology);
+  stats["source"]["file"] = source.file.string();
+  stats["target"]["file"] = target.file.string();
+  stats["matched_vertices"] = problem.matched_vertices;
+  stats["matched_edges"] = st.matched_edges;
+  stats["vro"] = st.vro;
+  stats["vso"] = st.vso;
+  stats["eso_vro"] = st.eso_vro;
+  stats["eso_first_pass"] = st.eso_first_pass;
+  stats["eso_second_pass"] = second_pass_swaps;
+  stats["eso_vso_refine"] = st.eso_vso_refine;
+  stats["forced_vro"] = st.forced_vro;
+  stats["postponed_edges"] = st.postponed_edges;
+  stats["deferred_vro"] = st.deferred_vro;
+  stats["operations"] = transformation.log.size();
+  nlohmann::json corners = nlohmann::json::array();
+  for (const VertexPair& c : pair.corners.corners) corners.push_back({c.source, c.target});
+  stats["corners"] = corners;
+  stats["corners_added"] = pair.corners.added_corners;
+  stats["corners_automatic"] = !job.pairs.has_value();
+  stats["embedding_weights"] = {
+      pair.source_embedding.weights_used == EmbeddingWeights::mean_value ? "mean_value" : "uniform",
+      pair.target_embedding.weights_used == EmbeddingWeights::mean_value ? "mean_value" : "uniform"};
+  stats["pcf"] = {{"preset", job.preset},
+                  {"vs", job.control.source_vertices.to_string()},
+                  {"es", job.control.source_edges.to_string()},
+                  {"vt", job.control.target_vertices.to_string()},
+                  {"et", job.control.target_edges.to_string()}};
+  stats["frames"] = frames;
+  seconds["total"] = seconds_since(start);
+  stats["seconds"] = seconds;
+  {
+    std::ofstream out(staging.path() / "stats.json");
+    out << stats.dump(2) << '\n';
+    if (!out) throw InputError(staging.path() / "stats.json", "write failed");
+  }
+  staging.commit();
+  return stats;
+}
+
+}  // namespace metamorph

@@ -1,0 +1,44 @@
+#pragma once
+// A whole `metamorph morph` run as a library call: load, embed, match, prioritize, build the
+// log, write the frames and stats.json into a temporary folder beside the output, and rename it
+// into place only when everything succeeded (nothing half-written on failure).
+
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "mesh/mesh_io.h"
+#include "priority/priority_control.h"
+#include "transform/transform_context.h"
+
+namespace metamorph {
+
+struct MorphJob {
+  std::filesystem::path source;
+  std::filesystem::path target;
+  std::filesystem::path output;               ///< folder to create (replaced if it exists)
+  std::optional<std::filesystem::path> pairs;  ///< --pairs file
+  int frames = 50;                             ///< t = i / frames for i = 0..frames
+  std::vector<double> at;                      ///< if not empty: only these times
+  MeshFormat format = MeshFormat::ply;
+  std::string preset = "ease";
+  PriorityControl control = priority_control_preset("ease");
+  CheckLevel check_level = CheckLevel::none;
+  bool second_pass = true;
+  /// Called after each frame is written with (frames done, frames total).
+  std::function<void(int, int)> progress;
+};
+
+/// Runs the job and returns the content of stats.json.
+/// \throw InputError, NotSupportedError, UsageError as the steps do; the output folder is left
+///        untouched on failure.
+nlohmann::json run_morph_job(const MorphJob& job);
+
+/// File name of the frame at time t: frame_NNNN for the regular sequence, frame_t<t> for --at.
+std::string frame_file_name(const MorphJob& job, int index, double t);
+
+}  // namespace metamorph

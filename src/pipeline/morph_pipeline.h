@@ -1,0 +1,60 @@
+#pragma once
+// The library API of metamorph, one call per step of the paper's pipeline, so that the CLI, the
+// tests, a player or bindings can run any prefix of it:
+//   load_input_mesh -> embed_disk_pair -> match_vertices -> make_morph_problem
+//   -> build_transformation -> FrameBuilder::frame_at
+
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+#include "embedding/disk_corners.h"
+#include "embedding/disk_domain.h"
+#include "embedding/embedding.h"
+#include "frames/frame_builder.h"
+#include "matching/vertex_matching.h"
+#include "mesh/mesh_topology.h"
+#include "mesh/triangle_mesh.h"
+#include "priority/priority_control.h"
+#include "transform/morph_problem.h"
+#include "transform/progressive_transformation.h"
+
+namespace metamorph {
+
+struct InputMesh {
+  std::filesystem::path file;
+  TriangleMesh mesh;
+  MeshTopology topology;
+};
+
+/// Reads and validates a mesh file.
+/// \throw InputError naming the file and the problem.
+InputMesh load_input_mesh(const std::filesystem::path& file);
+
+/// Wraps an in-memory mesh (validated like a file; `name` is used in messages).
+InputMesh make_input_mesh(TriangleMesh mesh, const std::filesystem::path& name);
+
+/// A disk patch pair embedded in its common domain.
+struct DiskPatchPair {
+  DiskCorners corners;
+  DiskDomain domain;
+  Embedding source_embedding;
+  Embedding target_embedding;
+};
+
+/// Embedding step for two disks.
+/// \throw NotSupportedError for closed meshes (not supported yet); InputError for meshes that
+///        are not disks, bad pairs, or a degenerate embedding.
+DiskPatchPair embed_disk_pair(const InputMesh& source, const InputMesh& target,
+                              const std::optional<std::vector<VertexPair>>& pairs,
+                              const std::filesystem::path& pairs_file = {});
+
+/// Vertex matching on an embedded pair.
+VertexMatching match_disk_pair(const InputMesh& source, const InputMesh& target, const DiskPatchPair& pair);
+
+/// Priority calculation and priority control: builds the morph vertices (with reference-map
+/// positions for vertices present in one mesh only) and stamps every operation.
+MorphProblem make_morph_problem(const InputMesh& source, const InputMesh& target, const DiskPatchPair& pair,
+                                const VertexMatching& matching, const PriorityControl& control);
+
+}  // namespace metamorph

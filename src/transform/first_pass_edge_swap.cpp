@@ -1,0 +1,70 @@
+#include "transform/first_pass_edge_swap.h"
+
+#include <deque>
+#include <string>
+
+#include "core/errors.h"
+#include "transform/vertex_removal.h"
+
+namespace metamorph {
+
+EdgeInsertion insert_target_edge(TransformContext& ctx, int a, int b) {
+  Triangulation& tri = ctx.triangulation;
+  for (;;) {
+    const Triangulation::Trace trace = tri.trace_segment(a, b);
+    if (trace.edge_exists) return {true, 0.0};
+    if (trace.vertex_on_segment >= 0) {
+      const int x = trace.vertex_on_segment;
+      if (ctx.problem.vertices[x].target_index >= 0)
+        throw InternalError("target vertex " + std::to_string(x) + " lies on target edge (" +
+                            std::to_string(a) + ", " + std::to_string(b) + ")");
+      const double allowed = ctx.removal_allowed_at();
+      if (allowed > ctx.now) {
+        ++ctx.stats.deferred_vro;
+        return {false, allowed};
+      }
+      vertex_removal(ctx, x);
+      ++ctx.stats.forced_vro;
+      continue;
+    }
+    double protected_until = ctx.now;
+    for (const auto& [p, q] : trace.crossed)
+      if (!ctx.problem.is_target_edge(p, q)) protected_until = std::max(protected_until, ctx.problem.dissolve_stamp(p, q));
+      else throw InternalError("target edges cross in the domain");
+    if (protected_until > ctx.now) {
+      ++ctx.stats.postponed_edges;
+      return {false, protected_until};
+    }
+    const Point2 pa = tri.position(a), pb = tri.position(b);
+    std::deque<std::array<int, 2>> crossing(trace.crossed.begin(), trace.crossed.end());
+    std::size_t stalled = 0;  // consecutive non-flippable edges
+    while (!crossing.empty()) {
+      if (stalled > crossing.size())
+        throw InternalError("FirstPassEdgeSwap: no crossing edge can be swapped");
+      const auto [p, q] = crossing.front();
+      crossing.pop_front();
+      const auto e = tri.find_edge(p, q);
+      if (!e) throw InternalError("FirstPassEdgeSwap lost a crossing edge");
+      if (!tri.is_flip_ok(*e)) {
+        crossing.push_back({p, q});
+        ++stalled;
+        continue;
+      }
+      stalled = 0;
+      const int x = tri.triangle(e->tri).v[e->i];
+      const int from = tri.edge_from(*e), to = tri.edge_to(*e);
+      int y = -1;
+      for (int w : tri.triangle(tri.triangle(e->tri).n[e->i]).v)
+        if (w != from && w != to) y = w;
+      const int old_ids[2] = {e->tri, tri.triangle(e->tri).n[e->i]};
+      const Face faces[2] = {{x, from, y}, {x, y, to}};
+      ctx.apply(OperationKind::eso_first_pass, -1, old_ids, faces);
+      ++ctx.stats.eso_first_pass;
+      if (segments_cross_properly(pa, pb, tri.position(x), tri.position(y))) crossing.push_back({x, y});
+    }
+    if (!tri.find_edge(a, b)) throw InternalError("FirstPassEdgeSwap finished without the edge");
+    return {true, 0.0};
+  }
+}
+
+}  // namespace metamorph

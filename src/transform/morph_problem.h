@@ -1,0 +1,62 @@
+#pragma once
+// Everything the progressive connectivity transformation needs, after embedding, vertex
+// matching, priority calculation and priority control: one list of "morph vertices" (every
+// vertex that exists at some time), both connectivities in those ids, and the time stamps.
+
+#include <array>
+#include <limits>
+#include <vector>
+
+#include "core/predicates.h"
+#include "mesh/triangle_mesh.h"
+#include "transform/edge_table.h"
+
+namespace metamorph {
+
+inline constexpr double kNever = std::numeric_limits<double>::infinity();
+/// The earliest stamp an operation can carry: operations at "t = 0" of a control function are
+/// stamped here, so the frame at t = 0 is always the untouched source.
+inline constexpr double kEarliestStamp = 1.0 / 1099511627776.0;  // 2^-40
+
+struct MorphVertex {
+  Point2 domain;            ///< position in the common domain (matched: the target's position)
+  Vec3 source;              ///< point on the source surface
+  Vec3 target;              ///< point on the target surface
+  int source_index = -1;    ///< vertex of the source mesh, or -1 for a VSO-inserted vertex
+  int target_index = -1;    ///< vertex of the target mesh, or -1 for a vertex VRO removes
+  double insertion = 0.0;   ///< VSO stamp (0 for source vertices)
+  double removal = kNever;  ///< VRO stamp (kNever for vertices that survive to the target)
+};
+
+struct MorphProblem {
+  std::vector<MorphVertex> vertices;  ///< source vertices first (same ids), then inserted ones
+  std::vector<Face> source_faces;     ///< in morph ids (equal to source ids)
+  std::vector<Face> target_faces;     ///< in morph ids
+  std::vector<std::array<int, 2>> target_edges;  ///< in morph ids
+  std::vector<double> target_edge_creation;      ///< stamp of each target edge
+  EdgeTable source_edge_dissolve;  ///< source edge -> stamp after which it may be swapped away
+  EdgeTable target_edge_set;       ///< target edge -> creation stamp
+  int source_vertex_count = 0;
+  int target_vertex_count = 0;
+  int matched_vertices = 0;
+
+  int morph_vertex_count() const { return static_cast<int>(vertices.size()); }
+  bool is_target_edge(int a, int b) const { return target_edge_set.contains(a, b); }
+  /// Stamp until which a source edge is protected; -inf for edges that are not source edges.
+  double dissolve_stamp(int a, int b) const {
+    return source_edge_dissolve.get(a, b, -std::numeric_limits<double>::infinity());
+  }
+  /// Whether an edge may be swapped at time t: not a target edge and not a still-protected
+  /// source edge. (Boundary edges are excluded by Triangulation::is_flip_ok.)
+  bool is_free_edge(int a, int b, double t) const {
+    return !is_target_edge(a, b) && dissolve_stamp(a, b) <= t;
+  }
+  Vec3 position_at(int v, double t) const {
+    const MorphVertex& mv = vertices[v];
+    if (t <= 0.0) return mv.source;
+    if (t >= 1.0) return mv.target;
+    return (1.0 - t) * mv.source + t * mv.target;
+  }
+};
+
+}  // namespace metamorph

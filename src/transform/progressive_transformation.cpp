@@ -1,0 +1,121 @@
+#include "transform/progressive_transformation.h"
+
+#include <algorithm>
+#include <queue>
+#include <string>
+
+#include "core/errors.h"
+#include "transform/first_pass_edge_swap.h"
+#include "transform/vertex_removal.h"
+#include "transform/vertex_split.h"
+
+namespace metamorph {
+namespace {
+
+enum class EventKind : int { vro = 0, vso = 1, deferred_vro = 2, edge = 3 };
+
+struct Event {
+  double time;
+  EventKind kind;
+  long long order;  ///< ties: initial events by id, re-queued events after them
+  int id;           ///< vertex for vro/vso, target edge index for edge
+  bool operator>(const Event& o) const {
+    if (time != o.time) return time > o.time;
+    if (kind != o.kind) return kind > o.kind;
+    return order > o.order;
+  }
+};
+
+// Canonical rotation of a face, for comparing connectivities.
+Face canonical(Face f) {
+  const int m = static_cast<int>(std::min_element(f.begin(), f.end()) - f.begin());
+  return {f[m], f[(m + 1) % 3], f[(m + 2) % 3]};
+}
+
+void verify_final_state(const MorphProblem& problem, const Triangulation& tri) {
+  std::vector<Face> have = tri.faces(), want = problem.target_faces;
+  for (Face& f : have) f = canonical(f);
+  for (Face& f : want) f = canonical(f);
+  std::sort(have.begin(), have.end());
+  std::sort(want.begin(), want.end());
+  if (have != want)
+    throw InternalError("the transformation did not end at the target connectivity (" +
+                        std::to_string(have.size()) + " faces vs " + std::to_string(want.size()) + ")");
+}
+
+}  // namespace
+
+Transformation build_transformation(const MorphProblem& problem, const TransformOptions& options) {
+  TransformContext ctx(problem, options.check_level);
+  ctx.min_present_vertices = std::min(problem.source_vertex_count, problem.target_vertex_count);
+  const int nv = problem.morph_vertex_count();
+
+  // Target adjacency gives each VSO a nearby walk start.
+  std::vector<std::vector<int>> target_neighbours(nv);
+  for (const auto& [a, b] : problem.target_edges) {
+    target_neighbours[a].push_back(b);
+    target_neighbours[b].push_back(a);
+  }
+
+  std::priority_queue<Event, std::vector<Event>, std::greater<>> events;
+  for (int v = 0; v < nv; ++v) {
+    const MorphVertex& mv = problem.vertices[v];
+    if (mv.source_index >= 0 && mv.target_index < 0) events.push({mv.removal, EventKind::vro, v, v});
+    if (mv.source_index < 0) {
+      events.push({mv.insertion, EventKind::vso, v, v});
+      ctx.vso_stamps.push_back(mv.insertion);
+    }
+  }
+  std::sort(ctx.vso_stamps.begin(), ctx.vso_stamps.end());
+  for (int e = 0; e < static_cast<int>(problem.target_edges.size()); ++e) {
+    const auto [a, b] = problem.target_edges[e];
+    if (problem.vertices[a].source_index >= 0 && problem.vertices[b].source_index >= 0 &&
+        ctx.triangulation.find_edge(a, b))
+      ++ctx.stats.matched_edges;
+    events.push({problem.target_edge_creation[e], EventKind::edge, e, e});
+  }
+  long long requeued = static_cast<long long>(nv) + static_cast<long long>(problem.target_edges.size());
+
+  while (!events.empty()) {
+    const Event ev = events.top();
+    events.pop();
+    if (ev.time > 1.0 || !(ev.time > 0.0)) throw InternalError("operation stamp outside (0, 1]");
+    ctx.now = ev.time;
+    switch (ev.kind) {
+      case EventKind::vro:
+      case EventKind::deferred_vro: {
+        if (!ctx.triangulation.has_vertex(ev.id)) break;  // already removed (forced earlier)
+        const double allowed = ctx.removal_allowed_at();
+        if (allowed > ctx.now) {
+          ++ctx.stats.deferred_vro;
+          events.push({allowed, EventKind::deferred_vro, requeued++, ev.id});
+          break;
+        }
+        vertex_removal(ctx, ev.id);
+        break;
+      }
+      case EventKind::vso: {
+        int hint = -1;
+        for (int u : target_neighbours[ev.id])
+          if (ctx.triangulation.has_vertex(u)) {
+            hint = u;
+            break;
+          }
+        vertex_split(ctx, ev.id, hint);
+        ++ctx.vsos_done;
+        break;
+      }
+      case EventKind::edge: {
+        const auto [a, b] = problem.target_edges[ev.id];
+        const EdgeInsertion result = insert_target_edge(ctx, a, b);
+        if (!result.inserted) events.push({result.postpone_to, EventKind::edge, requeued++, ev.id});
+        break;
+      }
+    }
+  }
+  if (options.check_level != CheckLevel::none) ctx.triangulation.check_consistency();
+  verify_final_state(problem, ctx.triangulation);
+  return {std::move(ctx.log), ctx.stats};
+}
+
+}  // namespace metamorph
