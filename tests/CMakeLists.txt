@@ -1,1 +1,27 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+add_library(metamorph_test_support STATIC support.cpp)
+target_link_libraries(metamorph_test_support PUBLIC metamorph_lib GTest::gtest PRIVATE metamorph_warnings)
+target_compile_definitions(metamorph_test_support PUBLIC
+  METAMORPH_SHARED_MODELS="${CMAKE_SOURCE_DIR}/../shared/models"
+  METAMORPH_CLI="$<TARGET_FILE:metamorph>")
+
+set(test_sources
+  test_mesh_io.cpp
+  test_validation.cpp
+  test_predicates_domain.cpp
+  test_triangulation.cpp
+  test_embedding_matching.cpp
+  test_priority.cpp
+  test_morph_properties.cpp
+  test_real_models.cpp
+  test_cli.cpp
+)
+foreach(src ${test_sources})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE metamorph_test_support GTest::gtest_main metamorph_warnings)
+  add_dependencies(${name} metamorph)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endforeach()

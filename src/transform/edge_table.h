@@ -13,7 +13,8 @@ class EdgeTable {
  public:
   static constexpr double kAbsent = std::numeric_limits<double>::quiet_NaN();
 
-  explicit EdgeTable(std::size_t expected = 16) {
+  EdgeTable() : EdgeTable(16) {}
+  explicit EdgeTable(std::size_t expected) {
     std::size_t cap = 16;
     while (cap < expected * 2) cap <<= 1;
     keys_.assign(cap, kEmpty);

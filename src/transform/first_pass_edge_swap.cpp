@@ -18,6 +18,15 @@ EdgeInsertion insert_target_edge(TransformContext& ctx, int a, int b) {
       if (ctx.problem.vertices[x].target_index >= 0)
         throw InternalError("target vertex " + std::to_string(x) + " lies on target edge (" +
                             std::to_string(a) + ", " + std::to_string(b) + ")");
+      // The vertex leaves at its own stamp, and the edge waits for it (on a domain side this is
+      // the rule, not the exception: the source's boundary vertices lie exactly on the target's
+      // boundary edges). A vertex already due goes now, unless that would drop the mesh below
+      // min(m, n) vertices.
+      const double scheduled = ctx.problem.vertices[x].removal;
+      if (scheduled > ctx.now) {
+        ++ctx.stats.postponed_edges;
+        return {false, scheduled};
+      }
       const double allowed = ctx.removal_allowed_at();
       if (allowed > ctx.now) {
         ++ctx.stats.deferred_vro;

@@ -1,7 +1,8 @@
 #pragma once
 // FirstPassEdgeSwap (paper section 3.3.2, Fig. 5): makes a target edge appear by a sequence of
 // valid edge swaps (Sloan's flip insertion; every swap keeps the embedding fold-over free).
-// A source vertex lying exactly on the target edge is removed first. If a source edge that
+// A source vertex lying exactly on the target edge is removed first (the insertion waits for the
+// vertex's own removal stamp if that is later). If a source edge that
 // crosses the target edge is still protected (its dissolve stamp is later than now), the
 // insertion is postponed to that stamp, as the paper prescribes.
 

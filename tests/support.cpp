@@ -1,0 +1,91 @@
+#include "support.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+
+namespace metamorph::testing {
+
+std::filesystem::path shared_model(const std::string& name) {
+  const std::filesystem::path p = std::filesystem::path(METAMORPH_SHARED_MODELS) / name;
+  return std::filesystem::exists(p) ? p : std::filesystem::path();
+}
+
+PipelineRun run_pipeline(InputMesh source, InputMesh target, const std::optional<std::vector<VertexPair>>& pairs,
+                         const PriorityControl& control, CheckLevel check) {
+  PipelineRun run{std::move(source), std::move(target), {{}, DiskDomain(3), {}, {}}, {}, {}, {}};
+  run.pair = embed_disk_pair(run.source, run.target, pairs);
+  EXPECT_EQ(first_folded_face(run.source.mesh.faces, run.pair.source_embedding.positions), -1);
+  EXPECT_EQ(first_folded_face(run.target.mesh.faces, run.pair.target_embedding.positions), -1);
+  run.matching = match_disk_pair(run.source, run.target, run.pair);
+  EXPECT_EQ(first_folded_face(run.source.mesh.faces, run.matching.snapped_source), -1);
+  run.problem = make_morph_problem(run.source, run.target, run.pair, run.matching, control);
+  run.transformation = build_transformation(run.problem, {check});
+  return run;
+}
+
+bool same_faces(std::vector<Face> a, std::vector<Face> b) {
+  auto canon = [](std::vector<Face>& faces) {
+    for (Face& f : faces) {
+      const int m = static_cast<int>(std::min_element(f.begin(), f.end()) - f.begin());
+      f = {f[m], f[(m + 1) % 3], f[(m + 2) % 3]};
+    }
+    std::sort(faces.begin(), faces.end());
+  };
+  canon(a);
+  canon(b);
+  return a == b;
+}
+
+namespace {
+bool identical(const TriangleMesh& a, const TriangleMesh& b) {
+  if (a.positions.size() != b.positions.size()) return false;
+  for (std::size_t i = 0; i < a.positions.size(); ++i)
+    if (a.positions[i] != b.positions[i]) return false;
+  return same_faces(a.faces, b.faces);
+}
+}  // namespace
+
+void expect_morph_invariants(const PipelineRun& run, int frames) {
+  const int m = run.source.mesh.num_vertices(), n = run.target.mesh.num_vertices();
+  const int k = run.problem.matched_vertices;
+  FrameBuilder coarse(run.problem, run.transformation.log);
+  FrameBuilder fine(run.problem, run.transformation.log);
+  for (int i = 0; i <= frames; ++i) {
+    const double t = i == frames ? 1.0 : static_cast<double>(i) / frames;
+    const Frame f = coarse.frame_at(t);
+    const int nv = f.mesh.num_vertices();
+    EXPECT_GE(nv, std::min(m, n)) << "t=" << t;
+    EXPECT_LE(nv, m + n - k) << "t=" << t;
+    MeshTopology topo;
+    EXPECT_NO_THROW(topo = validate_mesh(f.mesh, "frame")) << "t=" << t;
+    EXPECT_EQ(topo.boundary_loops.size(), 1u) << "t=" << t;
+    EXPECT_EQ(topo.genus, 0) << "t=" << t;
+    if (i == 0) {
+      EXPECT_TRUE(identical(f.mesh, run.source.mesh)) << "frame 0 differs from the source";
+      EXPECT_EQ(f.mesh.faces, run.source.mesh.faces) << "frame 0 should keep the source face order";
+    }
+    if (i == frames) {
+      EXPECT_TRUE(identical(f.mesh, run.target.mesh)) << "last frame differs from the target";
+    }
+    const double t2 = 2 * i == 2 * frames ? 1.0 : static_cast<double>(2 * i) / (2 * frames);
+    const Frame g = fine.frame_at(t2);
+    EXPECT_TRUE(identical(f.mesh, g.mesh)) << "frame " << i << " of " << frames << " != frame " << 2 * i << " of "
+                                           << 2 * frames;
+  }
+}
+
+int run_cli(const std::string& arguments, std::string& output) {
+  const std::string command = std::string(METAMORPH_CLI) + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return -1;
+  output.clear();
+  std::array<char, 4096> buffer;
+  while (fgets(buffer.data(), buffer.size(), pipe)) output += buffer.data();
+  const int status = pclose(pipe);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace metamorph::testing

@@ -1,0 +1,134 @@
+// The command-line tool as a user meets it: exit codes, one-line errors naming the file,
+// atomic output, stats.json names, --at and --frames.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "mesh/generate.h"
+#include "mesh/mesh_io.h"
+#include "support.h"
+
+namespace metamorph::testing {
+namespace {
+namespace fs = std::filesystem;
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("metamorph_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    write_mesh(dir_ / "a.obj", make_random_disk(300, 1));
+    write_mesh(dir_ / "b.off", make_random_disk(450, 2));
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string p(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+TEST_F(Cli, HelpAndVersion) {
+  std::string out;
+  EXPECT_EQ(run_cli("--help", out), 0);
+  EXPECT_NE(out.find("morph"), std::string::npos);
+  EXPECT_EQ(run_cli("--version", out), 0);
+  EXPECT_NE(out.find("metamorph"), std::string::npos);
+  EXPECT_EQ(run_cli("morph --help", out), 0);
+  EXPECT_NE(out.find("--pcf-vs"), std::string::npos);
+}
+
+TEST_F(Cli, MorphWritesFramesAndStats) {
+  std::string out;
+  ASSERT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("out") + " --frames 8 --format obj -q", out), 0) << out;
+  for (int i = 0; i <= 8; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%04d.obj", i);
+    EXPECT_TRUE(fs::exists(dir_ / "out" / name)) << name;
+  }
+  std::ifstream in(dir_ / "out" / "stats.json");
+  const nlohmann::json stats = nlohmann::json::parse(in);
+  for (const char* key : {"source", "target", "matched_vertices", "matched_edges", "vro", "vso", "eso_vro",
+                          "eso_first_pass", "eso_second_pass", "frames", "seconds"})
+    EXPECT_TRUE(stats.contains(key)) << key;
+  for (const char* key : {"load", "embed", "match", "schedule", "frames", "total"})
+    EXPECT_TRUE(stats["seconds"].contains(key)) << key;
+  EXPECT_EQ(stats["frames"].size(), 9u);
+  EXPECT_EQ(stats["source"]["vertices"], read_mesh(p("a.obj")).num_vertices());
+  // Frame 0 re-read equals the source file bit for bit; the last frame equals the target.
+  const TriangleMesh first = read_mesh(dir_ / "out" / "frame_0000.obj");
+  EXPECT_EQ(first.positions, read_mesh(p("a.obj")).positions);
+  const TriangleMesh last = read_mesh(dir_ / "out" / "frame_0008.obj");
+  EXPECT_EQ(last.positions, read_mesh(p("b.off")).positions);
+  EXPECT_TRUE(same_faces(last.faces, read_mesh(p("b.off")).faces));
+  EXPECT_FALSE(fs::exists(dir_ / "out.tmp-0"));
+}
+
+TEST_F(Cli, AtWritesOnlyTheGivenTimesAndMatchesTheSequence) {
+  std::string out;
+  ASSERT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("seq") + " --frames 4 -q", out), 0) << out;
+  ASSERT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("at") + " --at 0.25 --at 0.75 -q", out), 0) << out;
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(dir_ / "at")) files += e.path().extension() == ".ply";
+  EXPECT_EQ(files, 2);
+  const TriangleMesh a = read_mesh(dir_ / "at" / "frame_t0.250000.ply");
+  const TriangleMesh b = read_mesh(dir_ / "seq" / "frame_0001.ply");
+  EXPECT_EQ(a.positions, b.positions);
+  EXPECT_EQ(a.faces, b.faces);
+}
+
+TEST_F(Cli, BadInputIsOneLineExitOneAndLeavesNoOutput) {
+  std::ofstream(p("quad.off")) << "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n";
+  std::ofstream(p("pairs.txt")) << "# comment\n0 0\n1 1 1\n";
+  struct Case {
+    std::string args, fragment;
+  };
+  const std::vector<Case> cases = {
+      {"morph " + p("missing.obj") + " " + p("b.off") + " -o " + p("o1"), "missing.obj: no such file"},
+      {"morph " + p("quad.off") + " " + p("b.off") + " -o " + p("o2"), "quad.off"},
+      {"morph " + p("a.obj") + " " + p("b.off") + " -o " + p("o3") + " --pairs " + p("pairs.txt"), "pairs.txt: line 3"},
+      {"morph " + p("a.obj") + " " + p("b.off") + " -o " + p("o4") + " --pairs " + p("nopairs.txt"), "nopairs.txt"},
+  };
+  for (const Case& c : cases) {
+    std::string out;
+    EXPECT_EQ(run_cli(c.args, out), 1) << c.args << "\n" << out;
+    EXPECT_NE(out.find(c.fragment), std::string::npos) << out;
+    EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << "one line: " << out;
+  }
+  for (const char* o : {"o1", "o2", "o3", "o4"}) EXPECT_FALSE(fs::exists(dir_ / o)) << o;
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
+TEST_F(Cli, ClosedMeshesAreNotSupportedYet) {
+  const fs::path sphere = shared_model("sphere.off");
+  if (sphere.empty()) GTEST_SKIP() << "../shared/models not present";
+  std::string out;
+  EXPECT_EQ(run_cli("morph " + sphere.string() + " " + p("b.off") + " -o " + p("o"), out), 1);
+  EXPECT_NE(out.find("not supported yet"), std::string::npos) << out;
+}
+
+TEST_F(Cli, BadUsageExitsTwo) {
+  std::string out;
+  EXPECT_EQ(run_cli("morph " + p("a.obj"), out), 2) << out;
+  EXPECT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("x") + " --pcf-vs 0:0.5,1:0.2", out), 2) << out;
+  EXPECT_NE(out.find("monotone"), std::string::npos) << out;
+  EXPECT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("x") + " --frames 0", out), 2) << out;
+  EXPECT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("x") + " --pcf wobbly", out), 2) << out;
+  EXPECT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("x") + " --at 1.5", out), 2) << out;
+  EXPECT_FALSE(fs::exists(dir_ / "x"));
+}
+
+TEST_F(Cli, ReplacesAnExistingOutputFolderOnlyOnSuccess) {
+  fs::create_directories(dir_ / "keep");
+  std::ofstream(dir_ / "keep" / "marker") << "x";
+  std::string out;
+  EXPECT_EQ(run_cli("morph " + p("missing.obj") + " " + p("b.off") + " -o " + p("keep"), out), 1);
+  EXPECT_TRUE(fs::exists(dir_ / "keep" / "marker")) << "a failed run must not touch the existing output";
+  EXPECT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("keep") + " --frames 2 -q", out), 0) << out;
+  EXPECT_FALSE(fs::exists(dir_ / "keep" / "marker"));
+  EXPECT_TRUE(fs::exists(dir_ / "keep" / "stats.json"));
+}
+
+}  // namespace
+}  // namespace metamorph::testing

@@ -1,0 +1,114 @@
+// Embedding (fold-over free, boundary exactly on the sides), dividing-edge repair, corner
+// choice, vertex matching and the reference maps.
+
+#include <gtest/gtest.h>
+
+#include "core/errors.h"
+#include "embedding/surface_map.h"
+#include "mesh/generate.h"
+#include "support.h"
+
+namespace metamorph::testing {
+namespace {
+
+TEST(Embedding, RandomDisksAreFoldOverFreeWithBoundaryOnTheSides) {
+  for (int seed = 0; seed < 20; ++seed) {
+    const InputMesh s = make_input_mesh(make_random_disk(100 + 150 * seed, seed), "s");
+    const InputMesh t = make_input_mesh(make_random_disk(3000 - 120 * seed, 100 + seed), "t");
+    const DiskPatchPair pair = embed_disk_pair(s, t, std::nullopt);
+    for (const auto* side : {&s, &t}) {
+      const BoundaryLayout& layout = side == &s ? pair.corners.source_layout : pair.corners.target_layout;
+      const Embedding& e = side == &s ? pair.source_embedding : pair.target_embedding;
+      EXPECT_EQ(first_folded_face(side->mesh.faces, e.positions), -1) << "seed " << seed;
+      EXPECT_FALSE(find_dividing_edge(side->mesh, layout).has_value());
+      const int k = layout.corner_count();
+      for (int v : layout.loop) {
+        const int sd = layout.side_of[v];
+        EXPECT_EQ(orient2d(pair.domain.corner(sd), pair.domain.corner((sd + 1) % k), e.positions[v]), 0);
+      }
+    }
+    EXPECT_EQ(pair.corners.source_layout.corner_count(), pair.corners.target_layout.corner_count());
+  }
+}
+
+TEST(Embedding, DividingEdgesGetExtraCorners) {
+  // A fan: every interior edge of a triangle strip along the boundary joins boundary vertices.
+  TriangleMesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}, {3, 1, 0}, {0, 1, 0}};
+  m.faces = {{0, 1, 5}, {1, 2, 5}, {2, 3, 4}, {2, 4, 5}};
+  const InputMesh s = make_input_mesh(m, "fan");
+  const InputMesh t = make_input_mesh(make_random_disk(200, 4), "t");
+  const std::vector<int>& sl = s.topology.boundary_loops[0];
+  const std::vector<int>& tl = t.topology.boundary_loops[0];
+  // Corners 0, 4, 5: interior edge (2, 4) joins vertex 2 and corner 4, both on side 0 -> 4.
+  std::vector<VertexPair> pairs;
+  for (int c : {0, 4, 5}) {
+    const int pos = static_cast<int>(std::find(sl.begin(), sl.end(), c) - sl.begin());
+    pairs.push_back({c, tl[pos * tl.size() / sl.size()]});
+  }
+  const DiskPatchPair pair = embed_disk_pair(s, t, pairs);
+  EXPECT_GT(pair.corners.added_corners, 0);
+  EXPECT_EQ(first_folded_face(s.mesh.faces, pair.source_embedding.positions), -1);
+}
+
+TEST(Embedding, RejectsBadPairs) {
+  const InputMesh s = make_input_mesh(make_random_disk(300, 1), "s");
+  const InputMesh t = make_input_mesh(make_random_disk(300, 2), "t");
+  const auto& sl = s.topology.boundary_loops[0];
+  const auto& tl = t.topology.boundary_loops[0];
+  const int n = static_cast<int>(std::min(sl.size(), tl.size()));
+  EXPECT_THROW(embed_disk_pair(s, t, std::vector<VertexPair>{{sl[0], tl[0]}, {sl[n / 2], tl[n / 2]}}, "p.txt"),
+               InputError);
+  // Reversed cyclic order on the target.
+  EXPECT_THROW(embed_disk_pair(s, t,
+                               std::vector<VertexPair>{{sl[0], tl[0]}, {sl[n / 3], tl[2 * n / 3]}, {sl[2 * n / 3], tl[n / 3]}},
+                               "p.txt"),
+               InputError);
+  // An interior vertex.
+  int interior = 0;
+  while (std::find(sl.begin(), sl.end(), interior) != sl.end()) ++interior;
+  EXPECT_THROW(
+      embed_disk_pair(s, t, std::vector<VertexPair>{{interior, tl[0]}, {sl[n / 3], tl[n / 3]}, {sl[2 * n / 3], tl[2 * n / 3]}},
+                      "p.txt"),
+      InputError);
+}
+
+TEST(VertexMatching, OneToOneFoldOverFreeAndCornersMatched) {
+  const InputMesh s = make_input_mesh(make_random_disk(2000, 21), "s");
+  const InputMesh t = make_input_mesh(make_random_disk(1500, 22), "t");
+  const DiskPatchPair pair = embed_disk_pair(s, t, std::nullopt);
+  const VertexMatching m = match_disk_pair(s, t, pair);
+  EXPECT_EQ(first_folded_face(s.mesh.faces, m.snapped_source), -1);
+  int count = 0;
+  for (int v = 0; v < s.mesh.num_vertices(); ++v) {
+    const int j = m.source_to_target[v];
+    if (j < 0) continue;
+    ++count;
+    EXPECT_EQ(m.target_to_source[j], v);
+    EXPECT_EQ(m.snapped_source[v], pair.target_embedding.positions[j]);
+    const BoundaryLayout &sl = pair.corners.source_layout, &tl = pair.corners.target_layout;
+    EXPECT_EQ(sl.is_boundary(v), tl.is_boundary(j));
+    if (sl.is_boundary(v) && sl.corner_index_of[v] < 0) {
+      EXPECT_EQ(sl.side_of[v], tl.side_of[j]);
+    }
+  }
+  EXPECT_EQ(count, m.matched);
+  EXPECT_GT(m.matched, 100);
+  for (const VertexPair& c : pair.corners.corners) EXPECT_EQ(m.source_to_target[c.source], c.target);
+}
+
+TEST(SurfaceMap, ReproducesVerticesAndInterpolatesInside) {
+  const InputMesh s = make_input_mesh(make_random_disk(500, 5), "s");
+  const DiskPatchPair pair = embed_disk_pair(s, s, std::nullopt);
+  const SurfaceMap map(s.mesh, pair.source_embedding.positions);
+  for (int v = 0; v < s.mesh.num_vertices(); ++v)
+    EXPECT_EQ(map.evaluate(pair.source_embedding.positions[v]), s.mesh.positions[v]);
+  const Face& f = s.mesh.faces[10];
+  const auto& e = pair.source_embedding.positions;
+  const Point2 c{(e[f[0]].x + e[f[1]].x + e[f[2]].x) / 3, (e[f[0]].y + e[f[1]].y + e[f[2]].y) / 3};
+  const Vec3 expected = (s.mesh.positions[f[0]] + s.mesh.positions[f[1]] + s.mesh.positions[f[2]]) / 3;
+  EXPECT_LT((map.evaluate(c) - expected).norm(), 1e-9);
+}
+
+}  // namespace
+}  // namespace metamorph::testing

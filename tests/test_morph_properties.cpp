@@ -1,0 +1,100 @@
+// Property tests over random disk pairs: fold-over free after every operation (exact
+// predicates, checked inside the transformation), exact end frames, vertex-count bounds,
+// frames independent of the frame count.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "mesh/generate.h"
+#include "support.h"
+
+namespace metamorph::testing {
+namespace {
+
+struct PairCase {
+  int index;
+  int source_vertices;
+  int target_vertices;
+};
+
+std::vector<PairCase> random_cases(int count) {
+  std::mt19937 rng(20050101);
+  std::uniform_real_distribution<double> log_size(std::log(50.0), std::log(5000.0));
+  std::vector<PairCase> cases;
+  for (int i = 0; i < count; ++i)
+    cases.push_back({i, static_cast<int>(std::exp(log_size(rng))), static_cast<int>(std::exp(log_size(rng)))});
+  return cases;
+}
+
+class RandomDiskPairs : public ::testing::TestWithParam<int> {};
+
+TEST_P(RandomDiskPairs, InvariantsHold) {
+  // 200 pairs in 10 shards of 20, so ctest can spread them over the cores.
+  const std::vector<PairCase> cases = random_cases(200);
+  const std::vector<std::string> presets = priority_control_presets();
+  for (int i = GetParam() * 20; i < GetParam() * 20 + 20; ++i) {
+    const PairCase& c = cases[i];
+    SCOPED_TRACE("case " + std::to_string(c.index) + ": " + std::to_string(c.source_vertices) + " -> " +
+                 std::to_string(c.target_vertices));
+    InputMesh source = make_input_mesh(make_random_disk(c.source_vertices, 1000 + c.index), "source");
+    InputMesh target = make_input_mesh(make_random_disk(c.target_vertices, 5000 + c.index), "target");
+    // Small meshes: the whole triangulation is checked after every edit; larger ones the edited
+    // region (orientation by exact predicates, adjacency, incidences) after every edit and the
+    // whole triangulation at the end.
+    const CheckLevel check = c.source_vertices + c.target_vertices < 800 ? CheckLevel::full : CheckLevel::local;
+    const PriorityControl control = priority_control_preset(presets[c.index % presets.size()]);
+    const PipelineRun run = run_pipeline(std::move(source), std::move(target), std::nullopt, control, check);
+    expect_morph_invariants(run, c.index % 2 == 0 ? 4 : 5);
+    if (::testing::Test::HasFailure()) return;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Shards, RandomDiskPairs, ::testing::Range(0, 10));
+
+TEST(MorphProperties, UserPairsAndCustomCurves) {
+  InputMesh source = make_input_mesh(make_random_disk(600, 7), "source");
+  InputMesh target = make_input_mesh(make_random_disk(900, 8), "target");
+  // Pairs at loop positions 0, 1/3 and 2/3 of each boundary loop.
+  const auto& sl = source.topology.boundary_loops[0];
+  const auto& tl = target.topology.boundary_loops[0];
+  std::vector<VertexPair> pairs;
+  for (int i = 0; i < 3; ++i) pairs.push_back({sl[i * sl.size() / 3], tl[i * tl.size() / 3]});
+  PriorityControl control = priority_control_preset("linear");
+  control.source_vertices = PriorityCurve::parse("0:0,0.5:0.1,1:1");
+  control.target_edges = PriorityCurve::parse("0:0.2,1:0.6");
+  const PipelineRun run = run_pipeline(std::move(source), std::move(target), pairs, control, CheckLevel::full);
+  EXPECT_GE(run.pair.corners.corners.size(), 3u);
+  expect_morph_invariants(run, 6);
+}
+
+TEST(MorphProperties, EveryStampInUnitIntervalAndOrdered) {
+  const PipelineRun run = run_pipeline(make_input_mesh(make_random_disk(400, 3), "s"),
+                                       make_input_mesh(make_random_disk(300, 4), "t"), std::nullopt,
+                                       priority_control_preset("subdivide"), CheckLevel::local);
+  const OperationLog& log = run.transformation.log;
+  ASSERT_GT(log.size(), 0u);
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    EXPECT_GT(log.entry(i).time, 0.0);
+    EXPECT_LE(log.entry(i).time, 1.0);
+    if (i > 0) {
+      EXPECT_GE(log.entry(i).time, log.entry(i - 1).time);
+    }
+  }
+  // Subdivide: no vertex removal before t = 1, every insertion at the smallest stamp.
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    if (log.entry(i).kind == OperationKind::vro) {
+      EXPECT_EQ(log.entry(i).time, 1.0);
+    }
+    if (log.entry(i).kind == OperationKind::vso) {
+      EXPECT_EQ(log.entry(i).time, kEarliestStamp);
+    }
+  }
+  FrameBuilder frames(run.problem, log);
+  const int m = run.problem.source_vertex_count, n = run.problem.target_vertex_count;
+  EXPECT_EQ(frames.frame_at(0.5).mesh.num_vertices(), m + n - run.problem.matched_vertices);
+}
+
+}  // namespace
+}  // namespace metamorph::testing
