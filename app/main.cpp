@@ -60,6 +60,9 @@ int run(int argc, char** argv) {
   morph->add_option("--pcf-et", pcf_et, "Target-edge (creation order)" + curve_help)->expected(1);
   morph->add_flag("--check", check, "Validate the triangulation after every operation (slower)");
   morph->add_flag("--no-second-pass", no_second_pass, "Skip SecondPassEdgeSwap in the frames");
+  morph->add_option("--threads", job.threads, "Threads for the frames (0: one per core; output is identical)")
+      ->check(CLI::Range(0, 256))
+      ->default_val(0);
   morph->add_flag("-q,--quiet", quiet, "No progress output");
 
   std::string gen_output;

@@ -23,12 +23,14 @@ add_library(metamorph_lib
   transform/progressive_transformation.cpp
   frames/second_pass_edge_swap.cpp
   frames/frame_builder.cpp
+  frames/frame_sequence.cpp
   pipeline/morph_pipeline.cpp
   pipeline/morph_job.cpp
 )
 set_target_properties(metamorph_lib PROPERTIES OUTPUT_NAME metamorph)
 target_include_directories(metamorph_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+find_package(Threads REQUIRED)
 target_link_libraries(metamorph_lib
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE CGAL::CGAL metamorph_warnings)
 target_compile_features(metamorph_lib PUBLIC cxx_std_20)

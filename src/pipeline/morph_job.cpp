@@ -1,12 +1,15 @@
 #include "pipeline/morph_job.h"
 
+#include <atomic>
 #include <chrono>
+#include <mutex>
 #include <cstdio>
 #include <fstream>
 #include <system_error>
 #include <unistd.h>
 
 #include "core/errors.h"
+#include "frames/frame_sequence.h"
 #include "pipeline/morph_pipeline.h"
 
 namespace metamorph {
@@ -105,21 +108,22 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   std::vector<double> times = job.at;
   if (times.empty())
     for (int i = 0; i <= job.frames; ++i) times.push_back(i == job.frames ? 1.0 : static_cast<double>(i) / job.frames);
-  std::vector<std::size_t> order(times.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return times[a] < times[b]; });
-  FrameBuilder builder(problem, transformation.log, {job.second_pass});
   nlohmann::json frames = nlohmann::json::array();
   std::vector<nlohmann::json> frame_rows(times.size());
-  long long second_pass_swaps = 0;
+  std::atomic<long long> second_pass_swaps{0};
+  std::mutex progress_mutex;
   int done = 0;
-  for (std::size_t k : order) {
-    const Frame frame = builder.frame_at(times[k]);
-    write_mesh(staging.path() / frame_file_name(job, static_cast<int>(k), times[k]), frame.mesh);
-    second_pass_swaps += frame.second_pass_swaps;
-    frame_rows[k] = {{"t", times[k]}, {"vertices", frame.mesh.num_vertices()}, {"faces", frame.mesh.num_faces()}};
-    if (job.progress) job.progress(++done, static_cast<int>(times.size()));
-  }
+  for_each_frame(problem, transformation.log, times, {job.second_pass}, job.threads,
+                 [&](std::size_t k, Frame&& frame) {
+                   write_mesh(staging.path() / frame_file_name(job, static_cast<int>(k), times[k]), frame.mesh);
+                   second_pass_swaps += frame.second_pass_swaps;
+                   frame_rows[k] = {{"t", times[k]}, {"vertices", frame.mesh.num_vertices()},
+                                    {"faces", frame.mesh.num_faces()}};
+                   if (job.progress) {
+                     const std::lock_guard lock(progress_mutex);
+                     job.progress(++done, static_cast<int>(times.size()));
+                   }
+                 });
   for (auto& row : frame_rows) frames.push_back(std::move(row));
   seconds["frames"] = seconds_since(t0);
 
@@ -135,7 +139,7 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   stats["vso"] = st.vso;
   stats["eso_vro"] = st.eso_vro;
   stats["eso_first_pass"] = st.eso_first_pass;
-  stats["eso_second_pass"] = second_pass_swaps;
+  stats["eso_second_pass"] = second_pass_swaps.load();
   stats["eso_vso_refine"] = st.eso_vso_refine;
   stats["forced_vro"] = st.forced_vro;
   stats["postponed_edges"] = st.postponed_edges;

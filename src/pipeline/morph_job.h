@@ -29,6 +29,7 @@ struct MorphJob {
   PriorityControl control = priority_control_preset("ease");
   CheckLevel check_level = CheckLevel::none;
   bool second_pass = true;
+  int threads = 0;  ///< frame threads; 0: one per core (the frames do not depend on it)
   /// Called after each frame is written with (frames done, frames total).
   std::function<void(int, int)> progress;
 };

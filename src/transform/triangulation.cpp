@@ -110,14 +110,35 @@ bool Triangulation::is_boundary_vertex(int v) const {
 }
 
 std::optional<Triangulation::EdgeRef> Triangulation::find_edge(int a, int b) const {
-  thread_local std::vector<Corner> fan;
-  star(a, fan);
-  for (const Corner& c : fan) {
-    const Triangle& t = triangles_[c.tri];
-    if (t.v[next3(c.i)] == b) return EdgeRef{c.tri, prev3(c.i)};  // edge (a, b) opposite v[i+2]
-    if (t.v[prev3(c.i)] == b) return EdgeRef{c.tri, next3(c.i)};  // edge (b, a) opposite v[i+1]
+  // Rotate around a without materializing its star: counter-clockwise from any incident
+  // triangle, then clockwise if the fan hit the boundary.
+  const int t0 = vertex_triangle_[a];
+  if (t0 < 0) return std::nullopt;
+  auto check = [&](int t, int& i, std::optional<EdgeRef>& found) {
+    const Triangle& tr = triangles_[t];
+    i = tr.v[0] == a ? 0 : (tr.v[1] == a ? 1 : 2);
+    if (tr.v[next3(i)] == b) found = EdgeRef{t, prev3(i)};  // edge (a, b) opposite v[i+2]
+    else if (tr.v[prev3(i)] == b) found = EdgeRef{t, next3(i)};  // edge (b, a) opposite v[i+1]
+  };
+  std::optional<EdgeRef> found;
+  int i = 0;
+  int t = t0;
+  for (std::size_t guard = 0; guard <= triangles_.size(); ++guard) {
+    check(t, i, found);
+    if (found) return found;
+    t = triangles_[t].n[next3(i)];  // counter-clockwise neighbour around a
+    if (t == t0) return std::nullopt;
+    if (t < 0) break;
   }
-  return std::nullopt;
+  t = t0;
+  check(t, i, found);
+  for (std::size_t guard = 0; guard <= triangles_.size(); ++guard) {
+    t = triangles_[t].n[prev3(i)];  // clockwise neighbour around a
+    if (t < 0) return std::nullopt;
+    check(t, i, found);
+    if (found) return found;
+  }
+  throw InternalError("find_edge: vertex star does not close");
 }
 
 void Triangulation::replace(std::span<const int> old_tris, std::span<const Face> new_tris,
