@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "frames/frame_sequence.h"
 #include "mesh/generate.h"
 #include "support.h"
 
@@ -94,6 +95,32 @@ TEST(MorphProperties, EveryStampInUnitIntervalAndOrdered) {
   FrameBuilder frames(run.problem, log);
   const int m = run.problem.source_vertex_count, n = run.problem.target_vertex_count;
   EXPECT_EQ(frames.frame_at(0.5).mesh.num_vertices(), m + n - run.problem.matched_vertices);
+}
+
+}  // namespace
+}  // namespace metamorph::testing
+
+namespace metamorph::testing {
+namespace {
+
+TEST(MorphProperties, FramesDoNotDependOnTheThreadCount) {
+  const PipelineRun run = run_pipeline(make_input_mesh(make_random_disk(1500, 31), "s"),
+                                       make_input_mesh(make_random_disk(1200, 32), "t"), std::nullopt,
+                                       priority_control_preset("linear"), CheckLevel::none);
+  std::vector<double> times;
+  for (int i = 0; i <= 12; ++i) times.push_back(i / 12.0);
+  auto collect = [&](int threads) {
+    std::vector<TriangleMesh> meshes(times.size());
+    for_each_frame(run.problem, run.transformation.log, times, {}, threads,
+                   [&](std::size_t i, Frame&& f) { meshes[i] = std::move(f.mesh); });
+    return meshes;
+  };
+  const auto one = collect(1), two = collect(2), four = collect(4);
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    EXPECT_EQ(one[i].positions, two[i].positions) << i;
+    EXPECT_EQ(one[i].faces, two[i].faces) << i;
+    EXPECT_EQ(one[i].faces, four[i].faces) << i;
+  }
 }
 
 }  // namespace
