@@ -25,3 +25,10 @@ foreach(src ${test_sources})
   add_dependencies(${name} metamorph)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+
+# The independent checker from ../shared/tools on a real CLI run (exit 77 = skipped when the
+# shared models or numpy are missing).
+add_test(NAME VerifyMorph.FaceToMannequinWithSharedTools
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/verify_with_shared_tools.sh $<TARGET_FILE:metamorph>
+                 ${CMAKE_SOURCE_DIR}/../shared)
+set_tests_properties(VerifyMorph.FaceToMannequinWithSharedTools PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)

@@ -140,7 +140,7 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   stats["eso_vro"] = st.eso_vro;
   stats["eso_first_pass"] = st.eso_first_pass;
   stats["eso_second_pass"] = second_pass_swaps.load();
-  stats["eso_vso_refine"] = st.eso_vso_refine;
+  stats["eso_refine"] = st.eso_refine;
   stats["forced_vro"] = st.forced_vro;
   stats["postponed_edges"] = st.postponed_edges;
   stats["deferred_vro"] = st.deferred_vro;

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/errors.h"
+#include "transform/edge_swap.h"
 #include "transform/vertex_removal.h"
 
 namespace metamorph {
@@ -47,6 +48,7 @@ EdgeInsertion insert_target_edge(TransformContext& ctx, int a, int b) {
     const Point2 pa = tri.position(a), pb = tri.position(b);
     std::deque<std::array<int, 2>> crossing(trace.crossed.begin(), trace.crossed.end());
     std::size_t stalled = 0;  // consecutive non-flippable edges
+    std::vector<std::array<int, 2>> created;  // new edges that no longer cross (a, b)
     while (!crossing.empty()) {
       if (stalled > crossing.size())
         throw InternalError("FirstPassEdgeSwap: no crossing edge can be swapped");
@@ -70,8 +72,12 @@ EdgeInsertion insert_target_edge(TransformContext& ctx, int a, int b) {
       ctx.apply(OperationKind::eso_first_pass, -1, old_ids, faces);
       ++ctx.stats.eso_first_pass;
       if (segments_cross_properly(pa, pb, tri.position(x), tri.position(y))) crossing.push_back({x, y});
+      else created.push_back({x, y});
     }
     if (!tri.find_edge(a, b)) throw InternalError("FirstPassEdgeSwap finished without the edge");
+    // The swap sequence leaves long thin triangles beside the new edge; the edges it created are
+    // new (free), so local refinement may improve them. The target edge itself is protected.
+    ctx.stats.eso_refine += refine_by_swaps(ctx, std::move(created), OperationKind::eso_refine);
     return {true, 0.0};
   }
 }

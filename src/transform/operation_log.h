@@ -17,7 +17,7 @@ class Triangulation;
 enum class OperationKind : std::uint8_t {
   vro,             ///< vertex removal: star replaced by a triangulated hole
   vso,             ///< vertex split: 1:3 in a face, 2:4 on an edge, 1:2 on a boundary edge
-  eso_vso_refine,  ///< swap improving 3D aspect ratio after a VSO ("local refinement")
+  eso_refine,      ///< swap improving 3D aspect ratio after a VSO or an edge insertion
   eso_vro,         ///< swap reducing 3D distortion after a VRO
   eso_first_pass,  ///< swap inserting a target edge (FirstPassEdgeSwap)
 };

@@ -24,7 +24,7 @@ struct TransformationStats {
   int vso = 0;                  ///< vertex splits
   int forced_vro = 0;           ///< removals brought forward (vertex on a target edge or VSO point)
   int eso_vro = 0;              ///< swaps after VRO
-  int eso_vso_refine = 0;       ///< local-refinement swaps after VSO
+  int eso_refine = 0;           ///< local-refinement swaps after VSO and after edge insertion
   int eso_first_pass = 0;       ///< swaps inserting target edges
   int postponed_edges = 0;      ///< target-edge insertions postponed by a protected source edge
   int deferred_vro = 0;         ///< removals deferred to keep at least min(m, n) vertices

@@ -59,7 +59,7 @@ void vertex_split(TransformContext& ctx, int v, int hint) {
   }
   ++ctx.stats.vso;
   ctx.last_touched_vertex = v;
-  ctx.stats.eso_vso_refine += refine_by_swaps(ctx, std::move(link), OperationKind::eso_vso_refine);
+  ctx.stats.eso_refine += refine_by_swaps(ctx, std::move(link), OperationKind::eso_refine);
 }
 
 }  // namespace metamorph

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Morphs the real head pair with the CLI (with and without --pairs, two formats) and checks the
+# output with the independent ../shared/tools/verify_morph.py.
+set -euo pipefail
+cli=$1 shared=$2
+models=$shared/models tools=$shared/tools
+[ -f "$models/face.obj" ] && [ -f "$models/mannequin-devil.off" ] || { echo "no shared models"; exit 77; }
+/usr/bin/python3 -c "import numpy" 2>/dev/null || { echo "no numpy"; exit 77; }
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+"$cli" morph "$models/face.obj" "$models/mannequin-devil.off" -o "$out/auto" --frames 20 -q
+/usr/bin/python3 "$tools/verify_morph.py" "$models/face.obj" "$models/mannequin-devil.off" "$out/auto"
+# Pairs: boundary vertices of both neck loops in the same cyclic order, taken from the first run's
+# automatic corners (stats.json) so the test does not hard-code indices.
+/usr/bin/python3 - "$out/auto/stats.json" > "$out/pairs.txt" <<'PY'
+import json, sys
+for s, t in json.load(open(sys.argv[1]))["corners"][:3]:
+    print(s, t)
+PY
+"$cli" morph "$models/mannequin-devil.off" "$models/face.obj" -o "$out/pairs" --frames 10 --format obj --pcf split -q \
+  --pairs <(awk '{print $2, $1}' "$out/pairs.txt")
+/usr/bin/python3 "$tools/verify_morph.py" "$models/mannequin-devil.off" "$models/face.obj" "$out/pairs"
