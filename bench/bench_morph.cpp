@@ -112,10 +112,10 @@ int main(int argc, char** argv) {
   if (sizes.empty()) sizes = {1000, 10000, 50000, 100000};
   std::vector<Row> rows;
   for (int size : sizes) {
-    // Different sizes on the two sides, as in the paper's examples.
+    // Same size, different random connectivity (seeds 42 and 43).
     const InputMesh s = make_input_mesh(make_random_disk(size, 42), "generated");
-    const InputMesh t = make_input_mesh(make_random_disk(size * 11 / 10, 43), "generated");
-    rows.push_back(run("disk " + std::to_string(size), s, t, frames, threads));
+    const InputMesh t = make_input_mesh(make_random_disk(size, 43), "generated");
+    rows.push_back(run("disk " + std::to_string(size) + " <-> " + std::to_string(size), s, t, frames, threads));
     std::fprintf(stderr, "done %s\n", rows.back().name.c_str());
   }
   const std::filesystem::path models(METAMORPH_SHARED_MODELS);
