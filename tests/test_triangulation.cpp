@@ -145,13 +145,9 @@ TEST(EdgeSwap, CheckThenDo) {
   for (int a = 0; a < 9; ++a)
     for (int b = a + 1; b < 9; ++b)
       if (const auto e = t.find_edge(a, b); e && !t.is_boundary_edge(*e)) {
-        const auto& tri = t.triangle(e->tri);
-        const int x = tri.v[e->i], pp = t.edge_from(*e), q = t.edge_to(*e);
-        int y = -1;
-        for (int v : t.triangle(tri.n[e->i]).v)
-          if (v != pp && v != q) y = v;
-        const bool convex = orient2d(t.position(x), t.position(pp), t.position(y)) > 0 &&
-                            orient2d(t.position(x), t.position(y), t.position(q)) > 0;
+        const Triangulation::Quad k = t.quad(*e);
+        const bool convex = orient2d(t.position(k.x), t.position(k.p), t.position(k.y)) > 0 &&
+                            orient2d(t.position(k.x), t.position(k.y), t.position(k.q)) > 0;
         EXPECT_EQ(t.is_flip_ok(*e), convex);
       }
 }
@@ -238,16 +234,7 @@ TEST(Triangulation, RandomMutationsStayConsistentAndReplay) {
       const int t = static_cast<int>(rng() % ctx.triangulation.triangle_capacity());
       if (!ctx.triangulation.is_alive(t)) continue;
       const Triangulation::EdgeRef e{t, static_cast<int>(rng() % 3)};
-      if (ctx.triangulation.is_flip_ok(e)) {
-        const auto& tri = ctx.triangulation.triangle(t);
-        const int x = tri.v[e.i], a = ctx.triangulation.edge_from(e), b = ctx.triangulation.edge_to(e);
-        int y = -1;
-        for (int w : ctx.triangulation.triangle(tri.n[e.i]).v)
-          if (w != a && w != b) y = w;
-        const int old_ids[2] = {t, tri.n[e.i]};
-        const Face faces[2] = {{x, a, y}, {x, y, b}};
-        ctx.apply(OperationKind::eso_first_pass, -1, old_ids, faces);
-      }
+      if (ctx.triangulation.is_flip_ok(e)) ctx.swap(e, OperationKind::eso_first_pass);
     }
   }
   // Replaying the log from the source reproduces the same triangulation, triangle for triangle.

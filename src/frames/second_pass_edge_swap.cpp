@@ -13,18 +13,12 @@ int second_pass_edge_swap(Triangulation& frame, const MorphProblem& problem, dou
   int swaps = 0;
   // Tries one edge; on a swap, queues the four edges of its quadrilateral.
   auto attempt = [&](Triangulation::EdgeRef e) {
-    const auto& tr = frame.triangle(e.tri);
-    const int other = tr.n[e.i];
-    if (other < 0) return;
-    const int x = tr.v[e.i], from = frame.edge_from(e), to = frame.edge_to(e);
-    if (!problem.is_free_edge(from, to, t) || !frame.is_flip_ok(e)) return;
-    int y = -1;
-    for (int v : frame.triangle(other).v)
-      if (v != from && v != to) y = v;
-    if (!flip_improves(x, from, y, to, quality)) return;
+    const Triangulation::Quad k = frame.quad(e);
+    if (k.other < 0 || !problem.is_free_edge(k.p, k.q, t) || !frame.is_flip_ok(e)) return;
+    if (!flip_improves(k.x, k.p, k.y, k.q, quality)) return;
     frame.flip(e);
     ++swaps;
-    for (const auto& edge : {std::array<int, 2>{to, x}, {y, to}, {from, y}, {x, from}}) stack.push_back(edge);
+    for (const auto& edge : {std::array<int, 2>{k.q, k.x}, {k.y, k.q}, {k.p, k.y}, {k.x, k.p}}) stack.push_back(edge);
   };
   auto drain = [&](std::size_t budget) {
     for (std::size_t attempts = 0; !stack.empty() && attempts < budget; ++attempts) {

@@ -4,6 +4,7 @@
 #include <numeric>
 
 #include "matching/point_grid.h"
+#include "mesh/mesh_topology.h"
 
 namespace metamorph {
 namespace {
@@ -82,14 +83,7 @@ VertexMatching match_vertices(const EmbeddedMesh& source, const EmbeddedMesh& ta
   });
 
   // Faces around each source vertex, for the fold-over test of a move.
-  std::vector<int> offsets(ns + 1, 0);
-  for (const Face& f : sm.faces)
-    for (int v : f) ++offsets[v + 1];
-  std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
-  std::vector<int> incident(offsets.back());
-  std::vector<int> fill(offsets.begin(), offsets.end() - 1);
-  for (int f = 0; f < sm.num_faces(); ++f)
-    for (int v : sm.faces[f]) incident[fill[v]++] = f;
+  const VertexFaces around = vertex_faces(sm);
 
   std::vector<Point2>& pos = result.snapped_source;
   for (const Candidate& c : candidates) {
@@ -97,8 +91,8 @@ VertexMatching match_vertices(const EmbeddedMesh& source, const EmbeddedMesh& ta
     const Point2 old = pos[c.source];
     pos[c.source] = target.domain[c.target];
     bool valid = true;
-    for (int k = offsets[c.source]; k < offsets[c.source + 1] && valid; ++k) {
-      const Face& f = sm.faces[incident[k]];
+    for (int k = around.offsets[c.source]; k < around.offsets[c.source + 1] && valid; ++k) {
+      const Face& f = sm.faces[around.faces[k]];
       valid = orient2d(pos[f[0]], pos[f[1]], pos[f[2]]) > 0;
     }
     if (!valid) {

@@ -476,11 +476,11 @@ void append_int(std::string& out, long long v) {
   out.append(buf, result.ptr);
 }
 
-std::string obj_text(const TriangleMesh& mesh) {
-  std::string out = "# written by metamorph\n";
-  out.reserve(mesh.positions.size() * 60 + mesh.faces.size() * 24);
+/// "<prefix>x y z\n" for every vertex, then "<prefix>a b c\n" for every face (indices + base).
+void append_lists(std::string& out, const TriangleMesh& mesh, const char* vertex_prefix, const char* face_prefix,
+                  int index_base) {
   for (const Vec3& p : mesh.positions) {
-    out += "v ";
+    out += vertex_prefix;
     append_double(out, p.x());
     out += ' ';
     append_double(out, p.y());
@@ -489,14 +489,20 @@ std::string obj_text(const TriangleMesh& mesh) {
     out += '\n';
   }
   for (const Face& f : mesh.faces) {
-    out += "f ";
-    append_int(out, f[0] + 1);
+    out += face_prefix;
+    append_int(out, f[0] + index_base);
     out += ' ';
-    append_int(out, f[1] + 1);
+    append_int(out, f[1] + index_base);
     out += ' ';
-    append_int(out, f[2] + 1);
+    append_int(out, f[2] + index_base);
     out += '\n';
   }
+}
+
+std::string obj_text(const TriangleMesh& mesh) {
+  std::string out = "# written by metamorph\n";
+  out.reserve(mesh.positions.size() * 60 + mesh.faces.size() * 24);
+  append_lists(out, mesh, "v ", "f ", 1);
   return out;
 }
 
@@ -507,23 +513,7 @@ std::string off_text(const TriangleMesh& mesh) {
   out += ' ';
   append_int(out, mesh.num_faces());
   out += " 0\n";
-  for (const Vec3& p : mesh.positions) {
-    append_double(out, p.x());
-    out += ' ';
-    append_double(out, p.y());
-    out += ' ';
-    append_double(out, p.z());
-    out += '\n';
-  }
-  for (const Face& f : mesh.faces) {
-    out += "3 ";
-    append_int(out, f[0]);
-    out += ' ';
-    append_int(out, f[1]);
-    out += ' ';
-    append_int(out, f[2]);
-    out += '\n';
-  }
+  append_lists(out, mesh, "", "3 ", 0);
   return out;
 }
 

@@ -68,6 +68,19 @@ std::vector<std::vector<int>> trace_boundary_loops(const TriangleMesh& mesh,
 
 }  // namespace
 
+VertexFaces vertex_faces(const TriangleMesh& mesh) {
+  VertexFaces out;
+  out.offsets.assign(mesh.positions.size() + 1, 0);
+  for (const Face& f : mesh.faces)
+    for (int v : f) ++out.offsets[v + 1];
+  std::partial_sum(out.offsets.begin(), out.offsets.end(), out.offsets.begin());
+  out.faces.resize(out.offsets.back());
+  std::vector<int> fill(out.offsets.begin(), out.offsets.end() - 1);
+  for (int f = 0; f < mesh.num_faces(); ++f)
+    for (int v : mesh.faces[f]) out.faces[fill[v]++] = f;
+  return out;
+}
+
 std::vector<std::array<int, 2>> unique_edges(const TriangleMesh& mesh) {
   std::vector<std::array<int, 2>> edges;
   edges.reserve(mesh.faces.size() * 3);
@@ -159,16 +172,10 @@ MeshTopology validate_mesh(const TriangleMesh& mesh, const std::filesystem::path
   }
 
   // Vertices: the faces around each vertex must form a single fan.
-  std::vector<int> offsets(nv + 1, 0);
-  for (const Face& f : mesh.faces)
-    for (int v : f) ++offsets[v + 1];
-  std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
-  std::vector<int> incident(offsets.back());
-  std::vector<int> fill(offsets.begin(), offsets.end() - 1);
-  for (int f = 0; f < mesh.num_faces(); ++f)
-    for (int v : mesh.faces[f]) incident[fill[v]++] = f;
+  const VertexFaces around = vertex_faces(mesh);
+  const std::vector<int>& incident = around.faces;
   for (int v = 0; v < nv; ++v) {
-    const int begin = offsets[v], count = offsets[v + 1] - offsets[v];
+    const int begin = around.offsets[v], count = around.offsets[v + 1] - around.offsets[v];
     std::vector<int> comp(count);
     std::iota(comp.begin(), comp.end(), 0);
     auto find = [&](int x) {

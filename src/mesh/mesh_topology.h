@@ -30,6 +30,13 @@ MeshTopology validate_mesh(const TriangleMesh& mesh, const std::filesystem::path
 /// Topology of a mesh already known to be valid (no checks beyond what counting needs).
 MeshTopology analyze_topology(const TriangleMesh& mesh);
 
+/// The faces around each vertex (compressed rows): faces[offsets[v] .. offsets[v + 1]).
+struct VertexFaces {
+  std::vector<int> offsets;
+  std::vector<int> faces;
+};
+VertexFaces vertex_faces(const TriangleMesh& mesh);
+
 /// Sorted, de-duplicated undirected edges (a < b) of the mesh.
 std::vector<std::array<int, 2>> unique_edges(const TriangleMesh& mesh);
 

@@ -62,14 +62,7 @@ EdgeInsertion insert_target_edge(TransformContext& ctx, int a, int b) {
         continue;
       }
       stalled = 0;
-      const int x = tri.triangle(e->tri).v[e->i];
-      const int from = tri.edge_from(*e), to = tri.edge_to(*e);
-      int y = -1;
-      for (int w : tri.triangle(tri.triangle(e->tri).n[e->i]).v)
-        if (w != from && w != to) y = w;
-      const int old_ids[2] = {e->tri, tri.triangle(e->tri).n[e->i]};
-      const Face faces[2] = {{x, from, y}, {x, y, to}};
-      ctx.apply(OperationKind::eso_first_pass, -1, old_ids, faces);
+      const auto [x, y] = ctx.swap(*e, OperationKind::eso_first_pass);
       ++ctx.stats.eso_first_pass;
       if (segments_cross_properly(pa, pb, tri.position(x), tri.position(y))) crossing.push_back({x, y});
       else created.push_back({x, y});

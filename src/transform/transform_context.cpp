@@ -41,23 +41,20 @@ double TransformContext::quality(int a, int b, int c) const {
                           problem.position_at(c, now));
 }
 
-bool TransformContext::try_improving_flip(Triangulation::EdgeRef e, OperationKind kind) {
-  const Triangulation& tri = triangulation;
-  if (tri.is_boundary_edge(e)) return false;
-  const int p = tri.edge_from(e), q = tri.edge_to(e);
-  if (!problem.is_free_edge(p, q, now)) return false;
-  if (!tri.is_flip_ok(e)) return false;
-  const auto& t = tri.triangle(e.tri);
-  const int x = t.v[e.i];
-  const auto& o = tri.triangle(t.n[e.i]);
-  int y = -1;
-  for (int v : o.v)
-    if (v != p && v != q) y = v;
-  auto q3 = [this](int a, int b, int c) { return quality(a, b, c); };
-  if (!flip_improves(x, p, y, q, q3)) return false;
-  const int old_ids[2] = {e.tri, t.n[e.i]};
-  const Face faces[2] = {{x, p, y}, {x, y, q}};
+std::array<int, 2> TransformContext::swap(Triangulation::EdgeRef e, OperationKind kind) {
+  const Triangulation::Quad k = triangulation.quad(e);
+  const int old_ids[2] = {k.tri, k.other};
+  const Face faces[2] = {{k.x, k.p, k.y}, {k.x, k.y, k.q}};
   apply(kind, -1, old_ids, faces);
+  return {k.x, k.y};
+}
+
+bool TransformContext::try_improving_flip(Triangulation::EdgeRef e, OperationKind kind) {
+  const Triangulation::Quad k = triangulation.quad(e);
+  if (k.other < 0 || !problem.is_free_edge(k.p, k.q, now) || !triangulation.is_flip_ok(e)) return false;
+  auto q3 = [this](int a, int b, int c) { return quality(a, b, c); };
+  if (!flip_improves(k.x, k.p, k.y, k.q, q3)) return false;
+  swap(e, kind);
   return true;
 }
 

@@ -60,6 +60,10 @@ struct TransformContext {
   /// 3D aspect ratio of a triangle at the current time, 1 for equilateral (area / perimeter^2).
   double quality(int a, int b, int c) const;
 
+  /// ESO through the log: swaps edge e (\pre triangulation.is_flip_ok(e)) and returns the new
+  /// edge.
+  std::array<int, 2> swap(Triangulation::EdgeRef e, OperationKind kind);
+
   /// Swaps edge e if it is free at `now`, the swap is valid in 2D, and it raises the smaller 3D
   /// quality of the two triangles. Returns true when it swapped; the new triangles are in
   /// `new_ids`.

@@ -227,31 +227,28 @@ void Triangulation::replace(std::span<const int> old_tris, std::span<const Face>
   if (new_ids) *new_ids = ids;
 }
 
-bool Triangulation::is_flip_ok(EdgeRef e) const {
+Triangulation::Quad Triangulation::quad(EdgeRef e) const {
   const Triangle& t = triangles_[e.tri];
-  const int other = t.n[e.i];
-  if (other < 0) return false;
-  const int x = t.v[e.i], p = t.v[next3(e.i)], q = t.v[prev3(e.i)];
-  const Triangle& o = triangles_[other];
-  int y = -1;
-  for (int j = 0; j < 3; ++j)
-    if (o.v[j] != p && o.v[j] != q) y = o.v[j];
-  return orient2d(positions_[x], positions_[p], positions_[y]) > 0 &&
-         orient2d(positions_[x], positions_[y], positions_[q]) > 0;
+  Quad quad{t.v[e.i], t.v[next3(e.i)], -1, t.v[prev3(e.i)], e.tri, t.n[e.i]};
+  if (quad.other >= 0)
+    for (int v : triangles_[quad.other].v)
+      if (v != quad.p && v != quad.q) quad.y = v;
+  return quad;
+}
+
+bool Triangulation::is_flip_ok(EdgeRef e) const {
+  const Quad k = quad(e);
+  if (k.other < 0) return false;
+  return orient2d(positions_[k.x], positions_[k.p], positions_[k.y]) > 0 &&
+         orient2d(positions_[k.x], positions_[k.y], positions_[k.q]) > 0;
 }
 
 std::array<int, 2> Triangulation::flip(EdgeRef e, std::vector<int>* new_ids) {
-  const Triangle& t = triangles_[e.tri];
-  const int other = t.n[e.i];
-  const int x = t.v[e.i], p = t.v[next3(e.i)], q = t.v[prev3(e.i)];
-  const Triangle& o = triangles_[other];
-  int y = -1;
-  for (int j = 0; j < 3; ++j)
-    if (o.v[j] != p && o.v[j] != q) y = o.v[j];
-  const int old_ids[2] = {e.tri, other};
-  const Face faces[2] = {{x, p, y}, {x, y, q}};
+  const Quad k = quad(e);
+  const int old_ids[2] = {k.tri, k.other};
+  const Face faces[2] = {{k.x, k.p, k.y}, {k.x, k.y, k.q}};
   replace(old_ids, faces, new_ids);
-  return {x, y};
+  return {k.x, k.y};
 }
 
 int Triangulation::walk_start_corner(int a, const Point2& q, int& ray_vertex) const {

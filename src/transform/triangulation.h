@@ -84,6 +84,14 @@ class Triangulation {
   };
   Trace trace_segment(int a, int b) const;
 
+  /// The quadrilateral of an edge e = (p, q): x opposite it in e.tri, y opposite it in the
+  /// neighbour (`other`); other = y = -1 on the domain boundary. Counter-clockwise: x, p, y, q.
+  struct Quad {
+    int x, p, y, q;
+    int tri, other;
+  };
+  Quad quad(EdgeRef e) const;
+
   /// ESO check/do pair. A flip is valid when both new triangles are strictly positive, i.e. the
   /// quadrilateral is strictly convex. Boundary edges are never flippable.
   bool is_flip_ok(EdgeRef e) const;

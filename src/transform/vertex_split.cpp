@@ -48,9 +48,7 @@ void vertex_split(TransformContext& ctx, int v, int hint) {
       ctx.apply(OperationKind::vso, v, old_ids, faces);
       link = {{x, p}, {q, x}};
     } else {  // 2:4 on an interior edge
-      int y = -1;
-      for (int w : tri.triangle(other).v)
-        if (w != p && w != q) y = w;
+      const int y = tri.quad({loc.tri, loc.i}).y;
       const int old_ids[2] = {loc.tri, other};
       const Face faces[4] = {{x, p, v}, {x, v, q}, {y, q, v}, {y, v, p}};
       ctx.apply(OperationKind::vso, v, old_ids, faces);
