@@ -58,6 +58,13 @@ int run(int argc, char** argv) {
   morph->add_option("--pcf-es", pcf_es, "Source-edge (dissolve order)" + curve_help)->expected(1);
   morph->add_option("--pcf-vt", pcf_vt, "Target-vertex (VSO order)" + curve_help)->expected(1);
   morph->add_option("--pcf-et", pcf_et, "Target-edge (creation order)" + curve_help)->expected(1);
+  std::string interpolation = "linear";
+  morph->add_option("--interpolation", interpolation,
+                    "linear: (1-t)*source + t*target (the paper); normalized: blend the shapes in each mesh's "
+                    "own frame (centroid, RMS radius) while size and centre move, for inputs of different size or placement; "
+                    "rigid: normalized plus the best-fit rotation turning in, for inputs modelled along different axes")
+      ->check(CLI::IsMember({"linear", "normalized", "rigid"}))
+      ->default_val("linear");
   morph->add_flag("--check", check, "Validate the triangulation after every operation (slower)");
   morph->add_flag("--no-second-pass", no_second_pass, "Skip SecondPassEdgeSwap in the frames");
   morph->add_option("--threads", job.threads, "Threads for the frames (0: one per core; output is identical)")
@@ -97,6 +104,9 @@ int run(int argc, char** argv) {
   if (!pcf_et.empty()) job.control.target_edges = PriorityCurve::parse(pcf_et.back());
   if (!pcf_vs.empty() || !pcf_es.empty() || !pcf_vt.empty() || !pcf_et.empty()) job.preset += "+custom";
   job.check_level = check ? CheckLevel::local : CheckLevel::none;
+  job.interpolation = interpolation == "normalized" ? Interpolation::normalized
+                      : interpolation == "rigid"    ? Interpolation::rigid
+                                                    : Interpolation::linear;
   job.second_pass = !no_second_pass;
   if (!quiet && ::isatty(STDERR_FILENO)) job.progress = print_progress;
   const nlohmann::json stats = run_morph_job(job);

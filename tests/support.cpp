@@ -14,14 +14,14 @@ std::filesystem::path shared_model(const std::string& name) {
 }
 
 PipelineRun run_pipeline(InputMesh source, InputMesh target, const std::optional<std::vector<VertexPair>>& pairs,
-                         const PriorityControl& control, CheckLevel check) {
+                         const PriorityControl& control, CheckLevel check, Interpolation interpolation) {
   PipelineRun run{std::move(source), std::move(target), {{}, DiskDomain(3), {}, {}}, {}, {}, {}};
   run.pair = embed_disk_pair(run.source, run.target, pairs);
   EXPECT_EQ(first_folded_face(run.source.mesh.faces, run.pair.source_embedding.positions), -1);
   EXPECT_EQ(first_folded_face(run.target.mesh.faces, run.pair.target_embedding.positions), -1);
   run.matching = match_disk_pair(run.source, run.target, run.pair);
   EXPECT_EQ(first_folded_face(run.source.mesh.faces, run.matching.snapped_source), -1);
-  run.problem = make_morph_problem(run.source, run.target, run.pair, run.matching, control);
+  run.problem = make_morph_problem(run.source, run.target, run.pair, run.matching, control, interpolation);
   run.transformation = build_transformation(run.problem, {check});
   return run;
 }

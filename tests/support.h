@@ -23,7 +23,8 @@ struct PipelineRun {
 };
 
 PipelineRun run_pipeline(InputMesh source, InputMesh target, const std::optional<std::vector<VertexPair>>& pairs,
-                         const PriorityControl& control, CheckLevel check);
+                         const PriorityControl& control, CheckLevel check,
+                         Interpolation interpolation = Interpolation::linear);
 
 /// Same faces up to rotation of each face and order of the list.
 bool same_faces(std::vector<Face> a, std::vector<Face> b);

@@ -46,7 +46,11 @@ TEST_P(RandomDiskPairs, InvariantsHold) {
     // whole triangulation at the end.
     const CheckLevel check = c.source_vertices + c.target_vertices < 800 ? CheckLevel::full : CheckLevel::local;
     const PriorityControl control = priority_control_preset(presets[c.index % presets.size()]);
-    const PipelineRun run = run_pipeline(std::move(source), std::move(target), std::nullopt, control, check);
+    const Interpolation interpolation = c.index % 3 == 0   ? Interpolation::linear
+                                        : c.index % 3 == 1 ? Interpolation::normalized
+                                                           : Interpolation::rigid;
+    const PipelineRun run =
+        run_pipeline(std::move(source), std::move(target), std::nullopt, control, check, interpolation);
     expect_morph_invariants(run, c.index % 2 == 0 ? 4 : 5);
     if (::testing::Test::HasFailure()) return;
   }
@@ -120,6 +124,47 @@ TEST(MorphProperties, FramesDoNotDependOnTheThreadCount) {
     EXPECT_EQ(one[i].positions, two[i].positions) << i;
     EXPECT_EQ(one[i].faces, two[i].faces) << i;
     EXPECT_EQ(one[i].faces, four[i].faces) << i;
+  }
+}
+
+}  // namespace
+}  // namespace metamorph::testing
+
+namespace metamorph::testing {
+namespace {
+
+TEST(Interpolation, RigidKeepsTheShapeOfAMovedCopyAndEndsExactly) {
+  // The target is the source turned, scaled by 40 and moved: with rigid interpolation every
+  // frame is a similarity copy of the source (all edge lengths scale alike); with linear
+  // interpolation it is not.
+  const TriangleMesh disk = make_random_disk(800, 77);
+  TriangleMesh moved = disk;
+  const Eigen::Matrix3d turn = Eigen::AngleAxisd(1.2, Vec3(0.3, 1.0, 0.2).normalized()).toRotationMatrix();
+  for (Vec3& p : moved.positions) p = 40.0 * (turn * p) + Vec3(5, -300, 12);
+  for (Interpolation mode : {Interpolation::normalized, Interpolation::rigid, Interpolation::linear}) {
+    InputMesh s = make_input_mesh(disk, "s"), t = make_input_mesh(moved, "t");
+    const DiskPatchPair pair = embed_disk_pair(s, t, std::nullopt);
+    const VertexMatching matching = match_disk_pair(s, t, pair);
+    ASSERT_EQ(matching.matched, disk.num_vertices()) << "a moved copy embeds identically";
+    const MorphProblem problem =
+        make_morph_problem(s, t, pair, matching, priority_control_preset("linear"), mode);
+    const Transformation tr = build_transformation(problem, {CheckLevel::local});
+    FrameBuilder frames(problem, tr.log);
+    EXPECT_EQ(frames.frame_at(0.0).mesh.positions, disk.positions);
+    EXPECT_EQ(frames.frame_at(1.0).mesh.positions, moved.positions);
+    const TriangleMesh mid = frames.frame_at(0.4).mesh;
+    double lo = 1e300, hi = 0;
+    for (const Face& f : disk.faces) {
+      const double ratio = (mid.positions[f[1]] - mid.positions[f[0]]).norm() /
+                           (disk.positions[f[1]] - disk.positions[f[0]]).norm();
+      lo = std::min(lo, ratio), hi = std::max(hi, ratio);
+    }
+    if (mode == Interpolation::rigid) {
+      EXPECT_NEAR(hi / lo, 1.0, 1e-9);
+      EXPECT_NEAR(lo, std::pow(40.0, 0.4), 1e-9);  // the size moves geometrically
+    } else {
+      EXPECT_GT(hi / lo, 1.01) << "without the rotation the copy is distorted on the way";
+    }
   }
 }
 

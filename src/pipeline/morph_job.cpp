@@ -99,7 +99,7 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   seconds["match"] = seconds_since(t0);
 
   t0 = Clock::now();
-  const MorphProblem problem = make_morph_problem(source, target, pair, matching, job.control);
+  const MorphProblem problem = make_morph_problem(source, target, pair, matching, job.control, job.interpolation);
   const Transformation transformation = build_transformation(problem, {job.check_level});
   seconds["schedule"] = seconds_since(t0);
 
@@ -158,6 +158,9 @@ nlohmann::json run_morph_job(const MorphJob& job) {
                   {"es", job.control.source_edges.to_string()},
                   {"vt", job.control.target_vertices.to_string()},
                   {"et", job.control.target_edges.to_string()}};
+  stats["interpolation"] = job.interpolation == Interpolation::linear
+                               ? "linear"
+                               : (job.interpolation == Interpolation::normalized ? "normalized" : "rigid");
   stats["frames"] = frames;
   seconds["total"] = seconds_since(start);
   stats["seconds"] = seconds;

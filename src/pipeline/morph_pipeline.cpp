@@ -1,5 +1,6 @@
 #include "pipeline/morph_pipeline.h"
 
+#include <Eigen/SVD>
 #include <algorithm>
 #include <string>
 
@@ -52,7 +53,8 @@ VertexMatching match_disk_pair(const InputMesh& source, const InputMesh& target,
 }
 
 MorphProblem make_morph_problem(const InputMesh& source, const InputMesh& target, const DiskPatchPair& pair,
-                                const VertexMatching& matching, const PriorityControl& control) {
+                                const VertexMatching& matching, const PriorityControl& control,
+                                Interpolation interpolation) {
   const TriangleMesh& sm = source.mesh;
   const TriangleMesh& tm = target.mesh;
   const int m = sm.num_vertices(), n = tm.num_vertices();
@@ -63,6 +65,22 @@ MorphProblem make_morph_problem(const InputMesh& source, const InputMesh& target
   p.source_vertex_count = m;
   p.target_vertex_count = n;
   p.matched_vertices = matching.matched;
+  p.interpolation = interpolation;
+  p.source_placement = shape_placement(sm.positions);
+  p.target_placement = shape_placement(tm.positions);
+  if (interpolation == Interpolation::rigid) {
+    // Procrustes: the rotation that best maps normalized matched source points onto their
+    // normalized target partners (Kabsch, with the reflection removed).
+    Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+    for (int v = 0; v < m; ++v)
+      if (const int j = matching.source_to_target[v]; j >= 0)
+        covariance += ((tm.positions[j] - p.target_placement.center) / p.target_placement.size) *
+                      ((sm.positions[v] - p.source_placement.center) / p.source_placement.size).transpose();
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(covariance, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+    d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+    p.rotation = Eigen::Quaterniond(svd.matrixU() * d * svd.matrixV().transpose()).normalized();
+  }
   p.vertices.resize(m);
   for (int v = 0; v < m; ++v) {
     MorphVertex& mv = p.vertices[v];

@@ -55,6 +55,7 @@ VertexMatching match_disk_pair(const InputMesh& source, const InputMesh& target,
 /// Priority calculation and priority control: builds the morph vertices (with reference-map
 /// positions for vertices present in one mesh only) and stamps every operation.
 MorphProblem make_morph_problem(const InputMesh& source, const InputMesh& target, const DiskPatchPair& pair,
-                                const VertexMatching& matching, const PriorityControl& control);
+                                const VertexMatching& matching, const PriorityControl& control,
+                                Interpolation interpolation = Interpolation::linear);
 
 }  // namespace metamorph

@@ -4,6 +4,8 @@
 // vertex that exists at some time), both connectivities in those ids, and the time stamps.
 
 #include <array>
+#include <Eigen/Geometry>
+#include <cmath>
 #include <limits>
 #include <vector>
 
@@ -28,6 +30,25 @@ struct MorphVertex {
   double removal = kNever;  ///< VRO stamp (kNever for vertices that survive to the target)
 };
 
+/// How positions move between the two ends.
+enum class Interpolation {
+  linear,      ///< (1 - t) * source + t * target, as in the paper
+  normalized,  ///< linear in each mesh's normalized frame (vertex centroid and RMS radius), with
+               ///< the centre moving linearly and the size geometrically: two meshes of very
+               ///< different size or placement blend as shapes instead of one swamping the other
+  rigid,       ///< normalized, and the best-fit rotation between the two (Procrustes over the
+               ///< matched vertices) turns in by slerp, for inputs modelled along different axes
+};
+
+/// Translation and uniform scale of a mesh: p = center + size * normalized.
+struct Placement {
+  Vec3 center = Vec3::Zero();
+  double size = 1.0;
+};
+/// Centroid and RMS radius of the vertices: invariant under rotation, so a turned copy has the
+/// same shape in its frame.
+Placement shape_placement(const std::vector<Vec3>& points);
+
 struct MorphProblem {
   std::vector<MorphVertex> vertices;  ///< source vertices first (same ids), then inserted ones
   std::vector<Face> source_faces;     ///< in morph ids (equal to source ids)
@@ -39,6 +60,10 @@ struct MorphProblem {
   int source_vertex_count = 0;
   int target_vertex_count = 0;
   int matched_vertices = 0;
+  Interpolation interpolation = Interpolation::linear;
+  Placement source_placement;  ///< used by Interpolation::normalized
+  Placement target_placement;
+  Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  ///< source frame -> target frame
 
   int morph_vertex_count() const { return static_cast<int>(vertices.size()); }
   bool is_target_edge(int a, int b) const { return target_edge_set.contains(a, b); }
@@ -55,8 +80,27 @@ struct MorphProblem {
     const MorphVertex& mv = vertices[v];
     if (t <= 0.0) return mv.source;
     if (t >= 1.0) return mv.target;
-    return (1.0 - t) * mv.source + t * mv.target;
+    if (interpolation == Interpolation::linear) return (1.0 - t) * mv.source + t * mv.target;
+    const Placement &ps = source_placement, &pt = target_placement;
+    // Shapes blend in the source's orientation; the blend turns by the interpolated rotation.
+    // At t = 1 this is c_t + s_t * R * R^-1 * (g - c_t) / s_t = g (exactly, by the branch above).
+    const Vec3 source_shape = (mv.source - ps.center) / ps.size;
+    const Vec3 target_shape = rotation.conjugate() * ((mv.target - pt.center) / pt.size);
+    const Vec3 shape = (1.0 - t) * source_shape + t * target_shape;
+    const double size = std::pow(ps.size, 1.0 - t) * std::pow(pt.size, t);
+    return (1.0 - t) * ps.center + t * pt.center + size * (Eigen::Quaterniond::Identity().slerp(t, rotation) * shape);
   }
 };
+
+inline Placement shape_placement(const std::vector<Vec3>& points) {
+  if (points.empty()) return {};
+  Vec3 center = Vec3::Zero();
+  for (const Vec3& p : points) center += p;
+  center /= static_cast<double>(points.size());
+  double sum = 0.0;
+  for (const Vec3& p : points) sum += (p - center).squaredNorm();
+  const double rms = std::sqrt(sum / static_cast<double>(points.size()));
+  return {center, rms > 0.0 ? rms : 1.0};
+}
 
 }  // namespace metamorph
