@@ -19,17 +19,18 @@ namespace {
 void print_progress(int done, int total) {
   const int width = 40;
   const int filled = total > 0 ? width * done / total : width;
-  std::fprintf(stderr, "\r  frames [%.*s%*s] %d/%d", filled, "########################################",
-               width - filled, "", done, total);
+  std::fprintf(stderr, "\r  frames [%.*s%*s] %d/%d", filled,
+               "########################################", width - filled, "", done, total);
   if (done == total) std::fprintf(stderr, "\n");
   std::fflush(stderr);
 }
 
 int run(int argc, char** argv) {
   using namespace metamorph;
-  CLI::App app{"metamorph: morphs one triangle mesh into another of different connectivity by progressive\n"
-               "connectivity transformation (VRO, VSO and ESO scheduled by feature priorities).",
-               "metamorph"};
+  CLI::App app{
+      "metamorph: morphs one triangle mesh into another of different connectivity by progressive\n"
+      "connectivity transformation (VRO, VSO and ESO scheduled by feature priorities).",
+      "metamorph"};
   app.set_version_flag("--version", std::string("metamorph ") + METAMORPH_VERSION);
   app.require_subcommand(1);
 
@@ -37,37 +38,52 @@ int run(int argc, char** argv) {
   std::string source, target, output, pairs, format = "ply", pcf = "ease";
   std::vector<std::string> pcf_vs, pcf_es, pcf_vt, pcf_et;
   bool quiet = false, check = false, no_second_pass = false;
-  CLI::App* morph = app.add_subcommand("morph", "Morph SOURCE into TARGET and write the frames into a folder");
+  CLI::App* morph =
+      app.add_subcommand("morph", "Morph SOURCE into TARGET and write the frames into a folder");
   morph->add_option("source", source, "Source mesh (OBJ, OFF, PLY or STL)")->required();
   morph->add_option("target", target, "Target mesh (OBJ, OFF, PLY or STL)")->required();
-  morph->add_option("-o,--output", output, "Output folder (created; replaced if it exists)")->required();
-  morph->add_option("--pairs", pairs,
-                    "Corresponding vertex pairs, one 'source_index target_index' per line (0-based, '#' comments); "
-                    "for disks: >= 3 boundary vertices in the same cyclic order. Default: chosen automatically");
-  morph->add_option("--frames", job.frames, "Number of frame intervals N: writes t = i/N for i = 0..N")
+  morph->add_option("-o,--output", output, "Output folder (created; replaced if it exists)")
+      ->required();
+  morph->add_option(
+      "--pairs", pairs,
+      "Corresponding vertex pairs, one 'source_index target_index' per line (0-based, '#' "
+      "comments); "
+      "for disks: >= 3 boundary vertices in the same cyclic order. Default: chosen automatically");
+  morph
+      ->add_option("--frames", job.frames,
+                   "Number of frame intervals N: writes t = i/N for i = 0..N")
       ->check(CLI::Range(1, 1000000))
       ->default_val(50);
   morph->add_option("--at", job.at, "Write only the frame at this time in [0, 1] (repeatable)")
       ->check(CLI::Range(0.0, 1.0));
-  morph->add_option("--format", format, "Frame format")->check(CLI::IsMember({"obj", "off", "ply"}))->default_val("ply");
+  morph->add_option("--format", format, "Frame format")
+      ->check(CLI::IsMember({"obj", "off", "ply"}))
+      ->default_val("ply");
   morph->add_option("--pcf", pcf, "Priority control preset: linear, ease, split, subdivide")
       ->check(CLI::IsMember(priority_control_presets()))
       ->default_val("ease");
-  const std::string curve_help = " priority control curve as x:y control points, e.g. 0:0,0.5:0.2,1:1";
+  const std::string curve_help =
+      " priority control curve as x:y control points, e.g. 0:0,0.5:0.2,1:1";
   morph->add_option("--pcf-vs", pcf_vs, "Source-vertex (VRO order)" + curve_help)->expected(1);
   morph->add_option("--pcf-es", pcf_es, "Source-edge (dissolve order)" + curve_help)->expected(1);
   morph->add_option("--pcf-vt", pcf_vt, "Target-vertex (VSO order)" + curve_help)->expected(1);
   morph->add_option("--pcf-et", pcf_et, "Target-edge (creation order)" + curve_help)->expected(1);
   std::string interpolation = "linear";
-  morph->add_option("--interpolation", interpolation,
-                    "linear: (1-t)*source + t*target (the paper); normalized: blend the shapes in each mesh's "
-                    "own frame (centroid, RMS radius) while size and centre move, for inputs of different size or placement; "
-                    "rigid: normalized plus the best-fit rotation turning in, for inputs modelled along different axes")
+  morph
+      ->add_option("--interpolation", interpolation,
+                   "linear: (1-t)*source + t*target (the paper); normalized: blend the shapes in "
+                   "each mesh's "
+                   "own frame (centroid, RMS radius) while size and centre move, for inputs of "
+                   "different size or placement; "
+                   "rigid: normalized plus the best-fit rotation turning in, for inputs modelled "
+                   "along different axes")
       ->check(CLI::IsMember({"linear", "normalized", "rigid"}))
       ->default_val("linear");
   morph->add_flag("--check", check, "Validate the triangulation after every operation (slower)");
   morph->add_flag("--no-second-pass", no_second_pass, "Skip SecondPassEdgeSwap in the frames");
-  morph->add_option("--threads", job.threads, "Threads for the frames (0: one per core; output is identical)")
+  morph
+      ->add_option("--threads", job.threads,
+                   "Threads for the frames (0: one per core; output is identical)")
       ->check(CLI::Range(0, 256))
       ->default_val(0);
   morph->add_flag("-q,--quiet", quiet, "No progress output");
@@ -75,9 +91,11 @@ int run(int argc, char** argv) {
   std::string gen_output;
   int gen_vertices = 1000;
   std::uint64_t gen_seed = 1;
-  CLI::App* generate = app.add_subcommand("generate", "Write a random disk mesh (for experiments without data)");
+  CLI::App* generate =
+      app.add_subcommand("generate", "Write a random disk mesh (for experiments without data)");
   generate->add_option("output", gen_output, "Mesh file to write (.obj, .off or .ply)")->required();
-  generate->add_option("--vertices", gen_vertices, "Approximate vertex count")->check(CLI::Range(16, 10000000));
+  generate->add_option("--vertices", gen_vertices, "Approximate vertex count")
+      ->check(CLI::Range(16, 10000000));
   generate->add_option("--seed", gen_seed, "Random seed");
 
   try {
@@ -102,7 +120,8 @@ int run(int argc, char** argv) {
   if (!pcf_es.empty()) job.control.source_edges = PriorityCurve::parse(pcf_es.back());
   if (!pcf_vt.empty()) job.control.target_vertices = PriorityCurve::parse(pcf_vt.back());
   if (!pcf_et.empty()) job.control.target_edges = PriorityCurve::parse(pcf_et.back());
-  if (!pcf_vs.empty() || !pcf_es.empty() || !pcf_vt.empty() || !pcf_et.empty()) job.preset += "+custom";
+  if (!pcf_vs.empty() || !pcf_es.empty() || !pcf_vt.empty() || !pcf_et.empty())
+    job.preset += "+custom";
   job.check_level = check ? CheckLevel::local : CheckLevel::none;
   job.interpolation = interpolation == "normalized" ? Interpolation::normalized
                       : interpolation == "rigid"    ? Interpolation::rigid
@@ -112,9 +131,10 @@ int run(int argc, char** argv) {
   const nlohmann::json stats = run_morph_job(job);
   if (!quiet)
     std::cout << "metamorph: " << stats["frames"].size() << " frames in " << output << " ("
-              << stats["source"]["vertices"] << " -> " << stats["target"]["vertices"] << " vertices, "
-              << stats["matched_vertices"] << " matched, " << stats["vro"] << " VRO, " << stats["vso"] << " VSO, "
-              << stats["seconds"]["total"].get<double>() << " s)\n";
+              << stats["source"]["vertices"] << " -> " << stats["target"]["vertices"]
+              << " vertices, " << stats["matched_vertices"] << " matched, " << stats["vro"]
+              << " VRO, " << stats["vso"] << " VSO, " << stats["seconds"]["total"].get<double>()
+              << " s)\n";
   return 0;
 }
 

@@ -8,10 +8,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <mutex>
 #include <string>
 #include <vector>
-
-#include <mutex>
 
 #include "frames/frame_sequence.h"
 #include "mesh/generate.h"
@@ -22,7 +21,9 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 struct Row {
   std::string name;
@@ -44,7 +45,8 @@ bool same_mesh(const TriangleMesh& a, const TriangleMesh& b) {
   return canon(a.faces) == canon(b.faces);
 }
 
-Row run(const std::string& name, const InputMesh& source, const InputMesh& target, int frame_count, int threads) {
+Row run(const std::string& name, const InputMesh& source, const InputMesh& target, int frame_count,
+        int threads) {
   Row r{};
   r.name = name;
   auto t0 = Clock::now();
@@ -54,17 +56,20 @@ Row run(const std::string& name, const InputMesh& source, const InputMesh& targe
   const VertexMatching matching = match_disk_pair(source, target, pair);
   r.match = since(t0);
   t0 = Clock::now();
-  const MorphProblem problem = make_morph_problem(source, target, pair, matching, priority_control_preset("ease"));
+  const MorphProblem problem =
+      make_morph_problem(source, target, pair, matching, priority_control_preset("ease"));
   r.prioritize = since(t0);
   t0 = Clock::now();
   const Transformation tr = build_transformation(problem);
   r.schedule = since(t0);
   t0 = Clock::now();
   std::vector<double> times;
-  for (int i = 0; i <= frame_count; ++i) times.push_back(i == frame_count ? 1.0 : static_cast<double>(i) / frame_count);
+  for (int i = 0; i <= frame_count; ++i)
+    times.push_back(i == frame_count ? 1.0 : static_cast<double>(i) / frame_count);
   r.min_v = 1 << 30;
   r.max_v = 0;
-  const int m = source.mesh.num_vertices(), n = target.mesh.num_vertices(), k = problem.matched_vertices;
+  const int m = source.mesh.num_vertices(), n = target.mesh.num_vertices(),
+            k = problem.matched_vertices;
   std::mutex mutex;
   bool exact_ends = true;
   for_each_frame(problem, tr.log, times, {}, threads, [&](std::size_t i, Frame&& f) {
@@ -72,7 +77,8 @@ Row run(const std::string& name, const InputMesh& source, const InputMesh& targe
     r.eso_second += f.second_pass_swaps;
     r.min_v = std::min(r.min_v, f.mesh.num_vertices());
     r.max_v = std::max(r.max_v, f.mesh.num_vertices());
-    if ((i == 0 && !same_mesh(f.mesh, source.mesh)) || (i + 1 == times.size() && !same_mesh(f.mesh, target.mesh)))
+    if ((i == 0 && !same_mesh(f.mesh, source.mesh)) ||
+        (i + 1 == times.size() && !same_mesh(f.mesh, target.mesh)))
       exact_ends = false;
   });
   if (!exact_ends) {
@@ -105,9 +111,12 @@ int main(int argc, char** argv) {
   std::vector<int> sizes;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--frames" && i + 1 < argc) frames = std::atoi(argv[++i]);
-    else if (a == "--threads" && i + 1 < argc) threads = std::atoi(argv[++i]);
-    else sizes.push_back(std::atoi(argv[i]));
+    if (a == "--frames" && i + 1 < argc)
+      frames = std::atoi(argv[++i]);
+    else if (a == "--threads" && i + 1 < argc)
+      threads = std::atoi(argv[++i]);
+    else
+      sizes.push_back(std::atoi(argv[i]));
   }
   if (sizes.empty()) sizes = {1000, 10000, 50000, 100000};
   std::vector<Row> rows;
@@ -115,22 +124,32 @@ int main(int argc, char** argv) {
     // Same size, different random connectivity (seeds 42 and 43).
     const InputMesh s = make_input_mesh(make_random_disk(size, 42), "generated");
     const InputMesh t = make_input_mesh(make_random_disk(size, 43), "generated");
-    rows.push_back(run("disk " + std::to_string(size) + " <-> " + std::to_string(size), s, t, frames, threads));
+    rows.push_back(run("disk " + std::to_string(size) + " <-> " + std::to_string(size), s, t,
+                       frames, threads));
     std::fprintf(stderr, "done %s\n", rows.back().name.c_str());
   }
   const std::filesystem::path models(METAMORPH_SHARED_MODELS);
-  if (std::filesystem::exists(models / "face.obj") && std::filesystem::exists(models / "mannequin-devil.off"))
+  if (std::filesystem::exists(models / "face.obj") &&
+      std::filesystem::exists(models / "mannequin-devil.off"))
     rows.push_back(run("face -> mannequin-devil", load_input_mesh(models / "face.obj"),
                        load_input_mesh(models / "mannequin-devil.off"), frames, threads));
 
-  std::printf("\n%d frames, %d frame threads (0 = one per core); log+frames is the transformation (building the "
-              "operation log) plus all frames in memory.\n\n", frames, threads);
-  std::printf("| pair | source V / E | target V / E | matched V | matched E | VRO | VSO | ESO VRO | ESO 1st | "
-              "ESO 2nd | V range | embed s | match s | prioritize s | log s | frames s | log+frames s |\n");
+  std::printf(
+      "\n%d frames, %d frame threads (0 = one per core); log+frames is the transformation "
+      "(building the "
+      "operation log) plus all frames in memory.\n\n",
+      frames, threads);
+  std::printf(
+      "| pair | source V / E | target V / E | matched V | matched E | VRO | VSO | ESO VRO | ESO "
+      "1st | "
+      "ESO 2nd | V range | embed s | match s | prioritize s | log s | frames s | log+frames s |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const Row& r : rows)
-    std::printf("| %s | %d / %d | %d / %d | %d | %d | %d | %d | %d | %d | %d | %d-%d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n",
-                r.name.c_str(), r.sv, r.se, r.tv, r.te, r.matched_v, r.matched_e, r.vro, r.vso, r.eso_vro, r.eso_first,
-                r.eso_second, r.min_v, r.max_v, r.embed, r.match, r.prioritize, r.schedule, r.frames, r.schedule + r.frames);
+    std::printf(
+        "| %s | %d / %d | %d / %d | %d | %d | %d | %d | %d | %d | %d | %d-%d | %.3f | %.3f | %.3f "
+        "| %.3f | %.3f | %.3f |\n",
+        r.name.c_str(), r.sv, r.se, r.tv, r.te, r.matched_v, r.matched_e, r.vro, r.vso, r.eso_vro,
+        r.eso_first, r.eso_second, r.min_v, r.max_v, r.embed, r.match, r.prioritize, r.schedule,
+        r.frames, r.schedule + r.frames);
   return 0;
 }

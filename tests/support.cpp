@@ -13,15 +13,34 @@ std::filesystem::path shared_model(const std::string& name) {
   return std::filesystem::exists(p) ? p : std::filesystem::path();
 }
 
-PipelineRun run_pipeline(InputMesh source, InputMesh target, const std::optional<std::vector<VertexPair>>& pairs,
-                         const PriorityControl& control, CheckLevel check, Interpolation interpolation) {
+PipelineRun run_pipeline(InputMesh source, InputMesh target,
+                         const std::optional<std::vector<VertexPair>>& pairs,
+                         const PriorityControl& control, CheckLevel check,
+                         Interpolation interpolation) {
   PipelineRun run{std::move(source), std::move(target), {{}, DiskDomain(3), {}, {}}, {}, {}, {}};
   run.pair = embed_disk_pair(run.source, run.target, pairs);
   EXPECT_EQ(first_folded_face(run.source.mesh.faces, run.pair.source_embedding.positions), -1);
   EXPECT_EQ(first_folded_face(run.target.mesh.faces, run.pair.target_embedding.positions), -1);
   run.matching = match_disk_pair(run.source, run.target, run.pair);
   EXPECT_EQ(first_folded_face(run.source.mesh.faces, run.matching.snapped_source), -1);
-  run.problem = make_morph_problem(run.source, run.target, run.pair, run.matching, control, interpolation);
+  run.problem =
+      make_morph_problem(run.source, run.target, run.pair, run.matching, control, interpolation);
+  // 3D positions consistent: every morph vertex carries its input positions exactly, and a vertex
+  // present in one mesh only gets a point of the other surface inside its bounding box.
+  const Vec3 lo_s = run.source.mesh.positions[0], lo_t = run.target.mesh.positions[0];
+  Eigen::AlignedBox3d box_s(lo_s), box_t(lo_t);
+  for (const Vec3& p : run.source.mesh.positions) box_s.extend(p);
+  for (const Vec3& p : run.target.mesh.positions) box_t.extend(p);
+  for (const MorphVertex& v : run.problem.vertices) {
+    if (v.source_index >= 0)
+      EXPECT_EQ(v.source, run.source.mesh.positions[v.source_index]);
+    else
+      EXPECT_TRUE(box_s.contains(v.source));
+    if (v.target_index >= 0)
+      EXPECT_EQ(v.target, run.target.mesh.positions[v.target_index]);
+    else
+      EXPECT_TRUE(box_t.contains(v.target));
+  }
   run.transformation = build_transformation(run.problem, {check});
   return run;
 }
@@ -72,8 +91,8 @@ void expect_morph_invariants(const PipelineRun& run, int frames) {
     }
     const double t2 = 2 * i == 2 * frames ? 1.0 : static_cast<double>(2 * i) / (2 * frames);
     const Frame g = fine.frame_at(t2);
-    EXPECT_TRUE(identical(f.mesh, g.mesh)) << "frame " << i << " of " << frames << " != frame " << 2 * i << " of "
-                                           << 2 * frames;
+    EXPECT_TRUE(identical(f.mesh, g.mesh))
+        << "frame " << i << " of " << frames << " != frame " << 2 * i << " of " << 2 * frames;
   }
 }
 

@@ -22,7 +22,8 @@ struct PipelineRun {
   Transformation transformation;
 };
 
-PipelineRun run_pipeline(InputMesh source, InputMesh target, const std::optional<std::vector<VertexPair>>& pairs,
+PipelineRun run_pipeline(InputMesh source, InputMesh target,
+                         const std::optional<std::vector<VertexPair>>& pairs,
                          const PriorityControl& control, CheckLevel check,
                          Interpolation interpolation = Interpolation::linear);
 

@@ -17,7 +17,9 @@ namespace fs = std::filesystem;
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("metamorph_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ = fs::temp_directory_path() /
+           ("metamorph_cli_" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     write_mesh(dir_ / "a.obj", make_random_disk(300, 1));
@@ -40,7 +42,11 @@ TEST_F(Cli, HelpAndVersion) {
 
 TEST_F(Cli, MorphWritesFramesAndStats) {
   std::string out;
-  ASSERT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("out") + " --frames 8 --format obj -q", out), 0) << out;
+  ASSERT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("out") +
+                        " --frames 8 --format obj -q",
+                    out),
+            0)
+      << out;
   for (int i = 0; i <= 8; ++i) {
     char name[32];
     std::snprintf(name, sizeof name, "frame_%04d.obj", i);
@@ -48,8 +54,8 @@ TEST_F(Cli, MorphWritesFramesAndStats) {
   }
   std::ifstream in(dir_ / "out" / "stats.json");
   const nlohmann::json stats = nlohmann::json::parse(in);
-  for (const char* key : {"source", "target", "matched_vertices", "matched_edges", "vro", "vso", "eso_vro",
-                          "eso_first_pass", "eso_second_pass", "frames", "seconds"})
+  for (const char* key : {"source", "target", "matched_vertices", "matched_edges", "vro", "vso",
+                          "eso_vro", "eso_first_pass", "eso_second_pass", "frames", "seconds"})
     EXPECT_TRUE(stats.contains(key)) << key;
   for (const char* key : {"load", "embed", "match", "schedule", "frames", "total"})
     EXPECT_TRUE(stats["seconds"].contains(key)) << key;
@@ -66,8 +72,15 @@ TEST_F(Cli, MorphWritesFramesAndStats) {
 
 TEST_F(Cli, AtWritesOnlyTheGivenTimesAndMatchesTheSequence) {
   std::string out;
-  ASSERT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("seq") + " --frames 4 -q", out), 0) << out;
-  ASSERT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("at") + " --at 0.25 --at 0.75 -q", out), 0) << out;
+  ASSERT_EQ(
+      run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("seq") + " --frames 4 -q", out),
+      0)
+      << out;
+  ASSERT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("at") +
+                        " --at 0.25 --at 0.75 -q",
+                    out),
+            0)
+      << out;
   int files = 0;
   for (const auto& e : fs::directory_iterator(dir_ / "at")) files += e.path().extension() == ".ply";
   EXPECT_EQ(files, 2);
@@ -84,10 +97,13 @@ TEST_F(Cli, BadInputIsOneLineExitOneAndLeavesNoOutput) {
     std::string args, fragment;
   };
   const std::vector<Case> cases = {
-      {"morph " + p("missing.obj") + " " + p("b.off") + " -o " + p("o1"), "missing.obj: no such file"},
+      {"morph " + p("missing.obj") + " " + p("b.off") + " -o " + p("o1"),
+       "missing.obj: no such file"},
       {"morph " + p("quad.off") + " " + p("b.off") + " -o " + p("o2"), "quad.off"},
-      {"morph " + p("a.obj") + " " + p("b.off") + " -o " + p("o3") + " --pairs " + p("pairs.txt"), "pairs.txt: line 3"},
-      {"morph " + p("a.obj") + " " + p("b.off") + " -o " + p("o4") + " --pairs " + p("nopairs.txt"), "nopairs.txt"},
+      {"morph " + p("a.obj") + " " + p("b.off") + " -o " + p("o3") + " --pairs " + p("pairs.txt"),
+       "pairs.txt: line 3"},
+      {"morph " + p("a.obj") + " " + p("b.off") + " -o " + p("o4") + " --pairs " + p("nopairs.txt"),
+       "nopairs.txt"},
   };
   for (const Case& c : cases) {
     std::string out;
@@ -111,11 +127,21 @@ TEST_F(Cli, ClosedMeshesAreNotSupportedYet) {
 TEST_F(Cli, BadUsageExitsTwo) {
   std::string out;
   EXPECT_EQ(run_cli("morph " + p("a.obj"), out), 2) << out;
-  EXPECT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("x") + " --pcf-vs 0:0.5,1:0.2", out), 2) << out;
+  EXPECT_EQ(
+      run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("x") + " --pcf-vs 0:0.5,1:0.2",
+              out),
+      2)
+      << out;
   EXPECT_NE(out.find("monotone"), std::string::npos) << out;
-  EXPECT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("x") + " --frames 0", out), 2) << out;
-  EXPECT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("x") + " --pcf wobbly", out), 2) << out;
-  EXPECT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("x") + " --at 1.5", out), 2) << out;
+  EXPECT_EQ(
+      run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("x") + " --frames 0", out), 2)
+      << out;
+  EXPECT_EQ(
+      run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("x") + " --pcf wobbly", out), 2)
+      << out;
+  EXPECT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("x") + " --at 1.5", out),
+            2)
+      << out;
   EXPECT_FALSE(fs::exists(dir_ / "x"));
 }
 
@@ -124,8 +150,13 @@ TEST_F(Cli, ReplacesAnExistingOutputFolderOnlyOnSuccess) {
   std::ofstream(dir_ / "keep" / "marker") << "x";
   std::string out;
   EXPECT_EQ(run_cli("morph " + p("missing.obj") + " " + p("b.off") + " -o " + p("keep"), out), 1);
-  EXPECT_TRUE(fs::exists(dir_ / "keep" / "marker")) << "a failed run must not touch the existing output";
-  EXPECT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("keep") + " --frames 2 -q", out), 0) << out;
+  EXPECT_TRUE(fs::exists(dir_ / "keep" / "marker"))
+      << "a failed run must not touch the existing output";
+  EXPECT_EQ(
+      run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("keep") + " --frames 2 -q",
+              out),
+      0)
+      << out;
   EXPECT_FALSE(fs::exists(dir_ / "keep" / "marker"));
   EXPECT_TRUE(fs::exists(dir_ / "keep" / "stats.json"));
 }

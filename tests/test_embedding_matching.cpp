@@ -17,14 +17,16 @@ TEST(Embedding, RandomDisksAreFoldOverFreeWithBoundaryOnTheSides) {
     const InputMesh t = make_input_mesh(make_random_disk(3000 - 120 * seed, 100 + seed), "t");
     const DiskPatchPair pair = embed_disk_pair(s, t, std::nullopt);
     for (const auto* side : {&s, &t}) {
-      const BoundaryLayout& layout = side == &s ? pair.corners.source_layout : pair.corners.target_layout;
+      const BoundaryLayout& layout =
+          side == &s ? pair.corners.source_layout : pair.corners.target_layout;
       const Embedding& e = side == &s ? pair.source_embedding : pair.target_embedding;
       EXPECT_EQ(first_folded_face(side->mesh.faces, e.positions), -1) << "seed " << seed;
       EXPECT_FALSE(find_dividing_edge(side->mesh, layout).has_value());
       const int k = layout.corner_count();
       for (int v : layout.loop) {
         const int sd = layout.side_of[v];
-        EXPECT_EQ(orient2d(pair.domain.corner(sd), pair.domain.corner((sd + 1) % k), e.positions[v]), 0);
+        EXPECT_EQ(
+            orient2d(pair.domain.corner(sd), pair.domain.corner((sd + 1) % k), e.positions[v]), 0);
       }
     }
     EXPECT_EQ(pair.corners.source_layout.corner_count(), pair.corners.target_layout.corner_count());
@@ -57,20 +59,25 @@ TEST(Embedding, RejectsBadPairs) {
   const auto& sl = s.topology.boundary_loops[0];
   const auto& tl = t.topology.boundary_loops[0];
   const int n = static_cast<int>(std::min(sl.size(), tl.size()));
-  EXPECT_THROW(embed_disk_pair(s, t, std::vector<VertexPair>{{sl[0], tl[0]}, {sl[n / 2], tl[n / 2]}}, "p.txt"),
+  EXPECT_THROW(embed_disk_pair(
+                   s, t, std::vector<VertexPair>{{sl[0], tl[0]}, {sl[n / 2], tl[n / 2]}}, "p.txt"),
                InputError);
   // Reversed cyclic order on the target.
-  EXPECT_THROW(embed_disk_pair(s, t,
-                               std::vector<VertexPair>{{sl[0], tl[0]}, {sl[n / 3], tl[2 * n / 3]}, {sl[2 * n / 3], tl[n / 3]}},
-                               "p.txt"),
-               InputError);
+  EXPECT_THROW(
+      embed_disk_pair(s, t,
+                      std::vector<VertexPair>{
+                          {sl[0], tl[0]}, {sl[n / 3], tl[2 * n / 3]}, {sl[2 * n / 3], tl[n / 3]}},
+                      "p.txt"),
+      InputError);
   // An interior vertex.
   int interior = 0;
   while (std::find(sl.begin(), sl.end(), interior) != sl.end()) ++interior;
-  EXPECT_THROW(
-      embed_disk_pair(s, t, std::vector<VertexPair>{{interior, tl[0]}, {sl[n / 3], tl[n / 3]}, {sl[2 * n / 3], tl[2 * n / 3]}},
-                      "p.txt"),
-      InputError);
+  EXPECT_THROW(embed_disk_pair(
+                   s, t,
+                   std::vector<VertexPair>{
+                       {interior, tl[0]}, {sl[n / 3], tl[n / 3]}, {sl[2 * n / 3], tl[2 * n / 3]}},
+                   "p.txt"),
+               InputError);
 }
 
 TEST(VertexMatching, OneToOneFoldOverFreeAndCornersMatched) {
@@ -94,7 +101,8 @@ TEST(VertexMatching, OneToOneFoldOverFreeAndCornersMatched) {
   }
   EXPECT_EQ(count, m.matched);
   EXPECT_GT(m.matched, 100);
-  for (const VertexPair& c : pair.corners.corners) EXPECT_EQ(m.source_to_target[c.source], c.target);
+  for (const VertexPair& c : pair.corners.corners)
+    EXPECT_EQ(m.source_to_target[c.source], c.target);
 }
 
 TEST(SurfaceMap, ReproducesVerticesAndInterpolatesInside) {
@@ -106,7 +114,8 @@ TEST(SurfaceMap, ReproducesVerticesAndInterpolatesInside) {
   const Face& f = s.mesh.faces[10];
   const auto& e = pair.source_embedding.positions;
   const Point2 c{(e[f[0]].x + e[f[1]].x + e[f[2]].x) / 3, (e[f[0]].y + e[f[1]].y + e[f[2]].y) / 3};
-  const Vec3 expected = (s.mesh.positions[f[0]] + s.mesh.positions[f[1]] + s.mesh.positions[f[2]]) / 3;
+  const Vec3 expected =
+      (s.mesh.positions[f[0]] + s.mesh.positions[f[1]] + s.mesh.positions[f[2]]) / 3;
   EXPECT_LT((map.evaluate(c) - expected).norm(), 1e-9);
 }
 

@@ -17,8 +17,9 @@ namespace fs = std::filesystem;
 class MeshIo : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("metamorph_io_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-                                        "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("metamorph_io_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -32,8 +33,10 @@ class MeshIo : public ::testing::Test {
 
 TriangleMesh tetra_with_awkward_coordinates() {
   TriangleMesh m;
-  m.positions = {{0.1, 1.0 / 3.0, -2.5e-300}, {1e300, 0.30000000000000004, 7.0},
-                 {-0.0, 123456789.123456789, 5e-324}, {2.0 / 3.0, -1.0 / 7.0, 0.2}};
+  m.positions = {{0.1, 1.0 / 3.0, -2.5e-300},
+                 {1e300, 0.30000000000000004, 7.0},
+                 {-0.0, 123456789.123456789, 5e-324},
+                 {2.0 / 3.0, -1.0 / 7.0, 0.2}};
   m.faces = {{0, 1, 2}, {0, 2, 3}, {0, 3, 1}, {1, 3, 2}};
   return m;
 }
@@ -47,7 +50,8 @@ TEST_F(MeshIo, RoundTripsCoordinatesBitForBit) {
     ASSERT_EQ(r.positions.size(), m.positions.size()) << ext;
     for (std::size_t i = 0; i < m.positions.size(); ++i)
       for (int c = 0; c < 3; ++c)
-        EXPECT_EQ(std::memcmp(&r.positions[i][c], &m.positions[i][c], sizeof(double)), 0) << ext << " vertex " << i;
+        EXPECT_EQ(std::memcmp(&r.positions[i][c], &m.positions[i][c], sizeof(double)), 0)
+            << ext << " vertex " << i;
     EXPECT_EQ(r.faces, m.faces) << ext;
   }
 }
@@ -66,22 +70,25 @@ TEST_F(MeshIo, RoundTripsAGeneratedDisk) {
 TEST_F(MeshIo, OffQuirks) {
   // Comments before the keyword, counts on the keyword line, an edge count, blank lines,
   // trailing comments, and two vertices at identical coordinates that must stay two.
-  const auto p = write("q.off",
-                       "# exported by a tool\n\n# another comment\nOFF 5 2 7\n0 0 0\n1 0 0 # comment\n\n0 1 0\n"
-                       "1 1 0\n1 1 0\n3 0 1 2\n3 1 3 2\n");
+  const auto p = write(
+      "q.off",
+      "# exported by a tool\n\n# another comment\nOFF 5 2 7\n0 0 0\n1 0 0 # comment\n\n0 1 0\n"
+      "1 1 0\n1 1 0\n3 0 1 2\n3 1 3 2\n");
   const TriangleMesh m = read_mesh(p);
   EXPECT_EQ(m.num_vertices(), 5);
   EXPECT_EQ(m.num_faces(), 2);
   const auto q = write("q2.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
   EXPECT_EQ(read_mesh(q).num_faces(), 1);
-  const auto c = write("c.off", "COFF\n3 1 0\n0 0 0 255 0 0 255\n1 0 0 0 255 0 255\n0 1 0 0 0 255 255\n3 0 1 2\n");
+  const auto c = write(
+      "c.off", "COFF\n3 1 0\n0 0 0 255 0 0 255\n1 0 0 0 255 0 255\n0 1 0 0 0 255 255\n3 0 1 2\n");
   EXPECT_EQ(read_mesh(c).positions[1], Vec3(1, 0, 0));
 }
 
 TEST_F(MeshIo, ObjQuirks) {
-  const auto p = write("q.obj",
-                       "# comment\nmtllib x.mtl\no thing\nv 0 0 0\nv 1 0 0\nv 0 1 0 1.0\nvn 0 0 1\nvt 0 0\n"
-                       "f 1//1 2//1 3//1\nf -3/1/1 -1/1/1 -2/1/1\n");
+  const auto p =
+      write("q.obj",
+            "# comment\nmtllib x.mtl\no thing\nv 0 0 0\nv 1 0 0\nv 0 1 0 1.0\nvn 0 0 1\nvt 0 0\n"
+            "f 1//1 2//1 3//1\nf -3/1/1 -1/1/1 -2/1/1\n");
   const TriangleMesh m = read_mesh(p);
   EXPECT_EQ(m.num_vertices(), 3);
   ASSERT_EQ(m.num_faces(), 2);
@@ -90,13 +97,16 @@ TEST_F(MeshIo, ObjQuirks) {
 }
 
 TEST_F(MeshIo, PlyAsciiAndBigEndian) {
-  const auto a = write("a.ply",
-                       "ply\nformat ascii 1.0\ncomment hi\nelement vertex 3\nproperty float x\nproperty float y\n"
-                       "property float z\nproperty uchar red\nelement face 1\nproperty list uchar int vertex_indices\n"
-                       "end_header\n0 0 0 1\n1 0 0 2\n0 1 0 3\n3 0 1 2\n");
+  const auto a = write(
+      "a.ply",
+      "ply\nformat ascii 1.0\ncomment hi\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nproperty uchar red\nelement face 1\nproperty list uchar int "
+      "vertex_indices\n"
+      "end_header\n0 0 0 1\n1 0 0 2\n0 1 0 3\n3 0 1 2\n");
   EXPECT_EQ(read_mesh(a).num_faces(), 1);
-  std::string big = "ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
-                    "property double z\nelement face 1\nproperty list uchar uint vertex_indices\nend_header\n";
+  std::string big =
+      "ply\nformat binary_big_endian 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
+      "property double z\nelement face 1\nproperty list uchar uint vertex_indices\nend_header\n";
   auto put_be = [&](const void* data, int size) {
     const char* bytes = static_cast<const char*>(data);
     for (int i = size - 1; i >= 0; --i) big.push_back(bytes[i]);
@@ -112,17 +122,20 @@ TEST_F(MeshIo, PlyAsciiAndBigEndian) {
 }
 
 TEST_F(MeshIo, StlAsciiAndBinaryAreWelded) {
-  const auto a = write("a.stl",
-                       "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\n"
-                       "endfacet\nfacet normal 0 0 1\nouter loop\nvertex 1 0 0\nvertex 1 1 0\nvertex 0 1 0\nendloop\n"
-                       "endfacet\nendsolid x\n");
+  const auto a = write(
+      "a.stl",
+      "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\n"
+      "endfacet\nfacet normal 0 0 1\nouter loop\nvertex 1 0 0\nvertex 1 1 0\nvertex 0 1 "
+      "0\nendloop\n"
+      "endfacet\nendsolid x\n");
   const TriangleMesh m = read_mesh(a);
   EXPECT_EQ(m.num_vertices(), 4);
   EXPECT_EQ(m.num_faces(), 2);
   std::string bin(80, ' ');
   const std::uint32_t n = 2;
   bin.append(reinterpret_cast<const char*>(&n), 4);
-  const float tris[2][12] = {{0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0}, {0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 0}};
+  const float tris[2][12] = {{0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0},
+                             {0, 0, 1, 1, 0, 0, 1, 1, 0, 0, 1, 0}};
   for (const auto& t : tris) {
     bin.append(reinterpret_cast<const char*>(t), 48);
     bin.append(2, '\0');
@@ -148,11 +161,13 @@ TEST_F(MeshIo, ErrorsNameTheFileAndTheProblem) {
   expect_error(write("empty.off", ""), "empty");
   expect_error(write("trunc.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n"), "truncated");
   expect_error(write("trunc2.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), "truncated");
-  expect_error(write("quad.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n"), "triangles");
+  expect_error(write("quad.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n"),
+               "triangles");
   expect_error(write("quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n"), "triangles");
   expect_error(write("bad.obj", "v 0 zero 0\n"), "line 1");
-  expect_error(write("trunc.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
-                                  "property float y\nproperty float z\nend_header\n\x01\x02"),
+  expect_error(write("trunc.ply",
+                     "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+                     "property float y\nproperty float z\nend_header\n\x01\x02"),
                "truncated");
   expect_error(write("x.stl", "garbage"), "STL");
   expect_error(write("x.xyz", "1 2 3"), "unknown mesh format");

@@ -25,7 +25,8 @@ std::vector<PairCase> random_cases(int count) {
   std::uniform_real_distribution<double> log_size(std::log(50.0), std::log(5000.0));
   std::vector<PairCase> cases;
   for (int i = 0; i < count; ++i)
-    cases.push_back({i, static_cast<int>(std::exp(log_size(rng))), static_cast<int>(std::exp(log_size(rng)))});
+    cases.push_back(
+        {i, static_cast<int>(std::exp(log_size(rng))), static_cast<int>(std::exp(log_size(rng)))});
   return cases;
 }
 
@@ -37,20 +38,23 @@ TEST_P(RandomDiskPairs, InvariantsHold) {
   const std::vector<std::string> presets = priority_control_presets();
   for (int i = GetParam() * 20; i < GetParam() * 20 + 20; ++i) {
     const PairCase& c = cases[i];
-    SCOPED_TRACE("case " + std::to_string(c.index) + ": " + std::to_string(c.source_vertices) + " -> " +
-                 std::to_string(c.target_vertices));
-    InputMesh source = make_input_mesh(make_random_disk(c.source_vertices, 1000 + c.index), "source");
-    InputMesh target = make_input_mesh(make_random_disk(c.target_vertices, 5000 + c.index), "target");
+    SCOPED_TRACE("case " + std::to_string(c.index) + ": " + std::to_string(c.source_vertices) +
+                 " -> " + std::to_string(c.target_vertices));
+    InputMesh source =
+        make_input_mesh(make_random_disk(c.source_vertices, 1000 + c.index), "source");
+    InputMesh target =
+        make_input_mesh(make_random_disk(c.target_vertices, 5000 + c.index), "target");
     // Small meshes: the whole triangulation is checked after every edit; larger ones the edited
     // region (orientation by exact predicates, adjacency, incidences) after every edit and the
     // whole triangulation at the end.
-    const CheckLevel check = c.source_vertices + c.target_vertices < 800 ? CheckLevel::full : CheckLevel::local;
+    const CheckLevel check =
+        c.source_vertices + c.target_vertices < 800 ? CheckLevel::full : CheckLevel::local;
     const PriorityControl control = priority_control_preset(presets[c.index % presets.size()]);
     const Interpolation interpolation = c.index % 3 == 0   ? Interpolation::linear
                                         : c.index % 3 == 1 ? Interpolation::normalized
                                                            : Interpolation::rigid;
-    const PipelineRun run =
-        run_pipeline(std::move(source), std::move(target), std::nullopt, control, check, interpolation);
+    const PipelineRun run = run_pipeline(std::move(source), std::move(target), std::nullopt,
+                                         control, check, interpolation);
     expect_morph_invariants(run, c.index % 2 == 0 ? 4 : 5);
     if (::testing::Test::HasFailure()) return;
   }
@@ -69,7 +73,8 @@ TEST(MorphProperties, UserPairsAndCustomCurves) {
   PriorityControl control = priority_control_preset("linear");
   control.source_vertices = PriorityCurve::parse("0:0,0.5:0.1,1:1");
   control.target_edges = PriorityCurve::parse("0:0.2,1:0.6");
-  const PipelineRun run = run_pipeline(std::move(source), std::move(target), pairs, control, CheckLevel::full);
+  const PipelineRun run =
+      run_pipeline(std::move(source), std::move(target), pairs, control, CheckLevel::full);
   EXPECT_GE(run.pair.corners.corners.size(), 3u);
   expect_morph_invariants(run, 6);
 }
@@ -108,9 +113,10 @@ namespace metamorph::testing {
 namespace {
 
 TEST(MorphProperties, FramesDoNotDependOnTheThreadCount) {
-  const PipelineRun run = run_pipeline(make_input_mesh(make_random_disk(1500, 31), "s"),
-                                       make_input_mesh(make_random_disk(1200, 32), "t"), std::nullopt,
-                                       priority_control_preset("linear"), CheckLevel::none);
+  const PipelineRun run =
+      run_pipeline(make_input_mesh(make_random_disk(1500, 31), "s"),
+                   make_input_mesh(make_random_disk(1200, 32), "t"), std::nullopt,
+                   priority_control_preset("linear"), CheckLevel::none);
   std::vector<double> times;
   for (int i = 0; i <= 12; ++i) times.push_back(i / 12.0);
   auto collect = [&](int threads) {
@@ -139,9 +145,11 @@ TEST(Interpolation, RigidKeepsTheShapeOfAMovedCopyAndEndsExactly) {
   // interpolation it is not.
   const TriangleMesh disk = make_random_disk(800, 77);
   TriangleMesh moved = disk;
-  const Eigen::Matrix3d turn = Eigen::AngleAxisd(1.2, Vec3(0.3, 1.0, 0.2).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d turn =
+      Eigen::AngleAxisd(1.2, Vec3(0.3, 1.0, 0.2).normalized()).toRotationMatrix();
   for (Vec3& p : moved.positions) p = 40.0 * (turn * p) + Vec3(5, -300, 12);
-  for (Interpolation mode : {Interpolation::normalized, Interpolation::rigid, Interpolation::linear}) {
+  for (Interpolation mode :
+       {Interpolation::normalized, Interpolation::rigid, Interpolation::linear}) {
     InputMesh s = make_input_mesh(disk, "s"), t = make_input_mesh(moved, "t");
     const DiskPatchPair pair = embed_disk_pair(s, t, std::nullopt);
     const VertexMatching matching = match_disk_pair(s, t, pair);

@@ -20,7 +20,8 @@ TEST(Predicates, ExactWhereFloatingPointFails) {
   for (int i = 0; i < 64; ++i)
     for (int j = 0; j < 64; ++j) {
       const Point2 p{0.5 + i * u, 0.5 + j * u};
-      const int expected = j > i ? 1 : (j < i ? -1 : 0);  // p above the line y = x: counter-clockwise
+      const int expected =
+          j > i ? 1 : (j < i ? -1 : 0);  // p above the line y = x: counter-clockwise
       EXPECT_EQ(orient2d(p, q, r), expected) << i << " " << j;
       const double naive = (q.x - p.x) * (r.y - p.y) - (q.y - p.y) * (r.x - p.x);
       naive_wrong += (naive < 0 ? -1 : (naive > 0 ? 1 : 0)) != expected;
@@ -38,12 +39,14 @@ TEST(DiskDomain, SidePointsAreExactlyCollinear) {
   for (int k : {3, 4, 5, 7, 12, 40}) {
     const DiskDomain domain(k);
     for (int i = 0; i < k; ++i)
-      EXPECT_GT(orient2d(domain.corner(i), domain.corner((i + 1) % k), domain.corner((i + 2) % k)), 0);
+      EXPECT_GT(orient2d(domain.corner(i), domain.corner((i + 1) % k), domain.corner((i + 2) % k)),
+                0);
     for (int side = 0; side < k; ++side)
       for (int trial = 0; trial < 200; ++trial) {
         const double s = snap_side_param(u(rng));
         const Point2 p = domain.point_on_side(side, s);
-        EXPECT_EQ(orient2d(domain.corner(side), domain.corner((side + 1) % k), p), 0) << k << " " << side << " " << s;
+        EXPECT_EQ(orient2d(domain.corner(side), domain.corner((side + 1) % k), p), 0)
+            << k << " " << side << " " << s;
         // Any two points of one side are collinear with its corners.
         const Point2 q = domain.point_on_side(side, snap_side_param(u(rng)));
         EXPECT_EQ(orient2d(p, q, domain.corner(side)), 0);

@@ -47,8 +47,8 @@ TEST(PriorityControl, CurvesParseEvaluateAndReject) {
   EXPECT_DOUBLE_EQ(c(0.25), 0.1);
   EXPECT_DOUBLE_EQ(c(0.75), 0.6);
   EXPECT_DOUBLE_EQ(c(1.0), 1.0);
-  for (const char* bad : {"0:0", "0:0.5,1:0.2", "0:0,1:1.5", "0.1:0,1:1", "0:0,0.9:1", "0:0,0.5:0.5,0.5:0.6,1:1",
-                          "a:b", "0-0,1-1", ""})
+  for (const char* bad : {"0:0", "0:0.5,1:0.2", "0:0,1:1.5", "0.1:0,1:1", "0:0,0.9:1",
+                          "0:0,0.5:0.5,0.5:0.6,1:1", "a:b", "0-0,1-1", ""})
     EXPECT_THROW(PriorityCurve::parse(bad), UsageError) << bad;
   EXPECT_THROW(priority_control_preset("nope"), UsageError);
 }
@@ -56,7 +56,8 @@ TEST(PriorityControl, CurvesParseEvaluateAndReject) {
 TEST(PriorityControl, PresetsAreMonotoneAndShaped) {
   for (const std::string& name : priority_control_presets()) {
     const PriorityControl pc = priority_control_preset(name);
-    for (const PriorityCurve* curve : {&pc.source_vertices, &pc.source_edges, &pc.target_vertices, &pc.target_edges})
+    for (const PriorityCurve* curve :
+         {&pc.source_vertices, &pc.source_edges, &pc.target_vertices, &pc.target_edges})
       for (int i = 1; i <= 100; ++i) {
         EXPECT_GE((*curve)(i / 100.0), (*curve)((i - 1) / 100.0)) << name;
         EXPECT_GE((*curve)(i / 100.0), 0.0);

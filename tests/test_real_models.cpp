@@ -26,12 +26,14 @@ TEST(RealModels, MannequinToFaceWithPairs) {
   const auto& sl = source.topology.boundary_loops[0];
   const auto& tl = target.topology.boundary_loops[0];
   std::vector<VertexPair> pairs;
-  for (int i = 0; i < 5; ++i) pairs.push_back({sl[i * sl.size() / 5], tl[(7 + i * tl.size() / 5) % tl.size()]});
-  const PipelineRun run = run_pipeline(std::move(source), std::move(target), pairs, priority_control_preset("split"),
-                                       CheckLevel::local);
+  for (int i = 0; i < 5; ++i)
+    pairs.push_back({sl[i * sl.size() / 5], tl[(7 + i * tl.size() / 5) % tl.size()]});
+  const PipelineRun run = run_pipeline(std::move(source), std::move(target), pairs,
+                                       priority_control_preset("split"), CheckLevel::local);
   for (const VertexPair& p : pairs) {
     bool kept = false;
-    for (const VertexPair& c : run.pair.corners.corners) kept |= c.source == p.source && c.target == p.target;
+    for (const VertexPair& c : run.pair.corners.corners)
+      kept |= c.source == p.source && c.target == p.target;
     EXPECT_TRUE(kept) << "user pair " << p.source << " " << p.target << " is not a corner";
   }
   expect_morph_invariants(run, 4);
@@ -40,7 +42,8 @@ TEST(RealModels, MannequinToFaceWithPairs) {
 TEST(RealModels, ClosedMeshIsNotSupportedYet) {
   const auto sphere = shared_model("sphere.off"), face = shared_model("face.obj");
   if (sphere.empty() || face.empty()) GTEST_SKIP() << "../shared/models not present";
-  EXPECT_THROW(embed_disk_pair(load_input_mesh(sphere), load_input_mesh(face), std::nullopt), NotSupportedError);
+  EXPECT_THROW(embed_disk_pair(load_input_mesh(sphere), load_input_mesh(face), std::nullopt),
+               NotSupportedError);
 }
 
 }  // namespace

@@ -68,7 +68,8 @@ TEST(Triangulation, LocateFindsFaceEdgeAndVertex) {
   const auto in_face = t.locate({2.25, 1.5}, 0);
   EXPECT_EQ(in_face.kind, Kind::in_face);
   const auto& tri = t.triangle(in_face.tri);
-  EXPECT_TRUE(in_closed_triangle(t.position(tri.v[0]), t.position(tri.v[1]), t.position(tri.v[2]), {2.25, 1.5}));
+  EXPECT_TRUE(in_closed_triangle(t.position(tri.v[0]), t.position(tri.v[1]), t.position(tri.v[2]),
+                                 {2.25, 1.5}));
   EXPECT_EQ(t.locate({2.5, 2.0}, 24).kind, Kind::on_edge);  // on the edge (2,2)-(3,2)
   EXPECT_EQ(t.locate({4.0, 2.5}, 12).kind, Kind::on_edge);  // on the boundary
   const auto on_vertex = t.locate({3.0, 1.0}, 0);           // walk passes exactly through vertices
@@ -166,7 +167,8 @@ TEST(FirstPassEdgeSwap, InsertsALongEdgeAndRemovesVerticesOnIt) {
   const int before = ctx.stats.forced_vro;
   EXPECT_TRUE(insert_target_edge(ctx, 27, 28).inserted);
   EXPECT_TRUE(ctx.triangulation.find_edge(27, 28).has_value());
-  EXPECT_TRUE(ctx.triangulation.find_edge(25, 26).has_value()) << "target edges are never swapped away";
+  EXPECT_TRUE(ctx.triangulation.find_edge(25, 26).has_value())
+      << "target edges are never swapped away";
   EXPECT_FALSE(ctx.triangulation.has_vertex(11));
   EXPECT_EQ(ctx.stats.forced_vro, before + 1);
   ctx.triangulation.check_consistency();
@@ -223,7 +225,9 @@ TEST(Triangulation, RandomMutationsStayConsistentAndReplay) {
       // Skip points that coincide with an inserted vertex (the grid ones are removed by VSO).
       const int v = first_extra + inserted++;
       const auto loc = locate_vertex_split(ctx, v, -1);
-      if (loc.kind == Triangulation::Location::Kind::on_vertex && p.vertices[loc.vertex].target_index >= 0) continue;
+      if (loc.kind == Triangulation::Location::Kind::on_vertex &&
+          p.vertices[loc.vertex].target_index >= 0)
+        continue;
       vertex_split(ctx, v, -1);
     } else if (action == 1) {
       const int v = static_cast<int>(rng() % 81);

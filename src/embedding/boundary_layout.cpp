@@ -58,7 +58,8 @@ BoundaryLayout make_boundary_layout(const TriangleMesh& mesh, const std::vector<
       double s = snap_side_param(arc[i - begin] / total);
       // Snapping must keep the order strict; 2^-38 apart is far below any real edge length.
       if (s <= previous) s = previous + kSideParamStep;
-      if (s >= 1.0) throw InputError("boundary side " + std::to_string(c) + " is too short to parameterize");
+      if (s >= 1.0)
+        throw InputError("boundary side " + std::to_string(c) + " is too short to parameterize");
       layout.side_of[layout.loop[i]] = c;
       layout.param_of[layout.loop[i]] = s;
       previous = s;

@@ -12,11 +12,11 @@
 namespace metamorph {
 
 struct BoundaryLayout {
-  std::vector<int> loop;              ///< boundary vertices in loop order, loop[0] is corner 0
-  std::vector<int> corner_vertices;   ///< mesh vertex of each corner, in loop order
-  std::vector<int> side_of;           ///< per mesh vertex: side index, or -1 for interior
-  std::vector<double> param_of;       ///< per mesh vertex: parameter on its side (corner: 0)
-  std::vector<int> corner_index_of;   ///< per mesh vertex: corner index, or -1
+  std::vector<int> loop;             ///< boundary vertices in loop order, loop[0] is corner 0
+  std::vector<int> corner_vertices;  ///< mesh vertex of each corner, in loop order
+  std::vector<int> side_of;          ///< per mesh vertex: side index, or -1 for interior
+  std::vector<double> param_of;      ///< per mesh vertex: parameter on its side (corner: 0)
+  std::vector<int> corner_index_of;  ///< per mesh vertex: corner index, or -1
 
   int corner_count() const { return static_cast<int>(corner_vertices.size()); }
   bool is_boundary(int v) const { return side_of[v] >= 0; }

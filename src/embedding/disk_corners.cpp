@@ -13,9 +13,11 @@
 namespace metamorph {
 namespace fs = std::filesystem;
 
-std::vector<VertexPair> read_vertex_pairs(const fs::path& file, int source_vertices, int target_vertices) {
+std::vector<VertexPair> read_vertex_pairs(const fs::path& file, int source_vertices,
+                                          int target_vertices) {
   std::ifstream in(file);
-  if (!in) throw InputError(file, fs::exists(file) ? "cannot be opened for reading" : "no such file");
+  if (!in)
+    throw InputError(file, fs::exists(file) ? "cannot be opened for reading" : "no such file");
   std::vector<VertexPair> pairs;
   std::set<int> used_source, used_target;
   std::string line;
@@ -33,14 +35,16 @@ std::vector<VertexPair> read_vertex_pairs(const fs::path& file, int source_verti
         used = 0;
       }
       if (used != s.size() || v < 0)
-        throw InputError(file, "line " + std::to_string(number) + ": '" + s + "' is not a vertex index");
+        throw InputError(file,
+                         "line " + std::to_string(number) + ": '" + s + "' is not a vertex index");
       if (v >= limit)
         throw InputError(file, "line " + std::to_string(number) + ": " + which + " vertex " + s +
                                    " does not exist (the mesh has " + std::to_string(limit) + ")");
       return static_cast<int>(v);
     };
     if (!(tokens >> b) || (tokens >> extra))
-      throw InputError(file, "line " + std::to_string(number) + ": expected 'source_index target_index'");
+      throw InputError(file,
+                       "line " + std::to_string(number) + ": expected 'source_index target_index'");
     const VertexPair p{parse(a, source_vertices, "source"), parse(b, target_vertices, "target")};
     if (!used_source.insert(p.source).second || !used_target.insert(p.target).second)
       throw InputError(file, "line " + std::to_string(number) + ": a vertex appears in two pairs");
@@ -74,7 +78,9 @@ std::vector<int> quarter_corners(const TriangleMesh& mesh, const std::vector<int
   }
   std::vector<double> arc{0.0};
   for (int i = 0; i < n; ++i)
-    arc.push_back(arc.back() + (mesh.positions[loop[(start + i + 1) % n]] - mesh.positions[loop[(start + i) % n]]).norm());
+    arc.push_back(
+        arc.back() +
+        (mesh.positions[loop[(start + i + 1) % n]] - mesh.positions[loop[(start + i) % n]]).norm());
   std::vector<int> positions;
   for (int q = 0; q < 4; ++q) {
     const double goal = arc.back() * q / 4.0;
@@ -98,12 +104,16 @@ std::vector<int> loop_positions(const BoundaryLayout& layout, int vertex_count) 
 
 }  // namespace
 
-std::vector<VertexPair> choose_disk_corners(const TriangleMesh& source, const std::vector<int>& source_loop,
-                                            const TriangleMesh& target, const std::vector<int>& target_loop) {
+std::vector<VertexPair> choose_disk_corners(const TriangleMesh& source,
+                                            const std::vector<int>& source_loop,
+                                            const TriangleMesh& target,
+                                            const std::vector<int>& target_loop) {
   if (source_loop.size() < 4 || target_loop.size() < 4) {
     // Too few boundary vertices for four corners: use three.
     std::vector<VertexPair> pairs;
-    for (int i = 0; i < 3; ++i) pairs.push_back({source_loop[i * source_loop.size() / 3], target_loop[i * target_loop.size() / 3]});
+    for (int i = 0; i < 3; ++i)
+      pairs.push_back(
+          {source_loop[i * source_loop.size() / 3], target_loop[i * target_loop.size() / 3]});
     return pairs;
   }
   const std::vector<int> s = quarter_corners(source, source_loop);
@@ -118,22 +128,27 @@ DiskCorners prepare_disk_corners(const DiskCornerInput& source, const DiskCorner
                                  const fs::path& pairs_file) {
   const std::vector<int>& sloop = source.topology->boundary_loops.at(0);
   const std::vector<int>& tloop = target.topology->boundary_loops.at(0);
-  std::vector<VertexPair> corners = pairs ? *pairs : choose_disk_corners(*source.mesh, sloop, *target.mesh, tloop);
+  std::vector<VertexPair> corners =
+      pairs ? *pairs : choose_disk_corners(*source.mesh, sloop, *target.mesh, tloop);
   if (corners.size() < 3)
-    throw InputError(pairs_file, "a disk needs at least 3 corner pairs, the file gives " + std::to_string(corners.size()));
+    throw InputError(pairs_file, "a disk needs at least 3 corner pairs, the file gives " +
+                                     std::to_string(corners.size()));
   std::vector<int> spos(source.mesh->num_vertices(), -1), tpos(target.mesh->num_vertices(), -1);
   for (int i = 0; i < static_cast<int>(sloop.size()); ++i) spos[sloop[i]] = i;
   for (int i = 0; i < static_cast<int>(tloop.size()); ++i) tpos[tloop[i]] = i;
   for (const VertexPair& p : corners) {
     if (spos[p.source] < 0)
-      throw InputError(pairs_file, "source vertex " + std::to_string(p.source) + " is not on the boundary (" +
+      throw InputError(pairs_file, "source vertex " + std::to_string(p.source) +
+                                       " is not on the boundary (" +
                                        source.file.filename().string() + ")");
     if (tpos[p.target] < 0)
-      throw InputError(pairs_file, "target vertex " + std::to_string(p.target) + " is not on the boundary (" +
+      throw InputError(pairs_file, "target vertex " + std::to_string(p.target) +
+                                       " is not on the boundary (" +
                                        target.file.filename().string() + ")");
   }
-  std::sort(corners.begin(), corners.end(),
-            [&](const VertexPair& a, const VertexPair& b) { return spos[a.source] < spos[b.source]; });
+  std::sort(corners.begin(), corners.end(), [&](const VertexPair& a, const VertexPair& b) {
+    return spos[a.source] < spos[b.source];
+  });
   // The target corners must follow the same cyclic order along the target loop.
   const int tn = static_cast<int>(tloop.size());
   int turns = 0;
@@ -142,7 +157,8 @@ DiskCorners prepare_disk_corners(const DiskCornerInput& source, const DiskCorner
     turns += (b - a + tn) % tn;
   }
   if (turns != tn)
-    throw InputError(pairs_file, "the pairs are not in the same cyclic order along the two boundary loops");
+    throw InputError(pairs_file,
+                     "the pairs are not in the same cyclic order along the two boundary loops");
 
   DiskCorners result;
   for (int round = 0;; ++round) {
@@ -151,7 +167,8 @@ DiskCorners prepare_disk_corners(const DiskCornerInput& source, const DiskCorner
     result.source_layout = make_boundary_layout(*source.mesh, sloop, sc);
     result.target_layout = make_boundary_layout(*target.mesh, tloop, tc);
     result.corners = corners;
-    if (round > 256) throw InputError(source.file, "cannot place corners that avoid dividing edges");
+    if (round > 256)
+      throw InputError(source.file, "cannot place corners that avoid dividing edges");
     bool changed = false;
     for (int which = 0; which < 2 && !changed; ++which) {
       const DiskCornerInput& x = which == 0 ? source : target;
@@ -176,12 +193,15 @@ DiskCorners prepare_disk_corners(const DiskCornerInput& source, const DiskCorner
       int partner = -1;
       double best = 2.0;
       for (int v : yl.loop)
-        if (yl.side_of[v] == side && yl.corner_index_of[v] < 0 && std::abs(yl.param_of[v] - param) < best)
+        if (yl.side_of[v] == side && yl.corner_index_of[v] < 0 &&
+            std::abs(yl.param_of[v] - param) < best)
           best = std::abs(yl.param_of[v] - param), partner = v;
       if (partner < 0)
-        throw InputError(x.file, "edge (" + std::to_string((*dividing)[0]) + ", " + std::to_string((*dividing)[1]) +
-                                     ") joins two vertices of one domain side and the other mesh has no "
-                                     "boundary vertex on that side to add a corner; give more --pairs");
+        throw InputError(x.file,
+                         "edge (" + std::to_string((*dividing)[0]) + ", " +
+                             std::to_string((*dividing)[1]) +
+                             ") joins two vertices of one domain side and the other mesh has no "
+                             "boundary vertex on that side to add a corner; give more --pairs");
       const VertexPair added = which == 0 ? VertexPair{mid, partner} : VertexPair{partner, mid};
       corners.insert(corners.begin() + side + 1, added);
       ++result.added_corners;

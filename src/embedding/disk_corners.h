@@ -27,8 +27,10 @@ std::vector<VertexPair> read_vertex_pairs(const std::filesystem::path& file, int
 /// Four corresponding boundary vertices chosen deterministically: both meshes are aligned by
 /// their principal frames, the loop vertex facing a common reference direction starts corner 0,
 /// and the others follow at quarter arc lengths of the loop.
-std::vector<VertexPair> choose_disk_corners(const TriangleMesh& source, const std::vector<int>& source_loop,
-                                            const TriangleMesh& target, const std::vector<int>& target_loop);
+std::vector<VertexPair> choose_disk_corners(const TriangleMesh& source,
+                                            const std::vector<int>& source_loop,
+                                            const TriangleMesh& target,
+                                            const std::vector<int>& target_loop);
 
 struct DiskCorners {
   std::vector<VertexPair> corners;  ///< in the loops' cyclic order

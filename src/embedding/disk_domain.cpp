@@ -8,8 +8,8 @@
 
 namespace metamorph {
 namespace {
-constexpr double kGridRadius = 4096.0;         // corners are integers in [-2^12, 2^12]
-constexpr double kUnitScale = 1.0 / 4096.0;    // power of two: scaling is exact
+constexpr double kGridRadius = 4096.0;       // corners are integers in [-2^12, 2^12]
+constexpr double kUnitScale = 1.0 / 4096.0;  // power of two: scaling is exact
 }  // namespace
 
 DiskDomain::DiskDomain(int corner_count) {

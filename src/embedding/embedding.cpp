@@ -1,7 +1,7 @@
 #include "embedding/embedding.h"
 
-#include <Eigen/Sparse>
 #include <Eigen/IterativeLinearSolvers>
+#include <Eigen/Sparse>
 #include <Eigen/SparseLU>
 #include <cmath>
 #include <string>
@@ -22,8 +22,8 @@ double tan_half_angle(const Vec3& a, const Vec3& b) {
 
 enum class SolveMethod { iterative, direct };
 
-std::vector<Point2> solve(const TriangleMesh& mesh, const BoundaryLayout& layout, const DiskDomain& domain,
-                          EmbeddingWeights weights, SolveMethod method) {
+std::vector<Point2> solve(const TriangleMesh& mesh, const BoundaryLayout& layout,
+                          const DiskDomain& domain, EmbeddingWeights weights, SolveMethod method) {
   const int nv = mesh.num_vertices();
   std::vector<Point2> pos(nv);
   std::vector<int> unknown(nv, -1);
@@ -31,7 +31,8 @@ std::vector<Point2> solve(const TriangleMesh& mesh, const BoundaryLayout& layout
   for (int v = 0; v < nv; ++v) {
     if (layout.is_boundary(v)) {
       const int c = layout.corner_index_of[v];
-      pos[v] = c >= 0 ? domain.corner(c) : domain.point_on_side(layout.side_of[v], layout.param_of[v]);
+      pos[v] =
+          c >= 0 ? domain.corner(c) : domain.point_on_side(layout.side_of[v], layout.param_of[v]);
     } else {
       unknown[v] = unknowns++;
     }
@@ -96,7 +97,8 @@ std::vector<Point2> solve(const TriangleMesh& mesh, const BoundaryLayout& layout
   if (!solved) {
     Eigen::SparseLU<SparseMatrix, Eigen::COLAMDOrdering<int>> lu;
     lu.compute(matrix);
-    if (lu.info() != Eigen::Success) throw InternalError("embedding system could not be factorized");
+    if (lu.info() != Eigen::Success)
+      throw InternalError("embedding system could not be factorized");
     x = lu.solve(rhs);
     // One step of iterative refinement: the residual of nearly degenerate patches matters when
     // exact predicates judge the result.
@@ -113,7 +115,8 @@ std::vector<Point2> solve(const TriangleMesh& mesh, const BoundaryLayout& layout
 int first_folded_face(const std::vector<Face>& faces, const std::vector<Point2>& positions) {
   for (std::size_t f = 0; f < faces.size(); ++f) {
     const Face& t = faces[f];
-    if (orient2d(positions[t[0]], positions[t[1]], positions[t[2]]) <= 0) return static_cast<int>(f);
+    if (orient2d(positions[t[0]], positions[t[1]], positions[t[2]]) <= 0)
+      return static_cast<int>(f);
   }
   return -1;
 }
@@ -121,9 +124,10 @@ int first_folded_face(const std::vector<Face>& faces, const std::vector<Point2>&
 Embedding embed_disk(const TriangleMesh& mesh, const BoundaryLayout& layout,
                      const DiskDomain& domain, const std::filesystem::path& file) {
   int folded = -1;
-  const std::pair<EmbeddingWeights, SolveMethod> attempts[] = {{EmbeddingWeights::mean_value, SolveMethod::iterative},
-                                                               {EmbeddingWeights::mean_value, SolveMethod::direct},
-                                                               {EmbeddingWeights::uniform, SolveMethod::direct}};
+  const std::pair<EmbeddingWeights, SolveMethod> attempts[] = {
+      {EmbeddingWeights::mean_value, SolveMethod::iterative},
+      {EmbeddingWeights::mean_value, SolveMethod::direct},
+      {EmbeddingWeights::uniform, SolveMethod::direct}};
   for (const auto& [weights, method] : attempts) {
     Embedding e;
     e.positions = solve(mesh, layout, domain, weights, method);

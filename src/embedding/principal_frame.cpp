@@ -25,7 +25,8 @@ PrincipalFrame principal_frame(const TriangleMesh& mesh) {
   for (const auto& [p, w] : samples) covariance += w * (p - center) * (p - center).transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(covariance / total);
   Eigen::Matrix3d axes;
-  for (int i = 0; i < 3; ++i) axes.row(i) = solver.eigenvectors().col(2 - i).transpose();  // descending
+  for (int i = 0; i < 3; ++i)
+    axes.row(i) = solver.eigenvectors().col(2 - i).transpose();  // descending
   for (int i = 0; i < 2; ++i) {
     double third_moment = 0.0;
     for (const auto& [p, w] : samples) third_moment += w * std::pow(axes.row(i).dot(p - center), 3);

@@ -19,7 +19,8 @@ SurfaceMap::SurfaceMap(const TriangleMesh& mesh, const std::vector<Point2>& doma
     max_y = std::max(max_y, p.y);
   }
   const double extent = std::max({max_x - min_x_, max_y - min_y_, 1e-12});
-  const int per_side = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(mesh.faces.size()))));
+  const int per_side =
+      std::max(1, static_cast<int>(std::sqrt(static_cast<double>(mesh.faces.size()))));
   cell_size_ = extent / per_side * (1.0 + 1e-9);
   nx_ = std::max(1, static_cast<int>((max_x - min_x_) / cell_size_) + 1);
   ny_ = std::max(1, static_cast<int>((max_y - min_y_) / cell_size_) + 1);

@@ -7,7 +7,8 @@
 
 namespace metamorph {
 
-FrameBuilder::FrameBuilder(const MorphProblem& problem, const OperationLog& log, FrameOptions options)
+FrameBuilder::FrameBuilder(const MorphProblem& problem, const OperationLog& log,
+                           FrameOptions options)
     : problem_(problem), log_(log), options_(options) {
   std::vector<Point2> positions;
   positions.reserve(problem.vertices.size());
@@ -34,7 +35,8 @@ Frame FrameBuilder::frame_at(double t) {
     if (frame.has_vertex(v)) positions[v] = problem_.position_at(v, t);
   Frame out;
   out.t = t;
-  if (options_.second_pass) out.second_pass_swaps = second_pass_edge_swap(frame, problem_, t, positions);
+  if (options_.second_pass)
+    out.second_pass_swaps = second_pass_edge_swap(frame, problem_, t, positions);
 
   // Output order: morph id order (the source order at t = 0); at t = 1 the target's own order,
   // so the last frame is the target file vertex for vertex.
@@ -43,7 +45,8 @@ Frame FrameBuilder::frame_at(double t) {
     if (frame.has_vertex(v)) ids.push_back(v);
   if (t == 1.0) {
     for (int v : ids)
-      if (problem_.vertices[v].target_index < 0) throw InternalError("a source-only vertex survives to t = 1");
+      if (problem_.vertices[v].target_index < 0)
+        throw InternalError("a source-only vertex survives to t = 1");
     std::sort(ids.begin(), ids.end(), [&](int a, int b) {
       return problem_.vertices[a].target_index < problem_.vertices[b].target_index;
     });

@@ -8,14 +8,16 @@
 
 namespace metamorph {
 
-void for_each_frame(const MorphProblem& problem, const OperationLog& log, const std::vector<double>& times,
-                    const FrameOptions& options, int threads,
+void for_each_frame(const MorphProblem& problem, const OperationLog& log,
+                    const std::vector<double>& times, const FrameOptions& options, int threads,
                     const std::function<void(std::size_t, Frame&&)>& consume) {
   std::vector<std::size_t> order(times.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return times[a] < times[b]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return times[a] < times[b]; });
   if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads = static_cast<int>(std::min<std::size_t>(threads, std::max<std::size_t>(1, order.size() / 2)));
+  threads =
+      static_cast<int>(std::min<std::size_t>(threads, std::max<std::size_t>(1, order.size() / 2)));
 
   // Equal runs of the sorted times; a later run first replays the log up to its start, which
   // costs far less than building its frames.
@@ -28,7 +30,8 @@ void for_each_frame(const MorphProblem& problem, const OperationLog& log, const 
   auto work = [&](std::size_t begin, std::size_t end) {
     try {
       FrameBuilder builder(problem, log, options);
-      for (std::size_t k = begin; k < end; ++k) consume(order[k], builder.frame_at(times[order[k]]));
+      for (std::size_t k = begin; k < end; ++k)
+        consume(order[k], builder.frame_at(times[order[k]]));
     } catch (...) {
       const std::lock_guard lock(failure_mutex);
       if (!failure) failure = std::current_exception();

@@ -13,8 +13,8 @@ namespace metamorph {
 /// Calls `consume(index, frame)` for the frame at every `times[index]`, from up to `threads`
 /// worker threads at once (0: one per core). `consume` must be thread-safe. An exception from
 /// any worker is rethrown after all workers stopped.
-void for_each_frame(const MorphProblem& problem, const OperationLog& log, const std::vector<double>& times,
-                    const FrameOptions& options, int threads,
+void for_each_frame(const MorphProblem& problem, const OperationLog& log,
+                    const std::vector<double>& times, const FrameOptions& options, int threads,
                     const std::function<void(std::size_t, Frame&&)>& consume);
 
 }  // namespace metamorph

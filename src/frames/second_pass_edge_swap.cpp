@@ -8,7 +8,9 @@ namespace metamorph {
 
 int second_pass_edge_swap(Triangulation& frame, const MorphProblem& problem, double t,
                           const std::vector<Vec3>& positions) {
-  auto quality = [&](int a, int b, int c) { return triangle_quality(positions[a], positions[b], positions[c]); };
+  auto quality = [&](int a, int b, int c) {
+    return triangle_quality(positions[a], positions[b], positions[c]);
+  };
   std::vector<std::array<int, 2>> stack;  // edges exposed by a swap, tried again
   int swaps = 0;
   // Tries one edge; on a swap, queues the four edges of its quadrilateral.
@@ -18,7 +20,8 @@ int second_pass_edge_swap(Triangulation& frame, const MorphProblem& problem, dou
     if (!flip_improves(k.x, k.p, k.y, k.q, quality)) return;
     frame.flip(e);
     ++swaps;
-    for (const auto& edge : {std::array<int, 2>{k.q, k.x}, {k.y, k.q}, {k.p, k.y}, {k.x, k.p}}) stack.push_back(edge);
+    for (const auto& edge : {std::array<int, 2>{k.q, k.x}, {k.y, k.q}, {k.p, k.y}, {k.x, k.p}})
+      stack.push_back(edge);
   };
   auto drain = [&](std::size_t budget) {
     for (std::size_t attempts = 0; !stack.empty() && attempts < budget; ++attempts) {

@@ -24,7 +24,8 @@ PointGrid::PointGrid(const std::vector<Point2>& points, const std::function<bool
     return;
   }
   const double extent = std::max({max_x - min_x_, max_y - min_y_, 1e-12});
-  const int per_side = std::max(1, static_cast<int>(std::sqrt(static_cast<double>(ids.size()) / 2.0)));
+  const int per_side =
+      std::max(1, static_cast<int>(std::sqrt(static_cast<double>(ids.size()) / 2.0)));
   cell_size_ = extent / per_side * (1.0 + 1e-9);
   nx_ = std::max(1, static_cast<int>((max_x - min_x_) / cell_size_) + 1);
   ny_ = std::max(1, static_cast<int>((max_y - min_y_) / cell_size_) + 1);

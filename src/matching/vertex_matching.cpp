@@ -77,7 +77,8 @@ VertexMatching match_vertices(const EmbeddedMesh& source, const EmbeddedMesh& ta
     if (b >= 0 && source_grid.nearest(target.domain[b]) == a)
       candidates.push_back({distance2(source.domain[a], target.domain[b]), a, b});
   }
-  for (int side = 0; side < sl.corner_count(); ++side) side_candidates(source, target, side, candidates);
+  for (int side = 0; side < sl.corner_count(); ++side)
+    side_candidates(source, target, side, candidates);
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
     return x.distance2 != y.distance2 ? x.distance2 < y.distance2 : x.source < y.source;
   });

@@ -20,8 +20,8 @@ struct EmbeddedMesh {
 };
 
 struct VertexMatching {
-  std::vector<int> source_to_target;  ///< -1 when unmatched
-  std::vector<int> target_to_source;  ///< -1 when unmatched
+  std::vector<int> source_to_target;   ///< -1 when unmatched
+  std::vector<int> target_to_source;   ///< -1 when unmatched
   std::vector<Point2> snapped_source;  ///< source embedding with matched vertices moved
   int matched = 0;
 };

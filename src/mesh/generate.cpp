@@ -20,7 +20,8 @@ TriangleMesh make_random_disk(int vertices, std::uint64_t seed) {
   vertices = std::max(vertices, 16);
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
-  const int ring = std::max(8, static_cast<int>(std::round(2.5 * std::sqrt(static_cast<double>(vertices)))));
+  const int ring =
+      std::max(8, static_cast<int>(std::round(2.5 * std::sqrt(static_cast<double>(vertices)))));
   const int interior = vertices - ring;
   std::vector<std::pair<Kernel::Point_2, int>> points;
   const double phase = unit(rng) * 2.0 * std::numbers::pi;
@@ -31,7 +32,8 @@ TriangleMesh make_random_disk(int vertices, std::uint64_t seed) {
   const double inner = 1.0 - 1.5 / ring;  // keep interior points off the rim
   while (static_cast<int>(points.size()) < ring + interior) {
     const double x = 2.0 * unit(rng) - 1.0, y = 2.0 * unit(rng) - 1.0;
-    if (x * x + y * y < inner * inner) points.push_back({Kernel::Point_2(x, y), static_cast<int>(points.size())});
+    if (x * x + y * y < inner * inner)
+      points.push_back({Kernel::Point_2(x, y), static_cast<int>(points.size())});
   }
   Delaunay dt(points.begin(), points.end());
 
@@ -41,7 +43,8 @@ TriangleMesh make_random_disk(int vertices, std::uint64_t seed) {
   };
   std::vector<Wave> waves;
   for (int k = 0; k < 4; ++k)
-    waves.push_back({4.0 * unit(rng) - 2.0, 4.0 * unit(rng) - 2.0, 2.0 * std::numbers::pi * unit(rng), 0.15 * unit(rng)});
+    waves.push_back({4.0 * unit(rng) - 2.0, 4.0 * unit(rng) - 2.0,
+                     2.0 * std::numbers::pi * unit(rng), 0.15 * unit(rng)});
   auto height = [&](double x, double y) {
     double z = 0.0;
     for (const Wave& w : waves) z += w.amplitude * std::sin(w.fx * x + w.fy * y + w.phase);

@@ -227,7 +227,8 @@ PlyType ply_type(const fs::path& path, std::string_view name) {
       {"float", PlyType::f32},  {"float32", PlyType::f32}, {"double", PlyType::f64},
       {"float64", PlyType::f64}};
   const auto it = types.find(name);
-  if (it == types.end()) throw InputError(path, "unknown PLY property type '" + std::string(name) + "'");
+  if (it == types.end())
+    throw InputError(path, "unknown PLY property type '" + std::string(name) + "'");
   return it->second;
 }
 
@@ -274,14 +275,40 @@ class PlyBinaryCursor {
     pos_ += size;
     if (swap_) std::reverse(bytes, bytes + size);
     switch (t) {
-      case PlyType::i8: return static_cast<double>(std::bit_cast<std::int8_t>(bytes[0]));
-      case PlyType::u8: return bytes[0];
-      case PlyType::i16: { std::int16_t v; std::memcpy(&v, bytes, 2); return v; }
-      case PlyType::u16: { std::uint16_t v; std::memcpy(&v, bytes, 2); return v; }
-      case PlyType::i32: { std::int32_t v; std::memcpy(&v, bytes, 4); return v; }
-      case PlyType::u32: { std::uint32_t v; std::memcpy(&v, bytes, 4); return v; }
-      case PlyType::f32: { float v; std::memcpy(&v, bytes, 4); return v; }
-      case PlyType::f64: { double v; std::memcpy(&v, bytes, 8); return v; }
+      case PlyType::i8:
+        return static_cast<double>(std::bit_cast<std::int8_t>(bytes[0]));
+      case PlyType::u8:
+        return bytes[0];
+      case PlyType::i16: {
+        std::int16_t v;
+        std::memcpy(&v, bytes, 2);
+        return v;
+      }
+      case PlyType::u16: {
+        std::uint16_t v;
+        std::memcpy(&v, bytes, 2);
+        return v;
+      }
+      case PlyType::i32: {
+        std::int32_t v;
+        std::memcpy(&v, bytes, 4);
+        return v;
+      }
+      case PlyType::u32: {
+        std::uint32_t v;
+        std::memcpy(&v, bytes, 4);
+        return v;
+      }
+      case PlyType::f32: {
+        float v;
+        std::memcpy(&v, bytes, 4);
+        return v;
+      }
+      case PlyType::f64: {
+        double v;
+        std::memcpy(&v, bytes, 8);
+        return v;
+      }
     }
     return 0.0;
   }
@@ -300,7 +327,8 @@ class PlyAsciiCursor {
     std::string_view token;
     double v = 0;
     if (!tokens_.next(token)) throw InputError(path_, "truncated ascii PLY body");
-    if (!parse_double(token, v)) throw InputError(path_, "bad number '" + std::string(token) + "' in PLY body");
+    if (!parse_double(token, v))
+      throw InputError(path_, "bad number '" + std::string(token) + "' in PLY body");
     return v;
   }
 
@@ -418,7 +446,8 @@ TriangleMesh weld_soup(const std::vector<Vec3>& corners) {
     if (inserted) mesh.positions.push_back(p);
     ids.push_back(it->second);
   }
-  for (std::size_t i = 0; i + 2 < ids.size(); i += 3) mesh.faces.push_back({ids[i], ids[i + 1], ids[i + 2]});
+  for (std::size_t i = 0; i + 2 < ids.size(); i += 3)
+    mesh.faces.push_back({ids[i], ids[i + 1], ids[i + 2]});
   return mesh;
 }
 
@@ -443,7 +472,9 @@ TriangleMesh read_stl(const fs::path& path, std::string_view data) {
     }
   } else {
     if (lower(std::string(data.substr(0, 5))) != "solid")
-      throw InputError(path, "neither ascii STL (no 'solid') nor binary STL (size does not match the triangle count)");
+      throw InputError(
+          path,
+          "neither ascii STL (no 'solid') nor binary STL (size does not match the triangle count)");
     LineReader lines(data);
     std::string_view line, token;
     while (lines.next(line)) {
@@ -477,8 +508,8 @@ void append_int(std::string& out, long long v) {
 }
 
 /// "<prefix>x y z\n" for every vertex, then "<prefix>a b c\n" for every face (indices + base).
-void append_lists(std::string& out, const TriangleMesh& mesh, const char* vertex_prefix, const char* face_prefix,
-                  int index_base) {
+void append_lists(std::string& out, const TriangleMesh& mesh, const char* vertex_prefix,
+                  const char* face_prefix, int index_base) {
   for (const Vec3& p : mesh.positions) {
     out += vertex_prefix;
     append_double(out, p.x());
@@ -518,12 +549,13 @@ std::string off_text(const TriangleMesh& mesh) {
 }
 
 std::string ply_bytes(const TriangleMesh& mesh) {
-  static_assert(std::endian::native == std::endian::little, "binary PLY writer assumes little endian");
-  std::string out = "ply\nformat binary_little_endian 1.0\ncomment written by metamorph\nelement vertex " +
-                    std::to_string(mesh.num_vertices()) +
-                    "\nproperty double x\nproperty double y\nproperty double z\nelement face " +
-                    std::to_string(mesh.num_faces()) +
-                    "\nproperty list uchar int vertex_indices\nend_header\n";
+  static_assert(std::endian::native == std::endian::little,
+                "binary PLY writer assumes little endian");
+  std::string out =
+      "ply\nformat binary_little_endian 1.0\ncomment written by metamorph\nelement vertex " +
+      std::to_string(mesh.num_vertices()) +
+      "\nproperty double x\nproperty double y\nproperty double z\nelement face " +
+      std::to_string(mesh.num_faces()) + "\nproperty list uchar int vertex_indices\nend_header\n";
   const std::size_t header = out.size();
   out.resize(header + mesh.positions.size() * 24 + mesh.faces.size() * 13);
   char* dst = out.data() + header;
@@ -560,10 +592,14 @@ MeshFormat mesh_format_from_path(const fs::path& path) {
 
 std::string extension_of(MeshFormat format) {
   switch (format) {
-    case MeshFormat::obj: return "obj";
-    case MeshFormat::off: return "off";
-    case MeshFormat::ply: return "ply";
-    case MeshFormat::stl: return "stl";
+    case MeshFormat::obj:
+      return "obj";
+    case MeshFormat::off:
+      return "off";
+    case MeshFormat::ply:
+      return "ply";
+    case MeshFormat::stl:
+      return "stl";
   }
   return "";
 }
@@ -572,10 +608,14 @@ TriangleMesh read_mesh(const fs::path& path) {
   const MeshFormat format = mesh_format_from_path(path);
   const std::string data = read_file(path);
   switch (format) {
-    case MeshFormat::obj: return read_obj(path, data);
-    case MeshFormat::off: return read_off(path, data);
-    case MeshFormat::ply: return read_ply(path, data);
-    case MeshFormat::stl: return read_stl(path, data);
+    case MeshFormat::obj:
+      return read_obj(path, data);
+    case MeshFormat::off:
+      return read_off(path, data);
+    case MeshFormat::ply:
+      return read_ply(path, data);
+    case MeshFormat::stl:
+      return read_stl(path, data);
   }
   throw InputError(path, "unknown mesh format");
 }
@@ -583,10 +623,17 @@ TriangleMesh read_mesh(const fs::path& path) {
 void write_mesh(const fs::path& path, const TriangleMesh& mesh) {
   std::string bytes;
   switch (mesh_format_from_path(path)) {
-    case MeshFormat::obj: bytes = obj_text(mesh); break;
-    case MeshFormat::off: bytes = off_text(mesh); break;
-    case MeshFormat::ply: bytes = ply_bytes(mesh); break;
-    case MeshFormat::stl: throw InputError(path, "writing STL is not supported (it loses connectivity)");
+    case MeshFormat::obj:
+      bytes = obj_text(mesh);
+      break;
+    case MeshFormat::off:
+      bytes = off_text(mesh);
+      break;
+    case MeshFormat::ply:
+      bytes = ply_bytes(mesh);
+      break;
+    case MeshFormat::stl:
+      throw InputError(path, "writing STL is not supported (it loses connectivity)");
   }
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) throw InputError(path, "cannot be opened for writing");

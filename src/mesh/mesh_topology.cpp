@@ -159,8 +159,8 @@ MeshTopology validate_mesh(const TriangleMesh& mesh, const std::filesystem::path
     const int b = static_cast<int>(halves[i].undirected & 0xffffffffu);
     const std::string edge = "edge (" + std::to_string(a) + ", " + std::to_string(b) + ")";
     if (j - i > 2)
-      throw InputError(file, "non-manifold " + edge + " is shared by " + std::to_string(j - i) +
-                                 " faces");
+      throw InputError(
+          file, "non-manifold " + edge + " is shared by " + std::to_string(j - i) + " faces");
     if (j - i == 2 && halves[i].from == halves[i + 1].from) {
       if (halves[i].face == halves[i + 1].face)
         throw InputError(file, "face " + std::to_string(halves[i].face) + " is degenerate");

@@ -1,12 +1,13 @@
 #include "pipeline/morph_job.h"
 
+#include <unistd.h>
+
 #include <atomic>
 #include <chrono>
-#include <mutex>
 #include <cstdio>
 #include <fstream>
+#include <mutex>
 #include <system_error>
-#include <unistd.h>
 
 #include "core/errors.h"
 #include "frames/frame_sequence.h"
@@ -29,7 +30,8 @@ nlohmann::json mesh_counts(const MeshTopology& t) {
 class StagingFolder {
  public:
   explicit StagingFolder(const fs::path& output) : output_(fs::absolute(output)) {
-    path_ = output_.parent_path() / (output_.filename().string() + ".tmp-" + std::to_string(::getpid()));
+    path_ = output_.parent_path() /
+            (output_.filename().string() + ".tmp-" + std::to_string(::getpid()));
     std::error_code ec;
     fs::remove_all(path_, ec);
     if (!fs::create_directories(path_, ec) || ec)
@@ -46,12 +48,17 @@ class StagingFolder {
     std::error_code ec;
     fs::path old;
     if (fs::exists(output_, ec)) {
-      old = output_.parent_path() / (output_.filename().string() + ".old-" + std::to_string(::getpid()));
+      old = output_.parent_path() /
+            (output_.filename().string() + ".old-" + std::to_string(::getpid()));
       fs::rename(output_, old, ec);
-      if (ec) throw InputError(output_, "cannot replace the existing output folder (" + ec.message() + ")");
+      if (ec)
+        throw InputError(output_,
+                         "cannot replace the existing output folder (" + ec.message() + ")");
     }
     fs::rename(path_, output_, ec);
-    if (ec) throw InputError(output_, "cannot move the finished output into place (" + ec.message() + ")");
+    if (ec)
+      throw InputError(output_,
+                       "cannot move the finished output into place (" + ec.message() + ")");
     committed_ = true;
     if (!old.empty()) fs::remove_all(old, ec);
   }
@@ -66,15 +73,18 @@ class StagingFolder {
 
 std::string frame_file_name(const MorphJob& job, int index, double t) {
   char name[64];
-  if (job.at.empty()) std::snprintf(name, sizeof name, "frame_%04d.%s", index, extension_of(job.format).c_str());
-  else std::snprintf(name, sizeof name, "frame_t%.6f.%s", t, extension_of(job.format).c_str());
+  if (job.at.empty())
+    std::snprintf(name, sizeof name, "frame_%04d.%s", index, extension_of(job.format).c_str());
+  else
+    std::snprintf(name, sizeof name, "frame_t%.6f.%s", t, extension_of(job.format).c_str());
   return name;
 }
 
 nlohmann::json run_morph_job(const MorphJob& job) {
   if (job.frames < 1) throw UsageError("--frames must be at least 1");
   for (double t : job.at)
-    if (!(t >= 0.0 && t <= 1.0)) throw UsageError("--at " + format_double(t) + " is outside [0, 1]");
+    if (!(t >= 0.0 && t <= 1.0))
+      throw UsageError("--at " + format_double(t) + " is outside [0, 1]");
   {
     std::error_code ec;
     if (fs::exists(job.output, ec) && !fs::is_directory(job.output, ec))
@@ -87,7 +97,8 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   const InputMesh source = load_input_mesh(job.source);
   const InputMesh target = load_input_mesh(job.target);
   std::optional<std::vector<VertexPair>> pairs;
-  if (job.pairs) pairs = read_vertex_pairs(*job.pairs, source.mesh.num_vertices(), target.mesh.num_vertices());
+  if (job.pairs)
+    pairs = read_vertex_pairs(*job.pairs, source.mesh.num_vertices(), target.mesh.num_vertices());
   seconds["load"] = seconds_since(t0);
 
   t0 = Clock::now();
@@ -99,7 +110,8 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   seconds["match"] = seconds_since(t0);
 
   t0 = Clock::now();
-  const MorphProblem problem = make_morph_problem(source, target, pair, matching, job.control, job.interpolation);
+  const MorphProblem problem =
+      make_morph_problem(source, target, pair, matching, job.control, job.interpolation);
   const Transformation transformation = build_transformation(problem, {job.check_level});
   seconds["schedule"] = seconds_since(t0);
 
@@ -107,7 +119,8 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   StagingFolder staging(job.output);
   std::vector<double> times = job.at;
   if (times.empty())
-    for (int i = 0; i <= job.frames; ++i) times.push_back(i == job.frames ? 1.0 : static_cast<double>(i) / job.frames);
+    for (int i = 0; i <= job.frames; ++i)
+      times.push_back(i == job.frames ? 1.0 : static_cast<double>(i) / job.frames);
   nlohmann::json frames = nlohmann::json::array();
   std::vector<nlohmann::json> frame_rows(times.size());
   std::atomic<long long> second_pass_swaps{0};
@@ -115,9 +128,11 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   int done = 0;
   for_each_frame(problem, transformation.log, times, {job.second_pass}, job.threads,
                  [&](std::size_t k, Frame&& frame) {
-                   write_mesh(staging.path() / frame_file_name(job, static_cast<int>(k), times[k]), frame.mesh);
+                   write_mesh(staging.path() / frame_file_name(job, static_cast<int>(k), times[k]),
+                              frame.mesh);
                    second_pass_swaps += frame.second_pass_swaps;
-                   frame_rows[k] = {{"t", times[k]}, {"vertices", frame.mesh.num_vertices()},
+                   frame_rows[k] = {{"t", times[k]},
+                                    {"vertices", frame.mesh.num_vertices()},
                                     {"faces", frame.mesh.num_faces()}};
                    if (job.progress) {
                      const std::lock_guard lock(progress_mutex);
@@ -152,15 +167,17 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   stats["corners_automatic"] = !job.pairs.has_value();
   stats["embedding_weights"] = {
       pair.source_embedding.weights_used == EmbeddingWeights::mean_value ? "mean_value" : "uniform",
-      pair.target_embedding.weights_used == EmbeddingWeights::mean_value ? "mean_value" : "uniform"};
+      pair.target_embedding.weights_used == EmbeddingWeights::mean_value ? "mean_value"
+                                                                         : "uniform"};
   stats["pcf"] = {{"preset", job.preset},
                   {"vs", job.control.source_vertices.to_string()},
                   {"es", job.control.source_edges.to_string()},
                   {"vt", job.control.target_vertices.to_string()},
                   {"et", job.control.target_edges.to_string()}};
-  stats["interpolation"] = job.interpolation == Interpolation::linear
-                               ? "linear"
-                               : (job.interpolation == Interpolation::normalized ? "normalized" : "rigid");
+  stats["interpolation"] =
+      job.interpolation == Interpolation::linear
+          ? "linear"
+          : (job.interpolation == Interpolation::normalized ? "normalized" : "rigid");
   stats["frames"] = frames;
   seconds["total"] = seconds_since(start);
   stats["seconds"] = seconds;

@@ -5,11 +5,10 @@
 
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "mesh/mesh_io.h"
 #include "priority/priority_control.h"
@@ -20,7 +19,7 @@ namespace metamorph {
 struct MorphJob {
   std::filesystem::path source;
   std::filesystem::path target;
-  std::filesystem::path output;               ///< folder to create (replaced if it exists)
+  std::filesystem::path output;                ///< folder to create (replaced if it exists)
   std::optional<std::filesystem::path> pairs;  ///< --pairs file
   int frames = 50;                             ///< t = i / frames for i = 0..frames
   std::vector<double> at;                      ///< if not empty: only these times

@@ -15,11 +15,14 @@ namespace {
 void require_disk(const InputMesh& m) {
   const std::size_t loops = m.topology.boundary_loops.size();
   if (loops == 0)
-    throw NotSupportedError(m.file, "closed meshes (no boundary) are not supported yet; this version morphs disks "
-                                    "(one boundary loop)");
+    throw NotSupportedError(
+        m.file,
+        "closed meshes (no boundary) are not supported yet; this version morphs disks "
+        "(one boundary loop)");
   if (loops > 1 || m.topology.genus != 0)
     throw InputError(m.file, "is not a disk: " + std::to_string(loops) + " boundary loops, genus " +
-                                 std::to_string(m.topology.genus) + " (metamorph needs one loop, genus 0)");
+                                 std::to_string(m.topology.genus) +
+                                 " (metamorph needs one loop, genus 0)");
 }
 
 }  // namespace
@@ -32,29 +35,34 @@ InputMesh make_input_mesh(TriangleMesh mesh, const std::filesystem::path& name) 
   return in;
 }
 
-InputMesh load_input_mesh(const std::filesystem::path& file) { return make_input_mesh(read_mesh(file), file); }
+InputMesh load_input_mesh(const std::filesystem::path& file) {
+  return make_input_mesh(read_mesh(file), file);
+}
 
 DiskPatchPair embed_disk_pair(const InputMesh& source, const InputMesh& target,
                               const std::optional<std::vector<VertexPair>>& pairs,
                               const std::filesystem::path& pairs_file) {
   require_disk(source);
   require_disk(target);
-  DiskCorners corners = prepare_disk_corners({&source.mesh, &source.topology, source.file},
-                                             {&target.mesh, &target.topology, target.file}, pairs, pairs_file);
+  DiskCorners corners =
+      prepare_disk_corners({&source.mesh, &source.topology, source.file},
+                           {&target.mesh, &target.topology, target.file}, pairs, pairs_file);
   DiskDomain domain(corners.source_layout.corner_count());
   Embedding se = embed_disk(source.mesh, corners.source_layout, domain, source.file);
   Embedding te = embed_disk(target.mesh, corners.target_layout, domain, target.file);
   return {std::move(corners), std::move(domain), std::move(se), std::move(te)};
 }
 
-VertexMatching match_disk_pair(const InputMesh& source, const InputMesh& target, const DiskPatchPair& pair) {
-  return match_vertices({&source.mesh, &pair.corners.source_layout, pair.source_embedding.positions},
-                        {&target.mesh, &pair.corners.target_layout, pair.target_embedding.positions});
+VertexMatching match_disk_pair(const InputMesh& source, const InputMesh& target,
+                               const DiskPatchPair& pair) {
+  return match_vertices(
+      {&source.mesh, &pair.corners.source_layout, pair.source_embedding.positions},
+      {&target.mesh, &pair.corners.target_layout, pair.target_embedding.positions});
 }
 
-MorphProblem make_morph_problem(const InputMesh& source, const InputMesh& target, const DiskPatchPair& pair,
-                                const VertexMatching& matching, const PriorityControl& control,
-                                Interpolation interpolation) {
+MorphProblem make_morph_problem(const InputMesh& source, const InputMesh& target,
+                                const DiskPatchPair& pair, const VertexMatching& matching,
+                                const PriorityControl& control, Interpolation interpolation) {
   const TriangleMesh& sm = source.mesh;
   const TriangleMesh& tm = target.mesh;
   const int m = sm.num_vertices(), n = tm.num_vertices();
@@ -74,9 +82,11 @@ MorphProblem make_morph_problem(const InputMesh& source, const InputMesh& target
     Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
     for (int v = 0; v < m; ++v)
       if (const int j = matching.source_to_target[v]; j >= 0)
-        covariance += ((tm.positions[j] - p.target_placement.center) / p.target_placement.size) *
-                      ((sm.positions[v] - p.source_placement.center) / p.source_placement.size).transpose();
-    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(covariance, Eigen::ComputeFullU | Eigen::ComputeFullV);
+        covariance +=
+            ((tm.positions[j] - p.target_placement.center) / p.target_placement.size) *
+            ((sm.positions[v] - p.source_placement.center) / p.source_placement.size).transpose();
+    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(covariance,
+                                                Eigen::ComputeFullU | Eigen::ComputeFullV);
     Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
     d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
     p.rotation = Eigen::Quaterniond(svd.matrixU() * d * svd.matrixV().transpose()).normalized();
@@ -88,7 +98,8 @@ MorphProblem make_morph_problem(const InputMesh& source, const InputMesh& target
     mv.source = sm.positions[v];
     mv.source_index = v;
     mv.target_index = matching.source_to_target[v];
-    mv.target = mv.target_index >= 0 ? tm.positions[mv.target_index] : target_map.evaluate(mv.domain);
+    mv.target =
+        mv.target_index >= 0 ? tm.positions[mv.target_index] : target_map.evaluate(mv.domain);
   }
   std::vector<int> morph_of_target(n, -1);
   for (int j = 0; j < n; ++j) {
@@ -106,7 +117,8 @@ MorphProblem make_morph_problem(const InputMesh& source, const InputMesh& target
   }
   p.source_faces = sm.faces;
   p.target_faces.reserve(tm.faces.size());
-  for (const Face& f : tm.faces) p.target_faces.push_back({morph_of_target[f[0]], morph_of_target[f[1]], morph_of_target[f[2]]});
+  for (const Face& f : tm.faces)
+    p.target_faces.push_back({morph_of_target[f[0]], morph_of_target[f[1]], morph_of_target[f[2]]});
 
   auto stamp = [](double s) { return std::max(kEarliestStamp, s); };
 
@@ -125,7 +137,8 @@ MorphProblem make_morph_problem(const InputMesh& source, const InputMesh& target
     if (matching.target_to_source[j] < 0) inserted.push_back(j);
   const std::vector<double> tv_priority = normalized_priorities(tv_measure, inserted, false);
   for (std::size_t i = 0; i < inserted.size(); ++i)
-    p.vertices[morph_of_target[inserted[i]]].insertion = stamp(control.target_vertices(tv_priority[i]));
+    p.vertices[morph_of_target[inserted[i]]].insertion =
+        stamp(control.target_vertices(tv_priority[i]));
 
   // Edges: source ascending (dissolve order), target descending (creation order).
   const std::vector<std::array<int, 2>> source_edges = unique_edges(sm);
@@ -135,7 +148,8 @@ MorphProblem make_morph_problem(const InputMesh& source, const InputMesh& target
   const std::vector<double> se_priority = normalized_priorities(se_measure, all_source, true);
   p.source_edge_dissolve = EdgeTable(source_edges.size());
   for (std::size_t e = 0; e < source_edges.size(); ++e)
-    p.source_edge_dissolve.set(source_edges[e][0], source_edges[e][1], control.source_edges(se_priority[e]));
+    p.source_edge_dissolve.set(source_edges[e][0], source_edges[e][1],
+                               control.source_edges(se_priority[e]));
 
   const std::vector<std::array<int, 2>> target_edges = unique_edges(tm);
   const std::vector<double> te_measure = edge_feature_measure(tm, target_edges);

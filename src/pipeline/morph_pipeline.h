@@ -50,12 +50,14 @@ DiskPatchPair embed_disk_pair(const InputMesh& source, const InputMesh& target,
                               const std::filesystem::path& pairs_file = {});
 
 /// Vertex matching on an embedded pair.
-VertexMatching match_disk_pair(const InputMesh& source, const InputMesh& target, const DiskPatchPair& pair);
+VertexMatching match_disk_pair(const InputMesh& source, const InputMesh& target,
+                               const DiskPatchPair& pair);
 
 /// Priority calculation and priority control: builds the morph vertices (with reference-map
 /// positions for vertices present in one mesh only) and stamps every operation.
-MorphProblem make_morph_problem(const InputMesh& source, const InputMesh& target, const DiskPatchPair& pair,
-                                const VertexMatching& matching, const PriorityControl& control,
+MorphProblem make_morph_problem(const InputMesh& source, const InputMesh& target,
+                                const DiskPatchPair& pair, const VertexMatching& matching,
+                                const PriorityControl& control,
                                 Interpolation interpolation = Interpolation::linear);
 
 }  // namespace metamorph

@@ -25,7 +25,8 @@ std::vector<double> vertex_feature_measure(const TriangleMesh& mesh) {
       const int a = f[i], b = f[(i + 1) % 3], c = f[(i + 2) % 3];
       ring_area[a] += area;
       // The angle at a weighs the opposite edge (b, c).
-      const double w = 0.5 * cotangent(mesh.positions[b] - mesh.positions[a], mesh.positions[c] - mesh.positions[a]);
+      const double w = 0.5 * cotangent(mesh.positions[b] - mesh.positions[a],
+                                       mesh.positions[c] - mesh.positions[a]);
       laplacian[b] += w * (mesh.positions[c] - mesh.positions[b]);
       laplacian[c] += w * (mesh.positions[b] - mesh.positions[c]);
     }
@@ -44,16 +45,19 @@ std::vector<double> edge_feature_measure(const TriangleMesh& mesh,
                                          const std::vector<std::array<int, 2>>& edges) {
   std::unordered_map<long long, std::array<int, 2>> faces_of_edge;
   faces_of_edge.reserve(edges.size() * 2);
-  auto key = [](int a, int b) { return (static_cast<long long>(std::min(a, b)) << 32) | std::max(a, b); };
+  auto key = [](int a, int b) {
+    return (static_cast<long long>(std::min(a, b)) << 32) | std::max(a, b);
+  };
   for (int f = 0; f < mesh.num_faces(); ++f)
     for (int i = 0; i < 3; ++i) {
-      auto [it, inserted] = faces_of_edge.try_emplace(key(mesh.faces[f][i], mesh.faces[f][(i + 1) % 3]),
-                                                      std::array<int, 2>{f, -1});
+      auto [it, inserted] = faces_of_edge.try_emplace(
+          key(mesh.faces[f][i], mesh.faces[f][(i + 1) % 3]), std::array<int, 2>{f, -1});
       if (!inserted) it->second[1] = f;
     }
   auto normal_and_area = [&](int f, Vec3& n) {
     const Face& t = mesh.faces[f];
-    const Vec3 c = (mesh.positions[t[1]] - mesh.positions[t[0]]).cross(mesh.positions[t[2]] - mesh.positions[t[0]]);
+    const Vec3 c = (mesh.positions[t[1]] - mesh.positions[t[0]])
+                       .cross(mesh.positions[t[2]] - mesh.positions[t[0]]);
     const double len = c.norm();
     n = len > 0 ? Vec3(c / len) : Vec3::Zero();
     return 0.5 * len;
@@ -70,8 +74,8 @@ std::vector<double> edge_feature_measure(const TriangleMesh& mesh,
   return measure;
 }
 
-std::vector<double> normalized_priorities(const std::vector<double>& measure, const std::vector<int>& ids,
-                                          bool ascending) {
+std::vector<double> normalized_priorities(const std::vector<double>& measure,
+                                          const std::vector<int>& ids, bool ascending) {
   std::vector<int> order(ids.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int x, int y) {
@@ -80,7 +84,8 @@ std::vector<double> normalized_priorities(const std::vector<double>& measure, co
   });
   std::vector<double> priority(ids.size(), 1.0);
   const double n = static_cast<double>(ids.size());
-  for (std::size_t r = 0; r < order.size(); ++r) priority[order[r]] = static_cast<double>(r + 1) / n;
+  for (std::size_t r = 0; r < order.size(); ++r)
+    priority[order[r]] = static_cast<double>(r + 1) / n;
   return priority;
 }
 

@@ -22,7 +22,7 @@ std::vector<double> edge_feature_measure(const TriangleMesh& mesh,
 /// priority lies in (0, 1]. Ascending: small measures first (the paper's order for the source,
 /// whose features should dissolve last); descending: large first (the target, whose features
 /// should arise first). Ties are broken by id, so the result is deterministic.
-std::vector<double> normalized_priorities(const std::vector<double>& measure, const std::vector<int>& ids,
-                                          bool ascending);
+std::vector<double> normalized_priorities(const std::vector<double>& measure,
+                                          const std::vector<int>& ids, bool ascending);
 
 }  // namespace metamorph

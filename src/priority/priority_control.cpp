@@ -10,16 +10,19 @@ namespace metamorph {
 
 PriorityCurve::PriorityCurve() : points_{{0.0, 0.0}, {1.0, 1.0}} {}
 
-PriorityCurve::PriorityCurve(std::vector<std::pair<double, double>> points) : points_(std::move(points)) {
+PriorityCurve::PriorityCurve(std::vector<std::pair<double, double>> points)
+    : points_(std::move(points)) {
   if (points_.size() < 2) throw UsageError("a priority curve needs at least two control points");
   if (points_.front().first != 0.0 || points_.back().first != 1.0)
     throw UsageError("a priority curve must start at x = 0 and end at x = 1");
   for (std::size_t i = 0; i < points_.size(); ++i) {
     const auto [x, y] = points_[i];
-    if (!(y >= 0.0 && y <= 1.0)) throw UsageError("priority curve value " + format_double(y) + " is outside [0, 1]");
+    if (!(y >= 0.0 && y <= 1.0))
+      throw UsageError("priority curve value " + format_double(y) + " is outside [0, 1]");
     if (i > 0 && !(x > points_[i - 1].first))
       throw UsageError("priority curve x values must increase strictly");
-    if (i > 0 && y < points_[i - 1].second) throw UsageError("priority curve is not monotone (it decreases)");
+    if (i > 0 && y < points_[i - 1].second)
+      throw UsageError("priority curve is not monotone (it decreases)");
   }
 }
 
@@ -61,7 +64,12 @@ double PriorityCurve::operator()(double p) const {
 
 std::string PriorityCurve::to_string() const {
   std::string s;
-  for (const auto& [x, y] : points_) s += (s.empty() ? "" : ",") + format_double(x) + ":" + format_double(y);
+  for (const auto& [x, y] : points_) {
+    if (!s.empty()) s += ',';
+    s += format_double(x);
+    s += ':';
+    s += format_double(y);
+  }
   return s;
 }
 
@@ -95,7 +103,10 @@ PriorityControl priority_control_preset(const std::string& name) {
     return {at_end, at_end, at_start, at_start};
   }
   std::string known;
-  for (const auto& n : priority_control_presets()) known += (known.empty() ? "" : ", ") + n;
+  for (const auto& n : priority_control_presets()) {
+    if (!known.empty()) known += ", ";
+    known += n;
+  }
   throw UsageError("unknown priority control preset '" + name + "' (known: " + known + ")");
 }
 

@@ -2,7 +2,8 @@
 
 namespace metamorph {
 
-int refine_by_swaps(TransformContext& ctx, std::vector<std::array<int, 2>> edges, OperationKind kind) {
+int refine_by_swaps(TransformContext& ctx, std::vector<std::array<int, 2>> edges,
+                    OperationKind kind) {
   int swaps = 0;
   const std::size_t budget = 8 * edges.size() + 64;
   for (std::size_t attempts = 0; !edges.empty() && attempts < budget; ++attempts) {

@@ -14,6 +14,7 @@ namespace metamorph {
 /// Tries the given edges and, after each swap, the four edges of its quadrilateral, until no
 /// swap improves (bounded by a multiple of the number of edges given).
 /// \return the number of swaps done.
-int refine_by_swaps(TransformContext& ctx, std::vector<std::array<int, 2>> edges, OperationKind kind);
+int refine_by_swaps(TransformContext& ctx, std::vector<std::array<int, 2>> edges,
+                    OperationKind kind);
 
 }  // namespace metamorph

@@ -43,7 +43,8 @@ class EdgeTable {
   static constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
   static std::uint64_t key(int a, int b) {
     if (a > b) std::swap(a, b);
-    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
+           static_cast<std::uint32_t>(b);
   }
   std::size_t find_slot(std::uint64_t k) const {
     const std::size_t mask = keys_.size() - 1;

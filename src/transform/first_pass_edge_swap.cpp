@@ -39,15 +39,17 @@ EdgeInsertion insert_target_edge(TransformContext& ctx, int a, int b) {
     }
     double protected_until = ctx.now;
     for (const auto& [p, q] : trace.crossed)
-      if (!ctx.problem.is_target_edge(p, q)) protected_until = std::max(protected_until, ctx.problem.dissolve_stamp(p, q));
-      else throw InternalError("target edges cross in the domain");
+      if (!ctx.problem.is_target_edge(p, q))
+        protected_until = std::max(protected_until, ctx.problem.dissolve_stamp(p, q));
+      else
+        throw InternalError("target edges cross in the domain");
     if (protected_until > ctx.now) {
       ++ctx.stats.postponed_edges;
       return {false, protected_until};
     }
     const Point2 pa = tri.position(a), pb = tri.position(b);
     std::deque<std::array<int, 2>> crossing(trace.crossed.begin(), trace.crossed.end());
-    std::size_t stalled = 0;  // consecutive non-flippable edges
+    std::size_t stalled = 0;                  // consecutive non-flippable edges
     std::vector<std::array<int, 2>> created;  // new edges that no longer cross (a, b)
     while (!crossing.empty()) {
       if (stalled > crossing.size())
@@ -64,8 +66,10 @@ EdgeInsertion insert_target_edge(TransformContext& ctx, int a, int b) {
       stalled = 0;
       const auto [x, y] = ctx.swap(*e, OperationKind::eso_first_pass);
       ++ctx.stats.eso_first_pass;
-      if (segments_cross_properly(pa, pb, tri.position(x), tri.position(y))) crossing.push_back({x, y});
-      else created.push_back({x, y});
+      if (segments_cross_properly(pa, pb, tri.position(x), tri.position(y)))
+        crossing.push_back({x, y});
+      else
+        created.push_back({x, y});
     }
     if (!tri.find_edge(a, b)) throw InternalError("FirstPassEdgeSwap finished without the edge");
     // The swap sequence leaves long thin triangles beside the new edge; the edges it created are

@@ -3,8 +3,8 @@
 // matching, priority calculation and priority control: one list of "morph vertices" (every
 // vertex that exists at some time), both connectivities in those ids, and the time stamps.
 
-#include <array>
 #include <Eigen/Geometry>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -88,7 +88,8 @@ struct MorphProblem {
     const Vec3 target_shape = rotation.conjugate() * ((mv.target - pt.center) / pt.size);
     const Vec3 shape = (1.0 - t) * source_shape + t * target_shape;
     const double size = std::pow(ps.size, 1.0 - t) * std::pow(pt.size, t);
-    return (1.0 - t) * ps.center + t * pt.center + size * (Eigen::Quaterniond::Identity().slerp(t, rotation) * shape);
+    return (1.0 - t) * ps.center + t * pt.center +
+           size * (Eigen::Quaterniond::Identity().slerp(t, rotation) * shape);
   }
 };
 

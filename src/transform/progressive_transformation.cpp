@@ -40,7 +40,8 @@ void verify_final_state(const MorphProblem& problem, const Triangulation& tri) {
   std::sort(want.begin(), want.end());
   if (have != want)
     throw InternalError("the transformation did not end at the target connectivity (" +
-                        std::to_string(have.size()) + " faces vs " + std::to_string(want.size()) + ")");
+                        std::to_string(have.size()) + " faces vs " + std::to_string(want.size()) +
+                        ")");
 }
 
 }  // namespace
@@ -60,7 +61,8 @@ Transformation build_transformation(const MorphProblem& problem, const Transform
   std::priority_queue<Event, std::vector<Event>, std::greater<>> events;
   for (int v = 0; v < nv; ++v) {
     const MorphVertex& mv = problem.vertices[v];
-    if (mv.source_index >= 0 && mv.target_index < 0) events.push({mv.removal, EventKind::vro, v, v});
+    if (mv.source_index >= 0 && mv.target_index < 0)
+      events.push({mv.removal, EventKind::vro, v, v});
     if (mv.source_index < 0) {
       events.push({mv.insertion, EventKind::vso, v, v});
       ctx.vso_stamps.push_back(mv.insertion);
@@ -74,7 +76,8 @@ Transformation build_transformation(const MorphProblem& problem, const Transform
       ++ctx.stats.matched_edges;
     events.push({problem.target_edge_creation[e], EventKind::edge, e, e});
   }
-  long long requeued = static_cast<long long>(nv) + static_cast<long long>(problem.target_edges.size());
+  long long requeued =
+      static_cast<long long>(nv) + static_cast<long long>(problem.target_edges.size());
 
   while (!events.empty()) {
     const Event ev = events.top();

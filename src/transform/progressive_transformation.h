@@ -21,6 +21,7 @@ struct Transformation {
 
 /// \throw InternalError if an invariant breaks (a bug) — the end state is verified to be the
 ///        target triangulation.
-Transformation build_transformation(const MorphProblem& problem, const TransformOptions& options = {});
+Transformation build_transformation(const MorphProblem& problem,
+                                    const TransformOptions& options = {});
 
 }  // namespace metamorph

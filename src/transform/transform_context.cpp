@@ -51,7 +51,8 @@ std::array<int, 2> TransformContext::swap(Triangulation::EdgeRef e, OperationKin
 
 bool TransformContext::try_improving_flip(Triangulation::EdgeRef e, OperationKind kind) {
   const Triangulation::Quad k = triangulation.quad(e);
-  if (k.other < 0 || !problem.is_free_edge(k.p, k.q, now) || !triangulation.is_flip_ok(e)) return false;
+  if (k.other < 0 || !problem.is_free_edge(k.p, k.q, now) || !triangulation.is_flip_ok(e))
+    return false;
   auto q3 = [this](int a, int b, int c) { return quality(a, b, c); };
   if (!flip_improves(k.x, k.p, k.y, k.q, q3)) return false;
   swap(e, kind);

@@ -20,15 +20,15 @@ enum class CheckLevel {
 };
 
 struct TransformationStats {
-  int vro = 0;                  ///< vertex removals (scheduled and forced)
-  int vso = 0;                  ///< vertex splits
-  int forced_vro = 0;           ///< removals brought forward (vertex on a target edge or VSO point)
-  int eso_vro = 0;              ///< swaps after VRO
-  int eso_refine = 0;           ///< local-refinement swaps after VSO and after edge insertion
-  int eso_first_pass = 0;       ///< swaps inserting target edges
-  int postponed_edges = 0;      ///< target-edge insertions postponed by a protected source edge
-  int deferred_vro = 0;         ///< removals deferred to keep at least min(m, n) vertices
-  int matched_edges = 0;        ///< target edges present in the source from the start
+  int vro = 0;              ///< vertex removals (scheduled and forced)
+  int vso = 0;              ///< vertex splits
+  int forced_vro = 0;       ///< removals brought forward (vertex on a target edge or VSO point)
+  int eso_vro = 0;          ///< swaps after VRO
+  int eso_refine = 0;       ///< local-refinement swaps after VSO and after edge insertion
+  int eso_first_pass = 0;   ///< swaps inserting target edges
+  int postponed_edges = 0;  ///< target-edge insertions postponed by a protected source edge
+  int deferred_vro = 0;     ///< removals deferred to keep at least min(m, n) vertices
+  int matched_edges = 0;    ///< target edges present in the source from the start
 };
 
 struct TransformContext {

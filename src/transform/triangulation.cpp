@@ -36,7 +36,8 @@ Triangulation::Triangulation(std::vector<Point2> positions, const std::vector<Fa
   std::unordered_map<std::uint64_t, int> half_edge;  // directed edge -> corner code tri*3+i
   half_edge.reserve(faces.size() * 3);
   auto key = [](int a, int b) {
-    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
+           static_cast<std::uint32_t>(b);
   };
   for (const Face& f : faces) {
     const int t = allocate_triangle();
@@ -117,8 +118,10 @@ std::optional<Triangulation::EdgeRef> Triangulation::find_edge(int a, int b) con
   auto check = [&](int t, int& i, std::optional<EdgeRef>& found) {
     const Triangle& tr = triangles_[t];
     i = tr.v[0] == a ? 0 : (tr.v[1] == a ? 1 : 2);
-    if (tr.v[next3(i)] == b) found = EdgeRef{t, prev3(i)};  // edge (a, b) opposite v[i+2]
-    else if (tr.v[prev3(i)] == b) found = EdgeRef{t, next3(i)};  // edge (b, a) opposite v[i+1]
+    if (tr.v[next3(i)] == b)
+      found = EdgeRef{t, prev3(i)};  // edge (a, b) opposite v[i+2]
+    else if (tr.v[prev3(i)] == b)
+      found = EdgeRef{t, next3(i)};  // edge (b, a) opposite v[i+1]
   };
   std::optional<EdgeRef> found;
   int i = 0;
@@ -150,12 +153,15 @@ void Triangulation::replace(std::span<const int> old_tris, std::span<const Face>
   thread_local std::vector<int> ids;
   border.clear();
   ids.clear();
-  auto is_old = [&](int t) { return std::find(old_tris.begin(), old_tris.end(), t) != old_tris.end(); };
+  auto is_old = [&](int t) {
+    return std::find(old_tris.begin(), old_tris.end(), t) != old_tris.end();
+  };
   for (int t : old_tris) {
     if (!alive_[t]) throw InternalError("replace() of a dead " + tri_name(t));
     const Triangle& tr = triangles_[t];
     for (int i = 0; i < 3; ++i)
-      if (tr.n[i] < 0 || !is_old(tr.n[i])) border.push_back({tr.v[next3(i)], tr.v[prev3(i)], tr.n[i]});
+      if (tr.n[i] < 0 || !is_old(tr.n[i]))
+        border.push_back({tr.v[next3(i)], tr.v[prev3(i)], tr.n[i]});
     for (int v : tr.v) {
       if (vertex_triangle_[v] >= 0) --present_vertices_;
       vertex_triangle_[v] = -1;
@@ -205,8 +211,10 @@ void Triangulation::replace(std::span<const int> old_tris, std::span<const Face>
       // domain-boundary edge; that is only possible where the old region touched the boundary
       // (VRO of a boundary vertex, VSO on a boundary edge).
       if (!linked) {
-        const bool region_on_boundary = std::any_of(border.begin(), border.end(), [](const Border& e) { return e.outside < 0; });
-        if (!region_on_boundary) throw InternalError("replace(): new triangles do not tile the old region");
+        const bool region_on_boundary = std::any_of(border.begin(), border.end(),
+                                                    [](const Border& e) { return e.outside < 0; });
+        if (!region_on_boundary)
+          throw InternalError("replace(): new triangles do not tile the old region");
         tr.n[i] = -1;
       }
     }
@@ -281,7 +289,8 @@ Triangulation::Location Triangulation::locate(const Point2& q, int start) const 
   int a = start;
   thread_local std::vector<Corner> fan;
   for (int restarts = 0;; ++restarts) {
-    if (restarts > static_cast<int>(positions_.size()) + 8) throw InternalError("walk does not terminate");
+    if (restarts > static_cast<int>(positions_.size()) + 8)
+      throw InternalError("walk does not terminate");
     const Point2& pa = positions_[a];
     if (pa == q) return {Location::Kind::on_vertex, vertex_triangle_[a], -1, a};
     int ray_vertex = -1;
@@ -353,8 +362,10 @@ Triangulation::Trace Triangulation::trace_segment(int a, int b) const {
   int ray_vertex = -1;
   const int k = walk_start_corner(a, q, ray_vertex);
   if (k < 0) {
-    if (ray_vertex == b) trace.edge_exists = true;
-    else trace.vertex_on_segment = ray_vertex;
+    if (ray_vertex == b)
+      trace.edge_exists = true;
+    else
+      trace.vertex_on_segment = ray_vertex;
     return trace;
   }
   thread_local std::vector<Corner> fan;
@@ -370,9 +381,12 @@ Triangulation::Trace Triangulation::trace_segment(int a, int b) const {
     const Triangle& T = triangles_[nt];
     int x = -1, iu = -1, iw = -1;
     for (int j = 0; j < 3; ++j) {
-      if (T.v[j] == u) iu = j;
-      else if (T.v[j] == w) iw = j;
-      else x = T.v[j];
+      if (T.v[j] == u)
+        iu = j;
+      else if (T.v[j] == w)
+        iw = j;
+      else
+        x = T.v[j];
     }
     if (x == b) return trace;
     const int side = orient2d(pa, q, positions_[x]);
@@ -400,10 +414,12 @@ void Triangulation::check_local(std::span<const int> tris) const {
       throw InternalError(tri_name(t) + " is not strictly counter-clockwise (fold-over)");
     for (int i = 0; i < 3; ++i) {
       if (vertex_triangle_[tr.v[i]] < 0 || !alive_[vertex_triangle_[tr.v[i]]])
-        throw InternalError("vertex " + std::to_string(tr.v[i]) + " has no valid incident triangle");
+        throw InternalError("vertex " + std::to_string(tr.v[i]) +
+                            " has no valid incident triangle");
       const Triangle& vt = triangles_[vertex_triangle_[tr.v[i]]];
       if (vt.v[0] != tr.v[i] && vt.v[1] != tr.v[i] && vt.v[2] != tr.v[i])
-        throw InternalError("vertex " + std::to_string(tr.v[i]) + " points to a triangle without it");
+        throw InternalError("vertex " + std::to_string(tr.v[i]) +
+                            " points to a triangle without it");
       const int nb = tr.n[i];
       if (nb < 0) continue;
       if (!alive_[nb]) throw InternalError(tri_name(t) + " has a dead neighbour");
@@ -412,7 +428,9 @@ void Triangulation::check_local(std::span<const int> tris) const {
       bool found = false;
       for (int j = 0; j < 3; ++j)
         if (o.v[next3(j)] == b && o.v[prev3(j)] == a && o.n[j] == t) found = true;
-      if (!found) throw InternalError(tri_name(t) + " and " + tri_name(nb) + " disagree on their shared edge");
+      if (!found)
+        throw InternalError(tri_name(t) + " and " + tri_name(nb) +
+                            " disagree on their shared edge");
     }
   }
 }
@@ -434,7 +452,8 @@ void Triangulation::check_consistency() const {
   int present = 0;
   for (int v = 0; v < static_cast<int>(positions_.size()); ++v) {
     if (vertex_triangle_[v] < 0) {
-      if (incidences[v] != 0) throw InternalError("vertex " + std::to_string(v) + " is in triangles but marked absent");
+      if (incidences[v] != 0)
+        throw InternalError("vertex " + std::to_string(v) + " is in triangles but marked absent");
       continue;
     }
     ++present;
@@ -445,7 +464,8 @@ void Triangulation::check_consistency() const {
   if (present != present_vertices_) throw InternalError("present vertex count is out of date");
   const long long faces = static_cast<long long>(all.size());
   const long long edges = (3 * faces + boundary_edges) / 2;
-  if (present - edges + faces != 1) throw InternalError("triangulation is not a disk (Euler characteristic)");
+  if (present - edges + faces != 1)
+    throw InternalError("triangulation is not a disk (Euler characteristic)");
 }
 
 std::vector<Face> Triangulation::faces() const {

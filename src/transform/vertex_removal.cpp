@@ -37,7 +37,8 @@ std::vector<Face> triangulate_removal_hole(const TransformContext& ctx, int v) {
       bool empty = true;
       for (int j = 0; j < n && empty; ++j) {
         const int w = polygon[j];
-        if (w != a && w != b && w != c && in_closed_triangle(pa, pb, pc, tri.position(w))) empty = false;
+        if (w != a && w != b && w != c && in_closed_triangle(pa, pb, pc, tri.position(w)))
+          empty = false;
       }
       if (!empty) continue;
       const double q = ctx.quality(a, b, c);
@@ -49,7 +50,8 @@ std::vector<Face> triangulate_removal_hole(const TransformContext& ctx, int v) {
     polygon.erase(polygon.begin() + best);
   }
   if (orient2d(tri.position(polygon[0]), tri.position(polygon[1]), tri.position(polygon[2])) <= 0)
-    throw InternalError("VRO: the last triangle of the hole of vertex " + std::to_string(v) + " is degenerate");
+    throw InternalError("VRO: the last triangle of the hole of vertex " + std::to_string(v) +
+                        " is degenerate");
   faces.push_back({polygon[0], polygon[1], polygon[2]});
   return faces;
 }

@@ -10,7 +10,8 @@ namespace metamorph {
 
 Triangulation::Location locate_vertex_split(const TransformContext& ctx, int v, int hint) {
   const Triangulation& tri = ctx.triangulation;
-  if (hint < 0 || !tri.has_vertex(hint)) hint = tri.has_vertex(ctx.last_touched_vertex) ? ctx.last_touched_vertex : -1;
+  if (hint < 0 || !tri.has_vertex(hint))
+    hint = tri.has_vertex(ctx.last_touched_vertex) ? ctx.last_touched_vertex : -1;
   if (hint < 0)
     for (int u = 0; u < tri.vertex_capacity() && hint < 0; ++u)
       if (tri.has_vertex(u)) hint = u;
@@ -23,7 +24,8 @@ void vertex_split(TransformContext& ctx, int v, int hint) {
   if (loc.kind == Triangulation::Location::Kind::on_vertex) {
     const int x = loc.vertex;
     if (ctx.problem.vertices[x].target_index >= 0)
-      throw InternalError("VSO of vertex " + std::to_string(v) + " lands on target vertex " + std::to_string(x));
+      throw InternalError("VSO of vertex " + std::to_string(v) + " lands on target vertex " +
+                          std::to_string(x));
     // A source vertex sits exactly where the target vertex goes: it has to go first.
     vertex_removal(ctx, x);
     ++ctx.stats.forced_vro;
