@@ -161,6 +161,7 @@ TEST_F(MeshIo, ErrorsNameTheFileAndTheProblem) {
   expect_error(write("empty.off", ""), "empty");
   expect_error(write("trunc.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n"), "truncated");
   expect_error(write("trunc2.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), "truncated");
+  expect_error(write("huge.off", "OFF\n100000000000 1 0\n0 0 0\n"), "truncated");
   expect_error(write("quad.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n"),
                "triangles");
   expect_error(write("quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n"), "triangles");

@@ -136,7 +136,8 @@ Embedding embed_disk(const TriangleMesh& mesh, const BoundaryLayout& layout,
     if (folded < 0) return e;
   }
   throw InputError(file, "the disk embedding folds over at face " + std::to_string(folded) +
-                             " even with uniform weights (the patch is too degenerate)");
+                             " even with uniform weights: the patch is too degenerate for one disk (a long protrusion "
+                             "squeezes below double precision in the domain)");
 }
 
 }  // namespace metamorph

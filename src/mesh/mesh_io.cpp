@@ -181,7 +181,10 @@ TriangleMesh read_off(const fs::path& path, std::string_view text) {
     take_counts(tk);
   }
   const long long nv = counts[0], nf = counts[1];  // counts[2] (edges) is ignored
-  mesh.positions.reserve(static_cast<std::size_t>(nv));
+  // Counts come from the file: reserve no more than the text could hold, so a corrupt header is
+  // reported as truncated instead of exhausting memory.
+  const std::size_t most = text.size() / 6 + 1;
+  mesh.positions.reserve(std::min(static_cast<std::size_t>(nv), most));
   for (long long v = 0; v < nv; ++v) {
     if (!lines.next(line))
       throw InputError(path, "truncated: the header announces " + std::to_string(nv) +
@@ -193,7 +196,7 @@ TriangleMesh read_off(const fs::path& path, std::string_view text) {
         fail_line(path, lines.line_number(), "a vertex needs three numeric coordinates");
     mesh.positions.push_back(p);
   }
-  mesh.faces.reserve(static_cast<std::size_t>(nf));
+  mesh.faces.reserve(std::min(static_cast<std::size_t>(nf), most));
   for (long long f = 0; f < nf; ++f) {
     if (!lines.next(line))
       throw InputError(path, "truncated: the header announces " + std::to_string(nf) +
