@@ -86,7 +86,7 @@ std::vector<Point2> solve(const TriangleMesh& mesh, const BoundaryLayout& layout
     // free in exact arithmetic.
     Eigen::BiCGSTAB<SparseMatrix, Eigen::IncompleteLUT<double>> solver;
     solver.preconditioner().setDroptol(1e-4);
-    solver.setTolerance(1e-13);
+    solver.setTolerance(1e-10);
     solver.setMaxIterations(1000);
     solver.compute(matrix);
     if (solver.info() == Eigen::Success) {
