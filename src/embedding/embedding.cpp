@@ -81,9 +81,9 @@ std::vector<Point2> solve(const TriangleMesh& mesh, const BoundaryLayout& layout
   Eigen::MatrixXd x;
   bool solved = false;
   if (method == SolveMethod::iterative) {
-    // BiCGSTAB with an incomplete LU preconditioner is several times faster than a sparse LU on
-    // large patches; the caller falls back to the direct solve if the result is not fold-over
-    // free in exact arithmetic.
+    // BiCGSTAB with an incomplete LU preconditioner beats a sparse LU on large patches (about
+    // 1.3x at 50k vertices, and it needs less memory); the caller falls back to the direct solve
+    // if the result is not fold-over free in exact arithmetic.
     Eigen::BiCGSTAB<SparseMatrix, Eigen::IncompleteLUT<double>> solver;
     solver.preconditioner().setDroptol(1e-4);
     solver.setTolerance(1e-10);
