@@ -135,9 +135,11 @@ Embedding embed_disk(const TriangleMesh& mesh, const BoundaryLayout& layout,
     folded = first_folded_face(mesh.faces, e.positions);
     if (folded < 0) return e;
   }
-  throw InputError(file, "the disk embedding folds over at face " + std::to_string(folded) +
-                             " even with uniform weights: the patch is too degenerate for one disk (a long protrusion "
-                             "squeezes below double precision in the domain)");
+  throw InputError(
+      file,
+      "the disk embedding folds over at face " + std::to_string(folded) +
+          " even with uniform weights: the patch is too degenerate for one disk (a long protrusion "
+          "squeezes below double precision in the domain)");
 }
 
 }  // namespace metamorph

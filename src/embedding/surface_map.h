@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/predicates.h"
+#include "core/uniform_grid.h"
 #include "mesh/triangle_mesh.h"
 
 namespace metamorph {
@@ -17,17 +18,14 @@ class SurfaceMap {
   /// \pre `domain` is a fold-over free embedding of `mesh`
   SurfaceMap(const TriangleMesh& mesh, const std::vector<Point2>& domain);
 
-  /// Surface point at domain position q.
+  /// Surface point at domain position q (exactly the vertex position at a vertex).
   /// \throw InternalError if q lies outside the embedding.
   Vec3 evaluate(const Point2& q) const;
 
  private:
   const TriangleMesh& mesh_;
   const std::vector<Point2>& domain_;
-  double min_x_ = 0, min_y_ = 0, cell_size_ = 1;
-  int nx_ = 1, ny_ = 1;
-  std::vector<int> cell_start_;
-  std::vector<int> items_;
+  UniformGrid grid_;
 };
 
 }  // namespace metamorph

@@ -1,10 +1,11 @@
 #pragma once
-// A uniform grid over 2D points for nearest-neighbour queries (vertex matching).
+// Nearest-neighbour queries among 2D points (vertex matching), on a UniformGrid.
 
 #include <functional>
 #include <vector>
 
 #include "core/predicates.h"
+#include "core/uniform_grid.h"
 
 namespace metamorph {
 
@@ -16,14 +17,9 @@ class PointGrid {
   int nearest(const Point2& q) const;
 
  private:
-  int cell_x(double x) const;
-  int cell_y(double y) const;
-
   const std::vector<Point2>& points_;
-  double min_x_ = 0, min_y_ = 0, cell_size_ = 1;
-  int nx_ = 1, ny_ = 1;
-  std::vector<int> cell_start_;
-  std::vector<int> items_;
+  std::vector<int> ids_;  ///< indexed points; grid items are positions in this list
+  UniformGrid grid_;
 };
 
 }  // namespace metamorph

@@ -11,8 +11,6 @@ namespace metamorph {
 
 class EdgeTable {
  public:
-  static constexpr double kAbsent = std::numeric_limits<double>::quiet_NaN();
-
   EdgeTable() : EdgeTable(16) {}
   explicit EdgeTable(std::size_t expected) {
     std::size_t cap = 16;

@@ -57,12 +57,6 @@ Triangulation::Triangulation(std::vector<Point2> positions, const std::vector<Fa
   }
 }
 
-int Triangulation::add_vertex(const Point2& p) {
-  positions_.push_back(p);
-  vertex_triangle_.push_back(-1);
-  return static_cast<int>(positions_.size()) - 1;
-}
-
 int Triangulation::allocate_triangle() {
   ++alive_triangles_;
   if (!free_triangles_.empty()) {

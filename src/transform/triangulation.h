@@ -34,9 +34,6 @@ class Triangulation {
   /// \throw InternalError if `faces` is not a consistently oriented manifold.
   Triangulation(std::vector<Point2> positions, const std::vector<Face>& faces);
 
-  /// Adds a vertex that is not yet part of any triangle (VSO inserts it later).
-  int add_vertex(const Point2& p);
-
   int vertex_capacity() const { return static_cast<int>(positions_.size()); }
   bool has_vertex(int v) const { return vertex_triangle_[v] >= 0; }
   const Point2& position(int v) const { return positions_[v]; }
