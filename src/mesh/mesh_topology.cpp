@@ -82,16 +82,19 @@ VertexFaces vertex_faces(const TriangleMesh& mesh) {
 }
 
 std::vector<std::array<int, 2>> unique_edges(const TriangleMesh& mesh) {
-  std::vector<std::array<int, 2>> edges;
-  edges.reserve(mesh.faces.size() * 3);
+  // Sorting packed 64-bit keys is much faster than sorting pairs.
+  std::vector<std::uint64_t> keys;
+  keys.reserve(mesh.faces.size() * 3);
   for (const Face& f : mesh.faces)
     for (int i = 0; i < 3; ++i) {
-      int a = f[i], b = f[(i + 1) % 3];
-      if (a > b) std::swap(a, b);
-      edges.push_back({a, b});
+      const int a = f[i], b = f[(i + 1) % 3];
+      keys.push_back(edge_key(std::min(a, b), std::max(a, b)));
     }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  std::vector<std::array<int, 2>> edges(keys.size());
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    edges[i] = {static_cast<int>(keys[i] >> 32), static_cast<int>(keys[i] & 0xffffffffu)};
   return edges;
 }
 
@@ -174,9 +177,10 @@ MeshTopology validate_mesh(const TriangleMesh& mesh, const std::filesystem::path
   // Vertices: the faces around each vertex must form a single fan.
   const VertexFaces around = vertex_faces(mesh);
   const std::vector<int>& incident = around.faces;
+  std::vector<int> comp;  // union-find over the faces around one vertex, reused
   for (int v = 0; v < nv; ++v) {
     const int begin = around.offsets[v], count = around.offsets[v + 1] - around.offsets[v];
-    std::vector<int> comp(count);
+    comp.resize(count);
     std::iota(comp.begin(), comp.end(), 0);
     auto find = [&](int x) {
       while (comp[x] != x) x = comp[x] = comp[comp[x]];
