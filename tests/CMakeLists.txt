@@ -32,3 +32,7 @@ add_test(NAME VerifyMorph.FaceToMannequinWithSharedTools
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/verify_with_shared_tools.sh $<TARGET_FILE:metamorph>
                  ${CMAKE_SOURCE_DIR}/../shared)
 set_tests_properties(VerifyMorph.FaceToMannequinWithSharedTools PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+add_test(NAME Blender.ImportsFramesWithTheReportedCounts
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/blender_import.sh $<TARGET_FILE:metamorph>)
+set_tests_properties(Blender.ImportsFramesWithTheReportedCounts PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
