@@ -39,6 +39,23 @@ TEST(RealModels, MannequinToFaceWithPairs) {
   expect_morph_invariants(run, 4);
 }
 
+TEST(RealModels, AutomaticCornersIgnoreRotationScaleAndPlacement) {
+  const auto face = shared_model("face.obj");
+  if (face.empty()) GTEST_SKIP() << "../shared/models not present";
+  InputMesh source = load_input_mesh(face);
+  TriangleMesh moved = source.mesh;
+  const Eigen::Matrix3d turn = (Eigen::AngleAxisd(0.7, Vec3(0.3, 0.2, 1.0).normalized()) *
+                                Eigen::AngleAxisd(1.1, Vec3::UnitY()))
+                                   .toRotationMatrix();
+  for (Vec3& p : moved.positions) p = 3.0 * (turn * p) + Vec3(10, -5, 2);
+  const PipelineRun run = run_pipeline(std::move(source), make_input_mesh(moved, "moved"), std::nullopt,
+                                       priority_control_preset("linear"), CheckLevel::none);
+  // The same corners on both: identical embeddings, every vertex matched, nothing to do.
+  for (const VertexPair& c : run.pair.corners.corners) EXPECT_EQ(c.source, c.target);
+  EXPECT_EQ(run.problem.matched_vertices, run.source.mesh.num_vertices());
+  EXPECT_EQ(run.transformation.stats.vro + run.transformation.stats.vso, 0);
+}
+
 TEST(RealModels, ClosedMeshIsNotSupportedYet) {
   const auto sphere = shared_model("sphere.off"), face = shared_model("face.obj");
   if (sphere.empty() || face.empty()) GTEST_SKIP() << "../shared/models not present";
