@@ -127,7 +127,10 @@ int run(int argc, char** argv) {
                       : interpolation == "rigid"    ? Interpolation::rigid
                                                     : Interpolation::linear;
   job.second_pass = !no_second_pass;
-  if (!quiet && ::isatty(STDERR_FILENO)) job.progress = print_progress;
+  if (!quiet && ::isatty(STDERR_FILENO)) {
+    job.progress = print_progress;
+    job.stage = [](const std::string& step) { std::fprintf(stderr, "  %s...\n", step.c_str()); };
+  }
   const nlohmann::json stats = run_morph_job(job);
   if (!quiet)
     std::cout << "metamorph: " << stats["frames"].size() << " frames in " << output << " ("

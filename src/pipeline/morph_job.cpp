@@ -93,6 +93,7 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   const auto start = Clock::now();
   nlohmann::json seconds;
 
+  if (job.stage) job.stage("loading");
   auto t0 = Clock::now();
   const InputMesh source = load_input_mesh(job.source);
   const InputMesh target = load_input_mesh(job.target);
@@ -101,14 +102,17 @@ nlohmann::json run_morph_job(const MorphJob& job) {
     pairs = read_vertex_pairs(*job.pairs, source.mesh.num_vertices(), target.mesh.num_vertices());
   seconds["load"] = seconds_since(t0);
 
+  if (job.stage) job.stage("embedding");
   t0 = Clock::now();
   const DiskPatchPair pair = embed_disk_pair(source, target, pairs, job.pairs.value_or(fs::path()));
   seconds["embed"] = seconds_since(t0);
 
+  if (job.stage) job.stage("matching vertices");
   t0 = Clock::now();
   const VertexMatching matching = match_disk_pair(source, target, pair);
   seconds["match"] = seconds_since(t0);
 
+  if (job.stage) job.stage("scheduling the transformation");
   t0 = Clock::now();
   const MorphProblem problem =
       make_morph_problem(source, target, pair, matching, job.control, job.interpolation);

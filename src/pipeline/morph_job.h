@@ -32,6 +32,8 @@ struct MorphJob {
   int threads = 0;  ///< frame threads; 0: one per core (the frames do not depend on it)
   /// Called after each frame is written with (frames done, frames total).
   std::function<void(int, int)> progress;
+  /// Called when a step starts ("loading", "embedding", ...), for a progress display.
+  std::function<void(const std::string&)> stage;
 };
 
 /// Runs the job and returns the content of stats.json.
