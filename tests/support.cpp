@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <unistd.h>
 
 namespace metamorph::testing {
 
@@ -94,6 +95,19 @@ void expect_morph_invariants(const PipelineRun& run, int frames) {
     EXPECT_TRUE(identical(f.mesh, g.mesh))
         << "frame " << i << " of " << frames << " != frame " << 2 * i << " of " << 2 * frames;
   }
+}
+
+ScratchFolder::ScratchFolder(const std::string& prefix) {
+  const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
+  path_ = std::filesystem::temp_directory_path() /
+          (prefix + "_" + (test ? std::string(test->name()) : "none") + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(path_);
+  std::filesystem::create_directories(path_);
+}
+
+ScratchFolder::~ScratchFolder() {
+  std::error_code ec;
+  std::filesystem::remove_all(path_, ec);
 }
 
 int run_cli(const std::string& arguments, std::string& output) {

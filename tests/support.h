@@ -34,6 +34,20 @@ bool same_faces(std::vector<Face> a, std::vector<Face> b);
 /// valid disk with vertex count in [min(m, n), m + n - k], and frame i of N == frame 2i of 2N.
 void expect_morph_invariants(const PipelineRun& run, int frames);
 
+/// A fresh folder under the system temp folder, named after the running test and the process,
+/// removed when it goes out of scope.
+class ScratchFolder {
+ public:
+  explicit ScratchFolder(const std::string& prefix);
+  ~ScratchFolder();
+  ScratchFolder(const ScratchFolder&) = delete;
+  ScratchFolder& operator=(const ScratchFolder&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
 /// Runs the CLI; returns the exit code, stdout+stderr in `output`.
 int run_cli(const std::string& arguments, std::string& output);
 

@@ -17,17 +17,12 @@ namespace fs = std::filesystem;
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("metamorph_cli_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
     write_mesh(dir_ / "a.obj", make_random_disk(300, 1));
     write_mesh(dir_ / "b.off", make_random_disk(450, 2));
   }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string p(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
+  ScratchFolder scratch_{"metamorph_cli"};
+  const fs::path& dir_ = scratch_.path();
 };
 
 TEST_F(Cli, HelpAndVersion) {

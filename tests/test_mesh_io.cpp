@@ -9,6 +9,7 @@
 #include "core/errors.h"
 #include "mesh/generate.h"
 #include "mesh/mesh_io.h"
+#include "support.h"
 
 namespace metamorph {
 namespace {
@@ -16,19 +17,13 @@ namespace fs = std::filesystem;
 
 class MeshIo : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("metamorph_io_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   fs::path write(const std::string& name, const std::string& content) {
     const fs::path p = dir_ / name;
     std::ofstream(p, std::ios::binary) << content;
     return p;
   }
-  fs::path dir_;
+  testing::ScratchFolder scratch_{"metamorph_io"};
+  const fs::path& dir_ = scratch_.path();
 };
 
 TriangleMesh tetra_with_awkward_coordinates() {
