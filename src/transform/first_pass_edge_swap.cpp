@@ -11,6 +11,9 @@ namespace metamorph {
 
 EdgeInsertion insert_target_edge(TransformContext& ctx, int a, int b) {
   Triangulation& tri = ctx.triangulation;
+  // Most target edges already exist when their turn comes (matched edges, edges a VSO created):
+  // an incidence lookup answers that without orientation tests.
+  if (tri.find_edge(a, b)) return {true, 0.0};
   for (;;) {
     const Triangulation::Trace trace = tri.trace_segment(a, b);
     if (trace.edge_exists) return {true, 0.0};
