@@ -1,6 +1,8 @@
 #include "matching/vertex_matching.h"
 
 #include <algorithm>
+#include <cmath>
+#include <functional>
 #include <numeric>
 
 #include "matching/point_grid.h"
@@ -20,16 +22,17 @@ double distance2(const Point2& a, const Point2& b) {
   return dx * dx + dy * dy;
 }
 
-/// Mutual nearest neighbours along one side, by side parameter.
+/// Mutual nearest neighbours along one side, by side parameter, among the vertices `free` allows.
 void side_candidates(const EmbeddedMesh& s, const EmbeddedMesh& t, int side,
+                     const std::function<bool(int)>& free_s, const std::function<bool(int)>& free_t,
                      std::vector<Candidate>& out) {
-  auto on_side = [side](const BoundaryLayout& l) {
+  auto on_side = [side](const BoundaryLayout& l, const std::function<bool(int)>& free) {
     std::vector<int> ids;
     for (int v : l.loop)
-      if (l.side_of[v] == side && l.corner_index_of[v] < 0) ids.push_back(v);
+      if (l.side_of[v] == side && l.corner_index_of[v] < 0 && free(v)) ids.push_back(v);
     return ids;  // loop order = increasing parameter
   };
-  const std::vector<int> sv = on_side(*s.layout), tv = on_side(*t.layout);
+  const std::vector<int> sv = on_side(*s.layout, free_s), tv = on_side(*t.layout, free_t);
   if (sv.empty() || tv.empty()) return;
   auto nearest = [](const std::vector<int>& ids, const BoundaryLayout& l, double param) {
     const auto it = std::lower_bound(ids.begin(), ids.end(), param,
@@ -68,41 +71,67 @@ VertexMatching match_vertices(const EmbeddedMesh& source, const EmbeddedMesh& ta
     ++result.matched;
   }
 
-  std::vector<Candidate> candidates;
-  const PointGrid target_grid(target.domain, [&](int v) { return !tl.is_boundary(v); });
-  const PointGrid source_grid(source.domain, [&](int v) { return !sl.is_boundary(v); });
-  for (int a = 0; a < ns; ++a) {
-    if (sl.is_boundary(a)) continue;
-    const int b = target_grid.nearest(source.domain[a]);
-    if (b >= 0 && source_grid.nearest(target.domain[b]) == a)
-      candidates.push_back({distance2(source.domain[a], target.domain[b]), a, b});
-  }
-  for (int side = 0; side < sl.corner_count(); ++side)
-    side_candidates(source, target, side, candidates);
-  std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
-    return x.distance2 != y.distance2 ? x.distance2 < y.distance2 : x.source < y.source;
-  });
-
-  // Faces around each source vertex, for the fold-over test of a move.
+  // Faces around each source vertex, for the fold-over test of a move; and the mean length of
+  // a source vertex's edges in the domain, which bounds the moves of the later rounds.
   const VertexFaces around = vertex_faces(sm);
+  std::vector<double> spacing(ns, 0.0);
+  for (int v = 0; v < ns; ++v) {
+    int count = 0;
+    for (int k = around.offsets[v]; k < around.offsets[v + 1]; ++k)
+      for (int w : sm.faces[around.faces[k]])
+        if (w != v) spacing[v] += std::sqrt(distance2(source.domain[v], source.domain[w])), ++count;
+    if (count > 0) spacing[v] /= count;
+  }
 
   std::vector<Point2>& pos = result.snapped_source;
-  for (const Candidate& c : candidates) {
-    if (result.source_to_target[c.source] >= 0 || result.target_to_source[c.target] >= 0) continue;
-    const Point2 old = pos[c.source];
-    pos[c.source] = target.domain[c.target];
-    bool valid = true;
-    for (int k = around.offsets[c.source]; k < around.offsets[c.source + 1] && valid; ++k) {
-      const Face& f = sm.faces[around.faces[k]];
-      valid = orient2d(pos[f[0]], pos[f[1]], pos[f[2]]) > 0;
+  // Round 1 is the paper's rule: mutual nearest neighbours. A vertex whose nearest partner went
+  // to another vertex gets further rounds among the vertices still unmatched, but only for a
+  // move shorter than half its typical edge, so the correspondence stays close: more matches
+  // mean fewer VRO/VSO and less popping.
+  constexpr int kRounds = 3;
+  for (int round = 0; round < kRounds; ++round) {
+    auto free_source = [&](int v) { return result.source_to_target[v] < 0; };
+    auto free_target = [&](int v) { return result.target_to_source[v] < 0; };
+    std::vector<Candidate> candidates;
+    const PointGrid target_grid(target.domain,
+                                [&](int v) { return !tl.is_boundary(v) && free_target(v); });
+    const PointGrid source_grid(source.domain,
+                                [&](int v) { return !sl.is_boundary(v) && free_source(v); });
+    for (int v = 0; v < ns; ++v) {
+      if (sl.is_boundary(v) || !free_source(v)) continue;
+      const int w = target_grid.nearest(source.domain[v]);
+      if (w >= 0 && source_grid.nearest(target.domain[w]) == v)
+        candidates.push_back({distance2(source.domain[v], target.domain[w]), v, w});
     }
-    if (!valid) {
-      pos[c.source] = old;
-      continue;
+    for (int side = 0; side < sl.corner_count(); ++side)
+      side_candidates(source, target, side, free_source, free_target, candidates);
+    if (round > 0)
+      std::erase_if(candidates, [&](const Candidate& c) {
+        return !free_source(c.source) || !free_target(c.target) ||
+               c.distance2 > 0.25 * spacing[c.source] * spacing[c.source];
+      });
+    std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
+      return x.distance2 != y.distance2 ? x.distance2 < y.distance2 : x.source < y.source;
+    });
+    const int before = result.matched;
+    for (const Candidate& c : candidates) {
+      if (!free_source(c.source) || !free_target(c.target)) continue;
+      const Point2 old = pos[c.source];
+      pos[c.source] = target.domain[c.target];
+      bool valid = true;
+      for (int k = around.offsets[c.source]; k < around.offsets[c.source + 1] && valid; ++k) {
+        const Face& f = sm.faces[around.faces[k]];
+        valid = orient2d(pos[f[0]], pos[f[1]], pos[f[2]]) > 0;
+      }
+      if (!valid) {
+        pos[c.source] = old;
+        continue;
+      }
+      result.source_to_target[c.source] = c.target;
+      result.target_to_source[c.target] = c.source;
+      ++result.matched;
     }
-    result.source_to_target[c.source] = c.target;
-    result.target_to_source[c.target] = c.source;
-    ++result.matched;
+    if (result.matched == before) break;
   }
   return result;
 }
