@@ -131,7 +131,8 @@ VertexMatching match_vertices(const EmbeddedMesh& source, const EmbeddedMesh& ta
       result.target_to_source[c.target] = c.source;
       ++result.matched;
     }
-    if (result.matched == before) break;
+    // Another round costs a full nearest-neighbour pass; stop when this one hardly paid.
+    if ((result.matched - before) * 200 < std::min(ns, nt)) break;
   }
   return result;
 }
