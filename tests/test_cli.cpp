@@ -137,6 +137,9 @@ TEST_F(Cli, BadUsageExitsTwo) {
   EXPECT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("x") + " --at 1.5", out),
             2)
       << out;
+  EXPECT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("x") + " --at 0.5 --at 0.5000001", out), 2)
+      << out;
+  EXPECT_NE(out.find("repeats a time"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(dir_ / "x"));
 }
 

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 #include <mutex>
+#include <set>
 #include <system_error>
 
 #include "core/errors.h"
@@ -82,9 +83,12 @@ std::string frame_file_name(const MorphJob& job, int index, double t) {
 
 nlohmann::json run_morph_job(const MorphJob& job) {
   if (job.frames < 1) throw UsageError("--frames must be at least 1");
-  for (double t : job.at)
-    if (!(t >= 0.0 && t <= 1.0))
-      throw UsageError("--at " + format_double(t) + " is outside [0, 1]");
+  std::set<std::string> names;
+  for (double t : job.at) {
+    if (!(t >= 0.0 && t <= 1.0)) throw UsageError("--at " + format_double(t) + " is outside [0, 1]");
+    if (!names.insert(frame_file_name(job, 0, t)).second)
+      throw UsageError("--at " + format_double(t) + " repeats a time (times must differ by at least 1e-6)");
+  }
   {
     std::error_code ec;
     if (fs::exists(job.output, ec) && !fs::is_directory(job.output, ec))
