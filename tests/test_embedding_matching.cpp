@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/errors.h"
 #include "embedding/surface_map.h"
 #include "mesh/generate.h"
@@ -51,6 +53,64 @@ TEST(Embedding, DividingEdgesGetExtraCorners) {
   const DiskPatchPair pair = embed_disk_pair(s, t, pairs);
   EXPECT_GT(pair.corners.added_corners, 0);
   EXPECT_EQ(first_folded_face(s.mesh.faces, pair.source_embedding.positions), -1);
+}
+
+/// An annulus whose inner ring continues into a closed horn of `rings` rings: a long protrusion.
+TriangleMesh disk_with_horn(int rings) {
+  const int segments = 32;
+  TriangleMesh m;
+  auto ring = [&](double radius, double z) {
+    std::vector<int> ids;
+    for (int k = 0; k < segments; ++k) {
+      const double a = 2.0 * M_PI * k / segments;
+      ids.push_back(m.num_vertices());
+      m.positions.emplace_back(radius * std::cos(a), radius * std::sin(a), z);
+    }
+    return ids;
+  };
+  auto strip = [&](const std::vector<int>& a, const std::vector<int>& b, bool flip) {
+    for (int k = 0; k < segments; ++k) {
+      const int a0 = a[k], a1 = a[(k + 1) % segments], b0 = b[k], b1 = b[(k + 1) % segments];
+      if (flip) {
+        m.faces.push_back({a0, b1, b0});
+        m.faces.push_back({a0, a1, b1});
+      } else {
+        m.faces.push_back({a0, b0, b1});
+        m.faces.push_back({a0, b1, a1});
+      }
+    }
+  };
+  std::vector<std::vector<int>> annulus;
+  for (int i = 0; i < 12; ++i) annulus.push_back(ring(1.0 + 4.0 * i / 11.0, 0.0));
+  for (int i = 0; i + 1 < 12; ++i) strip(annulus[i], annulus[i + 1], false);
+  std::vector<int> previous = annulus[0];
+  for (int j = 1; j < rings; ++j) {
+    std::vector<int> next = ring(std::max(0.05, 1.0 - static_cast<double>(j) / rings), 0.5 * j);
+    strip(previous, next, true);
+    previous = next;
+  }
+  const int tip = m.num_vertices();
+  m.positions.emplace_back(0.0, 0.0, 0.5 * rings);
+  for (int k = 0; k < segments; ++k)
+    m.faces.push_back({previous[k], previous[(k + 1) % segments], tip});
+  return m;
+}
+
+TEST(Embedding, LongProtrusionsEmbedOrFailClearly) {
+  const InputMesh other = make_input_mesh(make_random_disk(500, 3), "other.obj");
+  // A horn of 100 rings still embeds fold-over free (exactly checked) ...
+  const InputMesh moderate = make_input_mesh(disk_with_horn(100), "horn100.off");
+  const DiskPatchPair pair = embed_disk_pair(moderate, other, std::nullopt);
+  EXPECT_EQ(first_folded_face(moderate.mesh.faces, pair.source_embedding.positions), -1);
+  // ... one of 400 rings is squeezed below double precision: a clear error naming the file.
+  const InputMesh extreme = make_input_mesh(disk_with_horn(400), "horn400.off");
+  try {
+    embed_disk_pair(extreme, other, std::nullopt);
+    ADD_FAILURE() << "a folded embedding was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("horn400.off: "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("protrusion"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Embedding, RejectsBadPairs) {
