@@ -253,27 +253,27 @@ std::array<int, 2> Triangulation::flip(EdgeRef e, std::vector<int>* new_ids) {
   return {k.x, k.y};
 }
 
-int Triangulation::walk_start_corner(int a, const Point2& q, int& ray_vertex) const {
+Triangulation::Corner Triangulation::walk_start_corner(int a, const Point2& q,
+                                                       int& ray_vertex) const {
   // The triangle around a whose wedge holds the direction a->q, or a vertex on that ray.
   thread_local std::vector<Corner> fan;
   star(a, fan);
   const Point2& pa = positions_[a];
   ray_vertex = -1;
-  for (std::size_t k = 0; k < fan.size(); ++k) {
-    const Corner& c = fan[k];
+  for (const Corner& c : fan) {
     const Triangle& t = triangles_[c.tri];
     const int u = t.v[next3(c.i)], w = t.v[prev3(c.i)];
     const int ou = orient2d(pa, positions_[u], q);
     if (ou == 0 && same_direction(pa, positions_[u], q)) {
       ray_vertex = u;
-      return -1;
+      return {};
     }
     const int ow = orient2d(pa, positions_[w], q);
     if (ow == 0 && same_direction(pa, positions_[w], q)) {
       ray_vertex = w;
-      return -1;
+      return {};
     }
-    if (ou > 0 && ow < 0) return static_cast<int>(k);
+    if (ou > 0 && ow < 0) return c;
   }
   throw InternalError("walk: no triangle around vertex " + std::to_string(a) +
                       " faces the query point (point outside the domain?)");
@@ -281,15 +281,14 @@ int Triangulation::walk_start_corner(int a, const Point2& q, int& ray_vertex) co
 
 Triangulation::Location Triangulation::locate(const Point2& q, int start) const {
   int a = start;
-  thread_local std::vector<Corner> fan;
   for (int restarts = 0;; ++restarts) {
     if (restarts > static_cast<int>(positions_.size()) + 8)
       throw InternalError("walk does not terminate");
     const Point2& pa = positions_[a];
     if (pa == q) return {Location::Kind::on_vertex, vertex_triangle_[a], -1, a};
     int ray_vertex = -1;
-    const int k = walk_start_corner(a, q, ray_vertex);
-    if (k < 0) {
+    const Corner start_corner = walk_start_corner(a, q, ray_vertex);
+    if (start_corner.tri < 0) {
       const Point2& pu = positions_[ray_vertex];
       if (pu == q) return {Location::Kind::on_vertex, vertex_triangle_[ray_vertex], -1, ray_vertex};
       if (strictly_between(pa, q, pu)) {
@@ -299,9 +298,8 @@ Triangulation::Location Triangulation::locate(const Point2& q, int start) const 
       a = ray_vertex;
       continue;
     }
-    star(a, fan);
-    int tri = fan[k].tri;
-    int ci = fan[k].i;
+    int tri = start_corner.tri;
+    const int ci = start_corner.i;
     int u = triangles_[tri].v[next3(ci)], w = triangles_[tri].v[prev3(ci)];
     int entry = ci;  // local index in `tri` of the edge (u, w)
     bool restarted = false;
@@ -354,18 +352,16 @@ Triangulation::Trace Triangulation::trace_segment(int a, int b) const {
   const Point2& pa = positions_[a];
   const Point2& q = positions_[b];
   int ray_vertex = -1;
-  const int k = walk_start_corner(a, q, ray_vertex);
-  if (k < 0) {
+  const Corner start_corner = walk_start_corner(a, q, ray_vertex);
+  if (start_corner.tri < 0) {
     if (ray_vertex == b)
       trace.edge_exists = true;
     else
       trace.vertex_on_segment = ray_vertex;
     return trace;
   }
-  thread_local std::vector<Corner> fan;
-  star(a, fan);
-  int tri = fan[k].tri;
-  const int ci = fan[k].i;
+  int tri = start_corner.tri;
+  const int ci = start_corner.i;
   int u = triangles_[tri].v[next3(ci)], w = triangles_[tri].v[prev3(ci)];
   int entry = ci;
   for (std::size_t steps = 0; steps <= triangles_.size() + 1; ++steps) {

@@ -107,7 +107,9 @@ class Triangulation {
 
  private:
   int allocate_triangle();
-  int walk_start_corner(int a, const Point2& q, int& ray_vertex) const;
+  /// The corner at a whose wedge holds the direction a->q (tri = -1 when a vertex lies on that
+  /// ray; it is returned in `ray_vertex`).
+  Corner walk_start_corner(int a, const Point2& q, int& ray_vertex) const;
 
   std::vector<Point2> positions_;
   std::vector<int> vertex_triangle_;

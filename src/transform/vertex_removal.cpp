@@ -20,12 +20,14 @@ void link_polygon(const Triangulation& tri, int v, std::vector<Triangulation::Co
 
 }  // namespace
 
-std::vector<Face> triangulate_removal_hole(const TransformContext& ctx, int v) {
+RemovalHole triangulate_removal_hole(const TransformContext& ctx, int v) {
   const Triangulation& tri = ctx.triangulation;
   std::vector<Triangulation::Corner> fan;
   std::vector<int> polygon;
   link_polygon(tri, v, fan, polygon);
-  std::vector<Face> faces;
+  RemovalHole hole;
+  for (const auto& c : fan) hole.star.push_back(c.tri);
+  std::vector<Face>& faces = hole.faces;
   while (polygon.size() > 3) {
     const int n = static_cast<int>(polygon.size());
     int best = -1;
@@ -53,25 +55,22 @@ std::vector<Face> triangulate_removal_hole(const TransformContext& ctx, int v) {
     throw InternalError("VRO: the last triangle of the hole of vertex " + std::to_string(v) +
                         " is degenerate");
   faces.push_back({polygon[0], polygon[1], polygon[2]});
-  return faces;
+  return hole;
 }
 
 void vertex_removal(TransformContext& ctx, int v) {
   if (ctx.problem.vertices[v].target_index >= 0)
     throw InternalError("VRO of vertex " + std::to_string(v) + ", which the target needs");
-  const std::vector<Face> faces = triangulate_removal_hole(ctx, v);
-  std::vector<Triangulation::Corner> fan;
-  ctx.triangulation.star(v, fan);
-  std::vector<int> old_ids;
-  for (const auto& c : fan) old_ids.push_back(c.tri);
-  // Diagonals of the hole are the candidates for distortion-reducing swaps.
-  std::vector<std::array<int, 2>> diagonals;
-  for (const Face& f : faces)
-    for (int i = 0; i < 3; ++i) diagonals.push_back({f[i], f[(i + 1) % 3]});
-  ctx.last_touched_vertex = faces.front()[0];
-  ctx.apply(OperationKind::vro, v, old_ids, faces);
+  const RemovalHole hole = triangulate_removal_hole(ctx, v);
+  // Every edge of the new triangles (the hole's diagonals and its rim) is a candidate for a
+  // distortion-reducing swap; refine_by_swaps only takes the free ones.
+  std::vector<std::array<int, 2>> candidates;
+  for (const Face& f : hole.faces)
+    for (int i = 0; i < 3; ++i) candidates.push_back({f[i], f[(i + 1) % 3]});
+  ctx.last_touched_vertex = hole.faces.front()[0];
+  ctx.apply(OperationKind::vro, v, hole.star, hole.faces);
   ++ctx.stats.vro;
-  ctx.stats.eso_vro += refine_by_swaps(ctx, std::move(diagonals), OperationKind::eso_vro);
+  ctx.stats.eso_vro += refine_by_swaps(ctx, std::move(candidates), OperationKind::eso_vro);
 }
 
 }  // namespace metamorph

@@ -10,9 +10,14 @@
 
 namespace metamorph {
 
-/// The triangles that would fill the hole of v; the check half of the check/do pair.
+/// What a VRO of v would do: the star it removes and the triangles that fill the hole; the check
+/// half of the check/do pair.
+struct RemovalHole {
+  std::vector<int> star;    ///< triangles around v
+  std::vector<Face> faces;  ///< their replacement
+};
 /// \throw InternalError if the hole cannot be triangulated (never for a valid star).
-std::vector<Face> triangulate_removal_hole(const TransformContext& ctx, int v);
+RemovalHole triangulate_removal_hole(const TransformContext& ctx, int v);
 
 /// \pre v is a present vertex that does not exist in the target
 void vertex_removal(TransformContext& ctx, int v);
