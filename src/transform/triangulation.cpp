@@ -101,7 +101,7 @@ void Triangulation::star(int v, std::vector<Corner>& out) const {
 bool Triangulation::is_boundary_vertex(int v) const {
   thread_local std::vector<Corner> fan;
   star(v, fan);
-  return !fan.empty() && triangles_[fan.front().tri].n[prev3(fan.front().i)] < 0;
+  return is_open_fan(fan);
 }
 
 std::optional<Triangulation::EdgeRef> Triangulation::find_edge(int a, int b) const {

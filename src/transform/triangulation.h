@@ -52,6 +52,10 @@ class Triangulation {
   /// triangle whose clockwise edge is on the boundary.
   void star(int v, std::vector<Corner>& out) const;
   bool is_boundary_vertex(int v) const;
+  /// Whether a star computed by star() is an open fan (its vertex lies on the domain boundary).
+  bool is_open_fan(const std::vector<Corner>& fan) const {
+    return !fan.empty() && triangles_[fan.front().tri].n[(fan.front().i + 2) % 3] < 0;
+  }
   /// The edge (a, b) if it exists (in either orientation).
   std::optional<EdgeRef> find_edge(int a, int b) const;
 

@@ -13,9 +13,9 @@ void link_polygon(const Triangulation& tri, int v, std::vector<Triangulation::Co
   tri.star(v, fan);
   polygon.clear();
   for (const auto& c : fan) polygon.push_back(tri.triangle(c.tri).v[(c.i + 1) % 3]);
-  const auto& last = fan.back();
-  const bool boundary = tri.triangle(fan.front().tri).n[(fan.front().i + 2) % 3] < 0;
-  if (boundary) polygon.push_back(tri.triangle(last.tri).v[(last.i + 2) % 3]);
+  // A side vertex's hole is closed by the straight side: its last link vertex ends the polygon.
+  if (tri.is_open_fan(fan))
+    polygon.push_back(tri.triangle(fan.back().tri).v[(fan.back().i + 2) % 3]);
 }
 
 }  // namespace
