@@ -35,7 +35,7 @@ int run(int argc, char** argv) {
   app.require_subcommand(1);
 
   MorphJob job;
-  std::string source, target, output, pairs, format = "ply", pcf = "ease";
+  std::string source, target, output, pairs, layout, save_layout, format = "ply", pcf = "ease";
   std::vector<std::string> pcf_vs, pcf_es, pcf_vt, pcf_et;
   bool quiet = false, check = false, no_second_pass = false;
   CLI::App* morph =
@@ -48,7 +48,14 @@ int run(int argc, char** argv) {
       "--pairs", pairs,
       "Corresponding vertex pairs, one 'source_index target_index' per line (0-based, '#' "
       "comments); "
-      "for disks: >= 3 boundary vertices in the same cyclic order. Default: chosen automatically");
+      "for disks: >= 3 boundary vertices in the same cyclic order; for closed meshes: >= 4 "
+      "features (layout corners). Default: chosen automatically");
+  morph->add_option("--layout", layout,
+                    "Closed meshes: the patch triangles to realize, one 'a b c' per line (pair "
+                    "indices, counter-clockwise seen from outside). Default: chosen by path length");
+  morph->add_option("--save-layout", save_layout,
+                    "Closed meshes: write the patch layout (meshes with patch ids and colours as "
+                    "PLY and OBJ/MTL, paths as OBJ polylines, layout.txt) into this folder");
   morph
       ->add_option("--frames", job.frames,
                    "Number of frame intervals N: writes t = i/N for i = 0..N")
@@ -113,6 +120,8 @@ int run(int argc, char** argv) {
   job.target = target;
   job.output = output;
   if (!pairs.empty()) job.pairs = pairs;
+  if (!layout.empty()) job.layout = layout;
+  if (!save_layout.empty()) job.save_layout = save_layout;
   job.format = mesh_format_from_path("x." + format);
   job.preset = pcf;
   job.control = priority_control_preset(pcf);

@@ -13,6 +13,11 @@ add_library(metamorph_lib
   matching/vertex_matching.cpp
   priority/priority_calculation.cpp
   priority/priority_control.cpp
+  priority/operation_stamps.cpp
+  layout/mesh_paths.cpp
+  layout/patch_layout.cpp
+  layout/feature_selection.cpp
+  layout/layout_files.cpp
   transform/triangulation.cpp
   transform/operation_log.cpp
   transform/transform_context.cpp
@@ -21,10 +26,12 @@ add_library(metamorph_lib
   transform/vertex_removal.cpp
   transform/first_pass_edge_swap.cpp
   transform/progressive_transformation.cpp
+  transform/multi_patch_transformation.cpp
   frames/second_pass_edge_swap.cpp
   frames/frame_builder.cpp
   frames/frame_sequence.cpp
   pipeline/morph_pipeline.cpp
+  pipeline/closed_pipeline.cpp
   pipeline/morph_job.cpp
 )
 set_target_properties(metamorph_lib PROPERTIES OUTPUT_NAME metamorph)

@@ -66,4 +66,51 @@ Frame FrameBuilder::frame_at(double t) {
   return out;
 }
 
+SurfaceFrameBuilder::SurfaceFrameBuilder(const SurfaceMorph& morph, FrameOptions options)
+    : morph_(morph) {
+  patches_.reserve(morph.patches.size());
+  for (const PatchMorph& p : morph.patches)
+    patches_.emplace_back(p.problem, p.transformation.log, options);
+}
+
+Frame SurfaceFrameBuilder::frame_at(double t) {
+  if (patches_.size() == 1) return patches_.front().frame_at(t);  // global ids = local ids
+  const int nv = static_cast<int>(morph_.vertices.size());
+  std::vector<Vec3> positions(nv);
+  std::vector<char> present(nv, 0);
+  std::vector<Face> faces;
+  Frame out;
+  out.t = t;
+  for (std::size_t p = 0; p < patches_.size(); ++p) {
+    Frame local = patches_[p].frame_at(t);
+    out.second_pass_swaps += local.second_pass_swaps;
+    const std::vector<int>& global = morph_.patches[p].global_ids;
+    std::vector<int> global_of_frame(local.morph_ids.size());
+    for (std::size_t i = 0; i < local.morph_ids.size(); ++i) {
+      const int g = global[local.morph_ids[i]];
+      global_of_frame[i] = g;
+      present[g] = 1;
+      positions[g] = local.mesh.positions[i];
+    }
+    for (const Face& f : local.mesh.faces)
+      faces.push_back({global_of_frame[f[0]], global_of_frame[f[1]], global_of_frame[f[2]]});
+  }
+  std::vector<int>& ids = out.morph_ids;
+  for (int v = 0; v < nv; ++v)
+    if (present[v]) ids.push_back(v);
+  if (t == 1.0)
+    std::sort(ids.begin(), ids.end(), [&](int a, int b) {
+      return morph_.vertices[a].target_index < morph_.vertices[b].target_index;
+    });
+  std::vector<int> index_of(nv, -1);
+  out.mesh.positions.reserve(ids.size());
+  for (int i = 0; i < static_cast<int>(ids.size()); ++i) {
+    index_of[ids[i]] = i;
+    out.mesh.positions.push_back(positions[ids[i]]);
+  }
+  out.mesh.faces.reserve(faces.size());
+  for (const Face& f : faces) out.mesh.faces.push_back({index_of[f[0]], index_of[f[1]], index_of[f[2]]});
+  return out;
+}
+
 }  // namespace metamorph

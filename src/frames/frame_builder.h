@@ -8,6 +8,7 @@
 
 #include "mesh/triangle_mesh.h"
 #include "transform/morph_problem.h"
+#include "transform/multi_patch_transformation.h"
 #include "transform/operation_log.h"
 #include "transform/triangulation.h"
 
@@ -42,6 +43,21 @@ class FrameBuilder {
   Triangulation initial_;
   Triangulation replay_;
   std::size_t applied_ = 0;
+};
+
+/// The frame of a whole patched surface: every patch's FrameBuilder at the same t, glued along
+/// the shared sides by global vertex ids (the patches agree on their sides at every t, so the
+/// union is a closed manifold for a closed surface). Output order as for one patch: global ids
+/// (the source order at t = 0), the target's order at t = 1.
+class SurfaceFrameBuilder {
+ public:
+  explicit SurfaceFrameBuilder(const SurfaceMorph& morph, FrameOptions options = {});
+
+  Frame frame_at(double t);
+
+ private:
+  const SurfaceMorph& morph_;
+  std::vector<FrameBuilder> patches_;
 };
 
 }  // namespace metamorph

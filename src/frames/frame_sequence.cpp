@@ -8,9 +8,12 @@
 
 namespace metamorph {
 
-void for_each_frame(const MorphProblem& problem, const OperationLog& log,
-                    const std::vector<double>& times, const FrameOptions& options, int threads,
-                    const std::function<void(std::size_t, Frame&&)>& consume) {
+namespace {
+
+/// Runs `frames(begin, end, order)` on contiguous runs of the time-sorted frame order.
+void split_frames(const std::vector<double>& times, int threads,
+                  const std::function<void(const std::vector<std::size_t>&, std::size_t,
+                                           std::size_t)>& run) {
   std::vector<std::size_t> order(times.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::stable_sort(order.begin(), order.end(),
@@ -29,9 +32,7 @@ void for_each_frame(const MorphProblem& problem, const OperationLog& log,
   std::mutex failure_mutex;
   auto work = [&](std::size_t begin, std::size_t end) {
     try {
-      FrameBuilder builder(problem, log, options);
-      for (std::size_t k = begin; k < end; ++k)
-        consume(order[k], builder.frame_at(times[order[k]]));
+      run(order, begin, end);
     } catch (...) {
       const std::lock_guard lock(failure_mutex);
       if (!failure) failure = std::current_exception();
@@ -45,6 +46,30 @@ void for_each_frame(const MorphProblem& problem, const OperationLog& log,
     for (std::thread& t : pool) t.join();
   }
   if (failure) std::rethrow_exception(failure);
+}
+
+}  // namespace
+
+void for_each_frame(const MorphProblem& problem, const OperationLog& log,
+                    const std::vector<double>& times, const FrameOptions& options, int threads,
+                    const std::function<void(std::size_t, Frame&&)>& consume) {
+  split_frames(times, threads,
+               [&](const std::vector<std::size_t>& order, std::size_t begin, std::size_t end) {
+                 FrameBuilder builder(problem, log, options);
+                 for (std::size_t k = begin; k < end; ++k)
+                   consume(order[k], builder.frame_at(times[order[k]]));
+               });
+}
+
+void for_each_frame(const SurfaceMorph& morph, const std::vector<double>& times,
+                    const FrameOptions& options, int threads,
+                    const std::function<void(std::size_t, Frame&&)>& consume) {
+  split_frames(times, threads,
+               [&](const std::vector<std::size_t>& order, std::size_t begin, std::size_t end) {
+                 SurfaceFrameBuilder builder(morph, options);
+                 for (std::size_t k = begin; k < end; ++k)
+                   consume(order[k], builder.frame_at(times[order[k]]));
+               });
 }
 
 }  // namespace metamorph

@@ -17,4 +17,9 @@ void for_each_frame(const MorphProblem& problem, const OperationLog& log,
                     const std::vector<double>& times, const FrameOptions& options, int threads,
                     const std::function<void(std::size_t, Frame&&)>& consume);
 
+/// The same for a patched surface (SurfaceFrameBuilder per worker).
+void for_each_frame(const SurfaceMorph& morph, const std::vector<double>& times,
+                    const FrameOptions& options, int threads,
+                    const std::function<void(std::size_t, Frame&&)>& consume);
+
 }  // namespace metamorph

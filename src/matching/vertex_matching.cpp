@@ -54,7 +54,8 @@ void side_candidates(const EmbeddedMesh& s, const EmbeddedMesh& t, int side,
 
 }  // namespace
 
-VertexMatching match_vertices(const EmbeddedMesh& source, const EmbeddedMesh& target) {
+VertexMatching match_vertices(const EmbeddedMesh& source, const EmbeddedMesh& target,
+                              const MatchingOptions& options) {
   const TriangleMesh& sm = *source.mesh;
   const int ns = sm.num_vertices(), nt = target.mesh->num_vertices();
   VertexMatching result;
@@ -103,7 +104,7 @@ VertexMatching match_vertices(const EmbeddedMesh& source, const EmbeddedMesh& ta
       if (w >= 0 && source_grid.nearest(target.domain[w]) == v)
         candidates.push_back({distance2(source.domain[v], target.domain[w]), v, w});
     }
-    for (int side = 0; side < sl.corner_count(); ++side)
+    for (int side = 0; side < sl.corner_count() && options.match_sides; ++side)
       side_candidates(source, target, side, free_source, free_target, candidates);
     if (round > 0)
       std::erase_if(candidates, [&](const Candidate& c) {

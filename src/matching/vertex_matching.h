@@ -26,7 +26,14 @@ struct VertexMatching {
   int matched = 0;
 };
 
+struct MatchingOptions {
+  /// Match boundary vertices along their side. Off for the patches of a closed mesh: a side
+  /// vertex belongs to two patches, and a match made in one could fold the other.
+  bool match_sides = true;
+};
+
 /// \pre both embeddings fold-over free, corners in corresponding order
-VertexMatching match_vertices(const EmbeddedMesh& source, const EmbeddedMesh& target);
+VertexMatching match_vertices(const EmbeddedMesh& source, const EmbeddedMesh& target,
+                              const MatchingOptions& options = {});
 
 }  // namespace metamorph

@@ -11,7 +11,10 @@
 #include <system_error>
 
 #include "core/errors.h"
+#include "core/staging_folder.h"
 #include "frames/frame_sequence.h"
+#include "layout/layout_files.h"
+#include "pipeline/closed_pipeline.h"
 #include "pipeline/morph_pipeline.h"
 
 namespace metamorph {
@@ -26,49 +29,6 @@ double seconds_since(Clock::time_point start) {
 nlohmann::json mesh_counts(const MeshTopology& t) {
   return {{"vertices", t.vertices}, {"edges", t.edges}, {"faces", t.faces}};
 }
-
-/// A temporary folder beside the output that is removed unless committed.
-class StagingFolder {
- public:
-  explicit StagingFolder(const fs::path& output) : output_(fs::absolute(output)) {
-    path_ = output_.parent_path() /
-            (output_.filename().string() + ".tmp-" + std::to_string(::getpid()));
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-    if (!fs::create_directories(path_, ec) || ec)
-      throw InputError(output, "cannot create the output folder (" + ec.message() + ")");
-  }
-  ~StagingFolder() {
-    if (!committed_) {
-      std::error_code ec;
-      fs::remove_all(path_, ec);
-    }
-  }
-  const fs::path& path() const { return path_; }
-  void commit() {
-    std::error_code ec;
-    fs::path old;
-    if (fs::exists(output_, ec)) {
-      old = output_.parent_path() /
-            (output_.filename().string() + ".old-" + std::to_string(::getpid()));
-      fs::rename(output_, old, ec);
-      if (ec)
-        throw InputError(output_,
-                         "cannot replace the existing output folder (" + ec.message() + ")");
-    }
-    fs::rename(path_, output_, ec);
-    if (ec)
-      throw InputError(output_,
-                       "cannot move the finished output into place (" + ec.message() + ")");
-    committed_ = true;
-    if (!old.empty()) fs::remove_all(old, ec);
-  }
-
- private:
-  fs::path output_;
-  fs::path path_;
-  bool committed_ = false;
-};
 
 }  // namespace
 
@@ -106,21 +66,78 @@ nlohmann::json run_morph_job(const MorphJob& job) {
     pairs = read_vertex_pairs(*job.pairs, source.mesh.num_vertices(), target.mesh.num_vertices());
   seconds["load"] = seconds_since(t0);
 
-  if (job.stage) job.stage("embedding");
-  t0 = Clock::now();
-  const DiskPatchPair pair = embed_disk_pair(source, target, pairs, job.pairs.value_or(fs::path()));
-  seconds["embed"] = seconds_since(t0);
+  const SurfaceKind kind = require_same_kind(source, target);
+  if (job.layout && kind != SurfaceKind::closed_sphere)
+    throw UsageError("--layout is for closed meshes; a disk pair has one patch");
+  if (job.save_layout && kind != SurfaceKind::closed_sphere)
+    throw UsageError("--save-layout is for closed meshes; a disk pair has one patch");
 
-  if (job.stage) job.stage("matching vertices");
-  t0 = Clock::now();
-  const VertexMatching matching = match_disk_pair(source, target, pair);
-  seconds["match"] = seconds_since(t0);
+  nlohmann::json layout_stats;
+  SurfaceMorph morph;
+  const InputMesh* frame0 = &source;  // the meshes the morph starts and ends at
+  const InputMesh* frame1 = &target;
+  std::optional<ClosedPair> closed;
+  if (kind == SurfaceKind::disk) {
+    if (job.stage) job.stage("embedding");
+    t0 = Clock::now();
+    const DiskPatchPair pair =
+        embed_disk_pair(source, target, pairs, job.pairs.value_or(fs::path()));
+    seconds["embed"] = seconds_since(t0);
 
-  if (job.stage) job.stage("scheduling the transformation");
-  t0 = Clock::now();
-  const MorphProblem problem =
-      make_morph_problem(source, target, pair, matching, job.control, job.interpolation);
-  const Transformation transformation = build_transformation(problem, {job.check_level});
+    if (job.stage) job.stage("matching vertices");
+    t0 = Clock::now();
+    const VertexMatching matching = match_disk_pair(source, target, pair);
+    seconds["match"] = seconds_since(t0);
+
+    if (job.stage) job.stage("scheduling the transformation");
+    t0 = Clock::now();
+    morph = single_patch_morph(
+        make_morph_problem(source, target, pair, matching, job.control, job.interpolation));
+    nlohmann::json corners = nlohmann::json::array();
+    for (const VertexPair& c : pair.corners.corners) corners.push_back({c.source, c.target});
+    layout_stats["corners"] = corners;
+    layout_stats["corners_added"] = pair.corners.added_corners;
+    layout_stats["corners_automatic"] = !job.pairs.has_value();
+    layout_stats["embedding_weights"] = {
+        pair.source_embedding.weights_used == EmbeddingWeights::mean_value ? "mean_value"
+                                                                           : "uniform",
+        pair.target_embedding.weights_used == EmbeddingWeights::mean_value ? "mean_value"
+                                                                           : "uniform"};
+  } else {
+    if (job.stage) job.stage("patch layout");
+    t0 = Clock::now();
+    closed = layout_closed_pair(source, target,
+                                {pairs, job.pairs.value_or(fs::path()), job.layout});
+    seconds["layout"] = seconds_since(t0);
+    frame0 = &closed->source;
+    frame1 = &closed->target;
+    if (job.save_layout) write_layout_files(*job.save_layout, *closed);
+
+    if (job.stage) job.stage("embedding");
+    t0 = Clock::now();
+    embed_patches(*closed);
+    seconds["embed"] = seconds_since(t0);
+
+    if (job.stage) job.stage("scheduling the transformation");
+    t0 = Clock::now();
+    morph = make_surface_morph(*closed, job.control, job.interpolation);
+    const PatchLayout& layout = closed->layout;
+    nlohmann::json features = nlohmann::json::array();
+    for (const VertexPair& c : layout.features) features.push_back({c.source, c.target});
+    layout_stats["corners"] = features;
+    layout_stats["corners_automatic"] = closed->features_automatic;
+    layout_stats["features_dropped"] = closed->features_dropped;
+    layout_stats["patches"] = layout.patches.size();
+    layout_stats["layout_edges"] = layout.edges.size();
+    layout_stats["steiner_vertices"] = {{"source", layout.source_steiner_vertices},
+                                        {"target", layout.target_steiner_vertices}};
+    int uniform = 0;
+    for (const PatchPair& p : closed->patches)
+      uniform += (p.source_embedding.weights_used == EmbeddingWeights::uniform) +
+                 (p.target_embedding.weights_used == EmbeddingWeights::uniform);
+    layout_stats["embeddings_with_uniform_weights"] = uniform;
+  }
+  build_surface_transformation(morph, {job.check_level}, job.threads);
   seconds["schedule"] = seconds_since(t0);
 
   t0 = Clock::now();
@@ -134,7 +151,7 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   std::atomic<long long> second_pass_swaps{0};
   std::mutex progress_mutex;
   int done = 0;
-  for_each_frame(problem, transformation.log, times, {job.second_pass}, job.threads,
+  for_each_frame(morph, times, {job.second_pass}, job.threads,
                  [&](std::size_t k, Frame&& frame) {
                    write_mesh(staging.path() / frame_file_name(job, static_cast<int>(k), times[k]),
                               frame.mesh);
@@ -150,13 +167,14 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   for (auto& row : frame_rows) frames.push_back(std::move(row));
   seconds["frames"] = seconds_since(t0);
 
-  const TransformationStats& st = transformation.stats;
+  const TransformationStats st = morph.stats();
   nlohmann::json stats;
-  stats["source"] = mesh_counts(source.topology);
-  stats["target"] = mesh_counts(target.topology);
+  stats["source"] = mesh_counts(frame0->topology);
+  stats["target"] = mesh_counts(frame1->topology);
   stats["source"]["file"] = source.file.string();
   stats["target"]["file"] = target.file.string();
-  stats["matched_vertices"] = problem.matched_vertices;
+  stats["surface"] = kind == SurfaceKind::disk ? "disk" : "closed";
+  stats["matched_vertices"] = morph.matched_vertices;
   stats["matched_edges"] = st.matched_edges;
   stats["vro"] = st.vro;
   stats["vso"] = st.vso;
@@ -167,16 +185,8 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   stats["forced_vro"] = st.forced_vro;
   stats["postponed_edges"] = st.postponed_edges;
   stats["deferred_vro"] = st.deferred_vro;
-  stats["operations"] = transformation.log.size();
-  nlohmann::json corners = nlohmann::json::array();
-  for (const VertexPair& c : pair.corners.corners) corners.push_back({c.source, c.target});
-  stats["corners"] = corners;
-  stats["corners_added"] = pair.corners.added_corners;
-  stats["corners_automatic"] = !job.pairs.has_value();
-  stats["embedding_weights"] = {
-      pair.source_embedding.weights_used == EmbeddingWeights::mean_value ? "mean_value" : "uniform",
-      pair.target_embedding.weights_used == EmbeddingWeights::mean_value ? "mean_value"
-                                                                         : "uniform"};
+  stats["operations"] = morph.operation_count();
+  stats.update(layout_stats);
   stats["pcf"] = {{"preset", job.preset},
                   {"vs", job.control.source_vertices.to_string()},
                   {"es", job.control.source_edges.to_string()},

@@ -7,7 +7,7 @@
 #include "core/errors.h"
 #include "embedding/surface_map.h"
 #include "mesh/mesh_io.h"
-#include "priority/priority_calculation.h"
+#include "priority/operation_stamps.h"
 
 namespace metamorph {
 namespace {
@@ -26,6 +26,25 @@ void require_disk(const InputMesh& m) {
 }
 
 }  // namespace
+
+Eigen::Quaterniond best_rotation(const TriangleMesh& sm, const TriangleMesh& tm,
+                                 const std::vector<int>& source_to_target,
+                                 const Placement& source_placement,
+                                 const Placement& target_placement) {
+  // Procrustes: the rotation that best maps normalized matched source points onto their
+  // normalized target partners (Kabsch, with the reflection removed).
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  for (int v = 0; v < sm.num_vertices(); ++v)
+    if (const int j = source_to_target[v]; j >= 0)
+      covariance += ((tm.positions[j] - target_placement.center) / target_placement.size) *
+                    ((sm.positions[v] - source_placement.center) / source_placement.size)
+                        .transpose();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(covariance,
+                                              Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+  d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+  return Eigen::Quaterniond(svd.matrixU() * d * svd.matrixV().transpose()).normalized();
+}
 
 InputMesh make_input_mesh(TriangleMesh mesh, const std::filesystem::path& name) {
   InputMesh in;
@@ -76,21 +95,9 @@ MorphProblem make_morph_problem(const InputMesh& source, const InputMesh& target
   p.interpolation = interpolation;
   p.source_placement = shape_placement(sm.positions);
   p.target_placement = shape_placement(tm.positions);
-  if (interpolation == Interpolation::rigid) {
-    // Procrustes: the rotation that best maps normalized matched source points onto their
-    // normalized target partners (Kabsch, with the reflection removed).
-    Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
-    for (int v = 0; v < m; ++v)
-      if (const int j = matching.source_to_target[v]; j >= 0)
-        covariance +=
-            ((tm.positions[j] - p.target_placement.center) / p.target_placement.size) *
-            ((sm.positions[v] - p.source_placement.center) / p.source_placement.size).transpose();
-    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(covariance,
-                                                Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-    d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
-    p.rotation = Eigen::Quaterniond(svd.matrixU() * d * svd.matrixV().transpose()).normalized();
-  }
+  if (interpolation == Interpolation::rigid)
+    p.rotation = best_rotation(sm, tm, matching.source_to_target, p.source_placement,
+                               p.target_placement);
   p.vertices.resize(m);
   for (int v = 0; v < m; ++v) {
     MorphVertex& mv = p.vertices[v];
@@ -120,51 +127,18 @@ MorphProblem make_morph_problem(const InputMesh& source, const InputMesh& target
   for (const Face& f : tm.faces)
     p.target_faces.push_back({morph_of_target[f[0]], morph_of_target[f[1]], morph_of_target[f[2]]});
 
-  auto stamp = [](double s) { return std::max(kEarliestStamp, s); };
-
-  // Vertices: source ascending (VRO order), target descending (VSO order).
-  const std::vector<double> sv_measure = vertex_feature_measure(sm);
-  std::vector<int> removed;
-  for (int v = 0; v < m; ++v)
-    if (matching.source_to_target[v] < 0) removed.push_back(v);
-  const std::vector<double> sv_priority = normalized_priorities(sv_measure, removed, true);
-  for (std::size_t i = 0; i < removed.size(); ++i)
-    p.vertices[removed[i]].removal = stamp(control.source_vertices(sv_priority[i]));
-
-  const std::vector<double> tv_measure = vertex_feature_measure(tm);
-  std::vector<int> inserted;
+  const OperationStamps stamps = stamp_operations(sm, tm, matching.source_to_target,
+                                                  matching.target_to_source, control);
+  for (int v = 0; v < m; ++v) p.vertices[v].removal = stamps.removal[v];
   for (int j = 0; j < n; ++j)
-    if (matching.target_to_source[j] < 0) inserted.push_back(j);
-  const std::vector<double> tv_priority = normalized_priorities(tv_measure, inserted, false);
-  for (std::size_t i = 0; i < inserted.size(); ++i)
-    p.vertices[morph_of_target[inserted[i]]].insertion =
-        stamp(control.target_vertices(tv_priority[i]));
-
-  // Edges: source ascending (dissolve order), target descending (creation order).
-  const std::vector<std::array<int, 2>> source_edges = unique_edges(sm);
-  const std::vector<double> se_measure = edge_feature_measure(sm, source_edges);
-  std::vector<int> all_source(source_edges.size());
-  for (std::size_t i = 0; i < all_source.size(); ++i) all_source[i] = static_cast<int>(i);
-  const std::vector<double> se_priority = normalized_priorities(se_measure, all_source, true);
-  p.source_edge_dissolve = EdgeTable(source_edges.size());
-  for (std::size_t e = 0; e < source_edges.size(); ++e)
-    p.source_edge_dissolve.set(source_edges[e][0], source_edges[e][1],
-                               control.source_edges(se_priority[e]));
-
-  const std::vector<std::array<int, 2>> target_edges = unique_edges(tm);
-  const std::vector<double> te_measure = edge_feature_measure(tm, target_edges);
-  std::vector<int> all_target(target_edges.size());
-  for (std::size_t i = 0; i < all_target.size(); ++i) all_target[i] = static_cast<int>(i);
-  const std::vector<double> te_priority = normalized_priorities(te_measure, all_target, false);
-  p.target_edge_set = EdgeTable(target_edges.size());
-  for (std::size_t e = 0; e < target_edges.size(); ++e) {
-    const int a = morph_of_target[target_edges[e][0]], b = morph_of_target[target_edges[e][1]];
-    // An edge is not created before both of its ends exist.
-    const double s = std::max({stamp(control.target_edges(te_priority[e])), p.vertices[a].insertion,
-                               p.vertices[b].insertion});
-    p.target_edges.push_back({a, b});
+    if (matching.target_to_source[j] < 0) p.vertices[morph_of_target[j]].insertion = stamps.insertion[j];
+  p.source_edge_dissolve = stamps.source_dissolve;  // source ids are morph ids
+  for (const auto& [a, b] : unique_edges(tm)) {
+    const int ma = morph_of_target[a], mb = morph_of_target[b];
+    const double s = stamps.target_creation.get(a, b, 0.0);
+    p.target_edges.push_back({ma, mb});
     p.target_edge_creation.push_back(s);
-    p.target_edge_set.set(a, b, s);
+    p.target_edge_set.set(ma, mb, s);
   }
   return p;
 }

@@ -60,4 +60,11 @@ MorphProblem make_morph_problem(const InputMesh& source, const InputMesh& target
                                 const PriorityControl& control,
                                 Interpolation interpolation = Interpolation::linear);
 
+/// Procrustes rotation (Kabsch, no reflection) taking the normalized matched source vertices to
+/// their normalized target partners: the turn of Interpolation::rigid.
+Eigen::Quaterniond best_rotation(const TriangleMesh& source, const TriangleMesh& target,
+                                 const std::vector<int>& source_to_target,
+                                 const Placement& source_placement,
+                                 const Placement& target_placement);
+
 }  // namespace metamorph

@@ -48,7 +48,10 @@ void verify_final_state(const MorphProblem& problem, const Triangulation& tri) {
 
 Transformation build_transformation(const MorphProblem& problem, const TransformOptions& options) {
   TransformContext ctx(problem, options.check_level);
-  ctx.min_present_vertices = std::min(problem.source_vertex_count, problem.target_vertex_count);
+  ctx.min_present_vertices =
+      options.min_present_vertices >= 0
+          ? options.min_present_vertices
+          : std::min(problem.source_vertex_count, problem.target_vertex_count);
   const int nv = problem.morph_vertex_count();
 
   // Target adjacency gives each VSO a nearby walk start.

@@ -12,6 +12,8 @@ namespace metamorph {
 
 struct TransformOptions {
   CheckLevel check_level = CheckLevel::none;
+  /// Removals never take the mesh below this many vertices; -1: min(m, n) of the problem.
+  int min_present_vertices = -1;
 };
 
 struct Transformation {

@@ -1,0 +1,62 @@
+#pragma once
+// Atomic output folders: everything is written into a temporary sibling folder, which replaces
+// the real one only when the whole output is complete, so a failed or interrupted run never
+// leaves a half-written folder behind.
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+#include <system_error>
+
+#include "core/errors.h"
+
+namespace metamorph {
+
+/// A temporary folder beside the output that is removed unless committed.
+class StagingFolder {
+ public:
+  explicit StagingFolder(const std::filesystem::path& output)
+      : output_(std::filesystem::absolute(output)) {
+    namespace fs = std::filesystem;
+    path_ = output_.parent_path() /
+            (output_.filename().string() + ".tmp-" + std::to_string(::getpid()));
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+    if (!fs::create_directories(path_, ec) || ec)
+      throw InputError(output, "cannot create the output folder (" + ec.message() + ")");
+  }
+  ~StagingFolder() {
+    if (!committed_) {
+      std::error_code ec;
+      std::filesystem::remove_all(path_, ec);
+    }
+  }
+  const std::filesystem::path& path() const { return path_; }
+  void commit() {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::path old;
+    if (fs::exists(output_, ec)) {
+      old = output_.parent_path() /
+            (output_.filename().string() + ".old-" + std::to_string(::getpid()));
+      fs::rename(output_, old, ec);
+      if (ec)
+        throw InputError(output_,
+                         "cannot replace the existing output folder (" + ec.message() + ")");
+    }
+    fs::rename(path_, output_, ec);
+    if (ec)
+      throw InputError(output_,
+                       "cannot move the finished output into place (" + ec.message() + ")");
+    committed_ = true;
+    if (!old.empty()) fs::remove_all(old, ec);
+  }
+
+ private:
+  std::filesystem::path output_;
+  std::filesystem::path path_;
+  bool committed_ = false;
+};
+
+}  // namespace metamorph

@@ -1,0 +1,143 @@
+#include "layout/layout_files.h"
+
+#include <cmath>
+#include <fstream>
+#include <string>
+
+#include "core/errors.h"
+#include "core/staging_folder.h"
+#include "mesh/mesh_io.h"
+#include "pipeline/closed_pipeline.h"
+
+namespace metamorph {
+namespace fs = std::filesystem;
+namespace {
+
+/// A well-separated colour per patch: golden-ratio hue steps at full saturation.
+std::array<int, 3> patch_colour(int patch) {
+  const double h = std::fmod(patch * 0.618033988749895, 1.0) * 6.0;
+  const double x = 1.0 - std::abs(std::fmod(h, 2.0) - 1.0);
+  double r = 0, g = 0, b = 0;
+  switch (static_cast<int>(h)) {
+    case 0: r = 1, g = x; break;
+    case 1: r = x, g = 1; break;
+    case 2: g = 1, b = x; break;
+    case 3: g = x, b = 1; break;
+    case 4: r = x, b = 1; break;
+    default: r = 1, b = x; break;
+  }
+  auto byte = [](double c) { return static_cast<int>(std::lround(40 + 200 * c)); };
+  return {byte(r), byte(g), byte(b)};
+}
+
+void check(std::ofstream& out, const fs::path& file) {
+  if (!out) throw InputError(file, "write failed");
+}
+
+void write_patch_ply(const fs::path& file, const TriangleMesh& mesh,
+                     const std::vector<int>& face_patch) {
+  std::ofstream out(file);
+  out << "ply\nformat ascii 1.0\ncomment metamorph patch layout\nelement vertex "
+      << mesh.num_vertices() << "\nproperty double x\nproperty double y\nproperty double z\n"
+      << "element face " << mesh.num_faces()
+      << "\nproperty list uchar int vertex_indices\nproperty int patch\n"
+         "property uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n";
+  for (const Vec3& p : mesh.positions)
+    out << format_double(p.x()) << ' ' << format_double(p.y()) << ' ' << format_double(p.z())
+        << '\n';
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    const auto c = patch_colour(face_patch[f]);
+    out << "3 " << mesh.faces[f][0] << ' ' << mesh.faces[f][1] << ' ' << mesh.faces[f][2] << ' '
+        << face_patch[f] << ' ' << c[0] << ' ' << c[1] << ' ' << c[2] << '\n';
+  }
+  check(out, file);
+}
+
+void write_patch_obj(const fs::path& file, const TriangleMesh& mesh,
+                     const std::vector<int>& face_patch, int patches) {
+  const fs::path mtl = fs::path(file).replace_extension(".mtl");
+  {
+    std::ofstream out(mtl);
+    for (int p = 0; p < patches; ++p) {
+      const auto c = patch_colour(p);
+      out << "newmtl patch_" << p << "\nKd " << c[0] / 255.0 << ' ' << c[1] / 255.0 << ' '
+          << c[2] / 255.0 << "\n\n";
+    }
+    check(out, mtl);
+  }
+  std::ofstream out(file);
+  out << "mtllib " << mtl.filename().string() << '\n';
+  for (const Vec3& p : mesh.positions)
+    out << "v " << format_double(p.x()) << ' ' << format_double(p.y()) << ' '
+        << format_double(p.z()) << '\n';
+  for (int p = 0; p < patches; ++p) {
+    out << "g patch_" << p << "\nusemtl patch_" << p << '\n';
+    for (int f = 0; f < mesh.num_faces(); ++f)
+      if (face_patch[f] == p)
+        out << "f " << mesh.faces[f][0] + 1 << ' ' << mesh.faces[f][1] + 1 << ' '
+            << mesh.faces[f][2] + 1 << '\n';
+  }
+  check(out, file);
+}
+
+void write_paths_obj(const fs::path& file, const TriangleMesh& mesh,
+                     const std::vector<std::vector<int>>& paths,
+                     const std::vector<std::array<int, 2>>& edges) {
+  std::ofstream out(file);
+  out << "# layout paths: one polyline per layout edge (pair indices in the group name)\n";
+  int next = 1;
+  for (std::size_t e = 0; e < paths.size(); ++e) {
+    out << "g path_" << edges[e][0] << '_' << edges[e][1] << '\n';
+    for (int v : paths[e]) {
+      const Vec3& p = mesh.positions[v];
+      out << "v " << format_double(p.x()) << ' ' << format_double(p.y()) << ' '
+          << format_double(p.z()) << '\n';
+    }
+    out << 'l';
+    for (std::size_t i = 0; i < paths[e].size(); ++i) out << ' ' << next++;
+    out << '\n';
+  }
+  check(out, file);
+}
+
+}  // namespace
+
+void write_layout_files(const fs::path& folder, const ClosedPair& pair) {
+  StagingFolder staging(folder);
+  const PatchLayout& layout = pair.layout;
+  const int patches = static_cast<int>(layout.patches.size());
+  write_patch_ply(staging.path() / "source_patches.ply", pair.source.mesh,
+                  layout.source_face_patch);
+  write_patch_ply(staging.path() / "target_patches.ply", pair.target.mesh,
+                  layout.target_face_patch);
+  write_patch_obj(staging.path() / "source_patches.obj", pair.source.mesh,
+                  layout.source_face_patch, patches);
+  write_patch_obj(staging.path() / "target_patches.obj", pair.target.mesh,
+                  layout.target_face_patch, patches);
+  write_paths_obj(staging.path() / "source_paths.obj", pair.source.mesh, layout.source_paths,
+                  layout.edges);
+  write_paths_obj(staging.path() / "target_paths.obj", pair.target.mesh, layout.target_paths,
+                  layout.edges);
+  {
+    const fs::path file = staging.path() / "layout.txt";
+    std::ofstream out(file);
+    out << "# patch triangles as pair indices (counter-clockwise seen from outside); "
+           "metamorph morph --layout accepts this file\n";
+    for (const auto& t : layout.patches) out << t[0] << ' ' << t[1] << ' ' << t[2] << '\n';
+    out << "# features (pair index: source target)\n";
+    for (std::size_t f = 0; f < layout.features.size(); ++f)
+      out << "# " << f << ": " << layout.features[f].source << ' ' << layout.features[f].target
+          << '\n';
+    check(out, file);
+  }
+  {
+    const fs::path file = staging.path() / "pairs.txt";
+    std::ofstream out(file);
+    out << "# the layout's features as a --pairs file (source_index target_index)\n";
+    for (const VertexPair& p : layout.features) out << p.source << ' ' << p.target << '\n';
+    check(out, file);
+  }
+  staging.commit();
+}
+
+}  // namespace metamorph

@@ -1,0 +1,36 @@
+#pragma once
+// One-rings and shortest edge paths on a closed triangle mesh: what the patch layout (paper
+// section 3.1) and the automatic feature choice walk on.
+
+#include <span>
+#include <vector>
+
+#include "mesh/triangle_mesh.h"
+
+namespace metamorph {
+
+/// The neighbours of every vertex of a closed, consistently oriented manifold mesh, in
+/// counter-clockwise order (the order of the faces around the vertex). Face (v, ring[i],
+/// ring[i + 1]) is a mesh face for every i (cyclically).
+class VertexRings {
+ public:
+  /// \pre `mesh` is a closed, consistently oriented 2-manifold (validate_mesh passed)
+  explicit VertexRings(const TriangleMesh& mesh);
+
+  std::span<const int> ring(int v) const {
+    return {neighbours_.data() + offsets_[v], neighbours_.data() + offsets_[v + 1]};
+  }
+  int degree(int v) const { return offsets_[v + 1] - offsets_[v]; }
+  /// Index of u in the ring of v, or -1 when u is not a neighbour.
+  int position_in_ring(int v, int u) const;
+
+ private:
+  std::vector<int> offsets_;
+  std::vector<int> neighbours_;
+};
+
+/// Dijkstra distances along mesh edges (3D lengths) from the nearest of `sources`.
+std::vector<double> edge_path_distances(const TriangleMesh& mesh, const VertexRings& rings,
+                                        std::span<const int> sources);
+
+}  // namespace metamorph

@@ -1,0 +1,871 @@
+#include "layout/patch_layout.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <queue>
+#include <set>
+#include <sstream>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "core/errors.h"
+#include "layout/mesh_paths.h"
+
+namespace metamorph {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr int kAnyWedge = -2;   // a path may leave / enter a feature anywhere
+constexpr int kOnPath = -3;     // the neighbour is itself the first vertex of a layout path
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kCrowdingPenalty = 3.0;  // extra cost of a step next to an accepted path
+
+std::uint64_t edge_key(int a, int b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
+         static_cast<std::uint32_t>(b);
+}
+
+double surface_area(const TriangleMesh& m) {
+  double area = 0.0;
+  for (const Face& f : m.faces)
+    area += 0.5 * (m.positions[f[1]] - m.positions[f[0]])
+                      .cross(m.positions[f[2]] - m.positions[f[0]])
+                      .norm();
+  return area;
+}
+
+/// One mesh's half of the layout: which vertices the accepted paths use, and path search.
+class MeshSide {
+ public:
+  MeshSide(const PatchLayoutInput& input, std::vector<int> feature_vertices)
+      : mesh_(input.mesh), file_(input.file), feature_vertex_(std::move(feature_vertices)) {
+    scale_ = std::sqrt(std::max(surface_area(*mesh_), 1e-300));
+    rebuild();
+  }
+
+  const TriangleMesh& mesh() const { return *mesh_; }
+  const fs::path& file() const { return file_; }
+  double scale() const { return scale_; }
+  int feature_vertex(int f) const { return feature_vertex_[f]; }
+  const std::vector<std::vector<int>>& paths() const { return paths_; }
+  int steiner_vertices() const { return steiner_; }
+
+  /// After the mesh changed (Steiner refinement): rings and per-vertex state again.
+  void rebuild() {
+    rings_ = VertexRings(*mesh_);
+    const int n = mesh_->num_vertices();
+    blocked_.assign(n, 0);
+    feature_of_.assign(n, -1);
+    for (int f = 0; f < static_cast<int>(feature_vertex_.size()); ++f) {
+      feature_of_[feature_vertex_[f]] = f;
+      blocked_[feature_vertex_[f]] = 1;
+    }
+    crowded_.assign(n, 0);
+    for (const auto& p : paths_) {
+      for (int v : p) blocked_[v] = 1;
+      for (std::size_t i = 1; i + 1 < p.size(); ++i)
+        for (int u : rings_.ring(p[i])) crowded_[u] = 1;
+    }
+    dist_.assign(n, kInf);
+    previous_.assign(n, -1);
+    touched_.clear();
+    directed_.clear();
+    directed_.reserve(mesh_->faces.size() * 3);
+    for (int f = 0; f < mesh_->num_faces(); ++f)
+      for (int i = 0; i < 3; ++i)
+        directed_[directed_key(mesh_->faces[f][i], mesh_->faces[f][(i + 1) % 3])] = f;
+  }
+
+  Vec3 position(int v) const { return mesh_->positions[v]; }
+
+  /// Ring position at feature f of the first vertex of layout path e (which starts or ends at f).
+  int first_step_position(int f, int e) const {
+    const std::vector<int>& p = paths_[e];
+    const int a = feature_vertex_[f];
+    const int next = p.front() == a ? p[1] : p[p.size() - 2];
+    return rings_.position_in_ring(a, next);
+  }
+
+  /// The layout edge that precedes neighbour u of feature f counter-clockwise (u's wedge),
+  /// -1 when no path touches f yet, kOnPath when u is the first step of a path.
+  int wedge_of(int f, int u, const std::vector<int>& edges_at_f) const {
+    if (edges_at_f.empty()) return -1;
+    const int q = rings_.position_in_ring(feature_vertex_[f], u);
+    int best = -1, best_pos = -1, last = -1, last_pos = -1;
+    for (int e : edges_at_f) {
+      const int pos = first_step_position(f, e);
+      if (pos == q) return kOnPath;
+      if (pos < q && pos > best_pos) best = e, best_pos = pos;
+      if (pos > last_pos) last = e, last_pos = pos;
+    }
+    return best >= 0 ? best : last;
+  }
+
+  /// Layout edges at f in counter-clockwise order of their first steps.
+  std::vector<int> sorted_edges(int f, std::vector<int> edges_at_f) const {
+    std::sort(edges_at_f.begin(), edges_at_f.end(), [&](int x, int y) {
+      return first_step_position(f, x) < first_step_position(f, y);
+    });
+    return edges_at_f;
+  }
+
+  /// Shortest edge path from feature fa to feature fb through vertices no accepted path uses,
+  /// leaving fa in wedge wa and entering fb in wedge wb (kAnyWedge: anywhere).
+  std::optional<std::vector<int>> trace(int fa, int wa, int fb, int wb,
+                                        const std::vector<std::vector<int>>& edges_at,
+                                        double* length) {
+    const int a = feature_vertex_[fa], b = feature_vertex_[fb];
+    auto leaves_ok = [&](int u) { return wa == kAnyWedge || wedge_of(fa, u, edges_at[fa]) == wa; };
+    auto enters_ok = [&](int u) { return wb == kAnyWedge || wedge_of(fb, u, edges_at[fb]) == wb; };
+    for (int v : touched_) dist_[v] = kInf, previous_[v] = -1;
+    touched_.clear();
+    // A* with the straight-line distance to b: a lower bound of every remaining step cost
+    // (steps are at least their length), so the first time b's bound is reached it is exact.
+    const Vec3 goal = position(b);
+    auto bound = [&](int v) { return (position(v) - goal).norm(); };
+    using Item = std::pair<double, int>;  // (distance + bound, vertex)
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+    double best = kInf;
+    int best_last = -1;
+    for (int u : rings_.ring(a)) {
+      const double d = step_cost(a, u, b);
+      if (u == b) {
+        if (leaves_ok(b) && enters_ok(a) && !path_edges_.contains(edge_key(a, b)) && d < best)
+          best = d, best_last = a;
+        continue;
+      }
+      if (blocked_[u] || !leaves_ok(u)) continue;
+      if (d < dist_[u]) {
+        if (dist_[u] == kInf) touched_.push_back(u);
+        dist_[u] = d;
+        previous_[u] = a;
+        queue.push({d + bound(u), u});
+      }
+    }
+    while (!queue.empty()) {
+      const auto [key, v] = queue.top();
+      queue.pop();
+      if (key >= best) break;
+      const double d = dist_[v];
+      if (key > d + bound(v)) continue;  // stale entry
+      for (int u : rings_.ring(v)) {
+        const double du = d + step_cost(v, u, b);
+        if (u == b) {
+          if (du < best && enters_ok(v)) best = du, best_last = v;
+          continue;
+        }
+        if (blocked_[u] || du >= dist_[u]) continue;
+        if (dist_[u] == kInf) touched_.push_back(u);
+        dist_[u] = du;
+        previous_[u] = v;
+        queue.push({du + bound(u), u});
+      }
+    }
+    if (best_last < 0) return std::nullopt;
+    std::vector<int> path{b};
+    for (int v = best_last; v != a; v = previous_[v]) path.push_back(v);
+    path.push_back(a);
+    std::reverse(path.begin(), path.end());
+    if (length) *length = best;
+    return path;
+  }
+
+  /// Length of the step v -> u, raised where u touches the inside of an accepted path: paths
+  /// that keep a vertex of room between them leave later paths a way through, so the layout
+  /// needs fewer Steiner vertices.
+  double step_cost(int v, int u, int b) const {
+    const double length = (position(u) - position(v)).norm();
+    return u != b && crowded_[u] ? length * (1.0 + kCrowdingPenalty) : length;
+  }
+
+  /// Whether a traced path is still usable (no accepted path took one of its vertices since).
+  bool still_free(const std::vector<int>& path) const {
+    for (std::size_t i = 1; i + 1 < path.size(); ++i)
+      if (blocked_[path[i]]) return false;
+    return path.size() > 2 || !path_edges_.contains(edge_key(path[0], path[1]));
+  }
+
+  void accept(std::vector<int> path) {
+    for (int v : path) blocked_[v] = 1;
+    for (std::size_t i = 1; i + 1 < path.size(); ++i)
+      for (int u : rings_.ring(path[i])) crowded_[u] = 1;
+    for (std::size_t i = 0; i + 1 < path.size(); ++i)
+      path_edges_.insert(edge_key(path[i], path[i + 1]));
+    paths_.push_back(std::move(path));
+  }
+
+  bool is_path_edge(int a, int b) const { return path_edges_.contains(edge_key(a, b)); }
+  bool is_blocked(int v) const { return blocked_[v] != 0; }
+  std::span<const int> ring_of(int v) const { return rings_.ring(v); }
+
+  /// The mesh face in the wedge right after layout edge e at feature f (the face between the
+  /// path's first step and the next ring neighbour), or any face at f when e < 0.
+  std::array<int, 3> wedge_face(int f, int e) const {
+    const int a = feature_vertex_[f];
+    const std::span<const int> r = rings_.ring(a);
+    const int pos = e < 0 ? 0 : first_step_position(f, e);
+    return {a, r[pos], r[(pos + 1) % r.size()]};
+  }
+
+  /// The face holding the directed edge p -> q, or -1.
+  int face_of_directed(int p, int q) const {
+    const auto it = directed_.find(directed_key(p, q));
+    return it == directed_.end() ? -1 : it->second;
+  }
+  /// The mesh face with corners (a, b, c) in this rotation, or -1.
+  int find_face(const std::array<int, 3>& corners) const {
+    const int f = face_of_directed(corners[0], corners[1]);
+    return f >= 0 && std::count(mesh_->faces[f].begin(), mesh_->faces[f].end(), corners[2]) ? f
+                                                                                            : -1;
+  }
+
+  /// Faces of the region containing face `seed`, flooding across edges that are not paths.
+  std::vector<int> region_faces(int seed_face, std::vector<int>& label, int id) const {
+    std::vector<int> out{seed_face}, stack{seed_face};
+    label[seed_face] = id;
+    while (!stack.empty()) {
+      const int f = stack.back();
+      stack.pop_back();
+      const Face& face = mesh_->faces[f];
+      for (int i = 0; i < 3; ++i) {
+        const int p = face[i], q = face[(i + 1) % 3];
+        if (is_path_edge(p, q)) continue;
+        const int g = face_of_directed(q, p);
+        if (g >= 0 && label[g] < 0) {
+          label[g] = id;
+          out.push_back(g);
+          stack.push_back(g);
+        }
+      }
+    }
+    return out;
+  }
+
+  /// Splits the mesh edge p -> q at its midpoint (a Steiner vertex on the surface).
+  /// \pre p -> q is a directed edge of a face and not a path edge
+  void split_edge(int p, int q) {
+    TriangleMesh& m = *mesh_;
+    const int f = face_of_directed(p, q), g = face_of_directed(q, p);
+    if (f < 0 || g < 0) throw InternalError("patch layout: split of a missing edge");
+    auto third = [&](int face, int u, int v) {
+      for (int w : m.faces[face])
+        if (w != u && w != v) return w;
+      return -1;
+    };
+    const int x = third(f, p, q), y = third(g, p, q);
+    const int w = m.num_vertices();
+    m.positions.push_back(0.5 * (m.positions[p] + m.positions[q]));
+    const int f2 = m.num_faces(), g2 = f2 + 1;
+    for (int face : {f, g})
+      for (int i = 0; i < 3; ++i)
+        directed_.erase(directed_key(m.faces[face][i], m.faces[face][(i + 1) % 3]));
+    m.faces[f] = {p, w, x};
+    m.faces[g] = {q, w, y};
+    m.faces.push_back({w, q, x});
+    m.faces.push_back({w, p, y});
+    for (int face : {f, g, f2, g2})
+      for (int i = 0; i < 3; ++i)
+        directed_[directed_key(m.faces[face][i], m.faces[face][(i + 1) % 3])] = face;
+    ++steiner_;
+  }
+
+  /// Splits the given edges (each by its two ends) and updates the search state.
+  void split_edges(const std::vector<std::array<int, 2>>& ends) {
+    if (ends.empty()) return;
+    for (const auto& [p, q] : ends) split_edge(p, q);
+    rebuild();
+  }
+
+ private:
+  TriangleMesh* mesh_;
+  fs::path file_;
+  std::vector<int> feature_vertex_;
+  double scale_ = 1.0;
+  VertexRings rings_{TriangleMesh{}};
+  std::vector<char> blocked_;
+  std::vector<char> crowded_;  // next to the inside of an accepted path
+  std::vector<int> feature_of_;
+  std::vector<std::vector<int>> paths_;
+  std::unordered_set<std::uint64_t> path_edges_;
+  std::vector<double> dist_;
+  std::vector<int> previous_;
+  std::vector<int> touched_;
+  std::unordered_map<std::uint64_t, int> directed_;  // directed edge -> face
+  int steiner_ = 0;
+
+  static std::uint64_t directed_key(int a, int b) {
+    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
+           static_cast<std::uint32_t>(b);
+  }
+};
+
+struct Corner {
+  int feature;
+  int edge;  ///< the wedge after this layout edge (counter-clockwise)
+  bool operator<(const Corner& o) const {
+    return feature != o.feature ? feature < o.feature : edge < o.edge;
+  }
+  bool operator==(const Corner& o) const = default;
+};
+
+struct Candidate {
+  double key;
+  Corner from, to;  ///< for tree candidates the edges are kAnyWedge
+  bool exact = false;
+  std::vector<int> source_path, target_path;
+  bool operator>(const Candidate& o) const { return key > o.key; }
+};
+
+Candidate candidate(double key, Corner from, Corner to) {
+  Candidate c;
+  c.key = key;
+  c.from = from;
+  c.to = to;
+  return c;
+}
+
+class LayoutBuilder {
+ public:
+  LayoutBuilder(const PatchLayoutInput& source, const PatchLayoutInput& target,
+                const std::vector<VertexPair>& features, const PatchLayoutOptions& options)
+      : options_(options),
+        features_(features),
+        k_(static_cast<int>(features.size())),
+        sides_{MeshSide(source, feature_list(features, true)),
+               MeshSide(target, feature_list(features, false))},
+        edges_at_(k_) {
+    if (!options.required_patches.empty()) read_required_rotation();
+  }
+
+  PatchLayout run() {
+    build_tree();
+    fill_faces();
+    PatchLayout out = finish();
+    return out;
+  }
+
+ private:
+  static std::vector<int> feature_list(const std::vector<VertexPair>& pairs, bool source) {
+    std::vector<int> out;
+    for (const VertexPair& p : pairs) out.push_back(source ? p.source : p.target);
+    return out;
+  }
+
+  std::string feature_name(int f) const {
+    return "pair " + std::to_string(f) + " (" + std::to_string(features_[f].source) + " " +
+           std::to_string(features_[f].target) + ")";
+  }
+  const fs::path& message_file() const {
+    return options_.required_patches.empty() ? options_.pairs_file : options_.required_file;
+  }
+
+  bool adjacent(int a, int b) const {
+    for (int e : edges_at_[a])
+      if (edges_[e][0] == b || edges_[e][1] == b) return true;
+    return false;
+  }
+
+  double lower_bound(int a, int b) const {
+    double key = 0.0;
+    for (const MeshSide& s : sides_)
+      key += (s.position(s.feature_vertex(a)) - s.position(s.feature_vertex(b))).norm() / s.scale();
+    return key;
+  }
+
+  void accept(int a, int b, std::vector<int> source_path, std::vector<int> target_path) {
+    const int e = static_cast<int>(edges_.size());
+    edges_.push_back({a, b});
+    sides_[0].accept(std::move(source_path));
+    sides_[1].accept(std::move(target_path));
+    edges_at_[a].push_back(e);
+    edges_at_[b].push_back(e);
+  }
+
+  // --layout: the prescribed neighbours of each feature, counter-clockwise.
+  void read_required_rotation() {
+    const auto& tris = options_.required_patches;
+    const fs::path& file = options_.required_file;
+    if (static_cast<int>(tris.size()) != 2 * k_ - 4)
+      throw InputError(file, std::to_string(tris.size()) + " triangles for " + std::to_string(k_) +
+                                 " features; a triangulated sphere has 2k - 4 = " +
+                                 std::to_string(2 * k_ - 4));
+    std::map<std::pair<int, int>, int> directed;  // (a, b) -> the third corner
+    for (const auto& t : tris)
+      for (int i = 0; i < 3; ++i)
+        if (!directed.insert({{t[i], t[(i + 1) % 3]}, t[(i + 2) % 3]}).second)
+          throw InputError(file, "the layout edge " + std::to_string(t[i]) + "-" +
+                                     std::to_string(t[(i + 1) % 3]) +
+                                     " appears twice in one direction (triangles must be listed "
+                                     "consistently counter-clockwise)");
+    for (const auto& [ab, c] : directed)
+      if (!directed.contains({ab.second, ab.first}))
+        throw InputError(file, "the layout edge " + std::to_string(ab.first) + "-" +
+                                   std::to_string(ab.second) +
+                                   " borders only one triangle (the layout must close)");
+    required_ring_.assign(k_, {});
+    for (int f = 0; f < k_; ++f) {
+      int start = -1;
+      for (const auto& [ab, c] : directed)
+        if (ab.first == f) {
+          start = ab.second;
+          break;
+        }
+      if (start < 0) throw InputError(file, "feature " + feature_name(f) + " is in no triangle");
+      int current = start;
+      do {
+        required_ring_[f].push_back(current);
+        current = directed.at({f, current});  // (f, current, next) is counter-clockwise
+      } while (current != start && required_ring_[f].size() <= static_cast<std::size_t>(k_));
+      if (current != start)
+        throw InputError(file, "the triangles around " + feature_name(f) + " do not form one fan");
+    }
+    std::size_t edge_count = 0;
+    for (const auto& r : required_ring_) edge_count += r.size();
+    if (edge_count != static_cast<std::size_t>(2 * (3 * k_ - 6)))
+      throw InputError(file, "the triangles are not a triangulated sphere over all features");
+  }
+
+  /// With --layout: the wedge at a that the prescribed order puts b in (the current edge at a
+  /// whose neighbour precedes b among the present neighbours), or kAnyWedge if a has no edge.
+  int required_wedge(int a, int b) const {
+    if (edges_at_[a].empty()) return kAnyWedge;
+    const std::vector<int>& ring = required_ring_[a];
+    const auto pos = std::find(ring.begin(), ring.end(), b) - ring.begin();
+    const int n = static_cast<int>(ring.size());
+    for (int step = 1; step < n; ++step) {
+      const int p = ring[(pos - step + n) % n];
+      for (int e : edges_at_[a])
+        if (edges_[e][0] == p || edges_[e][1] == p) return e;
+    }
+    return kAnyWedge;
+  }
+  bool is_required_edge(int a, int b) const {
+    const auto& r = required_ring_[a];
+    return std::find(r.begin(), r.end(), b) != r.end();
+  }
+
+  /// Traces a candidate on both meshes with the given wedges; false when a mesh has no path.
+  bool trace_both(Candidate& c) {
+    double ls = 0.0, lt = 0.0;
+    auto ps = sides_[0].trace(c.from.feature, c.from.edge, c.to.feature, c.to.edge, edges_at_, &ls);
+    if (!ps) return false;
+    auto pt = sides_[1].trace(c.from.feature, c.from.edge, c.to.feature, c.to.edge, edges_at_, &lt);
+    if (!pt) return false;
+    c.key = ls / sides_[0].scale() + lt / sides_[1].scale();
+    c.source_path = std::move(*ps);
+    c.target_path = std::move(*pt);
+    c.exact = true;
+    return true;
+  }
+
+  /// The wedges a traced path uses at its two features on one mesh.
+  std::pair<int, int> wedges_used(int side, const Candidate& c, const std::vector<int>& path) const {
+    const MeshSide& s = sides_[side];
+    return {s.wedge_of(c.from.feature, path[1], edges_at_[c.from.feature]),
+            s.wedge_of(c.to.feature, path[path.size() - 2], edges_at_[c.to.feature])};
+  }
+
+  // Phase 1: a spanning tree of the features (Kruskal on lazily re-traced path lengths).
+  void build_tree() {
+    std::vector<int> component(k_);
+    std::iota(component.begin(), component.end(), 0);
+    auto find = [&](int x) {
+      while (component[x] != x) x = component[x] = component[component[x]];
+      return x;
+    };
+    std::priority_queue<Candidate, std::vector<Candidate>, std::greater<>> queue;
+    for (int a = 0; a < k_; ++a)
+      for (int b = a + 1; b < k_; ++b)
+        if (options_.required_patches.empty() || is_required_edge(a, b))
+          queue.push(candidate(lower_bound(a, b), {a, kAnyWedge}, {b, kAnyWedge}));
+    int joined = 0;
+    while (joined < k_ - 1 && !queue.empty()) {
+      Candidate c = queue.top();
+      queue.pop();
+      const int a = c.from.feature, b = c.to.feature;
+      if (find(a) == find(b)) continue;
+      const bool fresh = c.exact && sides_[0].still_free(c.source_path) &&
+                         sides_[1].still_free(c.target_path) && consistent_wedges(c);
+      if (!fresh) {
+        if (!trace_tree_candidate(c)) continue;
+        queue.push(std::move(c));
+        continue;
+      }
+      accept(a, b, std::move(c.source_path), std::move(c.target_path));
+      component[find(a)] = find(b);
+      ++joined;
+    }
+    if (joined < k_ - 1) {
+      std::string lonely;
+      for (int f = 0; f < k_; ++f)
+        if (edges_at_[f].empty()) lonely += (lonely.empty() ? "" : ", ") + feature_name(f);
+      throw InputError(message_file(),
+                       "the features cannot be joined by consistent non-crossing paths" +
+                           (lonely.empty() ? std::string() : " (unreached: " + lonely + ")"));
+    }
+  }
+
+  /// Both meshes' paths of a tree candidate leave and enter the features in the same wedges
+  /// (and, with --layout, in the prescribed ones).
+  bool consistent_wedges(const Candidate& c) const {
+    const auto ws = wedges_used(0, c, c.source_path);
+    const auto wt = wedges_used(1, c, c.target_path);
+    if (ws != wt || ws.first == kOnPath || ws.second == kOnPath) return false;
+    if (options_.required_patches.empty()) return true;
+    const int ra = required_wedge(c.from.feature, c.to.feature);
+    const int rb = required_wedge(c.to.feature, c.from.feature);
+    return (ra == kAnyWedge || ra == ws.first) && (rb == kAnyWedge || rb == ws.second);
+  }
+
+  bool trace_tree_candidate(Candidate& c) {
+    const int a = c.from.feature, b = c.to.feature;
+    if (!options_.required_patches.empty()) {
+      Candidate forced = c;
+      forced.from.edge = required_wedge(a, b);
+      forced.to.edge = required_wedge(b, a);
+      if (!trace_both(forced)) return false;
+      forced.from.edge = forced.to.edge = kAnyWedge;
+      c = std::move(forced);
+      return true;
+    }
+    Candidate free = c;
+    free.from.edge = free.to.edge = kAnyWedge;
+    if (!trace_both(free)) return false;
+    if (consistent_wedges(free)) {
+      c = std::move(free);
+      return true;
+    }
+    // The shortest paths leave a feature on different sides of its paths: force one mesh's
+    // wedges on the other and keep the shorter consistent result.
+    std::optional<Candidate> best;
+    for (int side = 0; side < 2; ++side) {
+      const auto w = wedges_used(side, free, side == 0 ? free.source_path : free.target_path);
+      if (w.first == kOnPath || w.second == kOnPath) continue;
+      Candidate forced = c;
+      forced.from.edge = w.first < 0 ? kAnyWedge : w.first;
+      forced.to.edge = w.second < 0 ? kAnyWedge : w.second;
+      if (trace_both(forced) && (!best || forced.key < best->key)) best = std::move(forced);
+    }
+    if (!best) return false;
+    best->from.edge = best->to.edge = kAnyWedge;
+    c = std::move(*best);
+    return true;
+  }
+
+  // Faces of the current layout graph as corner cycles (the graph is connected).
+  std::vector<std::vector<Corner>> layout_faces() const {
+    std::vector<std::vector<int>> order(k_);
+    for (int f = 0; f < k_; ++f) order[f] = sides_[0].sorted_edges(f, edges_at_[f]);
+    auto next_ccw = [&](int f, int e) {
+      const auto& o = order[f];
+      const auto it = std::find(o.begin(), o.end(), e);
+      return *(std::next(it) == o.end() ? o.begin() : std::next(it));
+    };
+    std::set<Corner> seen;
+    std::vector<std::vector<Corner>> faces;
+    for (int f = 0; f < k_; ++f)
+      for (int e : order[f]) {
+        Corner start{f, e};
+        if (seen.contains(start)) continue;
+        std::vector<Corner> face;
+        Corner c = start;
+        do {
+          seen.insert(c);
+          face.push_back(c);
+          const int leave = next_ccw(c.feature, c.edge);
+          const int other = edges_[leave][0] == c.feature ? edges_[leave][1] : edges_[leave][0];
+          c = {other, leave};
+        } while (!(c == start) && face.size() <= edges_.size() * 2);
+        faces.push_back(std::move(face));
+      }
+    return faces;
+  }
+
+  // Phase 2: split every face by its shortest realizable diagonal until all are triangles.
+  void fill_faces() {
+    for (int round = 0;; ++round) {
+      const std::vector<std::vector<Corner>> stuck = try_fill();
+      if (stuck.empty()) return;
+      if (round >= options_.max_steiner_rounds)
+        throw InputError(message_file(), "no consistent patch layout: the paths around " +
+                                             feature_name(stuck.front().front().feature) +
+                                             " cannot be completed to triangles");
+      if (std::getenv("METAMORPH_DEBUG_LAYOUT"))
+        std::fprintf(stderr, "layout: %zu stuck faces, round %d, edges %zu\n", stuck.size(), round,
+                     edges_.size());
+      refine_faces(stuck);
+    }
+  }
+
+  /// Splits faces while possible; returns the faces that remained larger than a triangle (empty
+  /// when the layout is complete).
+  std::vector<std::vector<Corner>> try_fill() {
+    std::priority_queue<Candidate, std::vector<Candidate>, std::greater<>> queue;
+    std::set<std::pair<Corner, Corner>> pushed;
+    std::map<Corner, int> face_of;
+    std::vector<std::vector<Corner>> faces;
+    auto refresh = [&] {
+      faces = layout_faces();
+      face_of.clear();
+      for (int i = 0; i < static_cast<int>(faces.size()); ++i)
+        for (const Corner& c : faces[i]) face_of[c] = i;
+      for (const auto& face : faces) {
+        const int n = static_cast<int>(face.size());
+        if (n <= 3) continue;
+        for (int i = 0; i < n; ++i)
+          for (int j = i + 2; j < n; ++j) {
+            if (i == 0 && j == n - 1) continue;  // neighbours along the face
+            const Corner &ci = face[i], &cj = face[j];
+            if (ci.feature == cj.feature || adjacent(ci.feature, cj.feature)) continue;
+            if (!options_.required_patches.empty() &&
+                (!is_required_edge(ci.feature, cj.feature) ||
+                 required_wedge(ci.feature, cj.feature) != ci.edge ||
+                 required_wedge(cj.feature, ci.feature) != cj.edge))
+              continue;
+            if (!pushed.insert({ci, cj}).second) continue;
+            queue.push(candidate(lower_bound(ci.feature, cj.feature), ci, cj));
+          }
+      }
+    };
+    refresh();
+    while (!queue.empty()) {
+      Candidate c = queue.top();
+      queue.pop();
+      const auto fi = face_of.find(c.from), fj = face_of.find(c.to);
+      if (fi == face_of.end() || fj == face_of.end() || fi->second != fj->second ||
+          adjacent(c.from.feature, c.to.feature))
+        continue;
+      const std::pair<int, int> corners{c.from.edge, c.to.edge};
+      // A path traced before a neighbouring diagonal split its wedge may now leave from the
+      // other part of it: only a path in exactly the candidate's wedges on both meshes is used.
+      if (!c.exact || !sides_[0].still_free(c.source_path) ||
+          !sides_[1].still_free(c.target_path) || wedges_used(0, c, c.source_path) != corners ||
+          wedges_used(1, c, c.target_path) != corners) {
+        if (trace_both(c)) queue.push(std::move(c));
+        continue;
+      }
+      accept(c.from.feature, c.to.feature, std::move(c.source_path), std::move(c.target_path));
+      refresh();
+    }
+    if (std::getenv("METAMORPH_DEBUG_LAYOUT"))
+      for (const auto& face : faces) {
+        if (face.size() <= 3) continue;
+        std::fprintf(stderr, "face:");
+        for (const Corner& c : face) std::fprintf(stderr, " %d/%d", c.feature, c.edge);
+        std::fprintf(stderr, "\n");
+        for (const Corner& c : face)
+          for (int side = 0; side < 2; ++side) {
+            int free = 0, total = 0;
+            const int a = sides_[side].feature_vertex(c.feature);
+            for (int u : sides_[side].ring_of(a)) {
+              const int w = sides_[side].wedge_of(c.feature, u, edges_at_[c.feature]);
+              if (w == c.edge) { ++total; free += !sides_[side].is_blocked(u); }
+            }
+            std::fprintf(stderr, "  corner %d/%d side %d: %d in wedge, %d free, deg %d\n", c.feature, c.edge, side, total, free, (int)sides_[side].ring_of(a).size());
+          }
+        for (std::size_t i = 0; i < face.size(); ++i)
+          for (std::size_t j = i + 2; j < face.size(); ++j) {
+            Candidate c = candidate(0, face[i], face[j]);
+            if (c.from.feature == c.to.feature || adjacent(c.from.feature, c.to.feature)) {
+              std::fprintf(stderr, "  %d-%d: same or adjacent\n", c.from.feature, c.to.feature);
+              continue;
+            }
+            double l0 = 0, l1 = 0;
+            auto p0 = sides_[0].trace(c.from.feature, c.from.edge, c.to.feature, c.to.edge, edges_at_, &l0);
+            auto p1 = sides_[1].trace(c.from.feature, c.from.edge, c.to.feature, c.to.edge, edges_at_, &l1);
+            std::fprintf(stderr, "  %d-%d: source %s target %s\n", c.from.feature, c.to.feature,
+                         p0 ? "ok" : "none", p1 ? "ok" : "none");
+          }
+      }
+    std::vector<std::vector<Corner>> stuck;
+    for (const auto& face : faces)
+      if (face.size() != 3 || face[0].feature == face[1].feature ||
+          face[1].feature == face[2].feature || face[0].feature == face[2].feature)
+        stuck.push_back(face);
+    return stuck;
+  }
+
+  /// Steiner refinement of faces no diagonal could split, as little as possible: a corner whose
+  /// wedge has no free vertex (paths leave the feature through neighbouring ring vertices)
+  /// gets one by splitting the first ring edge inside the wedge; a mesh whose corners all have
+  /// room but whose face is still stuck (paths too close together) has every edge that joins
+  /// two path vertices inside the face split.
+  void refine_faces(const std::vector<std::vector<Corner>>& stuck) {
+    for (MeshSide& side : sides_) {
+      std::vector<std::array<int, 2>> splits;
+      std::unordered_set<std::uint64_t> chosen;
+      auto add = [&](int p, int q) {
+        if (!side.is_path_edge(p, q) && chosen.insert(edge_key(p, q)).second) splits.push_back({p, q});
+      };
+      for (const auto& face : stuck) {
+        bool any_empty = false;
+        for (const Corner& c : face) {
+          const int a = side.feature_vertex(c.feature);
+          const std::span<const int> ring = side.ring_of(a);
+          const int n = static_cast<int>(ring.size());
+          const int start = side.first_step_position(c.feature, c.edge);
+          bool has_free = false;
+          for (int i = 1; i < n; ++i) {
+            const int u = ring[(start + i) % n];
+            if (side.wedge_of(c.feature, u, edges_at_[c.feature]) != c.edge) break;
+            has_free |= !side.is_blocked(u);
+          }
+          if (has_free) continue;
+          any_empty = true;
+          add(ring[start], ring[(start + 1) % n]);
+        }
+        if (any_empty) continue;
+        std::vector<int> label(side.mesh().num_faces(), -1);
+        const int seed = side.find_face(side.wedge_face(face.front().feature, face.front().edge));
+        if (seed < 0) continue;
+        for (int f : side.region_faces(seed, label, 0)) {
+          const Face& tri = side.mesh().faces[f];
+          for (int i = 0; i < 3; ++i)
+            if (side.is_blocked(tri[i]) && side.is_blocked(tri[(i + 1) % 3]))
+              add(tri[i], tri[(i + 1) % 3]);
+        }
+      }
+      side.split_edges(splits);
+    }
+  }
+
+  /// Patch ids per mesh face; splits interior edges that join two vertices of one patch side
+  /// (they would be dividing edges of the straight-sided domain) and labels again.
+  PatchLayout finish() {
+    PatchLayout out;
+    out.features = features_;
+    out.edges = edges_;
+    const std::vector<std::vector<Corner>> faces = layout_faces();
+    for (const auto& face : faces) {
+      // The face walk runs clockwise around the face; patches are counter-clockwise.
+      out.patches.push_back({face[0].feature, face[2].feature, face[1].feature});
+    }
+    for (int side_index = 0; side_index < 2; ++side_index) {
+      MeshSide& side = sides_[side_index];
+      std::vector<int> label;
+      for (int round = 0;; ++round) {
+        label.assign(side.mesh().num_faces(), -1);
+        for (int p = 0; p < static_cast<int>(faces.size()); ++p) {
+          const int seed = side.find_face(side.wedge_face(faces[p][0].feature, faces[p][0].edge));
+          if (seed < 0) throw InternalError("patch layout: a wedge face is missing");
+          side.region_faces(seed, label, p);
+        }
+        if (std::find(label.begin(), label.end(), -1) != label.end())
+          throw InternalError("patch layout: a mesh face lies in no patch");
+        const auto dividing = dividing_edges(side, label, out.patches);
+        if (std::getenv("METAMORPH_DEBUG_LAYOUT"))
+          std::fprintf(stderr, "layout: side %d: %zu dividing edges\n", side_index, dividing.size());
+        if (dividing.empty()) break;
+        if (round >= options_.max_steiner_rounds)
+          throw InputError(side.file(), "cannot split the edges that join two vertices of one "
+                                        "patch side");
+        side.split_edges(dividing);
+      }
+      (side_index == 0 ? out.source_face_patch : out.target_face_patch) = std::move(label);
+      (side_index == 0 ? out.source_paths : out.target_paths) = side.paths();
+      (side_index == 0 ? out.source_steiner_vertices : out.target_steiner_vertices) =
+          side.steiner_vertices();
+    }
+    return out;
+  }
+
+  /// Non-path edges inside a patch whose two ends lie on the same side (corners included).
+  std::vector<std::array<int, 2>> dividing_edges(const MeshSide& side, const std::vector<int>& label,
+                                                  const std::vector<std::array<int, 3>>& patches) const {
+    // Which layout edges each boundary vertex lies on (a feature: all of its edges).
+    std::unordered_map<int, std::vector<int>> on_edges;
+    for (int e = 0; e < static_cast<int>(side.paths().size()); ++e)
+      for (int v : side.paths()[e]) on_edges[v].push_back(e);
+    std::vector<std::array<int, 2>> out;
+    std::unordered_set<std::uint64_t> seen;
+    const auto& faces = side.mesh().faces;
+    for (int f = 0; f < static_cast<int>(faces.size()); ++f) {
+      const auto& patch = patches[label[f]];
+      for (int i = 0; i < 3; ++i) {
+        const int p = faces[f][i], q = faces[f][(i + 1) % 3];
+        if (side.is_path_edge(p, q)) continue;
+        const auto ip = on_edges.find(p), iq = on_edges.find(q);
+        if (ip == on_edges.end() || iq == on_edges.end()) continue;
+        for (int e : ip->second) {
+          const bool in_patch =
+              std::count(patch.begin(), patch.end(), edges_[e][0]) &&
+              std::count(patch.begin(), patch.end(), edges_[e][1]);
+          if (in_patch && std::count(iq->second.begin(), iq->second.end(), e) &&
+              seen.insert(edge_key(p, q)).second) {
+            out.push_back({p, q});
+            break;
+          }
+        }
+      }
+    }
+    return out;
+  }
+
+  PatchLayoutOptions options_;
+  std::vector<VertexPair> features_;
+  int k_;
+  std::array<MeshSide, 2> sides_;
+  std::vector<std::array<int, 2>> edges_;
+  std::vector<std::vector<int>> edges_at_;
+  std::vector<std::vector<int>> required_ring_;
+};
+
+}  // namespace
+
+PatchLayout build_patch_layout(const PatchLayoutInput& source, const PatchLayoutInput& target,
+                               const std::vector<VertexPair>& features,
+                               const PatchLayoutOptions& options) {
+  if (features.size() < 4)
+    throw InputError(options.pairs_file,
+                     std::to_string(features.size()) +
+                         " pairs; a closed mesh needs at least 4 corresponding features");
+  return LayoutBuilder(source, target, features, options).run();
+}
+
+std::vector<std::array<int, 3>> read_layout_triangles(const fs::path& file, int feature_count) {
+  std::ifstream in(file);
+  if (!in)
+    throw InputError(file, fs::exists(file) ? "cannot be opened for reading" : "no such file");
+  std::vector<std::array<int, 3>> out;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
+    std::istringstream tokens(line);
+    std::vector<std::string> words;
+    for (std::string w; tokens >> w;) words.push_back(w);
+    if (words.empty()) continue;
+    if (words.size() != 3)
+      throw InputError(file, "line " + std::to_string(number) +
+                                 ": expected three pair indices 'a b c'");
+    std::array<int, 3> t{};
+    for (int i = 0; i < 3; ++i) {
+      std::size_t used = 0;
+      long long v = -1;
+      try {
+        v = std::stoll(words[i], &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != words[i].size() || v < 0 || v >= feature_count)
+        throw InputError(file, "line " + std::to_string(number) + ": '" + words[i] +
+                                   "' is not a pair index (0.." + std::to_string(feature_count - 1) +
+                                   ")");
+      t[i] = static_cast<int>(v);
+    }
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2])
+      throw InputError(file, "line " + std::to_string(number) + ": a triangle repeats a pair");
+    out.push_back(t);
+  }
+  if (out.empty()) throw InputError(file, "no layout triangles in the file");
+  return out;
+}
+
+}  // namespace metamorph

@@ -1,0 +1,67 @@
+#pragma once
+// Consistent patch layout (paper section 3.1, after Praun et al. 2001 and Kraevoy & Sheffer
+// 2004): the same triangulation of k corresponding features on two closed genus-0 meshes, its
+// edges realized as vertex-disjoint shortest edge paths, so that every layout triangle is a
+// pair of corresponding disk patches.
+//
+// Paths are accepted greedily by their combined (scale-normalized) length. First they grow a
+// spanning tree of the features (a path may not close a cycle yet, so no region can hold
+// different features on the two meshes); then every layout face is split by the shortest
+// diagonal that both meshes can realize inside that face, leaving and entering the features in
+// the same wedges, until every face is a triangle (3k - 6 paths). A path is accepted only if on
+// both meshes it touches no accepted path except at its two features and sits at the same
+// place in the cyclic order of paths around both features, so the two layouts are the same
+// cell complex. Where a mesh is too coarse for disjoint paths, edges inside the face are split
+// (Steiner vertices at edge midpoints, on the surface).
+
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+#include "embedding/disk_corners.h"
+#include "mesh/triangle_mesh.h"
+
+namespace metamorph {
+
+struct PatchLayout {
+  std::vector<VertexPair> features;           ///< the k corresponding features (pair order)
+  std::vector<std::array<int, 2>> edges;      ///< layout edges as feature indices
+  std::vector<std::vector<int>> source_paths;  ///< per edge: source vertices, edges[e][0] -> [1]
+  std::vector<std::vector<int>> target_paths;  ///< the same on the target
+  /// Layout triangles as feature indices, counter-clockwise as the mesh faces are.
+  std::vector<std::array<int, 3>> patches;
+  std::vector<int> source_face_patch;  ///< patch of each source face
+  std::vector<int> target_face_patch;  ///< patch of each target face
+  int source_steiner_vertices = 0;     ///< vertices added to the source (appended at the end)
+  int target_steiner_vertices = 0;
+};
+
+struct PatchLayoutInput {
+  TriangleMesh* mesh = nullptr;  ///< refined in place where Steiner vertices are needed
+  std::filesystem::path file;
+};
+
+struct PatchLayoutOptions {
+  /// --layout: the layout triangles to realize (feature indices, counter-clockwise seen from
+  /// outside); empty: the layout is chosen by path length.
+  std::vector<std::array<int, 3>> required_patches;
+  std::filesystem::path required_file;  ///< for messages
+  std::filesystem::path pairs_file;     ///< for messages naming features
+  int max_steiner_rounds = 12;
+};
+
+/// \pre both meshes closed, genus 0, consistently oriented the same way; features distinct
+/// \throw InputError naming the pairs (or layout) file and the features when no consistent
+///        layout exists (fewer than 4 features, features whose orders differ, a required layout
+///        that is not a triangulated sphere or cannot be traced).
+PatchLayout build_patch_layout(const PatchLayoutInput& source, const PatchLayoutInput& target,
+                               const std::vector<VertexPair>& features,
+                               const PatchLayoutOptions& options = {});
+
+/// Reads a --layout file: one triangle per line, three 0-based pair indices.
+/// \throw InputError naming the file and line.
+std::vector<std::array<int, 3>> read_layout_triangles(const std::filesystem::path& file,
+                                                      int feature_count);
+
+}  // namespace metamorph

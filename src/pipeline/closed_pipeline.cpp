@@ -1,0 +1,354 @@
+#include "pipeline/closed_pipeline.h"
+
+#include <algorithm>
+#include <string>
+
+#include "core/errors.h"
+#include "embedding/surface_map.h"
+#include "layout/feature_selection.h"
+#include "mesh/mesh_topology.h"
+#include "priority/operation_stamps.h"
+
+namespace metamorph {
+namespace {
+
+double signed_volume(const TriangleMesh& m) {
+  double volume = 0.0;
+  for (const Face& f : m.faces)
+    volume += m.positions[f[0]].dot(m.positions[f[1]].cross(m.positions[f[2]]));
+  return volume / 6.0;
+}
+
+std::string describe(const MeshTopology& t) {
+  if (t.boundary_loops.empty()) return "a closed mesh of genus " + std::to_string(t.genus);
+  return "an open mesh with " + std::to_string(t.boundary_loops.size()) +
+         " boundary loop(s) and genus " + std::to_string(t.genus);
+}
+
+/// The faces of one patch as a mesh of its own.
+void extract_patch(const TriangleMesh& mesh, const std::vector<int>& face_patch, int patch,
+                   TriangleMesh& local, std::vector<int>& vertex_of_local,
+                   std::vector<int>& local_of) {
+  local_of.assign(mesh.num_vertices(), -1);
+  for (int f = 0; f < mesh.num_faces(); ++f) {
+    if (face_patch[f] != patch) continue;
+    Face lf{};
+    for (int i = 0; i < 3; ++i) {
+      const int v = mesh.faces[f][i];
+      if (local_of[v] < 0) {
+        local_of[v] = static_cast<int>(vertex_of_local.size());
+        vertex_of_local.push_back(v);
+        local.positions.push_back(mesh.positions[v]);
+      }
+      lf[i] = local_of[v];
+    }
+    local.faces.push_back(lf);
+  }
+}
+
+/// Side parameter of every vertex of a layout path, by normalized arc length from its first
+/// feature, snapped to the exact parameter grid and kept strictly increasing.
+std::vector<double> path_params(const TriangleMesh& mesh, const std::vector<int>& path,
+                                const std::filesystem::path& file) {
+  std::vector<double> arc{0.0};
+  for (std::size_t i = 0; i + 1 < path.size(); ++i)
+    arc.push_back(arc.back() + (mesh.positions[path[i + 1]] - mesh.positions[path[i]]).norm());
+  std::vector<double> params(path.size(), 0.0);
+  params.back() = 1.0;
+  double previous = 0.0;
+  for (std::size_t i = 1; i + 1 < path.size(); ++i) {
+    double s = snap_side_param(arc[i] / arc.back());
+    if (s <= previous) s = previous + kSideParamStep;
+    if (s >= 1.0) throw InputError(file, "a patch side is too short to parameterize");
+    params[i] = previous = s;
+  }
+  return params;
+}
+
+/// Corner order of a patch along its boundary loop, rotated to start at its smallest feature.
+std::vector<int> corner_order(const std::vector<int>& loop, const std::vector<int>& local_of,
+                              const PatchLayout& layout, const std::array<int, 3>& features,
+                              bool source) {
+  std::vector<std::pair<int, int>> at;  // (loop position, feature)
+  for (int f : features) {
+    const int v = local_of[source ? layout.features[f].source : layout.features[f].target];
+    const auto it = std::find(loop.begin(), loop.end(), v);
+    if (v < 0 || it == loop.end()) throw InternalError("patch corner is not on the patch boundary");
+    at.push_back({static_cast<int>(it - loop.begin()), f});
+  }
+  std::sort(at.begin(), at.end());
+  std::vector<int> order;
+  for (const auto& [pos, f] : at) order.push_back(f);
+  std::rotate(order.begin(), std::min_element(order.begin(), order.end()), order.end());
+  return order;
+}
+
+/// The patch side layout: corners at the features, side parameters from the shared paths.
+BoundaryLayout patch_boundary(const TriangleMesh& local, const std::vector<int>& local_of,
+                              const PatchLayout& layout, const std::vector<int>& corners,
+                              bool source, const std::vector<std::vector<double>>& params,
+                              const std::filesystem::path& file) {
+  const MeshTopology topology = analyze_topology(local);
+  if (topology.boundary_loops.size() != 1 || topology.genus != 0)
+    throw InternalError("a layout patch is not a disk");
+  const std::vector<int>& loop = topology.boundary_loops[0];
+  std::vector<int> corner_vertices;
+  for (int f : corners)
+    corner_vertices.push_back(
+        local_of[source ? layout.features[f].source : layout.features[f].target]);
+  BoundaryLayout bl = make_boundary_layout(local, loop, corner_vertices);
+  const auto& paths = source ? layout.source_paths : layout.target_paths;
+  for (int c = 0; c < 3; ++c) {
+    const int fa = corners[c], fb = corners[(c + 1) % 3];
+    int edge = -1;
+    for (int e = 0; e < static_cast<int>(layout.edges.size()) && edge < 0; ++e)
+      if ((layout.edges[e][0] == fa && layout.edges[e][1] == fb) ||
+          (layout.edges[e][0] == fb && layout.edges[e][1] == fa))
+        edge = e;
+    if (edge < 0) throw InternalError("a patch side is not a layout edge");
+    const bool forward = layout.edges[edge][0] == fa;
+    const std::vector<int>& path = paths[edge];
+    const std::size_t n = path.size();
+    for (std::size_t i = 1; i + 1 < n; ++i) {
+      const int v = local_of[path[i]];
+      if (v < 0 || bl.side_of[v] != c) throw InternalError("a patch side does not follow its path");
+      // The neighbouring patch walks this side the other way: 1 - s is exact on the grid.
+      bl.param_of[v] = forward ? params[edge][i] : 1.0 - params[edge][i];
+    }
+  }
+  if (find_dividing_edge(local, bl))
+    throw InputError(file, "a patch has an interior edge joining two vertices of one side");
+  return bl;
+}
+
+}  // namespace
+
+SurfaceKind surface_kind(const MeshTopology& topology) {
+  if (topology.genus != 0) return SurfaceKind::other;
+  if (topology.boundary_loops.empty()) return SurfaceKind::closed_sphere;
+  if (topology.boundary_loops.size() == 1) return SurfaceKind::disk;
+  return SurfaceKind::other;
+}
+
+SurfaceKind require_same_kind(const InputMesh& source, const InputMesh& target) {
+  for (const InputMesh* m : {&source, &target})
+    if (surface_kind(m->topology) == SurfaceKind::other)
+      throw NotSupportedError(
+          m->file, "is " + describe(m->topology) +
+                       "; metamorph morphs disks (one boundary loop) and closed genus-0 meshes");
+  if (surface_kind(source.topology) != surface_kind(target.topology))
+    throw InputError(target.file, "is " + describe(target.topology) + " but the source " +
+                                      source.file.string() + " is " + describe(source.topology) +
+                                      "; both must be of the same kind");
+  return surface_kind(source.topology);
+}
+
+ClosedPair layout_closed_pair(const InputMesh& source, const InputMesh& target,
+                              const ClosedLayoutOptions& options) {
+  if ((signed_volume(source.mesh) > 0) != (signed_volume(target.mesh) > 0))
+    throw InputError(target.file,
+                     "is oriented inside out relative to the source " + source.file.string() +
+                         " (the faces of one mesh face inwards)");
+  std::vector<VertexPair> features =
+      options.pairs ? *options.pairs : choose_features(source.mesh, target.mesh);
+  PatchLayoutOptions layout_options;
+  layout_options.pairs_file = options.pairs_file;
+  if (options.layout_file) {
+    layout_options.required_file = *options.layout_file;
+    layout_options.required_patches =
+        read_layout_triangles(*options.layout_file, static_cast<int>(features.size()));
+  }
+  ClosedPair out;
+  out.features_automatic = !options.pairs;
+  for (;;) {
+    TriangleMesh sm = source.mesh, tm = target.mesh;
+    try {
+      out.layout = build_patch_layout({&sm, source.file}, {&tm, target.file}, features,
+                                      layout_options);
+    } catch (const InputError&) {
+      // Automatic features that no consistent layout joins: give up the least prominent one.
+      if (options.pairs || features.size() <= 4) throw;
+      features.pop_back();
+      ++out.features_dropped;
+      continue;
+    }
+    out.source = out.layout.source_steiner_vertices ? make_input_mesh(std::move(sm), source.file)
+                                                    : source;
+    out.target = out.layout.target_steiner_vertices ? make_input_mesh(std::move(tm), target.file)
+                                                    : target;
+    return out;
+  }
+}
+
+void embed_patches(ClosedPair& pair) {
+  const PatchLayout& layout = pair.layout;
+  std::vector<std::vector<double>> source_params, target_params;
+  for (std::size_t e = 0; e < layout.edges.size(); ++e) {
+    source_params.push_back(path_params(pair.source.mesh, layout.source_paths[e], pair.source.file));
+    target_params.push_back(path_params(pair.target.mesh, layout.target_paths[e], pair.target.file));
+  }
+  pair.patches.clear();
+  pair.patches.resize(layout.patches.size());
+  std::vector<int> source_local_of, target_local_of;
+  for (int p = 0; p < static_cast<int>(layout.patches.size()); ++p) {
+    PatchPair& patch = pair.patches[p];
+    extract_patch(pair.source.mesh, layout.source_face_patch, p, patch.source_mesh,
+                  patch.source_vertex, source_local_of);
+    extract_patch(pair.target.mesh, layout.target_face_patch, p, patch.target_mesh,
+                  patch.target_vertex, target_local_of);
+    const MeshTopology st = analyze_topology(patch.source_mesh);
+    const MeshTopology tt = analyze_topology(patch.target_mesh);
+    if (st.boundary_loops.size() != 1 || tt.boundary_loops.size() != 1)
+      throw InternalError("a layout patch is not a disk");
+    const std::vector<int> corners =
+        corner_order(st.boundary_loops[0], source_local_of, layout, layout.patches[p], true);
+    if (corners != corner_order(tt.boundary_loops[0], target_local_of, layout, layout.patches[p],
+                                false))
+      throw InternalError("a patch has its corners in different orders on the two meshes");
+    std::copy(corners.begin(), corners.end(), patch.features.begin());
+    patch.source_layout = patch_boundary(patch.source_mesh, source_local_of, layout, corners, true,
+                                         source_params, pair.source.file);
+    patch.target_layout = patch_boundary(patch.target_mesh, target_local_of, layout, corners,
+                                         false, target_params, pair.target.file);
+    patch.source_embedding =
+        embed_disk(patch.source_mesh, patch.source_layout, pair.domain, pair.source.file);
+    patch.target_embedding =
+        embed_disk(patch.target_mesh, patch.target_layout, pair.domain, pair.target.file);
+    patch.matching = match_vertices(
+        {&patch.source_mesh, &patch.source_layout, patch.source_embedding.positions},
+        {&patch.target_mesh, &patch.target_layout, patch.target_embedding.positions},
+        {.match_sides = false});
+  }
+}
+
+SurfaceMorph make_surface_morph(const ClosedPair& pair, const PriorityControl& control,
+                                Interpolation interpolation) {
+  const TriangleMesh& sm = pair.source.mesh;
+  const TriangleMesh& tm = pair.target.mesh;
+  const int m = sm.num_vertices(), n = tm.num_vertices();
+
+  // Global matching: interior matches of every patch, and the features.
+  std::vector<int> s2t(m, -1), t2s(n, -1);
+  for (const PatchPair& patch : pair.patches)
+    for (int l = 0; l < patch.source_mesh.num_vertices(); ++l)
+      if (const int j = patch.matching.source_to_target[l]; j >= 0) {
+        s2t[patch.source_vertex[l]] = patch.target_vertex[j];
+        t2s[patch.target_vertex[j]] = patch.source_vertex[l];
+      }
+
+  SurfaceMorph morph;
+  morph.source_vertex_count = m;
+  morph.target_vertex_count = n;
+  morph.matched_vertices = static_cast<int>(std::count_if(s2t.begin(), s2t.end(), [](int j) { return j >= 0; }));
+
+  // Reference maps of each patch; a vertex's partner position comes from its first patch.
+  std::vector<SurfaceMap> source_maps, target_maps;
+  source_maps.reserve(pair.patches.size());
+  target_maps.reserve(pair.patches.size());
+  for (const PatchPair& patch : pair.patches) {
+    source_maps.emplace_back(patch.source_mesh, patch.matching.snapped_source);
+    target_maps.emplace_back(patch.target_mesh, patch.target_embedding.positions);
+  }
+  std::vector<MorphVertex>& vertices = morph.vertices;
+  vertices.resize(m);
+  std::vector<char> placed(m, 0);
+  std::vector<int> global_of_target(n, -1);
+  for (int j = 0; j < n; ++j)
+    if (t2s[j] >= 0) global_of_target[j] = t2s[j];
+  for (int v = 0; v < m; ++v) {
+    vertices[v].source = sm.positions[v];
+    vertices[v].source_index = v;
+    vertices[v].target_index = s2t[v];
+    if (s2t[v] >= 0) vertices[v].target = tm.positions[s2t[v]];
+  }
+  for (std::size_t p = 0; p < pair.patches.size(); ++p) {
+    const PatchPair& patch = pair.patches[p];
+    for (int l = 0; l < patch.source_mesh.num_vertices(); ++l) {
+      const int v = patch.source_vertex[l];
+      if (s2t[v] >= 0 || placed[v]) continue;
+      vertices[v].target = target_maps[p].evaluate(patch.matching.snapped_source[l]);
+      placed[v] = 1;
+    }
+    for (int l = 0; l < patch.target_mesh.num_vertices(); ++l) {
+      const int j = patch.target_vertex[l];
+      if (global_of_target[j] >= 0) continue;
+      MorphVertex mv;
+      mv.target = tm.positions[j];
+      mv.source = source_maps[p].evaluate(patch.target_embedding.positions[l]);
+      mv.target_index = j;
+      global_of_target[j] = static_cast<int>(vertices.size());
+      vertices.push_back(mv);
+    }
+  }
+
+  const OperationStamps stamps = stamp_operations(sm, tm, s2t, t2s, control);
+  for (int v = 0; v < m; ++v) vertices[v].removal = stamps.removal[v];
+  for (int j = 0; j < n; ++j)
+    if (t2s[j] < 0) vertices[global_of_target[j]].insertion = stamps.insertion[j];
+  defer_removals_globally(vertices, std::min(m, n));
+
+  const Placement source_placement = shape_placement(sm.positions);
+  const Placement target_placement = shape_placement(tm.positions);
+  const Eigen::Quaterniond rotation =
+      interpolation == Interpolation::rigid
+          ? best_rotation(sm, tm, s2t, source_placement, target_placement)
+          : Eigen::Quaterniond::Identity();
+
+  for (const PatchPair& patch : pair.patches) {
+    PatchMorph pm;
+    MorphProblem& problem = pm.problem;
+    problem.interpolation = interpolation;
+    problem.source_placement = source_placement;
+    problem.target_placement = target_placement;
+    problem.rotation = rotation;
+    const int ms = patch.source_mesh.num_vertices(), nt = patch.target_mesh.num_vertices();
+    problem.source_vertex_count = ms;
+    problem.target_vertex_count = nt;
+    problem.matched_vertices = patch.matching.matched;
+    std::vector<int> local_of_target(nt, -1);
+    for (int l = 0; l < ms; ++l) {
+      MorphVertex mv = vertices[patch.source_vertex[l]];
+      mv.domain = patch.matching.snapped_source[l];
+      mv.source_index = l;
+      mv.target_index = patch.matching.source_to_target[l];
+      if (mv.target_index >= 0) local_of_target[mv.target_index] = l;
+      problem.vertices.push_back(mv);
+      pm.global_ids.push_back(patch.source_vertex[l]);
+    }
+    for (int l = 0; l < nt; ++l) {
+      if (local_of_target[l] >= 0) continue;
+      const int g = global_of_target[patch.target_vertex[l]];
+      if (vertices[g].source_index >= 0)
+        throw InternalError("a target vertex is matched outside its patch");
+      MorphVertex mv = vertices[g];
+      mv.domain = patch.target_embedding.positions[l];
+      mv.target_index = l;
+      local_of_target[l] = static_cast<int>(problem.vertices.size());
+      problem.vertices.push_back(mv);
+      pm.global_ids.push_back(g);
+    }
+    problem.source_faces = patch.source_mesh.faces;
+    for (const Face& f : patch.target_mesh.faces)
+      problem.target_faces.push_back(
+          {local_of_target[f[0]], local_of_target[f[1]], local_of_target[f[2]]});
+    const auto source_edges = unique_edges(patch.source_mesh);
+    problem.source_edge_dissolve = EdgeTable(source_edges.size());
+    for (const auto& [a, b] : source_edges)
+      problem.source_edge_dissolve.set(
+          a, b, stamps.source_dissolve.get(patch.source_vertex[a], patch.source_vertex[b], 0.0));
+    const auto target_edges = unique_edges(patch.target_mesh);
+    problem.target_edge_set = EdgeTable(target_edges.size());
+    for (const auto& [a, b] : target_edges) {
+      const int la = local_of_target[a], lb = local_of_target[b];
+      const double s =
+          stamps.target_creation.get(patch.target_vertex[a], patch.target_vertex[b], 0.0);
+      problem.target_edges.push_back({la, lb});
+      problem.target_edge_creation.push_back(s);
+      problem.target_edge_set.set(la, lb, s);
+    }
+    morph.patches.push_back(std::move(pm));
+  }
+  return morph;
+}
+
+}  // namespace metamorph

@@ -1,0 +1,79 @@
+#pragma once
+// The pipeline for closed genus-0 meshes (paper sections 3.1 and 3.4), one call per step:
+//   layout_closed_pair -> embed_patches -> make_surface_morph -> build_surface_transformation
+//   -> SurfaceFrameBuilder::frame_at
+// Each layout triangle becomes a disk patch pair embedded in the same exact triangle domain;
+// sides shared by two patches get one arc-length parameterization, so both patches see the
+// same points on them.
+
+#include <array>
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+#include "embedding/boundary_layout.h"
+#include "embedding/disk_corners.h"
+#include "embedding/disk_domain.h"
+#include "embedding/embedding.h"
+#include "layout/patch_layout.h"
+#include "matching/vertex_matching.h"
+#include "pipeline/morph_pipeline.h"
+#include "priority/priority_control.h"
+#include "transform/multi_patch_transformation.h"
+
+namespace metamorph {
+
+/// What kind of surface a mesh is, for choosing the pipeline.
+enum class SurfaceKind { disk, closed_sphere, other };
+SurfaceKind surface_kind(const MeshTopology& topology);
+
+/// Checks that source and target are of the same supported kind.
+/// \throw InputError naming the target for a kind mismatch (closed vs open, genus, boundary
+///        loops); NotSupportedError for higher genus or several boundary loops.
+SurfaceKind require_same_kind(const InputMesh& source, const InputMesh& target);
+
+struct ClosedLayoutOptions {
+  std::optional<std::vector<VertexPair>> pairs;  ///< --pairs; automatic features otherwise
+  std::filesystem::path pairs_file;
+  std::optional<std::filesystem::path> layout_file;  ///< --layout
+};
+
+/// One layout triangle as a disk patch pair.
+struct PatchPair {
+  std::array<int, 3> features{};  ///< feature indices in the domain's corner order
+  TriangleMesh source_mesh;       ///< the patch's faces, local vertex ids
+  TriangleMesh target_mesh;
+  std::vector<int> source_vertex;  ///< local id -> vertex of the (refined) source mesh
+  std::vector<int> target_vertex;
+  BoundaryLayout source_layout;
+  BoundaryLayout target_layout;
+  Embedding source_embedding;
+  Embedding target_embedding;
+  VertexMatching matching;  ///< in local ids
+};
+
+struct ClosedPair {
+  InputMesh source;  ///< with Steiner vertices appended, if any were needed
+  InputMesh target;
+  PatchLayout layout;
+  bool features_automatic = false;
+  int features_dropped = 0;  ///< automatic features given up because no layout joined them
+  DiskDomain domain{3};
+  std::vector<PatchPair> patches;
+};
+
+/// Section 3.1: the consistent patch layout from the pairs (or automatic features).
+/// \throw InputError (pairs or layout file, or mesh file) as build_patch_layout does; for
+///        meshes of opposite orientation.
+ClosedPair layout_closed_pair(const InputMesh& source, const InputMesh& target,
+                              const ClosedLayoutOptions& options);
+
+/// Section 3.3 per patch: embedding into the triangle domain and vertex matching.
+/// \throw InputError naming the mesh when a patch has no fold-over free embedding.
+void embed_patches(ClosedPair& pair);
+
+/// Priority calculation and control on the whole meshes, then one disk problem per patch.
+SurfaceMorph make_surface_morph(const ClosedPair& pair, const PriorityControl& control,
+                                Interpolation interpolation = Interpolation::linear);
+
+}  // namespace metamorph

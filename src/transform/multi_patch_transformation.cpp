@@ -1,0 +1,141 @@
+#include "transform/multi_patch_transformation.h"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+namespace metamorph {
+
+TransformationStats SurfaceMorph::stats() const {
+  TransformationStats sum;
+  for (const PatchMorph& p : patches) {
+    const TransformationStats& s = p.transformation.stats;
+    sum.vro += s.vro;
+    sum.vso += s.vso;
+    sum.forced_vro += s.forced_vro;
+    sum.eso_vro += s.eso_vro;
+    sum.eso_refine += s.eso_refine;
+    sum.eso_first_pass += s.eso_first_pass;
+    sum.postponed_edges += s.postponed_edges;
+    sum.deferred_vro += s.deferred_vro;
+    sum.matched_edges += s.matched_edges;
+  }
+  if (patches.size() > 1) {
+    // A side vertex is removed or inserted in both of its patches: count it once.
+    sum.vro = sum.vso = 0;
+    for (const MorphVertex& v : vertices) {
+      sum.vro += v.source_index >= 0 && v.target_index < 0;
+      sum.vso += v.source_index < 0;
+    }
+  }
+  return sum;
+}
+
+std::size_t SurfaceMorph::operation_count() const {
+  std::size_t n = 0;
+  for (const PatchMorph& p : patches) n += p.transformation.log.size();
+  return n;
+}
+
+SurfaceMorph single_patch_morph(MorphProblem problem) {
+  SurfaceMorph morph;
+  morph.vertices = problem.vertices;
+  morph.source_vertex_count = problem.source_vertex_count;
+  morph.target_vertex_count = problem.target_vertex_count;
+  morph.matched_vertices = problem.matched_vertices;
+  PatchMorph patch;
+  patch.global_ids.resize(problem.vertices.size());
+  for (std::size_t i = 0; i < patch.global_ids.size(); ++i)
+    patch.global_ids[i] = static_cast<int>(i);
+  patch.problem = std::move(problem);
+  morph.patches.push_back(std::move(patch));
+  return morph;
+}
+
+void defer_removals_globally(std::vector<MorphVertex>& vertices, int min_vertices) {
+  std::vector<int> removals, insertions;
+  int count = 0;
+  for (int v = 0; v < static_cast<int>(vertices.size()); ++v) {
+    const MorphVertex& mv = vertices[v];
+    if (mv.source_index >= 0) ++count;
+    if (mv.source_index >= 0 && mv.target_index < 0) removals.push_back(v);
+    if (mv.source_index < 0) insertions.push_back(v);
+  }
+  auto by_removal = [&](int a, int b) {
+    return vertices[a].removal != vertices[b].removal ? vertices[a].removal < vertices[b].removal
+                                                      : a < b;
+  };
+  auto by_insertion = [&](int a, int b) {
+    return vertices[a].insertion != vertices[b].insertion
+               ? vertices[a].insertion < vertices[b].insertion
+               : a < b;
+  };
+  std::sort(removals.begin(), removals.end(), by_removal);
+  std::sort(insertions.begin(), insertions.end(), by_insertion);
+  std::vector<int> waiting;  // removals that wait for the next VSO, in their order
+  std::size_t next_insertion = 0;
+  for (int r : removals) {
+    // At equal stamps removals run first (the core's event order).
+    while (next_insertion < insertions.size() &&
+           vertices[insertions[next_insertion]].insertion < vertices[r].removal) {
+      const double now = vertices[insertions[next_insertion++]].insertion;
+      ++count;
+      std::size_t done = 0;
+      while (done < waiting.size() && count - 1 >= min_vertices) {
+        vertices[waiting[done++]].removal = now;
+        --count;
+      }
+      waiting.erase(waiting.begin(), waiting.begin() + static_cast<std::ptrdiff_t>(done));
+    }
+    if (waiting.empty() && count - 1 >= min_vertices)
+      --count;
+    else
+      waiting.push_back(r);
+  }
+  for (; next_insertion < insertions.size() && !waiting.empty(); ++next_insertion) {
+    const double now = vertices[insertions[next_insertion]].insertion;
+    ++count;
+    std::size_t done = 0;
+    while (done < waiting.size() && count - 1 >= min_vertices) {
+      vertices[waiting[done++]].removal = now;
+      --count;
+    }
+    waiting.erase(waiting.begin(), waiting.begin() + static_cast<std::ptrdiff_t>(done));
+  }
+}
+
+void build_surface_transformation(SurfaceMorph& morph, const TransformOptions& options,
+                                  int threads) {
+  if (morph.patches.size() == 1) {
+    PatchMorph& p = morph.patches.front();
+    p.transformation = build_transformation(p.problem, options);
+    return;
+  }
+  TransformOptions patch_options = options;
+  patch_options.min_present_vertices = 0;  // kept globally by defer_removals_globally
+  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = std::min<int>(threads, static_cast<int>(morph.patches.size()));
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto work = [&] {
+    for (std::size_t i; (i = next++) < morph.patches.size();) {
+      try {
+        PatchMorph& p = morph.patches[i];
+        p.transformation = build_transformation(p.problem, patch_options);
+      } catch (...) {
+        const std::lock_guard lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int k = 1; k < threads; ++k) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
+}  // namespace metamorph

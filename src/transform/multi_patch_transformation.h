@@ -1,0 +1,54 @@
+#pragma once
+// Transformation of a surface made of several disk patches (paper section 3.4, Fig. 6): every
+// patch pair is a disk problem of the core in its own triangle domain, with local vertex ids
+// mapped to one global vertex list. A vertex on a side shared by two patches is present in both
+// with the same side parameter and the same stamps, so a VSO on the side splits the side edge in
+// both patches at once (Fig. 6a), a VRO of a side vertex closes both holes along the straight
+// side (Fig. 6b), and side edges are never swapped: the patches always agree on their shared
+// sides and the union of their triangulations is a closed 2-manifold without cracks. Corners
+// are matched and never removed.
+//
+// Patches are independent once the stamps are fixed, so they are transformed in parallel; the
+// vertex-count bound min(m, n) is kept globally by restamping removals before that (a removal
+// that would go below waits for the next VSO anywhere on the surface).
+
+#include <vector>
+
+#include "transform/morph_problem.h"
+#include "transform/progressive_transformation.h"
+
+namespace metamorph {
+
+struct PatchMorph {
+  MorphProblem problem;         ///< local ids: the patch's source vertices first
+  std::vector<int> global_ids;  ///< local id -> global vertex
+  Transformation transformation;
+};
+
+struct SurfaceMorph {
+  /// Global vertices: source vertices first (same ids), then the unmatched target vertices.
+  /// (`domain` is meaningful only per patch, in PatchMorph::problem.)
+  std::vector<MorphVertex> vertices;
+  int source_vertex_count = 0;
+  int target_vertex_count = 0;
+  int matched_vertices = 0;
+  std::vector<PatchMorph> patches;
+
+  TransformationStats stats() const;
+  std::size_t operation_count() const;
+};
+
+/// Wraps a single disk problem (global ids = its ids).
+SurfaceMorph single_patch_morph(MorphProblem problem);
+
+/// Restamps removals so that no time has fewer than `min_vertices` vertices (counting stamps:
+/// every source vertex at t = 0, +1 per VSO, -1 per VRO).
+void defer_removals_globally(std::vector<MorphVertex>& vertices, int min_vertices);
+
+/// Builds every patch's operation log, `threads` patches at a time (0: one per core). The
+/// result does not depend on the thread count.
+/// \throw InternalError as build_transformation does.
+void build_surface_transformation(SurfaceMorph& morph, const TransformOptions& options,
+                                  int threads = 0);
+
+}  // namespace metamorph
