@@ -75,17 +75,19 @@ int run(int argc, char** argv) {
   morph->add_option("--pcf-es", pcf_es, "Source-edge (dissolve order)" + curve_help)->expected(1);
   morph->add_option("--pcf-vt", pcf_vt, "Target-vertex (VSO order)" + curve_help)->expected(1);
   morph->add_option("--pcf-et", pcf_et, "Target-edge (creation order)" + curve_help)->expected(1);
-  std::string interpolation = "linear";
+  std::string interpolation = "auto";
   morph
       ->add_option("--interpolation", interpolation,
-                   "linear: (1-t)*source + t*target (the paper); normalized: blend the shapes in "
+                   "auto: linear when source and target already have about the same size, "
+                   "place and orientation, rigid otherwise; linear: (1-t)*source + t*target (the "
+                   "paper); normalized: blend the shapes in "
                    "each mesh's "
                    "own frame (centroid, RMS radius) while size and centre move, for inputs of "
                    "different size or placement; "
                    "rigid: normalized plus the best-fit rotation turning in, for inputs modelled "
                    "along different axes")
-      ->check(CLI::IsMember({"linear", "normalized", "rigid"}))
-      ->default_val("linear");
+      ->check(CLI::IsMember({"auto", "linear", "normalized", "rigid"}))
+      ->default_val("auto");
   morph->add_flag("--check", check, "Validate the triangulation after every operation (slower)");
   morph->add_flag("--no-second-pass", no_second_pass, "Skip SecondPassEdgeSwap in the frames");
   morph
@@ -99,11 +101,17 @@ int run(int argc, char** argv) {
   int gen_vertices = 1000;
   std::uint64_t gen_seed = 1;
   CLI::App* generate =
-      app.add_subcommand("generate", "Write a random disk mesh (for experiments without data)");
+      app.add_subcommand("generate", "Write a random mesh (for experiments without data)");
   generate->add_option("output", gen_output, "Mesh file to write (.obj, .off or .ply)")->required();
   generate->add_option("--vertices", gen_vertices, "Approximate vertex count")
       ->check(CLI::Range(16, 10000000));
   generate->add_option("--seed", gen_seed, "Random seed");
+  std::string gen_shape = "disk";
+  generate
+      ->add_option("--shape", gen_shape,
+                   "disk (open), or a closed genus-0 sphere, ellipsoid or blobby shape")
+      ->check(CLI::IsMember({"disk", "sphere", "ellipsoid", "blobby"}))
+      ->default_val("disk");
 
   try {
     app.parse(argc, argv);
@@ -112,7 +120,13 @@ int run(int argc, char** argv) {
   }
 
   if (*generate) {
-    write_mesh(gen_output, make_random_disk(gen_vertices, gen_seed));
+    write_mesh(gen_output,
+               gen_shape == "disk"
+                   ? make_random_disk(gen_vertices, gen_seed)
+                   : make_random_closed(gen_vertices, gen_seed,
+                                        gen_shape == "sphere"      ? ClosedShape::sphere
+                                        : gen_shape == "ellipsoid" ? ClosedShape::ellipsoid
+                                                                   : ClosedShape::blobby));
     return 0;
   }
 
@@ -134,7 +148,8 @@ int run(int argc, char** argv) {
   job.check_level = check ? CheckLevel::local : CheckLevel::none;
   job.interpolation = interpolation == "normalized" ? Interpolation::normalized
                       : interpolation == "rigid"    ? Interpolation::rigid
-                                                    : Interpolation::linear;
+                      : interpolation == "linear"   ? Interpolation::linear
+                                                    : Interpolation::automatic;
   job.second_pass = !no_second_pass;
   if (!quiet && ::isatty(STDERR_FILENO)) {
     job.progress = print_progress;

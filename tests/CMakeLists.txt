@@ -17,6 +17,7 @@ set(test_sources
   test_morph_properties.cpp
   test_real_models.cpp
   test_cli.cpp
+  test_closed_meshes.cpp
 )
 foreach(src ${test_sources})
   get_filename_component(name ${src} NAME_WE)

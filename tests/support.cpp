@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <unistd.h>
 
+#include "core/errors.h"
+
 namespace metamorph::testing {
 
 std::filesystem::path shared_model(const std::string& name) {
@@ -59,14 +61,12 @@ bool same_faces(std::vector<Face> a, std::vector<Face> b) {
   return a == b;
 }
 
-namespace {
 bool identical(const TriangleMesh& a, const TriangleMesh& b) {
   if (a.positions.size() != b.positions.size()) return false;
   for (std::size_t i = 0; i < a.positions.size(); ++i)
     if (a.positions[i] != b.positions[i]) return false;
   return same_faces(a.faces, b.faces);
 }
-}  // namespace
 
 void expect_morph_invariants(const PipelineRun& run, int frames) {
   const int m = run.source.mesh.num_vertices(), n = run.target.mesh.num_vertices();
@@ -95,6 +95,76 @@ void expect_morph_invariants(const PipelineRun& run, int frames) {
     EXPECT_TRUE(identical(f.mesh, g.mesh))
         << "frame " << i << " of " << frames << " != frame " << 2 * i << " of " << 2 * frames;
   }
+}
+
+ClosedRun run_closed_pipeline(InputMesh source, InputMesh target,
+                              const std::optional<std::vector<VertexPair>>& pairs,
+                              const PriorityControl& control, CheckLevel check,
+                              Interpolation interpolation, int threads) {
+  ClosedRun run{std::move(source), std::move(target), {}, {}};
+  run.pair = layout_closed_pair(run.source, run.target, {pairs, {}, std::nullopt});
+  const PatchLayout& layout = run.pair.layout;
+  EXPECT_EQ(layout.patches.size(), 2 * layout.features.size() - 4);
+  EXPECT_EQ(layout.edges.size(), 3 * layout.features.size() - 6);
+  embed_patches(run.pair);
+  for (const PatchPair& p : run.pair.patches) {
+    EXPECT_EQ(first_folded_face(p.source_mesh.faces, p.source_embedding.positions), -1);
+    EXPECT_EQ(first_folded_face(p.target_mesh.faces, p.target_embedding.positions), -1);
+    EXPECT_EQ(first_folded_face(p.source_mesh.faces, p.matching.snapped_source), -1);
+  }
+  run.morph = make_surface_morph(run.pair, control, interpolation);
+  build_surface_transformation(run.morph, {check}, threads);
+  return run;
+}
+
+void expect_closed_morph_invariants(const ClosedRun& run, int frames) {
+  const int m = run.pair.source.mesh.num_vertices(), n = run.pair.target.mesh.num_vertices();
+  const int k = run.morph.matched_vertices;
+  SurfaceFrameBuilder coarse(run.morph), fine(run.morph);
+  for (int i = 0; i <= frames; ++i) {
+    const double t = i == frames ? 1.0 : static_cast<double>(i) / frames;
+    const Frame f = coarse.frame_at(t);
+    const int nv = f.mesh.num_vertices();
+    EXPECT_GE(nv, std::min(run.source.mesh.num_vertices(), run.target.mesh.num_vertices()))
+        << "t=" << t;
+    EXPECT_LE(nv, m + n - k) << "t=" << t;
+    MeshTopology topo;
+    EXPECT_NO_THROW(topo = validate_mesh(f.mesh, "frame")) << "t=" << t;
+    EXPECT_TRUE(topo.boundary_loops.empty()) << "t=" << t;
+    EXPECT_EQ(topo.euler_characteristic, 2) << "t=" << t;
+    if (i == 0) {
+      EXPECT_TRUE(identical(f.mesh, run.source.mesh)) << "frame 0 differs from the source";
+      EXPECT_EQ(f.mesh.faces, run.source.mesh.faces);
+    }
+    if (i == frames) {
+      EXPECT_TRUE(identical(f.mesh, run.target.mesh)) << "last frame differs";
+    }
+    const double t2 = 2 * i == 2 * frames ? 1.0 : static_cast<double>(2 * i) / (2 * frames);
+    EXPECT_TRUE(identical(f.mesh, fine.frame_at(t2).mesh))
+        << "frame " << i << " of " << frames << " != frame " << 2 * i << " of " << 2 * frames;
+  }
+}
+
+void expect_closed_after_every_operation(const ClosedRun& run) {
+  std::vector<double> stamps;
+  for (const PatchMorph& p : run.morph.patches)
+    for (std::size_t i = 0; i < p.transformation.log.size(); ++i)
+      stamps.push_back(p.transformation.log.entry(i).time);
+  std::sort(stamps.begin(), stamps.end());
+  stamps.erase(std::unique(stamps.begin(), stamps.end()), stamps.end());
+  SurfaceFrameBuilder frames(run.morph, {.second_pass = false});
+  int failures = 0;
+  for (double t : stamps) {
+    if (t >= 1.0) continue;  // t = 1 is the unrefined target, checked elsewhere
+    const Frame f = frames.frame_at(t);
+    try {
+      const MeshTopology topo = validate_mesh(f.mesh, "frame");
+      if (!topo.boundary_loops.empty() || topo.euler_characteristic != 2) ++failures;
+    } catch (const InputError& e) {
+      if (++failures < 4) ADD_FAILURE() << "after the operations at t=" << t << ": " << e.what();
+    }
+  }
+  EXPECT_EQ(failures, 0) << "of " << stamps.size() << " operation times";
 }
 
 ScratchFolder::ScratchFolder(const std::string& prefix) {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/closed_pipeline.h"
 #include "pipeline/morph_pipeline.h"
 
 namespace metamorph::testing {
@@ -26,6 +27,31 @@ PipelineRun run_pipeline(InputMesh source, InputMesh target,
                          const std::optional<std::vector<VertexPair>>& pairs,
                          const PriorityControl& control, CheckLevel check,
                          Interpolation interpolation = Interpolation::linear);
+
+struct ClosedRun {
+  InputMesh source;  ///< as given (unrefined)
+  InputMesh target;
+  ClosedPair pair;
+  SurfaceMorph morph;
+};
+
+/// The closed-mesh pipeline in memory, with exact checks of every patch embedding.
+ClosedRun run_closed_pipeline(InputMesh source, InputMesh target,
+                              const std::optional<std::vector<VertexPair>>& pairs,
+                              const PriorityControl& control, CheckLevel check,
+                              Interpolation interpolation = Interpolation::linear, int threads = 0);
+
+/// Frame 0 == source and frame 1 == target exactly; every frame of an N-frame run a closed
+/// 2-manifold of genus 0 (Euler characteristic 2, no crack) with vertex count in
+/// [min(m, n), m + n - k] (m, n with Steiner vertices); frame i of N == frame 2i of 2N.
+void expect_closed_morph_invariants(const ClosedRun& run, int frames);
+
+/// Every distinct operation stamp of every patch: the glued surface right after it is a closed
+/// 2-manifold (the patches agree on their shared sides after every operation).
+void expect_closed_after_every_operation(const ClosedRun& run);
+
+/// Same positions (bit for bit, same order) and the same faces up to rotation and order.
+bool identical(const TriangleMesh& a, const TriangleMesh& b);
 
 /// Same faces up to rotation of each face and order of the list.
 bool same_faces(std::vector<Face> a, std::vector<Face> b);

@@ -74,6 +74,21 @@ SurfaceFrameBuilder::SurfaceFrameBuilder(const SurfaceMorph& morph, FrameOptions
 }
 
 Frame SurfaceFrameBuilder::frame_at(double t) {
+  if (!(t >= 0.0 && t <= 1.0)) throw UsageError("frame time must lie in [0, 1]");
+  const std::optional<TriangleMesh>& unrefined =
+      t == 0.0 ? morph_.unrefined_source : (t == 1.0 ? morph_.unrefined_target : std::nullopt);
+  if (unrefined) {
+    // The refined input minus its Steiner vertices (see SurfaceMorph::unrefined_source).
+    Frame out;
+    out.t = t;
+    out.mesh = *unrefined;
+    out.morph_ids.assign(unrefined->positions.size(), -1);
+    for (int g = 0; g < static_cast<int>(morph_.vertices.size()); ++g) {
+      const int i = t == 0.0 ? morph_.vertices[g].source_index : morph_.vertices[g].target_index;
+      if (i >= 0 && i < static_cast<int>(out.morph_ids.size())) out.morph_ids[i] = g;
+    }
+    return out;
+  }
   if (patches_.size() == 1) return patches_.front().frame_at(t);  // global ids = local ids
   const int nv = static_cast<int>(morph_.vertices.size());
   std::vector<Vec3> positions(nv);

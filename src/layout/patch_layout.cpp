@@ -1,6 +1,7 @@
 #include "layout/patch_layout.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -125,6 +126,15 @@ class MeshSide {
     const int a = feature_vertex_[fa], b = feature_vertex_[fb];
     auto leaves_ok = [&](int u) { return wa == kAnyWedge || wedge_of(fa, u, edges_at[fa]) == wa; };
     auto enters_ok = [&](int u) { return wb == kAnyWedge || wedge_of(fb, u, edges_at[fb]) == wb; };
+    // A wedge with no free vertex cannot be left or entered (except by the direct edge a-b):
+    // answering that from the rings spares a search of the whole region.
+    auto has_room = [&](int f, int w, int other) {
+      if (w == kAnyWedge) return true;
+      for (int u : rings_.ring(feature_vertex_[f]))
+        if ((!blocked_[u] || u == other) && wedge_of(f, u, edges_at[f]) == w) return true;
+      return false;
+    };
+    if (!has_room(fa, wa, b) || !has_room(fb, wb, a)) return std::nullopt;
     for (int v : touched_) dist_[v] = kInf, previous_[v] = -1;
     touched_.clear();
     // A* with the straight-line distance to b: a lower bound of every remaining step cost
@@ -346,9 +356,21 @@ class LayoutBuilder {
   }
 
   PatchLayout run() {
+    const bool debug = std::getenv("METAMORPH_DEBUG_LAYOUT") != nullptr;
+    auto t0 = std::chrono::steady_clock::now();
+    auto lap = [&](const char* what) {
+      const auto t1 = std::chrono::steady_clock::now();
+      if (debug)
+        std::fprintf(stderr, "layout: %s %.3f s, %d traces\n", what,
+                     std::chrono::duration<double>(t1 - t0).count(), traces_);
+      t0 = t1;
+    };
     build_tree();
+    lap("tree");
     fill_faces();
+    lap("fill");
     PatchLayout out = finish();
+    lap("finish");
     return out;
   }
 
@@ -454,6 +476,7 @@ class LayoutBuilder {
 
   /// Traces a candidate on both meshes with the given wedges; false when a mesh has no path.
   bool trace_both(Candidate& c) {
+    ++traces_;
     double ls = 0.0, lt = 0.0;
     auto ps = sides_[0].trace(c.from.feature, c.from.edge, c.to.feature, c.to.edge, edges_at_, &ls);
     if (!ps) return false;
@@ -816,6 +839,7 @@ class LayoutBuilder {
   std::vector<std::array<int, 2>> edges_;
   std::vector<std::vector<int>> edges_at_;
   std::vector<std::vector<int>> required_ring_;
+  int traces_ = 0;
 };
 
 }  // namespace

@@ -2,9 +2,13 @@
 
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Surface_mesh.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/convex_hull_3.h>
 
 #include <algorithm>
+#include <array>
+#include <map>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -56,6 +60,76 @@ TriangleMesh make_random_disk(int vertices, std::uint64_t seed) {
   for (const auto& [p, id] : points) mesh.positions[id] = Vec3(p.x(), p.y(), height(p.x(), p.y()));
   for (auto f = dt.finite_faces_begin(); f != dt.finite_faces_end(); ++f)
     mesh.faces.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
+  return mesh;
+}
+
+TriangleMesh make_random_closed(int vertices, std::uint64_t seed, ClosedShape shape) {
+  using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+  using Point = Kernel::Point_3;
+  using Hull = CGAL::Surface_mesh<Point>;
+  vertices = std::max(vertices, 8);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<Point> points;
+  while (static_cast<int>(points.size()) < vertices) {
+    const Vec3 d(normal(rng), normal(rng), normal(rng));
+    if (d.norm() < 1e-6) continue;
+    const Vec3 p = d.normalized();
+    points.emplace_back(p.x(), p.y(), p.z());
+  }
+  Hull hull;
+  CGAL::convex_hull_3(points.begin(), points.end(), hull);
+
+  // Star-shaped deformations keep every face facing outwards.
+  const Vec3 axes(0.4 + 1.2 * unit(rng), 0.4 + 1.2 * unit(rng), 0.4 + 1.2 * unit(rng));
+  struct Bump {
+    Vec3 direction;
+    double height, sharpness;
+  };
+  std::vector<Bump> bumps;
+  for (int k = 0; k < 5; ++k) {
+    const Vec3 d = Vec3(normal(rng), normal(rng), normal(rng)).normalized();
+    bumps.push_back({d, k < 2 ? 0.6 + 0.6 * unit(rng) : 0.2 * unit(rng), k < 2 ? 12.0 : 3.0});
+  }
+  auto radius = [&](const Vec3& d) {
+    double r = 1.0;
+    for (const Bump& b : bumps) r += b.height * std::exp(-b.sharpness * (1.0 - d.dot(b.direction)));
+    return r;
+  };
+
+  // The hull's own vertex and face order depends on CGAL's internals; number the vertices in
+  // input order and sort the faces, so the mesh depends on the seed alone.
+  std::map<std::array<double, 3>, int> input_index;
+  for (int i = 0; i < static_cast<int>(points.size()); ++i)
+    input_index.emplace(std::array<double, 3>{points[i].x(), points[i].y(), points[i].z()}, i);
+  std::vector<int> used_inputs;
+  std::vector<int> input_of(hull.number_of_vertices(), -1);
+  for (Hull::Vertex_index v : hull.vertices()) {
+    const Point& p = hull.point(v);
+    input_of[v.idx()] = input_index.at({p.x(), p.y(), p.z()});
+    used_inputs.push_back(input_of[v.idx()]);
+  }
+  std::sort(used_inputs.begin(), used_inputs.end());
+  std::vector<int> index_of_input(points.size(), -1);
+  TriangleMesh mesh;
+  for (int i : used_inputs) {
+    const Vec3 d(points[i].x(), points[i].y(), points[i].z());
+    Vec3 q = d;
+    if (shape == ClosedShape::ellipsoid) q = d.cwiseProduct(axes);
+    if (shape == ClosedShape::blobby) q = radius(d) * d;
+    index_of_input[i] = mesh.num_vertices();
+    mesh.positions.push_back(q);
+  }
+  for (Hull::Face_index f : hull.faces()) {
+    Face face{};
+    int i = 0;
+    for (Hull::Vertex_index v : CGAL::vertices_around_face(hull.halfedge(f), hull))
+      face[i++] = index_of_input[input_of[v.idx()]];
+    std::rotate(face.begin(), std::min_element(face.begin(), face.end()), face.end());
+    mesh.faces.push_back(face);
+  }
+  std::sort(mesh.faces.begin(), mesh.faces.end());
   return mesh;
 }
 

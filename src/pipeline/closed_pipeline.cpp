@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <string>
+#include <unordered_map>
 
 #include "core/errors.h"
 #include "embedding/surface_map.h"
@@ -121,6 +122,92 @@ BoundaryLayout patch_boundary(const TriangleMesh& local, const std::vector<int>&
   return bl;
 }
 
+/// VertexMatching() along the shared sides: a source side vertex and a target side vertex of
+/// the same layout edge are matched when they are mutual nearest neighbours by side parameter
+/// and moving the source vertex onto the target's parameter keeps *both* patches of the side
+/// fold-over free (exact). Done once per side, not per patch, so the two patches agree.
+void match_side_vertices(ClosedPair& pair, const std::vector<std::vector<double>>& source_params,
+                         const std::vector<std::vector<double>>& target_params) {
+  const PatchLayout& layout = pair.layout;
+  const int np = static_cast<int>(pair.patches.size());
+  // Per patch: mesh vertex -> local id, and the faces around each local source vertex.
+  std::vector<std::unordered_map<int, int>> source_local(np), target_local(np);
+  std::vector<VertexFaces> around(np);
+  for (int p = 0; p < np; ++p) {
+    const PatchPair& patch = pair.patches[p];
+    for (int l = 0; l < static_cast<int>(patch.source_vertex.size()); ++l)
+      if (patch.source_layout.is_boundary(l)) source_local[p][patch.source_vertex[l]] = l;
+    for (int l = 0; l < static_cast<int>(patch.target_vertex.size()); ++l)
+      if (patch.target_layout.is_boundary(l)) target_local[p][patch.target_vertex[l]] = l;
+    around[p] = vertex_faces(patch.source_mesh);
+  }
+  for (std::size_t e = 0; e < layout.edges.size(); ++e) {
+    std::vector<int> patches;  // the two patches holding this side
+    const auto [fa, fb] = layout.edges[e];
+    for (int p = 0; p < np; ++p) {
+      const auto& f = pair.patches[p].features;
+      if (std::count(f.begin(), f.end(), fa) && std::count(f.begin(), f.end(), fb))
+        patches.push_back(p);
+    }
+    if (patches.size() != 2) throw InternalError("a layout edge does not border two patches");
+    const auto& sp = layout.source_paths[e];
+    const auto& tp = layout.target_paths[e];
+    const auto& ss = source_params[e];
+    const auto& ts = target_params[e];
+    auto nearest = [](const std::vector<double>& params, double x) {
+      // Interior entries only (1 .. size-2); params are strictly increasing.
+      const auto it = std::lower_bound(params.begin() + 1, params.end() - 1, x);
+      int best = -1;
+      double best_d = 0.0;
+      for (auto c : {it - 1, it}) {
+        const int i = static_cast<int>(c - params.begin());
+        if (i < 1 || i > static_cast<int>(params.size()) - 2) continue;
+        const double d = std::abs(params[i] - x);
+        if (best < 0 || d < best_d) best = i, best_d = d;
+      }
+      return best;
+    };
+    struct Candidate {
+      double distance;
+      int source_i, target_j;
+    };
+    std::vector<Candidate> candidates;
+    for (int i = 1; i + 1 < static_cast<int>(sp.size()); ++i) {
+      const int j = nearest(ts, ss[i]);
+      if (j >= 0 && nearest(ss, ts[j]) == i) candidates.push_back({std::abs(ss[i] - ts[j]), i, j});
+    }
+    std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
+      return x.distance != y.distance ? x.distance < y.distance : x.source_i < y.source_i;
+    });
+    for (const Candidate& c : candidates) {
+      bool valid = true;
+      std::array<int, 2> ls{}, lt{};
+      for (int k = 0; k < 2 && valid; ++k) {
+        const int p = patches[k];
+        PatchPair& patch = pair.patches[p];
+        ls[k] = source_local[p].at(sp[c.source_i]);
+        lt[k] = target_local[p].at(tp[c.target_j]);
+        std::vector<Point2>& pos = patch.matching.snapped_source;
+        const Point2 old = pos[ls[k]];
+        pos[ls[k]] = patch.target_embedding.positions[lt[k]];
+        for (int f = around[p].offsets[ls[k]]; f < around[p].offsets[ls[k] + 1] && valid; ++f) {
+          const Face& face = patch.source_mesh.faces[around[p].faces[f]];
+          valid = orient2d(pos[face[0]], pos[face[1]], pos[face[2]]) > 0;
+        }
+        pos[ls[k]] = old;
+      }
+      if (!valid) continue;
+      for (int k = 0; k < 2; ++k) {
+        PatchPair& patch = pair.patches[patches[k]];
+        patch.matching.snapped_source[ls[k]] = patch.target_embedding.positions[lt[k]];
+        patch.matching.source_to_target[ls[k]] = lt[k];
+        patch.matching.target_to_source[lt[k]] = ls[k];
+        ++patch.matching.matched;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 SurfaceKind surface_kind(const MeshTopology& topology) {
@@ -160,6 +247,8 @@ ClosedPair layout_closed_pair(const InputMesh& source, const InputMesh& target,
   }
   ClosedPair out;
   out.features_automatic = !options.pairs;
+  out.unrefined_source = source.mesh;
+  out.unrefined_target = target.mesh;
   for (;;) {
     TriangleMesh sm = source.mesh, tm = target.mesh;
     try {
@@ -172,10 +261,17 @@ ClosedPair layout_closed_pair(const InputMesh& source, const InputMesh& target,
       ++out.features_dropped;
       continue;
     }
-    out.source = out.layout.source_steiner_vertices ? make_input_mesh(std::move(sm), source.file)
-                                                    : source;
-    out.target = out.layout.target_steiner_vertices ? make_input_mesh(std::move(tm), target.file)
-                                                    : target;
+    // Edge splits keep a valid mesh valid: only the counts change.
+    auto refined = [](const InputMesh& input, TriangleMesh mesh, int steiner) {
+      if (steiner == 0) return input;
+      InputMesh copy;
+      copy.file = input.file;
+      copy.topology = analyze_topology(mesh);
+      copy.mesh = std::move(mesh);
+      return copy;
+    };
+    out.source = refined(source, std::move(sm), out.layout.source_steiner_vertices);
+    out.target = refined(target, std::move(tm), out.layout.target_steiner_vertices);
     return out;
   }
 }
@@ -219,6 +315,7 @@ void embed_patches(ClosedPair& pair) {
         {&patch.target_mesh, &patch.target_layout, patch.target_embedding.positions},
         {.match_sides = false});
   }
+  match_side_vertices(pair, source_params, target_params);
 }
 
 SurfaceMorph make_surface_morph(const ClosedPair& pair, const PriorityControl& control,
@@ -237,6 +334,8 @@ SurfaceMorph make_surface_morph(const ClosedPair& pair, const PriorityControl& c
       }
 
   SurfaceMorph morph;
+  if (pair.layout.source_steiner_vertices > 0) morph.unrefined_source = pair.unrefined_source;
+  if (pair.layout.target_steiner_vertices > 0) morph.unrefined_target = pair.unrefined_target;
   morph.source_vertex_count = m;
   morph.target_vertex_count = n;
   morph.matched_vertices = static_cast<int>(std::count_if(s2t.begin(), s2t.end(), [](int j) { return j >= 0; }));
@@ -287,20 +386,15 @@ SurfaceMorph make_surface_morph(const ClosedPair& pair, const PriorityControl& c
     if (t2s[j] < 0) vertices[global_of_target[j]].insertion = stamps.insertion[j];
   defer_removals_globally(vertices, std::min(m, n));
 
-  const Placement source_placement = shape_placement(sm.positions);
-  const Placement target_placement = shape_placement(tm.positions);
-  const Eigen::Quaterniond rotation =
-      interpolation == Interpolation::rigid
-          ? best_rotation(sm, tm, s2t, source_placement, target_placement)
-          : Eigen::Quaterniond::Identity();
+  const MotionPlan motion = plan_motion(interpolation, sm, tm, s2t);
 
   for (const PatchPair& patch : pair.patches) {
     PatchMorph pm;
     MorphProblem& problem = pm.problem;
-    problem.interpolation = interpolation;
-    problem.source_placement = source_placement;
-    problem.target_placement = target_placement;
-    problem.rotation = rotation;
+    problem.interpolation = motion.interpolation;
+    problem.source_placement = motion.source_placement;
+    problem.target_placement = motion.target_placement;
+    problem.rotation = motion.rotation;
     const int ms = patch.source_mesh.num_vertices(), nt = patch.target_mesh.num_vertices();
     problem.source_vertex_count = ms;
     problem.target_vertex_count = nt;

@@ -55,6 +55,8 @@ struct PatchPair {
 struct ClosedPair {
   InputMesh source;  ///< with Steiner vertices appended, if any were needed
   InputMesh target;
+  TriangleMesh unrefined_source;  ///< the input meshes as read
+  TriangleMesh unrefined_target;
   PatchLayout layout;
   bool features_automatic = false;
   int features_dropped = 0;  ///< automatic features given up because no layout joined them

@@ -74,8 +74,6 @@ nlohmann::json run_morph_job(const MorphJob& job) {
 
   nlohmann::json layout_stats;
   SurfaceMorph morph;
-  const InputMesh* frame0 = &source;  // the meshes the morph starts and ends at
-  const InputMesh* frame1 = &target;
   std::optional<ClosedPair> closed;
   if (kind == SurfaceKind::disk) {
     if (job.stage) job.stage("embedding");
@@ -109,8 +107,6 @@ nlohmann::json run_morph_job(const MorphJob& job) {
     closed = layout_closed_pair(source, target,
                                 {pairs, job.pairs.value_or(fs::path()), job.layout});
     seconds["layout"] = seconds_since(t0);
-    frame0 = &closed->source;
-    frame1 = &closed->target;
     if (job.save_layout) write_layout_files(*job.save_layout, *closed);
 
     if (job.stage) job.stage("embedding");
@@ -169,8 +165,8 @@ nlohmann::json run_morph_job(const MorphJob& job) {
 
   const TransformationStats st = morph.stats();
   nlohmann::json stats;
-  stats["source"] = mesh_counts(frame0->topology);
-  stats["target"] = mesh_counts(frame1->topology);
+  stats["source"] = mesh_counts(source.topology);
+  stats["target"] = mesh_counts(target.topology);
   stats["source"]["file"] = source.file.string();
   stats["target"]["file"] = target.file.string();
   stats["surface"] = kind == SurfaceKind::disk ? "disk" : "closed";
@@ -192,10 +188,8 @@ nlohmann::json run_morph_job(const MorphJob& job) {
                   {"es", job.control.source_edges.to_string()},
                   {"vt", job.control.target_vertices.to_string()},
                   {"et", job.control.target_edges.to_string()}};
-  stats["interpolation"] =
-      job.interpolation == Interpolation::linear
-          ? "linear"
-          : (job.interpolation == Interpolation::normalized ? "normalized" : "rigid");
+  stats["interpolation"] = interpolation_name(morph.patches.front().problem.interpolation);
+  stats["interpolation_requested"] = interpolation_name(job.interpolation);
   stats["frames"] = frames;
   seconds["total"] = seconds_since(start);
   stats["seconds"] = seconds;

@@ -29,7 +29,7 @@ struct MorphJob {
   std::string preset = "ease";
   PriorityControl control = priority_control_preset("ease");
   CheckLevel check_level = CheckLevel::none;
-  Interpolation interpolation = Interpolation::linear;
+  Interpolation interpolation = Interpolation::automatic;
   bool second_pass = true;
   int threads = 0;  ///< frame threads; 0: one per core (the frames do not depend on it)
   /// Called after each frame is written with (frames done, frames total).

@@ -46,6 +46,38 @@ Eigen::Quaterniond best_rotation(const TriangleMesh& sm, const TriangleMesh& tm,
   return Eigen::Quaterniond(svd.matrixU() * d * svd.matrixV().transpose()).normalized();
 }
 
+MotionPlan plan_motion(Interpolation requested, const TriangleMesh& sm, const TriangleMesh& tm,
+                       const std::vector<int>& source_to_target) {
+  MotionPlan plan;
+  plan.source_placement = shape_placement(sm.positions);
+  plan.target_placement = shape_placement(tm.positions);
+  const Eigen::Quaterniond rotation = best_rotation(sm, tm, source_to_target,
+                                                    plan.source_placement, plan.target_placement);
+  if (requested == Interpolation::automatic) {
+    const Placement &ps = plan.source_placement, &pt = plan.target_placement;
+    const double ratio = pt.size / ps.size;
+    const double offset = (pt.center - ps.center).norm() / std::max(ps.size, pt.size);
+    const double angle = 2.0 * std::acos(std::min(1.0, std::abs(rotation.w())));
+    // About 10 degrees, 20 % in size, a fifth of the size apart: a linear blend of such inputs
+    // is what the user modelled; beyond, it would shrink, swell or shear the in-between shapes.
+    const bool aligned = angle < 0.175 && ratio > 0.8 && ratio < 1.25 && offset < 0.2;
+    requested = aligned ? Interpolation::linear : Interpolation::rigid;
+  }
+  plan.interpolation = requested;
+  if (requested == Interpolation::rigid) plan.rotation = rotation;
+  return plan;
+}
+
+std::string interpolation_name(Interpolation interpolation) {
+  switch (interpolation) {
+    case Interpolation::linear: return "linear";
+    case Interpolation::normalized: return "normalized";
+    case Interpolation::rigid: return "rigid";
+    case Interpolation::automatic: return "auto";
+  }
+  return "linear";
+}
+
 InputMesh make_input_mesh(TriangleMesh mesh, const std::filesystem::path& name) {
   InputMesh in;
   in.file = name;
@@ -92,12 +124,11 @@ MorphProblem make_morph_problem(const InputMesh& source, const InputMesh& target
   p.source_vertex_count = m;
   p.target_vertex_count = n;
   p.matched_vertices = matching.matched;
-  p.interpolation = interpolation;
-  p.source_placement = shape_placement(sm.positions);
-  p.target_placement = shape_placement(tm.positions);
-  if (interpolation == Interpolation::rigid)
-    p.rotation = best_rotation(sm, tm, matching.source_to_target, p.source_placement,
-                               p.target_placement);
+  const MotionPlan motion = plan_motion(interpolation, sm, tm, matching.source_to_target);
+  p.interpolation = motion.interpolation;
+  p.source_placement = motion.source_placement;
+  p.target_placement = motion.target_placement;
+  p.rotation = motion.rotation;
   p.vertices.resize(m);
   for (int v = 0; v < m; ++v) {
     MorphVertex& mv = p.vertices[v];

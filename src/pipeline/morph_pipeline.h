@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "embedding/disk_corners.h"
@@ -66,5 +67,21 @@ Eigen::Quaterniond best_rotation(const TriangleMesh& source, const TriangleMesh&
                                  const std::vector<int>& source_to_target,
                                  const Placement& source_placement,
                                  const Placement& target_placement);
+
+/// How the vertices will move: `requested`, with Interpolation::automatic resolved (linear when
+/// the matched vertices are already within a small rotation, size ratio and offset of each
+/// other; rigid otherwise, so differently sized or oriented inputs blend as shapes), and the
+/// placements and rotation that interpolation uses.
+struct MotionPlan {
+  Interpolation interpolation = Interpolation::linear;
+  Placement source_placement;
+  Placement target_placement;
+  Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();
+};
+MotionPlan plan_motion(Interpolation requested, const TriangleMesh& source,
+                       const TriangleMesh& target, const std::vector<int>& source_to_target);
+
+/// "linear", "normalized", "rigid" or "auto".
+std::string interpolation_name(Interpolation interpolation);
 
 }  // namespace metamorph

@@ -38,6 +38,8 @@ enum class Interpolation {
                ///< different size or placement blend as shapes instead of one swamping the other
   rigid,       ///< normalized, and the best-fit rotation between the two (Procrustes over the
                ///< matched vertices) turns in by slerp, for inputs modelled along different axes
+  automatic,   ///< a request only (never stored in a problem): linear when the two meshes
+               ///< already have about the same size, place and orientation, rigid otherwise
 };
 
 /// Translation and uniform scale of a mesh: p = center + size * normalized.

@@ -12,7 +12,10 @@
 // vertex-count bound min(m, n) is kept globally by restamping removals before that (a removal
 // that would go below waits for the next VSO anywhere on the surface).
 
+#include <optional>
 #include <vector>
+
+#include "mesh/triangle_mesh.h"
 
 #include "transform/morph_problem.h"
 #include "transform/progressive_transformation.h"
@@ -33,6 +36,12 @@ struct SurfaceMorph {
   int target_vertex_count = 0;
   int matched_vertices = 0;
   std::vector<PatchMorph> patches;
+  /// Set when the layout needed Steiner vertices (edge midpoints, appended after the input's
+  /// vertices): the input meshes as read. The Steiner vertices come in by 2:4 edge splits at
+  /// t = 0+ and leave by the inverse collapse at t = 1, both on the surface (no shape change),
+  /// so the frames at t = 0 and t = 1 are these meshes exactly.
+  std::optional<TriangleMesh> unrefined_source;
+  std::optional<TriangleMesh> unrefined_target;
 
   TransformationStats stats() const;
   std::size_t operation_count() const;

@@ -1,0 +1,157 @@
+// Closed genus-0 meshes (paper sections 3.1 and 3.4): the consistent patch layout, the
+// multi-patch transformation and the glued frames, on generated spheres, ellipsoids and blobs.
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "core/errors.h"
+#include "mesh/generate.h"
+#include "mesh/mesh_topology.h"
+#include "support.h"
+
+namespace metamorph {
+namespace {
+
+using testing::ClosedRun;
+using testing::run_closed_pipeline;
+
+InputMesh closed(int n, std::uint64_t seed, ClosedShape shape, const std::string& name) {
+  return make_input_mesh(make_random_closed(n, seed, shape), name);
+}
+
+TEST(GeneratedClosed, AreValidClosedSpheres) {
+  for (ClosedShape shape : {ClosedShape::sphere, ClosedShape::ellipsoid, ClosedShape::blobby}) {
+    const InputMesh m = closed(400, 5, shape, "generated");
+    EXPECT_TRUE(m.topology.boundary_loops.empty());
+    EXPECT_EQ(m.topology.genus, 0);
+    EXPECT_EQ(m.mesh.num_vertices(), 400);
+  }
+}
+
+TEST(PatchLayout, IsTheSameTriangulationOnBothMeshesWithDisjointPaths) {
+  const InputMesh s = closed(600, 11, ClosedShape::blobby, "s");
+  const InputMesh t = closed(900, 12, ClosedShape::ellipsoid, "t");
+  ClosedPair pair = layout_closed_pair(s, t, {});
+  const PatchLayout& layout = pair.layout;
+  const int k = static_cast<int>(layout.features.size());
+  ASSERT_GE(k, 4);
+  EXPECT_EQ(static_cast<int>(layout.edges.size()), 3 * k - 6);
+  EXPECT_EQ(static_cast<int>(layout.patches.size()), 2 * k - 4);
+  // A simplicial complex: no two paths join the same features.
+  std::set<std::pair<int, int>> joined;
+  for (auto [a, b] : layout.edges) EXPECT_TRUE(joined.insert({std::min(a, b), std::max(a, b)}).second);
+  for (int side = 0; side < 2; ++side) {
+    const auto& paths = side == 0 ? layout.source_paths : layout.target_paths;
+    const TriangleMesh& mesh = side == 0 ? pair.source.mesh : pair.target.mesh;
+    std::vector<int> owner(mesh.num_vertices(), -1);
+    const auto edges = unique_edges(mesh);
+    const std::set<std::array<int, 2>> edge_set(edges.begin(), edges.end());
+    for (std::size_t e = 0; e < paths.size(); ++e) {
+      const auto& p = paths[e];
+      const VertexPair a = layout.features[layout.edges[e][0]], b = layout.features[layout.edges[e][1]];
+      EXPECT_EQ(p.front(), side == 0 ? a.source : a.target);
+      EXPECT_EQ(p.back(), side == 0 ? b.source : b.target);
+      for (std::size_t i = 0; i + 1 < p.size(); ++i)
+        EXPECT_TRUE(edge_set.contains({std::min(p[i], p[i + 1]), std::max(p[i], p[i + 1])}))
+            << "a path step is not a mesh edge";
+      for (std::size_t i = 1; i + 1 < p.size(); ++i) {
+        EXPECT_EQ(owner[p[i]], -1) << "two paths share vertex " << p[i];
+        owner[p[i]] = static_cast<int>(e);
+      }
+    }
+    // Every patch's faces form a disk bounded by its three paths.
+    const auto& face_patch = side == 0 ? layout.source_face_patch : layout.target_face_patch;
+    for (int patch = 0; patch < static_cast<int>(layout.patches.size()); ++patch) {
+      TriangleMesh sub;
+      std::vector<int> local(mesh.num_vertices(), -1);
+      for (int f = 0; f < mesh.num_faces(); ++f) {
+        if (face_patch[f] != patch) continue;
+        Face lf{};
+        for (int i = 0; i < 3; ++i) {
+          int& l = local[mesh.faces[f][i]];
+          if (l < 0) l = sub.num_vertices(), sub.positions.push_back(mesh.positions[mesh.faces[f][i]]);
+          lf[i] = l;
+        }
+        sub.faces.push_back(lf);
+      }
+      const MeshTopology topo = analyze_topology(sub);
+      EXPECT_EQ(topo.boundary_loops.size(), 1u) << "patch " << patch;
+      EXPECT_EQ(topo.genus, 0) << "patch " << patch;
+    }
+  }
+}
+
+TEST(PatchLayout, NeedsAtLeastFourPairs) {
+  const InputMesh s = closed(300, 1, ClosedShape::sphere, "s");
+  const InputMesh t = closed(300, 2, ClosedShape::sphere, "t");
+  try {
+    layout_closed_pair(s, t, {std::vector<VertexPair>{{0, 0}, {10, 10}, {20, 20}}, "pairs.txt", {}});
+    FAIL() << "three pairs accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("pairs.txt"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("at least 4"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PatchLayout, RejectsMeshesOfOppositeOrientation) {
+  const InputMesh s = closed(300, 1, ClosedShape::sphere, "s.off");
+  TriangleMesh flipped = make_random_closed(300, 2, ClosedShape::sphere);
+  for (Face& f : flipped.faces) std::swap(f[1], f[2]);
+  const InputMesh t = make_input_mesh(flipped, "t.off");
+  EXPECT_THROW(layout_closed_pair(s, t, {}), InputError);
+}
+
+struct ClosedCase {
+  int source_vertices, target_vertices;
+  ClosedShape source_shape, target_shape;
+  std::uint64_t seed;
+  const char* preset;
+};
+
+class ClosedMorphProperties : public ::testing::TestWithParam<ClosedCase> {};
+
+TEST_P(ClosedMorphProperties, EveryFrameIsAClosedManifoldWithExactEnds) {
+  const ClosedCase c = GetParam();
+  const ClosedRun run = run_closed_pipeline(
+      closed(c.source_vertices, c.seed, c.source_shape, "s"),
+      closed(c.target_vertices, c.seed + 1000, c.target_shape, "t"), std::nullopt,
+      priority_control_preset(c.preset), CheckLevel::full);
+  testing::expect_closed_morph_invariants(run, 6);
+  testing::expect_closed_after_every_operation(run);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Generated, ClosedMorphProperties,
+    ::testing::Values(ClosedCase{200, 300, ClosedShape::sphere, ClosedShape::blobby, 1, "ease"},
+                      ClosedCase{400, 250, ClosedShape::blobby, ClosedShape::ellipsoid, 2, "linear"},
+                      ClosedCase{300, 300, ClosedShape::ellipsoid, ClosedShape::ellipsoid, 3, "split"},
+                      ClosedCase{500, 350, ClosedShape::blobby, ClosedShape::blobby, 4, "subdivide"},
+                      ClosedCase{150, 700, ClosedShape::sphere, ClosedShape::sphere, 5, "ease"},
+                      ClosedCase{800, 600, ClosedShape::blobby, ClosedShape::sphere, 6, "ease"}));
+
+TEST(ClosedMorph, MorphingAMeshOntoItselfKeepsTheBounds) {
+  const ClosedRun run = run_closed_pipeline(closed(500, 3, ClosedShape::blobby, "s"),
+                                            closed(500, 3, ClosedShape::blobby, "t"), std::nullopt,
+                                            priority_control_preset("ease"), CheckLevel::local);
+  testing::expect_closed_morph_invariants(run, 10);
+}
+
+TEST(ClosedMorph, PatchesGiveTheSameResultForAnyThreadCount) {
+  auto run = [](int threads) {
+    return run_closed_pipeline(closed(700, 21, ClosedShape::blobby, "s"),
+                               closed(500, 22, ClosedShape::ellipsoid, "t"), std::nullopt,
+                               priority_control_preset("ease"), CheckLevel::none,
+                               Interpolation::linear, threads);
+  };
+  const ClosedRun one = run(1), two = run(2);
+  SurfaceFrameBuilder a(one.morph), b(two.morph);
+  for (double t : {0.25, 0.5, 0.75}) {
+    const Frame fa = a.frame_at(t), fb = b.frame_at(t);
+    EXPECT_EQ(fa.mesh.positions, fb.mesh.positions);
+    EXPECT_EQ(fa.mesh.faces, fb.mesh.faces);
+  }
+}
+
+}  // namespace
+}  // namespace metamorph
