@@ -13,6 +13,7 @@
 #include "mesh/generate.h"
 #include "mesh/mesh_io.h"
 #include "pipeline/morph_job.h"
+#include "pipeline/morph_pipeline.h"
 
 namespace {
 
@@ -113,12 +114,36 @@ int run(int argc, char** argv) {
       ->check(CLI::IsMember({"disk", "sphere", "ellipsoid", "blobby"}))
       ->default_val("disk");
 
+  std::string near_mesh;
+  std::vector<double> near_points;
+  CLI::App* nearest = app.add_subcommand(
+      "nearest",
+      "List the vertices of MESH nearest to given points (to write --pairs files by hand)");
+  nearest->add_option("mesh", near_mesh, "Mesh file")->required();
+  nearest->add_option("points", near_points, "x y z [x y z ...]")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
 
+  if (*nearest) {
+    if (near_points.size() % 3 != 0) throw UsageError("points come as x y z triples");
+    const InputMesh in = load_input_mesh(near_mesh);
+    for (std::size_t i = 0; i < near_points.size(); i += 3) {
+      const Vec3 q(near_points[i], near_points[i + 1], near_points[i + 2]);
+      int best = 0;
+      for (int v = 1; v < in.mesh.num_vertices(); ++v)
+        if ((in.mesh.positions[v] - q).squaredNorm() < (in.mesh.positions[best] - q).squaredNorm())
+          best = v;
+      const Vec3& p = in.mesh.positions[best];
+      std::cout << best << "  # at " << format_double(p.x()) << ' ' << format_double(p.y()) << ' '
+                << format_double(p.z()) << ", " << format_double((p - q).norm())
+                << " from the point\n";
+    }
+    return 0;
+  }
   if (*generate) {
     write_mesh(gen_output,
                gen_shape == "disk"
