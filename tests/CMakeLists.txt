@@ -5,7 +5,8 @@ add_library(metamorph_test_support STATIC support.cpp)
 target_link_libraries(metamorph_test_support PUBLIC metamorph_lib GTest::gtest PRIVATE metamorph_warnings)
 target_compile_definitions(metamorph_test_support PUBLIC
   METAMORPH_SHARED_MODELS="${CMAKE_SOURCE_DIR}/../shared/models"
-  METAMORPH_CLI="$<TARGET_FILE:metamorph>")
+  METAMORPH_CLI="$<TARGET_FILE:metamorph>"
+  METAMORPH_EXAMPLES="${CMAKE_SOURCE_DIR}/examples")
 
 set(test_sources
   test_mesh_io.cpp
@@ -18,6 +19,7 @@ set(test_sources
   test_real_models.cpp
   test_cli.cpp
   test_closed_meshes.cpp
+  test_real_closed.cpp
 )
 foreach(src ${test_sources})
   get_filename_component(name ${src} NAME_WE)

@@ -146,6 +146,13 @@ void expect_closed_morph_invariants(const ClosedRun& run, int frames) {
 }
 
 void expect_closed_after_every_operation(const ClosedRun& run) {
+  // Before the first operation the glued patches are the (refined) source, face for face.
+  {
+    SurfaceFrameBuilder start(run.morph, {.second_pass = false});
+    const Frame f = start.frame_at(kEarliestStamp / 2);
+    EXPECT_EQ(f.mesh.positions.size(), run.pair.source.mesh.positions.size());
+    EXPECT_TRUE(same_faces(f.mesh.faces, run.pair.source.mesh.faces));
+  }
   std::vector<double> stamps;
   for (const PatchMorph& p : run.morph.patches)
     for (std::size_t i = 0; i < p.transformation.log.size(); ++i)

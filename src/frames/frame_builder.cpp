@@ -76,9 +76,9 @@ SurfaceFrameBuilder::SurfaceFrameBuilder(const SurfaceMorph& morph, FrameOptions
 Frame SurfaceFrameBuilder::frame_at(double t) {
   if (!(t >= 0.0 && t <= 1.0)) throw UsageError("frame time must lie in [0, 1]");
   const std::optional<TriangleMesh>& unrefined =
-      t == 0.0 ? morph_.unrefined_source : (t == 1.0 ? morph_.unrefined_target : std::nullopt);
+      t == 0.0 ? morph_.source_mesh : (t == 1.0 ? morph_.target_mesh : std::nullopt);
   if (unrefined) {
-    // The refined input minus its Steiner vertices (see SurfaceMorph::unrefined_source).
+    // The input mesh itself (see SurfaceMorph::source_mesh).
     Frame out;
     out.t = t;
     out.mesh = *unrefined;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 #include <queue>
+#include <cstdio>
+#include <cstdlib>
 
 #include "embedding/principal_frame.h"
 #include "layout/mesh_paths.h"
@@ -11,23 +13,28 @@
 namespace metamorph {
 namespace {
 
-/// Vertex positions in the mesh's principal frame, scaled to unit RMS radius.
 struct AlignedMesh {
   std::vector<Vec3> points;
 };
 
-AlignedMesh aligned(const TriangleMesh& mesh, const Eigen::Matrix3d& signs) {
+/// Vertex positions in the mesh's principal frame, turned by `rotation` (axis order and signs),
+/// at unit RMS radius, or with every axis at unit RMS extent when `per_axis`.
+AlignedMesh aligned(const TriangleMesh& mesh, const Eigen::Matrix3d& rotation, bool per_axis) {
   const PrincipalFrame frame = principal_frame(mesh);
   AlignedMesh out;
   out.points.reserve(mesh.positions.size());
-  double sum = 0.0;
+  Vec3 sum = Vec3::Zero();
   for (const Vec3& p : mesh.positions) {
-    out.points.push_back(signs * frame.axes * (p - frame.center));
-    sum += out.points.back().squaredNorm();
+    out.points.push_back(rotation * frame.axes * (p - frame.center));
+    sum += out.points.back().cwiseAbs2();
   }
-  const double rms = std::sqrt(sum / std::max<std::size_t>(1, out.points.size()));
-  if (rms > 0.0)
-    for (Vec3& p : out.points) p /= rms;
+  // Each principal axis scaled to unit RMS extent: a cow and a horse differ in proportions, and
+  // their tips (nose, tail, hooves) only come close once length, height and width all match.
+  Vec3 rms = (sum / std::max<std::size_t>(1, out.points.size())).cwiseSqrt();
+  if (!per_axis) rms.setConstant(rms.norm());
+  for (Vec3& p : out.points)
+    for (int i = 0; i < 3; ++i)
+      if (rms[i] > 0.0) p[i] /= rms[i];
   return out;
 }
 
@@ -84,6 +91,40 @@ std::vector<int> extremities(const TriangleMesh& mesh, const std::vector<Vec3>& 
   return chosen;
 }
 
+/// Affine ICP: moves `moving` (all points) by the affine map that best takes a subsample of it
+/// onto its nearest points of `fixed` and back, a few rounds. After the rotation search the two
+/// shapes overlap roughly; this brings their legs, heads and tails onto each other, so their tips
+/// can be paired by distance.
+void refine_alignment(const std::vector<Vec3>& fixed, std::vector<Vec3>& moving) {
+  const std::vector<Vec3> f_sample = subsample(fixed, 600);
+  for (int round = 0; round < 12; ++round) {
+    const std::vector<Vec3> m_sample = subsample(moving, 600);
+    // Correspondences both ways: each moving point to its nearest fixed point and vice versa.
+    std::vector<std::pair<Vec3, Vec3>> pairs;  // (moving, fixed)
+    auto nearest = [](const Vec3& p, const std::vector<Vec3>& set) {
+      std::size_t best = 0;
+      for (std::size_t i = 1; i < set.size(); ++i)
+        if ((set[i] - p).squaredNorm() < (set[best] - p).squaredNorm()) best = i;
+      return set[best];
+    };
+    for (const Vec3& p : m_sample) pairs.push_back({p, nearest(p, f_sample)});
+    for (const Vec3& q : f_sample) pairs.push_back({nearest(q, m_sample), q});
+    // Least squares for [A | b]: minimize sum |A m + b - f|^2.
+    Eigen::Matrix4d normal = Eigen::Matrix4d::Zero();
+    Eigen::Matrix<double, 4, 3> rhs = Eigen::Matrix<double, 4, 3>::Zero();
+    for (const auto& [m, f] : pairs) {
+      const Eigen::Vector4d h(m.x(), m.y(), m.z(), 1.0);
+      normal += h * h.transpose();
+      rhs += h * f.transpose();
+    }
+    const Eigen::Matrix<double, 4, 3> x = normal.ldlt().solve(rhs);
+    const Eigen::Matrix3d a = x.topRows<3>().transpose();
+    const Vec3 b = x.row(3).transpose();
+    if (!a.allFinite() || a.determinant() <= 0.0) return;  // degenerate: keep what we have
+    for (Vec3& p : moving) p = a * p + b;
+  }
+}
+
 int extreme_vertex(const std::vector<Vec3>& points, const Vec3& direction) {
   int best = 0;
   for (int v = 1; v < static_cast<int>(points.size()); ++v)
@@ -95,35 +136,45 @@ int extreme_vertex(const std::vector<Vec3>& points, const Vec3& direction) {
 
 std::vector<VertexPair> choose_features(const TriangleMesh& source, const TriangleMesh& target,
                                         const FeatureSelectionOptions& options) {
-  // Alignment: the target's axis signs that best fit the source's shape.
-  const AlignedMesh s = aligned(source, Eigen::Matrix3d::Identity());
+  // Alignment: of the 24 rotations that map principal axes onto principal axes (any order,
+  // any signs, right-handed), the one under which the two shapes fit best (two-sided mean
+  // nearest-point distance at equal RMS size). Axis order matters: a horse's height and length
+  // are close, so its principal axes may come in another order than a cow's.
+  const AlignedMesh s = aligned(source, Eigen::Matrix3d::Identity(), false);
   const std::vector<Vec3> s_sample = subsample(s.points, 800);
-  AlignedMesh t;
+  Eigen::Matrix3d best_rotation = Eigen::Matrix3d::Identity();
   double best_fit = std::numeric_limits<double>::infinity();
-  for (const Eigen::Vector3d& d : {Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(1, -1, -1),
-                                  Eigen::Vector3d(-1, 1, -1), Eigen::Vector3d(-1, -1, 1)}) {
-    AlignedMesh candidate = aligned(target, d.asDiagonal());
-    const std::vector<Vec3> t_sample = subsample(candidate.points, 800);
-    const double fit =
-        one_sided_distance(s_sample, t_sample) + one_sided_distance(t_sample, s_sample);
-    if (fit < best_fit * (1.0 - 1e-12)) {
-      best_fit = fit;
-      t = std::move(candidate);
+  const int permutations[6][3] = {{0, 1, 2}, {1, 2, 0}, {2, 0, 1}, {0, 2, 1}, {2, 1, 0}, {1, 0, 2}};
+  for (const auto& perm : permutations)
+    for (int signs = 0; signs < 8; ++signs) {
+      Eigen::Matrix3d r = Eigen::Matrix3d::Zero();
+      for (int i = 0; i < 3; ++i) r(i, perm[i]) = (signs >> i) & 1 ? -1.0 : 1.0;
+      if (r.determinant() < 0) continue;
+      const AlignedMesh candidate = aligned(target, r, false);
+      const std::vector<Vec3> t_sample = subsample(candidate.points, 800);
+      const double fit =
+          one_sided_distance(s_sample, t_sample) + one_sided_distance(t_sample, s_sample);
+      if (fit < best_fit * (1.0 - 1e-12)) {
+        best_fit = fit;
+        best_rotation = r;
+      }
     }
-  }
+  const AlignedMesh sa = aligned(source, Eigen::Matrix3d::Identity(), true);
+  AlignedMesh t = aligned(target, best_rotation, true);
+  refine_alignment(sa.points, t.points);
 
   std::vector<VertexPair> pairs;
   auto separated = [&](const VertexPair& p) {
     for (const VertexPair& q : pairs)
       if (p.source == q.source || p.target == q.target ||
-          (s.points[p.source] - s.points[q.source]).norm() < options.min_separation ||
+          (sa.points[p.source] - sa.points[q.source]).norm() < options.min_separation ||
           (t.points[p.target] - t.points[q.target]).norm() < options.min_separation)
         return false;
     return true;
   };
 
   // Extremities paired by mutual nearest neighbour in the aligned frame, most prominent first.
-  const std::vector<int> se = extremities(source, s.points, options.extremity_samples);
+  const std::vector<int> se = extremities(source, sa.points, options.extremity_samples);
   const std::vector<int> te = extremities(target, t.points, options.extremity_samples);
   auto nearest = [](const Vec3& p, const std::vector<int>& ids, const std::vector<Vec3>& pts) {
     int best = -1;
@@ -132,10 +183,15 @@ std::vector<VertexPair> choose_features(const TriangleMesh& source, const Triang
       if (const double d = (pts[id] - p).squaredNorm(); d < best_d) best_d = d, best = id;
     return best;
   };
+  if (std::getenv("METAMORPH_DEBUG_FEATURES")) {
+    for (int a : se) std::fprintf(stderr, "source %d: %.2f %.2f %.2f\n", a, sa.points[a].x(), sa.points[a].y(), sa.points[a].z());
+    for (int b : te) std::fprintf(stderr, "target %d: %.2f %.2f %.2f\n", b, t.points[b].x(), t.points[b].y(), t.points[b].z());
+    std::fprintf(stderr, "rotation %g %g %g / %g %g %g / %g %g %g\n", best_rotation(0,0), best_rotation(0,1), best_rotation(0,2), best_rotation(1,0), best_rotation(1,1), best_rotation(1,2), best_rotation(2,0), best_rotation(2,1), best_rotation(2,2));
+  }
   for (int a : se) {
-    const int b = nearest(s.points[a], te, t.points);
-    if (b < 0 || nearest(t.points[b], se, s.points) != a) continue;
-    if ((s.points[a] - t.points[b]).norm() > options.match_radius) continue;
+    const int b = nearest(sa.points[a], te, t.points);
+    if (b < 0 || nearest(t.points[b], se, sa.points) != a) continue;
+    if ((sa.points[a] - t.points[b]).norm() > options.match_radius) continue;
     const VertexPair p{a, b};
     if (separated(p)) pairs.push_back(p);
   }
@@ -143,14 +199,14 @@ std::vector<VertexPair> choose_features(const TriangleMesh& source, const Triang
   for (int axis = 0; axis < 3; ++axis)
     for (double sign : {1.0, -1.0}) {
       const Vec3 d = sign * Vec3::Unit(axis);
-      const VertexPair p{extreme_vertex(s.points, d), extreme_vertex(t.points, d)};
+      const VertexPair p{extreme_vertex(sa.points, d), extreme_vertex(t.points, d)};
       if (separated(p)) pairs.push_back(p);
     }
   // Tiny or nearly round meshes: any distinct axis extremes will do.
   for (int axis = 0; axis < 3 && pairs.size() < 4; ++axis)
     for (double sign : {1.0, -1.0}) {
       const Vec3 d = sign * Vec3::Unit(axis);
-      const VertexPair p{extreme_vertex(s.points, d), extreme_vertex(t.points, d)};
+      const VertexPair p{extreme_vertex(sa.points, d), extreme_vertex(t.points, d)};
       const bool used = std::any_of(pairs.begin(), pairs.end(), [&](const VertexPair& q) {
         return q.source == p.source || q.target == p.target;
       });

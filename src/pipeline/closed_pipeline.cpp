@@ -334,8 +334,8 @@ SurfaceMorph make_surface_morph(const ClosedPair& pair, const PriorityControl& c
       }
 
   SurfaceMorph morph;
-  if (pair.layout.source_steiner_vertices > 0) morph.unrefined_source = pair.unrefined_source;
-  if (pair.layout.target_steiner_vertices > 0) morph.unrefined_target = pair.unrefined_target;
+  morph.source_mesh = pair.unrefined_source;
+  morph.target_mesh = pair.unrefined_target;
   morph.source_vertex_count = m;
   morph.target_vertex_count = n;
   morph.matched_vertices = static_cast<int>(std::count_if(s2t.begin(), s2t.end(), [](int j) { return j >= 0; }));

@@ -36,12 +36,13 @@ struct SurfaceMorph {
   int target_vertex_count = 0;
   int matched_vertices = 0;
   std::vector<PatchMorph> patches;
-  /// Set when the layout needed Steiner vertices (edge midpoints, appended after the input's
-  /// vertices): the input meshes as read. The Steiner vertices come in by 2:4 edge splits at
-  /// t = 0+ and leave by the inverse collapse at t = 1, both on the surface (no shape change),
-  /// so the frames at t = 0 and t = 1 are these meshes exactly.
-  std::optional<TriangleMesh> unrefined_source;
-  std::optional<TriangleMesh> unrefined_target;
+  /// The input meshes as read, which the frames at t = 0 and t = 1 are. With several patches
+  /// the glued triangulation at t = 0 has the source's faces, but in patch order; and where the
+  /// layout needed Steiner vertices (edge midpoints, appended after the input's vertices) they
+  /// come in by 2:4 edge splits at t = 0+ and leave by the inverse collapse at t = 1, both on the
+  /// surface, so the shape does not change.
+  std::optional<TriangleMesh> source_mesh;
+  std::optional<TriangleMesh> target_mesh;
 
   TransformationStats stats() const;
   std::size_t operation_count() const;
