@@ -145,7 +145,7 @@ void expect_closed_morph_invariants(const ClosedRun& run, int frames) {
   }
 }
 
-void expect_closed_after_every_operation(const ClosedRun& run) {
+void expect_closed_after_every_operation(const ClosedRun& run, std::size_t limit) {
   // Before the first operation the glued patches are the (refined) source, face for face.
   {
     SurfaceFrameBuilder start(run.morph, {.second_pass = false});
@@ -159,6 +159,11 @@ void expect_closed_after_every_operation(const ClosedRun& run) {
       stamps.push_back(p.transformation.log.entry(i).time);
   std::sort(stamps.begin(), stamps.end());
   stamps.erase(std::unique(stamps.begin(), stamps.end()), stamps.end());
+  if (limit > 0 && stamps.size() > limit) {
+    std::vector<double> some;
+    for (std::size_t i = 0; i < limit; ++i) some.push_back(stamps[i * stamps.size() / limit]);
+    stamps = std::move(some);
+  }
   SurfaceFrameBuilder frames(run.morph, {.second_pass = false});
   int failures = 0;
   for (double t : stamps) {

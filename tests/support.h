@@ -46,9 +46,9 @@ ClosedRun run_closed_pipeline(InputMesh source, InputMesh target,
 /// [min(m, n), m + n - k] (m, n with Steiner vertices); frame i of N == frame 2i of 2N.
 void expect_closed_morph_invariants(const ClosedRun& run, int frames);
 
-/// Every distinct operation stamp of every patch: the glued surface right after it is a closed
-/// 2-manifold (the patches agree on their shared sides after every operation).
-void expect_closed_after_every_operation(const ClosedRun& run);
+/// Every distinct operation stamp of every patch (or `limit` of them, evenly spread): the glued
+/// surface right after it is a closed 2-manifold (the patches agree on their shared sides).
+void expect_closed_after_every_operation(const ClosedRun& run, std::size_t limit = 0);
 
 /// Same positions (bit for bit, same order) and the same faces up to rotation and order.
 bool identical(const TriangleMesh& a, const TriangleMesh& b);

@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
+#include <set>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "mesh/generate.h"
@@ -111,12 +114,98 @@ TEST_F(Cli, BadInputIsOneLineExitOneAndLeavesNoOutput) {
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
 }
 
-TEST_F(Cli, ClosedMeshesAreNotSupportedYet) {
-  const fs::path sphere = shared_model("sphere.off");
-  if (sphere.empty()) GTEST_SKIP() << "../shared/models not present";
+TEST_F(Cli, ClosedMeshesMorphAndWriteTheirLayout) {
+  write_mesh(dir_ / "s.off", make_random_closed(500, 3, ClosedShape::blobby));
+  write_mesh(dir_ / "t.ply", make_random_closed(700, 4, ClosedShape::ellipsoid));
   std::string out;
-  EXPECT_EQ(run_cli("morph " + sphere.string() + " " + p("b.off") + " -o " + p("o"), out), 1);
-  EXPECT_NE(out.find("not supported yet"), std::string::npos) << out;
+  ASSERT_EQ(run_cli("morph " + p("s.off") + " " + p("t.ply") + " -o " + p("out") +
+                        " --frames 4 --save-layout " + p("layout") + " -q",
+                    out),
+            0)
+      << out;
+  nlohmann::json stats;
+  std::ifstream(dir_ / "out" / "stats.json") >> stats;
+  EXPECT_EQ(stats["surface"], "closed");
+  EXPECT_EQ(stats["frames"].size(), 5u);
+  EXPECT_TRUE(stats.contains("steiner_vertices"));
+  const int k = static_cast<int>(stats["corners"].size());
+  EXPECT_EQ(stats["patches"], 2 * k - 4);
+  for (const char* f : {"source_patches.ply", "target_patches.ply", "source_patches.obj",
+                        "source_patches.mtl", "target_patches.obj", "source_paths.obj",
+                        "target_paths.obj", "layout.txt", "pairs.txt"})
+    EXPECT_TRUE(fs::exists(dir_ / "layout" / f)) << f;
+  std::ifstream ply(dir_ / "layout" / "source_patches.ply");
+  const std::string header((std::istreambuf_iterator<char>(ply)), {});
+  EXPECT_NE(header.find("property int patch"), std::string::npos);
+
+  // The saved layout goes back in as --pairs and --layout and is realized as given.
+  ASSERT_EQ(run_cli("morph " + p("s.off") + " " + p("t.ply") + " -o " + p("again") +
+                        " --frames 2 --pairs " + p("layout/pairs.txt") + " --layout " +
+                        p("layout/layout.txt") + " --save-layout " + p("layout2") + " -q",
+                    out),
+            0)
+      << out;
+  auto triangles = [](const fs::path& file) {
+    std::set<std::array<int, 3>> tris;
+    std::ifstream in(file);
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::istringstream ss(line);
+      std::array<int, 3> t{};
+      ss >> t[0] >> t[1] >> t[2];
+      std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
+      tris.insert(t);
+    }
+    return tris;
+  };
+  EXPECT_EQ(triangles(dir_ / "layout" / "layout.txt"), triangles(dir_ / "layout2" / "layout.txt"));
+}
+
+TEST_F(Cli, ClosedMeshErrorsNameTheFileAndLeaveNoOutput) {
+  write_mesh(dir_ / "s.off", make_random_closed(300, 3, ClosedShape::sphere));
+  write_mesh(dir_ / "t.off", make_random_closed(300, 4, ClosedShape::blobby));
+  TriangleMesh inside_out = make_random_closed(300, 5, ClosedShape::sphere);
+  for (Face& f : inside_out.faces) std::swap(f[1], f[2]);
+  write_mesh(dir_ / "inside_out.off", inside_out);
+  std::ofstream(dir_ / "three.txt") << "0 0\n1 1\n2 2\n";
+  std::ofstream(dir_ / "range.txt") << "0 0\n1 1\n2 2\n3 9999\n";
+  std::ofstream(dir_ / "twice.txt") << "0 0\n1 1\n2 2\n1 3\n";
+  std::ofstream(dir_ / "four.txt") << "0 0\n50 50\n100 100\n150 150\n";
+  std::ofstream(dir_ / "bad_layout.txt") << "0 1 2\n";
+  const std::string st = p("s.off") + " " + p("t.off");
+  struct Case {
+    std::string args, fragment;
+  };
+  const std::vector<Case> cases = {
+      {"morph " + p("s.off") + " " + p("a.obj") + " -o " + p("o1"), "a.obj: is an open mesh"},
+      {"morph " + st + " -o " + p("o2") + " --pairs " + p("three.txt"), "at least 4"},
+      {"morph " + st + " -o " + p("o3") + " --pairs " + p("range.txt"), "does not exist"},
+      {"morph " + st + " -o " + p("o4") + " --pairs " + p("twice.txt"), "two pairs"},
+      {"morph " + st + " -o " + p("o5") + " --pairs " + p("four.txt") + " --layout " +
+           p("bad_layout.txt"),
+       "bad_layout.txt: 1 triangles for 4 features"},
+      {"morph " + p("s.off") + " " + p("inside_out.off") + " -o " + p("o6"),
+       "inside_out.off: is oriented inside out"},
+  };
+  for (const Case& c : cases) {
+    std::string out;
+    EXPECT_EQ(run_cli(c.args, out), 1) << c.args << "\n" << out;
+    EXPECT_NE(out.find(c.fragment), std::string::npos) << out;
+    EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << "one line: " << out;
+  }
+  for (const char* o : {"o1", "o2", "o3", "o4", "o5", "o6"}) EXPECT_FALSE(fs::exists(dir_ / o)) << o;
+  std::string out;
+  EXPECT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("o7") + " --layout " +
+                        p("bad_layout.txt"),
+                    out),
+            2)
+      << out;
+  const fs::path torus = shared_model("torus.obj");
+  if (!torus.empty()) {
+    EXPECT_EQ(run_cli("morph " + torus.string() + " " + torus.string() + " -o " + p("o8"), out), 1);
+    EXPECT_NE(out.find("genus 1"), std::string::npos) << out;
+  }
 }
 
 TEST_F(Cli, BadUsageExitsTwo) {

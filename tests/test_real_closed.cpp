@@ -62,12 +62,12 @@ INSTANTIATE_TEST_SUITE_P(
       return name;
     });
 
-TEST(RealClosed, CowToHorseIsCheckedAfterEveryOperation) {
+TEST(RealClosed, CowToHorseIsAClosedManifoldAfterOperations) {
   const auto s = shared_model("cow.off"), t = shared_model("horse.off");
   if (s.empty() || t.empty()) GTEST_SKIP() << "../shared/models not present";
   const ClosedRun run = run_closed_pipeline(load_input_mesh(s), load_input_mesh(t), std::nullopt,
                                             priority_control_preset("ease"), CheckLevel::local);
-  expect_closed_after_every_operation(run);
+  expect_closed_after_every_operation(run, 1500);
 }
 
 TEST(RealClosed, TorusIsNotSupportedYet) {

@@ -56,11 +56,11 @@ TEST(RealModels, AutomaticCornersIgnoreRotationScaleAndPlacement) {
   EXPECT_EQ(run.transformation.stats.vro + run.transformation.stats.vso, 0);
 }
 
-TEST(RealModels, ClosedMeshIsNotSupportedYet) {
+TEST(RealModels, TheDiskStepRejectsAClosedMesh) {
   const auto sphere = shared_model("sphere.off"), face = shared_model("face.obj");
   if (sphere.empty() || face.empty()) GTEST_SKIP() << "../shared/models not present";
   EXPECT_THROW(embed_disk_pair(load_input_mesh(sphere), load_input_mesh(face), std::nullopt),
-               NotSupportedError);
+               InputError);
 }
 
 }  // namespace

@@ -15,10 +15,9 @@ namespace {
 void require_disk(const InputMesh& m) {
   const std::size_t loops = m.topology.boundary_loops.size();
   if (loops == 0)
-    throw NotSupportedError(
-        m.file,
-        "closed meshes (no boundary) are not supported yet; this version morphs disks "
-        "(one boundary loop)");
+    throw InputError(m.file,
+                     "is a closed mesh; the disk pipeline needs one boundary loop (closed meshes "
+                     "go through layout_closed_pair)");
   if (loops > 1 || m.topology.genus != 0)
     throw InputError(m.file, "is not a disk: " + std::to_string(loops) + " boundary loops, genus " +
                                  std::to_string(m.topology.genus) +

@@ -44,8 +44,8 @@ struct DiskPatchPair {
 };
 
 /// Embedding step for two disks.
-/// \throw NotSupportedError for closed meshes (not supported yet); InputError for meshes that
-///        are not disks, bad pairs, or a degenerate embedding.
+/// \throw InputError for meshes that are not disks (closed meshes go through
+///        closed_pipeline.h), bad pairs, or a degenerate embedding.
 DiskPatchPair embed_disk_pair(const InputMesh& source, const InputMesh& target,
                               const std::optional<std::vector<VertexPair>>& pairs,
                               const std::filesystem::path& pairs_file = {});
