@@ -1,9 +1,13 @@
-// Benchmark: the paper's Table 1 columns plus seconds per step, for generated disk pairs and the
-// real head pair. Sizes come from argv (default 1000 10000 50000 100000), seeds are fixed, and
-// every result is checked (end frames exact, vertex bounds) before it is printed.
+// Benchmark: the paper's Table 1 columns plus seconds per step, for generated disk pairs, the
+// real head pair, and the real closed pairs end to end (`metamorph morph` as a library call,
+// writing binary PLY frames). Sizes come from argv (default 1000 10000 50000 100000), seeds are
+// fixed, and every result is checked (end frames exact, vertex bounds) before it is printed.
 //
-// usage: bench_morph [--frames N] [--threads T] [SIZE...]
+// usage: bench_morph [--frames N] [--threads T] [--closed-only] [SIZE...]
 
+#include <unistd.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -14,6 +18,8 @@
 
 #include "frames/frame_sequence.h"
 #include "mesh/generate.h"
+#include "mesh/mesh_io.h"
+#include "pipeline/morph_job.h"
 #include "pipeline/morph_pipeline.h"
 
 using namespace metamorph;
@@ -103,11 +109,55 @@ Row run(const std::string& name, const InputMesh& source, const InputMesh& targe
   return r;
 }
 
+struct ClosedRow {
+  std::string name;
+  nlohmann::json stats;
+  double wall;
+};
+
+/// One `metamorph morph` run into a scratch folder; checks the written end frames.
+ClosedRow run_closed(const std::string& name, const std::filesystem::path& source,
+                     const std::filesystem::path& target,
+                     const std::optional<std::filesystem::path>& pairs, int frames, int threads) {
+  MorphJob job;
+  job.source = source;
+  job.target = target;
+  job.pairs = pairs;
+  job.frames = frames;
+  job.threads = threads;
+  job.output = std::filesystem::temp_directory_path() /
+               ("metamorph_bench_" + std::to_string(::getpid()));
+  const auto t0 = Clock::now();
+  ClosedRow row{name, run_morph_job(job), 0.0};
+  row.wall = since(t0);
+  char last[32];
+  std::snprintf(last, sizeof last, "frame_%04d.ply", frames);
+  if (!same_mesh(read_mesh(job.output / "frame_0000.ply"), read_mesh(source)) ||
+      !same_mesh(read_mesh(job.output / last), read_mesh(target))) {
+    std::fprintf(stderr, "%s: end frame is not exact\n", name.c_str());
+    std::exit(1);
+  }
+  const int m = row.stats["source"]["vertices"], n = row.stats["target"]["vertices"];
+  const int k = row.stats["matched_vertices"];
+  int steiner = row.stats["steiner_vertices"]["source"].get<int>() +
+                row.stats["steiner_vertices"]["target"].get<int>();
+  for (const auto& f : row.stats["frames"]) {
+    const int v = f["vertices"];
+    if (v < std::min(m, n) || v > m + n + steiner - k) {
+      std::fprintf(stderr, "%s: vertex count %d outside the bounds\n", name.c_str(), v);
+      std::exit(1);
+    }
+  }
+  std::filesystem::remove_all(job.output);
+  return row;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int frames = 50;
   int threads = 0;
+  bool closed_only = false;
   std::vector<int> sizes;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -115,10 +165,12 @@ int main(int argc, char** argv) {
       frames = std::atoi(argv[++i]);
     else if (a == "--threads" && i + 1 < argc)
       threads = std::atoi(argv[++i]);
+    else if (a == "--closed-only")
+      closed_only = true;
     else
       sizes.push_back(std::atoi(argv[i]));
   }
-  if (sizes.empty()) sizes = {1000, 10000, 50000, 100000};
+  if (sizes.empty() && !closed_only) sizes = {1000, 10000, 50000, 100000};
   std::vector<Row> rows;
   for (int size : sizes) {
     // Same size, different random connectivity (seeds 42 and 43).
@@ -129,7 +181,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "done %s\n", rows.back().name.c_str());
   }
   const std::filesystem::path models(METAMORPH_SHARED_MODELS);
-  if (std::filesystem::exists(models / "face.obj") &&
+  if (!closed_only && std::filesystem::exists(models / "face.obj") &&
       std::filesystem::exists(models / "mannequin-devil.off"))
     rows.push_back(run("face -> mannequin-devil", load_input_mesh(models / "face.obj"),
                        load_input_mesh(models / "mannequin-devil.off"), frames, threads));
@@ -151,5 +203,59 @@ int main(int argc, char** argv) {
         r.name.c_str(), r.sv, r.se, r.tv, r.te, r.matched_v, r.matched_e, r.vro, r.vso, r.eso_vro,
         r.eso_first, r.eso_second, r.min_v, r.max_v, r.embed, r.match, r.prioritize, r.schedule,
         r.frames, r.schedule + r.frames);
+
+  // Closed pairs, end to end as `metamorph morph` runs them (load, layout, embed, schedule, and
+  // all frames written as binary PLY), with automatic features and with examples/ pairs.
+  const std::filesystem::path examples(METAMORPH_EXAMPLES);
+  struct ClosedCase {
+    const char *source, *target, *pairs;
+  };
+  const ClosedCase cases[] = {{"cow.off", "horse.off", "cow-horse.pairs"},
+                              {"pig.off", "triceratops.off", "pig-triceratops.pairs"},
+                              {"bunny.off", "horse.off", "bunny-horse.pairs"},
+                              {"max-planck.obj", "venus.off", "max-planck-venus.pairs"},
+                              {"sphere.off", "bunny.off", nullptr}};
+  std::vector<ClosedRow> closed;
+  for (const ClosedCase& c : cases) {
+    if (!std::filesystem::exists(models / c.source) || !std::filesystem::exists(models / c.target))
+      continue;
+    const std::string base = std::filesystem::path(c.source).stem().string() + " -> " +
+                             std::filesystem::path(c.target).stem().string();
+    closed.push_back(
+        run_closed(base + " (auto)", models / c.source, models / c.target, {}, frames, threads));
+    if (c.pairs)
+      closed.push_back(run_closed(base + " (pairs)", models / c.source, models / c.target,
+                                  examples / c.pairs, frames, threads));
+    std::fprintf(stderr, "done %s\n", closed.back().name.c_str());
+  }
+  if (closed.empty()) return 0;
+  std::printf(
+      "\nClosed pairs, end to end: %d frames written as binary PLY (the time a user waits).\n\n",
+      frames);
+  std::printf(
+      "| pair | source V / E | target V / E | features | Steiner | matched V | matched E | VRO | "
+      "VSO | ESO VRO | ESO 1st | ESO 2nd | V range | load s | layout s | embed s | schedule s | "
+      "frames s | total s |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const ClosedRow& r : closed) {
+    const auto& st = r.stats;
+    int lo = 1 << 30, hi = 0;
+    for (const auto& f : st["frames"]) {
+      lo = std::min(lo, f["vertices"].get<int>());
+      hi = std::max(hi, f["vertices"].get<int>());
+    }
+    const auto& sec = st["seconds"];
+    std::printf(
+        "| %s | %d / %d | %d / %d | %zu | %d | %d | %d | %d | %d | %d | %d | %lld | %d-%d | %.3f | "
+        "%.3f | %.3f | %.3f | %.3f | %.3f |\n",
+        r.name.c_str(), st["source"]["vertices"].get<int>(), st["source"]["edges"].get<int>(),
+        st["target"]["vertices"].get<int>(), st["target"]["edges"].get<int>(), st["corners"].size(),
+        st["steiner_vertices"]["source"].get<int>() + st["steiner_vertices"]["target"].get<int>(),
+        st["matched_vertices"].get<int>(), st["matched_edges"].get<int>(), st["vro"].get<int>(),
+        st["vso"].get<int>(), st["eso_vro"].get<int>(), st["eso_first_pass"].get<int>(),
+        st["eso_second_pass"].get<long long>(), lo, hi, sec["load"].get<double>(),
+        sec["layout"].get<double>(), sec["embed"].get<double>(), sec["schedule"].get<double>(),
+        sec["frames"].get<double>(), r.wall);
+  }
   return 0;
 }

@@ -102,11 +102,10 @@ ClosedRun run_closed_pipeline(InputMesh source, InputMesh target,
                               const PriorityControl& control, CheckLevel check,
                               Interpolation interpolation, int threads) {
   ClosedRun run{std::move(source), std::move(target), {}, {}};
-  run.pair = layout_closed_pair(run.source, run.target, {pairs, {}, std::nullopt});
+  run.pair = prepare_closed_pair(run.source, run.target, {pairs, {}, std::nullopt, {}});
   const PatchLayout& layout = run.pair.layout;
   EXPECT_EQ(layout.patches.size(), 2 * layout.features.size() - 4);
   EXPECT_EQ(layout.edges.size(), 3 * layout.features.size() - 6);
-  embed_patches(run.pair);
   for (const PatchPair& p : run.pair.patches) {
     EXPECT_EQ(first_folded_face(p.source_mesh.faces, p.source_embedding.positions), -1);
     EXPECT_EQ(first_folded_face(p.target_mesh.faces, p.target_embedding.positions), -1);

@@ -86,7 +86,7 @@ TEST(PatchLayout, NeedsAtLeastFourPairs) {
   const InputMesh s = closed(300, 1, ClosedShape::sphere, "s");
   const InputMesh t = closed(300, 2, ClosedShape::sphere, "t");
   try {
-    layout_closed_pair(s, t, {std::vector<VertexPair>{{0, 0}, {10, 10}, {20, 20}}, "pairs.txt", {}});
+    layout_closed_pair(s, t, {std::vector<VertexPair>{{0, 0}, {10, 10}, {20, 20}}, "pairs.txt", {}, {}});
     FAIL() << "three pairs accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("pairs.txt"), std::string::npos) << e.what();

@@ -4,8 +4,6 @@
 #include <cmath>
 #include <limits>
 #include <queue>
-#include <cstdio>
-#include <cstdlib>
 
 #include "embedding/principal_frame.h"
 #include "layout/mesh_paths.h"
@@ -19,8 +17,8 @@ struct AlignedMesh {
 
 /// Vertex positions in the mesh's principal frame, turned by `rotation` (axis order and signs),
 /// at unit RMS radius, or with every axis at unit RMS extent when `per_axis`.
-AlignedMesh aligned(const TriangleMesh& mesh, const Eigen::Matrix3d& rotation, bool per_axis) {
-  const PrincipalFrame frame = principal_frame(mesh);
+AlignedMesh aligned(const TriangleMesh& mesh, const PrincipalFrame& frame,
+                    const Eigen::Matrix3d& rotation, bool per_axis) {
   AlignedMesh out;
   out.points.reserve(mesh.positions.size());
   Vec3 sum = Vec3::Zero();
@@ -96,9 +94,9 @@ std::vector<int> extremities(const TriangleMesh& mesh, const std::vector<Vec3>& 
 /// shapes overlap roughly; this brings their legs, heads and tails onto each other, so their tips
 /// can be paired by distance.
 void refine_alignment(const std::vector<Vec3>& fixed, std::vector<Vec3>& moving) {
-  const std::vector<Vec3> f_sample = subsample(fixed, 600);
+  const std::vector<Vec3> f_sample = subsample(fixed, 400);
   for (int round = 0; round < 12; ++round) {
-    const std::vector<Vec3> m_sample = subsample(moving, 600);
+    const std::vector<Vec3> m_sample = subsample(moving, 400);
     // Correspondences both ways: each moving point to its nearest fixed point and vice versa.
     std::vector<std::pair<Vec3, Vec3>> pairs;  // (moving, fixed)
     auto nearest = [](const Vec3& p, const std::vector<Vec3>& set) {
@@ -140,8 +138,12 @@ std::vector<VertexPair> choose_features(const TriangleMesh& source, const Triang
   // any signs, right-handed), the one under which the two shapes fit best (two-sided mean
   // nearest-point distance at equal RMS size). Axis order matters: a horse's height and length
   // are close, so its principal axes may come in another order than a cow's.
-  const AlignedMesh s = aligned(source, Eigen::Matrix3d::Identity(), false);
-  const std::vector<Vec3> s_sample = subsample(s.points, 800);
+  const PrincipalFrame source_frame = principal_frame(source);
+  const PrincipalFrame target_frame = principal_frame(target);
+  const AlignedMesh s = aligned(source, source_frame, Eigen::Matrix3d::Identity(), false);
+  const AlignedMesh t_unturned = aligned(target, target_frame, Eigen::Matrix3d::Identity(), false);
+  const std::vector<Vec3> s_sample = subsample(s.points, 300);
+  const std::vector<Vec3> t_base = subsample(t_unturned.points, 300);
   Eigen::Matrix3d best_rotation = Eigen::Matrix3d::Identity();
   double best_fit = std::numeric_limits<double>::infinity();
   const int permutations[6][3] = {{0, 1, 2}, {1, 2, 0}, {2, 0, 1}, {0, 2, 1}, {2, 1, 0}, {1, 0, 2}};
@@ -150,8 +152,8 @@ std::vector<VertexPair> choose_features(const TriangleMesh& source, const Triang
       Eigen::Matrix3d r = Eigen::Matrix3d::Zero();
       for (int i = 0; i < 3; ++i) r(i, perm[i]) = (signs >> i) & 1 ? -1.0 : 1.0;
       if (r.determinant() < 0) continue;
-      const AlignedMesh candidate = aligned(target, r, false);
-      const std::vector<Vec3> t_sample = subsample(candidate.points, 800);
+      std::vector<Vec3> t_sample = t_base;
+      for (Vec3& p : t_sample) p = r * p;
       const double fit =
           one_sided_distance(s_sample, t_sample) + one_sided_distance(t_sample, s_sample);
       if (fit < best_fit * (1.0 - 1e-12)) {
@@ -159,8 +161,8 @@ std::vector<VertexPair> choose_features(const TriangleMesh& source, const Triang
         best_rotation = r;
       }
     }
-  const AlignedMesh sa = aligned(source, Eigen::Matrix3d::Identity(), true);
-  AlignedMesh t = aligned(target, best_rotation, true);
+  const AlignedMesh sa = aligned(source, source_frame, Eigen::Matrix3d::Identity(), true);
+  AlignedMesh t = aligned(target, target_frame, best_rotation, true);
   refine_alignment(sa.points, t.points);
 
   std::vector<VertexPair> pairs;
@@ -183,11 +185,6 @@ std::vector<VertexPair> choose_features(const TriangleMesh& source, const Triang
       if (const double d = (pts[id] - p).squaredNorm(); d < best_d) best_d = d, best = id;
     return best;
   };
-  if (std::getenv("METAMORPH_DEBUG_FEATURES")) {
-    for (int a : se) std::fprintf(stderr, "source %d: %.2f %.2f %.2f\n", a, sa.points[a].x(), sa.points[a].y(), sa.points[a].z());
-    for (int b : te) std::fprintf(stderr, "target %d: %.2f %.2f %.2f\n", b, t.points[b].x(), t.points[b].y(), t.points[b].z());
-    std::fprintf(stderr, "rotation %g %g %g / %g %g %g / %g %g %g\n", best_rotation(0,0), best_rotation(0,1), best_rotation(0,2), best_rotation(1,0), best_rotation(1,1), best_rotation(1,2), best_rotation(2,0), best_rotation(2,1), best_rotation(2,2));
-  }
   for (int a : se) {
     const int b = nearest(sa.points[a], te, t.points);
     if (b < 0 || nearest(t.points[b], se, sa.points) != a) continue;

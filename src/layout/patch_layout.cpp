@@ -1,10 +1,7 @@
 #include "layout/patch_layout.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -356,22 +353,9 @@ class LayoutBuilder {
   }
 
   PatchLayout run() {
-    const bool debug = std::getenv("METAMORPH_DEBUG_LAYOUT") != nullptr;
-    auto t0 = std::chrono::steady_clock::now();
-    auto lap = [&](const char* what) {
-      const auto t1 = std::chrono::steady_clock::now();
-      if (debug)
-        std::fprintf(stderr, "layout: %s %.3f s, %d traces\n", what,
-                     std::chrono::duration<double>(t1 - t0).count(), traces_);
-      t0 = t1;
-    };
     build_tree();
-    lap("tree");
     fill_faces();
-    lap("fill");
-    PatchLayout out = finish();
-    lap("finish");
-    return out;
+    return finish();
   }
 
  private:
@@ -476,7 +460,6 @@ class LayoutBuilder {
 
   /// Traces a candidate on both meshes with the given wedges; false when a mesh has no path.
   bool trace_both(Candidate& c) {
-    ++traces_;
     double ls = 0.0, lt = 0.0;
     auto ps = sides_[0].trace(c.from.feature, c.from.edge, c.to.feature, c.to.edge, edges_at_, &ls);
     if (!ps) return false;
@@ -621,9 +604,6 @@ class LayoutBuilder {
         throw InputError(message_file(), "no consistent patch layout: the paths around " +
                                              feature_name(stuck.front().front().feature) +
                                              " cannot be completed to triangles");
-      if (std::getenv("METAMORPH_DEBUG_LAYOUT"))
-        std::fprintf(stderr, "layout: %zu stuck faces, round %d, edges %zu\n", stuck.size(), round,
-                     edges_.size());
       refine_faces(stuck);
     }
   }
@@ -678,36 +658,6 @@ class LayoutBuilder {
       accept(c.from.feature, c.to.feature, std::move(c.source_path), std::move(c.target_path));
       refresh();
     }
-    if (std::getenv("METAMORPH_DEBUG_LAYOUT"))
-      for (const auto& face : faces) {
-        if (face.size() <= 3) continue;
-        std::fprintf(stderr, "face:");
-        for (const Corner& c : face) std::fprintf(stderr, " %d/%d", c.feature, c.edge);
-        std::fprintf(stderr, "\n");
-        for (const Corner& c : face)
-          for (int side = 0; side < 2; ++side) {
-            int free = 0, total = 0;
-            const int a = sides_[side].feature_vertex(c.feature);
-            for (int u : sides_[side].ring_of(a)) {
-              const int w = sides_[side].wedge_of(c.feature, u, edges_at_[c.feature]);
-              if (w == c.edge) { ++total; free += !sides_[side].is_blocked(u); }
-            }
-            std::fprintf(stderr, "  corner %d/%d side %d: %d in wedge, %d free, deg %d\n", c.feature, c.edge, side, total, free, (int)sides_[side].ring_of(a).size());
-          }
-        for (std::size_t i = 0; i < face.size(); ++i)
-          for (std::size_t j = i + 2; j < face.size(); ++j) {
-            Candidate c = candidate(0, face[i], face[j]);
-            if (c.from.feature == c.to.feature || adjacent(c.from.feature, c.to.feature)) {
-              std::fprintf(stderr, "  %d-%d: same or adjacent\n", c.from.feature, c.to.feature);
-              continue;
-            }
-            double l0 = 0, l1 = 0;
-            auto p0 = sides_[0].trace(c.from.feature, c.from.edge, c.to.feature, c.to.edge, edges_at_, &l0);
-            auto p1 = sides_[1].trace(c.from.feature, c.from.edge, c.to.feature, c.to.edge, edges_at_, &l1);
-            std::fprintf(stderr, "  %d-%d: source %s target %s\n", c.from.feature, c.to.feature,
-                         p0 ? "ok" : "none", p1 ? "ok" : "none");
-          }
-      }
     std::vector<std::vector<Corner>> stuck;
     for (const auto& face : faces)
       if (face.size() != 3 || face[0].feature == face[1].feature ||
@@ -784,8 +734,6 @@ class LayoutBuilder {
         if (std::find(label.begin(), label.end(), -1) != label.end())
           throw InternalError("patch layout: a mesh face lies in no patch");
         const auto dividing = dividing_edges(side, label, out.patches);
-        if (std::getenv("METAMORPH_DEBUG_LAYOUT"))
-          std::fprintf(stderr, "layout: side %d: %zu dividing edges\n", side_index, dividing.size());
         if (dividing.empty()) break;
         if (round >= options_.max_steiner_rounds)
           throw InputError(side.file(), "cannot split the edges that join two vertices of one "
@@ -839,7 +787,6 @@ class LayoutBuilder {
   std::vector<std::array<int, 2>> edges_;
   std::vector<std::vector<int>> edges_at_;
   std::vector<std::vector<int>> required_ring_;
-  int traces_ = 0;
 };
 
 }  // namespace

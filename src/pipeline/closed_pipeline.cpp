@@ -1,6 +1,7 @@
 #include "pipeline/closed_pipeline.h"
 
 #include <algorithm>
+#include <chrono>
 #include <string>
 #include <unordered_map>
 
@@ -236,8 +237,11 @@ ClosedPair layout_closed_pair(const InputMesh& source, const InputMesh& target,
     throw InputError(target.file,
                      "is oriented inside out relative to the source " + source.file.string() +
                          " (the faces of one mesh face inwards)");
+  const auto start = std::chrono::steady_clock::now();
   std::vector<VertexPair> features =
-      options.pairs ? *options.pairs : choose_features(source.mesh, target.mesh);
+      options.pairs ? *options.pairs : choose_features(source.mesh, target.mesh, options.features);
+  const double feature_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   PatchLayoutOptions layout_options;
   layout_options.pairs_file = options.pairs_file;
   if (options.layout_file) {
@@ -246,6 +250,7 @@ ClosedPair layout_closed_pair(const InputMesh& source, const InputMesh& target,
         read_layout_triangles(*options.layout_file, static_cast<int>(features.size()));
   }
   ClosedPair out;
+  out.feature_seconds = feature_seconds;
   out.features_automatic = !options.pairs;
   out.unrefined_source = source.mesh;
   out.unrefined_target = target.mesh;
@@ -316,6 +321,26 @@ void embed_patches(ClosedPair& pair) {
         {.match_sides = false});
   }
   match_side_vertices(pair, source_params, target_params);
+}
+
+ClosedPair prepare_closed_pair(const InputMesh& source, const InputMesh& target,
+                               const ClosedLayoutOptions& options) {
+  ClosedLayoutOptions attempt = options;
+  constexpr int kRetries = 3;
+  for (int retry = 0;; ++retry) {
+    ClosedPair pair = layout_closed_pair(source, target, attempt);
+    try {
+      const auto start = std::chrono::steady_clock::now();
+      embed_patches(pair);
+      pair.embed_seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      pair.embedding_retries = retry;
+      return pair;
+    } catch (const InputError&) {
+      if (options.pairs || options.layout_file || retry == kRetries) throw;
+      attempt.features.extremity_samples += 6;
+    }
+  }
 }
 
 SurfaceMorph make_surface_morph(const ClosedPair& pair, const PriorityControl& control,

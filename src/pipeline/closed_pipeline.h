@@ -15,6 +15,7 @@
 #include "embedding/disk_corners.h"
 #include "embedding/disk_domain.h"
 #include "embedding/embedding.h"
+#include "layout/feature_selection.h"
 #include "layout/patch_layout.h"
 #include "matching/vertex_matching.h"
 #include "pipeline/morph_pipeline.h"
@@ -36,6 +37,7 @@ struct ClosedLayoutOptions {
   std::optional<std::vector<VertexPair>> pairs;  ///< --pairs; automatic features otherwise
   std::filesystem::path pairs_file;
   std::optional<std::filesystem::path> layout_file;  ///< --layout
+  FeatureSelectionOptions features;                  ///< for automatic features
 };
 
 /// One layout triangle as a disk patch pair.
@@ -59,6 +61,9 @@ struct ClosedPair {
   TriangleMesh unrefined_target;
   PatchLayout layout;
   bool features_automatic = false;
+  double feature_seconds = 0.0;  ///< time spent choosing the automatic features
+  int embedding_retries = 0;     ///< automatic layouts given more features to embed cleanly
+  double embed_seconds = 0.0;    ///< time spent in embed_patches (the last, successful one)
   int features_dropped = 0;  ///< automatic features given up because no layout joined them
   DiskDomain domain{3};
   std::vector<PatchPair> patches;
@@ -73,6 +78,13 @@ ClosedPair layout_closed_pair(const InputMesh& source, const InputMesh& target,
 /// Section 3.3 per patch: embedding into the triangle domain and vertex matching.
 /// \throw InputError naming the mesh when a patch has no fold-over free embedding.
 void embed_patches(ClosedPair& pair);
+
+/// layout_closed_pair + embed_patches. With automatic features, a patch that no map embeds
+/// fold-over free (a long thin patch squeezed below double precision) is not an error yet: the
+/// layout is rebuilt with more features (smaller patches), a few times, before giving up.
+/// \throw as the two steps do.
+ClosedPair prepare_closed_pair(const InputMesh& source, const InputMesh& target,
+                               const ClosedLayoutOptions& options);
 
 /// Priority calculation and control on the whole meshes, then one disk problem per patch.
 SurfaceMorph make_surface_morph(const ClosedPair& pair, const PriorityControl& control,

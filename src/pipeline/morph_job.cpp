@@ -102,17 +102,14 @@ nlohmann::json run_morph_job(const MorphJob& job) {
         pair.target_embedding.weights_used == EmbeddingWeights::mean_value ? "mean_value"
                                                                            : "uniform"};
   } else {
-    if (job.stage) job.stage("patch layout");
+    if (job.stage) job.stage("patch layout and embedding");
     t0 = Clock::now();
-    closed = layout_closed_pair(source, target,
-                                {pairs, job.pairs.value_or(fs::path()), job.layout});
-    seconds["layout"] = seconds_since(t0);
+    closed = prepare_closed_pair(source, target,
+                                 {pairs, job.pairs.value_or(fs::path()), job.layout, {}});
+    seconds["embed"] = closed->embed_seconds;
+    seconds["layout"] = seconds_since(t0) - closed->embed_seconds;
+    seconds["features"] = closed->feature_seconds;  // part of "layout"
     if (job.save_layout) write_layout_files(*job.save_layout, *closed);
-
-    if (job.stage) job.stage("embedding");
-    t0 = Clock::now();
-    embed_patches(*closed);
-    seconds["embed"] = seconds_since(t0);
 
     if (job.stage) job.stage("scheduling the transformation");
     t0 = Clock::now();
@@ -123,6 +120,7 @@ nlohmann::json run_morph_job(const MorphJob& job) {
     layout_stats["corners"] = features;
     layout_stats["corners_automatic"] = closed->features_automatic;
     layout_stats["features_dropped"] = closed->features_dropped;
+    layout_stats["embedding_retries"] = closed->embedding_retries;
     layout_stats["patches"] = layout.patches.size();
     layout_stats["layout_edges"] = layout.edges.size();
     layout_stats["steiner_vertices"] = {{"source", layout.source_steiner_vertices},
