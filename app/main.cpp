@@ -51,9 +51,10 @@ int run(int argc, char** argv) {
       "comments); "
       "for disks: >= 3 boundary vertices in the same cyclic order; for closed meshes: >= 4 "
       "features (layout corners). Default: chosen automatically");
-  morph->add_option("--layout", layout,
-                    "Closed meshes: the patch triangles to realize, one 'a b c' per line (pair "
-                    "indices, counter-clockwise seen from outside). Default: chosen by path length");
+  morph->add_option(
+      "--layout", layout,
+      "Closed meshes: the patch triangles to realize, one 'a b c' per line (pair "
+      "indices, counter-clockwise seen from outside). Default: chosen by path length");
   morph->add_option("--save-layout", save_layout,
                     "Closed meshes: write the patch layout (meshes with patch ids and colours as "
                     "PLY and OBJ/MTL, paths as OBJ polylines, layout.txt) into this folder");

@@ -125,8 +125,8 @@ ClosedRow run_closed(const std::string& name, const std::filesystem::path& sourc
   job.pairs = pairs;
   job.frames = frames;
   job.threads = threads;
-  job.output = std::filesystem::temp_directory_path() /
-               ("metamorph_bench_" + std::to_string(::getpid()));
+  job.output =
+      std::filesystem::temp_directory_path() / ("metamorph_bench_" + std::to_string(::getpid()));
   const auto t0 = Clock::now();
   ClosedRow row{name, run_morph_job(job), 0.0};
   row.wall = since(t0);

@@ -1,11 +1,11 @@
 #include "support.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
 #include <cstdio>
-#include <unistd.h>
 
 #include "core/errors.h"
 
@@ -181,7 +181,8 @@ void expect_closed_after_every_operation(const ClosedRun& run, std::size_t limit
 ScratchFolder::ScratchFolder(const std::string& prefix) {
   const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
   path_ = std::filesystem::temp_directory_path() /
-          (prefix + "_" + (test ? std::string(test->name()) : "none") + "_" + std::to_string(::getpid()));
+          (prefix + "_" + (test ? std::string(test->name()) : "none") + "_" +
+           std::to_string(::getpid()));
   std::filesystem::remove_all(path_);
   std::filesystem::create_directories(path_);
 }

@@ -5,9 +5,9 @@
 
 #include <algorithm>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
-#include <nlohmann/json.hpp>
 
 #include "mesh/generate.h"
 #include "mesh/mesh_io.h"
@@ -130,9 +130,9 @@ TEST_F(Cli, ClosedMeshesMorphAndWriteTheirLayout) {
   EXPECT_TRUE(stats.contains("steiner_vertices"));
   const int k = static_cast<int>(stats["corners"].size());
   EXPECT_EQ(stats["patches"], 2 * k - 4);
-  for (const char* f : {"source_patches.ply", "target_patches.ply", "source_patches.obj",
-                        "source_patches.mtl", "target_patches.obj", "source_paths.obj",
-                        "target_paths.obj", "layout.txt", "pairs.txt"})
+  for (const char* f :
+       {"source_patches.ply", "target_patches.ply", "source_patches.obj", "source_patches.mtl",
+        "target_patches.obj", "source_paths.obj", "target_paths.obj", "layout.txt", "pairs.txt"})
     EXPECT_TRUE(fs::exists(dir_ / "layout" / f)) << f;
   std::ifstream ply(dir_ / "layout" / "source_patches.ply");
   const std::string header((std::istreambuf_iterator<char>(ply)), {});
@@ -194,7 +194,8 @@ TEST_F(Cli, ClosedMeshErrorsNameTheFileAndLeaveNoOutput) {
     EXPECT_NE(out.find(c.fragment), std::string::npos) << out;
     EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << "one line: " << out;
   }
-  for (const char* o : {"o1", "o2", "o3", "o4", "o5", "o6"}) EXPECT_FALSE(fs::exists(dir_ / o)) << o;
+  for (const char* o : {"o1", "o2", "o3", "o4", "o5", "o6"})
+    EXPECT_FALSE(fs::exists(dir_ / o)) << o;
   std::string out;
   EXPECT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("o7") + " --layout " +
                         p("bad_layout.txt"),
@@ -226,7 +227,10 @@ TEST_F(Cli, BadUsageExitsTwo) {
   EXPECT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("x") + " --at 1.5", out),
             2)
       << out;
-  EXPECT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("x") + " --at 0.5 --at 0.5000001", out), 2)
+  EXPECT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("x") +
+                        " --at 0.5 --at 0.5000001",
+                    out),
+            2)
       << out;
   EXPECT_NE(out.find("repeats a time"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(dir_ / "x"));

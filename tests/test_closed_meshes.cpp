@@ -40,7 +40,8 @@ TEST(PatchLayout, IsTheSameTriangulationOnBothMeshesWithDisjointPaths) {
   EXPECT_EQ(static_cast<int>(layout.patches.size()), 2 * k - 4);
   // A simplicial complex: no two paths join the same features.
   std::set<std::pair<int, int>> joined;
-  for (auto [a, b] : layout.edges) EXPECT_TRUE(joined.insert({std::min(a, b), std::max(a, b)}).second);
+  for (auto [a, b] : layout.edges)
+    EXPECT_TRUE(joined.insert({std::min(a, b), std::max(a, b)}).second);
   for (int side = 0; side < 2; ++side) {
     const auto& paths = side == 0 ? layout.source_paths : layout.target_paths;
     const TriangleMesh& mesh = side == 0 ? pair.source.mesh : pair.target.mesh;
@@ -49,7 +50,8 @@ TEST(PatchLayout, IsTheSameTriangulationOnBothMeshesWithDisjointPaths) {
     const std::set<std::array<int, 2>> edge_set(edges.begin(), edges.end());
     for (std::size_t e = 0; e < paths.size(); ++e) {
       const auto& p = paths[e];
-      const VertexPair a = layout.features[layout.edges[e][0]], b = layout.features[layout.edges[e][1]];
+      const VertexPair a = layout.features[layout.edges[e][0]],
+                       b = layout.features[layout.edges[e][1]];
       EXPECT_EQ(p.front(), side == 0 ? a.source : a.target);
       EXPECT_EQ(p.back(), side == 0 ? b.source : b.target);
       for (std::size_t i = 0; i + 1 < p.size(); ++i)
@@ -70,7 +72,8 @@ TEST(PatchLayout, IsTheSameTriangulationOnBothMeshesWithDisjointPaths) {
         Face lf{};
         for (int i = 0; i < 3; ++i) {
           int& l = local[mesh.faces[f][i]];
-          if (l < 0) l = sub.num_vertices(), sub.positions.push_back(mesh.positions[mesh.faces[f][i]]);
+          if (l < 0)
+            l = sub.num_vertices(), sub.positions.push_back(mesh.positions[mesh.faces[f][i]]);
           lf[i] = l;
         }
         sub.faces.push_back(lf);
@@ -86,7 +89,8 @@ TEST(PatchLayout, NeedsAtLeastFourPairs) {
   const InputMesh s = closed(300, 1, ClosedShape::sphere, "s");
   const InputMesh t = closed(300, 2, ClosedShape::sphere, "t");
   try {
-    layout_closed_pair(s, t, {std::vector<VertexPair>{{0, 0}, {10, 10}, {20, 20}}, "pairs.txt", {}, {}});
+    layout_closed_pair(s, t,
+                       {std::vector<VertexPair>{{0, 0}, {10, 10}, {20, 20}}, "pairs.txt", {}, {}});
     FAIL() << "three pairs accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("pairs.txt"), std::string::npos) << e.what();
@@ -113,22 +117,23 @@ class ClosedMorphProperties : public ::testing::TestWithParam<ClosedCase> {};
 
 TEST_P(ClosedMorphProperties, EveryFrameIsAClosedManifoldWithExactEnds) {
   const ClosedCase c = GetParam();
-  const ClosedRun run = run_closed_pipeline(
-      closed(c.source_vertices, c.seed, c.source_shape, "s"),
-      closed(c.target_vertices, c.seed + 1000, c.target_shape, "t"), std::nullopt,
-      priority_control_preset(c.preset), CheckLevel::full);
+  const ClosedRun run =
+      run_closed_pipeline(closed(c.source_vertices, c.seed, c.source_shape, "s"),
+                          closed(c.target_vertices, c.seed + 1000, c.target_shape, "t"),
+                          std::nullopt, priority_control_preset(c.preset), CheckLevel::full);
   testing::expect_closed_morph_invariants(run, 6);
   testing::expect_closed_after_every_operation(run);
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Generated, ClosedMorphProperties,
-    ::testing::Values(ClosedCase{200, 300, ClosedShape::sphere, ClosedShape::blobby, 1, "ease"},
-                      ClosedCase{400, 250, ClosedShape::blobby, ClosedShape::ellipsoid, 2, "linear"},
-                      ClosedCase{300, 300, ClosedShape::ellipsoid, ClosedShape::ellipsoid, 3, "split"},
-                      ClosedCase{500, 350, ClosedShape::blobby, ClosedShape::blobby, 4, "subdivide"},
-                      ClosedCase{150, 700, ClosedShape::sphere, ClosedShape::sphere, 5, "ease"},
-                      ClosedCase{800, 600, ClosedShape::blobby, ClosedShape::sphere, 6, "ease"}));
+    ::testing::Values(
+        ClosedCase{200, 300, ClosedShape::sphere, ClosedShape::blobby, 1, "ease"},
+        ClosedCase{400, 250, ClosedShape::blobby, ClosedShape::ellipsoid, 2, "linear"},
+        ClosedCase{300, 300, ClosedShape::ellipsoid, ClosedShape::ellipsoid, 3, "split"},
+        ClosedCase{500, 350, ClosedShape::blobby, ClosedShape::blobby, 4, "subdivide"},
+        ClosedCase{150, 700, ClosedShape::sphere, ClosedShape::sphere, 5, "ease"},
+        ClosedCase{800, 600, ClosedShape::blobby, ClosedShape::sphere, 6, "ease"}));
 
 TEST(ClosedMorph, MorphingAMeshOntoItselfKeepsTheBounds) {
   const ClosedRun run = run_closed_pipeline(closed(500, 3, ClosedShape::blobby, "s"),

@@ -31,10 +31,9 @@ TEST_P(RealClosedPairs, MorphWithAutomaticFeaturesAndWithTheExamplePairs) {
     if (with_pairs)
       pairs = read_vertex_pairs(std::filesystem::path(METAMORPH_EXAMPLES) / rp.pairs,
                                 source.mesh.num_vertices(), target.mesh.num_vertices());
-    const ClosedRun run =
-        run_closed_pipeline(std::move(source), std::move(target), pairs,
-                            priority_control_preset("ease"), CheckLevel::none,
-                            Interpolation::automatic);
+    const ClosedRun run = run_closed_pipeline(std::move(source), std::move(target), pairs,
+                                              priority_control_preset("ease"), CheckLevel::none,
+                                              Interpolation::automatic);
     if (pairs) {
       // The user's features are the layout corners, in the user's order, and stay matched.
       ASSERT_EQ(run.pair.layout.features.size(), pairs->size());

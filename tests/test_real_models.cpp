@@ -48,8 +48,9 @@ TEST(RealModels, AutomaticCornersIgnoreRotationScaleAndPlacement) {
                                 Eigen::AngleAxisd(1.1, Vec3::UnitY()))
                                    .toRotationMatrix();
   for (Vec3& p : moved.positions) p = 3.0 * (turn * p) + Vec3(10, -5, 2);
-  const PipelineRun run = run_pipeline(std::move(source), make_input_mesh(moved, "moved"), std::nullopt,
-                                       priority_control_preset("linear"), CheckLevel::none);
+  const PipelineRun run =
+      run_pipeline(std::move(source), make_input_mesh(moved, "moved"), std::nullopt,
+                   priority_control_preset("linear"), CheckLevel::none);
   // The same corners on both: identical embeddings, every vertex matched, nothing to do.
   for (const VertexPair& c : run.pair.corners.corners) EXPECT_EQ(c.source, c.target);
   EXPECT_EQ(run.problem.matched_vertices, run.source.mesh.num_vertices());

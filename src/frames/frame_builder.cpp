@@ -124,7 +124,8 @@ Frame SurfaceFrameBuilder::frame_at(double t) {
     out.mesh.positions.push_back(positions[ids[i]]);
   }
   out.mesh.faces.reserve(faces.size());
-  for (const Face& f : faces) out.mesh.faces.push_back({index_of[f[0]], index_of[f[1]], index_of[f[2]]});
+  for (const Face& f : faces)
+    out.mesh.faces.push_back({index_of[f[0]], index_of[f[1]], index_of[f[2]]});
   return out;
 }
 

@@ -11,9 +11,9 @@ namespace metamorph {
 namespace {
 
 /// Runs `frames(begin, end, order)` on contiguous runs of the time-sorted frame order.
-void split_frames(const std::vector<double>& times, int threads,
-                  const std::function<void(const std::vector<std::size_t>&, std::size_t,
-                                           std::size_t)>& run) {
+void split_frames(
+    const std::vector<double>& times, int threads,
+    const std::function<void(const std::vector<std::size_t>&, std::size_t, std::size_t)>& run) {
   std::vector<std::size_t> order(times.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::stable_sort(order.begin(), order.end(),

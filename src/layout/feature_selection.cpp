@@ -56,8 +56,7 @@ double one_sided_distance(const std::vector<Vec3>& from, const std::vector<Vec3>
 
 /// Geodesic farthest-point samples: the first is the vertex farthest from the centroid, each
 /// next one the vertex farthest along edges from all chosen so far.
-std::vector<int> extremities(const TriangleMesh& mesh, const std::vector<Vec3>& points,
-                             int count) {
+std::vector<int> extremities(const TriangleMesh& mesh, const std::vector<Vec3>& points, int count) {
   const VertexRings rings(mesh);
   int first = 0;
   for (int v = 1; v < mesh.num_vertices(); ++v)

@@ -19,12 +19,24 @@ std::array<int, 3> patch_colour(int patch) {
   const double x = 1.0 - std::abs(std::fmod(h, 2.0) - 1.0);
   double r = 0, g = 0, b = 0;
   switch (static_cast<int>(h)) {
-    case 0: r = 1, g = x; break;
-    case 1: r = x, g = 1; break;
-    case 2: g = 1, b = x; break;
-    case 3: g = x, b = 1; break;
-    case 4: r = x, b = 1; break;
-    default: r = 1, b = x; break;
+    case 0:
+      r = 1, g = x;
+      break;
+    case 1:
+      r = x, g = 1;
+      break;
+    case 2:
+      g = 1, b = x;
+      break;
+    case 3:
+      g = x, b = 1;
+      break;
+    case 4:
+      r = x, b = 1;
+      break;
+    default:
+      r = 1, b = x;
+      break;
   }
   auto byte = [](double c) { return static_cast<int>(std::lround(40 + 200 * c)); };
   return {byte(r), byte(g), byte(b)};
@@ -110,10 +122,10 @@ void write_layout_files(const fs::path& folder, const ClosedPair& pair) {
                   layout.source_face_patch);
   write_patch_ply(staging.path() / "target_patches.ply", pair.target.mesh,
                   layout.target_face_patch);
-  write_patch_obj(staging.path() / "source_patches.obj", pair.source.mesh,
-                  layout.source_face_patch, patches);
-  write_patch_obj(staging.path() / "target_patches.obj", pair.target.mesh,
-                  layout.target_face_patch, patches);
+  write_patch_obj(staging.path() / "source_patches.obj", pair.source.mesh, layout.source_face_patch,
+                  patches);
+  write_patch_obj(staging.path() / "target_patches.obj", pair.target.mesh, layout.target_face_patch,
+                  patches);
   write_paths_obj(staging.path() / "source_paths.obj", pair.source.mesh, layout.source_paths,
                   layout.edges);
   write_paths_obj(staging.path() / "target_paths.obj", pair.target.mesh, layout.target_paths,

@@ -20,8 +20,8 @@ namespace metamorph {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr int kAnyWedge = -2;   // a path may leave / enter a feature anywhere
-constexpr int kOnPath = -3;     // the neighbour is itself the first vertex of a layout path
+constexpr int kAnyWedge = -2;  // a path may leave / enter a feature anywhere
+constexpr int kOnPath = -3;    // the neighbour is itself the first vertex of a layout path
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kCrowdingPenalty = 3.0;  // extra cost of a step next to an accepted path
 
@@ -34,9 +34,9 @@ std::uint64_t edge_key(int a, int b) {
 double surface_area(const TriangleMesh& m) {
   double area = 0.0;
   for (const Face& f : m.faces)
-    area += 0.5 * (m.positions[f[1]] - m.positions[f[0]])
-                      .cross(m.positions[f[2]] - m.positions[f[0]])
-                      .norm();
+    area +=
+        0.5 *
+        (m.positions[f[1]] - m.positions[f[0]]).cross(m.positions[f[2]] - m.positions[f[0]]).norm();
   return area;
 }
 
@@ -109,9 +109,8 @@ class MeshSide {
 
   /// Layout edges at f in counter-clockwise order of their first steps.
   std::vector<int> sorted_edges(int f, std::vector<int> edges_at_f) const {
-    std::sort(edges_at_f.begin(), edges_at_f.end(), [&](int x, int y) {
-      return first_step_position(f, x) < first_step_position(f, y);
-    });
+    std::sort(edges_at_f.begin(), edges_at_f.end(),
+              [&](int x, int y) { return first_step_position(f, x) < first_step_position(f, y); });
     return edges_at_f;
   }
 
@@ -400,9 +399,9 @@ class LayoutBuilder {
     const auto& tris = options_.required_patches;
     const fs::path& file = options_.required_file;
     if (static_cast<int>(tris.size()) != 2 * k_ - 4)
-      throw InputError(file, std::to_string(tris.size()) + " triangles for " + std::to_string(k_) +
-                                 " features; a triangulated sphere has 2k - 4 = " +
-                                 std::to_string(2 * k_ - 4));
+      throw InputError(
+          file, std::to_string(tris.size()) + " triangles for " + std::to_string(k_) +
+                    " features; a triangulated sphere has 2k - 4 = " + std::to_string(2 * k_ - 4));
     std::map<std::pair<int, int>, int> directed;  // (a, b) -> the third corner
     for (const auto& t : tris)
       for (int i = 0; i < 3; ++i)
@@ -473,7 +472,8 @@ class LayoutBuilder {
   }
 
   /// The wedges a traced path uses at its two features on one mesh.
-  std::pair<int, int> wedges_used(int side, const Candidate& c, const std::vector<int>& path) const {
+  std::pair<int, int> wedges_used(int side, const Candidate& c,
+                                  const std::vector<int>& path) const {
     const MeshSide& s = sides_[side];
     return {s.wedge_of(c.from.feature, path[1], edges_at_[c.from.feature]),
             s.wedge_of(c.to.feature, path[path.size() - 2], edges_at_[c.to.feature])};
@@ -627,12 +627,7 @@ class LayoutBuilder {
           for (int j = i + 2; j < n; ++j) {
             if (i == 0 && j == n - 1) continue;  // neighbours along the face
             const Corner &ci = face[i], &cj = face[j];
-            if (ci.feature == cj.feature || adjacent(ci.feature, cj.feature)) continue;
-            if (!options_.required_patches.empty() &&
-                (!is_required_edge(ci.feature, cj.feature) ||
-                 required_wedge(ci.feature, cj.feature) != ci.edge ||
-                 required_wedge(cj.feature, ci.feature) != cj.edge))
-              continue;
+            if (!allowed_diagonal(ci, cj)) continue;
             if (!pushed.insert({ci, cj}).second) continue;
             queue.push(candidate(lower_bound(ci.feature, cj.feature), ci, cj));
           }
@@ -672,15 +667,33 @@ class LayoutBuilder {
   /// room but whose face is still stuck (paths too close together) has every edge that joins
   /// two path vertices inside the face split.
   void refine_faces(const std::vector<std::vector<Corner>>& stuck) {
+    // Per stuck face, the one diagonal to make room for: the shortest allowed one (by the
+    // straight-line bound). Only its two corners are refined, so every round adds a handful
+    // of vertices instead of refining every corner of the face.
+    std::vector<std::array<Corner, 2>> wanted;
+    for (const auto& face : stuck) {
+      double best = kInf;
+      std::array<Corner, 2> pick{face.front(), face.front()};
+      const int n = static_cast<int>(face.size());
+      for (int i = 0; i < n; ++i)
+        for (int j = i + 2; j < n; ++j) {
+          if (i == 0 && j == n - 1) continue;
+          if (!allowed_diagonal(face[i], face[j])) continue;
+          if (const double key = lower_bound(face[i].feature, face[j].feature); key < best)
+            best = key, pick = {face[i], face[j]};
+        }
+      wanted.push_back(pick);
+    }
     for (MeshSide& side : sides_) {
       std::vector<std::array<int, 2>> splits;
       std::unordered_set<std::uint64_t> chosen;
       auto add = [&](int p, int q) {
-        if (!side.is_path_edge(p, q) && chosen.insert(edge_key(p, q)).second) splits.push_back({p, q});
+        if (!side.is_path_edge(p, q) && chosen.insert(edge_key(p, q)).second)
+          splits.push_back({p, q});
       };
-      for (const auto& face : stuck) {
+      for (std::size_t k = 0; k < stuck.size(); ++k) {
         bool any_empty = false;
-        for (const Corner& c : face) {
+        for (const Corner& c : wanted[k]) {
           const int a = side.feature_vertex(c.feature);
           const std::span<const int> ring = side.ring_of(a);
           const int n = static_cast<int>(ring.size());
@@ -696,8 +709,12 @@ class LayoutBuilder {
           add(ring[start], ring[(start + 1) % n]);
         }
         if (any_empty) continue;
+        // Both corners have room on this mesh; if the diagonal still cannot be traced here, the
+        // paths around the face run too close together: split the edges between them.
+        const Corner &ca = wanted[k][0], &cb = wanted[k][1];
+        if (side.trace(ca.feature, ca.edge, cb.feature, cb.edge, edges_at_, nullptr)) continue;
         std::vector<int> label(side.mesh().num_faces(), -1);
-        const int seed = side.find_face(side.wedge_face(face.front().feature, face.front().edge));
+        const int seed = side.find_face(side.wedge_face(ca.feature, ca.edge));
         if (seed < 0) continue;
         for (int f : side.region_faces(seed, label, 0)) {
           const Face& tri = side.mesh().faces[f];
@@ -708,6 +725,16 @@ class LayoutBuilder {
       }
       side.split_edges(splits);
     }
+  }
+
+  /// A diagonal the layout may gain between two corners of one face: distinct features not
+  /// joined yet (and, with --layout, a prescribed edge in its prescribed wedges).
+  bool allowed_diagonal(const Corner& ci, const Corner& cj) const {
+    if (ci.feature == cj.feature || adjacent(ci.feature, cj.feature)) return false;
+    if (options_.required_patches.empty()) return true;
+    return is_required_edge(ci.feature, cj.feature) &&
+           required_wedge(ci.feature, cj.feature) == ci.edge &&
+           required_wedge(cj.feature, ci.feature) == cj.edge;
   }
 
   /// Patch ids per mesh face; splits interior edges that join two vertices of one patch side
@@ -736,8 +763,9 @@ class LayoutBuilder {
         const auto dividing = dividing_edges(side, label, out.patches);
         if (dividing.empty()) break;
         if (round >= options_.max_steiner_rounds)
-          throw InputError(side.file(), "cannot split the edges that join two vertices of one "
-                                        "patch side");
+          throw InputError(side.file(),
+                           "cannot split the edges that join two vertices of one "
+                           "patch side");
         side.split_edges(dividing);
       }
       (side_index == 0 ? out.source_face_patch : out.target_face_patch) = std::move(label);
@@ -749,8 +777,9 @@ class LayoutBuilder {
   }
 
   /// Non-path edges inside a patch whose two ends lie on the same side (corners included).
-  std::vector<std::array<int, 2>> dividing_edges(const MeshSide& side, const std::vector<int>& label,
-                                                  const std::vector<std::array<int, 3>>& patches) const {
+  std::vector<std::array<int, 2>> dividing_edges(
+      const MeshSide& side, const std::vector<int>& label,
+      const std::vector<std::array<int, 3>>& patches) const {
     // Which layout edges each boundary vertex lies on (a feature: all of its edges).
     std::unordered_map<int, std::vector<int>> on_edges;
     for (int e = 0; e < static_cast<int>(side.paths().size()); ++e)
@@ -766,9 +795,8 @@ class LayoutBuilder {
         const auto ip = on_edges.find(p), iq = on_edges.find(q);
         if (ip == on_edges.end() || iq == on_edges.end()) continue;
         for (int e : ip->second) {
-          const bool in_patch =
-              std::count(patch.begin(), patch.end(), edges_[e][0]) &&
-              std::count(patch.begin(), patch.end(), edges_[e][1]);
+          const bool in_patch = std::count(patch.begin(), patch.end(), edges_[e][0]) &&
+                                std::count(patch.begin(), patch.end(), edges_[e][1]);
           if (in_patch && std::count(iq->second.begin(), iq->second.end(), e) &&
               seen.insert(edge_key(p, q)).second) {
             out.push_back({p, q});
@@ -814,8 +842,8 @@ std::vector<std::array<int, 3>> read_layout_triangles(const fs::path& file, int 
     for (std::string w; tokens >> w;) words.push_back(w);
     if (words.empty()) continue;
     if (words.size() != 3)
-      throw InputError(file, "line " + std::to_string(number) +
-                                 ": expected three pair indices 'a b c'");
+      throw InputError(file,
+                       "line " + std::to_string(number) + ": expected three pair indices 'a b c'");
     std::array<int, 3> t{};
     for (int i = 0; i < 3; ++i) {
       std::size_t used = 0;
@@ -827,8 +855,8 @@ std::vector<std::array<int, 3>> read_layout_triangles(const fs::path& file, int 
       }
       if (used != words[i].size() || v < 0 || v >= feature_count)
         throw InputError(file, "line " + std::to_string(number) + ": '" + words[i] +
-                                   "' is not a pair index (0.." + std::to_string(feature_count - 1) +
-                                   ")");
+                                   "' is not a pair index (0.." +
+                                   std::to_string(feature_count - 1) + ")");
       t[i] = static_cast<int>(v);
     }
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2])

@@ -25,8 +25,8 @@
 namespace metamorph {
 
 struct PatchLayout {
-  std::vector<VertexPair> features;           ///< the k corresponding features (pair order)
-  std::vector<std::array<int, 2>> edges;      ///< layout edges as feature indices
+  std::vector<VertexPair> features;            ///< the k corresponding features (pair order)
+  std::vector<std::array<int, 2>> edges;       ///< layout edges as feature indices
   std::vector<std::vector<int>> source_paths;  ///< per edge: source vertices, edges[e][0] -> [1]
   std::vector<std::vector<int>> target_paths;  ///< the same on the target
   /// Layout triangles as feature indices, counter-clockwise as the mesh faces are.

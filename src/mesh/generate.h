@@ -1,7 +1,8 @@
 #pragma once
 // Generated test meshes: random disks (random points in the unit disk, Delaunay-triangulated,
-// lifted to a random smooth height field) and random closed spheres, ellipsoids and blobs. Used by the property tests, the benchmark and
-// `metamorph generate`, so that everything runs without external data.
+// lifted to a random smooth height field) and random closed spheres, ellipsoids and blobs. Used by
+// the property tests, the benchmark and `metamorph generate`, so that everything runs without
+// external data.
 
 #include <cstdint>
 

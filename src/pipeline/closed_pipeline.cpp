@@ -234,9 +234,9 @@ SurfaceKind require_same_kind(const InputMesh& source, const InputMesh& target) 
 ClosedPair layout_closed_pair(const InputMesh& source, const InputMesh& target,
                               const ClosedLayoutOptions& options) {
   if ((signed_volume(source.mesh) > 0) != (signed_volume(target.mesh) > 0))
-    throw InputError(target.file,
-                     "is oriented inside out relative to the source " + source.file.string() +
-                         " (the faces of one mesh face inwards)");
+    throw InputError(target.file, "is oriented inside out relative to the source " +
+                                      source.file.string() +
+                                      " (the faces of one mesh face inwards)");
   const auto start = std::chrono::steady_clock::now();
   std::vector<VertexPair> features =
       options.pairs ? *options.pairs : choose_features(source.mesh, target.mesh, options.features);
@@ -257,8 +257,8 @@ ClosedPair layout_closed_pair(const InputMesh& source, const InputMesh& target,
   for (;;) {
     TriangleMesh sm = source.mesh, tm = target.mesh;
     try {
-      out.layout = build_patch_layout({&sm, source.file}, {&tm, target.file}, features,
-                                      layout_options);
+      out.layout =
+          build_patch_layout({&sm, source.file}, {&tm, target.file}, features, layout_options);
     } catch (const InputError&) {
       // Automatic features that no consistent layout joins: give up the least prominent one.
       if (options.pairs || features.size() <= 4) throw;
@@ -285,8 +285,10 @@ void embed_patches(ClosedPair& pair) {
   const PatchLayout& layout = pair.layout;
   std::vector<std::vector<double>> source_params, target_params;
   for (std::size_t e = 0; e < layout.edges.size(); ++e) {
-    source_params.push_back(path_params(pair.source.mesh, layout.source_paths[e], pair.source.file));
-    target_params.push_back(path_params(pair.target.mesh, layout.target_paths[e], pair.target.file));
+    source_params.push_back(
+        path_params(pair.source.mesh, layout.source_paths[e], pair.source.file));
+    target_params.push_back(
+        path_params(pair.target.mesh, layout.target_paths[e], pair.target.file));
   }
   pair.patches.clear();
   pair.patches.resize(layout.patches.size());
@@ -303,22 +305,22 @@ void embed_patches(ClosedPair& pair) {
       throw InternalError("a layout patch is not a disk");
     const std::vector<int> corners =
         corner_order(st.boundary_loops[0], source_local_of, layout, layout.patches[p], true);
-    if (corners != corner_order(tt.boundary_loops[0], target_local_of, layout, layout.patches[p],
-                                false))
+    if (corners !=
+        corner_order(tt.boundary_loops[0], target_local_of, layout, layout.patches[p], false))
       throw InternalError("a patch has its corners in different orders on the two meshes");
     std::copy(corners.begin(), corners.end(), patch.features.begin());
     patch.source_layout = patch_boundary(patch.source_mesh, source_local_of, layout, corners, true,
                                          source_params, pair.source.file);
-    patch.target_layout = patch_boundary(patch.target_mesh, target_local_of, layout, corners,
-                                         false, target_params, pair.target.file);
+    patch.target_layout = patch_boundary(patch.target_mesh, target_local_of, layout, corners, false,
+                                         target_params, pair.target.file);
     patch.source_embedding =
         embed_disk(patch.source_mesh, patch.source_layout, pair.domain, pair.source.file);
     patch.target_embedding =
         embed_disk(patch.target_mesh, patch.target_layout, pair.domain, pair.target.file);
-    patch.matching = match_vertices(
-        {&patch.source_mesh, &patch.source_layout, patch.source_embedding.positions},
-        {&patch.target_mesh, &patch.target_layout, patch.target_embedding.positions},
-        {.match_sides = false});
+    patch.matching =
+        match_vertices({&patch.source_mesh, &patch.source_layout, patch.source_embedding.positions},
+                       {&patch.target_mesh, &patch.target_layout, patch.target_embedding.positions},
+                       {.match_sides = false});
   }
   match_side_vertices(pair, source_params, target_params);
 }
@@ -363,7 +365,8 @@ SurfaceMorph make_surface_morph(const ClosedPair& pair, const PriorityControl& c
   morph.target_mesh = pair.unrefined_target;
   morph.source_vertex_count = m;
   morph.target_vertex_count = n;
-  morph.matched_vertices = static_cast<int>(std::count_if(s2t.begin(), s2t.end(), [](int j) { return j >= 0; }));
+  morph.matched_vertices =
+      static_cast<int>(std::count_if(s2t.begin(), s2t.end(), [](int j) { return j >= 0; }));
 
   // Reference maps of each patch; a vertex's partner position comes from its first patch.
   std::vector<SurfaceMap> source_maps, target_maps;

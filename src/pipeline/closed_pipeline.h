@@ -64,7 +64,7 @@ struct ClosedPair {
   double feature_seconds = 0.0;  ///< time spent choosing the automatic features
   int embedding_retries = 0;     ///< automatic layouts given more features to embed cleanly
   double embed_seconds = 0.0;    ///< time spent in embed_patches (the last, successful one)
-  int features_dropped = 0;  ///< automatic features given up because no layout joined them
+  int features_dropped = 0;      ///< automatic features given up because no layout joined them
   DiskDomain domain{3};
   std::vector<PatchPair> patches;
 };

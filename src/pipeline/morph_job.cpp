@@ -45,9 +45,11 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   if (job.frames < 1) throw UsageError("--frames must be at least 1");
   std::set<std::string> names;
   for (double t : job.at) {
-    if (!(t >= 0.0 && t <= 1.0)) throw UsageError("--at " + format_double(t) + " is outside [0, 1]");
+    if (!(t >= 0.0 && t <= 1.0))
+      throw UsageError("--at " + format_double(t) + " is outside [0, 1]");
     if (!names.insert(frame_file_name(job, 0, t)).second)
-      throw UsageError("--at " + format_double(t) + " repeats a time (times must differ by at least 1e-6)");
+      throw UsageError("--at " + format_double(t) +
+                       " repeats a time (times must differ by at least 1e-6)");
   }
   {
     std::error_code ec;
@@ -145,19 +147,17 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   std::atomic<long long> second_pass_swaps{0};
   std::mutex progress_mutex;
   int done = 0;
-  for_each_frame(morph, times, {job.second_pass}, job.threads,
-                 [&](std::size_t k, Frame&& frame) {
-                   write_mesh(staging.path() / frame_file_name(job, static_cast<int>(k), times[k]),
-                              frame.mesh);
-                   second_pass_swaps += frame.second_pass_swaps;
-                   frame_rows[k] = {{"t", times[k]},
-                                    {"vertices", frame.mesh.num_vertices()},
-                                    {"faces", frame.mesh.num_faces()}};
-                   if (job.progress) {
-                     const std::lock_guard lock(progress_mutex);
-                     job.progress(++done, static_cast<int>(times.size()));
-                   }
-                 });
+  for_each_frame(morph, times, {job.second_pass}, job.threads, [&](std::size_t k, Frame&& frame) {
+    write_mesh(staging.path() / frame_file_name(job, static_cast<int>(k), times[k]), frame.mesh);
+    second_pass_swaps += frame.second_pass_swaps;
+    frame_rows[k] = {{"t", times[k]},
+                     {"vertices", frame.mesh.num_vertices()},
+                     {"faces", frame.mesh.num_faces()}};
+    if (job.progress) {
+      const std::lock_guard lock(progress_mutex);
+      job.progress(++done, static_cast<int>(times.size()));
+    }
+  });
   for (auto& row : frame_rows) frames.push_back(std::move(row));
   seconds["frames"] = seconds_since(t0);
 

@@ -19,12 +19,12 @@ namespace metamorph {
 struct MorphJob {
   std::filesystem::path source;
   std::filesystem::path target;
-  std::filesystem::path output;                ///< folder to create (replaced if it exists)
-  std::optional<std::filesystem::path> pairs;  ///< --pairs file
-  std::optional<std::filesystem::path> layout;  ///< --layout file (closed meshes)
+  std::filesystem::path output;                      ///< folder to create (replaced if it exists)
+  std::optional<std::filesystem::path> pairs;        ///< --pairs file
+  std::optional<std::filesystem::path> layout;       ///< --layout file (closed meshes)
   std::optional<std::filesystem::path> save_layout;  ///< --save-layout folder (closed meshes)
-  int frames = 50;                             ///< t = i / frames for i = 0..frames
-  std::vector<double> at;                      ///< if not empty: only these times
+  int frames = 50;                                   ///< t = i / frames for i = 0..frames
+  std::vector<double> at;                            ///< if not empty: only these times
   MeshFormat format = MeshFormat::ply;
   std::string preset = "ease";
   PriorityControl control = priority_control_preset("ease");

@@ -35,9 +35,9 @@ Eigen::Quaterniond best_rotation(const TriangleMesh& sm, const TriangleMesh& tm,
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
   for (int v = 0; v < sm.num_vertices(); ++v)
     if (const int j = source_to_target[v]; j >= 0)
-      covariance += ((tm.positions[j] - target_placement.center) / target_placement.size) *
-                    ((sm.positions[v] - source_placement.center) / source_placement.size)
-                        .transpose();
+      covariance +=
+          ((tm.positions[j] - target_placement.center) / target_placement.size) *
+          ((sm.positions[v] - source_placement.center) / source_placement.size).transpose();
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(covariance,
                                               Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
@@ -50,8 +50,8 @@ MotionPlan plan_motion(Interpolation requested, const TriangleMesh& sm, const Tr
   MotionPlan plan;
   plan.source_placement = shape_placement(sm.positions);
   plan.target_placement = shape_placement(tm.positions);
-  const Eigen::Quaterniond rotation = best_rotation(sm, tm, source_to_target,
-                                                    plan.source_placement, plan.target_placement);
+  const Eigen::Quaterniond rotation =
+      best_rotation(sm, tm, source_to_target, plan.source_placement, plan.target_placement);
   if (requested == Interpolation::automatic) {
     const Placement &ps = plan.source_placement, &pt = plan.target_placement;
     const double ratio = pt.size / ps.size;
@@ -69,10 +69,14 @@ MotionPlan plan_motion(Interpolation requested, const TriangleMesh& sm, const Tr
 
 std::string interpolation_name(Interpolation interpolation) {
   switch (interpolation) {
-    case Interpolation::linear: return "linear";
-    case Interpolation::normalized: return "normalized";
-    case Interpolation::rigid: return "rigid";
-    case Interpolation::automatic: return "auto";
+    case Interpolation::linear:
+      return "linear";
+    case Interpolation::normalized:
+      return "normalized";
+    case Interpolation::rigid:
+      return "rigid";
+    case Interpolation::automatic:
+      return "auto";
   }
   return "linear";
 }
@@ -157,11 +161,12 @@ MorphProblem make_morph_problem(const InputMesh& source, const InputMesh& target
   for (const Face& f : tm.faces)
     p.target_faces.push_back({morph_of_target[f[0]], morph_of_target[f[1]], morph_of_target[f[2]]});
 
-  const OperationStamps stamps = stamp_operations(sm, tm, matching.source_to_target,
-                                                  matching.target_to_source, control);
+  const OperationStamps stamps =
+      stamp_operations(sm, tm, matching.source_to_target, matching.target_to_source, control);
   for (int v = 0; v < m; ++v) p.vertices[v].removal = stamps.removal[v];
   for (int j = 0; j < n; ++j)
-    if (matching.target_to_source[j] < 0) p.vertices[morph_of_target[j]].insertion = stamps.insertion[j];
+    if (matching.target_to_source[j] < 0)
+      p.vertices[morph_of_target[j]].insertion = stamps.insertion[j];
   p.source_edge_dissolve = stamps.source_dissolve;  // source ids are morph ids
   for (const auto& [a, b] : unique_edges(tm)) {
     const int ma = morph_of_target[a], mb = morph_of_target[b];

@@ -60,8 +60,8 @@ OperationStamps stamp_operations(const TriangleMesh& sm, const TriangleMesh& tm,
   for (std::size_t e = 0; e < target_edges.size(); ++e) {
     const auto [a, b] = target_edges[e];
     out.target_creation.set(a, b,
-                            std::max({stamp(control.target_edges(te_priority[e])),
-                                      out.insertion[a], out.insertion[b]}));
+                            std::max({stamp(control.target_edges(te_priority[e])), out.insertion[a],
+                                      out.insertion[b]}));
   }
   return out;
 }

@@ -16,7 +16,6 @@
 #include <vector>
 
 #include "mesh/triangle_mesh.h"
-
 #include "transform/morph_problem.h"
 #include "transform/progressive_transformation.h"
 
