@@ -191,14 +191,9 @@ std::vector<VertexPair> choose_features(const TriangleMesh& source, const Triang
     const VertexPair p{a, b};
     if (separated(p)) pairs.push_back(p);
   }
-  // The extremes along the aligned axes correspond by construction.
-  for (int axis = 0; axis < 3; ++axis)
-    for (double sign : {1.0, -1.0}) {
-      const Vec3 d = sign * Vec3::Unit(axis);
-      const VertexPair p{extreme_vertex(sa.points, d), extreme_vertex(t.points, d)};
-      if (separated(p)) pairs.push_back(p);
-    }
-  // Tiny or nearly round meshes: any distinct axis extremes will do.
+  // Too few extremities agree (nearly round or very different shapes): the extremes along the
+  // aligned axes. Not earlier: several tips (four hooves) tie for an axis extreme, and the tie
+  // breaks differently on the two meshes.
   for (int axis = 0; axis < 3 && pairs.size() < 4; ++axis)
     for (double sign : {1.0, -1.0}) {
       const Vec3 d = sign * Vec3::Unit(axis);

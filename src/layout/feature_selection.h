@@ -17,11 +17,12 @@ namespace metamorph {
 
 struct FeatureSelectionOptions {
   int extremity_samples = 12;    ///< farthest-point samples per mesh
-  double match_radius = 0.45;    ///< max aligned distance of a pair (units: RMS extent per axis)
+  double match_radius = 0.8;     ///< max aligned distance of a pair (units: RMS extent per axis)
   double min_separation = 0.25;  ///< min distance between two features of one mesh (same units)
 };
 
-/// At least 4 pairs (the axis extremes always qualify), most prominent first.
+/// At least 4 pairs (axis extremes fill up when too few extremities agree), most prominent
+/// first.
 /// \pre both meshes closed and valid
 std::vector<VertexPair> choose_features(const TriangleMesh& source, const TriangleMesh& target,
                                         const FeatureSelectionOptions& options = {});
