@@ -135,6 +135,34 @@ INSTANTIATE_TEST_SUITE_P(
         ClosedCase{150, 700, ClosedShape::sphere, ClosedShape::sphere, 5, "ease"},
         ClosedCase{800, 600, ClosedShape::blobby, ClosedShape::sphere, 6, "ease"}));
 
+TEST(ClosedMorph, CoarseMeshesGetSteinerVerticesAndStillEndExactly) {
+  // 120 vertices and 12 features: paths leave the features through every ring neighbour, so the
+  // layout needs Steiner vertices; frames 0 and 1 are still the inputs, and every in-between
+  // frame is a closed manifold.
+  InputMesh s = closed(120, 31, ClosedShape::ellipsoid, "s");
+  InputMesh t = closed(150, 32, ClosedShape::blobby, "t");
+  std::vector<VertexPair> pairs;
+  for (int i = 0; i < 12; ++i) pairs.push_back({i * 10, i * 12});
+  const ClosedRun run = run_closed_pipeline(std::move(s), std::move(t), pairs,
+                                            priority_control_preset("ease"), CheckLevel::full);
+  EXPECT_GT(run.pair.layout.source_steiner_vertices + run.pair.layout.target_steiner_vertices, 0);
+  EXPECT_EQ(run.pair.source.mesh.num_vertices(), 120 + run.pair.layout.source_steiner_vertices);
+  // Steiner vertices are edge midpoints: on the input surface.
+  for (int v = 120; v < run.pair.source.mesh.num_vertices(); ++v) {
+    bool on_an_edge = false;
+    const Vec3& p = run.pair.source.mesh.positions[v];
+    for (int a = 0; a < run.pair.source.mesh.num_vertices() && !on_an_edge; ++a)
+      for (int b = a + 1; b < run.pair.source.mesh.num_vertices() && !on_an_edge; ++b)
+        on_an_edge =
+            (0.5 * (run.pair.source.mesh.positions[a] + run.pair.source.mesh.positions[b]) - p)
+                    .norm() < 1e-12 &&
+            a != v && b != v;
+    EXPECT_TRUE(on_an_edge) << "Steiner vertex " << v;
+  }
+  testing::expect_closed_morph_invariants(run, 8);
+  testing::expect_closed_after_every_operation(run);
+}
+
 TEST(ClosedMorph, MorphingAMeshOntoItselfKeepsTheBounds) {
   const ClosedRun run = run_closed_pipeline(closed(500, 3, ClosedShape::blobby, "s"),
                                             closed(500, 3, ClosedShape::blobby, "t"), std::nullopt,
