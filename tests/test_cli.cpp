@@ -202,6 +202,9 @@ TEST_F(Cli, ClosedMeshErrorsNameTheFileAndLeaveNoOutput) {
                     out),
             2)
       << out;
+  EXPECT_EQ(run_cli("morph " + st + " -o " + p("o9") + " --layout " + p("bad_layout.txt"), out), 2)
+      << out;
+  EXPECT_NE(out.find("--layout needs --pairs"), std::string::npos) << out;
   const fs::path torus = shared_model("torus.obj");
   if (!torus.empty()) {
     EXPECT_EQ(run_cli("morph " + torus.string() + " " + torus.string() + " -o " + p("o8"), out), 1);

@@ -69,6 +69,8 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   seconds["load"] = seconds_since(t0);
 
   const SurfaceKind kind = require_same_kind(source, target);
+  if (job.layout && !job.pairs)
+    throw UsageError("--layout needs --pairs: its triangles are indices into the pairs file");
   if (job.layout && kind != SurfaceKind::closed_sphere)
     throw UsageError("--layout is for closed meshes; a disk pair has one patch");
   if (job.save_layout && kind != SurfaceKind::closed_sphere)
