@@ -31,10 +31,10 @@ endforeach()
 
 # The independent checker from ../shared/tools on a real CLI run (exit 77 = skipped when the
 # shared models or numpy are missing).
-add_test(NAME VerifyMorph.FaceToMannequinWithSharedTools
+add_test(NAME VerifyMorph.RealPairsWithSharedTools
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/verify_with_shared_tools.sh $<TARGET_FILE:metamorph>
                  ${CMAKE_SOURCE_DIR}/../shared)
-set_tests_properties(VerifyMorph.FaceToMannequinWithSharedTools PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+set_tests_properties(VerifyMorph.RealPairsWithSharedTools PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 
 add_test(NAME Blender.ImportsFramesWithTheReportedCounts
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/blender_import.sh $<TARGET_FILE:metamorph>)

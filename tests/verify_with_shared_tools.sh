@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Morphs the real head pair with the CLI (with and without --pairs, two formats) and checks the
-# output with the independent ../shared/tools/verify_morph.py.
+# Morphs the real head pair and real closed pairs with the CLI (with and without --pairs, several
+# formats) and checks the output with the independent ../shared/tools/verify_morph.py.
 set -euo pipefail
 cli=$1 shared=$2
 models=$shared/models tools=$shared/tools
@@ -20,3 +20,13 @@ PY
 "$cli" morph "$models/mannequin-devil.off" "$models/face.obj" -o "$out/pairs" --frames 10 --format obj --pcf split -q \
   --pairs <(awk '{print $2, $1}' "$out/pairs.txt")
 /usr/bin/python3 "$tools/verify_morph.py" "$models/mannequin-devil.off" "$models/face.obj" "$out/pairs"
+# Closed pairs (the paper's kinds): automatic features, and the hand-picked pairs in examples/.
+examples=$(dirname "$0")/../examples
+"$cli" morph "$models/cow.off" "$models/horse.off" -o "$out/cow" --frames 20 -q
+/usr/bin/python3 "$tools/verify_morph.py" "$models/cow.off" "$models/horse.off" "$out/cow"
+"$cli" morph "$models/pig.off" "$models/triceratops.off" -o "$out/pig" --frames 10 --format off -q \
+  --pairs "$examples/pig-triceratops.pairs" --pcf linear
+/usr/bin/python3 "$tools/verify_morph.py" "$models/pig.off" "$models/triceratops.off" "$out/pig"
+"$cli" morph "$models/max-planck.obj" "$models/venus.off" -o "$out/venus" --frames 4 -q \
+  --pairs "$examples/max-planck-venus.pairs"
+/usr/bin/python3 "$tools/verify_morph.py" "$models/max-planck.obj" "$models/venus.off" "$out/venus"
