@@ -25,6 +25,14 @@ constexpr int kOnPath = -3;    // the neighbour is itself the first vertex of a 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kCrowdingPenalty = 3.0;  // extra cost of a step next to an accepted path
 
+/// Where a new path must leave a free ring vertex beside itself at its two features, so that the
+/// corners it creates can still start paths (a corner whose wedge has no free vertex cannot,
+/// and would need a Steiner vertex). "Before" is the part of the wedge between the wedge's
+/// first path and the new one, counter-clockwise.
+struct Room {
+  bool before_a = false, after_a = false, before_b = false, after_b = false;
+};
+
 std::uint64_t edge_key(int a, int b) {
   if (a > b) std::swap(a, b);
   return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
@@ -107,6 +115,27 @@ class MeshSide {
     return best >= 0 ? best : last;
   }
 
+  /// Whether a path through ring neighbour u of feature f leaves a free ring vertex between u
+  /// and the wedge's bounding paths: before u (clockwise side) and/or after u.
+  bool keeps_room(int f, int u, const std::vector<int>& edges_at_f, bool before, bool after) const {
+    if ((!before && !after) || edges_at_f.empty()) return true;
+    const int a = feature_vertex_[f];
+    const std::span<const int> r = rings_.ring(a);
+    const int n = static_cast<int>(r.size());
+    const int q = rings_.position_in_ring(a, u);
+    std::vector<char> bound(n, 0);
+    for (int e : edges_at_f) bound[first_step_position(f, e)] = 1;
+    auto free_towards = [&](int step) {
+      for (int i = 1; i < n; ++i) {
+        const int k = ((q + step * i) % n + n) % n;
+        if (bound[k]) return false;
+        if (!blocked_[r[k]]) return true;
+      }
+      return false;
+    };
+    return (!before || free_towards(-1)) && (!after || free_towards(+1));
+  }
+
   /// Layout edges at f in counter-clockwise order of their first steps.
   std::vector<int> sorted_edges(int f, std::vector<int> edges_at_f) const {
     std::sort(edges_at_f.begin(), edges_at_f.end(),
@@ -118,10 +147,16 @@ class MeshSide {
   /// leaving fa in wedge wa and entering fb in wedge wb (kAnyWedge: anywhere).
   std::optional<std::vector<int>> trace(int fa, int wa, int fb, int wb,
                                         const std::vector<std::vector<int>>& edges_at,
-                                        double* length) {
+                                        double* length, const Room& room = {}) {
     const int a = feature_vertex_[fa], b = feature_vertex_[fb];
-    auto leaves_ok = [&](int u) { return wa == kAnyWedge || wedge_of(fa, u, edges_at[fa]) == wa; };
-    auto enters_ok = [&](int u) { return wb == kAnyWedge || wedge_of(fb, u, edges_at[fb]) == wb; };
+    auto leaves_ok = [&](int u) {
+      return (wa == kAnyWedge || wedge_of(fa, u, edges_at[fa]) == wa) &&
+             keeps_room(fa, u, edges_at[fa], room.before_a, room.after_a);
+    };
+    auto enters_ok = [&](int u) {
+      return (wb == kAnyWedge || wedge_of(fb, u, edges_at[fb]) == wb) &&
+             keeps_room(fb, u, edges_at[fb], room.before_b, room.after_b);
+    };
     // A wedge with no free vertex cannot be left or entered (except by the direct edge a-b):
     // answering that from the rings spares a search of the whole region.
     auto has_room = [&](int f, int w, int other) {
@@ -281,6 +316,37 @@ class MeshSide {
       for (int i = 0; i < 3; ++i)
         directed_[directed_key(m.faces[face][i], m.faces[face][(i + 1) % 3])] = face;
     ++steiner_;
+  }
+
+  /// Free vertices reachable (along edges between free vertices) from the free ring vertices
+  /// of feature f inside the wedge after layout edge e; the feature itself counts as reached.
+  std::vector<char> reachable_from(int f, int e, const std::vector<int>& edges_at_f) const {
+    std::vector<char> reached(mesh_->num_vertices(), 0);
+    std::vector<int> stack;
+    const int a = feature_vertex_[f];
+    reached[a] = 1;
+    for (int u : rings_.ring(a))
+      if (!blocked_[u] && wedge_of(f, u, edges_at_f) == e) reached[u] = 1, stack.push_back(u);
+    while (!stack.empty()) {
+      const int v = stack.back();
+      stack.pop_back();
+      for (int u : rings_.ring(v))
+        if (!blocked_[u] && !reached[u]) reached[u] = 1, stack.push_back(u);
+    }
+    return reached;
+  }
+
+  /// Non-path edges (p, q) between two path vertices whose triangle's third vertex x is
+  /// reached: the chords that wall a reachable region in.
+  std::vector<std::array<int, 3>> chords_facing(const std::vector<char>& reached) const {
+    std::vector<std::array<int, 3>> out;
+    for (const Face& face : mesh_->faces)
+      for (int i = 0; i < 3; ++i) {
+        const int p = face[i], q = face[(i + 1) % 3], x = face[(i + 2) % 3];
+        if (reached[x] && blocked_[p] && blocked_[q] && !is_path_edge(p, q) && (x != p && x != q))
+          out.push_back({p, q, x});
+      }
+    return out;
   }
 
   /// Splits the given edges (each by its two ends) and updates the search state.
@@ -458,11 +524,13 @@ class LayoutBuilder {
   }
 
   /// Traces a candidate on both meshes with the given wedges; false when a mesh has no path.
-  bool trace_both(Candidate& c) {
+  bool trace_both(Candidate& c, const Room& room = {}) {
     double ls = 0.0, lt = 0.0;
-    auto ps = sides_[0].trace(c.from.feature, c.from.edge, c.to.feature, c.to.edge, edges_at_, &ls);
+    auto ps =
+        sides_[0].trace(c.from.feature, c.from.edge, c.to.feature, c.to.edge, edges_at_, &ls, room);
     if (!ps) return false;
-    auto pt = sides_[1].trace(c.from.feature, c.from.edge, c.to.feature, c.to.edge, edges_at_, &lt);
+    auto pt =
+        sides_[1].trace(c.from.feature, c.from.edge, c.to.feature, c.to.edge, edges_at_, &lt, room);
     if (!pt) return false;
     c.key = ls / sides_[0].scale() + lt / sides_[1].scale();
     c.source_path = std::move(*ps);
@@ -531,20 +599,26 @@ class LayoutBuilder {
     return (ra == kAnyWedge || ra == ws.first) && (rb == kAnyWedge || rb == ws.second);
   }
 
+  /// Tree paths keep a free vertex on both sides at both features where the meshes allow: the
+  /// single face of a tree will be split from every corner.
+  bool trace_keeping_room(Candidate& c) {
+    return trace_both(c, Room{true, true, true, true}) || trace_both(c);
+  }
+
   bool trace_tree_candidate(Candidate& c) {
     const int a = c.from.feature, b = c.to.feature;
     if (!options_.required_patches.empty()) {
       Candidate forced = c;
       forced.from.edge = required_wedge(a, b);
       forced.to.edge = required_wedge(b, a);
-      if (!trace_both(forced)) return false;
+      if (!trace_keeping_room(forced)) return false;
       forced.from.edge = forced.to.edge = kAnyWedge;
       c = std::move(forced);
       return true;
     }
     Candidate free = c;
     free.from.edge = free.to.edge = kAnyWedge;
-    if (!trace_both(free)) return false;
+    if (!trace_keeping_room(free)) return false;
     if (consistent_wedges(free)) {
       c = std::move(free);
       return true;
@@ -558,7 +632,7 @@ class LayoutBuilder {
       Candidate forced = c;
       forced.from.edge = w.first < 0 ? kAnyWedge : w.first;
       forced.to.edge = w.second < 0 ? kAnyWedge : w.second;
-      if (trace_both(forced) && (!best || forced.key < best->key)) best = std::move(forced);
+      if (trace_keeping_room(forced) && (!best || forced.key < best->key)) best = std::move(forced);
     }
     if (!best) return false;
     best->from.edge = best->to.edge = kAnyWedge;
@@ -604,7 +678,7 @@ class LayoutBuilder {
         throw InputError(message_file(), "no consistent patch layout: the paths around " +
                                              feature_name(stuck.front().front().feature) +
                                              " cannot be completed to triangles");
-      refine_faces(stuck);
+      refine_faces(stuck, round >= 4);
     }
   }
 
@@ -647,7 +721,16 @@ class LayoutBuilder {
       if (!c.exact || !sides_[0].still_free(c.source_path) ||
           !sides_[1].still_free(c.target_path) || wedges_used(0, c, c.source_path) != corners ||
           wedges_used(1, c, c.target_path) != corners) {
-        if (trace_both(c)) queue.push(std::move(c));
+        // The diagonal splits its face into two; a side that will still need diagonals of its
+        // own keeps a free vertex at both features if the meshes allow it.
+        const auto& face = faces[fi->second];
+        const int n = static_cast<int>(face.size());
+        const int i = static_cast<int>(std::find(face.begin(), face.end(), c.from) - face.begin());
+        const int j = static_cast<int>(std::find(face.begin(), face.end(), c.to) - face.begin());
+        const int d = (j - i + n) % n;
+        const bool first_child_open = n - d + 1 > 3, second_child_open = d + 1 > 3;
+        const Room room{first_child_open, second_child_open, second_child_open, first_child_open};
+        if (trace_both(c, room) || trace_both(c)) queue.push(std::move(c));
         continue;
       }
       accept(c.from.feature, c.to.feature, std::move(c.source_path), std::move(c.target_path));
@@ -666,7 +749,7 @@ class LayoutBuilder {
   /// gets one by splitting the first ring edge inside the wedge; a mesh whose corners all have
   /// room but whose face is still stuck (paths too close together) has every edge that joins
   /// two path vertices inside the face split.
-  void refine_faces(const std::vector<std::vector<Corner>>& stuck) {
+  void refine_faces(const std::vector<std::vector<Corner>>& stuck, bool wide) {
     // Per stuck face, the one diagonal to make room for: the shortest allowed one (by the
     // straight-line bound). Only its two corners are refined, so every round adds a handful
     // of vertices instead of refining every corner of the face.
@@ -710,9 +793,20 @@ class LayoutBuilder {
         }
         if (any_empty) continue;
         // Both corners have room on this mesh; if the diagonal still cannot be traced here, the
-        // paths around the face run too close together: split the edges between them.
+        // paths around the face pinch it shut somewhere between the two corners. Split the
+        // chords (edges joining two path vertices) on the frontier of what each corner can
+        // reach: the two reachable regions grow towards each other, a few vertices per round.
         const Corner &ca = wanted[k][0], &cb = wanted[k][1];
         if (side.trace(ca.feature, ca.edge, cb.feature, cb.edge, edges_at_, nullptr)) continue;
+        if (!wide) {
+          for (const Corner& c : {ca, cb}) {
+            const std::vector<char> reach =
+                side.reachable_from(c.feature, c.edge, edges_at_[c.feature]);
+            for (const auto& [p, q, x] : side.chords_facing(reach)) add(p, q);
+          }
+          continue;
+        }
+        // Still shut after a few rounds: every chord inside the face.
         std::vector<int> label(side.mesh().num_faces(), -1);
         const int seed = side.find_face(side.wedge_face(ca.feature, ca.edge));
         if (seed < 0) continue;
