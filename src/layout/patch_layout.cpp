@@ -69,11 +69,7 @@ class MeshSide {
     rings_ = VertexRings(*mesh_);
     const int n = mesh_->num_vertices();
     blocked_.assign(n, 0);
-    feature_of_.assign(n, -1);
-    for (int f = 0; f < static_cast<int>(feature_vertex_.size()); ++f) {
-      feature_of_[feature_vertex_[f]] = f;
-      blocked_[feature_vertex_[f]] = 1;
-    }
+    for (int v : feature_vertex_) blocked_[v] = 1;
     crowded_.assign(n, 0);
     for (const auto& p : paths_) {
       for (int v : p) blocked_[v] = 1;
@@ -319,12 +315,12 @@ class MeshSide {
   }
 
   /// Free vertices reachable (along edges between free vertices) from the free ring vertices
-  /// of feature f inside the wedge after layout edge e; the feature itself counts as reached.
+  /// of feature f inside the wedge after layout edge e. (Not the feature itself: its other
+  /// wedges belong to other faces.)
   std::vector<char> reachable_from(int f, int e, const std::vector<int>& edges_at_f) const {
     std::vector<char> reached(mesh_->num_vertices(), 0);
     std::vector<int> stack;
     const int a = feature_vertex_[f];
-    reached[a] = 1;
     for (int u : rings_.ring(a))
       if (!blocked_[u] && wedge_of(f, u, edges_at_f) == e) reached[u] = 1, stack.push_back(u);
     while (!stack.empty()) {
@@ -338,13 +334,13 @@ class MeshSide {
 
   /// Non-path edges (p, q) between two path vertices whose triangle's third vertex x is
   /// reached: the chords that wall a reachable region in.
-  std::vector<std::array<int, 3>> chords_facing(const std::vector<char>& reached) const {
-    std::vector<std::array<int, 3>> out;
+  std::vector<std::array<int, 2>> chords_facing(const std::vector<char>& reached) const {
+    std::vector<std::array<int, 2>> out;
     for (const Face& face : mesh_->faces)
       for (int i = 0; i < 3; ++i) {
         const int p = face[i], q = face[(i + 1) % 3], x = face[(i + 2) % 3];
         if (reached[x] && blocked_[p] && blocked_[q] && !is_path_edge(p, q) && (x != p && x != q))
-          out.push_back({p, q, x});
+          out.push_back({p, q});
       }
     return out;
   }
@@ -364,7 +360,6 @@ class MeshSide {
   VertexRings rings_{TriangleMesh{}};
   std::vector<char> blocked_;
   std::vector<char> crowded_;  // next to the inside of an accepted path
-  std::vector<int> feature_of_;
   std::vector<std::vector<int>> paths_;
   std::unordered_set<std::uint64_t> path_edges_;
   std::vector<double> dist_;
@@ -802,7 +797,7 @@ class LayoutBuilder {
           for (const Corner& c : {ca, cb}) {
             const std::vector<char> reach =
                 side.reachable_from(c.feature, c.edge, edges_at_[c.feature]);
-            for (const auto& [p, q, x] : side.chords_facing(reach)) add(p, q);
+            for (const auto& [p, q] : side.chords_facing(reach)) add(p, q);
           }
           continue;
         }
