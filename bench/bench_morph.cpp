@@ -214,7 +214,7 @@ int main(int argc, char** argv) {
                               {"pig.off", "triceratops.off", "pig-triceratops.pairs"},
                               {"bunny.off", "horse.off", "bunny-horse.pairs"},
                               {"max-planck.obj", "venus.off", "max-planck-venus.pairs"},
-                              {"sphere.off", "bunny.off", nullptr}};
+                              {"sphere.off", "bunny.off", "sphere-bunny.pairs"}};
   std::vector<ClosedRow> closed;
   for (const ClosedCase& c : cases) {
     if (!std::filesystem::exists(models / c.source) || !std::filesystem::exists(models / c.target))

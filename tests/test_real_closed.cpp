@@ -52,7 +52,7 @@ INSTANTIATE_TEST_SUITE_P(
                       RealPair{"pig.off", "triceratops.off", "pig-triceratops.pairs"},
                       RealPair{"bunny.off", "horse.off", "bunny-horse.pairs"},
                       RealPair{"max-planck.obj", "venus.off", "max-planck-venus.pairs"},
-                      RealPair{"sphere.off", "bunny.off", nullptr},
+                      RealPair{"sphere.off", "bunny.off", "sphere-bunny.pairs"},
                       RealPair{"horse.off", "cow.off", nullptr}),
     [](const auto& param_info) {
       std::string name = std::string(param_info.param.source) + "_" + param_info.param.target;
