@@ -1,5 +1,6 @@
 #include "layout/feature_selection.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -122,6 +123,28 @@ void refine_alignment(const std::vector<Vec3>& fixed, std::vector<Vec3>& moving)
   }
 }
 
+/// Rigid ICP with uniform scale (Umeyama) on samples, from the given start: the similarity that
+/// best takes `moving` onto its nearest points of `fixed` and back. Returns the two-sided mean
+/// distance after it and applies it to `moving`.
+double fit_similarity(const std::vector<Vec3>& fixed, std::vector<Vec3>& moving, int rounds) {
+  auto nearest = [](const Vec3& p, const std::vector<Vec3>& set) {
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < set.size(); ++i)
+      if ((set[i] - p).squaredNorm() < (set[best] - p).squaredNorm()) best = i;
+    return set[best];
+  };
+  for (int round = 0; round < rounds; ++round) {
+    Eigen::Matrix3Xd from(3, moving.size() + fixed.size()), to(3, moving.size() + fixed.size());
+    Eigen::Index k = 0;
+    for (const Vec3& p : moving) from.col(k) = p, to.col(k++) = nearest(p, fixed);
+    for (const Vec3& q : fixed) from.col(k) = nearest(q, moving), to.col(k++) = q;
+    const Eigen::Matrix4d t = Eigen::umeyama(from, to, true);
+    if (!t.allFinite()) break;
+    for (Vec3& p : moving) p = t.topLeftCorner<3, 3>() * p + t.topRightCorner<3, 1>();
+  }
+  return one_sided_distance(moving, fixed) + one_sided_distance(fixed, moving);
+}
+
 int extreme_vertex(const std::vector<Vec3>& points, const Vec3& direction) {
   int best = 0;
   for (int v = 1; v < static_cast<int>(points.size()); ++v)
@@ -133,16 +156,17 @@ int extreme_vertex(const std::vector<Vec3>& points, const Vec3& direction) {
 
 std::vector<VertexPair> choose_features(const TriangleMesh& source, const TriangleMesh& target,
                                         const FeatureSelectionOptions& options) {
-  // Alignment: of the 24 rotations that map principal axes onto principal axes (any order,
-  // any signs, right-handed), the one under which the two shapes fit best (two-sided mean
-  // nearest-point distance at equal RMS size). Axis order matters: a horse's height and length
-  // are close, so its principal axes may come in another order than a cow's.
+  // Alignment: each of the 24 rotations that map principal axes onto principal axes (any
+  // order, any signs, right-handed) starts a similarity ICP of the target onto the source (equal
+  // RMS size); the best final fit wins. Axis order matters (a horse's height and length are
+  // close, so its axes may come in another order than a cow's), and near-round shapes such as
+  // heads have no reliable axes at all: only the fitted pose tells a face from a neck.
   const PrincipalFrame source_frame = principal_frame(source);
   const PrincipalFrame target_frame = principal_frame(target);
   const AlignedMesh s = aligned(source, source_frame, Eigen::Matrix3d::Identity(), false);
   const AlignedMesh t_unturned = aligned(target, target_frame, Eigen::Matrix3d::Identity(), false);
-  const std::vector<Vec3> s_sample = subsample(s.points, 300);
-  const std::vector<Vec3> t_base = subsample(t_unturned.points, 300);
+  const std::vector<Vec3> s_sample = subsample(s.points, 200);
+  const std::vector<Vec3> t_base = subsample(t_unturned.points, 200);
   Eigen::Matrix3d best_rotation = Eigen::Matrix3d::Identity();
   double best_fit = std::numeric_limits<double>::infinity();
   const int permutations[6][3] = {{0, 1, 2}, {1, 2, 0}, {2, 0, 1}, {0, 2, 1}, {2, 1, 0}, {1, 0, 2}};
@@ -153,8 +177,7 @@ std::vector<VertexPair> choose_features(const TriangleMesh& source, const Triang
       if (r.determinant() < 0) continue;
       std::vector<Vec3> t_sample = t_base;
       for (Vec3& p : t_sample) p = r * p;
-      const double fit =
-          one_sided_distance(s_sample, t_sample) + one_sided_distance(t_sample, s_sample);
+      const double fit = fit_similarity(s_sample, t_sample, 6);
       if (fit < best_fit * (1.0 - 1e-12)) {
         best_fit = fit;
         best_rotation = r;

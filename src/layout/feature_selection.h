@@ -1,12 +1,12 @@
 #pragma once
 // The default that needs no picking: corresponding features on two closed genus-0 meshes,
-// chosen automatically. Both meshes are normalized and aligned by their principal axes; of the
-// four right-handed sign choices the one with the smallest two-sided nearest-point distance
-// between the meshes wins (more robust than any moment sign rule for animals whose front and
-// back weigh alike). Features are the extremities of each mesh (geodesic farthest-point samples,
-// which find leg, ear, horn and tail tips first) and the extremes along the aligned axes; a
-// source extremity is paired with the target extremity that is its mutual nearest neighbour in
-// the aligned frame.
+// chosen automatically. Both meshes are put in their principal frames; each of the 24
+// axis-to-axis rotations starts a similarity ICP of the target onto the source and the best fit
+// wins; an affine ICP then lets legs, heads and tails meet although the proportions differ.
+// Features are the extremities of each mesh (geodesic farthest-point samples, which find leg,
+// ear, horn and tail tips first); a source extremity is paired with the target extremity that is
+// its mutual nearest neighbour in the aligned frame, within a radius. Axis extremes fill up
+// when fewer than four pairs agree.
 
 #include <vector>
 
