@@ -102,7 +102,7 @@ ClosedRun run_closed_pipeline(InputMesh source, InputMesh target,
                               const PriorityControl& control, CheckLevel check,
                               Interpolation interpolation, int threads) {
   ClosedRun run{std::move(source), std::move(target), {}, {}};
-  run.pair = prepare_closed_pair(run.source, run.target, {pairs, {}, std::nullopt, {}});
+  run.pair = prepare_closed_pair(run.source, run.target, {pairs, {}, std::nullopt, {}, threads});
   const PatchLayout& layout = run.pair.layout;
   EXPECT_EQ(layout.patches.size(), 2 * layout.features.size() - 4);
   EXPECT_EQ(layout.edges.size(), 3 * layout.features.size() - 6);

@@ -6,6 +6,7 @@
 #include <unordered_map>
 
 #include "core/errors.h"
+#include "core/parallel.h"
 #include "embedding/surface_map.h"
 #include "layout/feature_selection.h"
 #include "mesh/mesh_topology.h"
@@ -281,7 +282,7 @@ ClosedPair layout_closed_pair(const InputMesh& source, const InputMesh& target,
   }
 }
 
-void embed_patches(ClosedPair& pair) {
+void embed_patches(ClosedPair& pair, int threads) {
   const PatchLayout& layout = pair.layout;
   std::vector<std::vector<double>> source_params, target_params;
   for (std::size_t e = 0; e < layout.edges.size(); ++e) {
@@ -292,8 +293,10 @@ void embed_patches(ClosedPair& pair) {
   }
   pair.patches.clear();
   pair.patches.resize(layout.patches.size());
-  std::vector<int> source_local_of, target_local_of;
-  for (int p = 0; p < static_cast<int>(layout.patches.size()); ++p) {
+  // Patches are independent here: embed and match them in parallel.
+  parallel_for(layout.patches.size(), threads, [&](std::size_t index) {
+    const int p = static_cast<int>(index);
+    std::vector<int> source_local_of, target_local_of;
     PatchPair& patch = pair.patches[p];
     extract_patch(pair.source.mesh, layout.source_face_patch, p, patch.source_mesh,
                   patch.source_vertex, source_local_of);
@@ -321,7 +324,7 @@ void embed_patches(ClosedPair& pair) {
         match_vertices({&patch.source_mesh, &patch.source_layout, patch.source_embedding.positions},
                        {&patch.target_mesh, &patch.target_layout, patch.target_embedding.positions},
                        {.match_sides = false});
-  }
+  });
   match_side_vertices(pair, source_params, target_params);
 }
 
@@ -333,7 +336,7 @@ ClosedPair prepare_closed_pair(const InputMesh& source, const InputMesh& target,
     ClosedPair pair = layout_closed_pair(source, target, attempt);
     try {
       const auto start = std::chrono::steady_clock::now();
-      embed_patches(pair);
+      embed_patches(pair, options.threads);
       pair.embed_seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       pair.embedding_retries = retry;

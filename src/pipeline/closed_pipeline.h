@@ -38,6 +38,7 @@ struct ClosedLayoutOptions {
   std::filesystem::path pairs_file;
   std::optional<std::filesystem::path> layout_file;  ///< --layout
   FeatureSelectionOptions features;                  ///< for automatic features
+  int threads = 0;                                   ///< for the patch embeddings (0: one per core)
 };
 
 /// One layout triangle as a disk patch pair.
@@ -75,9 +76,10 @@ struct ClosedPair {
 ClosedPair layout_closed_pair(const InputMesh& source, const InputMesh& target,
                               const ClosedLayoutOptions& options);
 
-/// Section 3.3 per patch: embedding into the triangle domain and vertex matching.
+/// Section 3.3 per patch: embedding into the triangle domain and vertex matching, `threads`
+/// patches at a time (0: one per core; the result does not depend on it).
 /// \throw InputError naming the mesh when a patch has no fold-over free embedding.
-void embed_patches(ClosedPair& pair);
+void embed_patches(ClosedPair& pair, int threads = 0);
 
 /// layout_closed_pair + embed_patches. With automatic features, a patch that no map embeds
 /// fold-over free (a long thin patch squeezed below double precision) is not an error yet: the

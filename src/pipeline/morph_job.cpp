@@ -109,7 +109,7 @@ nlohmann::json run_morph_job(const MorphJob& job) {
     if (job.stage) job.stage("patch layout and embedding");
     t0 = Clock::now();
     closed = prepare_closed_pair(source, target,
-                                 {pairs, job.pairs.value_or(fs::path()), job.layout, {}});
+                                 {pairs, job.pairs.value_or(fs::path()), job.layout, {}, job.threads});
     seconds["embed"] = closed->embed_seconds;
     seconds["layout"] = seconds_since(t0) - closed->embed_seconds;
     seconds["features"] = closed->feature_seconds;  // part of "layout"

@@ -1,10 +1,8 @@
 #include "transform/multi_patch_transformation.h"
 
 #include <algorithm>
-#include <atomic>
-#include <exception>
-#include <mutex>
-#include <thread>
+
+#include "core/parallel.h"
 
 namespace metamorph {
 
@@ -115,27 +113,10 @@ void build_surface_transformation(SurfaceMorph& morph, const TransformOptions& o
   }
   TransformOptions patch_options = options;
   patch_options.min_present_vertices = 0;  // kept globally by defer_removals_globally
-  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads = std::min<int>(threads, static_cast<int>(morph.patches.size()));
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  auto work = [&] {
-    for (std::size_t i; (i = next++) < morph.patches.size();) {
-      try {
-        PatchMorph& p = morph.patches[i];
-        p.transformation = build_transformation(p.problem, patch_options);
-      } catch (...) {
-        const std::lock_guard lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int k = 1; k < threads; ++k) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  parallel_for(morph.patches.size(), threads, [&](std::size_t i) {
+    PatchMorph& p = morph.patches[i];
+    p.transformation = build_transformation(p.problem, patch_options);
+  });
 }
 
 }  // namespace metamorph
