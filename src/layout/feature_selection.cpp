@@ -68,23 +68,7 @@ std::vector<int> extremities(const TriangleMesh& mesh, const std::vector<Vec3>& 
     const int next = static_cast<int>(std::max_element(dist.begin(), dist.end()) - dist.begin());
     if (dist[next] <= 0.0) break;
     chosen.push_back(next);
-    // Incremental Dijkstra from the new sample, pruned where it does not improve.
-    using Item = std::pair<double, int>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-    dist[next] = 0.0;
-    queue.push({0.0, next});
-    while (!queue.empty()) {
-      const auto [d, v] = queue.top();
-      queue.pop();
-      if (d > dist[v]) continue;
-      for (int u : rings.ring(v)) {
-        const double du = d + (mesh.positions[u] - mesh.positions[v]).norm();
-        if (du < dist[u]) {
-          dist[u] = du;
-          queue.push({du, u});
-        }
-      }
-    }
+    lower_edge_path_distances(mesh, rings, next, dist);
   }
   return chosen;
 }

@@ -46,9 +46,10 @@ int VertexRings::position_in_ring(int v, int u) const {
   return -1;
 }
 
-std::vector<double> edge_path_distances(const TriangleMesh& mesh, const VertexRings& rings,
-                                        std::span<const int> sources) {
-  std::vector<double> dist(mesh.num_vertices(), std::numeric_limits<double>::infinity());
+namespace {
+
+void relax_from(const TriangleMesh& mesh, const VertexRings& rings, std::span<const int> sources,
+                std::vector<double>& dist) {
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
   for (int s : sources) {
@@ -67,7 +68,21 @@ std::vector<double> edge_path_distances(const TriangleMesh& mesh, const VertexRi
       }
     }
   }
+}
+
+}  // namespace
+
+std::vector<double> edge_path_distances(const TriangleMesh& mesh, const VertexRings& rings,
+                                        std::span<const int> sources) {
+  std::vector<double> dist(mesh.num_vertices(), std::numeric_limits<double>::infinity());
+  relax_from(mesh, rings, sources, dist);
   return dist;
+}
+
+void lower_edge_path_distances(const TriangleMesh& mesh, const VertexRings& rings, int source,
+                               std::vector<double>& distances) {
+  const int sources[1] = {source};
+  relax_from(mesh, rings, sources, distances);
 }
 
 }  // namespace metamorph

@@ -33,4 +33,9 @@ class VertexRings {
 std::vector<double> edge_path_distances(const TriangleMesh& mesh, const VertexRings& rings,
                                         std::span<const int> sources);
 
+/// Lowers `distances` to the edge-path distance from `source` wherever that is shorter (the
+/// search stops where it does not improve): farthest-point sampling adds one sample at a time.
+void lower_edge_path_distances(const TriangleMesh& mesh, const VertexRings& rings, int source,
+                               std::vector<double>& distances);
+
 }  // namespace metamorph

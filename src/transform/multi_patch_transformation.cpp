@@ -74,26 +74,9 @@ void defer_removals_globally(std::vector<MorphVertex>& vertices, int min_vertice
   std::sort(insertions.begin(), insertions.end(), by_insertion);
   std::vector<int> waiting;  // removals that wait for the next VSO, in their order
   std::size_t next_insertion = 0;
-  for (int r : removals) {
-    // At equal stamps removals run first (the core's event order).
-    while (next_insertion < insertions.size() &&
-           vertices[insertions[next_insertion]].insertion < vertices[r].removal) {
-      const double now = vertices[insertions[next_insertion++]].insertion;
-      ++count;
-      std::size_t done = 0;
-      while (done < waiting.size() && count - 1 >= min_vertices) {
-        vertices[waiting[done++]].removal = now;
-        --count;
-      }
-      waiting.erase(waiting.begin(), waiting.begin() + static_cast<std::ptrdiff_t>(done));
-    }
-    if (waiting.empty() && count - 1 >= min_vertices)
-      --count;
-    else
-      waiting.push_back(r);
-  }
-  for (; next_insertion < insertions.size() && !waiting.empty(); ++next_insertion) {
-    const double now = vertices[insertions[next_insertion]].insertion;
+  // The next VSO happens: one more vertex, and the waiting removals go as far as the bound lets.
+  auto insert_next = [&] {
+    const double now = vertices[insertions[next_insertion++]].insertion;
     ++count;
     std::size_t done = 0;
     while (done < waiting.size() && count - 1 >= min_vertices) {
@@ -101,7 +84,18 @@ void defer_removals_globally(std::vector<MorphVertex>& vertices, int min_vertice
       --count;
     }
     waiting.erase(waiting.begin(), waiting.begin() + static_cast<std::ptrdiff_t>(done));
+  };
+  for (int r : removals) {
+    // At equal stamps removals run first (the core's event order).
+    while (next_insertion < insertions.size() &&
+           vertices[insertions[next_insertion]].insertion < vertices[r].removal)
+      insert_next();
+    if (waiting.empty() && count - 1 >= min_vertices)
+      --count;
+    else
+      waiting.push_back(r);
   }
+  while (next_insertion < insertions.size() && !waiting.empty()) insert_next();
 }
 
 void build_surface_transformation(SurfaceMorph& morph, const TransformOptions& options,
