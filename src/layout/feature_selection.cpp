@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <queue>
 
 #include "embedding/principal_frame.h"
 #include "layout/mesh_paths.h"
