@@ -48,7 +48,7 @@ struct PatchLayoutOptions {
   std::vector<std::array<int, 3>> required_patches;
   std::filesystem::path required_file;  ///< for messages
   std::filesystem::path pairs_file;     ///< for messages naming features
-  int max_steiner_rounds = 12;
+  int max_steiner_rounds = 24;
 };
 
 /// \pre both meshes closed, genus 0, consistently oriented the same way; features distinct
