@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
 #include <set>
 
 #include "core/errors.h"
@@ -161,6 +162,41 @@ TEST(ClosedMorph, CoarseMeshesGetSteinerVerticesAndStillEndExactly) {
   }
   testing::expect_closed_morph_invariants(run, 8);
   testing::expect_closed_after_every_operation(run);
+}
+
+TEST(ClosedMorph, RandomPairsMorphOrAreRefusedWithAClearError) {
+  // Random correspondences ask for tangled layouts. Each either morphs (closed frames, exact
+  // ends) or is refused with a one-line InputError naming the pairs file; never anything else.
+  int morphed = 0;
+  for (int seed = 0; seed < 24; ++seed) {
+    std::mt19937 rng(seed);
+    const int n1 = 80 + static_cast<int>(rng() % 900), n2 = 80 + static_cast<int>(rng() % 900);
+    InputMesh s = closed(n1, 100 + seed, ClosedShape::blobby, "s");
+    InputMesh t = closed(n2, 200 + seed, ClosedShape::ellipsoid, "t");
+    std::vector<VertexPair> pairs;
+    std::set<int> used_s, used_t;
+    const int k = 4 + static_cast<int>(rng() % 9);
+    while (static_cast<int>(pairs.size()) < k) {
+      const int a = static_cast<int>(rng() % n1), b = static_cast<int>(rng() % n2);
+      if (used_s.insert(a).second && used_t.insert(b).second) pairs.push_back({a, b});
+    }
+    try {
+      ClosedPair pair = prepare_closed_pair(s, t, {pairs, "random.pairs", std::nullopt, {}, 0});
+      SurfaceMorph morph = make_surface_morph(pair, priority_control_preset("ease"));
+      build_surface_transformation(morph, {CheckLevel::local});
+      SurfaceFrameBuilder frames(morph);
+      for (double time : {0.0, 0.3, 0.7, 1.0}) {
+        const MeshTopology topo = validate_mesh(frames.frame_at(time).mesh, "frame");
+        EXPECT_TRUE(topo.boundary_loops.empty() && topo.euler_characteristic == 2) << seed;
+      }
+      EXPECT_TRUE(testing::identical(frames.frame_at(0.0).mesh, s.mesh)) << seed;
+      EXPECT_TRUE(testing::identical(frames.frame_at(1.0).mesh, t.mesh)) << seed;
+      ++morphed;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("random.pairs: ", 0), 0u) << e.what();
+    }
+  }
+  EXPECT_GE(morphed, 18) << "most random pair sets should still morph";
 }
 
 TEST(ClosedMorph, MorphingAMeshOntoItselfKeepsTheBounds) {
