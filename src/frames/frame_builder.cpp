@@ -75,14 +75,15 @@ SurfaceFrameBuilder::SurfaceFrameBuilder(const SurfaceMorph& morph, FrameOptions
 
 Frame SurfaceFrameBuilder::frame_at(double t) {
   if (!(t >= 0.0 && t <= 1.0)) throw UsageError("frame time must lie in [0, 1]");
-  const std::optional<TriangleMesh>& unrefined =
-      t == 0.0 ? morph_.source_mesh : (t == 1.0 ? morph_.target_mesh : std::nullopt);
-  if (unrefined) {
+  const std::optional<TriangleMesh>* end_mesh =
+      t == 0.0 ? &morph_.source_mesh : (t == 1.0 ? &morph_.target_mesh : nullptr);
+  if (end_mesh && *end_mesh) {
+    const TriangleMesh& unrefined = **end_mesh;
     // The input mesh itself (see SurfaceMorph::source_mesh).
     Frame out;
     out.t = t;
-    out.mesh = *unrefined;
-    out.morph_ids.assign(unrefined->positions.size(), -1);
+    out.mesh = unrefined;
+    out.morph_ids.assign(unrefined.positions.size(), -1);
     for (int g = 0; g < static_cast<int>(morph_.vertices.size()); ++g) {
       const int i = t == 0.0 ? morph_.vertices[g].source_index : morph_.vertices[g].target_index;
       if (i >= 0 && i < static_cast<int>(out.morph_ids.size())) out.morph_ids[i] = g;
