@@ -7,6 +7,7 @@ add_library(metamorph_lib
   embedding/disk_corners.cpp
   embedding/disk_domain.cpp
   embedding/embedding.cpp
+  embedding/feature_warp.cpp
   embedding/principal_frame.cpp
   embedding/surface_map.cpp
   matching/point_grid.cpp

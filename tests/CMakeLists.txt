@@ -20,6 +20,7 @@ set(test_sources
   test_cli.cpp
   test_closed_meshes.cpp
   test_real_closed.cpp
+  test_feature_warp.cpp
 )
 foreach(src ${test_sources})
   get_filename_component(name ${src} NAME_WE)
