@@ -158,18 +158,21 @@ MeshTopology validate_mesh(const TriangleMesh& mesh, const std::filesystem::path
   for (std::size_t i = 0; i < halves.size();) {
     std::size_t j = i;
     while (j < halves.size() && halves[j].undirected == halves[i].undirected) ++j;
-    const int a = static_cast<int>(halves[i].undirected >> 32);
-    const int b = static_cast<int>(halves[i].undirected & 0xffffffffu);
-    const std::string edge = "edge (" + std::to_string(a) + ", " + std::to_string(b) + ")";
+    // The message is built only on failure: this loop runs once per edge of every input.
+    auto edge = [&] {
+      const int a = static_cast<int>(halves[i].undirected >> 32);
+      const int b = static_cast<int>(halves[i].undirected & 0xffffffffu);
+      return "edge (" + std::to_string(a) + ", " + std::to_string(b) + ")";
+    };
     if (j - i > 2)
       throw InputError(
-          file, "non-manifold " + edge + " is shared by " + std::to_string(j - i) + " faces");
+          file, "non-manifold " + edge() + " is shared by " + std::to_string(j - i) + " faces");
     if (j - i == 2 && halves[i].from == halves[i + 1].from) {
       if (halves[i].face == halves[i + 1].face)
         throw InputError(file, "face " + std::to_string(halves[i].face) + " is degenerate");
       throw InputError(file, "inconsistent orientation: faces " + std::to_string(halves[i].face) +
                                  " and " + std::to_string(halves[i + 1].face) + " traverse " +
-                                 edge + " in the same direction");
+                                 edge() + " in the same direction");
     }
     i = j;
   }
