@@ -87,14 +87,12 @@ std::vector<int> corner_order(const std::vector<int>& loop, const std::vector<in
 }
 
 /// The patch side layout: corners at the features, side parameters from the shared paths.
-BoundaryLayout patch_boundary(const TriangleMesh& local, const std::vector<int>& local_of,
-                              const PatchLayout& layout, const std::vector<int>& corners,
-                              bool source, const std::vector<std::vector<double>>& params,
+/// \pre `loop` is the patch's only boundary loop
+BoundaryLayout patch_boundary(const TriangleMesh& local, const std::vector<int>& loop,
+                              const std::vector<int>& local_of, const PatchLayout& layout,
+                              const std::vector<int>& corners, bool source,
+                              const std::vector<std::vector<double>>& params,
                               const std::filesystem::path& file) {
-  const MeshTopology topology = analyze_topology(local);
-  if (topology.boundary_loops.size() != 1 || topology.genus != 0)
-    throw InternalError("a layout patch is not a disk");
-  const std::vector<int>& loop = topology.boundary_loops[0];
   std::vector<int> corner_vertices;
   for (int f : corners)
     corner_vertices.push_back(
@@ -304,7 +302,8 @@ void embed_patches(ClosedPair& pair, int threads) {
                   patch.target_vertex, target_local_of);
     const MeshTopology st = analyze_topology(patch.source_mesh);
     const MeshTopology tt = analyze_topology(patch.target_mesh);
-    if (st.boundary_loops.size() != 1 || tt.boundary_loops.size() != 1)
+    if (st.boundary_loops.size() != 1 || tt.boundary_loops.size() != 1 || st.genus != 0 ||
+        tt.genus != 0)
       throw InternalError("a layout patch is not a disk");
     const std::vector<int> corners =
         corner_order(st.boundary_loops[0], source_local_of, layout, layout.patches[p], true);
@@ -312,10 +311,10 @@ void embed_patches(ClosedPair& pair, int threads) {
         corner_order(tt.boundary_loops[0], target_local_of, layout, layout.patches[p], false))
       throw InternalError("a patch has its corners in different orders on the two meshes");
     std::copy(corners.begin(), corners.end(), patch.features.begin());
-    patch.source_layout = patch_boundary(patch.source_mesh, source_local_of, layout, corners, true,
-                                         source_params, pair.source.file);
-    patch.target_layout = patch_boundary(patch.target_mesh, target_local_of, layout, corners, false,
-                                         target_params, pair.target.file);
+    patch.source_layout = patch_boundary(patch.source_mesh, st.boundary_loops[0], source_local_of,
+                                         layout, corners, true, source_params, pair.source.file);
+    patch.target_layout = patch_boundary(patch.target_mesh, tt.boundary_loops[0], target_local_of,
+                                         layout, corners, false, target_params, pair.target.file);
     patch.source_embedding =
         embed_disk(patch.source_mesh, patch.source_layout, pair.domain, pair.source.file);
     patch.target_embedding =

@@ -168,7 +168,7 @@ MorphProblem make_morph_problem(const InputMesh& source, const InputMesh& target
     if (matching.target_to_source[j] < 0)
       p.vertices[morph_of_target[j]].insertion = stamps.insertion[j];
   p.source_edge_dissolve = stamps.source_dissolve;  // source ids are morph ids
-  for (const auto& [a, b] : unique_edges(tm)) {
+  for (const auto& [a, b] : stamps.target_edges) {
     const int ma = morph_of_target[a], mb = morph_of_target[b];
     const double s = stamps.target_creation.get(a, b, 0.0);
     p.target_edges.push_back({ma, mb});

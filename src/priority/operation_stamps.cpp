@@ -21,28 +21,24 @@ OperationStamps stamp_operations(const TriangleMesh& sm, const TriangleMesh& tm,
                                  const std::vector<int>& source_to_target,
                                  const std::vector<int>& target_to_source,
                                  const PriorityControl& control) {
-  const int m = sm.num_vertices(), n = tm.num_vertices();
   auto stamp = [](double s) { return std::max(kEarliestStamp, s); };
   OperationStamps out;
 
-  // Vertices: source ascending (VRO order), target descending (VSO order).
-  out.removal.assign(m, kNever);
-  std::vector<int> removed;
-  for (int v = 0; v < m; ++v)
-    if (source_to_target[v] < 0) removed.push_back(v);
-  const std::vector<double> sv_priority =
-      normalized_priorities(vertex_feature_measure(sm), removed, true);
-  for (std::size_t i = 0; i < removed.size(); ++i)
-    out.removal[removed[i]] = stamp(control.source_vertices(sv_priority[i]));
-
-  out.insertion.assign(n, 0.0);
-  std::vector<int> inserted;
-  for (int j = 0; j < n; ++j)
-    if (target_to_source[j] < 0) inserted.push_back(j);
-  const std::vector<double> tv_priority =
-      normalized_priorities(vertex_feature_measure(tm), inserted, false);
-  for (std::size_t i = 0; i < inserted.size(); ++i)
-    out.insertion[inserted[i]] = stamp(control.target_vertices(tv_priority[i]));
+  // Vertices: source ascending (VRO order), target descending (VSO order); only unmatched
+  // vertices are removed or inserted.
+  auto stamp_unmatched = [&](const TriangleMesh& mesh, const std::vector<int>& partner,
+                             bool ascending, const PriorityCurve& curve, double unset) {
+    std::vector<double> stamps(mesh.num_vertices(), unset);
+    std::vector<int> ids;
+    for (int v = 0; v < mesh.num_vertices(); ++v)
+      if (partner[v] < 0) ids.push_back(v);
+    const std::vector<double> priority =
+        normalized_priorities(vertex_feature_measure(mesh), ids, ascending);
+    for (std::size_t i = 0; i < ids.size(); ++i) stamps[ids[i]] = stamp(curve(priority[i]));
+    return stamps;
+  };
+  out.removal = stamp_unmatched(sm, source_to_target, true, control.source_vertices, kNever);
+  out.insertion = stamp_unmatched(tm, target_to_source, false, control.target_vertices, 0.0);
 
   // Edges: source ascending (dissolve order), target descending (creation order).
   const std::vector<std::array<int, 2>> source_edges = unique_edges(sm);
@@ -53,7 +49,8 @@ OperationStamps stamp_operations(const TriangleMesh& sm, const TriangleMesh& tm,
     out.source_dissolve.set(source_edges[e][0], source_edges[e][1],
                             control.source_edges(se_priority[e]));
 
-  const std::vector<std::array<int, 2>> target_edges = unique_edges(tm);
+  out.target_edges = unique_edges(tm);
+  const std::vector<std::array<int, 2>>& target_edges = out.target_edges;
   const std::vector<double> te_priority = normalized_priorities(
       edge_feature_measure(tm, target_edges), all_ids(target_edges.size()), false);
   out.target_creation = EdgeTable(target_edges.size());

@@ -4,6 +4,7 @@
 // creation. Shared by the disk and the multi-patch pipelines, so a vertex or edge on a patch side
 // gets one stamp, whichever patch asks.
 
+#include <array>
 #include <vector>
 
 #include "mesh/triangle_mesh.h"
@@ -18,6 +19,7 @@ struct OperationStamps {
   EdgeTable source_dissolve;      ///< source edge (source ids) -> dissolve stamp
   /// target edge (target ids) -> creation stamp, never before both ends exist
   EdgeTable target_creation;
+  std::vector<std::array<int, 2>> target_edges;  ///< unique_edges(target), for callers' loops
 };
 
 /// \pre source_to_target / target_to_source are inverse partial maps (-1: unmatched)
