@@ -1,5 +1,6 @@
 add_library(metamorph_lib
   core/predicates.cpp
+  core/index_file.cpp
   mesh/mesh_io.cpp
   mesh/mesh_topology.cpp
   mesh/generate.cpp

@@ -2,12 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
 #include <string>
 
 #include "core/errors.h"
+#include "core/index_file.h"
 #include "embedding/principal_frame.h"
 
 namespace metamorph {
@@ -15,41 +14,25 @@ namespace fs = std::filesystem;
 
 std::vector<VertexPair> read_vertex_pairs(const fs::path& file, int source_vertices,
                                           int target_vertices) {
-  std::ifstream in(file);
-  if (!in)
-    throw InputError(file, fs::exists(file) ? "cannot be opened for reading" : "no such file");
   std::vector<VertexPair> pairs;
   std::set<int> used_source, used_target;
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
-    std::istringstream tokens(line);
-    std::string a, b, extra;
-    if (!(tokens >> a)) continue;
+  read_index_lines(file, [&](int number, const std::vector<std::string>& words) {
+    const std::string where = "line " + std::to_string(number) + ": ";
     auto parse = [&](const std::string& s, int limit, const char* which) {
-      std::size_t used = 0;
-      long long v = -1;
-      try {
-        v = std::stoll(s, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != s.size() || v < 0)
-        throw InputError(file,
-                         "line " + std::to_string(number) + ": '" + s + "' is not a vertex index");
-      if (v >= limit)
-        throw InputError(file, "line " + std::to_string(number) + ": " + which + " vertex " + s +
-                                   " does not exist (the mesh has " + std::to_string(limit) + ")");
-      return static_cast<int>(v);
+      const std::optional<long long> v = parse_index(s);
+      if (!v) throw InputError(file, where + "'" + s + "' is not a vertex index");
+      if (*v >= limit)
+        throw InputError(file, where + which + " vertex " + s + " does not exist (the mesh has " +
+                                   std::to_string(limit) + ")");
+      return static_cast<int>(*v);
     };
-    if (!(tokens >> b) || (tokens >> extra))
-      throw InputError(file,
-                       "line " + std::to_string(number) + ": expected 'source_index target_index'");
-    const VertexPair p{parse(a, source_vertices, "source"), parse(b, target_vertices, "target")};
+    if (words.size() != 2) throw InputError(file, where + "expected 'source_index target_index'");
+    const VertexPair p{parse(words[0], source_vertices, "source"),
+                       parse(words[1], target_vertices, "target")};
     if (!used_source.insert(p.source).second || !used_target.insert(p.target).second)
-      throw InputError(file, "line " + std::to_string(number) + ": a vertex appears in two pairs");
+      throw InputError(file, where + "a vertex appears in two pairs");
     pairs.push_back(p);
-  }
+  });
   if (pairs.empty()) throw InputError(file, "no vertex pairs in the file");
   return pairs;
 }

@@ -2,18 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <numeric>
 #include <queue>
 #include <set>
-#include <sstream>
 #include <string>
 #include <unordered_map>
 #include <unordered_set>
 
 #include "core/errors.h"
+#include "core/index_file.h"
 #include "layout/mesh_paths.h"
 
 namespace metamorph {
@@ -919,39 +918,22 @@ PatchLayout build_patch_layout(const PatchLayoutInput& source, const PatchLayout
 }
 
 std::vector<std::array<int, 3>> read_layout_triangles(const fs::path& file, int feature_count) {
-  std::ifstream in(file);
-  if (!in)
-    throw InputError(file, fs::exists(file) ? "cannot be opened for reading" : "no such file");
   std::vector<std::array<int, 3>> out;
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    if (const auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
-    std::istringstream tokens(line);
-    std::vector<std::string> words;
-    for (std::string w; tokens >> w;) words.push_back(w);
-    if (words.empty()) continue;
-    if (words.size() != 3)
-      throw InputError(file,
-                       "line " + std::to_string(number) + ": expected three pair indices 'a b c'");
+  read_index_lines(file, [&](int number, const std::vector<std::string>& words) {
+    const std::string where = "line " + std::to_string(number) + ": ";
+    if (words.size() != 3) throw InputError(file, where + "expected three pair indices 'a b c'");
     std::array<int, 3> t{};
     for (int i = 0; i < 3; ++i) {
-      std::size_t used = 0;
-      long long v = -1;
-      try {
-        v = std::stoll(words[i], &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != words[i].size() || v < 0 || v >= feature_count)
-        throw InputError(file, "line " + std::to_string(number) + ": '" + words[i] +
-                                   "' is not a pair index (0.." +
+      const std::optional<long long> v = parse_index(words[i]);
+      if (!v || *v >= feature_count)
+        throw InputError(file, where + "'" + words[i] + "' is not a pair index (0.." +
                                    std::to_string(feature_count - 1) + ")");
-      t[i] = static_cast<int>(v);
+      t[i] = static_cast<int>(*v);
     }
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2])
-      throw InputError(file, "line " + std::to_string(number) + ": a triangle repeats a pair");
+      throw InputError(file, where + "a triangle repeats a pair");
     out.push_back(t);
-  }
+  });
   if (out.empty()) throw InputError(file, "no layout triangles in the file");
   return out;
 }
