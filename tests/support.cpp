@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <functional>
 
 #include "core/errors.h"
 
@@ -68,33 +69,48 @@ bool identical(const TriangleMesh& a, const TriangleMesh& b) {
   return same_faces(a.faces, b.faces);
 }
 
-void expect_morph_invariants(const PipelineRun& run, int frames) {
-  const int m = run.source.mesh.num_vertices(), n = run.target.mesh.num_vertices();
-  const int k = run.problem.matched_vertices;
-  FrameBuilder coarse(run.problem, run.transformation.log);
-  FrameBuilder fine(run.problem, run.transformation.log);
+namespace {
+
+/// The invariants of any N-frame run, whichever builder makes the frames: counts in
+/// [min_vertices, max_vertices], every frame a clean genus-0 manifold with `loops` boundary
+/// loops, exact ends (frame 0 in the source's own face order), frame i of N == frame 2i of 2N.
+void expect_frame_sequence(const std::function<Frame(double)>& coarse,
+                           const std::function<Frame(double)>& fine, int frames,
+                           const TriangleMesh& source, const TriangleMesh& target, int min_vertices,
+                           int max_vertices, std::size_t loops) {
   for (int i = 0; i <= frames; ++i) {
     const double t = i == frames ? 1.0 : static_cast<double>(i) / frames;
-    const Frame f = coarse.frame_at(t);
+    const Frame f = coarse(t);
     const int nv = f.mesh.num_vertices();
-    EXPECT_GE(nv, std::min(m, n)) << "t=" << t;
-    EXPECT_LE(nv, m + n - k) << "t=" << t;
+    EXPECT_GE(nv, min_vertices) << "t=" << t;
+    EXPECT_LE(nv, max_vertices) << "t=" << t;
     MeshTopology topo;
     EXPECT_NO_THROW(topo = validate_mesh(f.mesh, "frame")) << "t=" << t;
-    EXPECT_EQ(topo.boundary_loops.size(), 1u) << "t=" << t;
+    EXPECT_EQ(topo.boundary_loops.size(), loops) << "t=" << t;
     EXPECT_EQ(topo.genus, 0) << "t=" << t;
+    EXPECT_EQ(topo.euler_characteristic, 2 - static_cast<int>(loops)) << "t=" << t;
     if (i == 0) {
-      EXPECT_TRUE(identical(f.mesh, run.source.mesh)) << "frame 0 differs from the source";
-      EXPECT_EQ(f.mesh.faces, run.source.mesh.faces) << "frame 0 should keep the source face order";
+      EXPECT_TRUE(identical(f.mesh, source)) << "frame 0 differs from the source";
+      EXPECT_EQ(f.mesh.faces, source.faces) << "frame 0 should keep the source face order";
     }
     if (i == frames) {
-      EXPECT_TRUE(identical(f.mesh, run.target.mesh)) << "last frame differs from the target";
+      EXPECT_TRUE(identical(f.mesh, target)) << "last frame differs from the target";
     }
     const double t2 = 2 * i == 2 * frames ? 1.0 : static_cast<double>(2 * i) / (2 * frames);
-    const Frame g = fine.frame_at(t2);
-    EXPECT_TRUE(identical(f.mesh, g.mesh))
+    EXPECT_TRUE(identical(f.mesh, fine(t2).mesh))
         << "frame " << i << " of " << frames << " != frame " << 2 * i << " of " << 2 * frames;
   }
+}
+
+}  // namespace
+
+void expect_morph_invariants(const PipelineRun& run, int frames) {
+  const int m = run.source.mesh.num_vertices(), n = run.target.mesh.num_vertices();
+  FrameBuilder coarse(run.problem, run.transformation.log);
+  FrameBuilder fine(run.problem, run.transformation.log);
+  expect_frame_sequence([&](double t) { return coarse.frame_at(t); },
+                        [&](double t) { return fine.frame_at(t); }, frames, run.source.mesh,
+                        run.target.mesh, std::min(m, n), m + n - run.problem.matched_vertices, 1);
 }
 
 ClosedRun run_closed_pipeline(InputMesh source, InputMesh target,
@@ -117,31 +133,15 @@ ClosedRun run_closed_pipeline(InputMesh source, InputMesh target,
 }
 
 void expect_closed_morph_invariants(const ClosedRun& run, int frames) {
+  // The upper bound counts Steiner vertices (m, n of the refined meshes); the lower bound is
+  // the inputs' min(m, n).
   const int m = run.pair.source.mesh.num_vertices(), n = run.pair.target.mesh.num_vertices();
-  const int k = run.morph.matched_vertices;
   SurfaceFrameBuilder coarse(run.morph), fine(run.morph);
-  for (int i = 0; i <= frames; ++i) {
-    const double t = i == frames ? 1.0 : static_cast<double>(i) / frames;
-    const Frame f = coarse.frame_at(t);
-    const int nv = f.mesh.num_vertices();
-    EXPECT_GE(nv, std::min(run.source.mesh.num_vertices(), run.target.mesh.num_vertices()))
-        << "t=" << t;
-    EXPECT_LE(nv, m + n - k) << "t=" << t;
-    MeshTopology topo;
-    EXPECT_NO_THROW(topo = validate_mesh(f.mesh, "frame")) << "t=" << t;
-    EXPECT_TRUE(topo.boundary_loops.empty()) << "t=" << t;
-    EXPECT_EQ(topo.euler_characteristic, 2) << "t=" << t;
-    if (i == 0) {
-      EXPECT_TRUE(identical(f.mesh, run.source.mesh)) << "frame 0 differs from the source";
-      EXPECT_EQ(f.mesh.faces, run.source.mesh.faces);
-    }
-    if (i == frames) {
-      EXPECT_TRUE(identical(f.mesh, run.target.mesh)) << "last frame differs";
-    }
-    const double t2 = 2 * i == 2 * frames ? 1.0 : static_cast<double>(2 * i) / (2 * frames);
-    EXPECT_TRUE(identical(f.mesh, fine.frame_at(t2).mesh))
-        << "frame " << i << " of " << frames << " != frame " << 2 * i << " of " << 2 * frames;
-  }
+  expect_frame_sequence([&](double t) { return coarse.frame_at(t); },
+                        [&](double t) { return fine.frame_at(t); }, frames, run.source.mesh,
+                        run.target.mesh,
+                        std::min(run.source.mesh.num_vertices(), run.target.mesh.num_vertices()),
+                        m + n - run.morph.matched_vertices, 0);
 }
 
 void expect_closed_after_every_operation(const ClosedRun& run, std::size_t limit) {
