@@ -44,14 +44,31 @@ std::vector<Vec3> subsample(const std::vector<Vec3>& points, std::size_t count) 
   return out;
 }
 
+/// The point of `set` nearest to p (brute force: the sets here are a few hundred samples).
+/// \pre set is not empty
+const Vec3& nearest_point(const Vec3& p, const std::vector<Vec3>& set) {
+  std::size_t best = 0;
+  double best_d2 = (set[0] - p).squaredNorm();
+  for (std::size_t i = 1; i < set.size(); ++i)
+    if (const double d2 = (set[i] - p).squaredNorm(); d2 < best_d2) best = i, best_d2 = d2;
+  return set[best];
+}
+
 double one_sided_distance(const std::vector<Vec3>& from, const std::vector<Vec3>& to) {
   double sum = 0.0;
-  for (const Vec3& p : from) {
-    double best = std::numeric_limits<double>::infinity();
-    for (const Vec3& q : to) best = std::min(best, (p - q).squaredNorm());
-    sum += std::sqrt(best);
-  }
+  for (const Vec3& p : from) sum += (nearest_point(p, to) - p).norm();
   return sum / std::max<std::size_t>(1, from.size());
+}
+
+/// ICP correspondences both ways: each moving point with its nearest fixed point, and each
+/// fixed point with its nearest moving point, as (moving, fixed).
+std::vector<std::pair<Vec3, Vec3>> closest_pairs(const std::vector<Vec3>& moving,
+                                                 const std::vector<Vec3>& fixed) {
+  std::vector<std::pair<Vec3, Vec3>> pairs;
+  pairs.reserve(moving.size() + fixed.size());
+  for (const Vec3& p : moving) pairs.push_back({p, nearest_point(p, fixed)});
+  for (const Vec3& q : fixed) pairs.push_back({nearest_point(q, moving), q});
+  return pairs;
 }
 
 /// Geodesic farthest-point samples: the first is the vertex farthest from the centroid, each
@@ -79,17 +96,7 @@ std::vector<int> extremities(const TriangleMesh& mesh, const std::vector<Vec3>& 
 void refine_alignment(const std::vector<Vec3>& fixed, std::vector<Vec3>& moving) {
   const std::vector<Vec3> f_sample = subsample(fixed, 400);
   for (int round = 0; round < 12; ++round) {
-    const std::vector<Vec3> m_sample = subsample(moving, 400);
-    // Correspondences both ways: each moving point to its nearest fixed point and vice versa.
-    std::vector<std::pair<Vec3, Vec3>> pairs;  // (moving, fixed)
-    auto nearest = [](const Vec3& p, const std::vector<Vec3>& set) {
-      std::size_t best = 0;
-      for (std::size_t i = 1; i < set.size(); ++i)
-        if ((set[i] - p).squaredNorm() < (set[best] - p).squaredNorm()) best = i;
-      return set[best];
-    };
-    for (const Vec3& p : m_sample) pairs.push_back({p, nearest(p, f_sample)});
-    for (const Vec3& q : f_sample) pairs.push_back({nearest(q, m_sample), q});
+    const auto pairs = closest_pairs(subsample(moving, 400), f_sample);
     // Least squares for [A | b]: minimize sum |A m + b - f|^2.
     Eigen::Matrix4d normal = Eigen::Matrix4d::Zero();
     Eigen::Matrix<double, 4, 3> rhs = Eigen::Matrix<double, 4, 3>::Zero();
@@ -110,17 +117,13 @@ void refine_alignment(const std::vector<Vec3>& fixed, std::vector<Vec3>& moving)
 /// best takes `moving` onto its nearest points of `fixed` and back. Returns the two-sided mean
 /// distance after it and applies it to `moving`.
 double fit_similarity(const std::vector<Vec3>& fixed, std::vector<Vec3>& moving, int rounds) {
-  auto nearest = [](const Vec3& p, const std::vector<Vec3>& set) {
-    std::size_t best = 0;
-    for (std::size_t i = 1; i < set.size(); ++i)
-      if ((set[i] - p).squaredNorm() < (set[best] - p).squaredNorm()) best = i;
-    return set[best];
-  };
   for (int round = 0; round < rounds; ++round) {
-    Eigen::Matrix3Xd from(3, moving.size() + fixed.size()), to(3, moving.size() + fixed.size());
-    Eigen::Index k = 0;
-    for (const Vec3& p : moving) from.col(k) = p, to.col(k++) = nearest(p, fixed);
-    for (const Vec3& q : fixed) from.col(k) = nearest(q, moving), to.col(k++) = q;
+    const auto pairs = closest_pairs(moving, fixed);
+    Eigen::Matrix3Xd from(3, pairs.size()), to(3, pairs.size());
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      from.col(static_cast<Eigen::Index>(k)) = pairs[k].first;
+      to.col(static_cast<Eigen::Index>(k)) = pairs[k].second;
+    }
     const Eigen::Matrix4d t = Eigen::umeyama(from, to, true);
     if (!t.allFinite()) break;
     for (Vec3& p : moving) p = t.topLeftCorner<3, 3>() * p + t.topRightCorner<3, 1>();
