@@ -266,6 +266,14 @@ struct PlyElement {
   std::vector<PlyProperty> properties;
 };
 
+/// The value of type T stored in the first sizeof(T) bytes (already in native byte order).
+template <class T>
+double as(const unsigned char* bytes) {
+  T v;
+  std::memcpy(&v, bytes, sizeof v);
+  return static_cast<double>(v);
+}
+
 class PlyBinaryCursor {
  public:
   PlyBinaryCursor(const fs::path& path, std::string_view data, bool big_endian)
@@ -279,39 +287,21 @@ class PlyBinaryCursor {
     if (swap_) std::reverse(bytes, bytes + size);
     switch (t) {
       case PlyType::i8:
-        return static_cast<double>(std::bit_cast<std::int8_t>(bytes[0]));
+        return as<std::int8_t>(bytes);
       case PlyType::u8:
-        return bytes[0];
-      case PlyType::i16: {
-        std::int16_t v;
-        std::memcpy(&v, bytes, 2);
-        return v;
-      }
-      case PlyType::u16: {
-        std::uint16_t v;
-        std::memcpy(&v, bytes, 2);
-        return v;
-      }
-      case PlyType::i32: {
-        std::int32_t v;
-        std::memcpy(&v, bytes, 4);
-        return v;
-      }
-      case PlyType::u32: {
-        std::uint32_t v;
-        std::memcpy(&v, bytes, 4);
-        return v;
-      }
-      case PlyType::f32: {
-        float v;
-        std::memcpy(&v, bytes, 4);
-        return v;
-      }
-      case PlyType::f64: {
-        double v;
-        std::memcpy(&v, bytes, 8);
-        return v;
-      }
+        return as<std::uint8_t>(bytes);
+      case PlyType::i16:
+        return as<std::int16_t>(bytes);
+      case PlyType::u16:
+        return as<std::uint16_t>(bytes);
+      case PlyType::i32:
+        return as<std::int32_t>(bytes);
+      case PlyType::u32:
+        return as<std::uint32_t>(bytes);
+      case PlyType::f32:
+        return as<float>(bytes);
+      case PlyType::f64:
+        return as<double>(bytes);
     }
     return 0.0;
   }
