@@ -36,7 +36,8 @@ int run(int argc, char** argv) {
   app.require_subcommand(1);
 
   MorphJob job;
-  std::string source, target, output, pairs, layout, save_layout, format = "ply", pcf = "ease";
+  std::string source, target, output, pairs, layout, save_layout, features, format = "ply",
+      pcf = "ease";
   std::vector<std::string> pcf_vs, pcf_es, pcf_vt, pcf_et;
   bool quiet = false, check = false, no_second_pass = false;
   CLI::App* morph =
@@ -55,6 +56,10 @@ int run(int argc, char** argv) {
       "--layout", layout,
       "Closed meshes: the patch triangles to realize, one 'a b c' per line (pair "
       "indices, counter-clockwise seen from outside). Default: chosen by path length");
+  morph->add_option(
+      "--features", features,
+      "Closed meshes: more corresponding vertex pairs (same format as --pairs) to meet inside "
+      "the patches (eyes, mouth corners, hoof tips) without becoming layout corners");
   morph->add_option("--save-layout", save_layout,
                     "Closed meshes: write the patch layout (meshes with patch ids and colours as "
                     "PLY and OBJ/MTL, paths as OBJ polylines, layout.txt) into this folder");
@@ -161,6 +166,7 @@ int run(int argc, char** argv) {
   job.output = output;
   if (!pairs.empty()) job.pairs = pairs;
   if (!layout.empty()) job.layout = layout;
+  if (!features.empty()) job.features = features;
   if (!save_layout.empty()) job.save_layout = save_layout;
   job.format = mesh_format_from_path("x." + format);
   job.preset = pcf;

@@ -20,6 +20,7 @@ add_library(metamorph_lib
   layout/patch_layout.cpp
   layout/feature_selection.cpp
   layout/layout_files.cpp
+  layout/patch_split.cpp
   transform/triangulation.cpp
   transform/operation_log.cpp
   transform/transform_context.cpp
@@ -34,6 +35,7 @@ add_library(metamorph_lib
   frames/frame_sequence.cpp
   pipeline/morph_pipeline.cpp
   pipeline/closed_pipeline.cpp
+  pipeline/feature_alignment.cpp
   pipeline/morph_job.cpp
 )
 set_target_properties(metamorph_lib PROPERTIES OUTPUT_NAME metamorph)

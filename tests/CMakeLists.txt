@@ -21,6 +21,7 @@ set(test_sources
   test_closed_meshes.cpp
   test_real_closed.cpp
   test_feature_warp.cpp
+  test_feature_alignment.cpp
 )
 foreach(src ${test_sources})
   get_filename_component(name ${src} NAME_WE)

@@ -117,8 +117,15 @@ ClosedRun run_closed_pipeline(InputMesh source, InputMesh target,
                               const std::optional<std::vector<VertexPair>>& pairs,
                               const PriorityControl& control, CheckLevel check,
                               Interpolation interpolation, int threads) {
+  return run_closed_pipeline(std::move(source), std::move(target),
+                             {.pairs = pairs, .threads = threads}, control, check, interpolation);
+}
+
+ClosedRun run_closed_pipeline(InputMesh source, InputMesh target,
+                              const ClosedLayoutOptions& options, const PriorityControl& control,
+                              CheckLevel check, Interpolation interpolation) {
   ClosedRun run{std::move(source), std::move(target), {}, {}};
-  run.pair = prepare_closed_pair(run.source, run.target, {pairs, {}, std::nullopt, {}, threads});
+  run.pair = prepare_closed_pair(run.source, run.target, options);
   const PatchLayout& layout = run.pair.layout;
   EXPECT_EQ(layout.patches.size(), 2 * layout.features.size() - 4);
   EXPECT_EQ(layout.edges.size(), 3 * layout.features.size() - 6);
@@ -128,7 +135,7 @@ ClosedRun run_closed_pipeline(InputMesh source, InputMesh target,
     EXPECT_EQ(first_folded_face(p.source_mesh.faces, p.matching.snapped_source), -1);
   }
   run.morph = make_surface_morph(run.pair, control, interpolation);
-  build_surface_transformation(run.morph, {check}, threads);
+  build_surface_transformation(run.morph, {check}, options.threads);
   return run;
 }
 

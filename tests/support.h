@@ -41,6 +41,11 @@ ClosedRun run_closed_pipeline(InputMesh source, InputMesh target,
                               const PriorityControl& control, CheckLevel check,
                               Interpolation interpolation = Interpolation::linear, int threads = 0);
 
+/// The same with every layout option (--features, ...).
+ClosedRun run_closed_pipeline(InputMesh source, InputMesh target,
+                              const ClosedLayoutOptions& options, const PriorityControl& control,
+                              CheckLevel check, Interpolation interpolation = Interpolation::linear);
+
 /// Frame 0 == source and frame 1 == target exactly; every frame of an N-frame run a closed
 /// 2-manifold of genus 0 (Euler characteristic 2, no crack) with vertex count in
 /// [min(m, n), m + n - k] (m, n with Steiner vertices); frame i of N == frame 2i of 2N.

@@ -91,7 +91,7 @@ TEST(PatchLayout, NeedsAtLeastFourPairs) {
   const InputMesh t = closed(300, 2, ClosedShape::sphere, "t");
   try {
     layout_closed_pair(s, t,
-                       {std::vector<VertexPair>{{0, 0}, {10, 10}, {20, 20}}, "pairs.txt", {}, {}});
+                       {.pairs = std::vector<VertexPair>{{0, 0}, {10, 10}, {20, 20}}, .pairs_file = "pairs.txt"});
     FAIL() << "three pairs accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("pairs.txt"), std::string::npos) << e.what();
@@ -181,7 +181,7 @@ TEST(ClosedMorph, RandomPairsMorphOrAreRefusedWithAClearError) {
       if (used_s.insert(a).second && used_t.insert(b).second) pairs.push_back({a, b});
     }
     try {
-      ClosedPair pair = prepare_closed_pair(s, t, {pairs, "random.pairs", std::nullopt, {}, 0});
+      ClosedPair pair = prepare_closed_pair(s, t, {.pairs = pairs, .pairs_file = "random.pairs"});
       SurfaceMorph morph = make_surface_morph(pair, priority_control_preset("ease"));
       build_surface_transformation(morph, {CheckLevel::local});
       SurfaceFrameBuilder frames(morph);

@@ -50,8 +50,12 @@ double surface_area(const TriangleMesh& m) {
 /// One mesh's half of the layout: which vertices the accepted paths use, and path search.
 class MeshSide {
  public:
-  MeshSide(const PatchLayoutInput& input, std::vector<int> feature_vertices)
-      : mesh_(input.mesh), file_(input.file), feature_vertex_(std::move(feature_vertices)) {
+  MeshSide(const PatchLayoutInput& input, std::vector<int> feature_vertices,
+           std::vector<int> avoided_vertices)
+      : mesh_(input.mesh),
+        file_(input.file),
+        feature_vertex_(std::move(feature_vertices)),
+        avoided_vertices_(std::move(avoided_vertices)) {
     scale_ = std::sqrt(std::max(surface_area(*mesh_), 1e-300));
     rebuild();
   }
@@ -69,6 +73,8 @@ class MeshSide {
     const int n = mesh_->num_vertices();
     blocked_.assign(n, 0);
     for (int v : feature_vertex_) blocked_[v] = 1;
+    avoided_.assign(n, 0);
+    for (int v : avoided_vertices_) avoided_[v] = 1;
     crowded_.assign(n, 0);
     for (const auto& p : paths_) {
       for (int v : p) blocked_[v] = 1;
@@ -157,7 +163,9 @@ class MeshSide {
     auto has_room = [&](int f, int w, int other) {
       if (w == kAnyWedge) return true;
       for (int u : rings_.ring(feature_vertex_[f]))
-        if ((!blocked_[u] || u == other) && wedge_of(f, u, edges_at[f]) == w) return true;
+        if (((!blocked_[u] && !avoided_[u]) || u == other) &&
+            wedge_of(f, u, edges_at[f]) == w)
+          return true;
       return false;
     };
     if (!has_room(fa, wa, b) || !has_room(fb, wb, a)) return std::nullopt;
@@ -178,7 +186,7 @@ class MeshSide {
           best = d, best_last = a;
         continue;
       }
-      if (blocked_[u] || !leaves_ok(u)) continue;
+      if (blocked_[u] || avoided_[u] || !leaves_ok(u)) continue;
       if (d < dist_[u]) {
         if (dist_[u] == kInf) touched_.push_back(u);
         dist_[u] = d;
@@ -198,7 +206,7 @@ class MeshSide {
           if (du < best && enters_ok(v)) best = du, best_last = v;
           continue;
         }
-        if (blocked_[u] || du >= dist_[u]) continue;
+        if (blocked_[u] || avoided_[u] || du >= dist_[u]) continue;
         if (dist_[u] == kInf) touched_.push_back(u);
         dist_[u] = du;
         previous_[u] = v;
@@ -291,22 +299,11 @@ class MeshSide {
     TriangleMesh& m = *mesh_;
     const int f = face_of_directed(p, q), g = face_of_directed(q, p);
     if (f < 0 || g < 0) throw InternalError("patch layout: split of a missing edge");
-    auto third = [&](int face, int u, int v) {
-      for (int w : m.faces[face])
-        if (w != u && w != v) return w;
-      return -1;
-    };
-    const int x = third(f, p, q), y = third(g, p, q);
-    const int w = m.num_vertices();
-    m.positions.push_back(0.5 * (m.positions[p] + m.positions[q]));
-    const int f2 = m.num_faces(), g2 = f2 + 1;
     for (int face : {f, g})
       for (int i = 0; i < 3; ++i)
         directed_.erase(directed_key(m.faces[face][i], m.faces[face][(i + 1) % 3]));
-    m.faces[f] = {p, w, x};
-    m.faces[g] = {q, w, y};
-    m.faces.push_back({w, q, x});
-    m.faces.push_back({w, p, y});
+    const int f2 = m.num_faces(), g2 = f2 + 1;
+    split_edge_at_midpoint(m, f, g, p, q);
     for (int face : {f, g, f2, g2})
       for (int i = 0; i < 3; ++i)
         directed_[directed_key(m.faces[face][i], m.faces[face][(i + 1) % 3])] = face;
@@ -355,6 +352,10 @@ class MeshSide {
   TriangleMesh* mesh_;
   fs::path file_;
   std::vector<int> feature_vertex_;
+  /// Vertices no path may pass through (the --features inside patches): a feature on a patch
+  /// side could not be warped, the side being fixed.
+  std::vector<int> avoided_vertices_;
+  std::vector<char> avoided_;
   double scale_ = 1.0;
   VertexRings rings_{TriangleMesh{}};
   std::vector<char> blocked_;
@@ -405,8 +406,8 @@ class LayoutBuilder {
       : options_(options),
         features_(features),
         k_(static_cast<int>(features.size())),
-        sides_{MeshSide(source, feature_list(features, true)),
-               MeshSide(target, feature_list(features, false))},
+        sides_{MeshSide(source, feature_list(features, true), options.avoid_source),
+               MeshSide(target, feature_list(features, false), options.avoid_target)},
         edges_at_(k_) {
     if (!options.required_patches.empty()) read_required_rotation();
   }

@@ -49,6 +49,9 @@ struct PatchLayoutOptions {
   std::filesystem::path required_file;  ///< for messages
   std::filesystem::path pairs_file;     ///< for messages naming features
   int max_steiner_rounds = 24;
+  /// Vertices no path may pass through (features that must end up inside patches).
+  std::vector<int> avoid_source;
+  std::vector<int> avoid_target;
 };
 
 /// \pre both meshes closed, genus 0, consistently oriented the same way; features distinct

@@ -5,6 +5,7 @@
 #include <functional>
 #include <numeric>
 
+#include "core/errors.h"
 #include "matching/point_grid.h"
 #include "mesh/mesh_topology.h"
 
@@ -67,6 +68,14 @@ VertexMatching match_vertices(const EmbeddedMesh& source, const EmbeddedMesh& ta
   const BoundaryLayout& tl = *target.layout;
   for (int c = 0; c < sl.corner_count(); ++c) {
     const int a = sl.corner_vertices[c], b = tl.corner_vertices[c];
+    result.source_to_target[a] = b;
+    result.target_to_source[b] = a;
+    ++result.matched;
+  }
+  for (const auto& [a, b] : options.forced) {
+    if (result.source_to_target[a] >= 0 || result.target_to_source[b] >= 0 ||
+        source.domain[a].x != target.domain[b].x || source.domain[a].y != target.domain[b].y)
+      throw InternalError("a forced vertex match is not at one domain point");
     result.source_to_target[a] = b;
     result.target_to_source[b] = a;
     ++result.matched;

@@ -5,6 +5,7 @@
 // boundary vertices only along the same side; corners are always matched. The moved ("snapped")
 // source embedding becomes the reference map from the domain to the source surface.
 
+#include <array>
 #include <vector>
 
 #include "core/predicates.h"
@@ -30,6 +31,9 @@ struct MatchingOptions {
   /// Match boundary vertices along their side. Off for the patches of a closed mesh: a side
   /// vertex belongs to two patches, and a match made in one could fold the other.
   bool match_sides = true;
+  /// Pairs (source, target) matched before any other, like the corners: features aligned inside
+  /// the patch (section 3.2). \pre each pair is at the same domain point, interior.
+  std::vector<std::array<int, 2>> forced;
 };
 
 /// \pre both embeddings fold-over free, corners in corresponding order

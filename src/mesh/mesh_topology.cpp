@@ -222,4 +222,20 @@ MeshTopology validate_mesh(const TriangleMesh& mesh, const std::filesystem::path
   return analyze_topology(mesh);
 }
 
+int split_edge_at_midpoint(TriangleMesh& mesh, int f, int g, int p, int q) {
+  auto third = [&](int face) {
+    for (int w : mesh.faces[face])
+      if (w != p && w != q) return w;
+    throw InternalError("edge split: a face does not hold the edge");
+  };
+  const int x = third(f), y = third(g);
+  const int w = mesh.num_vertices();
+  mesh.positions.push_back(0.5 * (mesh.positions[p] + mesh.positions[q]));
+  mesh.faces[f] = {p, w, x};
+  mesh.faces[g] = {q, w, y};
+  mesh.faces.push_back({w, q, x});
+  mesh.faces.push_back({w, p, y});
+  return w;
+}
+
 }  // namespace metamorph

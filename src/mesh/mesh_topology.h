@@ -40,4 +40,10 @@ VertexFaces vertex_faces(const TriangleMesh& mesh);
 /// Sorted, de-duplicated undirected edges (a < b) of the mesh.
 std::vector<std::array<int, 2>> unique_edges(const TriangleMesh& mesh);
 
+/// Splits edge p -> q at its midpoint (a Steiner vertex on the surface) and returns the new
+/// vertex. Faces f (holding p -> q) and g (holding q -> p) are rewritten in place; their other
+/// halves are appended as faces num_faces() and num_faces() + 1, split from f and g.
+/// \pre f holds the directed edge p -> q and g the directed edge q -> p
+int split_edge_at_midpoint(TriangleMesh& mesh, int f, int g, int p, int q);
+
 }  // namespace metamorph

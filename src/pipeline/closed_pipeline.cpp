@@ -8,6 +8,7 @@
 #include "core/errors.h"
 #include "core/parallel.h"
 #include "embedding/surface_map.h"
+#include "pipeline/feature_alignment.h"
 #include "layout/feature_selection.h"
 #include "mesh/mesh_topology.h"
 #include "priority/operation_stamps.h"
@@ -208,6 +209,22 @@ void match_side_vertices(ClosedPair& pair, const std::vector<std::vector<double>
   }
 }
 
+/// A --features pair must not use a vertex of a layout corner (read_vertex_pairs already
+/// refuses a vertex used twice within the file).
+void check_inside_features(const std::vector<VertexPair>& corners,
+                           const ClosedLayoutOptions& options) {
+  for (std::size_t i = 0; i < options.inside_features.size(); ++i) {
+    const VertexPair& f = options.inside_features[i];
+    for (const VertexPair& c : corners)
+      if (c.source == f.source || c.target == f.target)
+        throw InputError(options.features_file,
+                         "pair " + std::to_string(i) + " (" + std::to_string(f.source) + " " +
+                             std::to_string(f.target) + ") uses a vertex of the layout pair (" +
+                             std::to_string(c.source) + " " + std::to_string(c.target) +
+                             "); a feature is either a layout corner or inside a patch");
+  }
+}
+
 }  // namespace
 
 SurfaceKind surface_kind(const MeshTopology& topology) {
@@ -239,10 +256,23 @@ ClosedPair layout_closed_pair(const InputMesh& source, const InputMesh& target,
   const auto start = std::chrono::steady_clock::now();
   std::vector<VertexPair> features =
       options.pairs ? *options.pairs : choose_features(source.mesh, target.mesh, options.features);
+  std::vector<int> avoid_source, avoid_target;
+  for (const VertexPair& f : options.inside_features) {
+    avoid_source.push_back(f.source);
+    avoid_target.push_back(f.target);
+  }
+  if (!options.pairs)  // an automatic corner may not take a vertex the user wants inside
+    std::erase_if(features, [&](const VertexPair& c) {
+      return std::count(avoid_source.begin(), avoid_source.end(), c.source) ||
+             std::count(avoid_target.begin(), avoid_target.end(), c.target);
+    });
+  check_inside_features(features, options);
   const double feature_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   PatchLayoutOptions layout_options;
   layout_options.pairs_file = options.pairs_file;
+  layout_options.avoid_source = std::move(avoid_source);
+  layout_options.avoid_target = std::move(avoid_target);
   if (options.layout_file) {
     layout_options.required_file = *options.layout_file;
     layout_options.required_patches =
@@ -319,12 +349,20 @@ void embed_patches(ClosedPair& pair, int threads) {
         embed_disk(patch.source_mesh, patch.source_layout, pair.domain, pair.source.file);
     patch.target_embedding =
         embed_disk(patch.target_mesh, patch.target_layout, pair.domain, pair.target.file);
+  });
+  pair.source_side_params = std::move(source_params);
+  pair.target_side_params = std::move(target_params);
+}
+
+void match_patches(ClosedPair& pair, int threads) {
+  parallel_for(pair.patches.size(), threads, [&](std::size_t index) {
+    PatchPair& patch = pair.patches[index];
     patch.matching =
         match_vertices({&patch.source_mesh, &patch.source_layout, patch.source_embedding.positions},
                        {&patch.target_mesh, &patch.target_layout, patch.target_embedding.positions},
-                       {.match_sides = false});
+                       {.match_sides = false, .forced = patch.inside_features});
   });
-  match_side_vertices(pair, source_params, target_params);
+  match_side_vertices(pair, pair.source_side_params, pair.target_side_params);
 }
 
 ClosedPair prepare_closed_pair(const InputMesh& source, const InputMesh& target,
@@ -336,6 +374,8 @@ ClosedPair prepare_closed_pair(const InputMesh& source, const InputMesh& target,
     try {
       const auto start = std::chrono::steady_clock::now();
       embed_patches(pair, options.threads);
+      if (!options.inside_features.empty()) align_inside_features(pair, source, target, attempt);
+      match_patches(pair, options.threads);
       pair.embed_seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       pair.embedding_retries = retry;

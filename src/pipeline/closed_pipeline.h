@@ -39,6 +39,9 @@ struct ClosedLayoutOptions {
   std::optional<std::filesystem::path> layout_file;  ///< --layout
   FeatureSelectionOptions features;                  ///< for automatic features
   int threads = 0;                                   ///< for the patch embeddings (0: one per core)
+  /// --features: pairs to align inside the patches (section 3.2); no layout path touches them.
+  std::vector<VertexPair> inside_features;
+  std::filesystem::path features_file;
 };
 
 /// One layout triangle as a disk patch pair.
@@ -52,7 +55,22 @@ struct PatchPair {
   BoundaryLayout target_layout;
   Embedding source_embedding;
   Embedding target_embedding;
+  /// Features aligned inside this patch, (local source, local target): the source embedding
+  /// is warped so that each sits on its partner's domain point, and they are matched.
+  std::vector<std::array<int, 2>> inside_features;
   VertexMatching matching;  ///< in local ids
+};
+
+/// What feature alignment inside the patches did (section 3.2).
+struct FeatureAlignmentStats {
+  int features = 0;      ///< --features pairs
+  int repartitions = 0;  ///< patch pairs split at a feature that folded their warp
+  /// --features pairs (index in the file) that became layout corners of a rebuilt layout
+  /// because no repartition placed them.
+  std::vector<int> features_as_corners;
+  /// --features pairs left unmatched because neither a repartition nor a rebuilt layout placed
+  /// them without folding or displacing the others (dense features; never silently).
+  std::vector<int> features_unaligned;
 };
 
 struct ClosedPair {
@@ -66,8 +84,11 @@ struct ClosedPair {
   int embedding_retries = 0;     ///< automatic layouts given more features to embed cleanly
   double embed_seconds = 0.0;    ///< time spent in embed_patches (the last, successful one)
   int features_dropped = 0;      ///< automatic features given up because no layout joined them
+  FeatureAlignmentStats alignment;
   DiskDomain domain{3};
   std::vector<PatchPair> patches;
+  /// Per layout edge: the side parameter of each path vertex (source and target).
+  std::vector<std::vector<double>> source_side_params, target_side_params;
 };
 
 /// Section 3.1: the consistent patch layout from the pairs (or automatic features).
@@ -76,12 +97,17 @@ struct ClosedPair {
 ClosedPair layout_closed_pair(const InputMesh& source, const InputMesh& target,
                               const ClosedLayoutOptions& options);
 
-/// Section 3.3 per patch: embedding into the triangle domain and vertex matching, `threads`
-/// patches at a time (0: one per core; the result does not depend on it).
+/// Section 3.3 per patch: extraction and embedding into the triangle domain, `threads` patches
+/// at a time (0: one per core; the result does not depend on it).
 /// \throw InputError naming the mesh when a patch has no fold-over free embedding.
 void embed_patches(ClosedPair& pair, int threads = 0);
 
-/// layout_closed_pair + embed_patches. With automatic features, a patch that no map embeds
+/// VertexMatching() in every patch (the inside features first), then along the shared sides.
+/// \pre embed_patches (and align_inside_features, if any) ran
+void match_patches(ClosedPair& pair, int threads = 0);
+
+/// layout_closed_pair + embed_patches + align_inside_features (with --features) +
+/// match_patches. With automatic features, a patch that no map embeds
 /// fold-over free (a long thin patch squeezed below double precision) is not an error yet: the
 /// layout is rebuilt with more features (smaller patches), a few times, before giving up.
 /// \throw as the two steps do.

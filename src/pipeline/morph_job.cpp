@@ -66,6 +66,10 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   std::optional<std::vector<VertexPair>> pairs;
   if (job.pairs)
     pairs = read_vertex_pairs(*job.pairs, source.mesh.num_vertices(), target.mesh.num_vertices());
+  std::vector<VertexPair> inside_features;
+  if (job.features)
+    inside_features =
+        read_vertex_pairs(*job.features, source.mesh.num_vertices(), target.mesh.num_vertices());
   seconds["load"] = seconds_since(t0);
 
   const SurfaceKind kind = require_same_kind(source, target);
@@ -73,6 +77,8 @@ nlohmann::json run_morph_job(const MorphJob& job) {
     throw UsageError("--layout needs --pairs: its triangles are indices into the pairs file");
   if (job.layout && kind != SurfaceKind::closed_sphere)
     throw UsageError("--layout is for closed meshes; a disk pair has one patch");
+  if (job.features && kind != SurfaceKind::closed_sphere)
+    throw UsageError("--features is for closed meshes; on a disk, give the features as --pairs");
   if (job.save_layout && kind != SurfaceKind::closed_sphere)
     throw UsageError("--save-layout is for closed meshes; a disk pair has one patch");
 
@@ -108,8 +114,14 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   } else {
     if (job.stage) job.stage("patch layout and embedding");
     t0 = Clock::now();
-    closed = prepare_closed_pair(source, target,
-                                 {pairs, job.pairs.value_or(fs::path()), job.layout, {}, job.threads});
+    ClosedLayoutOptions options;
+    options.pairs = pairs;
+    options.pairs_file = job.pairs.value_or(fs::path());
+    options.layout_file = job.layout;
+    options.threads = job.threads;
+    options.inside_features = inside_features;
+    options.features_file = job.features.value_or(fs::path());
+    closed = prepare_closed_pair(source, target, options);
     seconds["embed"] = closed->embed_seconds;
     seconds["layout"] = seconds_since(t0) - closed->embed_seconds;
     seconds["features"] = closed->feature_seconds;  // part of "layout"
@@ -125,6 +137,18 @@ nlohmann::json run_morph_job(const MorphJob& job) {
     layout_stats["corners_automatic"] = closed->features_automatic;
     layout_stats["features_dropped"] = closed->features_dropped;
     layout_stats["embedding_retries"] = closed->embedding_retries;
+    const FeatureAlignmentStats& alignment = closed->alignment;
+    layout_stats["features"] = alignment.features;
+    layout_stats["repartitions"] = alignment.repartitions;
+    layout_stats["features_as_corners"] = alignment.features_as_corners.size();
+    nlohmann::json as_corners = nlohmann::json::array();
+    for (int i : alignment.features_as_corners)
+      as_corners.push_back({inside_features[i].source, inside_features[i].target});
+    layout_stats["feature_pairs_as_corners"] = as_corners;
+    nlohmann::json unaligned = nlohmann::json::array();
+    for (int i : alignment.features_unaligned)
+      unaligned.push_back({inside_features[i].source, inside_features[i].target});
+    layout_stats["features_unaligned"] = unaligned;
     layout_stats["patches"] = layout.patches.size();
     layout_stats["layout_edges"] = layout.edges.size();
     layout_stats["steiner_vertices"] = {{"source", layout.source_steiner_vertices},

@@ -22,6 +22,7 @@ struct MorphJob {
   std::filesystem::path output;                      ///< folder to create (replaced if it exists)
   std::optional<std::filesystem::path> pairs;        ///< --pairs file
   std::optional<std::filesystem::path> layout;       ///< --layout file (closed meshes)
+  std::optional<std::filesystem::path> features;     ///< --features file (closed meshes)
   std::optional<std::filesystem::path> save_layout;  ///< --save-layout folder (closed meshes)
   int frames = 50;                                   ///< t = i / frames for i = 0..frames
   std::vector<double> at;                            ///< if not empty: only these times
