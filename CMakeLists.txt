@@ -15,7 +15,10 @@ find_package(nlohmann_json 3 REQUIRED)
 
 # Warnings and language level are set per target through this interface library, never globally.
 add_library(metamorph_warnings INTERFACE)
-target_compile_options(metamorph_warnings INTERFACE -Wall -Wextra -Wshadow -Wpedantic)
+# GCC 12 also warns about designated initializers that leave fields out; options structs are
+# meant to be written that way ({.pairs = ..., .threads = 2}), the rest keeping its defaults.
+target_compile_options(metamorph_warnings INTERFACE -Wall -Wextra -Wshadow -Wpedantic
+                                                    -Wno-missing-field-initializers)
 target_compile_features(metamorph_warnings INTERFACE cxx_std_20)
 
 add_subdirectory(src)

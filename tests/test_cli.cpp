@@ -128,6 +128,9 @@ TEST_F(Cli, ClosedMeshesMorphAndWriteTheirLayout) {
   EXPECT_EQ(stats["surface"], "closed");
   EXPECT_EQ(stats["frames"].size(), 5u);
   EXPECT_TRUE(stats.contains("steiner_vertices"));
+  EXPECT_EQ(stats["features"], 0);
+  EXPECT_EQ(stats["repartitions"], 0);
+  EXPECT_EQ(stats["features_as_corners"], 0);
   const int k = static_cast<int>(stats["corners"].size());
   EXPECT_EQ(stats["patches"], 2 * k - 4);
   for (const char* f :
@@ -173,6 +176,8 @@ TEST_F(Cli, ClosedMeshErrorsNameTheFileAndLeaveNoOutput) {
   std::ofstream(dir_ / "twice.txt") << "0 0\n1 1\n2 2\n1 3\n";
   std::ofstream(dir_ / "four.txt") << "0 0\n50 50\n100 100\n150 150\n";
   std::ofstream(dir_ / "bad_layout.txt") << "0 1 2\n";
+  std::ofstream(dir_ / "features_range.txt") << "5 5\n7 9999\n";
+  std::ofstream(dir_ / "features_on_pair.txt") << "50 51\n";
   const std::string st = p("s.off") + " " + p("t.off");
   struct Case {
     std::string args, fragment;
@@ -187,6 +192,11 @@ TEST_F(Cli, ClosedMeshErrorsNameTheFileAndLeaveNoOutput) {
        "bad_layout.txt: 1 triangles for 4 features"},
       {"morph " + p("s.off") + " " + p("inside_out.off") + " -o " + p("o6"),
        "inside_out.off: is oriented inside out"},
+      {"morph " + st + " -o " + p("o10") + " --features " + p("features_range.txt"),
+       "features_range.txt: line 2"},
+      {"morph " + st + " -o " + p("o11") + " --pairs " + p("four.txt") + " --features " +
+           p("features_on_pair.txt"),
+       "features_on_pair.txt: pair 0 (50 51) uses a vertex of the layout pair (50 50)"},
   };
   for (const Case& c : cases) {
     std::string out;
@@ -194,7 +204,7 @@ TEST_F(Cli, ClosedMeshErrorsNameTheFileAndLeaveNoOutput) {
     EXPECT_NE(out.find(c.fragment), std::string::npos) << out;
     EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << "one line: " << out;
   }
-  for (const char* o : {"o1", "o2", "o3", "o4", "o5", "o6"})
+  for (const char* o : {"o1", "o2", "o3", "o4", "o5", "o6", "o10", "o11"})
     EXPECT_FALSE(fs::exists(dir_ / o)) << o;
   std::string out;
   EXPECT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("o7") + " --layout " +
@@ -202,6 +212,13 @@ TEST_F(Cli, ClosedMeshErrorsNameTheFileAndLeaveNoOutput) {
                     out),
             2)
       << out;
+  // --features on a disk pair is a usage error (a disk has one patch: give them as --pairs).
+  EXPECT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("o12") +
+                        " --features " + p("features_on_pair.txt"),
+                    out),
+            2)
+      << out;
+  EXPECT_FALSE(fs::exists(dir_ / "o12"));
   EXPECT_EQ(run_cli("morph " + st + " -o " + p("o9") + " --layout " + p("bad_layout.txt"), out), 2)
       << out;
   EXPECT_NE(out.find("--layout needs --pairs"), std::string::npos) << out;

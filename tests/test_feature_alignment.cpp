@@ -11,6 +11,7 @@
 #include <random>
 
 #include "core/errors.h"
+#include "embedding/disk_corners.h"
 #include "embedding/feature_warp.h"
 #include "frames/frame_builder.h"
 #include "mesh/generate.h"
@@ -158,7 +159,9 @@ TEST(FeatureAlignment, AFoldingWarpIsRepartitionedAndDenseFeaturesTerminate) {
         {.inside_features = features, .features_file = "features.txt"},
         priority_control_preset("ease"), CheckLevel::full);
     const FeatureAlignmentStats& a = run.pair.alignment;
-    if (jitter > 0.05) EXPECT_GE(a.repartitions, 1) << "seed " << seed << ": crossing warps";
+    if (jitter > 0.05) {
+      EXPECT_GE(a.repartitions, 1) << "seed " << seed << ": crossing warps";
+    }
     int inside = 0;
     for (const PatchPair& p : run.pair.patches) inside += static_cast<int>(p.inside_features.size());
     // Every feature is accounted for, and unaligned ones are the exception.
@@ -210,7 +213,8 @@ TEST(FeatureAlignment, FeaturesInDifferentPatchesAreRefusedWithPairsAndCornersOt
   const ClosedRun run = run_closed_pipeline(
       c.source, c.target, {.inside_features = crossed, .features_file = "features.txt"},
       priority_control_preset("ease"), CheckLevel::none);
-  EXPECT_EQ(run.pair.alignment.features_as_corners, std::vector<int>{0});
+  ASSERT_EQ(run.pair.alignment.features_as_corners.size(), 1u);
+  EXPECT_EQ(run.pair.alignment.features_as_corners.front(), 0);
   EXPECT_EQ(run.morph.vertices[crossed[0].source].target_index, crossed[0].target);
   testing::expect_closed_morph_invariants(run, 4);
 }
@@ -223,6 +227,39 @@ TEST(FeatureAlignment, AFeatureOnALayoutCornerIsRefused) {
                                     .inside_features = {{corner.source, corner.target + 1}},
                                     .features_file = "features.txt"}),
                InputError);
+}
+
+// The examples/ features on real heads: eyes, mouth corners and ear tips of Max Planck meet
+// Venus's (with the .pairs layout, so they stay inside patches and are warped, repartitioned
+// where a warp folds); hoof tips and eyes of the cow meet the horse's (automatic layout).
+TEST(FeatureAlignment, RealExamplesMeetTheirPartners) {
+  struct Example {
+    const char *source, *target, *pairs, *features;
+  };
+  for (const Example& e :
+       {Example{"max-planck.obj", "venus.off", "max-planck-venus.pairs", "max-planck-venus.features"},
+        Example{"cow.off", "horse.off", nullptr, "cow-horse.features"}}) {
+    const auto s = testing::shared_model(e.source), t = testing::shared_model(e.target);
+    if (s.empty() || t.empty()) GTEST_SKIP() << "../shared/models not present";
+    InputMesh source = load_input_mesh(s), target = load_input_mesh(t);
+    const std::filesystem::path examples(METAMORPH_EXAMPLES);
+    const int m = source.mesh.num_vertices(), n = target.mesh.num_vertices();
+    ClosedLayoutOptions options;
+    if (e.pairs) {
+      options.pairs = read_vertex_pairs(examples / e.pairs, m, n);
+      options.pairs_file = examples / e.pairs;
+    }
+    options.inside_features = read_vertex_pairs(examples / e.features, m, n);
+    options.features_file = examples / e.features;
+    const std::vector<VertexPair> features = options.inside_features;
+    const ClosedRun run = run_closed_pipeline(std::move(source), std::move(target), options,
+                                              priority_control_preset("ease"), CheckLevel::none);
+    const FeatureAlignmentStats& a = run.pair.alignment;
+    EXPECT_TRUE(a.features_unaligned.empty()) << e.features;
+    if (e.pairs) EXPECT_TRUE(a.features_as_corners.empty()) << e.features;
+    expect_features_meet(run, features);
+    testing::expect_closed_morph_invariants(run, 2);
+  }
 }
 
 }  // namespace

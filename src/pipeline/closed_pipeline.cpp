@@ -288,7 +288,11 @@ ClosedPair layout_closed_pair(const InputMesh& source, const InputMesh& target,
     try {
       out.layout =
           build_patch_layout({&sm, source.file}, {&tm, target.file}, features, layout_options);
-    } catch (const InputError&) {
+    } catch (const InputError& e) {
+      if (options.pairs && !options.inside_features.empty())
+        throw InputError(e.file(), e.problem() + " (no path may pass through a --features "
+                                                 "vertex; features right beside a pair can "
+                                                 "leave no room: move them or drop that pair)");
       // Automatic features that no consistent layout joins: give up the least prominent one.
       if (options.pairs || features.size() <= 4) throw;
       features.pop_back();
