@@ -113,6 +113,10 @@ void expect_morph_invariants(const PipelineRun& run, int frames) {
                         run.target.mesh, std::min(m, n), m + n - run.problem.matched_vertices, 1);
 }
 
+InputMesh closed(int n, std::uint64_t seed, ClosedShape shape, const std::string& name) {
+  return make_input_mesh(make_random_closed(n, seed, shape), name);
+}
+
 ClosedRun run_closed_pipeline(InputMesh source, InputMesh target,
                               const std::optional<std::vector<VertexPair>>& pairs,
                               const PriorityControl& control, CheckLevel check,

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "pipeline/closed_pipeline.h"
+#include "mesh/generate.h"
 #include "pipeline/morph_pipeline.h"
 
 namespace metamorph::testing {
@@ -34,6 +35,9 @@ struct ClosedRun {
   ClosedPair pair;
   SurfaceMorph morph;
 };
+
+/// A generated closed genus-0 mesh (make_random_closed) as an input named `name`.
+InputMesh closed(int n, std::uint64_t seed, ClosedShape shape, const std::string& name);
 
 /// The closed-mesh pipeline in memory, with exact checks of every patch embedding.
 ClosedRun run_closed_pipeline(InputMesh source, InputMesh target,

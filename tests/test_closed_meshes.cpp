@@ -16,10 +16,8 @@ namespace {
 
 using testing::ClosedRun;
 using testing::run_closed_pipeline;
+using testing::closed;
 
-InputMesh closed(int n, std::uint64_t seed, ClosedShape shape, const std::string& name) {
-  return make_input_mesh(make_random_closed(n, seed, shape), name);
-}
 
 TEST(GeneratedClosed, AreValidClosedSpheres) {
   for (ClosedShape shape : {ClosedShape::sphere, ClosedShape::ellipsoid, ClosedShape::blobby}) {

@@ -23,10 +23,8 @@ namespace {
 
 using testing::ClosedRun;
 using testing::run_closed_pipeline;
+using testing::closed;
 
-InputMesh closed(int n, std::uint64_t seed, ClosedShape shape, const std::string& name) {
-  return make_input_mesh(make_random_closed(n, seed, shape), name);
-}
 
 /// Interior vertices of a patch mesh none of whose neighbours is on the patch boundary, as
 /// (local id, whole-mesh id): no layout path passes through or beside them, so avoiding them
