@@ -4,8 +4,8 @@
 // position while the patch boundary stays where it is. The warp is a thin-plate spline, the RBF
 // that minimizes bending energy in the plane: of all smooth displacement fields through the
 // constraints it bends the embedding least, which keeps fold-overs rare; the result is checked
-// with exact predicates, and the caller repartitions or makes the feature a corner when it folds.
-// (Building block for --features; the pipeline does not call it yet.)
+// with exact predicates, and the caller repartitions or makes the feature a corner when it folds
+// (pipeline/feature_alignment.h).
 
 #include <vector>
 
