@@ -32,12 +32,6 @@ struct Room {
   bool before_a = false, after_a = false, before_b = false, after_b = false;
 };
 
-std::uint64_t edge_key(int a, int b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-         static_cast<std::uint32_t>(b);
-}
-
 double surface_area(const TriangleMesh& m) {
   double area = 0.0;
   for (const Face& f : m.faces)
@@ -88,7 +82,7 @@ class MeshSide {
     directed_.reserve(mesh_->faces.size() * 3);
     for (int f = 0; f < mesh_->num_faces(); ++f)
       for (int i = 0; i < 3; ++i)
-        directed_[directed_key(mesh_->faces[f][i], mesh_->faces[f][(i + 1) % 3])] = f;
+        directed_[directed_edge_key(mesh_->faces[f][i], mesh_->faces[f][(i + 1) % 3])] = f;
   }
 
   Vec3 position(int v) const { return mesh_->positions[v]; }
@@ -182,7 +176,7 @@ class MeshSide {
     for (int u : rings_.ring(a)) {
       const double d = step_cost(a, u, b);
       if (u == b) {
-        if (leaves_ok(b) && enters_ok(a) && !path_edges_.contains(edge_key(a, b)) && d < best)
+        if (leaves_ok(b) && enters_ok(a) && !path_edges_.contains(undirected_edge_key(a, b)) && d < best)
           best = d, best_last = a;
         continue;
       }
@@ -234,7 +228,7 @@ class MeshSide {
   bool still_free(const std::vector<int>& path) const {
     for (std::size_t i = 1; i + 1 < path.size(); ++i)
       if (blocked_[path[i]]) return false;
-    return path.size() > 2 || !path_edges_.contains(edge_key(path[0], path[1]));
+    return path.size() > 2 || !path_edges_.contains(undirected_edge_key(path[0], path[1]));
   }
 
   void accept(std::vector<int> path) {
@@ -242,11 +236,11 @@ class MeshSide {
     for (std::size_t i = 1; i + 1 < path.size(); ++i)
       for (int u : rings_.ring(path[i])) crowded_[u] = 1;
     for (std::size_t i = 0; i + 1 < path.size(); ++i)
-      path_edges_.insert(edge_key(path[i], path[i + 1]));
+      path_edges_.insert(undirected_edge_key(path[i], path[i + 1]));
     paths_.push_back(std::move(path));
   }
 
-  bool is_path_edge(int a, int b) const { return path_edges_.contains(edge_key(a, b)); }
+  bool is_path_edge(int a, int b) const { return path_edges_.contains(undirected_edge_key(a, b)); }
   bool is_blocked(int v) const { return blocked_[v] != 0; }
   std::span<const int> ring_of(int v) const { return rings_.ring(v); }
 
@@ -261,7 +255,7 @@ class MeshSide {
 
   /// The face holding the directed edge p -> q, or -1.
   int face_of_directed(int p, int q) const {
-    const auto it = directed_.find(directed_key(p, q));
+    const auto it = directed_.find(directed_edge_key(p, q));
     return it == directed_.end() ? -1 : it->second;
   }
   /// The mesh face with corners (a, b, c) in this rotation, or -1.
@@ -301,12 +295,12 @@ class MeshSide {
     if (f < 0 || g < 0) throw InternalError("patch layout: split of a missing edge");
     for (int face : {f, g})
       for (int i = 0; i < 3; ++i)
-        directed_.erase(directed_key(m.faces[face][i], m.faces[face][(i + 1) % 3]));
+        directed_.erase(directed_edge_key(m.faces[face][i], m.faces[face][(i + 1) % 3]));
     const int f2 = m.num_faces(), g2 = f2 + 1;
     split_edge_at_midpoint(m, f, g, p, q);
     for (int face : {f, g, f2, g2})
       for (int i = 0; i < 3; ++i)
-        directed_[directed_key(m.faces[face][i], m.faces[face][(i + 1) % 3])] = face;
+        directed_[directed_edge_key(m.faces[face][i], m.faces[face][(i + 1) % 3])] = face;
     ++steiner_;
   }
 
@@ -367,11 +361,6 @@ class MeshSide {
   std::vector<int> touched_;
   std::unordered_map<std::uint64_t, int> directed_;  // directed edge -> face
   int steiner_ = 0;
-
-  static std::uint64_t directed_key(int a, int b) {
-    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-           static_cast<std::uint32_t>(b);
-  }
 };
 
 struct Corner {
@@ -766,7 +755,7 @@ class LayoutBuilder {
       std::vector<std::array<int, 2>> splits;
       std::unordered_set<std::uint64_t> chosen;
       auto add = [&](int p, int q) {
-        if (!side.is_path_edge(p, q) && chosen.insert(edge_key(p, q)).second)
+        if (!side.is_path_edge(p, q) && chosen.insert(undirected_edge_key(p, q)).second)
           splits.push_back({p, q});
       };
       for (std::size_t k = 0; k < stuck.size(); ++k) {
@@ -887,7 +876,7 @@ class LayoutBuilder {
           const bool in_patch = std::count(patch.begin(), patch.end(), edges_[e][0]) &&
                                 std::count(patch.begin(), patch.end(), edges_[e][1]);
           if (in_patch && std::count(iq->second.begin(), iq->second.end(), e) &&
-              seen.insert(edge_key(p, q)).second) {
+              seen.insert(undirected_edge_key(p, q)).second) {
             out.push_back({p, q});
             break;
           }

@@ -12,12 +12,6 @@
 namespace metamorph {
 namespace {
 
-std::uint64_t undirected_key(int a, int b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-         static_cast<std::uint32_t>(b);
-}
-
 double distance(const Point2& a, const Point2& b) { return std::hypot(a.x - b.x, a.y - b.y); }
 
 double distance_to_segment(const Point2& p, const Point2& a, const Point2& b) {
@@ -42,7 +36,7 @@ class SideSplitter {
     for (int f = 0; f < mesh.num_faces(); ++f)
       for (int i = 0; i < 3; ++i) {
         const int a = mesh.faces[f][i], b = mesh.faces[f][(i + 1) % 3];
-        auto& faces = edge_faces_[undirected_key(a, b)];
+        auto& faces = edge_faces_[undirected_edge_key(a, b)];
         faces.push_back(f);
         if (faces.size() == 1) neighbours_[a].push_back(b), neighbours_[b].push_back(a);
       }
@@ -171,7 +165,7 @@ class SideSplitter {
   bool label_subpatches(SideSplit& split) const {
     std::unordered_set<std::uint64_t> cut;
     for (const auto& path : split.paths)
-      for (std::size_t i = 0; i + 1 < path.size(); ++i) cut.insert(undirected_key(path[i], path[i + 1]));
+      for (std::size_t i = 0; i + 1 < path.size(); ++i) cut.insert(undirected_edge_key(path[i], path[i + 1]));
     const TriangleMesh& mesh = *patch_.mesh;
     const BoundaryLayout& boundary = *patch_.boundary;
     std::vector<int>& label = split.face_subpatch;
@@ -181,7 +175,7 @@ class SideSplitter {
     for (std::size_t i = 0; i < loop.size(); ++i) {
       const int p = loop[i], q = loop[(i + 1) % loop.size()];
       const int side = boundary.side_of[p];
-      const auto it = edge_faces_.find(undirected_key(p, q));
+      const auto it = edge_faces_.find(undirected_edge_key(p, q));
       if (it == edge_faces_.end() || it->second.size() != 1) return false;
       const int seed = it->second.front();
       if (label[seed] == side) continue;
@@ -193,8 +187,8 @@ class SideSplitter {
         stack.pop_back();
         for (int k = 0; k < 3; ++k) {
           const int x = mesh.faces[f][k], y = mesh.faces[f][(k + 1) % 3];
-          if (cut.contains(undirected_key(x, y))) continue;
-          for (int g : edge_faces_.at(undirected_key(x, y))) {
+          if (cut.contains(undirected_edge_key(x, y))) continue;
+          for (int g : edge_faces_.at(undirected_edge_key(x, y))) {
             if (label[g] == side) continue;
             if (label[g] >= 0) return false;
             label[g] = side;

@@ -13,11 +13,6 @@
 namespace metamorph {
 namespace {
 
-std::uint64_t edge_key(int a, int b) {
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-         static_cast<std::uint32_t>(b);
-}
-
 struct UnionFind {
   std::vector<int> parent;
   explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
@@ -43,7 +38,7 @@ std::vector<std::vector<int>> trace_boundary_loops(const TriangleMesh& mesh,
   for (const Face& f : mesh.faces) {
     for (int i = 0; i < 3; ++i) {
       const int a = f[i], b = f[(i + 1) % 3];
-      if (!std::binary_search(directed.begin(), directed.end(), edge_key(b, a))) next[a] = b;
+      if (!std::binary_search(directed.begin(), directed.end(), directed_edge_key(b, a))) next[a] = b;
     }
   }
   std::vector<int> starts;
@@ -88,7 +83,7 @@ std::vector<std::array<int, 2>> unique_edges(const TriangleMesh& mesh) {
   for (const Face& f : mesh.faces)
     for (int i = 0; i < 3; ++i) {
       const int a = f[i], b = f[(i + 1) % 3];
-      keys.push_back(edge_key(std::min(a, b), std::max(a, b)));
+      keys.push_back(undirected_edge_key(a, b));
     }
   std::sort(keys.begin(), keys.end());
   keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
@@ -102,7 +97,7 @@ MeshTopology analyze_topology(const TriangleMesh& mesh) {
   std::vector<std::uint64_t> directed;
   directed.reserve(mesh.faces.size() * 3);
   for (const Face& f : mesh.faces)
-    for (int i = 0; i < 3; ++i) directed.push_back(edge_key(f[i], f[(i + 1) % 3]));
+    for (int i = 0; i < 3; ++i) directed.push_back(directed_edge_key(f[i], f[(i + 1) % 3]));
   std::sort(directed.begin(), directed.end());
   MeshTopology topo;
   topo.vertices = mesh.num_vertices();
@@ -150,7 +145,7 @@ MeshTopology validate_mesh(const TriangleMesh& mesh, const std::filesystem::path
   for (int f = 0; f < mesh.num_faces(); ++f)
     for (int i = 0; i < 3; ++i) {
       const int a = mesh.faces[f][i], b = mesh.faces[f][(i + 1) % 3];
-      halves.push_back({edge_key(std::min(a, b), std::max(a, b)), a, f});
+      halves.push_back({undirected_edge_key(a, b), a, f});
     }
   std::sort(halves.begin(), halves.end(), [](const Half& x, const Half& y) {
     return x.undirected != y.undirected ? x.undirected < y.undirected : x.face < y.face;

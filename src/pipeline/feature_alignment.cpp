@@ -42,12 +42,6 @@ std::vector<int> vertex_patches(const TriangleMesh& mesh, const std::vector<int>
   return out;
 }
 
-std::uint64_t undirected_key(int a, int b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-         static_cast<std::uint32_t>(b);
-}
-
 std::unordered_map<int, int> local_ids(const std::vector<int>& global_of) {
   std::unordered_map<int, int> out;
   for (int l = 0; l < static_cast<int>(global_of.size()); ++l) out[global_of[l]] = l;
@@ -198,7 +192,7 @@ class FeatureAligner {
       const std::vector<int>& global_of = source ? patch.source_vertex : patch.target_vertex;
       std::unordered_map<std::uint64_t, int> edge_faces;
       for (const Face& f : local.faces)
-        for (int i = 0; i < 3; ++i) ++edge_faces[undirected_key(f[i], f[(i + 1) % 3])];
+        for (int i = 0; i < 3; ++i) ++edge_faces[undirected_edge_key(f[i], f[(i + 1) % 3])];
       std::vector<char> ringed(local.num_vertices(), 0);
       if (level >= 2) {
         for (int c : boundary.corner_vertices) ringed[c] = 1;
@@ -209,10 +203,10 @@ class FeatureAligner {
       for (const Face& f : local.faces)
         for (int i = 0; i < 3; ++i) {
           const int x = f[i], y = f[(i + 1) % 3], z = f[(i + 2) % 3];
-          if (edge_faces[undirected_key(x, y)] != 2) continue;  // a side of the patch
+          if (edge_faces[undirected_edge_key(x, y)] != 2) continue;  // a side of the patch
           const bool chord = boundary.is_boundary(x) && boundary.is_boundary(y);
           const bool at_ringed = ringed[x] || ringed[y] || ringed[z];  // spoke or opposite
-          if ((chord || at_ringed) && chosen.insert(undirected_key(x, y)).second)
+          if ((chord || at_ringed) && chosen.insert(undirected_edge_key(x, y)).second)
             splits.push_back({global_of[x], global_of[y]});
         }
       if (splits.empty()) continue;
@@ -230,24 +224,20 @@ class FeatureAligner {
     std::vector<int>& face_patch =
         source ? pair_.layout.source_face_patch : pair_.layout.target_face_patch;
     std::unordered_map<std::uint64_t, int> face_of;  // directed edge -> face
-    auto directed = [](int a, int b) {
-      return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-             static_cast<std::uint32_t>(b);
-    };
     auto index = [&](int f) {
-      for (int i = 0; i < 3; ++i) face_of[directed(mesh.faces[f][i], mesh.faces[f][(i + 1) % 3])] = f;
+      for (int i = 0; i < 3; ++i) face_of[directed_edge_key(mesh.faces[f][i], mesh.faces[f][(i + 1) % 3])] = f;
     };
     for (int f = 0; f < mesh.num_faces(); ++f) index(f);
     for (const auto& [a, b] : edges) {
-      const auto fa = face_of.find(directed(a, b)), fb = face_of.find(directed(b, a));
+      const auto fa = face_of.find(directed_edge_key(a, b)), fb = face_of.find(directed_edge_key(b, a));
       if (fa == face_of.end() || fb == face_of.end())
         throw InternalError("feature alignment: a split edge is not an edge of two faces");
       const int f = fa->second, g = fb->second, f2 = mesh.num_faces(), g2 = f2 + 1;
       split_edge_at_midpoint(mesh, f, g, a, b);
       face_patch.push_back(face_patch[f]);
       face_patch.push_back(face_patch[g]);
-      face_of.erase(directed(a, b));
-      face_of.erase(directed(b, a));
+      face_of.erase(directed_edge_key(a, b));
+      face_of.erase(directed_edge_key(b, a));
       for (int face : {f, g, f2, g2}) index(face);
     }
     (source ? pair_.layout.source_steiner_vertices : pair_.layout.target_steiner_vertices) +=

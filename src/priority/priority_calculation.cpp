@@ -43,15 +43,12 @@ std::vector<double> vertex_feature_measure(const TriangleMesh& mesh) {
 
 std::vector<double> edge_feature_measure(const TriangleMesh& mesh,
                                          const std::vector<std::array<int, 2>>& edges) {
-  std::unordered_map<long long, std::array<int, 2>> faces_of_edge;
+  std::unordered_map<std::uint64_t, std::array<int, 2>> faces_of_edge;
   faces_of_edge.reserve(edges.size() * 2);
-  auto key = [](int a, int b) {
-    return (static_cast<long long>(std::min(a, b)) << 32) | std::max(a, b);
-  };
   for (int f = 0; f < mesh.num_faces(); ++f)
     for (int i = 0; i < 3; ++i) {
       auto [it, inserted] = faces_of_edge.try_emplace(
-          key(mesh.faces[f][i], mesh.faces[f][(i + 1) % 3]), std::array<int, 2>{f, -1});
+          undirected_edge_key(mesh.faces[f][i], mesh.faces[f][(i + 1) % 3]), std::array<int, 2>{f, -1});
       if (!inserted) it->second[1] = f;
     }
   auto normal_and_area = [&](int f, Vec3& n) {
@@ -64,7 +61,7 @@ std::vector<double> edge_feature_measure(const TriangleMesh& mesh,
   };
   std::vector<double> measure(edges.size(), 0.0);
   for (std::size_t e = 0; e < edges.size(); ++e) {
-    const auto it = faces_of_edge.find(key(edges[e][0], edges[e][1]));
+    const auto it = faces_of_edge.find(undirected_edge_key(edges[e][0], edges[e][1]));
     if (it == faces_of_edge.end() || it->second[1] < 0) continue;
     Vec3 n1, n2;
     const double a1 = normal_and_area(it->second[0], n1);

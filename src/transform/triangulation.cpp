@@ -35,19 +35,15 @@ Triangulation::Triangulation(std::vector<Point2> positions, const std::vector<Fa
   triangles_.reserve(faces.size() * 2);
   std::unordered_map<std::uint64_t, int> half_edge;  // directed edge -> corner code tri*3+i
   half_edge.reserve(faces.size() * 3);
-  auto key = [](int a, int b) {
-    return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-           static_cast<std::uint32_t>(b);
-  };
   for (const Face& f : faces) {
     const int t = allocate_triangle();
     triangles_[t].v = f;
     triangles_[t].n = {-1, -1, -1};
     for (int i = 0; i < 3; ++i) {
       const int a = f[next3(i)], b = f[prev3(i)];
-      if (!half_edge.emplace(key(a, b), t * 3 + i).second)
+      if (!half_edge.emplace(directed_edge_key(a, b), t * 3 + i).second)
         throw InternalError("triangulation input repeats a directed edge");
-      if (const auto it = half_edge.find(key(b, a)); it != half_edge.end()) {
+      if (const auto it = half_edge.find(directed_edge_key(b, a)); it != half_edge.end()) {
         triangles_[t].n[i] = it->second / 3;
         triangles_[it->second / 3].n[it->second % 3] = t;
       }
