@@ -12,6 +12,11 @@
 namespace metamorph {
 namespace fs = std::filesystem;
 
+std::string describe_pair(int index, const VertexPair& pair) {
+  return "pair " + std::to_string(index) + " (" + std::to_string(pair.source) + " " +
+         std::to_string(pair.target) + ")";
+}
+
 std::vector<VertexPair> read_vertex_pairs(const fs::path& file, int source_vertices,
                                           int target_vertices) {
   std::vector<VertexPair> pairs;

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "embedding/boundary_layout.h"
@@ -17,6 +18,9 @@ struct VertexPair {
   int source = -1;
   int target = -1;
 };
+
+/// "pair i (source target)", the way messages name the i-th line of a pairs file.
+std::string describe_pair(int index, const VertexPair& pair);
 
 /// Reads "source_index target_index" lines (0-based; '#' starts a comment).
 /// \throw InputError naming the file and line: unreadable, malformed, index out of range,

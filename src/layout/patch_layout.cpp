@@ -414,10 +414,7 @@ class LayoutBuilder {
     return out;
   }
 
-  std::string feature_name(int f) const {
-    return "pair " + std::to_string(f) + " (" + std::to_string(features_[f].source) + " " +
-           std::to_string(features_[f].target) + ")";
-  }
+  std::string feature_name(int f) const { return describe_pair(f, features_[f]); }
   const fs::path& message_file() const {
     return options_.required_patches.empty() ? options_.pairs_file : options_.required_file;
   }

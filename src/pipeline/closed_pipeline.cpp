@@ -218,8 +218,8 @@ void check_inside_features(const std::vector<VertexPair>& corners,
     for (const VertexPair& c : corners)
       if (c.source == f.source || c.target == f.target)
         throw InputError(options.features_file,
-                         "pair " + std::to_string(i) + " (" + std::to_string(f.source) + " " +
-                             std::to_string(f.target) + ") uses a vertex of the layout pair (" +
+                         describe_pair(static_cast<int>(i), f) +
+                             " uses a vertex of the layout pair (" +
                              std::to_string(c.source) + " " + std::to_string(c.target) +
                              "); a feature is either a layout corner or inside a patch");
   }

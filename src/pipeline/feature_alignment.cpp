@@ -16,11 +16,6 @@
 namespace metamorph {
 namespace {
 
-std::string pair_name(int i, const VertexPair& f) {
-  return "pair " + std::to_string(i) + " (" + std::to_string(f.source) + " " +
-         std::to_string(f.target) + ")";
-}
-
 std::string patch_name(const PatchLayout& layout, int p) {
   const auto& c = layout.patches[p];
   return "(" + std::to_string(c[0]) + " " + std::to_string(c[1]) + " " + std::to_string(c[2]) +
@@ -92,7 +87,7 @@ class FeatureAligner {
       }
       if (first && options_.pairs)
         throw InputError(options_.features_file,
-                         pair_name(i, feature(i)) + ": the source vertex lies in layout patch " +
+                         describe_pair(i, feature(i)) + ": the source vertex lies in layout patch " +
                              patch_name(layout, ps) + " but the target vertex in patch " +
                              patch_name(layout, pt) +
                              " (patches named by their corner pairs); both must be inside "
@@ -259,7 +254,7 @@ class FeatureAligner {
     if (options_.layout_file) {  // a rebuilt layout would not be the one the user gave
       if (!after_fold)
         throw InputError(options_.features_file,
-                         pair_name(features.front(), first) +
+                         describe_pair(features.front(), first) +
                              " is not inside corresponding patches of the --layout");
       leave_unaligned();
       return;
@@ -277,7 +272,7 @@ class FeatureAligner {
       rebuilt = layout_closed_pair(source_, target_, rebuild);
     } catch (const InputError& e) {
       if (after_fold) return leave_unaligned();
-      throw InputError(options_.features_file, pair_name(features.front(), first) +
+      throw InputError(options_.features_file, describe_pair(features.front(), first) +
                                                    " lies in different patches and cannot be "
                                                    "made a layout corner: " +
                                                    e.what());
