@@ -254,21 +254,22 @@ std::optional<PatchSplit> plan_patch_split(int patch, const std::array<int, 3>& 
   const std::optional<SideSplit> t =
       SideSplitter(target).split(target_feature, target_avoid, {});
   if (!t) return std::nullopt;
-  auto subpatch_of = [](const TriangleMesh& mesh, const SideSplit& split, int v) {
-    // An inside vertex is on no path, so all of its faces are in one subpatch: any one tells.
+  // An inside vertex is on no path, so all of its faces are in one subpatch: any one tells.
+  auto vertex_subpatch = [](const TriangleMesh& mesh, const SideSplit& split) {
+    std::vector<int> out(mesh.num_vertices(), -1);
     for (int f = 0; f < mesh.num_faces(); ++f)
-      for (int w : mesh.faces[f])
-        if (w == v) return split.face_subpatch[f];
-    return -1;
+      for (int w : mesh.faces[f]) out[w] = split.face_subpatch[f];
+    return out;
   };
+  const std::vector<int> target_subpatch = vertex_subpatch(*target.mesh, *t);
   std::vector<std::array<int, 2>> tethers;
-  for (const auto& [sv, tv] : other_features)
-    tethers.push_back({sv, subpatch_of(*target.mesh, *t, tv)});
+  for (const auto& [sv, tv] : other_features) tethers.push_back({sv, target_subpatch[tv]});
   const std::optional<SideSplit> s =
       SideSplitter(source).split(source_feature, source_avoid, tethers);
   if (!s) return std::nullopt;
+  const std::vector<int> source_subpatch = vertex_subpatch(*source.mesh, *s);
   for (const auto& [sv, tv] : other_features)
-    if (subpatch_of(*source.mesh, *s, sv) != subpatch_of(*target.mesh, *t, tv))
+    if (source_subpatch[sv] != target_subpatch[tv])
       throw InternalError("patch split: a tethered feature changed subpatch");
 
   PatchSplit out;

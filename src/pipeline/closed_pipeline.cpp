@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <numeric>
 #include <string>
 #include <unordered_map>
 
@@ -314,7 +315,7 @@ ClosedPair layout_closed_pair(const InputMesh& source, const InputMesh& target,
   }
 }
 
-void embed_patches(ClosedPair& pair, int threads) {
+void embed_patches(ClosedPair& pair, int threads, const std::vector<int>& changed) {
   const PatchLayout& layout = pair.layout;
   std::vector<std::vector<double>> source_params, target_params;
   for (std::size_t e = 0; e < layout.edges.size(); ++e) {
@@ -323,13 +324,19 @@ void embed_patches(ClosedPair& pair, int threads) {
     target_params.push_back(
         path_params(pair.target.mesh, layout.target_paths[e], pair.target.file));
   }
-  pair.patches.clear();
+  std::vector<int> todo = changed;
+  if (changed.empty()) {
+    pair.patches.clear();
+    todo.resize(layout.patches.size());
+    std::iota(todo.begin(), todo.end(), 0);
+  }
   pair.patches.resize(layout.patches.size());
   // Patches are independent here: embed and match them in parallel.
-  parallel_for(layout.patches.size(), threads, [&](std::size_t index) {
-    const int p = static_cast<int>(index);
+  parallel_for(todo.size(), threads, [&](std::size_t index) {
+    const int p = todo[index];
     std::vector<int> source_local_of, target_local_of;
     PatchPair& patch = pair.patches[p];
+    patch = PatchPair{};
     extract_patch(pair.source.mesh, layout.source_face_patch, p, patch.source_mesh,
                   patch.source_vertex, source_local_of);
     extract_patch(pair.target.mesh, layout.target_face_patch, p, patch.target_mesh,

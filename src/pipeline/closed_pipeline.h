@@ -98,9 +98,11 @@ ClosedPair layout_closed_pair(const InputMesh& source, const InputMesh& target,
                               const ClosedLayoutOptions& options);
 
 /// Section 3.3 per patch: extraction and embedding into the triangle domain, `threads` patches
-/// at a time (0: one per core; the result does not depend on it).
+/// at a time (0: one per core; the result does not depend on it). With `changed`, only those
+/// patches are (re-)embedded and the others kept: after a repartition or a refinement inside
+/// some patches, the faces and sides of the others are as they were.
 /// \throw InputError naming the mesh when a patch has no fold-over free embedding.
-void embed_patches(ClosedPair& pair, int threads = 0);
+void embed_patches(ClosedPair& pair, int threads = 0, const std::vector<int>& changed = {});
 
 /// VertexMatching() in every patch (the inside features first), then along the shared sides.
 /// \pre embed_patches (and align_inside_features, if any) ran

@@ -134,7 +134,7 @@ class FeatureAligner {
                    const std::vector<std::array<int, 2>>& locals) {
     int& level = refinement_[sorted_corners(p)];
     if (level == 0 && refine_for_paths(p, level = 1, locals)) {
-      embed_patches(pair_, options_.threads);
+      embed_patches(pair_, options_.threads, {p});
       return;
     }
     const PatchPair& patch = pair_.patches[p];
@@ -161,11 +161,13 @@ class FeatureAligner {
       apply_patch_split(pair_.layout, *split);
       std::erase(remaining_, features[k]);
       ++stats_.repartitions;
-      embed_patches(pair_, options_.threads);  // `patch` is gone from here on
+      // The split patch and its two new subpatches; `patch` is gone from here on.
+      const int added = static_cast<int>(pair_.layout.patches.size());
+      embed_patches(pair_, options_.threads, {p, added - 2, added - 1});
       return;
     }
     if (level == 1 && refine_for_paths(p, level = 2, locals)) {
-      embed_patches(pair_, options_.threads);
+      embed_patches(pair_, options_.threads, {p});
       return;
     }
     make_corners({features[order.front()]}, true);
