@@ -37,7 +37,7 @@ int run(int argc, char** argv) {
 
   MorphJob job;
   std::string source, target, output, pairs, layout, save_layout, features, format = "ply",
-      pcf = "ease";
+                                                                            pcf = "ease";
   std::vector<std::string> pcf_vs, pcf_es, pcf_vt, pcf_et;
   bool quiet = false, check = false, no_second_pass = false;
   CLI::App* morph =

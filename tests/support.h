@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/closed_pipeline.h"
 #include "mesh/generate.h"
+#include "pipeline/closed_pipeline.h"
 #include "pipeline/morph_pipeline.h"
 
 namespace metamorph::testing {
@@ -48,7 +48,8 @@ ClosedRun run_closed_pipeline(InputMesh source, InputMesh target,
 /// The same with every layout option (--features, ...).
 ClosedRun run_closed_pipeline(InputMesh source, InputMesh target,
                               const ClosedLayoutOptions& options, const PriorityControl& control,
-                              CheckLevel check, Interpolation interpolation = Interpolation::linear);
+                              CheckLevel check,
+                              Interpolation interpolation = Interpolation::linear);
 
 /// Frame 0 == source and frame 1 == target exactly; every frame of an N-frame run a closed
 /// 2-manifold of genus 0 (Euler characteristic 2, no crack) with vertex count in

@@ -213,8 +213,8 @@ TEST_F(Cli, ClosedMeshErrorsNameTheFileAndLeaveNoOutput) {
             2)
       << out;
   // --features on a disk pair is a usage error (a disk has one patch: give them as --pairs).
-  EXPECT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("o12") +
-                        " --features " + p("features_on_pair.txt"),
+  EXPECT_EQ(run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("o12") + " --features " +
+                        p("features_on_pair.txt"),
                     out),
             2)
       << out;

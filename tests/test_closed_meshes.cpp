@@ -14,10 +14,9 @@
 namespace metamorph {
 namespace {
 
+using testing::closed;
 using testing::ClosedRun;
 using testing::run_closed_pipeline;
-using testing::closed;
-
 
 TEST(GeneratedClosed, AreValidClosedSpheres) {
   for (ClosedShape shape : {ClosedShape::sphere, ClosedShape::ellipsoid, ClosedShape::blobby}) {
@@ -88,8 +87,9 @@ TEST(PatchLayout, NeedsAtLeastFourPairs) {
   const InputMesh s = closed(300, 1, ClosedShape::sphere, "s");
   const InputMesh t = closed(300, 2, ClosedShape::sphere, "t");
   try {
-    layout_closed_pair(s, t,
-                       {.pairs = std::vector<VertexPair>{{0, 0}, {10, 10}, {20, 20}}, .pairs_file = "pairs.txt"});
+    layout_closed_pair(
+        s, t,
+        {.pairs = std::vector<VertexPair>{{0, 0}, {10, 10}, {20, 20}}, .pairs_file = "pairs.txt"});
     FAIL() << "three pairs accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("pairs.txt"), std::string::npos) << e.what();

@@ -21,20 +21,21 @@
 namespace metamorph {
 namespace {
 
+using testing::closed;
 using testing::ClosedRun;
 using testing::run_closed_pipeline;
-using testing::closed;
-
 
 /// Interior vertices of a patch mesh none of whose neighbours is on the patch boundary, as
 /// (local id, whole-mesh id): no layout path passes through or beside them, so avoiding them
 /// leaves the layout as it is.
-std::vector<std::array<int, 2>> deep_vertices(const TriangleMesh& mesh, const BoundaryLayout& layout,
+std::vector<std::array<int, 2>> deep_vertices(const TriangleMesh& mesh,
+                                              const BoundaryLayout& layout,
                                               const std::vector<int>& global_of) {
   std::vector<char> near_boundary(mesh.num_vertices(), 0);
   for (const Face& f : mesh.faces)
     for (int i = 0; i < 3; ++i)
-      if (layout.is_boundary(f[i])) near_boundary[f[(i + 1) % 3]] = near_boundary[f[(i + 2) % 3]] = 1;
+      if (layout.is_boundary(f[i]))
+        near_boundary[f[(i + 1) % 3]] = near_boundary[f[(i + 2) % 3]] = 1;
   std::vector<std::array<int, 2>> out;
   for (int v = 0; v < mesh.num_vertices(); ++v)
     if (!layout.is_boundary(v) && !near_boundary[v]) out.push_back({v, global_of[v]});
@@ -153,18 +154,18 @@ TEST(FeatureAlignment, AFoldingWarpIsRepartitionedAndDenseFeaturesTerminate) {
         features_in_patch(c.base.patches[largest], 12, jitter, seed);
     ASSERT_EQ(features.size(), 12u);
     const ClosedRun run = run_closed_pipeline(
-        c.source, c.target,
-        {.inside_features = features, .features_file = "features.txt"},
+        c.source, c.target, {.inside_features = features, .features_file = "features.txt"},
         priority_control_preset("ease"), CheckLevel::full);
     const FeatureAlignmentStats& a = run.pair.alignment;
     if (jitter > 0.05) {
       EXPECT_GE(a.repartitions, 1) << "seed " << seed << ": crossing warps";
     }
     int inside = 0;
-    for (const PatchPair& p : run.pair.patches) inside += static_cast<int>(p.inside_features.size());
+    for (const PatchPair& p : run.pair.patches)
+      inside += static_cast<int>(p.inside_features.size());
     // Every feature is accounted for, and unaligned ones are the exception.
-    EXPECT_EQ(inside + a.repartitions + static_cast<int>(a.features_as_corners.size() +
-                                                         a.features_unaligned.size()),
+    EXPECT_EQ(inside + a.repartitions +
+                  static_cast<int>(a.features_as_corners.size() + a.features_unaligned.size()),
               12);
     std::printf("seed %d jitter %g: inside %d, repartitions %d, as corners %zu, unaligned %zu\n",
                 static_cast<int>(seed), jitter, inside, a.repartitions,
@@ -234,9 +235,9 @@ TEST(FeatureAlignment, RealExamplesMeetTheirPartners) {
   struct Example {
     const char *source, *target, *pairs, *features;
   };
-  for (const Example& e :
-       {Example{"max-planck.obj", "venus.off", "max-planck-venus.pairs", "max-planck-venus.features"},
-        Example{"cow.off", "horse.off", nullptr, "cow-horse.features"}}) {
+  for (const Example& e : {Example{"max-planck.obj", "venus.off", "max-planck-venus.pairs",
+                                   "max-planck-venus.features"},
+                           Example{"cow.off", "horse.off", nullptr, "cow-horse.features"}}) {
     const auto s = testing::shared_model(e.source), t = testing::shared_model(e.target);
     if (s.empty() || t.empty()) GTEST_SKIP() << "../shared/models not present";
     InputMesh source = load_input_mesh(s), target = load_input_mesh(t);

@@ -157,8 +157,7 @@ class MeshSide {
     auto has_room = [&](int f, int w, int other) {
       if (w == kAnyWedge) return true;
       for (int u : rings_.ring(feature_vertex_[f]))
-        if (((!blocked_[u] && !avoided_[u]) || u == other) &&
-            wedge_of(f, u, edges_at[f]) == w)
+        if (((!blocked_[u] && !avoided_[u]) || u == other) && wedge_of(f, u, edges_at[f]) == w)
           return true;
       return false;
     };
@@ -176,7 +175,8 @@ class MeshSide {
     for (int u : rings_.ring(a)) {
       const double d = step_cost(a, u, b);
       if (u == b) {
-        if (leaves_ok(b) && enters_ok(a) && !path_edges_.contains(undirected_edge_key(a, b)) && d < best)
+        if (leaves_ok(b) && enters_ok(a) && !path_edges_.contains(undirected_edge_key(a, b)) &&
+            d < best)
           best = d, best_last = a;
         continue;
       }

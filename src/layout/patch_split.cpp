@@ -105,8 +105,7 @@ class SideSplitter {
                                                 const std::vector<char>& blocked) const {
     const BoundaryLayout& boundary = *patch_.boundary;
     return cheapest_path(
-        from,
-        [&](int v) { return boundary.side_of[v] == side && boundary.corner_index_of[v] < 0; },
+        from, [&](int v) { return boundary.side_of[v] == side && boundary.corner_index_of[v] < 0; },
         blocked, [&](int v, int u) { return distance(domain(v), domain(u)); });
   }
 
@@ -165,7 +164,8 @@ class SideSplitter {
   bool label_subpatches(SideSplit& split) const {
     std::unordered_set<std::uint64_t> cut;
     for (const auto& path : split.paths)
-      for (std::size_t i = 0; i + 1 < path.size(); ++i) cut.insert(undirected_edge_key(path[i], path[i + 1]));
+      for (std::size_t i = 0; i + 1 < path.size(); ++i)
+        cut.insert(undirected_edge_key(path[i], path[i + 1]));
     const TriangleMesh& mesh = *patch_.mesh;
     const BoundaryLayout& boundary = *patch_.boundary;
     std::vector<int>& label = split.face_subpatch;
@@ -242,17 +242,15 @@ std::vector<int> to_global(const std::vector<int>& local, const std::vector<int>
 }  // namespace
 
 std::optional<PatchSplit> plan_patch_split(int patch, const std::array<int, 3>& corners,
-                                           const EmbeddedPatch& source,
-                                           const EmbeddedPatch& target, int source_feature,
-                                           int target_feature,
+                                           const EmbeddedPatch& source, const EmbeddedPatch& target,
+                                           int source_feature, int target_feature,
                                            const std::vector<std::array<int, 2>>& other_features) {
   std::vector<int> source_avoid, target_avoid;
   for (const auto& [s, t] : other_features) source_avoid.push_back(s), target_avoid.push_back(t);
   // The target embedding is fold-over free: its straight partition decides which subpatch
   // every other feature goes to; the source paths are then kept from crossing a chain from
   // each source feature to the old side of its target subpatch.
-  const std::optional<SideSplit> t =
-      SideSplitter(target).split(target_feature, target_avoid, {});
+  const std::optional<SideSplit> t = SideSplitter(target).split(target_feature, target_avoid, {});
   if (!t) return std::nullopt;
   // An inside vertex is on no path, so all of its faces are in one subpatch: any one tells.
   auto vertex_subpatch = [](const TriangleMesh& mesh, const SideSplit& split) {

@@ -29,9 +29,9 @@ namespace metamorph {
 
 /// One mesh's side of a patch pair, as the split needs it (all ids local to the patch mesh).
 struct EmbeddedPatch {
-  const TriangleMesh* mesh = nullptr;         ///< the patch's faces
+  const TriangleMesh* mesh = nullptr;           ///< the patch's faces
   const std::vector<int>* global_of = nullptr;  ///< local vertex -> vertex of the whole mesh
-  const BoundaryLayout* boundary = nullptr;   ///< corners in the patch's corner order
+  const BoundaryLayout* boundary = nullptr;     ///< corners in the patch's corner order
   const std::vector<Point2>* domain = nullptr;  ///< fold-over free embedding guiding the paths
 };
 
@@ -51,9 +51,8 @@ struct PatchSplit {
 /// \pre both domains are fold-over free embeddings in the same corners; the feature vertices
 ///      are interior; `corners` are the patch's layout features in corner order
 std::optional<PatchSplit> plan_patch_split(int patch, const std::array<int, 3>& corners,
-                                           const EmbeddedPatch& source,
-                                           const EmbeddedPatch& target, int source_feature,
-                                           int target_feature,
+                                           const EmbeddedPatch& source, const EmbeddedPatch& target,
+                                           int source_feature, int target_feature,
                                            const std::vector<std::array<int, 2>>& other_features);
 
 /// Adds the split's feature, its three edges and the two new patches to `layout`, and relabels

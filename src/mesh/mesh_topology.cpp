@@ -38,7 +38,8 @@ std::vector<std::vector<int>> trace_boundary_loops(const TriangleMesh& mesh,
   for (const Face& f : mesh.faces) {
     for (int i = 0; i < 3; ++i) {
       const int a = f[i], b = f[(i + 1) % 3];
-      if (!std::binary_search(directed.begin(), directed.end(), directed_edge_key(b, a))) next[a] = b;
+      if (!std::binary_search(directed.begin(), directed.end(), directed_edge_key(b, a)))
+        next[a] = b;
     }
   }
   std::vector<int> starts;

@@ -9,9 +9,9 @@
 #include "core/errors.h"
 #include "core/parallel.h"
 #include "embedding/surface_map.h"
-#include "pipeline/feature_alignment.h"
 #include "layout/feature_selection.h"
 #include "mesh/mesh_topology.h"
+#include "pipeline/feature_alignment.h"
 #include "priority/operation_stamps.h"
 
 namespace metamorph {
@@ -220,8 +220,8 @@ void check_inside_features(const std::vector<VertexPair>& corners,
       if (c.source == f.source || c.target == f.target)
         throw InputError(options.features_file,
                          describe_pair(static_cast<int>(i), f) +
-                             " uses a vertex of the layout pair (" +
-                             std::to_string(c.source) + " " + std::to_string(c.target) +
+                             " uses a vertex of the layout pair (" + std::to_string(c.source) +
+                             " " + std::to_string(c.target) +
                              "); a feature is either a layout corner or inside a patch");
   }
 }
@@ -291,9 +291,10 @@ ClosedPair layout_closed_pair(const InputMesh& source, const InputMesh& target,
           build_patch_layout({&sm, source.file}, {&tm, target.file}, features, layout_options);
     } catch (const InputError& e) {
       if (options.pairs && !options.inside_features.empty())
-        throw InputError(e.file(), e.problem() + " (no path may pass through a --features "
-                                                 "vertex; features right beside a pair can "
-                                                 "leave no room: move them or drop that pair)");
+        throw InputError(e.file(), e.problem() +
+                                       " (no path may pass through a --features "
+                                       "vertex; features right beside a pair can "
+                                       "leave no room: move them or drop that pair)");
       // Automatic features that no consistent layout joins: give up the least prominent one.
       if (options.pairs || features.size() <= 4) throw;
       features.pop_back();

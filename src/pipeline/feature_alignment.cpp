@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
 #include <string>
-#include <map>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -18,8 +18,7 @@ namespace {
 
 std::string patch_name(const PatchLayout& layout, int p) {
   const auto& c = layout.patches[p];
-  return "(" + std::to_string(c[0]) + " " + std::to_string(c[1]) + " " + std::to_string(c[2]) +
-         ")";
+  return "(" + std::to_string(c[0]) + " " + std::to_string(c[1]) + " " + std::to_string(c[2]) + ")";
 }
 
 /// The patch of every vertex: the patch of its faces, or -1 when they lie in several (a vertex
@@ -87,9 +86,9 @@ class FeatureAligner {
       }
       if (first && options_.pairs)
         throw InputError(options_.features_file,
-                         describe_pair(i, feature(i)) + ": the source vertex lies in layout patch " +
-                             patch_name(layout, ps) + " but the target vertex in patch " +
-                             patch_name(layout, pt) +
+                         describe_pair(i, feature(i)) +
+                             ": the source vertex lies in layout patch " + patch_name(layout, ps) +
+                             " but the target vertex in patch " + patch_name(layout, pt) +
                              " (patches named by their corner pairs); both must be inside "
                              "corresponding patches");
       misplaced.push_back(i);  // only an automatic or rebuilt layout; the user did not choose it
@@ -222,11 +221,13 @@ class FeatureAligner {
         source ? pair_.layout.source_face_patch : pair_.layout.target_face_patch;
     std::unordered_map<std::uint64_t, int> face_of;  // directed edge -> face
     auto index = [&](int f) {
-      for (int i = 0; i < 3; ++i) face_of[directed_edge_key(mesh.faces[f][i], mesh.faces[f][(i + 1) % 3])] = f;
+      for (int i = 0; i < 3; ++i)
+        face_of[directed_edge_key(mesh.faces[f][i], mesh.faces[f][(i + 1) % 3])] = f;
     };
     for (int f = 0; f < mesh.num_faces(); ++f) index(f);
     for (const auto& [a, b] : edges) {
-      const auto fa = face_of.find(directed_edge_key(a, b)), fb = face_of.find(directed_edge_key(b, a));
+      const auto fa = face_of.find(directed_edge_key(a, b)),
+                 fb = face_of.find(directed_edge_key(b, a));
       if (fa == face_of.end() || fb == face_of.end())
         throw InternalError("feature alignment: a split edge is not an edge of two faces");
       const int f = fa->second, g = fb->second, f2 = mesh.num_faces(), g2 = f2 + 1;

@@ -48,7 +48,8 @@ std::vector<double> edge_feature_measure(const TriangleMesh& mesh,
   for (int f = 0; f < mesh.num_faces(); ++f)
     for (int i = 0; i < 3; ++i) {
       auto [it, inserted] = faces_of_edge.try_emplace(
-          undirected_edge_key(mesh.faces[f][i], mesh.faces[f][(i + 1) % 3]), std::array<int, 2>{f, -1});
+          undirected_edge_key(mesh.faces[f][i], mesh.faces[f][(i + 1) % 3]),
+          std::array<int, 2>{f, -1});
       if (!inserted) it->second[1] = f;
     }
   auto normal_and_area = [&](int f, Vec3& n) {
