@@ -24,6 +24,20 @@ class Cli : public ::testing::Test {
     write_mesh(dir_ / "b.off", make_random_disk(450, 2));
   }
   std::string p(const std::string& name) const { return (dir_ / name).string(); }
+
+  /// A command line that must fail with exit 1 and one line naming `fragment`.
+  struct ErrorCase {
+    std::string args, fragment;
+  };
+  static void expect_one_line_errors(const std::vector<ErrorCase>& cases) {
+    for (const ErrorCase& c : cases) {
+      std::string out;
+      EXPECT_EQ(run_cli(c.args, out), 1) << c.args << "\n" << out;
+      EXPECT_NE(out.find(c.fragment), std::string::npos) << out;
+      EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << "one line: " << out;
+    }
+  }
+
   ScratchFolder scratch_{"metamorph_cli"};
   const fs::path& dir_ = scratch_.path();
 };
@@ -91,10 +105,7 @@ TEST_F(Cli, AtWritesOnlyTheGivenTimesAndMatchesTheSequence) {
 TEST_F(Cli, BadInputIsOneLineExitOneAndLeavesNoOutput) {
   std::ofstream(p("quad.off")) << "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n";
   std::ofstream(p("pairs.txt")) << "# comment\n0 0\n1 1 1\n";
-  struct Case {
-    std::string args, fragment;
-  };
-  const std::vector<Case> cases = {
+  const std::vector<ErrorCase> cases = {
       {"morph " + p("missing.obj") + " " + p("b.off") + " -o " + p("o1"),
        "missing.obj: no such file"},
       {"morph " + p("quad.off") + " " + p("b.off") + " -o " + p("o2"), "quad.off"},
@@ -103,12 +114,7 @@ TEST_F(Cli, BadInputIsOneLineExitOneAndLeavesNoOutput) {
       {"morph " + p("a.obj") + " " + p("b.off") + " -o " + p("o4") + " --pairs " + p("nopairs.txt"),
        "nopairs.txt"},
   };
-  for (const Case& c : cases) {
-    std::string out;
-    EXPECT_EQ(run_cli(c.args, out), 1) << c.args << "\n" << out;
-    EXPECT_NE(out.find(c.fragment), std::string::npos) << out;
-    EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << "one line: " << out;
-  }
+  expect_one_line_errors(cases);
   for (const char* o : {"o1", "o2", "o3", "o4"}) EXPECT_FALSE(fs::exists(dir_ / o)) << o;
   for (const auto& e : fs::directory_iterator(dir_))
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
@@ -179,10 +185,7 @@ TEST_F(Cli, ClosedMeshErrorsNameTheFileAndLeaveNoOutput) {
   std::ofstream(dir_ / "features_range.txt") << "5 5\n7 9999\n";
   std::ofstream(dir_ / "features_on_pair.txt") << "50 51\n";
   const std::string st = p("s.off") + " " + p("t.off");
-  struct Case {
-    std::string args, fragment;
-  };
-  const std::vector<Case> cases = {
+  const std::vector<ErrorCase> cases = {
       {"morph " + p("s.off") + " " + p("a.obj") + " -o " + p("o1"), "a.obj: is an open mesh"},
       {"morph " + st + " -o " + p("o2") + " --pairs " + p("three.txt"), "at least 4"},
       {"morph " + st + " -o " + p("o3") + " --pairs " + p("range.txt"), "does not exist"},
@@ -198,12 +201,7 @@ TEST_F(Cli, ClosedMeshErrorsNameTheFileAndLeaveNoOutput) {
            p("features_on_pair.txt"),
        "features_on_pair.txt: pair 0 (50 51) uses a vertex of the layout pair (50 50)"},
   };
-  for (const Case& c : cases) {
-    std::string out;
-    EXPECT_EQ(run_cli(c.args, out), 1) << c.args << "\n" << out;
-    EXPECT_NE(out.find(c.fragment), std::string::npos) << out;
-    EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << "one line: " << out;
-  }
+  expect_one_line_errors(cases);
   for (const char* o : {"o1", "o2", "o3", "o4", "o5", "o6", "o10", "o11"})
     EXPECT_FALSE(fs::exists(dir_ / o)) << o;
   std::string out;
