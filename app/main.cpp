@@ -97,6 +97,15 @@ int run(int argc, char** argv) {
       ->default_val("auto");
   morph->add_flag("--check", check, "Validate the triangulation after every operation (slower)");
   morph->add_flag("--no-second-pass", no_second_pass, "Skip SecondPassEdgeSwap in the frames");
+  bool no_geomorph = false;
+  morph->add_flag("--no-geomorph", no_geomorph,
+                  "Plain trajectories: inserted and removed vertices do not glide to and from the "
+                  "surface (the paper's behaviour; the surface pops at VSOs and VROs)");
+  morph
+      ->add_option("--geomorph-window", job.geomorph_window,
+                   "Length of each geomorph glide in morph time")
+      ->check(CLI::Range(0.0, 1.0))
+      ->default_val(0.1);
   morph
       ->add_option("--threads", job.threads,
                    "Threads for the frames (0: one per core; output is identical)")
@@ -183,6 +192,7 @@ int run(int argc, char** argv) {
                       : interpolation == "linear"   ? Interpolation::linear
                                                     : Interpolation::automatic;
   job.second_pass = !no_second_pass;
+  job.geomorph = !no_geomorph;
   if (!quiet && ::isatty(STDERR_FILENO)) {
     job.progress = print_progress;
     job.stage = [](const std::string& step) { std::fprintf(stderr, "  %s...\n", step.c_str()); };

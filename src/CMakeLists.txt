@@ -33,6 +33,9 @@ add_library(metamorph_lib
   frames/second_pass_edge_swap.cpp
   frames/frame_builder.cpp
   frames/frame_sequence.cpp
+  frames/geomorph.cpp
+  frames/popping.cpp
+  frames/triangle_quality.cpp
   pipeline/morph_pipeline.cpp
   pipeline/closed_pipeline.cpp
   pipeline/feature_alignment.cpp

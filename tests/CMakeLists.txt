@@ -22,6 +22,7 @@ set(test_sources
   test_real_closed.cpp
   test_feature_warp.cpp
   test_feature_alignment.cpp
+  test_geomorph.cpp
 )
 foreach(src ${test_sources})
   get_filename_component(name ${src} NAME_WE)

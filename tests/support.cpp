@@ -104,10 +104,10 @@ void expect_frame_sequence(const std::function<Frame(double)>& coarse,
 
 }  // namespace
 
-void expect_morph_invariants(const PipelineRun& run, int frames) {
+void expect_morph_invariants(const PipelineRun& run, int frames, const Geomorph* geomorph) {
   const int m = run.source.mesh.num_vertices(), n = run.target.mesh.num_vertices();
-  FrameBuilder coarse(run.problem, run.transformation.log);
-  FrameBuilder fine(run.problem, run.transformation.log);
+  FrameBuilder coarse(run.problem, run.transformation.log, {}, geomorph);
+  FrameBuilder fine(run.problem, run.transformation.log, {}, geomorph);
   expect_frame_sequence([&](double t) { return coarse.frame_at(t); },
                         [&](double t) { return fine.frame_at(t); }, frames, run.source.mesh,
                         run.target.mesh, std::min(m, n), m + n - run.problem.matched_vertices, 1);
@@ -143,11 +143,12 @@ ClosedRun run_closed_pipeline(InputMesh source, InputMesh target,
   return run;
 }
 
-void expect_closed_morph_invariants(const ClosedRun& run, int frames) {
+void expect_closed_morph_invariants(const ClosedRun& run, int frames,
+                                    const FrameOptions& options) {
   // The upper bound counts Steiner vertices (m, n of the refined meshes); the lower bound is
   // the inputs' min(m, n).
   const int m = run.pair.source.mesh.num_vertices(), n = run.pair.target.mesh.num_vertices();
-  SurfaceFrameBuilder coarse(run.morph), fine(run.morph);
+  SurfaceFrameBuilder coarse(run.morph, options), fine(run.morph, options);
   expect_frame_sequence([&](double t) { return coarse.frame_at(t); },
                         [&](double t) { return fine.frame_at(t); }, frames, run.source.mesh,
                         run.target.mesh,

@@ -54,7 +54,8 @@ ClosedRun run_closed_pipeline(InputMesh source, InputMesh target,
 /// Frame 0 == source and frame 1 == target exactly; every frame of an N-frame run a closed
 /// 2-manifold of genus 0 (Euler characteristic 2, no crack) with vertex count in
 /// [min(m, n), m + n - k] (m, n with Steiner vertices); frame i of N == frame 2i of 2N.
-void expect_closed_morph_invariants(const ClosedRun& run, int frames);
+void expect_closed_morph_invariants(const ClosedRun& run, int frames,
+                                    const FrameOptions& options = {});
 
 /// Every distinct operation stamp of every patch (or `limit` of them, evenly spread): the glued
 /// surface right after it is a closed 2-manifold (the patches agree on their shared sides).
@@ -68,7 +69,8 @@ bool same_faces(std::vector<Face> a, std::vector<Face> b);
 
 /// Checks frame 0 == source and frame at 1 == target exactly, every frame of an N-frame run a
 /// valid disk with vertex count in [min(m, n), m + n - k], and frame i of N == frame 2i of 2N.
-void expect_morph_invariants(const PipelineRun& run, int frames);
+void expect_morph_invariants(const PipelineRun& run, int frames,
+                             const Geomorph* geomorph = nullptr);
 
 /// A fresh folder under the system temp folder, named after the running test and the process,
 /// removed when it goes out of scope.

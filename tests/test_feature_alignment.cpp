@@ -255,7 +255,9 @@ TEST(FeatureAlignment, RealExamplesMeetTheirPartners) {
                                               priority_control_preset("ease"), CheckLevel::none);
     const FeatureAlignmentStats& a = run.pair.alignment;
     EXPECT_TRUE(a.features_unaligned.empty()) << e.features;
-    if (e.pairs) EXPECT_TRUE(a.features_as_corners.empty()) << e.features;
+    if (e.pairs) {
+      EXPECT_TRUE(a.features_as_corners.empty()) << e.features;
+    }
     expect_features_meet(run, features);
     testing::expect_closed_morph_invariants(run, 2);
   }

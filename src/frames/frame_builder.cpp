@@ -8,8 +8,8 @@
 namespace metamorph {
 
 FrameBuilder::FrameBuilder(const MorphProblem& problem, const OperationLog& log,
-                           FrameOptions options)
-    : problem_(problem), log_(log), options_(options) {
+                           FrameOptions options, const Geomorph* geomorph)
+    : problem_(problem), log_(log), options_(options), geomorph_(geomorph) {
   std::vector<Point2> positions;
   positions.reserve(problem.vertices.size());
   for (const MorphVertex& v : problem.vertices) positions.push_back(v.domain);
@@ -31,8 +31,9 @@ Frame FrameBuilder::frame_at(double t) {
   if (!(t >= 0.0 && t <= 1.0)) throw UsageError("frame time must lie in [0, 1]");
   Triangulation frame = connectivity_at(t);
   std::vector<Vec3> positions(problem_.vertices.size(), Vec3::Zero());
+  MotionAt motion(problem_, geomorph_, t);
   for (int v = 0; v < frame.vertex_capacity(); ++v)
-    if (frame.has_vertex(v)) positions[v] = problem_.position_at(v, t);
+    if (frame.has_vertex(v)) positions[v] = motion.position(v);
   Frame out;
   out.t = t;
   if (options_.second_pass)
@@ -69,8 +70,13 @@ Frame FrameBuilder::frame_at(double t) {
 SurfaceFrameBuilder::SurfaceFrameBuilder(const SurfaceMorph& morph, FrameOptions options)
     : morph_(morph) {
   patches_.reserve(morph.patches.size());
-  for (const PatchMorph& p : morph.patches)
-    patches_.emplace_back(p.problem, p.transformation.log, options);
+  for (std::size_t i = 0; i < morph.patches.size(); ++i) {
+    const Geomorph* glides = options.geomorph && i < options.geomorph->patches.size()
+                                 ? &options.geomorph->patches[i]
+                                 : nullptr;
+    patches_.emplace_back(morph.patches[i].problem, morph.patches[i].transformation.log, options,
+                          glides);
+  }
 }
 
 Frame SurfaceFrameBuilder::frame_at(double t) {

@@ -1,11 +1,13 @@
 #pragma once
 // Interpolation(M(t)) and Output(M(t)) of the paper: the frame at time t replays every logged
 // operation stamped <= t on the source triangulation, places each present vertex at
-// (1 - t) * source + t * target (exactly the source at t = 0, exactly the target at t = 1), and
+// (1 - t) * source + t * target (exactly the source at t = 0, exactly the target at t = 1; with
+// geomorphs, inserted and removed vertices glide to and from the surface), and
 // runs SecondPassEdgeSwap on its own copy. A frame therefore depends on t alone.
 
 #include <vector>
 
+#include "frames/geomorph.h"
 #include "mesh/triangle_mesh.h"
 #include "transform/morph_problem.h"
 #include "transform/multi_patch_transformation.h"
@@ -24,11 +26,16 @@ struct Frame {
 
 struct FrameOptions {
   bool second_pass = true;
+  /// Glides for inserted and removed vertices (frames/geomorph.h); null: plain trajectories.
+  /// For a SurfaceFrameBuilder, one Geomorph per patch.
+  const SurfaceGeomorph* geomorph = nullptr;
 };
 
 class FrameBuilder {
  public:
-  FrameBuilder(const MorphProblem& problem, const OperationLog& log, FrameOptions options = {});
+  /// `geomorph` (may be null) overrides options.geomorph, which is per surface.
+  FrameBuilder(const MorphProblem& problem, const OperationLog& log, FrameOptions options = {},
+               const Geomorph* geomorph = nullptr);
 
   /// Connectivity after every operation stamped <= t (before the second pass), for inspection.
   const Triangulation& connectivity_at(double t);
@@ -40,6 +47,7 @@ class FrameBuilder {
   const MorphProblem& problem_;
   const OperationLog& log_;
   FrameOptions options_;
+  const Geomorph* geomorph_;
   Triangulation initial_;
   Triangulation replay_;
   std::size_t applied_ = 0;

@@ -32,6 +32,9 @@ struct MorphJob {
   CheckLevel check_level = CheckLevel::none;
   Interpolation interpolation = Interpolation::automatic;
   bool second_pass = true;
+  /// Inserted vertices glide in from the surface and removed ones onto it (frames/geomorph.h).
+  bool geomorph = true;
+  double geomorph_window = 0.1;  ///< length of each glide in morph time
   int threads = 0;  ///< frame threads; 0: one per core (the frames do not depend on it)
   /// Called after each frame is written with (frames done, frames total).
   std::function<void(int, int)> progress;

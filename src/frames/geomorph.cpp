@@ -1,0 +1,224 @@
+#include "frames/geomorph.h"
+
+#include <algorithm>
+#include <optional>
+
+#include "core/parallel.h"
+#include "transform/triangulation.h"
+
+namespace metamorph {
+namespace {
+
+/// Glide chains deeper than this (a vertex hosted by a vertex hosted by ...) use plain
+/// trajectories below, so evaluation never exhausts the stack.
+constexpr int kMaxGlideDepth = 512;
+/// Passes over a cycle of glides (each shrinks the error by the product of the glide weights
+/// around the cycle, well below 1/2).
+constexpr int kCyclePasses = 8;
+
+double smoothstep(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3.0 - 2.0 * x);
+}
+
+Point2 minus(const Point2& a, const Point2& b) { return {a.x - b.x, a.y - b.y}; }
+double cross(const Point2& a, const Point2& b) { return a.x * b.y - a.y * b.x; }
+
+}  // namespace
+
+std::array<double, 3> barycentric_weights(const Point2& a, const Point2& b, const Point2& c,
+                                          const Point2& p) {
+  auto area = [](const Point2& u, const Point2& v, const Point2& w) {
+    return (v.x - u.x) * (w.y - u.y) - (v.y - u.y) * (w.x - u.x);
+  };
+  std::array<double, 3> w{std::max(0.0, area(p, b, c)), std::max(0.0, area(a, p, c)),
+                          std::max(0.0, area(a, b, p))};
+  const double sum = w[0] + w[1] + w[2];
+  if (!(sum > 0.0)) return {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0};
+  for (double& x : w) x /= sum;
+  return w;
+}
+
+std::optional<Face> face_holding(const std::vector<Point2>& domain, std::span<const Face> faces,
+                                 const Point2& p) {
+  for (const Face& f : faces)
+    if (in_closed_triangle(domain[f[0]], domain[f[1]], domain[f[2]], p)) return f;
+  return std::nullopt;
+}
+
+std::array<double, 2> segment_crossing(const Point2& p, const Point2& q, const Point2& x,
+                                       const Point2& y) {
+  const Point2 d1 = minus(q, p), d2 = minus(y, x), px = minus(x, p);
+  const double denom = cross(d1, d2);
+  if (denom == 0.0) return {0.5, 0.5};
+  return {std::clamp(cross(px, d2) / denom, 0.0, 1.0), std::clamp(cross(px, d1) / denom, 0.0, 1.0)};
+}
+
+Geomorph::Geomorph(const MorphProblem& problem, const OperationLog& log, GeomorphOptions options) {
+  const int n = problem.morph_vertex_count();
+  insertion_.assign(n, -1);
+  removal_.assign(n, -1);
+  std::vector<Point2> domain;
+  domain.reserve(n);
+  for (const MorphVertex& v : problem.vertices) domain.push_back(v.domain);
+  Triangulation replay(domain, problem.source_faces);
+  const double window = std::max(0.0, options.window);
+  auto add_anchor = [&](std::vector<int>& slot, int v, double begin, double end) {
+    slot[v] = static_cast<int>(anchors_.size());
+    anchors_.push_back({static_cast<std::uint32_t>(terms_.size()), 0, begin, end});
+  };
+  auto add_term = [&](int vertex, double weight) {
+    terms_.push_back({vertex, weight});
+    ++anchors_.back().term_count;
+  };
+  std::vector<int> spokes;
+  std::vector<Face> host;
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    const OperationLog::Entry& e = log.entry(i);
+    const Point2& p = domain[e.vertex < 0 ? 0 : e.vertex];
+    if (e.kind == OperationKind::vso) {
+      host.clear();
+      for (int tri : log.removed(i)) host.push_back(replay.triangle(tri).v);
+      const auto face = face_holding(domain, host, p);
+      if (face) {
+        add_anchor(insertion_, e.vertex, e.time, std::min(1.0, e.time + window));
+        const auto w =
+            barycentric_weights(domain[(*face)[0]], domain[(*face)[1]], domain[(*face)[2]], p);
+        for (int k = 0; k < 3; ++k)
+          if (w[k] != 0.0) add_term((*face)[k], w[k]);
+      }
+    }
+    if (e.kind == OperationKind::vro) {
+      spokes.clear();
+      for (int tri : log.removed(i))
+        for (int k : replay.triangle(tri).v)
+          if (k != e.vertex && std::find(spokes.begin(), spokes.end(), k) == spokes.end())
+            spokes.push_back(k);
+    }
+    log.apply(i, replay);
+    if (e.kind != OperationKind::vro) continue;
+    const std::span<const Face> hole = log.added(i);
+    const auto face = face_holding(domain, hole, p);
+    if (!face) continue;
+    // Least squares over the overlay vertices of old star and new hole: at the vertex,
+    // x_v = new(v); at a crossing of spoke (v, r) at u with hole edge (a, b) at w,
+    // (1 - u) x_v + u x_r = (1 - w) x_a + w x_b. Minimizing the sum of squared jumps gives
+    // x_v = [new(v) + sum (1 - u)((1 - w) x_a + w x_b - u x_r)] / [1 + sum (1 - u)^2],
+    // an affine combination (its weights sum to 1).
+    add_anchor(removal_, e.vertex, std::max(0.0, e.time - window), e.time);
+    double denominator = 1.0;
+    const auto w =
+        barycentric_weights(domain[(*face)[0]], domain[(*face)[1]], domain[(*face)[2]], p);
+    for (int k = 0; k < 3; ++k)
+      if (w[k] != 0.0) add_term((*face)[k], w[k]);
+    for (const Face& f : hole)
+      for (int k = 0; k < 3; ++k) {
+        const int a = f[k], b = f[(k + 1) % 3];
+        if (a > b) continue;  // each hole edge once (interior edges appear in two faces)
+        for (int r : spokes) {
+          if (r == a || r == b || !segments_cross_properly(p, domain[r], domain[a], domain[b]))
+            continue;
+          const auto [u, along] = segment_crossing(p, domain[r], domain[a], domain[b]);
+          add_term(a, (1.0 - u) * (1.0 - along));
+          add_term(b, (1.0 - u) * along);
+          add_term(r, -(1.0 - u) * u);
+          denominator += (1.0 - u) * (1.0 - u);
+        }
+      }
+    const SurfaceAnchor& anchor = anchors_.back();
+    for (std::uint32_t k = 0; k < anchor.term_count; ++k)
+      terms_[anchor.first_term + k].weight /= denominator;
+  }
+}
+
+SurfaceGeomorph compute_geomorphs(const SurfaceMorph& morph, GeomorphOptions options, int threads) {
+  SurfaceGeomorph out;
+  out.options = options;
+  out.patches.resize(morph.patches.size());
+  parallel_for(morph.patches.size(), threads, [&](std::size_t i) {
+    const PatchMorph& p = morph.patches[i];
+    out.patches[i] = Geomorph(p.problem, p.transformation.log, options);
+  });
+  return out;
+}
+
+MotionAt::MotionAt(const MorphProblem& problem, const Geomorph* geomorph, double t, bool dense)
+    : problem_(problem),
+      geomorph_(geomorph && !geomorph->empty() ? geomorph : nullptr),
+      t_(t),
+      dense_(dense) {
+  if (dense_ && geomorph_) dense_memo_.resize(problem.vertices.size());
+}
+
+MotionAt::Memo& MotionAt::memo(int v) { return dense_ ? dense_memo_[v] : sparse_memo_[v]; }
+
+Vec3 MotionAt::position(int v) {
+  if (!geomorph_) return problem_.position_at(v, t_);
+  Memo& m = memo(v);
+  if (m.state == 2) return m.value;
+  if (m.state == 1 || depth_ >= kMaxGlideDepth) {
+    // A cycle (v glides onto a surface through a vertex that glides onto one through v), or a
+    // chain too deep for the stack: use the last guess and solve by repeated passes below.
+    cycle_ = true;
+    return m.has_value ? m.value : problem_.position_at(v, t_);
+  }
+  if (depth_ > 0) return resolve(v);
+  // The glides are linear in each other with weights below 1, so passes that start from the
+  // previous pass's values converge fast; each pass evaluates the same vertices in the same
+  // order, so the result is deterministic.
+  for (int pass = 0;; ++pass) {
+    cycle_ = false;
+    touched_.clear();
+    const Vec3 value = resolve(v);
+    if (!cycle_ || pass + 1 == kCyclePasses) return value;
+    for (int u : touched_) memo(u).state = 0;
+  }
+}
+
+Vec3 MotionAt::resolve(int v) {
+  memo(v).state = 1;
+  touched_.push_back(v);
+  ++depth_;
+  const Vec3 value = evaluate(v, false);
+  --depth_;
+  Memo& m = memo(v);  // (a sparse memo may have grown)
+  m.state = 2;
+  m.value = value;
+  m.has_value = true;
+  return value;
+}
+
+Vec3 MotionAt::position_before_removal(int v) { return evaluate(v, true); }
+
+Vec3 MotionAt::anchor_point(const Geomorph& anchors, const SurfaceAnchor& anchor) {
+  Vec3 p = Vec3::Zero();
+  for (const AnchorTerm& term : anchors.terms(anchor)) p += term.weight * position(term.vertex);
+  return p;
+}
+
+Vec3 MotionAt::evaluate(int v, bool removal_complete) {
+  Vec3 p = problem_.position_at(v, t_);
+  if (!geomorph_) return p;
+  // Outside its lifetime a vertex is taken to sit on the surface it will split or has left:
+  // a glide toward a surface that holds a vertex not inserted yet (or removed already) is then
+  // continuous when that vertex appears (or goes).
+  const SurfaceAnchor* in = geomorph_->insertion_anchor(v);
+  const SurfaceAnchor* out = geomorph_->removal_anchor(v);
+  if (in && t_ < in->begin) return anchor_point(*geomorph_, *in);
+  if (out && t_ >= out->end && !removal_complete) return anchor_point(*geomorph_, *out);
+  if (in && t_ < in->end) {
+    const double on_own = smoothstep((t_ - in->begin) / (in->end - in->begin));
+    p += (1.0 - on_own) * (anchor_point(*geomorph_, *in) - p);
+  }
+  if (out && out->end > out->begin) {
+    double on_surface = 0.0;
+    if (removal_complete)
+      on_surface = 1.0;
+    else if (t_ > out->begin)
+      on_surface = smoothstep((t_ - out->begin) / (out->end - out->begin));
+    if (on_surface > 0.0) p += on_surface * (anchor_point(*geomorph_, *out) - p);
+  }
+  return p;
+}
+
+}  // namespace metamorph

@@ -1,0 +1,144 @@
+#pragma once
+// Geomorphs for the progressive transformation (beyond the paper, which names popping as an
+// open problem; in the spirit of Hoppe's progressive-mesh geomorphs).
+//
+// A VSO inserts a vertex at its own trajectory point, off the surface the triangle it splits
+// spans at that moment: the surface jumps. A VRO deletes a vertex that sits off the surface its
+// hole triangulation spans: the surface jumps again. With geomorphs a vertex inserted at time s
+// starts *on* the surface it splits (the barycentric point of its host triangle, with the hosts'
+// own current positions) and glides onto its own trajectory over [s, s + window]; a vertex
+// removed at time r glides over [r - window, r] onto the surface its removal leaves. The blend
+// weight is a smoothstep, so the motion stays C1; windows are clamped into [0, 1], so the frames
+// at t = 0 and t = 1 are untouched, and every position is a function of t alone.
+//
+// Edge swaps still change the surface (a non-planar quadrilateral has two different
+// diagonals); measure_popping() reports them separately.
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <unordered_map>
+#include <vector>
+
+#include "mesh/triangle_mesh.h"
+#include "transform/morph_problem.h"
+#include "transform/multi_patch_transformation.h"
+#include "transform/operation_log.h"
+
+namespace metamorph {
+
+struct GeomorphOptions {
+  /// Length of each glide, in morph time (0 disables geomorphs).
+  double window = 0.1;
+};
+
+/// One term of an affine combination of morph vertex positions.
+struct AnchorTerm {
+  int vertex = -1;
+  double weight = 0.0;
+};
+
+/// Where a glide goes, as an affine combination of the positions of present vertices
+/// (Geomorph::terms): for a VSO the barycentric point of the host triangle; for a VRO the point
+/// that best fits (least squares) the surface its hole triangulation spans, at the vertex and
+/// at every crossing of a new hole edge with an old spoke, so the old and new surfaces differ
+/// least when it is removed.
+struct SurfaceAnchor {
+  std::uint32_t first_term = 0;
+  std::uint32_t term_count = 0;
+  double begin = 0.0;  ///< the glide's time window
+  double end = 0.0;
+};
+
+/// Barycentric weights of p in the triangle (a, b, c), clamped to be non-negative (p lies in the
+/// closed triangle up to rounding) and summing to 1.
+std::array<double, 3> barycentric_weights(const Point2& a, const Point2& b, const Point2& c,
+                                          const Point2& p);
+
+/// The first of `faces` whose closed triangle (counter-clockwise in `domain`) holds p.
+std::optional<Face> face_holding(const std::vector<Point2>& domain, std::span<const Face> faces,
+                                 const Point2& p);
+
+/// Parameters (u along p->q, w along x->y, both clamped to [0, 1]) of the crossing point of two
+/// segments that cross properly.
+std::array<double, 2> segment_crossing(const Point2& p, const Point2& q, const Point2& x,
+                                       const Point2& y);
+
+/// The glides of one patch problem.
+class Geomorph {
+ public:
+  Geomorph() = default;
+  /// Replays the log once to find, for every VSO, the host triangle the vertex splits and, for
+  /// every VRO, the triangle of its hole triangulation that covers it.
+  Geomorph(const MorphProblem& problem, const OperationLog& log, GeomorphOptions options = {});
+
+  bool empty() const { return anchors_.empty(); }
+  const SurfaceAnchor* insertion_anchor(int v) const {
+    return v < static_cast<int>(insertion_.size()) && insertion_[v] >= 0 ? &anchors_[insertion_[v]]
+                                                                         : nullptr;
+  }
+  const SurfaceAnchor* removal_anchor(int v) const {
+    return v < static_cast<int>(removal_.size()) && removal_[v] >= 0 ? &anchors_[removal_[v]]
+                                                                     : nullptr;
+  }
+  std::span<const AnchorTerm> terms(const SurfaceAnchor& anchor) const {
+    return {terms_.data() + anchor.first_term, anchor.term_count};
+  }
+
+ private:
+  std::vector<int> insertion_;  ///< per morph vertex: index into anchors_, or -1
+  std::vector<int> removal_;
+  std::vector<SurfaceAnchor> anchors_;
+  std::vector<AnchorTerm> terms_;
+};
+
+/// The glides of every patch of a surface morph (patch i: patches[i]).
+struct SurfaceGeomorph {
+  GeomorphOptions options;
+  std::vector<Geomorph> patches;
+};
+
+/// Geomorph per patch, `threads` patches at a time (0: one per core); independent of it.
+/// \pre build_surface_transformation ran
+SurfaceGeomorph compute_geomorphs(const SurfaceMorph& morph, GeomorphOptions options = {},
+                                  int threads = 0);
+
+/// Positions of morph vertices at one time t, with the glides (`geomorph` may be null: plain
+/// trajectories). Glides can depend on each other in a cycle (an inserted vertex whose host is
+/// removed within the window onto a hole that holds it); such cycles are solved by a few passes
+/// from the previous pass's values, so evaluation always terminates and is deterministic.
+class MotionAt {
+ public:
+  /// `dense`: memo for every vertex (a whole frame); otherwise a small map (a few queries).
+  MotionAt(const MorphProblem& problem, const Geomorph* geomorph, double t, bool dense = true);
+
+  Vec3 position(int v);
+  /// The position an instant before t for a vertex removed at t (its glide completed).
+  Vec3 position_before_removal(int v);
+  /// The point of an anchor of `anchors` (which need not be the geomorph used for motion).
+  Vec3 anchor_point(const Geomorph& anchors, const SurfaceAnchor& anchor);
+
+ private:
+  Vec3 evaluate(int v, bool removal_complete);
+  Vec3 resolve(int v);
+
+  const MorphProblem& problem_;
+  const Geomorph* geomorph_;
+  double t_;
+  struct Memo {
+    char state = 0;          ///< 0 not computed, 1 in progress, 2 done
+    bool has_value = false;  ///< value holds a result or a previous pass's guess
+    Vec3 value = Vec3::Zero();
+  };
+  Memo& memo(int v);
+
+  bool dense_;
+  int depth_ = 0;
+  bool cycle_ = false;
+  std::vector<int> touched_;  ///< vertices resolved in the current top-level pass
+  std::vector<Memo> dense_memo_;
+  std::unordered_map<int, Memo> sparse_memo_;
+};
+
+}  // namespace metamorph

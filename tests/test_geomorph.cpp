@@ -1,0 +1,136 @@
+// Geomorphs and the popping measure (beyond the paper): inserted vertices start on the surface
+// they split, removed ones end on the surface their hole leaves, the end frames stay exact, the
+// frames depend on t alone and on no thread count, and the measured popping goes down.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "frames/frame_sequence.h"
+#include "frames/geomorph.h"
+#include "frames/popping.h"
+#include "frames/triangle_quality.h"
+#include "mesh/generate.h"
+#include "support.h"
+
+namespace metamorph {
+namespace {
+
+using testing::closed;
+using testing::ClosedRun;
+
+std::vector<double> regular_times(int frames) {
+  std::vector<double> times;
+  for (int i = 0; i <= frames; ++i) times.push_back(i == frames ? 1.0 : double(i) / frames);
+  return times;
+}
+
+ClosedRun generated_closed_run() {
+  return testing::run_closed_pipeline(closed(900, 31, ClosedShape::blobby, "s"),
+                                      closed(700, 32, ClosedShape::ellipsoid, "t"), std::nullopt,
+                                      priority_control_preset("ease"), CheckLevel::none);
+}
+
+TEST(Geomorph, DiskFramesKeepEveryInvariant) {
+  const testing::PipelineRun run =
+      testing::run_pipeline(make_input_mesh(make_random_disk(500, 11), "s"),
+                            make_input_mesh(make_random_disk(350, 12), "t"), std::nullopt,
+                            priority_control_preset("ease"), CheckLevel::none);
+  const Geomorph glides(run.problem, run.transformation.log);
+  EXPECT_FALSE(glides.empty());
+  testing::expect_morph_invariants(run, 12, &glides);
+}
+
+TEST(Geomorph, ClosedFramesKeepEveryInvariant) {
+  const ClosedRun run = generated_closed_run();
+  const SurfaceGeomorph glides = compute_geomorphs(run.morph);
+  testing::expect_closed_morph_invariants(run, 12, {.geomorph = &glides});
+}
+
+TEST(Geomorph, InsertedVerticesStartOnTheSurfaceAndPoppingGoesDown) {
+  const ClosedRun run = generated_closed_run();
+  const SurfaceGeomorph glides = compute_geomorphs(run.morph);
+  const std::vector<double> times = regular_times(50);
+  const PoppingReport plain = measure_popping(run.morph, glides, false, times);
+  const PoppingReport smooth = measure_popping(run.morph, glides, true, times);
+  ASSERT_EQ(plain.operations, smooth.operations);
+  EXPECT_GT(plain.operations, 1000);
+  EXPECT_GT(plain.max_vso, 1e-4) << "the plain trajectories should pop at VSOs";
+  EXPECT_LT(smooth.max_vso, 1e-9) << "a glide starts exactly on the surface it splits";
+  EXPECT_LT(smooth.mean, plain.mean);
+  EXPECT_LT(smooth.p90, plain.p90);
+  EXPECT_LE(smooth.max_vro, plain.max_vro * 1.1);
+  EXPECT_EQ(smooth.max_swap, smooth.max_swap);  // (not NaN)
+  ASSERT_EQ(smooth.per_frame.size(), times.size());
+  EXPECT_EQ(smooth.per_frame.front(), 0.0) << "nothing happens at or before t = 0";
+}
+
+TEST(Geomorph, PositionsAreContinuousAcrossAnInsertion) {
+  const ClosedRun run = generated_closed_run();
+  const SurfaceGeomorph glides = compute_geomorphs(run.morph);
+  // Every VSO of the largest patch: the vertex a moment after its stamp is where the host
+  // triangle's surface was a moment before (up to the motion in that moment).
+  std::size_t largest = 0;
+  for (std::size_t i = 0; i < run.morph.patches.size(); ++i)
+    if (run.morph.patches[i].problem.vertices.size() >
+        run.morph.patches[largest].problem.vertices.size())
+      largest = i;
+  const PatchMorph& patch = run.morph.patches[largest];
+  const Geomorph& g = glides.patches[largest];
+  int checked = 0;
+  for (std::size_t i = 0; i < patch.transformation.log.size(); ++i) {
+    const OperationLog::Entry& e = patch.transformation.log.entry(i);
+    if (e.kind != OperationKind::vso || e.time >= 0.99) continue;
+    const SurfaceAnchor* anchor = g.insertion_anchor(e.vertex);
+    ASSERT_NE(anchor, nullptr);
+    // (A host inserted at the same stamp did not exist a moment before.)
+    bool hosts_existed = true;
+    for (const AnchorTerm& term : g.terms(*anchor))
+      if (const SurfaceAnchor* h = g.insertion_anchor(term.vertex); h && h->begin >= e.time)
+        hosts_existed = false;
+    if (!hosts_existed) continue;
+    MotionAt at(patch.problem, &g, e.time);
+    MotionAt before(patch.problem, &g, e.time - 1e-9);
+    const Vec3 surface_before = before.anchor_point(g, *anchor);
+    EXPECT_LT((at.position(e.vertex) - surface_before).norm(), 1e-6);
+    ++checked;
+  }
+  EXPECT_GT(checked, 10);
+}
+
+TEST(Geomorph, FramesAreTheSameForAnyThreadCount) {
+  const ClosedRun run = generated_closed_run();
+  const SurfaceGeomorph one = compute_geomorphs(run.morph, {}, 1);
+  const SurfaceGeomorph two = compute_geomorphs(run.morph, {}, 2);
+  const std::vector<double> times = regular_times(8);
+  std::vector<TriangleMesh> a(times.size()), b(times.size());
+  for_each_frame(run.morph, times, {.geomorph = &one}, 1,
+                 [&](std::size_t k, Frame&& f) { a[k] = std::move(f.mesh); });
+  for_each_frame(run.morph, times, {.geomorph = &two}, 2,
+                 [&](std::size_t k, Frame&& f) { b[k] = std::move(f.mesh); });
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    EXPECT_EQ(a[k].positions, b[k].positions) << "t=" << times[k];
+    EXPECT_EQ(a[k].faces, b[k].faces) << "t=" << times[k];
+  }
+  // And geomorphs do change the in-between frames (they are not a no-op).
+  SurfaceFrameBuilder plain(run.morph);
+  EXPECT_NE(plain.frame_at(times[4]).mesh.positions, a[4].positions);
+}
+
+TEST(TriangleQuality, MeasuresAnglesAndAspectRatios) {
+  TriangleMesh m;
+  m.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0.5, std::sqrt(3.0) / 2, 0), Vec3(2, 0, 0),
+                 Vec3(1.5, 0.01, 0)};
+  m.faces = {{0, 1, 2}};
+  TriangleQuality q = measure_triangle_quality(m);
+  EXPECT_NEAR(q.min_angle_degrees, 60.0, 1e-9);
+  EXPECT_NEAR(q.aspect_min, 1.0, 1e-12);
+  m.faces.push_back({1, 3, 4});  // a sliver
+  q = measure_triangle_quality(m);
+  EXPECT_NEAR(q.min_angle_degrees, std::atan2(0.01, 0.5) * 180.0 / 3.141592653589793, 1e-9);
+  EXPECT_LT(q.aspect_min, 0.05);
+  EXPECT_NEAR(q.aspect_median, q.aspect_min, 1e-12);  // median of two is the lower one here
+}
+
+}  // namespace
+}  // namespace metamorph
