@@ -97,6 +97,15 @@ int run(int argc, char** argv) {
       ->default_val("auto");
   morph->add_flag("--check", check, "Validate the triangulation after every operation (slower)");
   morph->add_flag("--no-second-pass", no_second_pass, "Skip SecondPassEdgeSwap in the frames");
+  std::string method = "progressive";
+  morph
+      ->add_option("--method", method,
+                   "progressive: the paper's progressive connectivity transformation; overlay: "
+                   "the embedding-merging baseline (one common mesh with every source/target "
+                   "edge crossing as a vertex, morphed with fixed connectivity), on the same "
+                   "layout and embeddings, for comparison")
+      ->check(CLI::IsMember({"progressive", "overlay"}))
+      ->default_val("progressive");
   bool no_geomorph = false;
   morph->add_flag("--no-geomorph", no_geomorph,
                   "Plain trajectories: inserted and removed vertices do not glide to and from the "
@@ -193,6 +202,7 @@ int run(int argc, char** argv) {
                                                     : Interpolation::automatic;
   job.second_pass = !no_second_pass;
   job.geomorph = !no_geomorph;
+  job.method = method == "overlay" ? MorphMethod::overlay : MorphMethod::progressive;
   if (!quiet && ::isatty(STDERR_FILENO)) {
     job.progress = print_progress;
     job.stage = [](const std::string& step) { std::fprintf(stderr, "  %s...\n", step.c_str()); };

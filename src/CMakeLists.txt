@@ -36,6 +36,7 @@ add_library(metamorph_lib
   frames/geomorph.cpp
   frames/popping.cpp
   frames/triangle_quality.cpp
+  overlay/embedding_overlay.cpp
   pipeline/morph_pipeline.cpp
   pipeline/closed_pipeline.cpp
   pipeline/feature_alignment.cpp

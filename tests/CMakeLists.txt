@@ -23,6 +23,7 @@ set(test_sources
   test_feature_warp.cpp
   test_feature_alignment.cpp
   test_geomorph.cpp
+  test_embedding_overlay.cpp
 )
 foreach(src ${test_sources})
   get_filename_component(name ${src} NAME_WE)

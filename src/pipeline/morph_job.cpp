@@ -11,12 +11,14 @@
 #include <system_error>
 
 #include "core/errors.h"
+#include "core/parallel.h"
 #include "core/staging_folder.h"
 #include "frames/frame_sequence.h"
 #include "frames/geomorph.h"
 #include "frames/popping.h"
 #include "frames/triangle_quality.h"
 #include "layout/layout_files.h"
+#include "overlay/embedding_overlay.h"
 #include "pipeline/closed_pipeline.h"
 #include "pipeline/morph_pipeline.h"
 
@@ -162,15 +164,22 @@ nlohmann::json run_morph_job(const MorphJob& job) {
                  (p.target_embedding.weights_used == EmbeddingWeights::uniform);
     layout_stats["embeddings_with_uniform_weights"] = uniform;
   }
-  build_surface_transformation(morph, {job.check_level}, job.threads);
-  seconds["schedule"] = seconds_since(t0);
-
-  // The glides' anchors also locate every operation for the popping measure, so they are
-  // computed with geomorphs off too.
-  t0 = Clock::now();
-  const SurfaceGeomorph glides = compute_geomorphs(
-      morph, {.window = job.geomorph ? job.geomorph_window : 0.0}, job.threads);
-  seconds["geomorph"] = seconds_since(t0);
+  const bool overlay = job.method == MorphMethod::overlay;
+  std::optional<OverlayMorph> merged;
+  std::optional<SurfaceGeomorph> glides;
+  if (overlay) {
+    merged = build_embedding_overlay(morph, job.threads);
+    seconds["overlay"] = seconds_since(t0);
+  } else {
+    build_surface_transformation(morph, {job.check_level}, job.threads);
+    seconds["schedule"] = seconds_since(t0);
+    // The glides' anchors also locate every operation for the popping measure, so they are
+    // computed with geomorphs off too.
+    t0 = Clock::now();
+    glides =
+        compute_geomorphs(morph, {.window = job.geomorph ? job.geomorph_window : 0.0}, job.threads);
+    seconds["geomorph"] = seconds_since(t0);
+  }
 
   t0 = Clock::now();
   StagingFolder staging(job.output);
@@ -183,33 +192,45 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   std::atomic<long long> second_pass_swaps{0};
   std::mutex progress_mutex;
   int done = 0;
-  const FrameOptions frame_options{.second_pass = job.second_pass,
-                                   .geomorph = job.geomorph ? &glides : nullptr};
-  for_each_frame(morph, times, frame_options, job.threads, [&](std::size_t k, Frame&& frame) {
-    write_mesh(staging.path() / frame_file_name(job, static_cast<int>(k), times[k]), frame.mesh);
-    second_pass_swaps += frame.second_pass_swaps;
-    const TriangleQuality quality = measure_triangle_quality(frame.mesh);
+  auto record = [&](std::size_t k, const TriangleMesh& mesh) {
+    write_mesh(staging.path() / frame_file_name(job, static_cast<int>(k), times[k]), mesh);
+    const TriangleQuality quality = measure_triangle_quality(mesh);
     frame_rows[k] = {{"t", times[k]},
-                     {"vertices", frame.mesh.num_vertices()},
-                     {"faces", frame.mesh.num_faces()},
+                     {"vertices", mesh.num_vertices()},
+                     {"faces", mesh.num_faces()},
                      {"min_angle", quality.min_angle_degrees},
-                     {"aspect", {{"min", quality.aspect_min},
-                                 {"p1", quality.aspect_p1},
-                                 {"p5", quality.aspect_p5},
-                                 {"median", quality.aspect_median}}}};
+                     {"aspect",
+                      {{"min", quality.aspect_min},
+                       {"p1", quality.aspect_p1},
+                       {"p5", quality.aspect_p5},
+                       {"median", quality.aspect_median}}}};
     if (job.progress) {
       const std::lock_guard lock(progress_mutex);
       job.progress(++done, static_cast<int>(times.size()));
     }
-  });
+  };
+  if (overlay) {
+    parallel_for(times.size(), job.threads,
+                 [&](std::size_t k) { record(k, merged->mesh_at(times[k])); });
+  } else {
+    const FrameOptions frame_options{.second_pass = job.second_pass,
+                                     .geomorph = job.geomorph ? &*glides : nullptr};
+    for_each_frame(morph, times, frame_options, job.threads, [&](std::size_t k, Frame&& frame) {
+      second_pass_swaps += frame.second_pass_swaps;
+      record(k, frame.mesh);
+    });
+  }
   seconds["frames"] = seconds_since(t0);
 
-  t0 = Clock::now();
-  const PoppingReport popping = measure_popping(morph, glides, job.geomorph, times, job.threads);
-  for (std::size_t k = 0; k < frame_rows.size(); ++k)
-    frame_rows[k]["popping"] = popping.per_frame[k];
+  std::optional<PoppingReport> popping;
+  if (!overlay) {
+    t0 = Clock::now();
+    popping = measure_popping(morph, *glides, job.geomorph, times, job.threads);
+    for (std::size_t k = 0; k < frame_rows.size(); ++k)
+      frame_rows[k]["popping"] = popping->per_frame[k];
+    seconds["popping"] = seconds_since(t0);
+  }
   for (auto& row : frame_rows) frames.push_back(std::move(row));
-  seconds["popping"] = seconds_since(t0);
 
   const TransformationStats st = morph.stats();
   nlohmann::json stats;
@@ -218,6 +239,11 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   stats["source"]["file"] = source.file.string();
   stats["target"]["file"] = target.file.string();
   stats["surface"] = kind == SurfaceKind::disk ? "disk" : "closed";
+  stats["method"] = overlay ? "overlay" : "progressive";
+  if (overlay)
+    stats["overlay"] = {{"vertices", merged->vertex_count()},
+                        {"faces", merged->faces.size()},
+                        {"crossings", merged->crossings}};
   stats["matched_vertices"] = morph.matched_vertices;
   stats["matched_edges"] = st.matched_edges;
   stats["vro"] = st.vro;
@@ -238,16 +264,22 @@ nlohmann::json run_morph_job(const MorphJob& job) {
                   {"et", job.control.target_edges.to_string()}};
   stats["interpolation"] = interpolation_name(morph.patches.front().problem.interpolation);
   stats["interpolation_requested"] = interpolation_name(job.interpolation);
-  stats["geomorph"] = job.geomorph ? nlohmann::json{{"window", job.geomorph_window}}
-                                    : nlohmann::json(false);
-  stats["popping"] = {{"geomorph", popping.geomorph},       {"operations", popping.operations},
-                      {"max", popping.max},                 {"max_vso", popping.max_vso},
-                      {"max_vro", popping.max_vro},         {"max_swap", popping.max_swap},
-                      {"mean", popping.mean},               {"p50", popping.p50},
-                      {"p90", popping.p90},                 {"p99", popping.p99},
-                      {"max_at_end", popping.max_at_end},
-                      {"relative_to", "bounding-box diagonal"},
-                      {"diagonal", popping.diagonal}};
+  stats["geomorph"] = job.geomorph && !overlay ? nlohmann::json{{"window", job.geomorph_window}}
+                                               : nlohmann::json(false);
+  if (popping)
+    stats["popping"] = {{"geomorph", popping->geomorph},
+                        {"operations", popping->operations},
+                        {"max", popping->max},
+                        {"max_vso", popping->max_vso},
+                        {"max_vro", popping->max_vro},
+                        {"max_swap", popping->max_swap},
+                        {"mean", popping->mean},
+                        {"p50", popping->p50},
+                        {"p90", popping->p90},
+                        {"p99", popping->p99},
+                        {"max_at_end", popping->max_at_end},
+                        {"relative_to", "bounding-box diagonal"},
+                        {"diagonal", popping->diagonal}};
   {
     double min_angle = 180.0, worst_aspect = 1.0;
     for (const auto& row : frames) {

@@ -16,6 +16,10 @@
 
 namespace metamorph {
 
+/// progressive: the paper's progressive connectivity transformation; overlay: the
+/// embedding-merging baseline (overlay/embedding_overlay.h) on the same layout and embeddings.
+enum class MorphMethod { progressive, overlay };
+
 struct MorphJob {
   std::filesystem::path source;
   std::filesystem::path target;
@@ -31,6 +35,7 @@ struct MorphJob {
   PriorityControl control = priority_control_preset("ease");
   CheckLevel check_level = CheckLevel::none;
   Interpolation interpolation = Interpolation::automatic;
+  MorphMethod method = MorphMethod::progressive;
   bool second_pass = true;
   /// Inserted vertices glide in from the surface and removed ones onto it (frames/geomorph.h).
   bool geomorph = true;
