@@ -51,8 +51,12 @@ void expect_overlay_of(const SurfaceMorph& morph, const TriangleMesh& source,
   const TriangleMesh start = overlay.mesh_at(0.0), end = overlay.mesh_at(1.0);
   for (int v = 0; v < static_cast<int>(morph.vertices.size()); ++v) {
     const MorphVertex& mv = morph.vertices[v];
-    if (mv.source_index >= 0) EXPECT_EQ(start.positions[v], source.positions[mv.source_index]);
-    if (mv.target_index >= 0) EXPECT_EQ(end.positions[v], target.positions[mv.target_index]);
+    if (mv.source_index >= 0) {
+      EXPECT_EQ(start.positions[v], source.positions[mv.source_index]);
+    }
+    if (mv.target_index >= 0) {
+      EXPECT_EQ(end.positions[v], target.positions[mv.target_index]);
+    }
   }
   // A crossing vertex lies on some source edge at t = 0 (checked for its incident edges).
   std::vector<std::vector<int>> neighbours(overlay.vertex_count());

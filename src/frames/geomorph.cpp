@@ -146,6 +146,7 @@ MotionAt::MotionAt(const MorphProblem& problem, const Geomorph* geomorph, double
     : problem_(problem),
       geomorph_(geomorph && !geomorph->empty() ? geomorph : nullptr),
       t_(t),
+      motion_(problem.motion_frame(t)),
       dense_(dense) {
   if (dense_ && geomorph_) dense_memo_.resize(problem.vertices.size());
 }
@@ -153,14 +154,14 @@ MotionAt::MotionAt(const MorphProblem& problem, const Geomorph* geomorph, double
 MotionAt::Memo& MotionAt::memo(int v) { return dense_ ? dense_memo_[v] : sparse_memo_[v]; }
 
 Vec3 MotionAt::position(int v) {
-  if (!geomorph_) return problem_.position_at(v, t_);
+  if (!geomorph_) return problem_.position_at(v, motion_);
   Memo& m = memo(v);
   if (m.state == 2) return m.value;
   if (m.state == 1 || depth_ >= kMaxGlideDepth) {
     // A cycle (v glides onto a surface through a vertex that glides onto one through v), or a
     // chain too deep for the stack: use the last guess and solve by repeated passes below.
     cycle_ = true;
-    return m.has_value ? m.value : problem_.position_at(v, t_);
+    return m.has_value ? m.value : problem_.position_at(v, motion_);
   }
   if (depth_ > 0) return resolve(v);
   // The glides are linear in each other with weights below 1, so passes that start from the
@@ -197,7 +198,7 @@ Vec3 MotionAt::anchor_point(const Geomorph& anchors, const SurfaceAnchor& anchor
 }
 
 Vec3 MotionAt::evaluate(int v, bool removal_complete) {
-  Vec3 p = problem_.position_at(v, t_);
+  Vec3 p = problem_.position_at(v, motion_);
   if (!geomorph_) return p;
   // Outside its lifetime a vertex is taken to sit on the surface it will split or has left:
   // a glide toward a surface that holds a vertex not inserted yet (or removed already) is then

@@ -126,6 +126,7 @@ class MotionAt {
   const MorphProblem& problem_;
   const Geomorph* geomorph_;
   double t_;
+  MorphProblem::MotionFrame motion_;
   struct Memo {
     char state = 0;          ///< 0 not computed, 1 in progress, 2 done
     bool has_value = false;  ///< value holds a result or a previous pass's guess

@@ -16,13 +16,13 @@ TriangleQuality measure_triangle_quality(const TriangleMesh& mesh) {
   const double equilateral = 36.0 / std::sqrt(3.0);
   for (const Face& f : mesh.faces) {
     const Vec3 p[3] = {mesh.positions[f[0]], mesh.positions[f[1]], mesh.positions[f[2]]};
-    double perimeter = 0.0;
-    for (int i = 0; i < 3; ++i) {
-      const Vec3 u = p[(i + 1) % 3] - p[i], v = p[(i + 2) % 3] - p[i];
-      perimeter += u.norm();
-      // atan2 of |u x v| and u.v: accurate for tiny angles, where acos of the cosine is not.
-      smallest = std::min(smallest, std::atan2(u.cross(v).norm(), u.dot(v)));
-    }
+    double length[3], perimeter = 0.0;
+    for (int i = 0; i < 3; ++i) perimeter += length[i] = (p[(i + 2) % 3] - p[(i + 1) % 3]).norm();
+    // The smallest angle is opposite the shortest edge; atan2 of |u x v| and u.v is accurate
+    // for tiny angles, where acos of the cosine is not.
+    const int i = static_cast<int>(std::min_element(length, length + 3) - length);
+    const Vec3 u = p[(i + 1) % 3] - p[i], v = p[(i + 2) % 3] - p[i];
+    smallest = std::min(smallest, std::atan2(u.cross(v).norm(), u.dot(v)));
     const double area = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm();
     aspect.push_back(perimeter > 0.0 ? equilateral * area / (perimeter * perimeter) : 0.0);
   }

@@ -31,15 +31,36 @@ bool zero_area(const Vec3& a, const Vec3& b, const Vec3& c) {
          orient2d({a.z(), a.x()}, {b.z(), b.x()}, {c.z(), c.x()}) == 0;
 }
 
+/// Directed edges bucketed by start vertex (counting sort), each bucket sorted: a -> b exists
+/// iff b is in a's bucket. Much faster than sorting all packed keys of a large mesh.
+struct OutgoingEdges {
+  std::vector<int> offset;
+  std::vector<int> end;
+
+  explicit OutgoingEdges(const TriangleMesh& mesh) : offset(mesh.positions.size() + 1, 0) {
+    for (const Face& f : mesh.faces)
+      for (int v : f) ++offset[v + 1];
+    std::partial_sum(offset.begin(), offset.end(), offset.begin());
+    end.resize(offset.back());
+    std::vector<int> fill(offset.begin(), offset.end() - 1);
+    for (const Face& f : mesh.faces)
+      for (int i = 0; i < 3; ++i) end[fill[f[i]]++] = f[(i + 1) % 3];
+    for (std::size_t v = 0; v + 1 < offset.size(); ++v)
+      std::sort(end.begin() + offset[v], end.begin() + offset[v + 1]);
+  }
+  bool contains(int a, int b) const {
+    return std::binary_search(end.begin() + offset[a], end.begin() + offset[a + 1], b);
+  }
+};
+
 std::vector<std::vector<int>> trace_boundary_loops(const TriangleMesh& mesh,
-                                                   const std::vector<std::uint64_t>& directed) {
+                                                   const OutgoingEdges& out) {
   // A directed edge a->b is on the boundary when b->a does not exist.
   std::unordered_map<int, int> next;  // boundary successor of each boundary vertex
   for (const Face& f : mesh.faces) {
     for (int i = 0; i < 3; ++i) {
       const int a = f[i], b = f[(i + 1) % 3];
-      if (!std::binary_search(directed.begin(), directed.end(), directed_edge_key(b, a)))
-        next[a] = b;
+      if (!out.contains(b, a)) next[a] = b;
     }
   }
   std::vector<int> starts;
@@ -95,17 +116,21 @@ std::vector<std::array<int, 2>> unique_edges(const TriangleMesh& mesh) {
 }
 
 MeshTopology analyze_topology(const TriangleMesh& mesh) {
-  std::vector<std::uint64_t> directed;
-  directed.reserve(mesh.faces.size() * 3);
-  for (const Face& f : mesh.faces)
-    for (int i = 0; i < 3; ++i) directed.push_back(directed_edge_key(f[i], f[(i + 1) % 3]));
-  std::sort(directed.begin(), directed.end());
+  const OutgoingEdges out(mesh);
   MeshTopology topo;
   topo.vertices = mesh.num_vertices();
   topo.faces = mesh.num_faces();
-  topo.edges = static_cast<int>(unique_edges(mesh).size());
+  // Undirected edges: each a -> b with a < b, and each b -> a (a < b) whose twin is missing.
+  int edges = 0;
+  for (int a = 0; a < topo.vertices; ++a)
+    for (int k = out.offset[a]; k < out.offset[a + 1]; ++k) {
+      const int b = out.end[k];
+      if (k > out.offset[a] && out.end[k - 1] == b) continue;  // repeated directed edge
+      if (a < b || !out.contains(b, a)) ++edges;
+    }
+  topo.edges = edges;
   topo.euler_characteristic = topo.vertices - topo.edges + topo.faces;
-  topo.boundary_loops = trace_boundary_loops(mesh, directed);
+  topo.boundary_loops = trace_boundary_loops(mesh, out);
   topo.genus = (2 - topo.euler_characteristic - static_cast<int>(topo.boundary_loops.size())) / 2;
   return topo;
 }

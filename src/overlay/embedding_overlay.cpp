@@ -195,7 +195,8 @@ class PatchOverlayBuilder {
 TriangleMesh OverlayMorph::mesh_at(double t) const {
   TriangleMesh mesh;
   mesh.positions.reserve(motion.vertices.size());
-  for (int v = 0; v < vertex_count(); ++v) mesh.positions.push_back(motion.position_at(v, t));
+  const MorphProblem::MotionFrame frame = motion.motion_frame(t);
+  for (int v = 0; v < vertex_count(); ++v) mesh.positions.push_back(motion.position_at(v, frame));
   mesh.faces = faces;
   return mesh;
 }

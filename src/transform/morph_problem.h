@@ -78,8 +78,28 @@ struct MorphProblem {
   bool is_free_edge(int a, int b, double t) const {
     return !is_target_edge(a, b) && dissolve_stamp(a, b) <= t;
   }
-  Vec3 position_at(int v, double t) const {
+  /// What the interpolation needs at one time, computed once for all vertices (the slerp and
+  /// the size's powers dominate a frame's positions otherwise).
+  struct MotionFrame {
+    double t = 0.0;
+    Eigen::Matrix3d turn = Eigen::Matrix3d::Identity();  ///< slerp(identity, rotation, t)
+    Eigen::Matrix3d back = Eigen::Matrix3d::Identity();  ///< rotation^-1
+    double size = 1.0;
+    Vec3 center = Vec3::Zero();
+  };
+  MotionFrame motion_frame(double t) const {
+    MotionFrame f;
+    f.t = t;
+    if (interpolation == Interpolation::linear || t <= 0.0 || t >= 1.0) return f;
+    f.turn = Eigen::Quaterniond::Identity().slerp(t, rotation).toRotationMatrix();
+    f.back = rotation.conjugate().toRotationMatrix();
+    f.size = std::pow(source_placement.size, 1.0 - t) * std::pow(target_placement.size, t);
+    f.center = (1.0 - t) * source_placement.center + t * target_placement.center;
+    return f;
+  }
+  Vec3 position_at(int v, const MotionFrame& f) const {
     const MorphVertex& mv = vertices[v];
+    const double t = f.t;
     if (t <= 0.0) return mv.source;
     if (t >= 1.0) return mv.target;
     if (interpolation == Interpolation::linear) return (1.0 - t) * mv.source + t * mv.target;
@@ -87,12 +107,11 @@ struct MorphProblem {
     // Shapes blend in the source's orientation; the blend turns by the interpolated rotation.
     // At t = 1 this is c_t + s_t * R * R^-1 * (g - c_t) / s_t = g (exactly, by the branch above).
     const Vec3 source_shape = (mv.source - ps.center) / ps.size;
-    const Vec3 target_shape = rotation.conjugate() * ((mv.target - pt.center) / pt.size);
+    const Vec3 target_shape = f.back * ((mv.target - pt.center) / pt.size);
     const Vec3 shape = (1.0 - t) * source_shape + t * target_shape;
-    const double size = std::pow(ps.size, 1.0 - t) * std::pow(pt.size, t);
-    return (1.0 - t) * ps.center + t * pt.center +
-           size * (Eigen::Quaterniond::Identity().slerp(t, rotation) * shape);
+    return f.center + f.size * (f.turn * shape);
   }
+  Vec3 position_at(int v, double t) const { return position_at(v, motion_frame(t)); }
 };
 
 inline Placement shape_placement(const std::vector<Vec3>& points) {

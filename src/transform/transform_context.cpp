@@ -37,8 +37,10 @@ double triangle_quality(const Vec3& a, const Vec3& b, const Vec3& c) {
 }
 
 double TransformContext::quality(int a, int b, int c) const {
-  return triangle_quality(problem.position_at(a, now), problem.position_at(b, now),
-                          problem.position_at(c, now));
+  if (!motion_at_now || motion_at_now->t != now) motion_at_now = problem.motion_frame(now);
+  const MorphProblem::MotionFrame& frame = *motion_at_now;
+  return triangle_quality(problem.position_at(a, frame), problem.position_at(b, frame),
+                          problem.position_at(c, frame));
 }
 
 std::array<int, 2> TransformContext::swap(Triangulation::EdgeRef e, OperationKind kind) {

@@ -4,6 +4,7 @@
 // through apply(), which logs it and (in checked builds) validates the touched region.
 
 #include <algorithm>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -63,6 +64,9 @@ struct TransformContext {
   /// ESO through the log: swaps edge e (\pre triangulation.is_flip_ok(e)) and returns the new
   /// edge.
   std::array<int, 2> swap(Triangulation::EdgeRef e, OperationKind kind);
+
+  /// The interpolation at `now`, cached by quality(), which is asked many times per event.
+  mutable std::optional<MorphProblem::MotionFrame> motion_at_now;
 
   /// Swaps edge e if it is free at `now`, the swap is valid in 2D, and it raises the smaller 3D
   /// quality of the two triangles. Returns true when it swapped; the new triangles are in

@@ -33,24 +33,41 @@ std::string tri_name(int t) { return "triangle " + std::to_string(t); }
 Triangulation::Triangulation(std::vector<Point2> positions, const std::vector<Face>& faces)
     : positions_(std::move(positions)), vertex_triangle_(positions_.size(), -1) {
   triangles_.reserve(faces.size() * 2);
-  std::unordered_map<std::uint64_t, int> half_edge;  // directed edge -> corner code tri*3+i
-  half_edge.reserve(faces.size() * 3);
+  // Half-edges bucketed by their start vertex (counting sort): the twin of a -> b is found by
+  // scanning b's few outgoing half-edges, with no hashing (this runs once per frame builder).
+  const int n = static_cast<int>(positions_.size());
+  std::vector<int> offset(n + 1, 0);
+  for (const Face& f : faces)
+    for (int v : f) ++offset[v + 1];
+  for (int v = 0; v < n; ++v) offset[v + 1] += offset[v];
+  std::vector<int> fill(offset.begin(), offset.end() - 1);
+  std::vector<int> corner_code(offset.back());  // tri * 3 + i, the edge (v[i+1], v[i+2])
   for (const Face& f : faces) {
     const int t = allocate_triangle();
     triangles_[t].v = f;
     triangles_[t].n = {-1, -1, -1};
     for (int i = 0; i < 3; ++i) {
-      const int a = f[next3(i)], b = f[prev3(i)];
-      if (!half_edge.emplace(directed_edge_key(a, b), t * 3 + i).second)
-        throw InternalError("triangulation input repeats a directed edge");
-      if (const auto it = half_edge.find(directed_edge_key(b, a)); it != half_edge.end()) {
-        triangles_[t].n[i] = it->second / 3;
-        triangles_[it->second / 3].n[it->second % 3] = t;
-      }
+      corner_code[fill[f[next3(i)]]++] = t * 3 + i;
       if (vertex_triangle_[f[i]] < 0) ++present_vertices_;
       vertex_triangle_[f[i]] = t;
     }
   }
+  auto edge_end = [&](int code) { return triangles_[code / 3].v[prev3(code % 3)]; };
+  for (int a = 0; a < n; ++a)
+    for (int k = offset[a]; k < offset[a + 1]; ++k) {
+      const int code = corner_code[k], b = edge_end(code);
+      for (int j = offset[a]; j < k; ++j)
+        if (edge_end(corner_code[j]) == b)
+          throw InternalError("triangulation input repeats a directed edge");
+      if (b < a) continue;  // each pair once, from its smaller end
+      for (int j = offset[b]; j < offset[b + 1]; ++j)
+        if (edge_end(corner_code[j]) == a) {
+          const int twin = corner_code[j];
+          triangles_[code / 3].n[code % 3] = twin / 3;
+          triangles_[twin / 3].n[twin % 3] = code / 3;
+          break;
+        }
+    }
 }
 
 int Triangulation::allocate_triangle() {
