@@ -129,7 +129,8 @@ TEST(TriangleQuality, MeasuresAnglesAndAspectRatios) {
   q = measure_triangle_quality(m);
   EXPECT_NEAR(q.min_angle_degrees, std::atan2(0.01, 0.5) * 180.0 / 3.141592653589793, 1e-9);
   EXPECT_LT(q.aspect_min, 0.05);
-  EXPECT_NEAR(q.aspect_median, q.aspect_min, 1e-12);  // median of two is the lower one here
+  // The median of two is the lower one here (quantiles are resolved to 1/4096).
+  EXPECT_NEAR(q.aspect_median, q.aspect_min, 1.0 / 4096);
 }
 
 }  // namespace

@@ -11,7 +11,7 @@ namespace metamorph {
 struct TriangleQuality {
   double min_angle_degrees = 0.0;
   double aspect_min = 0.0;
-  double aspect_p1 = 0.0;  ///< 1st percentile
+  double aspect_p1 = 0.0;  ///< 1st percentile (to 1/4096)
   double aspect_p5 = 0.0;
   double aspect_median = 0.0;
 };

@@ -99,19 +99,28 @@ VertexFaces vertex_faces(const TriangleMesh& mesh) {
 }
 
 std::vector<std::array<int, 2>> unique_edges(const TriangleMesh& mesh) {
-  // Sorting packed 64-bit keys is much faster than sorting pairs.
-  std::vector<std::uint64_t> keys;
-  keys.reserve(mesh.faces.size() * 3);
+  // Bucketed by the smaller end (counting sort), each small bucket sorted: the same order as
+  // sorting all edges, in about linear time.
+  const int n = mesh.num_vertices();
+  std::vector<int> offset(n + 1, 0);
+  for (const Face& f : mesh.faces)
+    for (int i = 0; i < 3; ++i) ++offset[std::min(f[i], f[(i + 1) % 3]) + 1];
+  std::partial_sum(offset.begin(), offset.end(), offset.begin());
+  std::vector<int> other(offset.back());
+  std::vector<int> fill(offset.begin(), offset.end() - 1);
   for (const Face& f : mesh.faces)
     for (int i = 0; i < 3; ++i) {
       const int a = f[i], b = f[(i + 1) % 3];
-      keys.push_back(undirected_edge_key(a, b));
+      other[fill[std::min(a, b)]++] = std::max(a, b);
     }
-  std::sort(keys.begin(), keys.end());
-  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
-  std::vector<std::array<int, 2>> edges(keys.size());
-  for (std::size_t i = 0; i < keys.size(); ++i)
-    edges[i] = {static_cast<int>(keys[i] >> 32), static_cast<int>(keys[i] & 0xffffffffu)};
+  std::vector<std::array<int, 2>> edges;
+  edges.reserve(other.size() / 2 + 1);
+  for (int a = 0; a < n; ++a) {
+    const auto begin = other.begin() + offset[a], end = other.begin() + offset[a + 1];
+    std::sort(begin, end);
+    for (auto it = begin; it != end; ++it)
+      if (it == begin || *it != *(it - 1)) edges.push_back({a, *it});
+  }
   return edges;
 }
 
