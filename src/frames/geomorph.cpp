@@ -142,16 +142,28 @@ SurfaceGeomorph compute_geomorphs(const SurfaceMorph& morph, GeomorphOptions opt
   return out;
 }
 
-MotionAt::MotionAt(const MorphProblem& problem, const Geomorph* geomorph, double t, bool dense)
+MotionAt::MotionAt(const MorphProblem& problem, const Geomorph* geomorph, double t)
     : problem_(problem),
       geomorph_(geomorph && !geomorph->empty() ? geomorph : nullptr),
       t_(t),
-      motion_(problem.motion_frame(t)),
-      dense_(dense) {
-  if (dense_ && geomorph_) dense_memo_.resize(problem.vertices.size());
+      motion_(problem.motion_frame(t)) {
+  if (geomorph_) memo_.resize(problem.vertices.size());
 }
 
-MotionAt::Memo& MotionAt::memo(int v) { return dense_ ? dense_memo_[v] : sparse_memo_[v]; }
+void MotionAt::reset(double t) {
+  t_ = t;
+  motion_ = problem_.motion_frame(t);
+  if (++epoch_ == 0) {  // (after 2^32 resets: start the epochs over)
+    for (Memo& m : memo_) m.epoch = 0;
+    epoch_ = 1;
+  }
+}
+
+MotionAt::Memo& MotionAt::memo(int v) {
+  Memo& m = memo_[v];
+  if (m.epoch != epoch_) m = Memo{epoch_, 0, false, Vec3::Zero()};
+  return m;
+}
 
 Vec3 MotionAt::position(int v) {
   if (!geomorph_) return problem_.position_at(v, motion_);
@@ -182,7 +194,7 @@ Vec3 MotionAt::resolve(int v) {
   ++depth_;
   const Vec3 value = evaluate(v, false);
   --depth_;
-  Memo& m = memo(v);  // (a sparse memo may have grown)
+  Memo& m = memo(v);
   m.state = 2;
   m.value = value;
   m.has_value = true;

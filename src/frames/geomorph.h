@@ -18,7 +18,6 @@
 #include <cstdint>
 #include <optional>
 #include <span>
-#include <unordered_map>
 #include <vector>
 
 #include "mesh/triangle_mesh.h"
@@ -110,8 +109,10 @@ SurfaceGeomorph compute_geomorphs(const SurfaceMorph& morph, GeomorphOptions opt
 /// from the previous pass's values, so evaluation always terminates and is deterministic.
 class MotionAt {
  public:
-  /// `dense`: memo for every vertex (a whole frame); otherwise a small map (a few queries).
-  MotionAt(const MorphProblem& problem, const Geomorph* geomorph, double t, bool dense = true);
+  MotionAt(const MorphProblem& problem, const Geomorph* geomorph, double t);
+
+  /// The same at another time, reusing the memo (cheap: for many queries at many times).
+  void reset(double t);
 
   Vec3 position(int v);
   /// The position an instant before t for a vertex removed at t (its glide completed).
@@ -128,18 +129,18 @@ class MotionAt {
   double t_;
   MorphProblem::MotionFrame motion_;
   struct Memo {
+    std::uint32_t epoch = 0;  ///< valid for the current time when equal to epoch_
     char state = 0;          ///< 0 not computed, 1 in progress, 2 done
     bool has_value = false;  ///< value holds a result or a previous pass's guess
     Vec3 value = Vec3::Zero();
   };
   Memo& memo(int v);
 
-  bool dense_;
+  std::uint32_t epoch_ = 1;
   int depth_ = 0;
   bool cycle_ = false;
   std::vector<int> touched_;  ///< vertices resolved in the current top-level pass
-  std::vector<Memo> dense_memo_;
-  std::unordered_map<int, Memo> sparse_memo_;
+  std::vector<Memo> memo_;
 };
 
 }  // namespace metamorph

@@ -44,9 +44,10 @@ std::vector<Pop> patch_pops(const MorphProblem& problem, const OperationLog& log
     return Vec3(w[0] * motion.position(f[0]) + w[1] * motion.position(f[1]) +
                 w[2] * motion.position(f[2]));
   };
+  MotionAt motion(problem, use_geomorph ? &anchors : nullptr, 0.0);
   for (std::size_t i = 0; i < log.size(); ++i) {
     const OperationLog::Entry& e = log.entry(i);
-    MotionAt motion(problem, use_geomorph ? &anchors : nullptr, e.time, /*dense=*/false);
+    motion.reset(e.time);
     double jump = 0.0;
     const std::span<const int> removed = log.removed(i);
     if (e.kind == OperationKind::vso) {

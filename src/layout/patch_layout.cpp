@@ -78,11 +78,8 @@ class MeshSide {
     dist_.assign(n, kInf);
     previous_.assign(n, -1);
     touched_.clear();
-    directed_.clear();
-    directed_.reserve(mesh_->faces.size() * 3);
-    for (int f = 0; f < mesh_->num_faces(); ++f)
-      for (int i = 0; i < 3; ++i)
-        directed_[directed_edge_key(mesh_->faces[f][i], mesh_->faces[f][(i + 1) % 3])] = f;
+    vertex_faces_ = vertex_faces(*mesh_);
+    faces_since_rebuild_.clear();
   }
 
   Vec3 position(int v) const { return mesh_->positions[v]; }
@@ -253,10 +250,22 @@ class MeshSide {
     return {a, r[pos], r[(pos + 1) % r.size()]};
   }
 
-  /// The face holding the directed edge p -> q, or -1.
+  /// The face holding the directed edge p -> q, or -1: one of the few faces around p (as of the
+  /// last rebuild, or touched by a split since).
   int face_of_directed(int p, int q) const {
-    const auto it = directed_.find(directed_edge_key(p, q));
-    return it == directed_.end() ? -1 : it->second;
+    auto holds = [&](int f) {
+      const Face& face = mesh_->faces[f];
+      for (int i = 0; i < 3; ++i)
+        if (face[i] == p && face[(i + 1) % 3] == q) return true;
+      return false;
+    };
+    if (p + 1 < static_cast<int>(vertex_faces_.offsets.size()))
+      for (int i = vertex_faces_.offsets[p]; i < vertex_faces_.offsets[p + 1]; ++i)
+        if (holds(vertex_faces_.faces[i])) return vertex_faces_.faces[i];
+    if (const auto it = faces_since_rebuild_.find(p); it != faces_since_rebuild_.end())
+      for (int f : it->second)
+        if (holds(f)) return f;
+    return -1;
   }
   /// The mesh face with corners (a, b, c) in this rotation, or -1.
   int find_face(const std::array<int, 3>& corners) const {
@@ -293,14 +302,10 @@ class MeshSide {
     TriangleMesh& m = *mesh_;
     const int f = face_of_directed(p, q), g = face_of_directed(q, p);
     if (f < 0 || g < 0) throw InternalError("patch layout: split of a missing edge");
-    for (int face : {f, g})
-      for (int i = 0; i < 3; ++i)
-        directed_.erase(directed_edge_key(m.faces[face][i], m.faces[face][(i + 1) % 3]));
     const int f2 = m.num_faces(), g2 = f2 + 1;
     split_edge_at_midpoint(m, f, g, p, q);
     for (int face : {f, g, f2, g2})
-      for (int i = 0; i < 3; ++i)
-        directed_[directed_edge_key(m.faces[face][i], m.faces[face][(i + 1) % 3])] = face;
+      for (int v : m.faces[face]) faces_since_rebuild_[v].push_back(face);
     ++steiner_;
   }
 
@@ -359,7 +364,8 @@ class MeshSide {
   std::vector<double> dist_;
   std::vector<int> previous_;
   std::vector<int> touched_;
-  std::unordered_map<std::uint64_t, int> directed_;  // directed edge -> face
+  VertexFaces vertex_faces_;  // faces around each vertex, as of the last rebuild
+  std::unordered_map<int, std::vector<int>> faces_since_rebuild_;  // faces a split touched
   int steiner_ = 0;
 };
 
