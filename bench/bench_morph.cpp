@@ -3,20 +3,31 @@
 // writing binary PLY frames). Sizes come from argv (default 1000 10000 50000 100000), seeds are
 // fixed, and every result is checked (end frames exact, vertex bounds) before it is printed.
 //
-// usage: bench_morph [--frames N] [--threads T] [--closed-only] [SIZE...]
+// Also: the kernel limit (the transformation step against inserting the same target vertices and
+// edges with CGAL's constrained triangulation, kernel_limit.h) on the real closed pairs, and with
+// --series a generated closed pair from 5k to 500k vertices end to end, each size in its own
+// process so that its peak memory is its own.
+//
+// usage: bench_morph [--frames N] [--threads T] [--closed-only] [--series] [SIZE...]
 
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <filesystem>
 #include <mutex>
 #include <string>
 #include <vector>
 
 #include "frames/frame_sequence.h"
+#include "kernel_limit.h"
+#include "pipeline/closed_pipeline.h"
 #include "mesh/generate.h"
 #include "mesh/mesh_io.h"
 #include "pipeline/morph_job.h"
@@ -152,12 +163,109 @@ ClosedRow run_closed(const std::string& name, const std::filesystem::path& sourc
   return row;
 }
 
+struct KernelRow {
+  std::string name;
+  std::size_t operations = 0;
+  double ours_one_thread = 0.0, ours = 0.0;
+  KernelLimit cgal;
+};
+
+/// The transformation step (build_surface_transformation) on one thread and on all, against
+/// CGAL inserting the same target vertices and edges (same layout, embeddings and matching).
+KernelRow kernel_row(const std::string& name, const std::filesystem::path& source_file,
+                     const std::filesystem::path& target_file,
+                     const std::optional<std::filesystem::path>& pairs_file) {
+  const InputMesh source = load_input_mesh(source_file), target = load_input_mesh(target_file);
+  ClosedLayoutOptions options;
+  if (pairs_file) {
+    options.pairs = read_vertex_pairs(*pairs_file, source.mesh.num_vertices(),
+                                      target.mesh.num_vertices());
+    options.pairs_file = *pairs_file;
+  }
+  const ClosedPair pair = prepare_closed_pair(source, target, options);
+  SurfaceMorph one = make_surface_morph(pair, priority_control_preset("ease"));
+  SurfaceMorph all = one;
+  KernelRow row;
+  row.name = name;
+  auto t0 = Clock::now();
+  build_surface_transformation(one, {}, 1);
+  row.ours_one_thread = since(t0);
+  t0 = Clock::now();
+  build_surface_transformation(all, {}, 0);
+  row.ours = since(t0);
+  row.operations = one.operation_count();
+  if (all.operation_count() != row.operations) {
+    std::fprintf(stderr, "%s: the log depends on the thread count\n", name.c_str());
+    std::exit(1);
+  }
+  row.cgal = cgal_kernel_limit(one);
+  return row;
+}
+
+struct SeriesRow {
+  int n = 0;
+  nlohmann::json stats;
+  long peak_kib = 0;
+};
+
+/// A generated closed pair of n vertices each (blobby and ellipsoid, fixed seeds) morphed end
+/// to end by `metamorph morph` in a child process: its peak resident memory is its own.
+SeriesRow series_row(int n, int frames, int threads) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      ("metamorph_series_" + std::to_string(::getpid()) + "_" + std::to_string(n));
+  std::filesystem::create_directories(dir);
+  write_mesh(dir / "source.ply", make_random_closed(n, 101, ClosedShape::blobby));
+  write_mesh(dir / "target.ply", make_random_closed(n, 102, ClosedShape::ellipsoid));
+  std::fflush(nullptr);
+  const pid_t child = ::fork();
+  if (child == 0) {
+    MorphJob job;
+    job.source = dir / "source.ply";
+    job.target = dir / "target.ply";
+    job.output = dir / "out";
+    job.frames = frames;
+    job.threads = threads;
+    try {
+      run_morph_job(job);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "series %d: %s\n", n, e.what());
+      ::_exit(1);
+    }
+    ::_exit(0);
+  }
+  int status = 0;
+  struct rusage usage {};
+  if (child < 0 || ::wait4(child, &status, 0, &usage) < 0 || !WIFEXITED(status) ||
+      WEXITSTATUS(status) != 0) {
+    std::fprintf(stderr, "series %d: the morph failed\n", n);
+    std::exit(1);
+  }
+  SeriesRow row;
+  row.n = n;
+  row.peak_kib = usage.ru_maxrss;
+  {
+    std::ifstream in(dir / "out" / "stats.json");
+    row.stats = nlohmann::json::parse(in);
+  }
+  char last[32];
+  std::snprintf(last, sizeof last, "frame_%04d.ply", frames);
+  if (!same_mesh(read_mesh(dir / "out" / "frame_0000.ply"), read_mesh(dir / "source.ply")) ||
+      !same_mesh(read_mesh(dir / "out" / last), read_mesh(dir / "target.ply"))) {
+    std::fprintf(stderr, "series %d: end frame is not exact\n", n);
+    std::exit(1);
+  }
+  std::filesystem::remove_all(dir);
+  return row;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   int frames = 50;
   int threads = 0;
   bool closed_only = false;
+  bool series = false;
   std::vector<int> sizes;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -167,6 +275,8 @@ int main(int argc, char** argv) {
       threads = std::atoi(argv[++i]);
     else if (a == "--closed-only")
       closed_only = true;
+    else if (a == "--series")
+      series = true;
     else
       sizes.push_back(std::atoi(argv[i]));
   }
@@ -228,7 +338,7 @@ int main(int argc, char** argv) {
                                   examples / c.pairs, frames, threads));
     std::fprintf(stderr, "done %s\n", closed.back().name.c_str());
   }
-  if (closed.empty()) return 0;
+  if (!closed.empty()) {
   std::printf(
       "\nClosed pairs, end to end: %d frames written as binary PLY (the time a user waits).\n\n",
       frames);
@@ -256,6 +366,60 @@ int main(int argc, char** argv) {
         st["eso_second_pass"].get<long long>(), lo, hi, sec["load"].get<double>(),
         sec["layout"].get<double>(), sec["embed"].get<double>(), sec["schedule"].get<double>(),
         sec["frames"].get<double>(), r.wall);
+  }
+  }
+
+  // The kernel limit, on the real pairs with the examples' feature pairs.
+  std::vector<KernelRow> kernel;
+  for (const ClosedCase& c : cases) {
+    if (!std::filesystem::exists(models / c.source) || !std::filesystem::exists(models / c.target))
+      continue;
+    const std::string base = std::filesystem::path(c.source).stem().string() + " -> " +
+                             std::filesystem::path(c.target).stem().string();
+    kernel.push_back(kernel_row(base, models / c.source, models / c.target, examples / c.pairs));
+    std::fprintf(stderr, "done kernel %s\n", base.c_str());
+  }
+  if (!kernel.empty()) {
+    std::printf(
+        "\nThe transformation step against the kernel limit: CGAL's Constrained_triangulation_2 "
+        "(exact predicates) inserting the same target vertices and target edges into the source "
+        "embedding's vertices, patch by patch, one thread. Ours also removes the source-only "
+        "vertices, orders every edit by its stamp, logs it and keeps the triangles well shaped.\n\n");
+    std::printf(
+        "| pair | operations | target-only V | target E | ours 1 thread s | CGAL s | ratio | "
+        "ours %s s |\n|---|---|---|---|---|---|---|---|\n",
+        threads == 0 ? "all cores" : "threads");
+    for (const KernelRow& r : kernel)
+      std::printf("| %s | %zu | %lld | %lld | %.3f | %.3f | %.2f | %.3f |\n", r.name.c_str(),
+                  r.operations, r.cgal.vertices, r.cgal.constraints, r.ours_one_thread,
+                  r.cgal.seconds, r.ours_one_thread / r.cgal.seconds, r.ours);
+  }
+
+  if (series) {
+    std::vector<SeriesRow> rows_n;
+    for (int n : {5000, 10000, 20000, 50000, 100000, 200000, 500000}) {
+      rows_n.push_back(series_row(n, frames, threads));
+      std::fprintf(stderr, "done series %d\n", n);
+    }
+    std::printf(
+        "\nGenerated closed pairs (blobby -> ellipsoid, n vertices each, automatic features), end "
+        "to end with %d binary PLY frames written, each in its own process. c = total / (n log2 "
+        "n), relative to the smallest size: flat means n log n growth.\n\n",
+        frames);
+    std::printf(
+        "| n | total s | c | peak MiB | load s | layout s | embed s | schedule s | frames s | "
+        "popping s |\n|---|---|---|---|---|---|---|---|---|---|\n");
+    const double base_c = rows_n.front().stats["seconds"]["total"].get<double>() /
+                          (rows_n.front().n * std::log2(rows_n.front().n));
+    for (const SeriesRow& r : rows_n) {
+      const auto& sec = r.stats["seconds"];
+      const double total = sec["total"].get<double>();
+      std::printf("| %d | %.3f | %.2f | %.0f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n", r.n,
+                  total, total / (r.n * std::log2(r.n)) / base_c, r.peak_kib / 1024.0,
+                  sec["load"].get<double>(), sec["layout"].get<double>(),
+                  sec["embed"].get<double>(), sec["schedule"].get<double>(),
+                  sec["frames"].get<double>(), sec["popping"].get<double>());
+    }
   }
   return 0;
 }

@@ -43,4 +43,26 @@ inline void parallel_for(std::size_t count, int threads,
   if (failure) std::rethrow_exception(failure);
 }
 
+/// The same for items of very different cost (patches of a layout): they start in decreasing
+/// order of `costs[i]`, so a big item does not run last on one core while the others idle.
+/// Every item runs; the exception of the lowest failing index i is rethrown, so a failure reads
+/// the same whatever the thread count and timing.
+inline void parallel_for_largest_first(const std::vector<double>& costs, int threads,
+                                       const std::function<void(std::size_t)>& work) {
+  std::vector<std::size_t> order(costs.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return costs[a] > costs[b]; });
+  std::vector<std::exception_ptr> failures(costs.size());
+  parallel_for(order.size(), threads, [&](std::size_t k) {
+    try {
+      work(order[k]);
+    } catch (...) {
+      failures[order[k]] = std::current_exception();
+    }
+  });
+  for (const std::exception_ptr& failure : failures)
+    if (failure) std::rethrow_exception(failure);
+}
+
 }  // namespace metamorph

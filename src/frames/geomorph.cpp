@@ -135,7 +135,7 @@ SurfaceGeomorph compute_geomorphs(const SurfaceMorph& morph, GeomorphOptions opt
   SurfaceGeomorph out;
   out.options = options;
   out.patches.resize(morph.patches.size());
-  parallel_for(morph.patches.size(), threads, [&](std::size_t i) {
+  parallel_for_largest_first(patch_sizes(morph), threads, [&](std::size_t i) {
     const PatchMorph& p = morph.patches[i];
     out.patches[i] = Geomorph(p.problem, p.transformation.log, options);
   });

@@ -114,7 +114,7 @@ PoppingReport measure_popping(const SurfaceMorph& morph, const SurfaceGeomorph& 
   const double scale = report.diagonal > 0.0 ? 1.0 / report.diagonal : 1.0;
 
   std::vector<std::vector<Pop>> per_patch(morph.patches.size());
-  parallel_for(morph.patches.size(), threads, [&](std::size_t i) {
+  parallel_for_largest_first(patch_sizes(morph), threads, [&](std::size_t i) {
     const PatchMorph& p = morph.patches[i];
     per_patch[i] = patch_pops(p.problem, p.transformation.log, glides.patches[i], use_geomorph);
   });

@@ -203,7 +203,7 @@ TriangleMesh OverlayMorph::mesh_at(double t) const {
 
 OverlayMorph build_embedding_overlay(const SurfaceMorph& morph, int threads) {
   std::vector<PatchOverlay> patches(morph.patches.size());
-  parallel_for(morph.patches.size(), threads, [&](std::size_t i) {
+  parallel_for_largest_first(patch_sizes(morph), threads, [&](std::size_t i) {
     patches[i] = PatchOverlayBuilder(morph.patches[i].problem).build();
   });
 

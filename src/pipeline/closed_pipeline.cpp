@@ -332,7 +332,8 @@ void embed_patches(ClosedPair& pair, int threads, const std::vector<int>& change
     std::iota(todo.begin(), todo.end(), 0);
   }
   pair.patches.resize(layout.patches.size());
-  // Patches are independent here: embed and match them in parallel.
+  // Patches are independent here: extract them in parallel, then embed the two sides of all
+  // of them, largest first (one patch of a layout can hold half of a big mesh).
   parallel_for(todo.size(), threads, [&](std::size_t index) {
     const int p = todo[index];
     std::vector<int> source_local_of, target_local_of;
@@ -357,17 +358,30 @@ void embed_patches(ClosedPair& pair, int threads, const std::vector<int>& change
                                          layout, corners, true, source_params, pair.source.file);
     patch.target_layout = patch_boundary(patch.target_mesh, tt.boundary_loops[0], target_local_of,
                                          layout, corners, false, target_params, pair.target.file);
-    patch.source_embedding =
-        embed_disk(patch.source_mesh, patch.source_layout, pair.domain, pair.source.file);
-    patch.target_embedding =
-        embed_disk(patch.target_mesh, patch.target_layout, pair.domain, pair.target.file);
+  });
+  std::vector<double> sizes;  // job 2k: source of patch todo[k], 2k + 1: its target
+  for (int p : todo) {
+    sizes.push_back(pair.patches[p].source_mesh.num_vertices());
+    sizes.push_back(pair.patches[p].target_mesh.num_vertices());
+  }
+  parallel_for_largest_first(sizes, threads, [&](std::size_t job) {
+    PatchPair& patch = pair.patches[todo[job / 2]];
+    if (job % 2 == 0)
+      patch.source_embedding =
+          embed_disk(patch.source_mesh, patch.source_layout, pair.domain, pair.source.file);
+    else
+      patch.target_embedding =
+          embed_disk(patch.target_mesh, patch.target_layout, pair.domain, pair.target.file);
   });
   pair.source_side_params = std::move(source_params);
   pair.target_side_params = std::move(target_params);
 }
 
 void match_patches(ClosedPair& pair, int threads) {
-  parallel_for(pair.patches.size(), threads, [&](std::size_t index) {
+  std::vector<double> sizes;
+  for (const PatchPair& p : pair.patches)
+    sizes.push_back(p.source_mesh.num_vertices() + p.target_mesh.num_vertices());
+  parallel_for_largest_first(sizes, threads, [&](std::size_t index) {
     PatchPair& patch = pair.patches[index];
     patch.matching =
         match_vertices({&patch.source_mesh, &patch.source_layout, patch.source_embedding.positions},

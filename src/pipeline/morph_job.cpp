@@ -164,6 +164,9 @@ nlohmann::json run_morph_job(const MorphJob& job) {
                  (p.target_embedding.weights_used == EmbeddingWeights::uniform);
     layout_stats["embeddings_with_uniform_weights"] = uniform;
   }
+  // "priorities": priority calculation and control (part of "schedule", which also builds the
+  // operation log).
+  seconds["priorities"] = seconds_since(t0);
   const bool overlay = job.method == MorphMethod::overlay;
   std::optional<OverlayMorph> merged;
   std::optional<SurfaceGeomorph> glides;

@@ -37,6 +37,12 @@ std::size_t SurfaceMorph::operation_count() const {
   return n;
 }
 
+std::vector<double> patch_sizes(const SurfaceMorph& morph) {
+  std::vector<double> sizes;
+  for (const PatchMorph& p : morph.patches) sizes.push_back(p.problem.morph_vertex_count());
+  return sizes;
+}
+
 SurfaceMorph single_patch_morph(MorphProblem problem) {
   SurfaceMorph morph;
   morph.vertices = problem.vertices;
@@ -107,7 +113,7 @@ void build_surface_transformation(SurfaceMorph& morph, const TransformOptions& o
   }
   TransformOptions patch_options = options;
   patch_options.min_present_vertices = 0;  // kept globally by defer_removals_globally
-  parallel_for(morph.patches.size(), threads, [&](std::size_t i) {
+  parallel_for_largest_first(patch_sizes(morph), threads, [&](std::size_t i) {
     PatchMorph& p = morph.patches[i];
     p.transformation = build_transformation(p.problem, patch_options);
   });

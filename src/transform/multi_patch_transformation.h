@@ -47,6 +47,9 @@ struct SurfaceMorph {
   std::size_t operation_count() const;
 };
 
+/// Morph vertices per patch: the cost of per-patch work, for parallel_for_largest_first.
+std::vector<double> patch_sizes(const SurfaceMorph& morph);
+
 /// Wraps a single disk problem (global ids = its ids).
 SurfaceMorph single_patch_morph(MorphProblem problem);
 
