@@ -54,20 +54,29 @@ Transformation build_transformation(const MorphProblem& problem, const Transform
           : std::min(problem.source_vertex_count, problem.target_vertex_count);
   const int nv = problem.morph_vertex_count();
 
-  // Target adjacency gives each VSO a nearby walk start.
-  std::vector<std::vector<int>> target_neighbours(nv);
-  for (const auto& [a, b] : problem.target_edges) {
-    target_neighbours[a].push_back(b);
-    target_neighbours[b].push_back(a);
+  // Target adjacency (one flat list per vertex) gives each VSO a nearby walk start.
+  std::vector<int> neighbour_offset(nv + 1, 0);
+  for (const auto& [a, b] : problem.target_edges) ++neighbour_offset[a + 1], ++neighbour_offset[b + 1];
+  for (int v = 0; v < nv; ++v) neighbour_offset[v + 1] += neighbour_offset[v];
+  std::vector<int> target_neighbours(neighbour_offset.back());
+  {
+    std::vector<int> fill(neighbour_offset.begin(), neighbour_offset.end() - 1);
+    for (const auto& [a, b] : problem.target_edges) {
+      target_neighbours[fill[a]++] = b;
+      target_neighbours[fill[b]++] = a;
+    }
   }
 
-  std::priority_queue<Event, std::vector<Event>, std::greater<>> events;
+  // Every initial event is known up front: sort them once; only postponed and deferred events
+  // go through a heap, and the two streams are merged in event order.
+  std::vector<Event> initial;
+  initial.reserve(nv + problem.target_edges.size());
   for (int v = 0; v < nv; ++v) {
     const MorphVertex& mv = problem.vertices[v];
     if (mv.source_index >= 0 && mv.target_index < 0)
-      events.push({mv.removal, EventKind::vro, v, v});
+      initial.push_back({mv.removal, EventKind::vro, v, v});
     if (mv.source_index < 0) {
-      events.push({mv.insertion, EventKind::vso, v, v});
+      initial.push_back({mv.insertion, EventKind::vso, v, v});
       ctx.vso_stamps.push_back(mv.insertion);
     }
   }
@@ -77,14 +86,22 @@ Transformation build_transformation(const MorphProblem& problem, const Transform
     if (problem.vertices[a].source_index >= 0 && problem.vertices[b].source_index >= 0 &&
         ctx.triangulation.find_edge(a, b))
       ++ctx.stats.matched_edges;
-    events.push({problem.target_edge_creation[e], EventKind::edge, e, e});
+    initial.push_back({problem.target_edge_creation[e], EventKind::edge, e, e});
   }
+  std::sort(initial.begin(), initial.end(), [](const Event& a, const Event& b) { return b > a; });
+  std::priority_queue<Event, std::vector<Event>, std::greater<>> events;  // re-queued ones
+  std::size_t next_initial = 0;
   long long requeued =
       static_cast<long long>(nv) + static_cast<long long>(problem.target_edges.size());
 
-  while (!events.empty()) {
-    const Event ev = events.top();
-    events.pop();
+  while (next_initial < initial.size() || !events.empty()) {
+    Event ev;
+    if (events.empty() || (next_initial < initial.size() && events.top() > initial[next_initial])) {
+      ev = initial[next_initial++];
+    } else {
+      ev = events.top();
+      events.pop();
+    }
     if (ev.time > 1.0 || !(ev.time > 0.0)) throw InternalError("operation stamp outside (0, 1]");
     ctx.now = ev.time;
     switch (ev.kind) {
@@ -102,9 +119,9 @@ Transformation build_transformation(const MorphProblem& problem, const Transform
       }
       case EventKind::vso: {
         int hint = -1;
-        for (int u : target_neighbours[ev.id])
-          if (ctx.triangulation.has_vertex(u)) {
-            hint = u;
+        for (int k = neighbour_offset[ev.id]; k < neighbour_offset[ev.id + 1]; ++k)
+          if (ctx.triangulation.has_vertex(target_neighbours[k])) {
+            hint = target_neighbours[k];
             break;
           }
         vertex_split(ctx, ev.id, hint);

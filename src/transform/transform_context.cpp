@@ -53,10 +53,19 @@ std::array<int, 2> TransformContext::swap(Triangulation::EdgeRef e, OperationKin
 
 bool TransformContext::try_improving_flip(Triangulation::EdgeRef e, OperationKind kind) {
   const Triangulation::Quad k = triangulation.quad(e);
-  if (k.other < 0 || !problem.is_free_edge(k.p, k.q, now) || !triangulation.is_flip_ok(e))
-    return false;
-  auto q3 = [this](int a, int b, int c) { return quality(a, b, c); };
+  if (k.other < 0) return false;
+  // Cheapest test first: most candidates do not improve. The four corners are interpolated
+  // once, not once per triangle.
+  if (!motion_at_now || motion_at_now->t != now) motion_at_now = problem.motion_frame(now);
+  const Vec3 corner[4] = {
+      problem.position_at(k.x, *motion_at_now), problem.position_at(k.p, *motion_at_now),
+      problem.position_at(k.y, *motion_at_now), problem.position_at(k.q, *motion_at_now)};
+  auto at = [&](int v) -> const Vec3& {
+    return corner[v == k.x ? 0 : v == k.p ? 1 : v == k.y ? 2 : 3];
+  };
+  auto q3 = [&](int a, int b, int c) { return triangle_quality(at(a), at(b), at(c)); };
   if (!flip_improves(k.x, k.p, k.y, k.q, q3)) return false;
+  if (!problem.is_free_edge(k.p, k.q, now) || !triangulation.is_flip_ok(e)) return false;
   swap(e, kind);
   return true;
 }
