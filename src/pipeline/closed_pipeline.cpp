@@ -436,13 +436,29 @@ SurfaceMorph make_surface_morph(const ClosedPair& pair, const PriorityControl& c
   morph.matched_vertices =
       static_cast<int>(std::count_if(s2t.begin(), s2t.end(), [](int j) { return j >= 0; }));
 
-  // Reference maps of each patch; a vertex's partner position comes from its first patch.
-  std::vector<SurfaceMap> source_maps, target_maps;
-  source_maps.reserve(pair.patches.size());
-  target_maps.reserve(pair.patches.size());
-  for (const PatchPair& patch : pair.patches) {
-    source_maps.emplace_back(patch.source_mesh, patch.matching.snapped_source);
-    target_maps.emplace_back(patch.target_mesh, patch.target_embedding.positions);
+  // Reference maps of each patch (built and evaluated in parallel, patches being independent);
+  // a vertex's partner position comes from its first patch.
+  std::vector<std::vector<Vec3>> source_partner(pair.patches.size()),
+      target_partner(pair.patches.size());
+  {
+    std::vector<double> sizes;
+    for (const PatchPair& patch : pair.patches)
+      sizes.push_back(patch.source_mesh.num_vertices() + patch.target_mesh.num_vertices());
+    parallel_for_largest_first(sizes, 0, [&](std::size_t p) {
+      const PatchPair& patch = pair.patches[p];
+      const SurfaceMap source_map(patch.source_mesh, patch.matching.snapped_source);
+      const SurfaceMap target_map(patch.target_mesh, patch.target_embedding.positions);
+      // Where each unmatched source vertex lands on the target, and each unmatched target
+      // vertex on the source (matched ones are skipped: their partner is a vertex).
+      source_partner[p].assign(patch.source_mesh.num_vertices(), Vec3::Zero());
+      for (int l = 0; l < patch.source_mesh.num_vertices(); ++l)
+        if (s2t[patch.source_vertex[l]] < 0)
+          source_partner[p][l] = target_map.evaluate(patch.matching.snapped_source[l]);
+      target_partner[p].assign(patch.target_mesh.num_vertices(), Vec3::Zero());
+      for (int l = 0; l < patch.target_mesh.num_vertices(); ++l)
+        if (t2s[patch.target_vertex[l]] < 0)
+          target_partner[p][l] = source_map.evaluate(patch.target_embedding.positions[l]);
+    });
   }
   std::vector<MorphVertex>& vertices = morph.vertices;
   vertices.resize(m);
@@ -456,12 +472,13 @@ SurfaceMorph make_surface_morph(const ClosedPair& pair, const PriorityControl& c
     vertices[v].target_index = s2t[v];
     if (s2t[v] >= 0) vertices[v].target = tm.positions[s2t[v]];
   }
+  vertices.reserve(m + n);
   for (std::size_t p = 0; p < pair.patches.size(); ++p) {
     const PatchPair& patch = pair.patches[p];
     for (int l = 0; l < patch.source_mesh.num_vertices(); ++l) {
       const int v = patch.source_vertex[l];
       if (s2t[v] >= 0 || placed[v]) continue;
-      vertices[v].target = target_maps[p].evaluate(patch.matching.snapped_source[l]);
+      vertices[v].target = source_partner[p][l];
       placed[v] = 1;
     }
     for (int l = 0; l < patch.target_mesh.num_vertices(); ++l) {
@@ -469,7 +486,7 @@ SurfaceMorph make_surface_morph(const ClosedPair& pair, const PriorityControl& c
       if (global_of_target[j] >= 0) continue;
       MorphVertex mv;
       mv.target = tm.positions[j];
-      mv.source = source_maps[p].evaluate(patch.target_embedding.positions[l]);
+      mv.source = target_partner[p][l];
       mv.target_index = j;
       global_of_target[j] = static_cast<int>(vertices.size());
       vertices.push_back(mv);
@@ -484,8 +501,14 @@ SurfaceMorph make_surface_morph(const ClosedPair& pair, const PriorityControl& c
 
   const MotionPlan motion = plan_motion(interpolation, sm, tm, s2t);
 
-  for (const PatchPair& patch : pair.patches) {
-    PatchMorph pm;
+  // One disk problem per patch (independent: in parallel, largest first).
+  morph.patches.resize(pair.patches.size());
+  std::vector<double> sizes;
+  for (const PatchPair& patch : pair.patches)
+    sizes.push_back(patch.source_mesh.num_vertices() + patch.target_mesh.num_vertices());
+  parallel_for_largest_first(sizes, 0, [&](std::size_t p) {
+    PatchMorph& pm = morph.patches[p];
+    const PatchPair& patch = pair.patches[p];
     MorphProblem& problem = pm.problem;
     problem.interpolation = motion.interpolation;
     problem.source_placement = motion.source_placement;
@@ -536,8 +559,7 @@ SurfaceMorph make_surface_morph(const ClosedPair& pair, const PriorityControl& c
       problem.target_edge_creation.push_back(s);
       problem.target_edge_set.set(la, lb, s);
     }
-    morph.patches.push_back(std::move(pm));
-  }
+  });
   return morph;
 }
 

@@ -1,6 +1,7 @@
 #include "priority/operation_stamps.h"
 
 #include <algorithm>
+#include <future>
 
 #include "mesh/mesh_topology.h"
 #include "priority/priority_calculation.h"
@@ -37,17 +38,20 @@ OperationStamps stamp_operations(const TriangleMesh& sm, const TriangleMesh& tm,
     for (std::size_t i = 0; i < ids.size(); ++i) stamps[ids[i]] = stamp(curve(priority[i]));
     return stamps;
   };
-  out.removal = stamp_unmatched(sm, source_to_target, true, control.source_vertices, kNever);
+  // The source half and the target half are independent: the source on a second thread (the
+  // future rethrows its exceptions, and waits in its destructor if the target half throws).
+  std::future<void> source_half = std::async(std::launch::async, [&] {
+    out.removal = stamp_unmatched(sm, source_to_target, true, control.source_vertices, kNever);
+    // Edges: source ascending (dissolve order), target descending (creation order).
+    const std::vector<std::array<int, 2>> source_edges = unique_edges(sm);
+    const std::vector<double> se_priority = normalized_priorities(
+        edge_feature_measure(sm, source_edges), all_ids(source_edges.size()), true);
+    out.source_dissolve = EdgeTable(source_edges.size());
+    for (std::size_t e = 0; e < source_edges.size(); ++e)
+      out.source_dissolve.set(source_edges[e][0], source_edges[e][1],
+                              control.source_edges(se_priority[e]));
+  });
   out.insertion = stamp_unmatched(tm, target_to_source, false, control.target_vertices, 0.0);
-
-  // Edges: source ascending (dissolve order), target descending (creation order).
-  const std::vector<std::array<int, 2>> source_edges = unique_edges(sm);
-  const std::vector<double> se_priority = normalized_priorities(
-      edge_feature_measure(sm, source_edges), all_ids(source_edges.size()), true);
-  out.source_dissolve = EdgeTable(source_edges.size());
-  for (std::size_t e = 0; e < source_edges.size(); ++e)
-    out.source_dissolve.set(source_edges[e][0], source_edges[e][1],
-                            control.source_edges(se_priority[e]));
 
   out.target_edges = unique_edges(tm);
   const std::vector<std::array<int, 2>>& target_edges = out.target_edges;
@@ -60,6 +64,7 @@ OperationStamps stamp_operations(const TriangleMesh& sm, const TriangleMesh& tm,
                             std::max({stamp(control.target_edges(te_priority[e])), out.insertion[a],
                                       out.insertion[b]}));
   }
+  source_half.get();
   return out;
 }
 

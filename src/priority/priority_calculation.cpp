@@ -4,6 +4,8 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "mesh/mesh_topology.h"
+
 namespace metamorph {
 namespace {
 
@@ -43,15 +45,17 @@ std::vector<double> vertex_feature_measure(const TriangleMesh& mesh) {
 
 std::vector<double> edge_feature_measure(const TriangleMesh& mesh,
                                          const std::vector<std::array<int, 2>>& edges) {
-  std::unordered_map<std::uint64_t, std::array<int, 2>> faces_of_edge;
-  faces_of_edge.reserve(edges.size() * 2);
-  for (int f = 0; f < mesh.num_faces(); ++f)
-    for (int i = 0; i < 3; ++i) {
-      auto [it, inserted] = faces_of_edge.try_emplace(
-          undirected_edge_key(mesh.faces[f][i], mesh.faces[f][(i + 1) % 3]),
-          std::array<int, 2>{f, -1});
-      if (!inserted) it->second[1] = f;
+  // The two faces of an edge (a, b) are among the few faces around a.
+  const VertexFaces around = vertex_faces(mesh);
+  auto faces_of_edge = [&](int a, int b) {
+    std::array<int, 2> found{-1, -1};
+    int count = 0;
+    for (int i = around.offsets[a]; i < around.offsets[a + 1] && count < 2; ++i) {
+      const Face& t = mesh.faces[around.faces[i]];
+      if (t[0] == b || t[1] == b || t[2] == b) found[count++] = around.faces[i];
     }
+    return found;
+  };
   auto normal_and_area = [&](int f, Vec3& n) {
     const Face& t = mesh.faces[f];
     const Vec3 c = (mesh.positions[t[1]] - mesh.positions[t[0]])
@@ -62,11 +66,11 @@ std::vector<double> edge_feature_measure(const TriangleMesh& mesh,
   };
   std::vector<double> measure(edges.size(), 0.0);
   for (std::size_t e = 0; e < edges.size(); ++e) {
-    const auto it = faces_of_edge.find(undirected_edge_key(edges[e][0], edges[e][1]));
-    if (it == faces_of_edge.end() || it->second[1] < 0) continue;
+    const std::array<int, 2> two = faces_of_edge(edges[e][0], edges[e][1]);
+    if (two[1] < 0) continue;
     Vec3 n1, n2;
-    const double a1 = normal_and_area(it->second[0], n1);
-    const double a2 = normal_and_area(it->second[1], n2);
+    const double a1 = normal_and_area(two[0], n1);
+    const double a2 = normal_and_area(two[1], n2);
     measure[e] = (n1 - n2).norm() * (a1 + a2);
   }
   return measure;
