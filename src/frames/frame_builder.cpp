@@ -9,7 +9,11 @@ namespace metamorph {
 
 FrameBuilder::FrameBuilder(const MorphProblem& problem, const OperationLog& log,
                            FrameOptions options, const Geomorph* geomorph)
-    : problem_(problem), log_(log), options_(options), geomorph_(geomorph) {
+    : problem_(problem),
+      log_(log),
+      options_(options),
+      geomorph_(geomorph),
+      motion_(problem, geomorph, 0.0) {
   std::vector<Point2> positions;
   positions.reserve(problem.vertices.size());
   for (const MorphVertex& v : problem.vertices) positions.push_back(v.domain);
@@ -31,9 +35,9 @@ Frame FrameBuilder::frame_at(double t) {
   if (!(t >= 0.0 && t <= 1.0)) throw UsageError("frame time must lie in [0, 1]");
   Triangulation frame = connectivity_at(t);
   std::vector<Vec3> positions(problem_.vertices.size(), Vec3::Zero());
-  MotionAt motion(problem_, geomorph_, t);
+  motion_.reset(t);
   for (int v = 0; v < frame.vertex_capacity(); ++v)
-    if (frame.has_vertex(v)) positions[v] = motion.position(v);
+    if (frame.has_vertex(v)) positions[v] = motion_.position(v);
   Frame out;
   out.t = t;
   if (options_.second_pass)

@@ -48,6 +48,7 @@ class FrameBuilder {
   const OperationLog& log_;
   FrameOptions options_;
   const Geomorph* geomorph_;
+  MotionAt motion_;  ///< reused frame to frame (its memo is as large as the problem)
   Triangulation initial_;
   Triangulation replay_;
   std::size_t applied_ = 0;
