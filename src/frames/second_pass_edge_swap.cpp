@@ -57,7 +57,9 @@ int second_pass_edge_swap(Triangulation& frame, const MorphProblem& problem, dou
     for (int i = 0; i < 3; ++i) {
       if (!frame.is_alive(tri)) break;
       const int nb = frame.triangle(tri).n[i];
-      if (nb > tri) attempt({tri, i});
+      // (The narrow test first: it is what skips most edges, before quad() is built.)
+      if (nb > tri && std::min(triangle_quality_of[tri], triangle_quality_of[nb]) < kNarrow)
+        attempt({tri, i});
       if (!stack.empty()) drain(64);
     }
   }
