@@ -43,3 +43,12 @@ set_tests_properties(VerifyMorph.RealPairsWithSharedTools PROPERTIES SKIP_RETURN
 add_test(NAME Blender.ImportsFramesWithTheReportedCounts
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/blender_import.sh $<TARGET_FILE:metamorph>)
 set_tests_properties(Blender.ImportsFramesWithTheReportedCounts PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# bench/paper_tables on the real pairs (few frames): finishes its own checks, prints the tables,
+# writes the plots.
+if(METAMORPH_BUILD_BENCH)
+  add_test(NAME PaperTables.RunsOnTheRealPairs
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/paper_tables_smoke.sh $<TARGET_FILE:paper_tables>
+                   ${CMAKE_SOURCE_DIR}/../shared/models)
+  set_tests_properties(PaperTables.RunsOnTheRealPairs PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()

@@ -11,6 +11,7 @@
 
 #include "mesh/generate.h"
 #include "mesh/mesh_io.h"
+#include "mesh/mesh_topology.h"
 #include "support.h"
 
 namespace metamorph::testing {
@@ -100,6 +101,71 @@ TEST_F(Cli, AtWritesOnlyTheGivenTimesAndMatchesTheSequence) {
   const TriangleMesh b = read_mesh(dir_ / "seq" / "frame_0001.ply");
   EXPECT_EQ(a.positions, b.positions);
   EXPECT_EQ(a.faces, b.faces);
+}
+
+TEST_F(Cli, GeomorphsAreOnByDefaultAndKeepTheEndFrames) {
+  write_mesh(dir_ / "s.off", make_random_closed(500, 5, ClosedShape::blobby));
+  write_mesh(dir_ / "t.ply", make_random_closed(600, 6, ClosedShape::ellipsoid));
+  std::string out;
+  for (const char* run : {"glide", "plain"})
+    ASSERT_EQ(run_cli("morph " + p("s.off") + " " + p("t.ply") + " -o " + p(run) +
+                          " --frames 10 -q" + (std::string(run) == "plain" ? " --no-geomorph" : ""),
+                      out),
+              0)
+        << out;
+  nlohmann::json glide, plain;
+  std::ifstream(dir_ / "glide" / "stats.json") >> glide;
+  std::ifstream(dir_ / "plain" / "stats.json") >> plain;
+  EXPECT_TRUE(glide["popping"]["geomorph"].get<bool>());
+  EXPECT_FALSE(plain["popping"]["geomorph"].get<bool>());
+  EXPECT_EQ(glide["geomorph"]["window"], 0.1);
+  EXPECT_EQ(plain["geomorph"], false);
+  for (const char* key : {"max", "max_vso", "max_vro", "max_swap", "mean", "p50", "p90", "p99",
+                          "max_at_end", "operations", "diagonal"})
+    EXPECT_TRUE(glide["popping"].contains(key)) << key;
+  EXPECT_LT(glide["popping"]["max_vso"].get<double>(), 1e-9);
+  EXPECT_GT(plain["popping"]["max_vso"].get<double>(), 0.0);
+  EXPECT_LT(glide["popping"]["mean"].get<double>(), plain["popping"]["mean"].get<double>());
+  for (const auto& row : glide["frames"])
+    for (const char* key : {"min_angle", "aspect", "popping"}) EXPECT_TRUE(row.contains(key));
+  EXPECT_TRUE(glide["quality"].contains("min_angle"));
+  // Same connectivity and the same end frames; the in-between positions differ.
+  for (const char* f : {"frame_0000.ply", "frame_0010.ply"}) {
+    const TriangleMesh a = read_mesh(dir_ / "glide" / f), b = read_mesh(dir_ / "plain" / f);
+    EXPECT_EQ(a.positions, b.positions) << f;
+    EXPECT_EQ(a.faces, b.faces) << f;
+  }
+  const TriangleMesh a = read_mesh(dir_ / "glide" / "frame_0005.ply");
+  const TriangleMesh b = read_mesh(dir_ / "plain" / "frame_0005.ply");
+  EXPECT_EQ(a.faces, b.faces);
+  EXPECT_NE(a.positions, b.positions);
+}
+
+TEST_F(Cli, OverlayMethodWritesOneCommonMesh) {
+  write_mesh(dir_ / "s.off", make_random_closed(400, 7, ClosedShape::blobby));
+  write_mesh(dir_ / "t.ply", make_random_closed(500, 8, ClosedShape::ellipsoid));
+  std::string out;
+  ASSERT_EQ(run_cli("morph " + p("s.off") + " " + p("t.ply") + " -o " + p("o") +
+                        " --method overlay --frames 4 -q",
+                    out),
+            0)
+      << out;
+  nlohmann::json stats;
+  std::ifstream(dir_ / "o" / "stats.json") >> stats;
+  EXPECT_EQ(stats["method"], "overlay");
+  const int vertices = stats["overlay"]["vertices"];
+  EXPECT_GT(vertices, 400 + 500);
+  EXPECT_FALSE(stats.contains("popping"));
+  for (int i = 0; i <= 4; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%04d.ply", i);
+    const TriangleMesh m = read_mesh(dir_ / "o" / name);
+    EXPECT_EQ(m.num_vertices(), vertices) << name;
+    EXPECT_EQ(validate_mesh(m, name).euler_characteristic, 2) << name;
+  }
+  EXPECT_EQ(run_cli("morph " + p("s.off") + " " + p("t.ply") + " -o " + p("x") + " --method merge",
+                    out),
+            2);
 }
 
 TEST_F(Cli, BadInputIsOneLineExitOneAndLeavesNoOutput) {
