@@ -12,13 +12,6 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-# UMFPACK (SuiteSparse, Debian libsuitesparse-dev) factorizes the embedding systems.
-find_path(UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
-find_library(UMFPACK_LIBRARY umfpack REQUIRED)
-find_library(SUITESPARSE_CONFIG_LIBRARY suitesparseconfig REQUIRED)
-add_library(umfpack INTERFACE)
-target_include_directories(umfpack INTERFACE ${UMFPACK_INCLUDE_DIR})
-target_link_libraries(umfpack INTERFACE ${UMFPACK_LIBRARY} ${SUITESPARSE_CONFIG_LIBRARY})
 
 # Warnings and language level are set per target through this interface library, never globally.
 add_library(metamorph_warnings INTERFACE)

@@ -16,20 +16,20 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <string>
 #include <vector>
 
 #include "frames/frame_sequence.h"
 #include "kernel_limit.h"
-#include "pipeline/closed_pipeline.h"
 #include "mesh/generate.h"
 #include "mesh/mesh_io.h"
+#include "pipeline/closed_pipeline.h"
 #include "pipeline/morph_job.h"
 #include "pipeline/morph_pipeline.h"
 
@@ -178,8 +178,8 @@ KernelRow kernel_row(const std::string& name, const std::filesystem::path& sourc
   const InputMesh source = load_input_mesh(source_file), target = load_input_mesh(target_file);
   ClosedLayoutOptions options;
   if (pairs_file) {
-    options.pairs = read_vertex_pairs(*pairs_file, source.mesh.num_vertices(),
-                                      target.mesh.num_vertices());
+    options.pairs =
+        read_vertex_pairs(*pairs_file, source.mesh.num_vertices(), target.mesh.num_vertices());
     options.pairs_file = *pairs_file;
   }
   const ClosedPair pair = prepare_closed_pair(source, target, options);
@@ -339,34 +339,36 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "done %s\n", closed.back().name.c_str());
   }
   if (!closed.empty()) {
-  std::printf(
-      "\nClosed pairs, end to end: %d frames written as binary PLY (the time a user waits).\n\n",
-      frames);
-  std::printf(
-      "| pair | source V / E | target V / E | features | Steiner | matched V | matched E | VRO | "
-      "VSO | ESO VRO | ESO 1st | ESO 2nd | V range | load s | layout s | embed s | schedule s | "
-      "frames s | total s |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-  for (const ClosedRow& r : closed) {
-    const auto& st = r.stats;
-    int lo = 1 << 30, hi = 0;
-    for (const auto& f : st["frames"]) {
-      lo = std::min(lo, f["vertices"].get<int>());
-      hi = std::max(hi, f["vertices"].get<int>());
-    }
-    const auto& sec = st["seconds"];
     std::printf(
-        "| %s | %d / %d | %d / %d | %zu | %d | %d | %d | %d | %d | %d | %d | %lld | %d-%d | %.3f | "
-        "%.3f | %.3f | %.3f | %.3f | %.3f |\n",
-        r.name.c_str(), st["source"]["vertices"].get<int>(), st["source"]["edges"].get<int>(),
-        st["target"]["vertices"].get<int>(), st["target"]["edges"].get<int>(), st["corners"].size(),
-        st["steiner_vertices"]["source"].get<int>() + st["steiner_vertices"]["target"].get<int>(),
-        st["matched_vertices"].get<int>(), st["matched_edges"].get<int>(), st["vro"].get<int>(),
-        st["vso"].get<int>(), st["eso_vro"].get<int>(), st["eso_first_pass"].get<int>(),
-        st["eso_second_pass"].get<long long>(), lo, hi, sec["load"].get<double>(),
-        sec["layout"].get<double>(), sec["embed"].get<double>(), sec["schedule"].get<double>(),
-        sec["frames"].get<double>(), r.wall);
-  }
+        "\nClosed pairs, end to end: %d frames written as binary PLY (the time a user waits).\n\n",
+        frames);
+    std::printf(
+        "| pair | source V / E | target V / E | features | Steiner | matched V | matched E | VRO | "
+        "VSO | ESO VRO | ESO 1st | ESO 2nd | V range | load s | layout s | embed s | schedule s | "
+        "frames s | total s |\n");
+    std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+    for (const ClosedRow& r : closed) {
+      const auto& st = r.stats;
+      int lo = 1 << 30, hi = 0;
+      for (const auto& f : st["frames"]) {
+        lo = std::min(lo, f["vertices"].get<int>());
+        hi = std::max(hi, f["vertices"].get<int>());
+      }
+      const auto& sec = st["seconds"];
+      std::printf(
+          "| %s | %d / %d | %d / %d | %zu | %d | %d | %d | %d | %d | %d | %d | %lld | %d-%d | %.3f "
+          "| "
+          "%.3f | %.3f | %.3f | %.3f | %.3f |\n",
+          r.name.c_str(), st["source"]["vertices"].get<int>(), st["source"]["edges"].get<int>(),
+          st["target"]["vertices"].get<int>(), st["target"]["edges"].get<int>(),
+          st["corners"].size(),
+          st["steiner_vertices"]["source"].get<int>() + st["steiner_vertices"]["target"].get<int>(),
+          st["matched_vertices"].get<int>(), st["matched_edges"].get<int>(), st["vro"].get<int>(),
+          st["vso"].get<int>(), st["eso_vro"].get<int>(), st["eso_first_pass"].get<int>(),
+          st["eso_second_pass"].get<long long>(), lo, hi, sec["load"].get<double>(),
+          sec["layout"].get<double>(), sec["embed"].get<double>(), sec["schedule"].get<double>(),
+          sec["frames"].get<double>(), r.wall);
+    }
   }
 
   // The kernel limit, on the real pairs with the examples' feature pairs.
@@ -384,7 +386,8 @@ int main(int argc, char** argv) {
         "\nThe transformation step against the kernel limit: CGAL's Constrained_triangulation_2 "
         "(exact predicates) inserting the same target vertices and target edges into the source "
         "embedding's vertices, patch by patch, one thread. Ours also removes the source-only "
-        "vertices, orders every edit by its stamp, logs it and keeps the triangles well shaped.\n\n");
+        "vertices, orders every edit by its stamp, logs it and keeps the triangles well "
+        "shaped.\n\n");
     std::printf(
         "| pair | operations | target-only V | target E | ours 1 thread s | CGAL s | ratio | "
         "ours %s s |\n|---|---|---|---|---|---|---|---|\n",

@@ -18,13 +18,13 @@ void insert_sorted(CT& ct, const std::vector<std::pair<Kernel::Point_2, int>>& p
                    std::vector<CT::Vertex_handle>& handle) {
   std::vector<std::size_t> order(points.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  using Traits = CGAL::Spatial_sort_traits_adapter_2<
-      Kernel, CGAL::Pointer_property_map<Kernel::Point_2>::type>;
+  using Traits =
+      CGAL::Spatial_sort_traits_adapter_2<Kernel,
+                                          CGAL::Pointer_property_map<Kernel::Point_2>::type>;
   std::vector<Kernel::Point_2> raw;
   raw.reserve(points.size());
   for (const auto& p : points) raw.push_back(p.first);
-  CGAL::spatial_sort(order.begin(), order.end(),
-                     Traits(CGAL::make_property_map(raw)));
+  CGAL::spatial_sort(order.begin(), order.end(), Traits(CGAL::make_property_map(raw)));
   CT::Face_handle hint;
   for (std::size_t i : order) {
     const CT::Vertex_handle v = ct.insert(raw[i], hint);

@@ -47,5 +47,5 @@ target_include_directories(metamorph_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(Threads REQUIRED)
 target_link_libraries(metamorph_lib
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE CGAL::CGAL umfpack metamorph_warnings)
+  PRIVATE CGAL::CGAL metamorph_warnings)
 target_compile_features(metamorph_lib PUBLIC cxx_std_20)

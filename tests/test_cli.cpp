@@ -163,9 +163,9 @@ TEST_F(Cli, OverlayMethodWritesOneCommonMesh) {
     EXPECT_EQ(m.num_vertices(), vertices) << name;
     EXPECT_EQ(validate_mesh(m, name).euler_characteristic, 2) << name;
   }
-  EXPECT_EQ(run_cli("morph " + p("s.off") + " " + p("t.ply") + " -o " + p("x") + " --method merge",
-                    out),
-            2);
+  EXPECT_EQ(
+      run_cli("morph " + p("s.off") + " " + p("t.ply") + " -o " + p("x") + " --method merge", out),
+      2);
 }
 
 TEST_F(Cli, BadInputIsOneLineExitOneAndLeavesNoOutput) {

@@ -130,8 +130,8 @@ class MotionAt {
   MorphProblem::MotionFrame motion_;
   struct Memo {
     std::uint32_t epoch = 0;  ///< valid for the current time when equal to epoch_
-    char state = 0;          ///< 0 not computed, 1 in progress, 2 done
-    bool has_value = false;  ///< value holds a result or a previous pass's guess
+    char state = 0;           ///< 0 not computed, 1 in progress, 2 done
+    bool has_value = false;   ///< value holds a result or a previous pass's guess
     Vec3 value = Vec3::Zero();
   };
   Memo& memo(int v);

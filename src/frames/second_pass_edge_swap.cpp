@@ -34,7 +34,9 @@ int second_pass_edge_swap(Triangulation& frame, const MorphProblem& problem, dou
   // Tries one edge; on a swap, queues the four edges of its quadrilateral.
   auto attempt = [&](Triangulation::EdgeRef e) {
     const Triangulation::Quad k = frame.quad(e);
-    if (k.other < 0 || std::min(triangle_quality_of[k.tri], triangle_quality_of[k.other]) >= kNarrow) return;
+    if (k.other < 0 ||
+        std::min(triangle_quality_of[k.tri], triangle_quality_of[k.other]) >= kNarrow)
+      return;
     if (!problem.is_free_edge(k.p, k.q, t) || !frame.is_flip_ok(e)) return;
     if (!flip_improves(k.x, k.p, k.y, k.q, quality)) return;
     frame.flip(e, &new_ids);

@@ -31,8 +31,8 @@ TriangleQuality measure_triangle_quality(const TriangleMesh& mesh) {
       tan_min = std::min(tan_min, cross / dot);
     else
       degenerate = true;  // a zero-length edge (or worse): angle 0
-    const double aspect = perimeter > 0.0 ? equilateral * 0.5 * cross / (perimeter * perimeter)
-                                          : 0.0;
+    const double aspect =
+        perimeter > 0.0 ? equilateral * 0.5 * cross / (perimeter * perimeter) : 0.0;
     aspect_min = std::min(aspect_min, aspect);
     ++histogram[std::clamp(static_cast<int>(aspect * kBins), 0, kBins)];
   }

@@ -201,18 +201,28 @@ std::vector<VertexPair> choose_features(const TriangleMesh& source, const Triang
     if (separated(p)) pairs.push_back(p);
   }
   // Too few extremities agree (nearly round or very different shapes): the extremes along the
-  // aligned axes. Not earlier: several tips (four hooves) tie for an axis extreme, and the tie
-  // breaks differently on the two meshes.
-  for (int axis = 0; axis < 3 && pairs.size() < 4; ++axis)
-    for (double sign : {1.0, -1.0}) {
-      const Vec3 d = sign * Vec3::Unit(axis);
-      const VertexPair p{extreme_vertex(sa.points, d), extreme_vertex(t.points, d)};
-      const bool used = std::any_of(pairs.begin(), pairs.end(), [&](const VertexPair& q) {
-        return q.source == p.source || q.target == p.target;
-      });
-      if (!used && pairs.size() < 4) pairs.push_back(p);
-    }
+  // aligned axes, then along the diagonals. Not earlier: several tips (four hooves) tie for an
+  // axis extreme, and the tie breaks differently on the two meshes.
+  const std::size_t wanted = static_cast<std::size_t>(std::max(4, options.min_features));
+  std::vector<Vec3> directions;
+  for (int axis = 0; axis < 3; ++axis)
+    for (double sign : {1.0, -1.0}) directions.push_back(sign * Vec3::Unit(axis));
+  for (double x : {1.0, -1.0})
+    for (double y : {1.0, -1.0})
+      for (double z : {1.0, -1.0}) directions.push_back(Vec3(x, y, z).normalized());
+  for (std::size_t k = 0; k < directions.size() && pairs.size() < wanted; ++k) {
+    const VertexPair p{extreme_vertex(sa.points, directions[k]),
+                       extreme_vertex(t.points, directions[k])};
+    // The first four need only be distinct (a layout needs four); more must also be apart.
+    const bool used = std::any_of(pairs.begin(), pairs.end(), [&](const VertexPair& q) {
+      return q.source == p.source || q.target == p.target;
+    });
+    if (used || (pairs.size() >= 4 && !separated(p))) continue;
+    pairs.push_back(p);
+  }
   return pairs;
 }
+
+int min_features_for_size(int vertices) { return std::clamp(vertices / 80000, 4, 12); }
 
 }  // namespace metamorph

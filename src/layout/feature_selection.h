@@ -19,10 +19,19 @@ struct FeatureSelectionOptions {
   int extremity_samples = 12;    ///< farthest-point samples per mesh
   double match_radius = 0.8;     ///< max aligned distance of a pair (units: RMS extent per axis)
   double min_separation = 0.25;  ///< min distance between two features of one mesh (same units)
+  /// Fewer agreeing extremities than this are topped up with the extremes along the aligned
+  /// axes and diagonals (at least 4: a layout needs them).
+  int min_features = 4;
 };
 
-/// At least 4 pairs (axis extremes fill up when too few extremities agree), most prominent
-/// first.
+/// The min_features a pair of this size gets: 4, or one per 80,000 vertices of the larger mesh
+/// (at most 12), so that the patches of a very large mesh stay small enough to embed quickly
+/// and to share out over the cores (measured at 500k: 4 features 34 s, 6 features 25 s, 10
+/// features 28 s without frames; more features cost layout paths).
+int min_features_for_size(int vertices);
+
+/// At least options.min_features pairs (axis extremes, then diagonal extremes, fill up when too
+/// few extremities agree), most prominent first.
 /// \pre both meshes closed and valid
 std::vector<VertexPair> choose_features(const TriangleMesh& source, const TriangleMesh& target,
                                         const FeatureSelectionOptions& options = {});

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -369,6 +370,9 @@ class MeshSide {
   int steiner_ = 0;
 };
 
+/// Meshes from this size on trace the two sides of a layout path on two threads.
+constexpr int kParallelTraceVertices = 100000;
+
 struct Corner {
   int feature;
   int edge;  ///< the wedge after this layout edge (counter-clockwise)
@@ -513,12 +517,23 @@ class LayoutBuilder {
   /// Traces a candidate on both meshes with the given wedges; false when a mesh has no path.
   bool trace_both(Candidate& c, const Room& room = {}) {
     double ls = 0.0, lt = 0.0;
-    auto ps =
-        sides_[0].trace(c.from.feature, c.from.edge, c.to.feature, c.to.edge, edges_at_, &ls, room);
-    if (!ps) return false;
-    auto pt =
-        sides_[1].trace(c.from.feature, c.from.edge, c.to.feature, c.to.edge, edges_at_, &lt, room);
-    if (!pt) return false;
+    auto trace_side = [&](int side, double* length) {
+      return sides_[side].trace(c.from.feature, c.from.edge, c.to.feature, c.to.edge, edges_at_,
+                                length, room);
+    };
+    std::optional<std::vector<int>> ps, pt;
+    if (std::min(sides_[0].mesh().num_vertices(), sides_[1].mesh().num_vertices()) >=
+        kParallelTraceVertices) {
+      // The two meshes' searches are independent (each side has its own search state): on large
+      // meshes the target's runs on a second thread (a thread costs more than a small search).
+      auto target_trace = std::async(std::launch::async, [&] { return trace_side(1, &lt); });
+      ps = trace_side(0, &ls);
+      pt = target_trace.get();
+    } else {
+      ps = trace_side(0, &ls);
+      if (ps) pt = trace_side(1, &lt);
+    }
+    if (!ps || !pt) return false;
     c.key = ls / sides_[0].scale() + lt / sides_[1].scale();
     c.source_path = std::move(*ps);
     c.target_path = std::move(*pt);

@@ -256,7 +256,13 @@ ClosedPair layout_closed_pair(const InputMesh& source, const InputMesh& target,
                                       " (the faces of one mesh face inwards)");
   const auto start = std::chrono::steady_clock::now();
   std::vector<VertexPair> features =
-      options.pairs ? *options.pairs : choose_features(source.mesh, target.mesh, options.features);
+      options.pairs ? *options.pairs : choose_features(source.mesh, target.mesh, [&] {
+        FeatureSelectionOptions f = options.features;
+        f.min_features =
+            std::max(f.min_features, min_features_for_size(std::max(source.mesh.num_vertices(),
+                                                                    target.mesh.num_vertices())));
+        return f;
+      }());
   std::vector<int> avoid_source, avoid_target;
   for (const VertexPair& f : options.inside_features) {
     avoid_source.push_back(f.source);

@@ -56,7 +56,8 @@ Transformation build_transformation(const MorphProblem& problem, const Transform
 
   // Target adjacency (one flat list per vertex) gives each VSO a nearby walk start.
   std::vector<int> neighbour_offset(nv + 1, 0);
-  for (const auto& [a, b] : problem.target_edges) ++neighbour_offset[a + 1], ++neighbour_offset[b + 1];
+  for (const auto& [a, b] : problem.target_edges)
+    ++neighbour_offset[a + 1], ++neighbour_offset[b + 1];
   for (int v = 0; v < nv; ++v) neighbour_offset[v + 1] += neighbour_offset[v];
   std::vector<int> target_neighbours(neighbour_offset.back());
   {
