@@ -281,6 +281,14 @@ int main(int argc, char** argv) {
       sizes.push_back(std::atoi(argv[i]));
   }
   if (sizes.empty() && !closed_only) sizes = {1000, 10000, 50000, 100000};
+  // The series first, while this process is small: a child's peak memory includes what it
+  // shares with its parent at the fork.
+  std::vector<SeriesRow> rows_n;
+  if (series)
+    for (int n : {5000, 10000, 20000, 50000, 100000, 200000, 500000}) {
+      rows_n.push_back(series_row(n, frames, threads));
+      std::fprintf(stderr, "done series %d\n", n);
+    }
   std::vector<Row> rows;
   for (int size : sizes) {
     // Same size, different random connectivity (seeds 42 and 43).
@@ -399,11 +407,6 @@ int main(int argc, char** argv) {
   }
 
   if (series) {
-    std::vector<SeriesRow> rows_n;
-    for (int n : {5000, 10000, 20000, 50000, 100000, 200000, 500000}) {
-      rows_n.push_back(series_row(n, frames, threads));
-      std::fprintf(stderr, "done series %d\n", n);
-    }
     std::printf(
         "\nGenerated closed pairs (blobby -> ellipsoid, n vertices each, automatic features), end "
         "to end with %d binary PLY frames written, each in its own process. c = total / (n log2 "
