@@ -29,6 +29,7 @@
 #include "kernel_limit.h"
 #include "mesh/generate.h"
 #include "mesh/mesh_io.h"
+#include "mesh/mesh_topology.h"
 #include "pipeline/closed_pipeline.h"
 #include "pipeline/morph_job.h"
 #include "pipeline/morph_pipeline.h"
@@ -48,19 +49,6 @@ struct Row {
   double embed, match, prioritize, schedule, frames;
   int min_v, max_v;
 };
-
-bool same_mesh(const TriangleMesh& a, const TriangleMesh& b) {
-  if (a.positions != b.positions || a.faces.size() != b.faces.size()) return false;
-  auto canon = [](std::vector<Face> f) {
-    for (Face& x : f) {
-      const int m = static_cast<int>(std::min_element(x.begin(), x.end()) - x.begin());
-      x = {x[m], x[(m + 1) % 3], x[(m + 2) % 3]};
-    }
-    std::sort(f.begin(), f.end());
-    return f;
-  };
-  return canon(a.faces) == canon(b.faces);
-}
 
 Row run(const std::string& name, const InputMesh& source, const InputMesh& target, int frame_count,
         int threads) {

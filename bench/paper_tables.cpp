@@ -23,6 +23,7 @@
 
 #include "embedding/disk_corners.h"
 #include "mesh/mesh_io.h"
+#include "mesh/mesh_topology.h"
 #include "pipeline/morph_job.h"
 
 using namespace metamorph;
@@ -59,19 +60,6 @@ const PaperPair kPairs[] = {
 [[noreturn]] void fail(const std::string& message) {
   std::fprintf(stderr, "paper_tables: %s\n", message.c_str());
   std::exit(1);
-}
-
-bool same_mesh(const TriangleMesh& a, const TriangleMesh& b) {
-  if (a.positions != b.positions || a.faces.size() != b.faces.size()) return false;
-  auto canon = [](std::vector<Face> f) {
-    for (Face& x : f) {
-      const int m = static_cast<int>(std::min_element(x.begin(), x.end()) - x.begin());
-      x = {x[m], x[(m + 1) % 3], x[(m + 2) % 3]};
-    }
-    std::sort(f.begin(), f.end());
-    return f;
-  };
-  return canon(a.faces) == canon(b.faces);
 }
 
 struct Run {

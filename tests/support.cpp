@@ -49,25 +49,7 @@ PipelineRun run_pipeline(InputMesh source, InputMesh target,
   return run;
 }
 
-bool same_faces(std::vector<Face> a, std::vector<Face> b) {
-  auto canon = [](std::vector<Face>& faces) {
-    for (Face& f : faces) {
-      const int m = static_cast<int>(std::min_element(f.begin(), f.end()) - f.begin());
-      f = {f[m], f[(m + 1) % 3], f[(m + 2) % 3]};
-    }
-    std::sort(faces.begin(), faces.end());
-  };
-  canon(a);
-  canon(b);
-  return a == b;
-}
-
-bool identical(const TriangleMesh& a, const TriangleMesh& b) {
-  if (a.positions.size() != b.positions.size()) return false;
-  for (std::size_t i = 0; i < a.positions.size(); ++i)
-    if (a.positions[i] != b.positions[i]) return false;
-  return same_faces(a.faces, b.faces);
-}
+bool identical(const TriangleMesh& a, const TriangleMesh& b) { return same_mesh(a, b); }
 
 namespace {
 
@@ -143,8 +125,7 @@ ClosedRun run_closed_pipeline(InputMesh source, InputMesh target,
   return run;
 }
 
-void expect_closed_morph_invariants(const ClosedRun& run, int frames,
-                                    const FrameOptions& options) {
+void expect_closed_morph_invariants(const ClosedRun& run, int frames, const FrameOptions& options) {
   // The upper bound counts Steiner vertices (m, n of the refined meshes); the lower bound is
   // the inputs' min(m, n).
   const int m = run.pair.source.mesh.num_vertices(), n = run.pair.target.mesh.num_vertices();

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "mesh/generate.h"
+#include "mesh/mesh_topology.h"
 #include "pipeline/closed_pipeline.h"
 #include "pipeline/morph_pipeline.h"
 
@@ -61,11 +62,10 @@ void expect_closed_morph_invariants(const ClosedRun& run, int frames,
 /// surface right after it is a closed 2-manifold (the patches agree on their shared sides).
 void expect_closed_after_every_operation(const ClosedRun& run, std::size_t limit = 0);
 
-/// Same positions (bit for bit, same order) and the same faces up to rotation and order.
+/// Same positions (bit for bit, same order) and the same faces up to rotation and order
+/// (metamorph::same_mesh; same_faces is metamorph::same_faces, both in mesh/mesh_topology.h).
 bool identical(const TriangleMesh& a, const TriangleMesh& b);
-
-/// Same faces up to rotation of each face and order of the list.
-bool same_faces(std::vector<Face> a, std::vector<Face> b);
+using metamorph::same_faces;
 
 /// Checks frame 0 == source and frame at 1 == target exactly, every frame of an N-frame run a
 /// valid disk with vertex count in [min(m, n), m + n - k], and frame i of N == frame 2i of 2N.

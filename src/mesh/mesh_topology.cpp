@@ -98,6 +98,24 @@ VertexFaces vertex_faces(const TriangleMesh& mesh) {
   return out;
 }
 
+bool same_faces(std::vector<Face> a, std::vector<Face> b) {
+  if (a.size() != b.size()) return false;
+  auto canonical = [](std::vector<Face>& faces) {
+    for (Face& f : faces) {
+      const int m = static_cast<int>(std::min_element(f.begin(), f.end()) - f.begin());
+      f = {f[m], f[(m + 1) % 3], f[(m + 2) % 3]};
+    }
+    std::sort(faces.begin(), faces.end());
+  };
+  canonical(a);
+  canonical(b);
+  return a == b;
+}
+
+bool same_mesh(const TriangleMesh& a, const TriangleMesh& b) {
+  return a.positions == b.positions && same_faces(a.faces, b.faces);
+}
+
 std::vector<std::array<int, 2>> unique_edges(const TriangleMesh& mesh) {
   // Bucketed by the smaller end (counting sort), each small bucket sorted: the same order as
   // sorting all edges, in about linear time.

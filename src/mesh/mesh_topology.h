@@ -37,6 +37,13 @@ struct VertexFaces {
 };
 VertexFaces vertex_faces(const TriangleMesh& mesh);
 
+/// The same faces up to the rotation of each face and the order of the list (orientation kept).
+bool same_faces(std::vector<Face> a, std::vector<Face> b);
+
+/// The same positions bit for bit, in the same order, and the same faces (same_faces): what
+/// "frame 0 is the source" means.
+bool same_mesh(const TriangleMesh& a, const TriangleMesh& b);
+
 /// Sorted, de-duplicated undirected edges (a < b) of the mesh.
 std::vector<std::array<int, 2>> unique_edges(const TriangleMesh& mesh);
 

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/errors.h"
+#include "mesh/mesh_topology.h"
 #include "transform/first_pass_edge_swap.h"
 #include "transform/vertex_removal.h"
 #include "transform/vertex_split.h"
@@ -26,22 +27,12 @@ struct Event {
   }
 };
 
-// Canonical rotation of a face, for comparing connectivities.
-Face canonical(Face f) {
-  const int m = static_cast<int>(std::min_element(f.begin(), f.end()) - f.begin());
-  return {f[m], f[(m + 1) % 3], f[(m + 2) % 3]};
-}
-
 void verify_final_state(const MorphProblem& problem, const Triangulation& tri) {
-  std::vector<Face> have = tri.faces(), want = problem.target_faces;
-  for (Face& f : have) f = canonical(f);
-  for (Face& f : want) f = canonical(f);
-  std::sort(have.begin(), have.end());
-  std::sort(want.begin(), want.end());
-  if (have != want)
+  std::vector<Face> have = tri.faces();
+  if (!same_faces(have, problem.target_faces))
     throw InternalError("the transformation did not end at the target connectivity (" +
-                        std::to_string(have.size()) + " faces vs " + std::to_string(want.size()) +
-                        ")");
+                        std::to_string(have.size()) + " faces vs " +
+                        std::to_string(problem.target_faces.size()) + ")");
 }
 
 }  // namespace
