@@ -10,6 +10,7 @@
 #include <iostream>
 
 #include "core/errors.h"
+#include "frames/morph_file.h"
 #include "mesh/generate.h"
 #include "mesh/mesh_io.h"
 #include "pipeline/morph_job.h"
@@ -106,6 +107,11 @@ int run(int argc, char** argv) {
                    "layout and embeddings, for comparison")
       ->check(CLI::IsMember({"progressive", "overlay"}))
       ->default_val("progressive");
+  std::string morph_file;
+  morph->add_option("--morph-file", morph_file,
+                    "Also write the compact morph file here (the whole transformation once; "
+                    "'metamorph extract' rebuilds any frame from it). It is always written into "
+                    "the output folder as morph.morph");
   bool no_geomorph = false;
   morph->add_flag("--no-geomorph", no_geomorph,
                   "Plain trajectories: inserted and removed vertices do not glide to and from the "
@@ -121,6 +127,17 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(0, 256))
       ->default_val(0);
   morph->add_flag("-q,--quiet", quiet, "No progress output");
+
+  std::string extract_file, extract_output;
+  double extract_at = 0.0;
+  CLI::App* extract = app.add_subcommand(
+      "extract", "Write the frame at one time from a morph file, identical to what 'morph' writes");
+  extract->add_option("morph_file", extract_file, "A .morph file written by 'metamorph morph'")
+      ->required();
+  extract->add_option("--at", extract_at, "Time in [0, 1]")->required();
+  extract
+      ->add_option("-o,--output", extract_output, "Mesh file to write (.ply, .obj, .off or .stl)")
+      ->required();
 
   std::string gen_output;
   int gen_vertices = 1000;
@@ -168,6 +185,14 @@ int run(int argc, char** argv) {
     }
     return 0;
   }
+  if (*extract) {
+    if (!(extract_at >= 0.0 && extract_at <= 1.0))
+      throw UsageError("--at " + format_double(extract_at) + " is outside [0, 1]");
+    mesh_format_from_path(extract_output);  // a clear error before the work
+    const LoadedMorph loaded = read_morph_file(extract_file);
+    write_mesh_atomically(extract_output, loaded.frame_at(extract_at).mesh);
+    return 0;
+  }
   if (*generate) {
     write_mesh(gen_output,
                gen_shape == "disk"
@@ -186,6 +211,7 @@ int run(int argc, char** argv) {
   if (!layout.empty()) job.layout = layout;
   if (!features.empty()) job.features = features;
   if (!save_layout.empty()) job.save_layout = save_layout;
+  if (!morph_file.empty()) job.morph_file = morph_file;
   job.format = mesh_format_from_path("x." + format);
   job.preset = pcf;
   job.control = priority_control_preset(pcf);

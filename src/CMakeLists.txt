@@ -34,6 +34,7 @@ add_library(metamorph_lib
   frames/frame_builder.cpp
   frames/frame_sequence.cpp
   frames/geomorph.cpp
+  frames/morph_file.cpp
   frames/popping.cpp
   frames/triangle_quality.cpp
   overlay/embedding_overlay.cpp

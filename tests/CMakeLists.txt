@@ -24,6 +24,7 @@ set(test_sources
   test_feature_alignment.cpp
   test_geomorph.cpp
   test_embedding_overlay.cpp
+  test_morph_file.cpp
 )
 foreach(src ${test_sources})
   get_filename_component(name ${src} NAME_WE)

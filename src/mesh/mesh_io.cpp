@@ -1,5 +1,7 @@
 #include "mesh/mesh_io.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <bit>
 #include <charconv>
@@ -632,6 +634,28 @@ void write_mesh(const fs::path& path, const TriangleMesh& mesh) {
   if (!out) throw InputError(path, "cannot be opened for writing");
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   if (!out) throw InputError(path, "write failed (disk full?)");
+}
+
+void write_mesh_atomically(const fs::path& path, const TriangleMesh& mesh) {
+  const MeshFormat format = mesh_format_from_path(path);
+  // The temporary keeps the extension, which selects the format.
+  const fs::path temporary =
+      path.parent_path() / (".tmp-" + std::to_string(::getpid()) + "-" + path.filename().string());
+  try {
+    write_mesh(temporary, mesh);
+  } catch (const InputError&) {
+    std::error_code ec;
+    fs::remove(temporary, ec);
+    throw InputError(path, format == MeshFormat::stl
+                               ? "writing STL is not supported (it loses connectivity)"
+                               : "cannot be written");
+  }
+  std::error_code ec;
+  fs::rename(temporary, path, ec);
+  if (ec) {
+    fs::remove(temporary, ec);
+    throw InputError(path, "cannot be written (" + ec.message() + ")");
+  }
 }
 
 }  // namespace metamorph

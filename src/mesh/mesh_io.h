@@ -30,6 +30,10 @@ TriangleMesh read_mesh(const std::filesystem::path& path);
 /// \throw InputError when the file cannot be written.
 void write_mesh(const std::filesystem::path& path, const TriangleMesh& mesh);
 
+/// The same through a temporary sibling renamed into place: the file is either the old one or
+/// the complete new one, never half written.
+void write_mesh_atomically(const std::filesystem::path& path, const TriangleMesh& mesh);
+
 /// Shortest decimal text that reads back to exactly `value`.
 std::string format_double(double value);
 

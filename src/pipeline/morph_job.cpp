@@ -15,6 +15,7 @@
 #include "core/staging_folder.h"
 #include "frames/frame_sequence.h"
 #include "frames/geomorph.h"
+#include "frames/morph_file.h"
 #include "frames/popping.h"
 #include "frames/triangle_quality.h"
 #include "layout/layout_files.h"
@@ -84,6 +85,8 @@ nlohmann::json run_morph_job(const MorphJob& job) {
     throw UsageError("--layout is for closed meshes; a disk pair has one patch");
   if (job.features && kind != SurfaceKind::closed_sphere)
     throw UsageError("--features is for closed meshes; on a disk, give the features as --pairs");
+  if (job.morph_file && job.method == MorphMethod::overlay)
+    throw UsageError("--morph-file stores an operation log; --method overlay has none");
   if (job.save_layout && kind != SurfaceKind::closed_sphere)
     throw UsageError("--save-layout is for closed meshes; a disk pair has one patch");
 
@@ -225,6 +228,24 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   }
   seconds["frames"] = seconds_since(t0);
 
+  if (!overlay) {
+    t0 = Clock::now();
+    const MorphFileOptions file_options{.second_pass = job.second_pass,
+                                        .geomorph = job.geomorph,
+                                        .geomorph_window = job.geomorph_window};
+    write_morph_file(staging.path() / "morph.morph", morph, file_options);
+    seconds["morph_file"] = seconds_since(t0);
+  }
+  nlohmann::json sizes;
+  {
+    std::uintmax_t frame_bytes = 0;
+    for (std::size_t k = 0; k < times.size(); ++k)
+      frame_bytes +=
+          fs::file_size(staging.path() / frame_file_name(job, static_cast<int>(k), times[k]));
+    sizes["frames"] = frame_bytes;
+    if (!overlay) sizes["morph_file"] = fs::file_size(staging.path() / "morph.morph");
+  }
+
   std::optional<PoppingReport> popping;
   if (!overlay) {
     t0 = Clock::now();
@@ -291,6 +312,7 @@ nlohmann::json run_morph_job(const MorphJob& job) {
     }
     stats["quality"] = {{"min_angle", min_angle}, {"worst_aspect", worst_aspect}};
   }
+  stats["bytes"] = sizes;
   stats["frames"] = frames;
   seconds["total"] = seconds_since(start);
   stats["seconds"] = seconds;
@@ -298,6 +320,17 @@ nlohmann::json run_morph_job(const MorphJob& job) {
     std::ofstream out(staging.path() / "stats.json");
     out << stats.dump(2) << '\n';
     if (!out) throw InputError(staging.path() / "stats.json", "write failed");
+  }
+  if (job.morph_file) {
+    // Beside the folder, written before the folder is committed: a failure leaves neither.
+    std::error_code ec;
+    fs::copy_file(staging.path() / "morph.morph", job.morph_file->string() + ".tmp-copy",
+                  fs::copy_options::overwrite_existing, ec);
+    if (!ec) fs::rename(job.morph_file->string() + ".tmp-copy", *job.morph_file, ec);
+    if (ec) {
+      fs::remove(job.morph_file->string() + ".tmp-copy", ec);
+      throw InputError(*job.morph_file, "cannot write the morph file");
+    }
   }
   staging.commit();
   return stats;

@@ -28,8 +28,11 @@ struct MorphJob {
   std::optional<std::filesystem::path> layout;       ///< --layout file (closed meshes)
   std::optional<std::filesystem::path> features;     ///< --features file (closed meshes)
   std::optional<std::filesystem::path> save_layout;  ///< --save-layout folder (closed meshes)
-  int frames = 50;                                   ///< t = i / frames for i = 0..frames
-  std::vector<double> at;                            ///< if not empty: only these times
+  /// --morph-file: also write the compact morph file here (it is always written into the output
+  /// folder as morph.morph for the progressive method).
+  std::optional<std::filesystem::path> morph_file;
+  int frames = 50;         ///< t = i / frames for i = 0..frames
+  std::vector<double> at;  ///< if not empty: only these times
   MeshFormat format = MeshFormat::ply;
   std::string preset = "ease";
   PriorityControl control = priority_control_preset("ease");

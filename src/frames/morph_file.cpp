@@ -1,0 +1,371 @@
+#include "frames/morph_file.h"
+
+#include <unistd.h>
+
+#include <bit>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "core/errors.h"
+#include "mesh/mesh_topology.h"
+
+namespace metamorph {
+namespace fs = std::filesystem;
+namespace {
+
+static_assert(std::endian::native == std::endian::little, "the morph file is little endian");
+
+constexpr char kMagic[8] = {'M', 'E', 'T', 'A', 'M', 'O', 'R', 'F'};
+
+/// FNV-1a over the bytes: enough to tell a damaged file from a good one (not a signature).
+std::uint64_t checksum(const char* data, std::size_t size) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::size_t i = 0; i < size; ++i) {
+    h ^= static_cast<unsigned char>(data[i]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+class Writer {
+ public:
+  template <typename T>
+  void put(const T& value) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    const auto* p = reinterpret_cast<const char*>(&value);
+    bytes_.insert(bytes_.end(), p, p + sizeof(T));
+  }
+  void put_vec3(const Vec3& v) {
+    put(v.x());
+    put(v.y());
+    put(v.z());
+  }
+  void put_count(std::size_t n) { put(static_cast<std::uint32_t>(n)); }
+  void put_faces(const std::vector<Face>& faces) {
+    put_count(faces.size());
+    for (const Face& f : faces)
+      for (int v : f) put(static_cast<std::int32_t>(v));
+  }
+  void put_mesh(const TriangleMesh& mesh) {
+    put_count(mesh.positions.size());
+    for (const Vec3& p : mesh.positions) put_vec3(p);
+    put_faces(mesh.faces);
+  }
+  std::vector<char>& bytes() { return bytes_; }
+
+ private:
+  std::vector<char> bytes_;
+};
+
+class Reader {
+ public:
+  Reader(const fs::path& file, const std::vector<char>& bytes, std::size_t end)
+      : file_(file), bytes_(bytes), end_(end) {}
+
+  template <typename T>
+  T get() {
+    if (pos_ + sizeof(T) > end_)
+      throw InputError(file_, "truncated morph file (ends inside its data at byte " +
+                                  std::to_string(pos_) + ")");
+    T value;
+    std::memcpy(&value, bytes_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return value;
+  }
+  Vec3 get_vec3() {
+    const double x = get<double>(), y = get<double>(), z = get<double>();
+    return {x, y, z};
+  }
+  /// A count of items of `item_bytes` each that must fit in what is left of the file.
+  std::size_t get_count(std::size_t item_bytes) {
+    const std::size_t n = get<std::uint32_t>();
+    if (n * item_bytes > end_ - pos_)
+      throw InputError(file_, "truncated or corrupt morph file (a count of " + std::to_string(n) +
+                                  " items runs past the end)");
+    return n;
+  }
+  int get_index(int bound, const char* what) {
+    const std::int32_t v = get<std::int32_t>();
+    if (v < -1 || v >= bound)
+      throw InputError(file_, std::string("corrupt morph file (") + what + " " + std::to_string(v) +
+                                  " out of range)");
+    return v;
+  }
+  std::vector<Face> get_faces(int vertex_bound) {
+    std::vector<Face> faces(get_count(12));
+    for (Face& f : faces)
+      for (int& v : f) {
+        v = get_index(vertex_bound, "face vertex");
+        if (v < 0) throw InputError(file_, "corrupt morph file (a face vertex is -1)");
+      }
+    return faces;
+  }
+  TriangleMesh get_mesh() {
+    TriangleMesh mesh;
+    mesh.positions.resize(get_count(24));
+    for (Vec3& p : mesh.positions) p = get_vec3();
+    mesh.faces = get_faces(mesh.num_vertices());
+    return mesh;
+  }
+  bool at_end() const { return pos_ == end_; }
+
+ private:
+  const fs::path& file_;
+  const std::vector<char>& bytes_;
+  std::size_t end_;
+  std::size_t pos_ = 0;
+};
+
+void write_problem(Writer& w, const PatchMorph& patch) {
+  const MorphProblem& p = patch.problem;
+  w.put_count(p.vertices.size());
+  for (std::size_t v = 0; v < p.vertices.size(); ++v) {
+    const MorphVertex& mv = p.vertices[v];
+    w.put(static_cast<std::int32_t>(patch.global_ids[v]));
+    w.put(mv.domain.x);
+    w.put(mv.domain.y);
+    w.put(static_cast<std::int32_t>(mv.source_index));
+    w.put(static_cast<std::int32_t>(mv.target_index));
+  }
+  w.put(static_cast<std::int32_t>(p.source_vertex_count));
+  w.put(static_cast<std::int32_t>(p.target_vertex_count));
+  w.put(static_cast<std::int32_t>(p.matched_vertices));
+  w.put_faces(p.source_faces);
+  // Source edges with their dissolve stamps (the second pass may not swap a protected one).
+  const TriangleMesh connectivity{std::vector<Vec3>(p.vertices.size()), p.source_faces};
+  const std::vector<std::array<int, 2>> source_edges = unique_edges(connectivity);
+  w.put_count(source_edges.size());
+  for (const auto& [a, b] : source_edges) {
+    w.put(static_cast<std::int32_t>(a));
+    w.put(static_cast<std::int32_t>(b));
+    w.put(p.dissolve_stamp(a, b));
+  }
+  w.put_count(p.target_edges.size());
+  for (std::size_t e = 0; e < p.target_edges.size(); ++e) {
+    w.put(static_cast<std::int32_t>(p.target_edges[e][0]));
+    w.put(static_cast<std::int32_t>(p.target_edges[e][1]));
+    w.put(p.target_edge_creation[e]);
+  }
+  const OperationLog& log = patch.transformation.log;
+  w.put_count(log.size());
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    const OperationLog::Entry& e = log.entry(i);
+    w.put(e.time);
+    w.put(static_cast<std::uint8_t>(e.kind));
+    w.put(static_cast<std::int32_t>(e.vertex));
+    w.put_count(log.removed(i).size());
+    for (int t : log.removed(i)) w.put(static_cast<std::int32_t>(t));
+    w.put_faces({log.added(i).begin(), log.added(i).end()});
+  }
+}
+
+}  // namespace
+
+Frame LoadedMorph::frame_at(double t) const {
+  SurfaceFrameBuilder builder(morph, {.second_pass = options.second_pass,
+                                      .geomorph = options.geomorph ? &glides : nullptr});
+  return builder.frame_at(t);
+}
+
+void write_morph_file(const fs::path& file, const SurfaceMorph& morph,
+                      const MorphFileOptions& options) {
+  Writer w;
+  for (char c : kMagic) w.put(c);
+  w.put(kMorphFileVersion);
+  w.put(static_cast<std::uint32_t>((options.second_pass ? 1u : 0u) | (options.geomorph ? 2u : 0u)));
+  w.put(options.geomorph_window);
+  const MorphProblem& first = morph.patches.front().problem;
+  w.put(static_cast<std::uint32_t>(first.interpolation));
+  w.put_vec3(first.source_placement.center);
+  w.put(first.source_placement.size);
+  w.put_vec3(first.target_placement.center);
+  w.put(first.target_placement.size);
+  w.put(first.rotation.w());
+  w.put(first.rotation.x());
+  w.put(first.rotation.y());
+  w.put(first.rotation.z());
+  w.put(static_cast<std::int32_t>(morph.source_vertex_count));
+  w.put(static_cast<std::int32_t>(morph.target_vertex_count));
+  w.put(static_cast<std::int32_t>(morph.matched_vertices));
+  w.put_count(morph.vertices.size());
+  for (const MorphVertex& v : morph.vertices) {
+    w.put_vec3(v.source);
+    w.put_vec3(v.target);
+    w.put(static_cast<std::int32_t>(v.source_index));
+    w.put(static_cast<std::int32_t>(v.target_index));
+    w.put(v.insertion);
+    w.put(v.removal);
+  }
+  for (const std::optional<TriangleMesh>* end : {&morph.source_mesh, &morph.target_mesh}) {
+    w.put(static_cast<std::uint8_t>(end->has_value()));
+    if (*end) w.put_mesh(**end);
+  }
+  w.put_count(morph.patches.size());
+  for (const PatchMorph& patch : morph.patches) write_problem(w, patch);
+  std::vector<char>& bytes = w.bytes();
+  const std::uint64_t sum = checksum(bytes.data(), bytes.size());
+  const auto* p = reinterpret_cast<const char*>(&sum);
+  bytes.insert(bytes.end(), p, p + sizeof sum);
+
+  // Atomic: a temporary sibling, renamed over the file only when completely written.
+  const fs::path temporary = file.string() + ".tmp-" + std::to_string(::getpid());
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    if (!out) {
+      std::error_code ec;
+      fs::remove(temporary, ec);
+      throw InputError(file, "cannot write the morph file");
+    }
+  }
+  std::error_code ec;
+  fs::rename(temporary, file, ec);
+  if (ec) {
+    fs::remove(temporary, ec);
+    throw InputError(file, "cannot write the morph file (" + ec.message() + ")");
+  }
+}
+
+LoadedMorph read_morph_file(const fs::path& file) {
+  std::vector<char> bytes;
+  {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw InputError(file, "cannot open the morph file");
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  if (bytes.size() < sizeof kMagic + 4 + 8 || std::memcmp(bytes.data(), kMagic, 8) != 0)
+    throw InputError(file, "not a metamorph morph file (no METAMORF header)");
+  const std::size_t end = bytes.size() - 8;
+  Reader r(file, bytes, end);
+  for (std::size_t i = 0; i < sizeof kMagic; ++i) r.get<char>();
+  const auto version = r.get<std::uint32_t>();
+  if (version != kMorphFileVersion)
+    throw InputError(file, "morph file version " + std::to_string(version) +
+                               " (this metamorph reads version " +
+                               std::to_string(kMorphFileVersion) + ")");
+  std::uint64_t stored;
+  std::memcpy(&stored, bytes.data() + end, sizeof stored);
+  if (checksum(bytes.data(), end) != stored)
+    throw InputError(file, "corrupt or truncated morph file (checksum mismatch)");
+
+  LoadedMorph out;
+  const auto flags = r.get<std::uint32_t>();
+  out.options.second_pass = flags & 1u;
+  out.options.geomorph = flags & 2u;
+  out.options.geomorph_window = r.get<double>();
+  MorphProblem motion;
+  const auto interpolation = r.get<std::uint32_t>();
+  if (interpolation > static_cast<std::uint32_t>(Interpolation::rigid))
+    throw InputError(file, "corrupt morph file (unknown interpolation)");
+  motion.interpolation = static_cast<Interpolation>(interpolation);
+  motion.source_placement.center = r.get_vec3();
+  motion.source_placement.size = r.get<double>();
+  motion.target_placement.center = r.get_vec3();
+  motion.target_placement.size = r.get<double>();
+  {
+    const double qw = r.get<double>(), qx = r.get<double>(), qy = r.get<double>(),
+                 qz = r.get<double>();
+    motion.rotation = Eigen::Quaterniond(qw, qx, qy, qz);
+  }
+  SurfaceMorph& morph = out.morph;
+  morph.source_vertex_count = r.get<std::int32_t>();
+  morph.target_vertex_count = r.get<std::int32_t>();
+  morph.matched_vertices = r.get<std::int32_t>();
+  morph.vertices.resize(r.get_count(72));
+  for (MorphVertex& v : morph.vertices) {
+    v.source = r.get_vec3();
+    v.target = r.get_vec3();
+    v.source_index = r.get_index(morph.source_vertex_count, "source vertex");
+    v.target_index = r.get_index(morph.target_vertex_count, "target vertex");
+    v.insertion = r.get<double>();
+    v.removal = r.get<double>();
+  }
+  for (std::optional<TriangleMesh>* mesh : {&morph.source_mesh, &morph.target_mesh})
+    if (r.get<std::uint8_t>() != 0) *mesh = r.get_mesh();
+  const int global_count = static_cast<int>(morph.vertices.size());
+  morph.patches.resize(r.get_count(4));
+  if (morph.patches.empty()) throw InputError(file, "corrupt morph file (no patches)");
+  for (PatchMorph& patch : morph.patches) {
+    MorphProblem& p = patch.problem;
+    p.interpolation = motion.interpolation;
+    p.source_placement = motion.source_placement;
+    p.target_placement = motion.target_placement;
+    p.rotation = motion.rotation;
+    const std::size_t nv = r.get_count(28);
+    p.vertices.resize(nv);
+    patch.global_ids.resize(nv);
+    for (std::size_t v = 0; v < nv; ++v) {
+      const int g = r.get_index(global_count, "global vertex");
+      if (g < 0) throw InputError(file, "corrupt morph file (a patch vertex has no global id)");
+      patch.global_ids[v] = g;
+      MorphVertex mv = morph.vertices[g];
+      mv.domain.x = r.get<double>();
+      mv.domain.y = r.get<double>();
+      mv.source_index = r.get_index(static_cast<int>(nv), "patch source vertex");
+      mv.target_index = r.get_index(static_cast<int>(nv), "patch target vertex");
+      p.vertices[v] = mv;
+    }
+    p.source_vertex_count = r.get<std::int32_t>();
+    p.target_vertex_count = r.get<std::int32_t>();
+    p.matched_vertices = r.get<std::int32_t>();
+    const int local = static_cast<int>(nv);
+    p.source_faces = r.get_faces(local);
+    const std::size_t source_edges = r.get_count(16);
+    p.source_edge_dissolve = EdgeTable(source_edges);
+    for (std::size_t e = 0; e < source_edges; ++e) {
+      const int a = r.get_index(local, "edge vertex"), b = r.get_index(local, "edge vertex");
+      p.source_edge_dissolve.set(a, b, r.get<double>());
+    }
+    const std::size_t target_edges = r.get_count(16);
+    p.target_edge_set = EdgeTable(target_edges);
+    for (std::size_t e = 0; e < target_edges; ++e) {
+      const int a = r.get_index(local, "edge vertex"), b = r.get_index(local, "edge vertex");
+      const double s = r.get<double>();
+      p.target_edges.push_back({a, b});
+      p.target_edge_creation.push_back(s);
+      p.target_edge_set.set(a, b, s);
+    }
+    OperationLog& log = patch.transformation.log;
+    const std::size_t entries = r.get_count(21);
+    std::vector<int> removed;
+    // Triangle ids are allocated deterministically, so an edit can only name ids below the
+    // number of triangles ever made so far (the replay below checks that they are alive).
+    std::size_t triangles_made = p.source_faces.size();
+    for (std::size_t i = 0; i < entries; ++i) {
+      const double time = r.get<double>();
+      const auto kind = r.get<std::uint8_t>();
+      if (kind > static_cast<std::uint8_t>(OperationKind::eso_first_pass))
+        throw InputError(file, "corrupt morph file (unknown operation kind)");
+      const int vertex = r.get_index(local, "operation vertex");
+      removed.resize(r.get_count(4));
+      for (int& t : removed) {
+        t = r.get<std::int32_t>();
+        if (t < 0 || static_cast<std::size_t>(t) >= triangles_made)
+          throw InputError(file, "corrupt morph file (an operation removes an unknown triangle)");
+      }
+      const std::vector<Face> added = r.get_faces(local);
+      triangles_made += added.size();
+      try {
+        log.append(time, static_cast<OperationKind>(kind), vertex, removed, added);
+      } catch (const InternalError&) {
+        throw InputError(file, "corrupt morph file (operation stamps decrease)");
+      }
+    }
+  }
+  if (!r.at_end()) throw InputError(file, "corrupt morph file (extra bytes after the patches)");
+  try {
+    // Replaying every log once validates the triangle ids it refers to (and builds the glides).
+    out.glides = compute_geomorphs(
+        morph, {.window = out.options.geomorph ? out.options.geomorph_window : 0.0});
+  } catch (const std::exception& e) {
+    throw InputError(file, std::string("corrupt morph file (its operation log does not replay: ") +
+                               e.what() + ")");
+  }
+  return out;
+}
+
+}  // namespace metamorph

@@ -1,0 +1,47 @@
+#pragma once
+// The compact morph file (`.morph`): the whole progressive transformation stored once — the
+// start connectivity of every patch, every vertex's two trajectory end points and its stamps, the
+// timed operation log, the edge stamps the per-frame second pass needs, and the frame options —
+// from which any frame is rebuilt exactly as `metamorph morph` writes it (`metamorph extract`).
+// The format is little-endian binary, versioned, and ends with a checksum; docs/morph-file.md
+// describes it field by field. Geomorph anchors are not stored: they are recomputed from the log
+// (deterministically), which keeps the file small.
+
+#include <cstdint>
+#include <filesystem>
+
+#include "frames/frame_builder.h"
+#include "frames/geomorph.h"
+#include "transform/multi_patch_transformation.h"
+
+namespace metamorph {
+
+inline constexpr std::uint32_t kMorphFileVersion = 1;
+
+/// How the frames of the stored morph are made.
+struct MorphFileOptions {
+  bool second_pass = true;
+  bool geomorph = true;
+  double geomorph_window = 0.1;
+};
+
+struct LoadedMorph {
+  SurfaceMorph morph;
+  MorphFileOptions options;
+  SurfaceGeomorph glides;  ///< recomputed when options.geomorph
+
+  /// The frame at time t, identical to the one `metamorph morph` wrote for it.
+  Frame frame_at(double t) const;
+};
+
+/// Writes the morph atomically (a temporary sibling renamed into place).
+/// \pre build_surface_transformation ran on `morph`
+/// \throw InputError naming the file when it cannot be written
+void write_morph_file(const std::filesystem::path& file, const SurfaceMorph& morph,
+                      const MorphFileOptions& options);
+
+/// \throw InputError naming the file for a missing, truncated, corrupt (checksum) or
+///        newer-version file, or one whose contents are inconsistent
+LoadedMorph read_morph_file(const std::filesystem::path& file);
+
+}  // namespace metamorph

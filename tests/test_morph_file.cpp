@@ -1,0 +1,172 @@
+// The compact morph file: every frame rebuilt from it is the frame `metamorph morph` wrote (bit
+// for bit, for disks and closed meshes, with and without geomorphs and the second pass), and a
+// damaged file is refused with one clear error naming it.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/errors.h"
+#include "frames/morph_file.h"
+#include "mesh/generate.h"
+#include "mesh/mesh_io.h"
+#include "pipeline/morph_job.h"
+#include "support.h"
+
+namespace metamorph {
+namespace {
+namespace fs = std::filesystem;
+
+class MorphFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    write_mesh(dir() / "disk_a.obj", make_random_disk(300, 3));
+    write_mesh(dir() / "disk_b.off", make_random_disk(420, 4));
+    write_mesh(dir() / "closed_a.off", make_random_closed(500, 5, ClosedShape::blobby));
+    write_mesh(dir() / "closed_b.ply", make_random_closed(650, 6, ClosedShape::ellipsoid));
+  }
+  const fs::path& dir() const { return scratch_.path(); }
+
+  /// Runs a job with 8 frames and checks every frame against the one rebuilt from its file.
+  void expect_frames_rebuilt(MorphJob job) {
+    job.frames = 8;
+    job.output = dir() / "out";
+    const nlohmann::json stats = run_morph_job(job);
+    EXPECT_GT(stats["bytes"]["morph_file"].get<long long>(), 0);
+    const LoadedMorph loaded = read_morph_file(job.output / "morph.morph");
+    EXPECT_EQ(loaded.options.geomorph, job.geomorph);
+    EXPECT_EQ(loaded.options.second_pass, job.second_pass);
+    for (int i = 0; i <= 8; ++i) {
+      const double t = i == 8 ? 1.0 : i / 8.0;
+      const TriangleMesh written = read_mesh(job.output / frame_file_name(job, i, t));
+      const TriangleMesh rebuilt = loaded.frame_at(t).mesh;
+      EXPECT_EQ(rebuilt.positions, written.positions) << "t=" << t;
+      EXPECT_EQ(rebuilt.faces, written.faces) << "t=" << t;
+    }
+    // A time between the frames works too (and is what the job would write for it).
+    const Frame between = loaded.frame_at(0.3717);
+    EXPECT_NO_THROW(validate_mesh(between.mesh, "frame"));
+  }
+
+  testing::ScratchFolder scratch_{"metamorph_morph_file"};
+};
+
+TEST_F(MorphFile, RebuildsEveryFrameOfADisk) {
+  MorphJob job;
+  job.source = dir() / "disk_a.obj";
+  job.target = dir() / "disk_b.off";
+  expect_frames_rebuilt(job);
+}
+
+TEST_F(MorphFile, RebuildsEveryFrameOfClosedMeshesWithEveryOption) {
+  for (const bool geomorph : {true, false})
+    for (const bool second_pass : {true, false}) {
+      MorphJob job;
+      job.source = dir() / "closed_a.off";
+      job.target = dir() / "closed_b.ply";
+      job.geomorph = geomorph;
+      job.second_pass = second_pass;
+      job.interpolation = Interpolation::rigid;
+      SCOPED_TRACE(::testing::Message()
+                   << "geomorph " << geomorph << " second pass " << second_pass);
+      expect_frames_rebuilt(job);
+    }
+}
+
+TEST_F(MorphFile, RebuildsTheRealCowToHorse) {
+  const fs::path cow = testing::shared_model("cow.off"), horse = testing::shared_model("horse.off");
+  if (cow.empty()) GTEST_SKIP() << "../shared/models not present";
+  MorphJob job;
+  job.source = cow;
+  job.target = horse;
+  expect_frames_rebuilt(job);
+}
+
+TEST_F(MorphFile, RefusesDamagedFilesWithOneClearError) {
+  MorphJob job;
+  job.source = dir() / "closed_a.off";
+  job.target = dir() / "closed_b.ply";
+  job.frames = 2;
+  job.output = dir() / "out";
+  run_morph_job(job);
+  std::string bytes;
+  {
+    std::ifstream in(job.output / "morph.morph", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  ASSERT_GT(bytes.size(), 1000u);
+  auto refused = [&](const std::string& content, const std::string& fragment) {
+    const fs::path file = dir() / "bad.morph";
+    std::ofstream(file, std::ios::binary) << content;
+    try {
+      read_morph_file(file);
+      ADD_FAILURE() << "accepted: " << fragment;
+    } catch (const InputError& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find(file.string()), std::string::npos) << message;
+      EXPECT_NE(message.find(fragment), std::string::npos) << message;
+      EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    }
+  };
+  refused("", "not a metamorph morph file");
+  refused("ply\nformat ascii 1.0\n", "not a metamorph morph file");
+  refused(bytes.substr(0, bytes.size() / 2), "checksum");
+  refused(bytes.substr(0, 40), "checksum");
+  std::string flipped = bytes;
+  flipped[flipped.size() / 3] ^= 0x5a;
+  refused(flipped, "checksum");
+  std::string newer = bytes;
+  newer[8] = 9;  // the version field
+  refused(newer, "version 9");
+  EXPECT_THROW(read_morph_file(dir() / "missing.morph"), InputError);
+}
+
+TEST_F(MorphFile, ExtractWritesTheSameBytesAsMorph) {
+  std::string out;
+  const std::string base = "morph " + (dir() / "closed_a.off").string() + " " +
+                           (dir() / "closed_b.ply").string() + " -o " + (dir() / "cli").string() +
+                           " --frames 4 -q --morph-file " + (dir() / "copy.morph").string();
+  ASSERT_EQ(testing::run_cli(base, out), 0) << out;
+  ASSERT_TRUE(fs::exists(dir() / "copy.morph"));
+  for (const char* t : {"0", "0.25", "0.75", "1"}) {
+    const fs::path extracted = dir() / (std::string("x") + t + ".ply");
+    ASSERT_EQ(testing::run_cli("extract " + (dir() / "copy.morph").string() + " --at " + t +
+                                   " -o " + extracted.string(),
+                               out),
+              0)
+        << out;
+    const int index = std::string(t) == "0"      ? 0
+                      : std::string(t) == "0.25" ? 1
+                      : std::string(t) == "0.75" ? 3
+                                                 : 4;
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%04d.ply", index);
+    std::ifstream a(extracted, std::ios::binary), b(dir() / "cli" / name, std::ios::binary);
+    const std::string x((std::istreambuf_iterator<char>(a)), {}),
+        y((std::istreambuf_iterator<char>(b)), {});
+    EXPECT_EQ(x, y) << t;
+  }
+  // Bad usage and bad files: exit 2 and 1, one line, nothing written.
+  const std::string extract = "extract " + (dir() / "copy.morph").string();
+  EXPECT_EQ(testing::run_cli(extract + " --at 1.5 -o " + (dir() / "y.ply").string(), out), 2);
+  EXPECT_EQ(testing::run_cli("extract " + (dir() / "nothing.morph").string() + " --at 0.5 -o " +
+                                 (dir() / "y.ply").string(),
+                             out),
+            1);
+  EXPECT_NE(out.find("nothing.morph"), std::string::npos) << out;
+  EXPECT_EQ(testing::run_cli(extract + " --at 0.5 -o " + (dir() / "y.stl").string(), out), 1);
+  EXPECT_EQ(testing::run_cli(extract + " --at 0.5 -o " + (dir() / "y.xyz").string(), out), 1);
+  EXPECT_FALSE(fs::exists(dir() / "y.ply"));
+  EXPECT_FALSE(fs::exists(dir() / "y.stl"));
+  // The overlay baseline has no log to store.
+  EXPECT_EQ(
+      testing::run_cli("morph " + (dir() / "closed_a.off").string() + " " +
+                           (dir() / "closed_b.ply").string() + " -o " + (dir() / "ov").string() +
+                           " --method overlay -q --morph-file " + (dir() / "o.morph").string(),
+                       out),
+      2);
+}
+
+}  // namespace
+}  // namespace metamorph
