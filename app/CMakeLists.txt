@@ -1,3 +1,22 @@
-add_executable(metamorph main.cpp)
+add_executable(metamorph main.cpp serve.cpp)
 target_link_libraries(metamorph PRIVATE metamorph_lib CLI11::CLI11 metamorph_warnings)
-target_compile_definitions(metamorph PRIVATE METAMORPH_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(metamorph PRIVATE METAMORPH_VERSION="${PROJECT_VERSION}"
+                                            METAMORPH_SOURCE_TOOLS="${CMAKE_SOURCE_DIR}/tools")
+
+# The browser player/picker page: three.js from viewer/node_modules (npm, installed by
+# scripts/setup) bundled with the app into one self-contained HTML file beside the build.
+find_program(NODE_EXECUTABLE node)
+set(viewer_dir ${CMAKE_SOURCE_DIR}/viewer)
+if(NODE_EXECUTABLE AND EXISTS ${viewer_dir}/node_modules/three/build/three.min.js)
+  set(viewer_page ${CMAKE_BINARY_DIR}/viewer/metamorph-viewer.html)
+  add_custom_command(
+    OUTPUT ${viewer_page}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/viewer
+    COMMAND ${NODE_EXECUTABLE} ${viewer_dir}/build.mjs ${viewer_page}
+    DEPENDS ${viewer_dir}/build.mjs ${viewer_dir}/src/page.html ${viewer_dir}/src/app.js
+            ${viewer_dir}/src/morph.js ${viewer_dir}/node_modules/three/build/three.min.js
+    COMMENT "Bundling the viewer page")
+  add_custom_target(viewer_page ALL DEPENDS ${viewer_page})
+else()
+  message(STATUS "viewer page not built: needs node and npm packages in viewer/ (scripts/setup)")
+endif()

@@ -7,14 +7,19 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "core/errors.h"
 #include "frames/morph_file.h"
+#include "layout/feature_selection.h"
 #include "mesh/generate.h"
 #include "mesh/mesh_io.h"
 #include "pipeline/morph_job.h"
 #include "pipeline/morph_pipeline.h"
+#include "serve.h"
 
 namespace {
 
@@ -25,6 +30,146 @@ void print_progress(int done, int total) {
                "########################################", width - filled, "", done, total);
   if (done == total) std::fprintf(stderr, "\n");
   std::fflush(stderr);
+}
+
+using namespace metamorph;
+namespace fs = std::filesystem;
+
+/// Copies the built viewer page to FOLDER/index.html (atomically).
+void install_page(const fs::path& folder) {
+  const fs::path page = viewer_page();
+  fs::create_directories(folder);
+  const fs::path temporary = folder / ".index.html.tmp";
+  fs::copy_file(page, temporary, fs::copy_options::overwrite_existing);
+  fs::rename(temporary, folder / "index.html");
+}
+
+/// The picker's data: both meshes and the automatic choice (closed meshes) as a start.
+void write_pick_data(const fs::path& file, const InputMesh& source, const InputMesh& target) {
+  auto mesh_json = [](const TriangleMesh& m) {
+    nlohmann::json positions = nlohmann::json::array(), faces = nlohmann::json::array();
+    for (const Vec3& p : m.positions) positions.insert(positions.end(), {p.x(), p.y(), p.z()});
+    for (const Face& f : m.faces) faces.insert(faces.end(), {f[0], f[1], f[2]});
+    return nlohmann::json{{"positions", positions}, {"faces", faces}};
+  };
+  nlohmann::json pairs = nlohmann::json::array();
+  if (source.topology.boundary_loops.empty() && target.topology.boundary_loops.empty())
+    for (const VertexPair& p : choose_features(source.mesh, target.mesh))
+      pairs.push_back({p.source, p.target});
+  const nlohmann::json data{{"source", mesh_json(source.mesh)},
+                            {"target", mesh_json(target.mesh)},
+                            {"source_file", source.file.string()},
+                            {"target_file", target.file.string()},
+                            {"pairs", pairs}};
+  std::ofstream(file) << data.dump();
+}
+
+/// The picker's POST: {"pairs": [[s, t], ...]} written as a --pairs file.
+std::string save_pairs(const std::string& body, const fs::path& output, const InputMesh& source,
+                       const InputMesh& target) {
+  const nlohmann::json data = nlohmann::json::parse(body);
+  std::ostringstream text;
+  text << "# picked with 'metamorph pick' on " << source.file.string() << " and "
+       << target.file.string() << "\n# source_index target_index\n";
+  int count = 0;
+  for (const auto& p : data.at("pairs")) {
+    const int s = p.at(0), t = p.at(1);
+    if (s < 0 || s >= source.mesh.num_vertices() || t < 0 || t >= target.mesh.num_vertices())
+      throw UsageError("a picked vertex is out of range");
+    text << s << ' ' << t << '\n';
+    ++count;
+  }
+  const fs::path temporary = output.string() + ".tmp";
+  {
+    std::ofstream out(temporary);
+    out << text.str();
+    if (!out) throw InputError(output, "cannot be written");
+  }
+  fs::rename(temporary, output);
+  std::cout << "metamorph: saved " << count << " pairs to " << output.string() << std::endl;
+  return "saved " + std::to_string(count) + " pairs to " + output.string();
+}
+
+/// Runs a command line; false when it fails (its output goes to `log`).
+bool run_command(const std::string& command, const fs::path& log) {
+  return std::system((command + " > '" + log.string() + "' 2>&1").c_str()) == 0;
+}
+
+std::string quoted(const fs::path& p) {
+  std::string out = "'";
+  for (char c : p.string()) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+fs::path tools_dir() {
+  if (const char* dir = std::getenv("METAMORPH_TOOLS")) return dir;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  for (const fs::path& candidate : {exe.parent_path() / "tools", fs::path(METAMORPH_SOURCE_TOOLS)})
+    if (fs::is_regular_file(candidate / "blender" / "render_morph.py", ec)) return candidate;
+  throw InputError({}, "tools/blender/render_morph.py not found (set METAMORPH_TOOLS)");
+}
+
+/// `metamorph render`: Blender's Workbench renders the frames (tools/blender/render_morph.py),
+/// ffmpeg encodes them; the output is written to a temporary name and renamed.
+void render_folder_to(const fs::path& folder, const fs::path& output, int sheet,
+                      const std::string& size, int fps, const std::string& up) {
+  const std::string ext = output.extension().string();
+  if (ext != ".mp4" && ext != ".gif" && ext != ".png")
+    throw UsageError("render writes .mp4, .gif or .png (a contact sheet), not '" + ext + "'");
+  if (size.find('x') == std::string::npos) throw UsageError("--size is WxH, e.g. 640x480");
+  bool has_frames = false;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(folder, ec))
+    has_frames |= e.path().filename().string().rfind("frame_", 0) == 0;
+  if (ec || !has_frames)
+    throw InputError(folder, "no frame_NNNN files here (an output folder of 'metamorph morph')");
+  for (const char* program : {"blender", "ffmpeg"})
+    if (std::system((std::string("command -v ") + program + " > /dev/null 2>&1").c_str()) != 0)
+      throw InputError({}, std::string("render needs ") + program + " on the PATH");
+  const fs::path work =
+      fs::temp_directory_path() / ("metamorph-render-" + std::to_string(::getpid()));
+  fs::create_directories(work);
+  struct Cleanup {
+    fs::path dir;
+    ~Cleanup() {
+      std::error_code e;
+      fs::remove_all(dir, e);
+    }
+  } cleanup{work};
+  int frames = 0;
+  for (const auto& e : fs::directory_iterator(folder))
+    frames += e.path().filename().string().rfind("frame_", 0) == 0;
+  const int every = ext == ".png" ? std::max(1, (frames - 1) / (sheet - 1)) : 1;
+  const std::string blender = "blender -b --factory-startup --python-exit-code 1 --python " +
+                              quoted(tools_dir() / "blender" / "render_morph.py") + " -- " +
+                              quoted(folder) + " " + quoted(work / "images") + " --size " + size +
+                              " --every " + std::to_string(every) + " --up " + up;
+  if (!run_command(blender, work / "blender.log"))
+    throw InputError(folder,
+                     "Blender could not render the frames (see blender -b ... "
+                     "tools/blender/render_morph.py)");
+  const fs::path temporary = output.parent_path() / (".tmp-" + std::to_string(::getpid()) + ext);
+  const std::string images = quoted(work / "images" / "img_%04d.png");
+  std::string encode =
+      "ffmpeg -loglevel error -y -framerate " + std::to_string(fps) + " -i " + images;
+  if (ext == ".mp4")
+    encode += " -c:v libx264 -pix_fmt yuv420p -movflags +faststart ";
+  else if (ext == ".gif")
+    encode += " -vf 'split[a][b];[a]palettegen[p];[b][p]paletteuse' ";
+  else {
+    int count = 0;
+    for (const auto& e : fs::directory_iterator(work / "images")) count += e.is_regular_file();
+    const int columns = std::min(count, 6), rows = (count + columns - 1) / columns;
+    encode += " -vf 'tile=" + std::to_string(columns) + "x" + std::to_string(rows) +
+              "' -frames:v 1 -update 1 ";
+  }
+  if (!run_command(encode + quoted(temporary), work / "ffmpeg.log")) {
+    fs::remove(temporary, ec);
+    throw InputError(output, "ffmpeg could not encode the frames");
+  }
+  fs::rename(temporary, output);
+  std::cout << "metamorph: rendered " << folder.string() << " to " << output.string() << std::endl;
 }
 
 int run(int argc, char** argv) {
@@ -139,6 +284,52 @@ int run(int argc, char** argv) {
       ->add_option("-o,--output", extract_output, "Mesh file to write (.ply, .obj, .off or .stl)")
       ->required();
 
+  std::string view_folder;
+  int view_port = 8765;
+  bool no_serve = false;
+  CLI::App* view = app.add_subcommand(
+      "view", "Write DIR/viewer/index.html (a self-contained player) and serve DIR on 127.0.0.1");
+  view->add_option("folder", view_folder, "An output folder of 'metamorph morph'")->required();
+  view->add_option("--port", view_port, "Port on 127.0.0.1 (0: any free one)")
+      ->check(CLI::Range(0, 65535))
+      ->default_val(8765);
+  view->add_flag("--no-serve", no_serve, "Only write the page");
+
+  std::string pick_source, pick_target, pick_output = "pairs.txt", pick_folder;
+  int pick_port = 8765;
+  CLI::App* pick = app.add_subcommand(
+      "pick", "Pick corresponding points on two meshes in the browser and save a --pairs file");
+  pick->add_option("source", pick_source, "Source mesh")->required();
+  pick->add_option("target", pick_target, "Target mesh")->required();
+  pick->add_option("-o,--output", pick_output, "Pairs file the page saves")
+      ->default_val("pairs.txt");
+  pick->add_option("--folder", pick_folder,
+                   "Folder for the page and its data (default: a temporary one)");
+  pick->add_option("--port", pick_port, "Port on 127.0.0.1 (0: any free one)")
+      ->check(CLI::Range(0, 65535))
+      ->default_val(8765);
+  bool pick_no_serve = false;
+  pick->add_flag("--no-serve", pick_no_serve, "Only write the page and its data");
+
+  std::string render_folder, render_output, render_size = "640x480", render_up = "y";
+  int render_sheet = 6, render_fps = 25;
+  CLI::App* render = app.add_subcommand(
+      "render",
+      "Render an output folder's frames (Blender Workbench, headless) to .mp4, .gif or a "
+      ".png contact sheet (ffmpeg)");
+  render->add_option("folder", render_folder, "An output folder of 'metamorph morph'")->required();
+  render->add_option("-o,--output", render_output, "morph.mp4, morph.gif or sheet.png")->required();
+  render->add_option("--sheet", render_sheet, "Frames on a .png contact sheet")
+      ->check(CLI::Range(2, 24))
+      ->default_val(6);
+  render->add_option("--size", render_size, "Image size WxH")->default_val("640x480");
+  render->add_option("--fps", render_fps, "Frames per second of a video or GIF")
+      ->check(CLI::Range(1, 120))
+      ->default_val(25);
+  render->add_option("--up", render_up, "The meshes' up axis")
+      ->check(CLI::IsMember({"y", "z"}))
+      ->default_val("y");
+
   std::string gen_output;
   int gen_vertices = 1000;
   std::uint64_t gen_seed = 1;
@@ -183,6 +374,52 @@ int run(int argc, char** argv) {
                 << format_double(p.z()) << ", " << format_double((p - q).norm())
                 << " from the point\n";
     }
+    return 0;
+  }
+  if (*view) {
+    const fs::path folder = view_folder;
+    if (!fs::is_regular_file(folder / "morph.morph"))
+      throw InputError(folder,
+                       "no morph.morph here (an output folder of 'metamorph morph' with "
+                       "the progressive method)");
+    read_morph_file(folder / "morph.morph");  // a clear error now rather than in the browser
+    install_page(folder / "viewer");
+    if (no_serve) return 0;
+    serve_folder(folder, {.port = view_port, .on_listening = [&](int port) {
+                            std::cout << "metamorph: playing " << folder.string()
+                                      << " at http://127.0.0.1:" << port
+                                      << "/viewer/index.html (Ctrl-C to stop)" << std::endl;
+                          }});
+    return 0;
+  }
+  if (*pick) {
+    const InputMesh source = load_input_mesh(pick_source), target = load_input_mesh(pick_target);
+    const fs::path folder =
+        pick_folder.empty()
+            ? fs::temp_directory_path() / ("metamorph-pick-" + std::to_string(::getpid()))
+            : fs::path(pick_folder);
+    fs::create_directories(folder / "viewer");
+    install_page(folder / "viewer");
+    write_pick_data(folder / "pick.json", source, target);
+    if (pick_no_serve) return 0;
+    const fs::path output = fs::absolute(pick_output);
+    serve_folder(folder, {.port = pick_port,
+                          .on_listening =
+                              [&](int port) {
+                                std::cout << "metamorph: pick at http://127.0.0.1:" << port
+                                          << "/viewer/index.html?pick (saves " << output.string()
+                                          << "; Ctrl-C to stop)" << std::endl;
+                              },
+                          .post_path = "/save-pairs",
+                          .on_post =
+                              [&](const std::string& body) {
+                                return save_pairs(body, output, source, target);
+                              }});
+    return 0;
+  }
+  if (*render) {
+    render_folder_to(render_folder, render_output, render_sheet, render_size, render_fps,
+                     render_up);
     return 0;
   }
   if (*extract) {

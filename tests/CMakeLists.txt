@@ -53,3 +53,13 @@ if(METAMORPH_BUILD_BENCH)
                    ${CMAKE_SOURCE_DIR}/../shared/models)
   set_tests_properties(PaperTables.RunsOnTheRealPairs PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endif()
+
+# The browser player and picker in Chromium (playwright-core): skipped (77) without them.
+add_test(NAME Viewer.PlaysAndPicksInChromium
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewer_browser.sh $<TARGET_FILE:metamorph>)
+set_tests_properties(Viewer.PlaysAndPicksInChromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# metamorph render through Blender (Workbench) and ffmpeg: skipped (77) without them.
+add_test(NAME Render.VideoGifAndContactSheet
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_test.sh $<TARGET_FILE:metamorph>)
+set_tests_properties(Render.VideoGifAndContactSheet PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

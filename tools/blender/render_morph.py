@@ -1,0 +1,82 @@
+"""Render a metamorph frame sequence to PNG images with Blender's Workbench engine (headless).
+
+    blender -b --factory-startup --python-exit-code 1 --python tools/blender/render_morph.py -- \\
+        OUTDIR IMAGEDIR [--size 640x480] [--every N]
+
+Imports the sequence as one animated object (import_morph.py), turns it Y-up to Blender's Z-up
+(most mesh files are Y-up; --up z keeps it), frames the camera on each frame's bounding box (the
+inputs may differ in size: the view follows the shape smoothly), and writes
+IMAGEDIR/img_NNNN.png for every N-th scene frame. `metamorph render` calls this and encodes the images with ffmpeg.
+Why Workbench: it is Blender's fast, deterministic, GPU-free-capable preview renderer (studio
+lighting, no sampling noise), and Blender is already what artists take the frames into.
+"""
+import math
+import os
+import sys
+
+import bpy
+from mathutils import Vector
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import import_morph  # noqa: E402
+
+
+def make_camera(scene):
+    data = bpy.data.cameras.new("metamorph camera")
+    data.lens = 50
+    camera = bpy.data.objects.new("metamorph camera", data)
+    scene.collection.objects.link(camera)
+    scene.camera = camera
+    return camera
+
+
+def frame_camera(camera, obj):
+    """A three-quarter view from the front right, above, fitting the object's bounding box."""
+    corners = [obj.matrix_world @ Vector(c) for c in obj.bound_box]
+    lo = Vector(map(min, *corners))
+    hi = Vector(map(max, *corners))
+    center, size = (lo + hi) / 2, (hi - lo).length
+    direction = Vector((1.0, -1.6, 0.8)).normalized()
+    camera.location = center + direction * size * 1.5
+    camera.rotation_euler = (center - camera.location).to_track_quat("-Z", "Y").to_euler()
+    camera.data.clip_start, camera.data.clip_end = size / 100, size * 100
+
+
+def main(argv):
+    folder, images = argv[0], argv[1]
+    size = argv[argv.index("--size") + 1] if "--size" in argv else "640x480"
+    every = int(argv[argv.index("--every") + 1]) if "--every" in argv else 1
+    width, height = (int(x) for x in size.split("x"))
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    parent, frames = import_morph.import_sequence(folder)
+    if not ("--up" in argv and argv[argv.index("--up") + 1] == "z"):
+        parent.rotation_euler = (math.pi / 2, 0.0, 0.0)  # Y-up files to Blender's Z-up
+    scene = bpy.context.scene
+    bpy.context.view_layer.update()
+    camera = make_camera(scene)
+    world = bpy.data.worlds.new("metamorph")
+    world.color = (0.16, 0.17, 0.2)
+    scene.world = world
+    scene.render.engine = "BLENDER_WORKBENCH"
+    scene.display.shading.light = "STUDIO"
+    scene.display.shading.color_type = "SINGLE"
+    scene.display.shading.single_color = (0.85, 0.78, 0.64)
+    scene.display.shading.show_cavity = True
+    scene.render.resolution_x, scene.render.resolution_y = width, height
+    scene.render.resolution_percentage = 100
+    scene.render.image_settings.file_format = "PNG"
+    os.makedirs(images, exist_ok=True)
+    count = 0
+    for index, frame in enumerate(range(scene.frame_start, scene.frame_end + 1)):
+        if index % every and frame != scene.frame_end:
+            continue
+        scene.frame_set(frame)
+        frame_camera(camera, frames[index])
+        scene.render.filepath = os.path.join(images, f"img_{count:04d}.png")
+        bpy.ops.render.render(write_still=True)
+        count += 1
+    print(f"METAMORPH_RENDERED {count}")
+
+
+if __name__ == "__main__":
+    main(sys.argv[sys.argv.index("--") + 1:])

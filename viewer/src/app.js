@@ -1,0 +1,290 @@
+// The page: the player (default) and the picker (?pick). three.js comes inlined as the global
+// THREE (bundled at build time by viewer/build.mjs), nothing is fetched but the data files the
+// metamorph server serves beside the page.
+const $ = (id) => document.getElementById(id);
+const params = new URLSearchParams(location.search);
+const setStatus = (text) => { $('status').textContent = text; };
+
+function makeRenderer() {
+  const view = $('view');
+  const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+  renderer.setPixelRatio(window.devicePixelRatio);
+  renderer.setSize(view.clientWidth, view.clientHeight);
+  view.appendChild(renderer.domElement);
+  const scene = new THREE.Scene();
+  scene.background = new THREE.Color(0x2a2d35);
+  scene.add(new THREE.HemisphereLight(0xffffff, 0x404050, 1.6));
+  const sun = new THREE.DirectionalLight(0xffffff, 1.8);
+  sun.position.set(2, 3, 4);
+  scene.add(sun);
+  const camera = new THREE.PerspectiveCamera(35, view.clientWidth / view.clientHeight, 0.01, 1000);
+  return { view, renderer, scene, camera };
+}
+
+/// Drag to turn the model, wheel to zoom (a minimal orbit control: no extra module needed).
+function orbit(element, group, camera, onChange) {
+  let dragging = null;
+  element.addEventListener('pointerdown', (e) => { dragging = [e.clientX, e.clientY]; });
+  window.addEventListener('pointerup', () => { dragging = null; });
+  window.addEventListener('pointermove', (e) => {
+    if (!dragging) return;
+    group.rotation.y += (e.clientX - dragging[0]) * 0.01;
+    group.rotation.x += (e.clientY - dragging[1]) * 0.01;
+    dragging = [e.clientX, e.clientY];
+    onChange();
+  });
+  element.addEventListener('wheel', (e) => {
+    camera.position.multiplyScalar(Math.exp(e.deltaY * 0.001));
+    onChange();
+    e.preventDefault();
+  }, { passive: false });
+}
+
+function meshGeometry(positions, faces) {
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.BufferAttribute(Float32Array.from(positions), 3));
+  g.setIndex(new THREE.BufferAttribute(Uint32Array.from(faces), 1));
+  g.computeVertexNormals();
+  return g;
+}
+
+async function fetchOk(url, kind) {
+  const r = await fetch(url);
+  if (!r.ok) throw new Error(`${url}: ${r.status} ${r.statusText}`);
+  return kind === 'json' ? r.json() : r.arrayBuffer();
+}
+
+async function player() {
+  const { view, renderer, scene, camera } = makeRenderer();
+  const morph = parseMorph(await fetchOk(params.get('morph') || '../morph.morph'));
+  const play = new MorphPlayer(morph);
+  const material = new THREE.MeshStandardMaterial({ color: 0xd9c7a3, flatShading: true, side: THREE.DoubleSide, roughness: 0.7 });
+  const geometry = new THREE.BufferGeometry();
+  const position = new THREE.BufferAttribute(play.positions, 3);
+  position.setUsage(THREE.DynamicDrawUsage);
+  geometry.setAttribute('position', position);
+  const index = new THREE.BufferAttribute(play.index, 1);
+  index.setUsage(THREE.DynamicDrawUsage);
+  geometry.setIndex(index);
+  const group = new THREE.Group();
+  const model = new THREE.Mesh(geometry, material);
+  group.add(model);
+  scene.add(group);
+
+  // The two ends beside the morph (as at t = 0 and t = 1), for comparison.
+  const endAt = (t) => {
+    const p = new MorphPlayer(morph);
+    const c = p.update(t);
+    return meshGeometry(p.positions, p.index.subarray(0, 3 * c.faces));
+  };
+  const ends = new THREE.Group();
+  const endMaterial = new THREE.MeshStandardMaterial({ color: 0x9fb4c7, flatShading: true, side: THREE.DoubleSide });
+  const start = new THREE.Mesh(endAt(0), endMaterial), finish = new THREE.Mesh(endAt(1), endMaterial);
+  ends.add(start, finish);
+  group.add(ends);
+  // The ends are shown at the size of the morph's middle (the inputs may differ in size and
+  // place: the interpolation blends shapes), each centred on its own box.
+  const sizeOf = (g) => { g.computeBoundingBox(); return g.boundingBox.getSize(new THREE.Vector3()).length(); };
+  const middle = endAt(0.5), size = sizeOf(middle);
+  for (const [end, x] of [[start, -1.15], [finish, 1.15]]) {
+    const g = end.geometry;
+    const s = size / sizeOf(g);
+    const center = g.boundingBox.getCenter(new THREE.Vector3());
+    end.scale.setScalar(s);
+    end.position.set(x * size - center.x * s, -center.y * s, -center.z * s);
+  }
+  camera.position.set(0, 0, 2.6 * size);
+  camera.near = size / 100;
+  camera.far = size * 100;
+  camera.updateProjectionMatrix();
+  const recenter = () => {  // the morph moves between the two placements: keep it in view
+    geometry.computeBoundingBox();
+    const c = geometry.boundingBox.getCenter(new THREE.Vector3());
+    model.position.copy(c).multiplyScalar(-1);
+  };
+
+  let t = Number(params.get('t') || 0), playing = false, speed = 1, dirty = true, counts = null;
+  const frameTimes = [];
+  const setTime = (value) => {
+    t = Math.min(1, Math.max(0, value));
+    counts = play.update(t);
+    position.needsUpdate = true;
+    index.needsUpdate = true;
+    geometry.setDrawRange(0, 3 * counts.faces);
+    if (!material.flatShading) geometry.computeVertexNormals();
+    geometry.computeBoundingSphere();
+    recenter();
+    $('time').value = Math.round(t * 1000);
+    $('t').textContent = t.toFixed(3);
+    $('counts').textContent = `${counts.vertices} vertices, ${counts.faces} faces`;
+    dirty = true;
+  };
+  $('play').onclick = () => {
+    playing = !playing;
+    if (playing && t >= 1) setTime(0);
+    $('play').textContent = playing ? 'Pause' : 'Play';
+  };
+  $('time').oninput = (e) => setTime(e.target.value / 1000);
+  $('speed').onchange = (e) => { speed = Number(e.target.value); };
+  $('wire').onchange = (e) => { material.wireframe = e.target.checked; dirty = true; };
+  $('flat').onchange = (e) => {
+    material.flatShading = e.target.checked;
+    material.needsUpdate = true;
+    setTime(t);
+  };
+  $('ends').onchange = (e) => { ends.visible = e.target.checked; dirty = true; };
+  orbit(renderer.domElement, group, camera, () => { dirty = true; });
+  window.addEventListener('resize', () => {
+    renderer.setSize(view.clientWidth, view.clientHeight);
+    camera.aspect = view.clientWidth / view.clientHeight;
+    camera.updateProjectionMatrix();
+    dirty = true;
+  });
+  setTime(t);
+  let last = performance.now();
+  const loop = (now) => {
+    const dt = (now - last) / 1000;
+    last = now;
+    if (playing) {
+      // A whole morph takes 5 s at speed 1.
+      setTime(t + (dt * speed) / 5);
+      if (t >= 1) $('play').onclick();
+      frameTimes.push(dt);
+      if (frameTimes.length > 600) frameTimes.shift();
+    }
+    if (dirty) {
+      renderer.render(scene, camera);
+      dirty = false;
+      if (window.metamorph) window.metamorph.rendered = true;
+    }
+    requestAnimationFrame(loop);
+  };
+  requestAnimationFrame(loop);
+  setStatus(`${morph.patches.length} patch${morph.patches.length > 1 ? 'es' : ''}, ${morph.patches.reduce((n, p) => n + p.ops.length, 0)} operations`);
+  // For tests and scripts: the state and a way to set the time.
+  window.metamorph = {
+    ready: true, setTime, get t() { return t; }, get counts() { return counts; },
+    play: () => { if (!playing) $('play').onclick(); }, pause: () => { if (playing) $('play').onclick(); },
+    frameTimes,
+  };
+}
+
+async function picker() {
+  $('picker').style.display = 'block';
+  for (const id of ['play', 'time', 'speed']) $(id).disabled = true;
+  const { view, renderer, scene, camera } = makeRenderer();
+  const data = await fetchOk(params.get('data') || '../pick.json', 'json');
+  const meshes = [data.source, data.target].map((m, side) => {
+    const geometry = meshGeometry(m.positions, m.faces);
+    const mesh = new THREE.Mesh(geometry, new THREE.MeshStandardMaterial({ color: side ? 0x9fb4c7 : 0xd9c7a3, flatShading: true, side: THREE.DoubleSide }));
+    geometry.computeBoundingBox();
+    const box = geometry.boundingBox, c = box.getCenter(new THREE.Vector3());
+    mesh.userData.size = box.getSize(new THREE.Vector3()).length();
+    mesh.position.copy(c).multiplyScalar(-1);
+    const holder = new THREE.Group();
+    holder.add(mesh);
+    mesh.userData.holder = holder;
+    mesh.userData.positions = m.positions;
+    return mesh;
+  });
+  // Two viewports with one (mirrored) camera orientation: both meshes turn together.
+  const scenes = meshes.map((mesh) => {
+    const s = scene.clone(false);
+    for (const light of scene.children) s.add(light.clone());
+    s.add(mesh.userData.holder);
+    return s;
+  });
+  const size = Math.max(meshes[0].userData.size, meshes[1].userData.size);
+  meshes.forEach((m) => m.userData.holder.scale.setScalar(size / m.userData.size));
+  camera.position.set(0, 0, 2 * size);
+  camera.near = size / 100; camera.far = size * 100;
+  let pairs = (data.pairs || []).map((p) => [p[0], p[1]]), pending = null, dirty = true;
+  const markers = [new THREE.Group(), new THREE.Group()];
+  meshes.forEach((m, i) => m.add(markers[i]));
+  const marker = (side, vertex, label) => {
+    const p = meshes[side].userData.positions;
+    const canvas = document.createElement('canvas');
+    canvas.width = canvas.height = 64;
+    const g = canvas.getContext('2d');
+    g.fillStyle = side ? '#3a7bd5' : '#d5533a';
+    g.beginPath(); g.arc(32, 32, 30, 0, 2 * Math.PI); g.fill();
+    g.fillStyle = 'white'; g.font = 'bold 34px sans-serif'; g.textAlign = 'center'; g.textBaseline = 'middle';
+    g.fillText(String(label), 32, 34);
+    const sprite = new THREE.Sprite(new THREE.SpriteMaterial({ map: new THREE.CanvasTexture(canvas), depthTest: false }));
+    sprite.position.set(p[3 * vertex], p[3 * vertex + 1], p[3 * vertex + 2]);
+    sprite.scale.setScalar(meshes[side].userData.size / 25);
+    markers[side].add(sprite);
+  };
+  const redraw = () => {
+    markers.forEach((m) => m.clear());
+    pairs.forEach(([s, t], i) => { marker(0, s, i + 1); marker(1, t, i + 1); });
+    if (pending !== null) marker(0, pending, pairs.length + 1);
+    $('pickinfo').textContent = `${pairs.length} pairs` + (pending !== null ? ' (now click the target)' : '');
+    dirty = true;
+  };
+  const group = new THREE.Group();  // the shared orientation
+  orbit(renderer.domElement, group, camera, () => {
+    meshes.forEach((m) => m.userData.holder.rotation.copy(group.rotation));
+    dirty = true;
+  });
+  const raycaster = new THREE.Raycaster();
+  renderer.domElement.addEventListener('click', (e) => {
+    const rect = renderer.domElement.getBoundingClientRect();
+    const side = e.clientX - rect.left < rect.width / 2 ? 0 : 1;
+    const x = ((e.clientX - rect.left - side * rect.width / 2) / (rect.width / 2)) * 2 - 1;
+    const y = -((e.clientY - rect.top) / rect.height) * 2 + 1;
+    camera.aspect = (rect.width / 2) / rect.height;
+    camera.updateProjectionMatrix();
+    // (World matrices are otherwise updated by the render loop, which may not have run yet.)
+    meshes[side].userData.holder.updateMatrixWorld(true);
+    raycaster.setFromCamera(new THREE.Vector2(x, y), camera);
+    const hit = raycaster.intersectObject(meshes[side])[0];
+    if (!hit) return;
+    // The nearest corner of the face that was hit.
+    const local = meshes[side].worldToLocal(hit.point.clone());
+    const p = meshes[side].userData.positions;
+    let best = -1, bestD = Infinity;
+    for (const v of [hit.face.a, hit.face.b, hit.face.c]) {
+      const d = (p[3 * v] - local.x) ** 2 + (p[3 * v + 1] - local.y) ** 2 + (p[3 * v + 2] - local.z) ** 2;
+      if (d < bestD) { bestD = d; best = v; }
+    }
+    if (side === 0) pending = best;
+    else if (pending !== null) { pairs.push([pending, best]); pending = null; }
+    redraw();
+  });
+  $('undo').onclick = () => { if (pending !== null) pending = null; else pairs.pop(); redraw(); };
+  $('save').onclick = async () => {
+    const r = await fetch('/save-pairs', { method: 'POST', body: JSON.stringify({ pairs }) });
+    setStatus(r.ok ? await r.text() : `saving failed: ${r.status}`);
+  };
+  const loop = () => {
+    if (dirty) {
+      const w = view.clientWidth, h = view.clientHeight;
+      renderer.setScissorTest(true);
+      camera.aspect = (w / 2) / h;
+      camera.updateProjectionMatrix();
+      scenes.forEach((s, i) => {
+        renderer.setViewport(i * w / 2, 0, w / 2, h);
+        renderer.setScissor(i * w / 2, 0, w / 2, h);
+        renderer.render(s, camera);
+      });
+      dirty = false;
+      if (window.metamorph) window.metamorph.rendered = true;
+    }
+    requestAnimationFrame(loop);
+  };
+  redraw();
+  requestAnimationFrame(loop);
+  setStatus(`source ${data.source.positions.length / 3} vertices, target ${data.target.positions.length / 3}; automatic pairs shown`);
+  window.metamorph = {
+    ready: true, get pairs() { return pairs; },
+    // For tests: what a click on a vertex does.
+    pick: (side, vertex) => { if (side === 0) pending = vertex; else if (pending !== null) { pairs.push([pending, vertex]); pending = null; } redraw(); },
+    undo: () => $('undo').onclick(), save: () => $('save').onclick(),
+  };
+}
+
+(params.has('pick') ? picker() : player()).catch((e) => {
+  setStatus(`error: ${e.message}`);
+  window.metamorph = { ready: true, error: e.message };
+});
