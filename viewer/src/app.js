@@ -7,8 +7,11 @@ const setStatus = (text) => { $('status').textContent = text; };
 
 function makeRenderer() {
   const view = $('view');
-  const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
-  renderer.setPixelRatio(window.devicePixelRatio);
+  // No MSAA and a pixel ratio of 1: without a GPU (Chromium's software WebGL) they cost more than
+  // the whole rest of a frame.
+  const renderer = new THREE.WebGLRenderer({ antialias: false, preserveDrawingBuffer: true });
+  renderer.setPixelRatio(1);
+  renderer.autoClear = false;
   renderer.setSize(view.clientWidth, view.clientHeight);
   view.appendChild(renderer.domElement);
   const scene = new THREE.Scene();
@@ -58,7 +61,7 @@ async function player() {
   const { view, renderer, scene, camera } = makeRenderer();
   const morph = parseMorph(await fetchOk(params.get('morph') || '../morph.morph'));
   const play = new MorphPlayer(morph);
-  const material = new THREE.MeshStandardMaterial({ color: 0xd9c7a3, flatShading: true, side: THREE.DoubleSide, roughness: 0.7 });
+  const material = new THREE.MeshLambertMaterial({ color: 0xd9c7a3, flatShading: true, side: THREE.DoubleSide });
   const geometry = new THREE.BufferGeometry();
   const position = new THREE.BufferAttribute(play.positions, 3);
   position.setUsage(THREE.DynamicDrawUsage);
@@ -77,43 +80,56 @@ async function player() {
     const c = p.update(t);
     return meshGeometry(p.positions, p.index.subarray(0, 3 * c.faces));
   };
-  const ends = new THREE.Group();
-  const endMaterial = new THREE.MeshStandardMaterial({ color: 0x9fb4c7, flatShading: true, side: THREE.DoubleSide });
+  // The two ends in their own viewports (left and right of the morph), redrawn only when the
+  // view turns: while playing, only the middle viewport is drawn again.
+  const sideScene = () => {
+    const sc = new THREE.Scene();
+    sc.background = scene.background;
+    for (const light of scene.children) if (light.isLight) sc.add(light.clone());
+    const g = new THREE.Group();
+    sc.add(g);
+    return [sc, g];
+  };
+  const [startScene, startGroup] = sideScene(), [finishScene, finishGroup] = sideScene();
+  const ends = { visible: true };
+  const endMaterial = new THREE.MeshLambertMaterial({ color: 0x9fb4c7, flatShading: true, side: THREE.DoubleSide });
   const start = new THREE.Mesh(endAt(0), endMaterial), finish = new THREE.Mesh(endAt(1), endMaterial);
-  ends.add(start, finish);
-  group.add(ends);
+  startGroup.add(start);
+  finishGroup.add(finish);
   // The ends are shown at the size of the morph's middle (the inputs may differ in size and
   // place: the interpolation blends shapes), each centred on its own box.
   const sizeOf = (g) => { g.computeBoundingBox(); return g.boundingBox.getSize(new THREE.Vector3()).length(); };
   const middle = endAt(0.5), size = sizeOf(middle);
-  for (const [end, x] of [[start, -1.15], [finish, 1.15]]) {
+  for (const end of [start, finish]) {
     const g = end.geometry;
     const s = size / sizeOf(g);
     const center = g.boundingBox.getCenter(new THREE.Vector3());
     end.scale.setScalar(s);
-    end.position.set(x * size - center.x * s, -center.y * s, -center.z * s);
+    end.position.set(-center.x * s, -center.y * s, -center.z * s);
   }
   camera.position.set(0, 0, 2.6 * size);
   camera.near = size / 100;
   camera.far = size * 100;
   camera.updateProjectionMatrix();
+  model.frustumCulled = false;  // (its box changes every frame; it is always in view)
   const recenter = () => {  // the morph moves between the two placements: keep it in view
-    geometry.computeBoundingBox();
-    const c = geometry.boundingBox.getCenter(new THREE.Vector3());
-    model.position.copy(c).multiplyScalar(-1);
+    const { min, max } = play.box;
+    model.position.set(-(min[0] + max[0]) / 2, -(min[1] + max[1]) / 2, -(min[2] + max[2]) / 2);
   };
 
   let t = Number(params.get('t') || 0), playing = false, speed = 1, dirty = true, counts = null;
-  const frameTimes = [];
+  const frameTimes = [], updateTimes = [];
   const setTime = (value) => {
     t = Math.min(1, Math.max(0, value));
+    const started = performance.now();
     counts = play.update(t);
     position.needsUpdate = true;
-    index.needsUpdate = true;
+    if (counts.changed) index.needsUpdate = true;
     geometry.setDrawRange(0, 3 * counts.faces);
     if (!material.flatShading) geometry.computeVertexNormals();
-    geometry.computeBoundingSphere();
     recenter();
+    updateTimes.push(performance.now() - started);
+    if (updateTimes.length > 600) updateTimes.shift();
     $('time').value = Math.round(t * 1000);
     $('t').textContent = t.toFixed(3);
     $('counts').textContent = `${counts.vertices} vertices, ${counts.faces} faces`;
@@ -126,20 +142,46 @@ async function player() {
   };
   $('time').oninput = (e) => setTime(e.target.value / 1000);
   $('speed').onchange = (e) => { speed = Number(e.target.value); };
-  $('wire').onchange = (e) => { material.wireframe = e.target.checked; dirty = true; };
+  $('wire').onchange = (e) => { material.wireframe = e.target.checked; dirty = true; };  // (the morph only)
   $('flat').onchange = (e) => {
     material.flatShading = e.target.checked;
     material.needsUpdate = true;
     setTime(t);
   };
-  $('ends').onchange = (e) => { ends.visible = e.target.checked; dirty = true; };
-  orbit(renderer.domElement, group, camera, () => { dirty = true; });
+  let dirtyAll = true;
+  $('ends').onchange = (e) => { ends.visible = e.target.checked; dirtyAll = true; };
+  const sideCamera = camera.clone();
+  sideCamera.position.set(0, 0, 4.2 * size);
+  orbit(renderer.domElement, group, camera, () => {
+    startGroup.rotation.copy(group.rotation);
+    finishGroup.rotation.copy(group.rotation);
+    sideCamera.position.setLength(camera.position.length() * 4.2 / 2.6);
+    dirtyAll = true;
+  });
   window.addEventListener('resize', () => {
     renderer.setSize(view.clientWidth, view.clientHeight);
-    camera.aspect = view.clientWidth / view.clientHeight;
-    camera.updateProjectionMatrix();
-    dirty = true;
+    dirtyAll = true;
   });
+  const draw = (sc, cam, x, w) => {
+    const h = view.clientHeight;
+    renderer.setViewport(x, 0, w, h);
+    renderer.setScissor(x, 0, w, h);
+    renderer.setScissorTest(true);
+    cam.aspect = w / h;
+    cam.updateProjectionMatrix();
+    renderer.clear();
+    renderer.render(sc, cam);
+  };
+  const render = () => {
+    const width = view.clientWidth;
+    if (!ends.visible) return draw(scene, camera, 0, width);
+    const side = Math.round(width * 0.25);
+    if (dirtyAll) {
+      draw(startScene, sideCamera, 0, side);
+      draw(finishScene, sideCamera, width - side, side);
+    }
+    draw(scene, camera, side, width - 2 * side);
+  };
   setTime(t);
   let last = performance.now();
   const loop = (now) => {
@@ -152,9 +194,9 @@ async function player() {
       frameTimes.push(dt);
       if (frameTimes.length > 600) frameTimes.shift();
     }
-    if (dirty) {
-      renderer.render(scene, camera);
-      dirty = false;
+    if (dirty || dirtyAll) {
+      render();
+      dirty = dirtyAll = false;
       if (window.metamorph) window.metamorph.rendered = true;
     }
     requestAnimationFrame(loop);
@@ -165,7 +207,7 @@ async function player() {
   window.metamorph = {
     ready: true, setTime, get t() { return t; }, get counts() { return counts; },
     play: () => { if (!playing) $('play').onclick(); }, pause: () => { if (playing) $('play').onclick(); },
-    frameTimes,
+    frameTimes, updateTimes,
   };
 }
 
@@ -176,7 +218,7 @@ async function picker() {
   const data = await fetchOk(params.get('data') || '../pick.json', 'json');
   const meshes = [data.source, data.target].map((m, side) => {
     const geometry = meshGeometry(m.positions, m.faces);
-    const mesh = new THREE.Mesh(geometry, new THREE.MeshStandardMaterial({ color: side ? 0x9fb4c7 : 0xd9c7a3, flatShading: true, side: THREE.DoubleSide }));
+    const mesh = new THREE.Mesh(geometry, new THREE.MeshLambertMaterial({ color: side ? 0x9fb4c7 : 0xd9c7a3, flatShading: true, side: THREE.DoubleSide }));
     geometry.computeBoundingBox();
     const box = geometry.boundingBox, c = box.getCenter(new THREE.Vector3());
     mesh.userData.size = box.getSize(new THREE.Vector3()).length();

@@ -219,6 +219,30 @@ function rotate(q, v) {
   return [vx + w * tx + (y * tz - z * ty), vy + w * ty + (z * tx - x * tz), vz + w * tz + (x * ty - y * tx)];
 }
 
+/// Flat arrays of one patch's anchors (no per-frame allocation): for local vertex v,
+/// insBegin/insEnd (NaN: none) and terms insFirst[v] .. insFirst[v + 1] in insVertex/insWeight;
+/// the same for removals.
+function flattenAnchors(patch) {
+  const n = patch.global.length;
+  const flat = (map) => {
+    const begin = new Float64Array(n).fill(NaN), end = new Float64Array(n).fill(NaN);
+    const first = new Int32Array(n + 1);
+    let count = 0;
+    for (let v = 0; v < n; ++v) { first[v] = count; const a = map.get(v); if (a) count += a.terms.length; }
+    first[n] = count;
+    const vertex = new Int32Array(count), weight = new Float64Array(count);
+    for (let v = 0; v < n; ++v) {
+      const a = map.get(v);
+      if (!a) continue;
+      begin[v] = a.begin; end[v] = a.end;
+      a.terms.forEach(([u, w], k) => { vertex[first[v] + k] = u; weight[first[v] + k] = w; });
+    }
+    return { begin, end, first, vertex, weight };
+  };
+  patch.ins = flat(patch.insertion);
+  patch.rem = flat(patch.removal);
+}
+
 /// The morph at time t: positions of every global vertex and the faces of every patch.
 export class MorphPlayer {
   constructor(morph) {
@@ -230,91 +254,129 @@ export class MorphPlayer {
       let alive = p.sourceFaces.length / 3, most = alive;
       for (const op of p.ops) { alive += op.added.length / 3 - op.removed.length; most = Math.max(most, alive); }
       maxFaces += most;
+      if (!p.ins) flattenAnchors(p);
+      p.memo = new Float64Array(3 * p.global.length);
+      p.stamp = new Int32Array(p.global.length);  // == this.epoch: memo valid (-epoch: in progress)
     }
     this.index = new Uint32Array(maxFaces * 3);
     this.present = new Uint8Array(morph.vertexCount);
+    this.epoch = 0;
+    this.faces = 0;
+    this.vertices = 0;
+    this.box = { min: [0, 0, 0], max: [0, 0, 0] };
+    this.own3 = new Float64Array(3);
   }
 
-  own(g, t) {
+  /// The plain trajectory of global vertex g into out[0..2].
+  own(g, t, out) {
     const m = this.morph, s = m.source, e = m.target;
-    if (t <= 0) return [s[3 * g], s[3 * g + 1], s[3 * g + 2]];
-    if (t >= 1) return [e[3 * g], e[3 * g + 1], e[3 * g + 2]];
-    if (m.interpolation === 0)
-      return [0, 1, 2].map((k) => (1 - t) * s[3 * g + k] + t * e[3 * g + k]);
+    if (t <= 0 || t >= 1 || m.interpolation === 0) {
+      const a = t <= 0 ? 0 : t >= 1 ? 1 : t;
+      for (let k = 0; k < 3; ++k) out[k] = (1 - a) * s[3 * g + k] + a * e[3 * g + k];
+      return;
+    }
     const ps = m.sourcePlacement, pt = m.targetPlacement;
-    const back = [m.rotation[0], -m.rotation[1], -m.rotation[2], -m.rotation[3]];
-    const src = [0, 1, 2].map((k) => (s[3 * g + k] - ps.center[k]) / ps.size);
+    const back = this.back;
     const tgt = rotate(back, [0, 1, 2].map((k) => (e[3 * g + k] - pt.center[k]) / pt.size));
-    const shape = [0, 1, 2].map((k) => (1 - t) * src[k] + t * tgt[k]);
-    const size = Math.pow(ps.size, 1 - t) * Math.pow(pt.size, t);
+    const size = this.size;
+    const shape = [0, 1, 2].map((k) => (1 - t) * (s[3 * g + k] - ps.center[k]) / ps.size + t * tgt[k]);
     const turned = rotate(this.turn, shape);
-    return [0, 1, 2].map((k) => (1 - t) * ps.center[k] + t * pt.center[k] + size * turned[k]);
+    for (let k = 0; k < 3; ++k) out[k] = (1 - t) * ps.center[k] + t * pt.center[k] + size * turned[k];
   }
 
-  /// Fills this.positions and this.index for time t; returns the counts.
+  /// Position of local vertex v of patch p at t, with glides, memoized for this update.
+  position(p, v, t, depth) {
+    const patch = this.morph.patches[p], memo = patch.memo, stamp = patch.stamp;
+    if (stamp[v] === this.epoch) return memo.subarray(3 * v, 3 * v + 3);
+    const out = memo.subarray(3 * v, 3 * v + 3);
+    this.own(patch.global[v], t, out);
+    if (stamp[v] === -this.epoch || depth > 64) return out;  // a cycle: the plain trajectory
+    stamp[v] = -this.epoch;
+    const smooth = (x) => { x = Math.min(1, Math.max(0, x)); return x * x * (3 - 2 * x); };
+    const point = (a) => {
+      let x = 0, y = 0, z = 0;
+      for (let k = a.first[v]; k < a.first[v + 1]; ++k) {
+        const q = this.position(p, a.vertex[k], t, depth + 1), w = a.weight[k];
+        x += w * q[0]; y += w * q[1]; z += w * q[2];
+      }
+      return [x, y, z];
+    };
+    const ins = patch.ins, rem = patch.rem;
+    const ib = ins.begin[v], ie = ins.end[v], rb = rem.begin[v], re = rem.end[v];
+    let px = out[0], py = out[1], pz = out[2];
+    if (ib === ib && t < ib) [px, py, pz] = point(ins);
+    else if (rb === rb && t >= re) [px, py, pz] = point(rem);
+    else {
+      if (ib === ib && t < ie) {
+        const a = 1 - smooth((t - ib) / (ie - ib)), q = point(ins);
+        px += a * (q[0] - px); py += a * (q[1] - py); pz += a * (q[2] - pz);
+      }
+      if (rb === rb && re > rb && t > rb) {
+        const b = smooth((t - rb) / (re - rb)), q = point(rem);
+        px += b * (q[0] - px); py += b * (q[1] - py); pz += b * (q[2] - pz);
+      }
+    }
+    out[0] = px; out[1] = py; out[2] = pz;
+    stamp[v] = this.epoch;
+    return out;
+  }
+
+  /// Fills this.positions (and this.index when the connectivity changed) for time t; returns
+  /// the counts and whether the faces changed.
   update(t) {
     const m = this.morph;
     this.turn = slerpIdentity(m.rotation, t);
-    this.present.fill(0);
-    let faces = 0;
-    for (let p = 0; p < m.patches.length; ++p) {
-      const replay = this.replays[p], patch = m.patches[p];
+    this.back = [m.rotation[0], -m.rotation[1], -m.rotation[2], -m.rotation[3]];
+    this.size = Math.pow(m.sourcePlacement.size, 1 - t) * Math.pow(m.targetPlacement.size, t);
+    let changed = this.lastT === undefined;
+    for (const replay of this.replays) {
+      const before = replay.applied;
       replay.advance(t);
-      const tris = replay.tris, alive = replay.alive, n = tris.length / 3;
-      for (let k = 0; k < n; ++k) {
-        if (!alive[k]) continue;
-        for (let j = 0; j < 3; ++j) {
-          const g = patch.global[tris[3 * k + j]];
-          this.index[3 * faces + j] = g;
-          this.present[g] = 1;
-        }
-        ++faces;
-      }
+      if (replay.applied !== before) changed = true;
     }
-    const memo = new Map();
-    const smooth = (x) => { x = Math.min(1, Math.max(0, x)); return x * x * (3 - 2 * x); };
-    const position = (p, v, depth) => {
-      const key = p * 0x100000000 + v;
-      if (memo.has(key)) return memo.get(key);
-      const patch = m.patches[p];
-      let pos = this.own(patch.global[v], t);
-      if (m.geomorph && depth < 64 && (patch.insertion.has(v) || patch.removal.has(v))) {
-        memo.set(key, pos);  // a cycle sees the plain trajectory
-        const point = (a) => {
-          const out = [0, 0, 0];
-          for (const [u, wt] of a.terms) { const q = position(p, u, depth + 1); for (let k = 0; k < 3; ++k) out[k] += wt * q[k]; }
-          return out;
-        };
-        const ins = patch.insertion.get(v), rem = patch.removal.get(v);
-        if (ins && t < ins.begin) pos = point(ins);
-        else if (rem && t >= rem.end) pos = point(rem);
-        else {
-          if (ins && t < ins.end) { const a = 1 - smooth((t - ins.begin) / (ins.end - ins.begin)); const q = point(ins); pos = pos.map((x, k) => x + a * (q[k] - x)); }
-          if (rem && rem.end > rem.begin && t > rem.begin) { const b = smooth((t - rem.begin) / (rem.end - rem.begin)); const q = point(rem); pos = pos.map((x, k) => x + b * (q[k] - x)); }
+    this.lastT = t;
+    if (changed) {
+      this.present.fill(0);
+      let faces = 0;
+      for (let p = 0; p < m.patches.length; ++p) {
+        const replay = this.replays[p], patch = m.patches[p];
+        const tris = replay.tris, alive = replay.alive, n = tris.length / 3;
+        for (let k = 0; k < n; ++k) {
+          if (!alive[k]) continue;
+          for (let j = 0; j < 3; ++j) {
+            const g = patch.global[tris[3 * k + j]];
+            this.index[3 * faces + j] = g;
+            this.present[g] = 1;
+          }
+          ++faces;
         }
       }
-      memo.set(key, pos);
-      return pos;
-    };
-    let vertices = 0;
+      this.faces = faces;
+    }
+    this.epoch += 1;
     const done = new Uint8Array(m.vertexCount);
+    const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+    let vertices = 0;
+    const glides = m.geomorph;
     for (let p = 0; p < m.patches.length; ++p) {
-      const patch = m.patches[p];
+      const patch = m.patches[p], ins = patch.ins, rem = patch.rem;
       for (let v = 0; v < patch.global.length; ++v) {
         const g = patch.global[v];
         if (!this.present[g] || done[g]) continue;
         done[g] = 1;
         ++vertices;
-        if (m.interpolation === 0 && !patch.insertion.has(v) && !patch.removal.has(v)) {
-          // (the common case, without allocations)
-          const s = m.source, e = m.target, a = t <= 0 ? 0 : t >= 1 ? 1 : t;
-          for (let k = 0; k < 3; ++k) this.positions[3 * g + k] = (1 - a) * s[3 * g + k] + a * e[3 * g + k];
-          continue;
+        let q;
+        if (glides && (ins.begin[v] === ins.begin[v] || rem.begin[v] === rem.begin[v])) q = this.position(p, v, t, 0);
+        else { this.own(g, t, this.own3); q = this.own3; }
+        for (let k = 0; k < 3; ++k) {
+          this.positions[3 * g + k] = q[k];
+          if (q[k] < lo[k]) lo[k] = q[k];
+          if (q[k] > hi[k]) hi[k] = q[k];
         }
-        const q = position(p, v, 0);
-        this.positions[3 * g] = q[0]; this.positions[3 * g + 1] = q[1]; this.positions[3 * g + 2] = q[2];
       }
     }
-    return { vertices, faces };
+    this.vertices = vertices;
+    this.box = { min: lo, max: hi };
+    return { vertices, faces: this.faces, changed };
   }
 }

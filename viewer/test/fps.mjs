@@ -18,9 +18,10 @@ if (error) { console.error(error); process.exit(1); }
 await page.evaluate(() => { document.getElementById('speed').value = '0.25'; document.getElementById('speed').dispatchEvent(new Event('change')); window.metamorph.setTime(0); window.metamorph.play(); });
 await page.waitForTimeout(Number(seconds) * 1000);
 const times = await page.evaluate(() => window.metamorph.frameTimes.slice());
+const updates = await page.evaluate(() => window.metamorph.updateTimes.slice()).then((u) => u.sort((a, b) => a - b));
 const t = await page.evaluate(() => window.metamorph.t);
 times.sort((a, b) => a - b);
 const median = times[Math.floor(times.length / 2)], p90 = times[Math.floor(times.length * 0.9)];
-console.log(JSON.stringify({ frames: times.length, fps_median: 1 / median, fps_p10: 1 / p90, t_reached: t }));
+console.log(JSON.stringify({ frames: times.length, fps_median: 1 / median, fps_p10: 1 / p90, update_ms_median: updates[Math.floor(updates.length / 2)], t_reached: t }));
 if (shot) { await page.evaluate(() => { window.metamorph.pause(); window.metamorph.setTime(0.5); }); await page.waitForTimeout(300); await page.screenshot({ path: shot }); }
 await browser.close();
