@@ -61,7 +61,10 @@ async function player() {
   const { view, renderer, scene, camera } = makeRenderer();
   const morph = parseMorph(await fetchOk(params.get('morph') || '../morph.morph'));
   const play = new MorphPlayer(morph);
-  const material = new THREE.MeshLambertMaterial({ color: 0xd9c7a3, flatShading: true, side: THREE.DoubleSide });
+  // Closed surfaces (several patches) are seen from outside only: culling the back faces halves the
+  // fill work, which is what software WebGL spends its time on. Disks can be seen from both sides.
+  const side = morph.patches.length > 1 ? THREE.FrontSide : THREE.DoubleSide;
+  const material = new THREE.MeshLambertMaterial({ color: 0xd9c7a3, flatShading: true, side });
   const geometry = new THREE.BufferGeometry();
   const position = new THREE.BufferAttribute(play.positions, 3);
   position.setUsage(THREE.DynamicDrawUsage);
@@ -92,7 +95,7 @@ async function player() {
   };
   const [startScene, startGroup] = sideScene(), [finishScene, finishGroup] = sideScene();
   const ends = { visible: true };
-  const endMaterial = new THREE.MeshLambertMaterial({ color: 0x9fb4c7, flatShading: true, side: THREE.DoubleSide });
+  const endMaterial = new THREE.MeshLambertMaterial({ color: 0x9fb4c7, flatShading: true, side });
   const start = new THREE.Mesh(endAt(0), endMaterial), finish = new THREE.Mesh(endAt(1), endMaterial);
   startGroup.add(start);
   finishGroup.add(finish);
@@ -117,14 +120,19 @@ async function player() {
     model.position.set(-(min[0] + max[0]) / 2, -(min[1] + max[1]) / 2, -(min[2] + max[2]) / 2);
   };
 
-  let t = Number(params.get('t') || 0), playing = false, speed = 1, dirty = true, counts = null;
+  let t = Number(params.get('t') || 0), playing = false, speed = 1, dirty = true, dirtyAll = true;
+  let counts = null;
   const frameTimes = [], updateTimes = [];
   const setTime = (value) => {
     t = Math.min(1, Math.max(0, value));
     const started = performance.now();
     counts = play.update(t);
     position.needsUpdate = true;
-    if (counts.changed) index.needsUpdate = true;
+    if (counts.changed) {
+      index.updateRange.offset = 0;  // (only the indices in use go to the GPU)
+      index.updateRange.count = 3 * counts.faces;
+      index.needsUpdate = true;
+    }
     geometry.setDrawRange(0, 3 * counts.faces);
     if (!material.flatShading) geometry.computeVertexNormals();
     recenter();
@@ -135,9 +143,17 @@ async function player() {
     $('counts').textContent = `${counts.vertices} vertices, ${counts.faces} faces`;
     dirty = true;
   };
+  // While playing the page draws at half resolution (a quarter of the pixels: without a GPU the
+  // fill rate decides the frame rate), and sharp again when paused.
+  const setResolution = (ratio) => {
+    renderer.setPixelRatio(ratio);
+    renderer.setSize(view.clientWidth, view.clientHeight);
+    dirtyAll = true;
+  };
   $('play').onclick = () => {
     playing = !playing;
     if (playing && t >= 1) setTime(0);
+    setResolution(playing ? 0.5 : 1);
     $('play').textContent = playing ? 'Pause' : 'Play';
   };
   $('time').oninput = (e) => setTime(e.target.value / 1000);
@@ -148,7 +164,6 @@ async function player() {
     material.needsUpdate = true;
     setTime(t);
   };
-  let dirtyAll = true;
   $('ends').onchange = (e) => { ends.visible = e.target.checked; dirtyAll = true; };
   const sideCamera = camera.clone();
   sideCamera.position.set(0, 0, 4.2 * size);
