@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "core/errors.h"
+#include "core/interrupt_cleanup.h"
 #include "frames/morph_file.h"
 #include "layout/feature_selection.h"
 #include "mesh/generate.h"
@@ -130,6 +131,7 @@ void render_folder_to(const fs::path& folder, const fs::path& output, int sheet,
   const fs::path work =
       fs::temp_directory_path() / ("metamorph-render-" + std::to_string(::getpid()));
   fs::create_directories(work);
+  const RemoveOnInterrupt remove_work(work);
   struct Cleanup {
     fs::path dir;
     ~Cleanup() {
@@ -150,6 +152,7 @@ void render_folder_to(const fs::path& folder, const fs::path& output, int sheet,
                      "Blender could not render the frames (see blender -b ... "
                      "tools/blender/render_morph.py)");
   const fs::path temporary = output.parent_path() / (".tmp-" + std::to_string(::getpid()) + ext);
+  const RemoveOnInterrupt remove_temporary(temporary);
   const std::string images = quoted(work / "images" / "img_%04d.png");
   std::string encode =
       "ffmpeg -loglevel error -y -framerate " + std::to_string(fps) + " -i " + images;
@@ -483,6 +486,8 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // SIGINT / SIGTERM: temporary outputs are removed and the exit status says "interrupted".
+  metamorph::install_interrupt_cleanup();
   try {
     return run(argc, argv);
   } catch (const metamorph::InputError& e) {

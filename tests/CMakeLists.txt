@@ -63,3 +63,8 @@ set_tests_properties(Viewer.PlaysAndPicksInChromium PROPERTIES SKIP_RETURN_CODE 
 add_test(NAME Render.VideoGifAndContactSheet
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_test.sh $<TARGET_FILE:metamorph>)
 set_tests_properties(Render.VideoGifAndContactSheet PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# SIGINT / SIGTERM while the frames are written: no partial output, non-zero exit.
+add_test(NAME Cli.InterruptedRunsLeaveNoPartialOutput
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.sh $<TARGET_FILE:metamorph>)
+set_tests_properties(Cli.InterruptedRunsLeaveNoPartialOutput PROPERTIES TIMEOUT 300)

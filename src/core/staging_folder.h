@@ -6,10 +6,12 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <system_error>
 
 #include "core/errors.h"
+#include "core/interrupt_cleanup.h"
 
 namespace metamorph {
 
@@ -25,6 +27,7 @@ class StagingFolder {
     fs::remove_all(path_, ec);
     if (!fs::create_directories(path_, ec) || ec)
       throw InputError(output, "cannot create the output folder (" + ec.message() + ")");
+    remove_on_interrupt_.emplace(path_);
   }
   ~StagingFolder() {
     if (!committed_) {
@@ -35,6 +38,7 @@ class StagingFolder {
   const std::filesystem::path& path() const { return path_; }
   void commit() {
     namespace fs = std::filesystem;
+    const DeferInterrupts defer;  // the swap below is not interrupted halfway
     std::error_code ec;
     fs::path old;
     if (fs::exists(output_, ec)) {
@@ -46,10 +50,14 @@ class StagingFolder {
                          "cannot replace the existing output folder (" + ec.message() + ")");
     }
     fs::rename(path_, output_, ec);
-    if (ec)
+    if (ec) {
+      std::error_code restore;
+      if (!old.empty()) fs::rename(old, output_, restore);  // the previous output survives
       throw InputError(output_,
                        "cannot move the finished output into place (" + ec.message() + ")");
+    }
     committed_ = true;
+    remove_on_interrupt_.reset();
     if (!old.empty()) fs::remove_all(old, ec);
   }
 
@@ -57,6 +65,7 @@ class StagingFolder {
   std::filesystem::path output_;
   std::filesystem::path path_;
   bool committed_ = false;
+  std::optional<RemoveOnInterrupt> remove_on_interrupt_;
 };
 
 }  // namespace metamorph

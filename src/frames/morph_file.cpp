@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "core/interrupt_cleanup.h"
 #include "mesh/mesh_topology.h"
 
 namespace metamorph {
@@ -212,6 +213,7 @@ void write_morph_file(const fs::path& file, const SurfaceMorph& morph,
 
   // Atomic: a temporary sibling, renamed over the file only when completely written.
   const fs::path temporary = file.string() + ".tmp-" + std::to_string(::getpid());
+  const RemoveOnInterrupt cleanup(temporary);
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));

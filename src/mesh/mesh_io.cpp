@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/errors.h"
+#include "core/interrupt_cleanup.h"
 
 namespace metamorph {
 namespace fs = std::filesystem;
@@ -641,6 +642,7 @@ void write_mesh_atomically(const fs::path& path, const TriangleMesh& mesh) {
   // The temporary keeps the extension, which selects the format.
   const fs::path temporary =
       path.parent_path() / (".tmp-" + std::to_string(::getpid()) + "-" + path.filename().string());
+  const RemoveOnInterrupt cleanup(temporary);
   try {
     write_mesh(temporary, mesh);
   } catch (const InputError&) {

@@ -324,6 +324,7 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   if (job.morph_file) {
     // Beside the folder, written before the folder is committed: a failure leaves neither.
     std::error_code ec;
+    const RemoveOnInterrupt cleanup(job.morph_file->string() + ".tmp-copy");
     fs::copy_file(staging.path() / "morph.morph", job.morph_file->string() + ".tmp-copy",
                   fs::copy_options::overwrite_existing, ec);
     if (!ec) fs::rename(job.morph_file->string() + ".tmp-copy", *job.morph_file, ec);
