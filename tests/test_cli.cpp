@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -166,6 +167,35 @@ TEST_F(Cli, OverlayMethodWritesOneCommonMesh) {
   EXPECT_EQ(
       run_cli("morph " + p("s.off") + " " + p("t.ply") + " -o " + p("x") + " --method merge", out),
       2);
+}
+
+TEST_F(Cli, OutputsAreByteIdenticalAcrossRunsAndThreadCounts) {
+  write_mesh(dir_ / "s.off", make_random_closed(900, 9, ClosedShape::blobby));
+  write_mesh(dir_ / "t.ply", make_random_closed(1100, 10, ClosedShape::ellipsoid));
+  // Every file but stats.json (which holds timings) hashed, in name order.
+  auto digest = [&](const std::string& folder) {
+    std::map<std::string, std::size_t> hashes;
+    for (const auto& e : fs::directory_iterator(dir_ / folder)) {
+      if (e.path().filename() == "stats.json") continue;
+      std::ifstream in(e.path(), std::ios::binary);
+      const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+      hashes[e.path().filename().string()] = std::hash<std::string>()(bytes);
+    }
+    return hashes;
+  };
+  std::string out;
+  for (const char* run : {"one", "two", "again"}) {
+    const std::string threads = std::string(run) == "two" ? "2" : "1";
+    ASSERT_EQ(run_cli("morph " + p("s.off") + " " + p("t.ply") + " -o " + p(run) +
+                          " --frames 12 -q --threads " + threads,
+                      out),
+              0)
+        << out;
+  }
+  const auto one = digest("one");
+  EXPECT_EQ(one.size(), 13u + 1u);  // 13 frames and morph.morph
+  EXPECT_EQ(one, digest("two")) << "the thread count changed an output";
+  EXPECT_EQ(one, digest("again")) << "a second run changed an output";
 }
 
 TEST_F(Cli, BadInputIsOneLineExitOneAndLeavesNoOutput) {
