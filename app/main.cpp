@@ -12,14 +12,15 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "browser_pages.h"
 #include "core/errors.h"
 #include "core/interrupt_cleanup.h"
 #include "frames/morph_file.h"
-#include "layout/feature_selection.h"
 #include "mesh/generate.h"
 #include "mesh/mesh_io.h"
 #include "pipeline/morph_job.h"
 #include "pipeline/morph_pipeline.h"
+#include "render.h"
 #include "serve.h"
 
 namespace {
@@ -35,145 +36,6 @@ void print_progress(int done, int total) {
 
 using namespace metamorph;
 namespace fs = std::filesystem;
-
-/// Copies the built viewer page to FOLDER/index.html (atomically).
-void install_page(const fs::path& folder) {
-  const fs::path page = viewer_page();
-  fs::create_directories(folder);
-  const fs::path temporary = folder / ".index.html.tmp";
-  fs::copy_file(page, temporary, fs::copy_options::overwrite_existing);
-  fs::rename(temporary, folder / "index.html");
-}
-
-/// The picker's data: both meshes and the automatic choice (closed meshes) as a start.
-void write_pick_data(const fs::path& file, const InputMesh& source, const InputMesh& target) {
-  auto mesh_json = [](const TriangleMesh& m) {
-    nlohmann::json positions = nlohmann::json::array(), faces = nlohmann::json::array();
-    for (const Vec3& p : m.positions) positions.insert(positions.end(), {p.x(), p.y(), p.z()});
-    for (const Face& f : m.faces) faces.insert(faces.end(), {f[0], f[1], f[2]});
-    return nlohmann::json{{"positions", positions}, {"faces", faces}};
-  };
-  nlohmann::json pairs = nlohmann::json::array();
-  if (source.topology.boundary_loops.empty() && target.topology.boundary_loops.empty())
-    for (const VertexPair& p : choose_features(source.mesh, target.mesh))
-      pairs.push_back({p.source, p.target});
-  const nlohmann::json data{{"source", mesh_json(source.mesh)},
-                            {"target", mesh_json(target.mesh)},
-                            {"source_file", source.file.string()},
-                            {"target_file", target.file.string()},
-                            {"pairs", pairs}};
-  std::ofstream(file) << data.dump();
-}
-
-/// The picker's POST: {"pairs": [[s, t], ...]} written as a --pairs file.
-std::string save_pairs(const std::string& body, const fs::path& output, const InputMesh& source,
-                       const InputMesh& target) {
-  const nlohmann::json data = nlohmann::json::parse(body);
-  std::ostringstream text;
-  text << "# picked with 'metamorph pick' on " << source.file.string() << " and "
-       << target.file.string() << "\n# source_index target_index\n";
-  int count = 0;
-  for (const auto& p : data.at("pairs")) {
-    const int s = p.at(0), t = p.at(1);
-    if (s < 0 || s >= source.mesh.num_vertices() || t < 0 || t >= target.mesh.num_vertices())
-      throw UsageError("a picked vertex is out of range");
-    text << s << ' ' << t << '\n';
-    ++count;
-  }
-  const fs::path temporary = output.string() + ".tmp";
-  {
-    std::ofstream out(temporary);
-    out << text.str();
-    if (!out) throw InputError(output, "cannot be written");
-  }
-  fs::rename(temporary, output);
-  std::cout << "metamorph: saved " << count << " pairs to " << output.string() << std::endl;
-  return "saved " + std::to_string(count) + " pairs to " + output.string();
-}
-
-/// Runs a command line; false when it fails (its output goes to `log`).
-bool run_command(const std::string& command, const fs::path& log) {
-  return std::system((command + " > '" + log.string() + "' 2>&1").c_str()) == 0;
-}
-
-std::string quoted(const fs::path& p) {
-  std::string out = "'";
-  for (char c : p.string()) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-fs::path tools_dir() {
-  if (const char* dir = std::getenv("METAMORPH_TOOLS")) return dir;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  for (const fs::path& candidate : {exe.parent_path() / "tools", fs::path(METAMORPH_SOURCE_TOOLS)})
-    if (fs::is_regular_file(candidate / "blender" / "render_morph.py", ec)) return candidate;
-  throw InputError({}, "tools/blender/render_morph.py not found (set METAMORPH_TOOLS)");
-}
-
-/// `metamorph render`: Blender's Workbench renders the frames (tools/blender/render_morph.py),
-/// ffmpeg encodes them; the output is written to a temporary name and renamed.
-void render_folder_to(const fs::path& folder, const fs::path& output, int sheet,
-                      const std::string& size, int fps, const std::string& up) {
-  const std::string ext = output.extension().string();
-  if (ext != ".mp4" && ext != ".gif" && ext != ".png")
-    throw UsageError("render writes .mp4, .gif or .png (a contact sheet), not '" + ext + "'");
-  if (size.find('x') == std::string::npos) throw UsageError("--size is WxH, e.g. 640x480");
-  bool has_frames = false;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(folder, ec))
-    has_frames |= e.path().filename().string().rfind("frame_", 0) == 0;
-  if (ec || !has_frames)
-    throw InputError(folder, "no frame_NNNN files here (an output folder of 'metamorph morph')");
-  for (const char* program : {"blender", "ffmpeg"})
-    if (std::system((std::string("command -v ") + program + " > /dev/null 2>&1").c_str()) != 0)
-      throw InputError({}, std::string("render needs ") + program + " on the PATH");
-  const fs::path work =
-      fs::temp_directory_path() / ("metamorph-render-" + std::to_string(::getpid()));
-  fs::create_directories(work);
-  const RemoveOnInterrupt remove_work(work);
-  struct Cleanup {
-    fs::path dir;
-    ~Cleanup() {
-      std::error_code e;
-      fs::remove_all(dir, e);
-    }
-  } cleanup{work};
-  int frames = 0;
-  for (const auto& e : fs::directory_iterator(folder))
-    frames += e.path().filename().string().rfind("frame_", 0) == 0;
-  const int every = ext == ".png" ? std::max(1, (frames - 1) / (sheet - 1)) : 1;
-  const std::string blender = "blender -b --factory-startup --python-exit-code 1 --python " +
-                              quoted(tools_dir() / "blender" / "render_morph.py") + " -- " +
-                              quoted(folder) + " " + quoted(work / "images") + " --size " + size +
-                              " --every " + std::to_string(every) + " --up " + up;
-  if (!run_command(blender, work / "blender.log"))
-    throw InputError(folder,
-                     "Blender could not render the frames (see blender -b ... "
-                     "tools/blender/render_morph.py)");
-  const fs::path temporary = output.parent_path() / (".tmp-" + std::to_string(::getpid()) + ext);
-  const RemoveOnInterrupt remove_temporary(temporary);
-  const std::string images = quoted(work / "images" / "img_%04d.png");
-  std::string encode =
-      "ffmpeg -loglevel error -y -framerate " + std::to_string(fps) + " -i " + images;
-  if (ext == ".mp4")
-    encode += " -c:v libx264 -pix_fmt yuv420p -movflags +faststart ";
-  else if (ext == ".gif")
-    encode += " -vf 'split[a][b];[a]palettegen[p];[b][p]paletteuse' ";
-  else {
-    int count = 0;
-    for (const auto& e : fs::directory_iterator(work / "images")) count += e.is_regular_file();
-    const int columns = std::min(count, 6), rows = (count + columns - 1) / columns;
-    encode += " -vf 'tile=" + std::to_string(columns) + "x" + std::to_string(rows) +
-              "' -frames:v 1 -update 1 ";
-  }
-  if (!run_command(encode + quoted(temporary), work / "ffmpeg.log")) {
-    fs::remove(temporary, ec);
-    throw InputError(output, "ffmpeg could not encode the frames");
-  }
-  fs::rename(temporary, output);
-  std::cout << "metamorph: rendered " << folder.string() << " to " << output.string() << std::endl;
-}
 
 int run(int argc, char** argv) {
   using namespace metamorph;
@@ -396,27 +258,29 @@ int run(int argc, char** argv) {
     return 0;
   }
   if (*pick) {
-    const InputMesh source = load_input_mesh(pick_source), target = load_input_mesh(pick_target);
+    const InputMesh source_mesh = load_input_mesh(pick_source),
+                    target_mesh = load_input_mesh(pick_target);
     const fs::path folder =
         pick_folder.empty()
             ? fs::temp_directory_path() / ("metamorph-pick-" + std::to_string(::getpid()))
             : fs::path(pick_folder);
     fs::create_directories(folder / "viewer");
     install_page(folder / "viewer");
-    write_pick_data(folder / "pick.json", source, target);
+    write_pick_data(folder / "pick.json", source_mesh, target_mesh);
     if (pick_no_serve) return 0;
-    const fs::path output = fs::absolute(pick_output);
+    const fs::path pairs_file = fs::absolute(pick_output);
     serve_folder(folder, {.port = pick_port,
                           .on_listening =
                               [&](int port) {
                                 std::cout << "metamorph: pick at http://127.0.0.1:" << port
-                                          << "/viewer/index.html?pick (saves " << output.string()
-                                          << "; Ctrl-C to stop)" << std::endl;
+                                          << "/viewer/index.html?pick (saves "
+                                          << pairs_file.string() << "; Ctrl-C to stop)"
+                                          << std::endl;
                               },
                           .post_path = "/save-pairs",
                           .on_post =
                               [&](const std::string& body) {
-                                return save_pairs(body, output, source, target);
+                                return save_pairs(body, pairs_file, source_mesh, target_mesh);
                               }});
     return 0;
   }

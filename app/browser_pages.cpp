@@ -1,0 +1,67 @@
+#include "browser_pages.h"
+
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/errors.h"
+#include "layout/feature_selection.h"
+#include "serve.h"
+
+namespace metamorph {
+namespace fs = std::filesystem;
+
+void install_page(const fs::path& folder) {
+  const fs::path page = viewer_page();
+  fs::create_directories(folder);
+  const fs::path temporary = folder / ".index.html.tmp";
+  fs::copy_file(page, temporary, fs::copy_options::overwrite_existing);
+  fs::rename(temporary, folder / "index.html");
+}
+
+void write_pick_data(const fs::path& file, const InputMesh& source, const InputMesh& target) {
+  auto mesh_json = [](const TriangleMesh& m) {
+    nlohmann::json positions = nlohmann::json::array(), faces = nlohmann::json::array();
+    for (const Vec3& p : m.positions) positions.insert(positions.end(), {p.x(), p.y(), p.z()});
+    for (const Face& f : m.faces) faces.insert(faces.end(), {f[0], f[1], f[2]});
+    return nlohmann::json{{"positions", positions}, {"faces", faces}};
+  };
+  nlohmann::json pairs = nlohmann::json::array();
+  if (source.topology.boundary_loops.empty() && target.topology.boundary_loops.empty())
+    for (const VertexPair& p : choose_features(source.mesh, target.mesh))
+      pairs.push_back({p.source, p.target});
+  const nlohmann::json data{{"source", mesh_json(source.mesh)},
+                            {"target", mesh_json(target.mesh)},
+                            {"source_file", source.file.string()},
+                            {"target_file", target.file.string()},
+                            {"pairs", pairs}};
+  std::ofstream(file) << data.dump();
+}
+
+std::string save_pairs(const std::string& body, const fs::path& output, const InputMesh& source,
+                       const InputMesh& target) {
+  const nlohmann::json data = nlohmann::json::parse(body);
+  std::ostringstream text;
+  text << "# picked with 'metamorph pick' on " << source.file.string() << " and "
+       << target.file.string() << "\n# source_index target_index\n";
+  int count = 0;
+  for (const auto& p : data.at("pairs")) {
+    const int s = p.at(0), t = p.at(1);
+    if (s < 0 || s >= source.mesh.num_vertices() || t < 0 || t >= target.mesh.num_vertices())
+      throw UsageError("a picked vertex is out of range");
+    text << s << ' ' << t << '\n';
+    ++count;
+  }
+  const fs::path temporary = output.string() + ".tmp";
+  {
+    std::ofstream out(temporary);
+    out << text.str();
+    if (!out) throw InputError(output, "cannot be written");
+  }
+  fs::rename(temporary, output);
+  std::cout << "metamorph: saved " << count << " pairs to " << output.string() << std::endl;
+  return "saved " + std::to_string(count) + " pairs to " + output.string();
+}
+
+}  // namespace metamorph
