@@ -54,6 +54,27 @@ std::array<double, 2> segment_crossing(const Point2& p, const Point2& q, const P
   return {std::clamp(cross(px, d2) / denom, 0.0, 1.0), std::clamp(cross(px, d1) / denom, 0.0, 1.0)};
 }
 
+void spoke_crossings(const std::vector<Point2>& domain, int v, std::span<const Face> star,
+                     std::span<const Face> hole, std::vector<SpokeCrossing>& out) {
+  out.clear();
+  std::vector<int> spokes;
+  for (const Face& f : star)
+    for (int k : f)
+      if (k != v && std::find(spokes.begin(), spokes.end(), k) == spokes.end()) spokes.push_back(k);
+  for (const Face& f : hole)
+    for (int k = 0; k < 3; ++k) {
+      const int a = f[k], b = f[(k + 1) % 3];
+      if (a > b) continue;  // each hole edge once (interior edges appear in two faces)
+      for (int r : spokes) {
+        if (r == a || r == b ||
+            !segments_cross_properly(domain[v], domain[r], domain[a], domain[b]))
+          continue;
+        const auto [u, w] = segment_crossing(domain[v], domain[r], domain[a], domain[b]);
+        out.push_back({r, a, b, u, w});
+      }
+    }
+}
+
 Geomorph::Geomorph(const MorphProblem& problem, const OperationLog& log, GeomorphOptions options) {
   const int n = problem.morph_vertex_count();
   insertion_.assign(n, -1);
@@ -71,14 +92,14 @@ Geomorph::Geomorph(const MorphProblem& problem, const OperationLog& log, Geomorp
     terms_.push_back({vertex, weight});
     ++anchors_.back().term_count;
   };
-  std::vector<int> spokes;
-  std::vector<Face> host;
+  std::vector<Face> host;  // the triangles an operation removes, as faces
+  std::vector<SpokeCrossing> crossings;
   for (std::size_t i = 0; i < log.size(); ++i) {
     const OperationLog::Entry& e = log.entry(i);
     const Point2& p = domain[e.vertex < 0 ? 0 : e.vertex];
+    host.clear();
+    for (int tri : log.removed(i)) host.push_back(replay.triangle(tri).v);
     if (e.kind == OperationKind::vso) {
-      host.clear();
-      for (int tri : log.removed(i)) host.push_back(replay.triangle(tri).v);
       const auto face = face_holding(domain, host, p);
       if (face) {
         add_anchor(insertion_, e.vertex, e.time, std::min(1.0, e.time + window));
@@ -87,13 +108,6 @@ Geomorph::Geomorph(const MorphProblem& problem, const OperationLog& log, Geomorp
         for (int k = 0; k < 3; ++k)
           if (w[k] != 0.0) add_term((*face)[k], w[k]);
       }
-    }
-    if (e.kind == OperationKind::vro) {
-      spokes.clear();
-      for (int tri : log.removed(i))
-        for (int k : replay.triangle(tri).v)
-          if (k != e.vertex && std::find(spokes.begin(), spokes.end(), k) == spokes.end())
-            spokes.push_back(k);
     }
     log.apply(i, replay);
     if (e.kind != OperationKind::vro) continue;
@@ -111,20 +125,13 @@ Geomorph::Geomorph(const MorphProblem& problem, const OperationLog& log, Geomorp
         barycentric_weights(domain[(*face)[0]], domain[(*face)[1]], domain[(*face)[2]], p);
     for (int k = 0; k < 3; ++k)
       if (w[k] != 0.0) add_term((*face)[k], w[k]);
-    for (const Face& f : hole)
-      for (int k = 0; k < 3; ++k) {
-        const int a = f[k], b = f[(k + 1) % 3];
-        if (a > b) continue;  // each hole edge once (interior edges appear in two faces)
-        for (int r : spokes) {
-          if (r == a || r == b || !segments_cross_properly(p, domain[r], domain[a], domain[b]))
-            continue;
-          const auto [u, along] = segment_crossing(p, domain[r], domain[a], domain[b]);
-          add_term(a, (1.0 - u) * (1.0 - along));
-          add_term(b, (1.0 - u) * along);
-          add_term(r, -(1.0 - u) * u);
-          denominator += (1.0 - u) * (1.0 - u);
-        }
-      }
+    spoke_crossings(domain, e.vertex, host, hole, crossings);
+    for (const SpokeCrossing& c : crossings) {
+      add_term(c.a, (1.0 - c.u) * (1.0 - c.w));
+      add_term(c.b, (1.0 - c.u) * c.w);
+      add_term(c.r, -(1.0 - c.u) * c.u);
+      denominator += (1.0 - c.u) * (1.0 - c.u);
+    }
     const SurfaceAnchor& anchor = anchors_.back();
     for (std::uint32_t k = 0; k < anchor.term_count; ++k)
       terms_[anchor.first_term + k].weight /= denominator;

@@ -64,6 +64,19 @@ std::optional<Face> face_holding(const std::vector<Point2>& domain, std::span<co
 std::array<double, 2> segment_crossing(const Point2& p, const Point2& q, const Point2& x,
                                        const Point2& y);
 
+/// Where an old spoke (v, r) of a removed vertex v crosses an edge (a, b) of its hole
+/// triangulation, at u along v -> r and w along a -> b: the vertices of the overlay of the old
+/// star and the new hole besides v itself (where the two surfaces can differ most).
+struct SpokeCrossing {
+  int r, a, b;
+  double u, w;
+};
+
+/// Every proper crossing of a spoke of v (the vertices of `star` other than v) with an edge of
+/// `hole`, each hole edge once.
+void spoke_crossings(const std::vector<Point2>& domain, int v, std::span<const Face> star,
+                     std::span<const Face> hole, std::vector<SpokeCrossing>& out);
+
 /// The glides of one patch problem.
 class Geomorph {
  public:

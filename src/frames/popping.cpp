@@ -37,8 +37,8 @@ std::vector<Pop> patch_pops(const MorphProblem& problem, const OperationLog& log
   domain.reserve(problem.vertices.size());
   for (const MorphVertex& v : problem.vertices) domain.push_back(v.domain);
   Triangulation replay(domain, problem.source_faces);
-  std::vector<int> spokes;
-  std::vector<Face> host;
+  std::vector<Face> host;  // the triangles an operation removes, as faces
+  std::vector<SpokeCrossing> crossings;
   auto point_of = [&](MotionAt& motion, const Face& f, const Point2& p) {
     const auto w = barycentric_weights(domain[f[0]], domain[f[1]], domain[f[2]], p);
     return Vec3(w[0] * motion.position(f[0]) + w[1] * motion.position(f[1]) +
@@ -50,38 +50,26 @@ std::vector<Pop> patch_pops(const MorphProblem& problem, const OperationLog& log
     motion.reset(e.time);
     double jump = 0.0;
     const std::span<const int> removed = log.removed(i);
+    host.clear();
+    for (int tri : removed) host.push_back(replay.triangle(tri).v);
     if (e.kind == OperationKind::vso) {
-      host.clear();
-      for (int tri : removed) host.push_back(replay.triangle(tri).v);
       if (const auto face = face_holding(domain, host, domain[e.vertex])) {
         const Vec3 inserted_at = motion.position(e.vertex);
         jump = (inserted_at - point_of(motion, *face, domain[e.vertex])).norm();
       }
     } else if (e.kind == OperationKind::vro) {
-      spokes.clear();
-      for (int tri : removed)
-        for (int k : replay.triangle(tri).v)
-          if (k != e.vertex && std::find(spokes.begin(), spokes.end(), k) == spokes.end())
-            spokes.push_back(k);
       const Vec3 removed_at = motion.position_before_removal(e.vertex);
       if (const auto face = face_holding(domain, log.added(i), domain[e.vertex]))
         jump = (removed_at - point_of(motion, *face, domain[e.vertex])).norm();
-      for (const Face& f : log.added(i))
-        for (int k = 0; k < 3; ++k) {
-          const int a = f[k], b = f[(k + 1) % 3];
-          for (int r : spokes) {
-            if (r == a || r == b) continue;  // (interior hole edges are measured twice)
-            if (!segments_cross_properly(domain[e.vertex], domain[r], domain[a], domain[b]))
-              continue;
-            const auto [u, w] = segment_crossing(domain[e.vertex], domain[r], domain[a], domain[b]);
-            const Vec3 before = (1.0 - u) * removed_at + u * motion.position(r);
-            const Vec3 after = (1.0 - w) * motion.position(a) + w * motion.position(b);
-            jump = std::max(jump, (before - after).norm());
-          }
-        }
+      spoke_crossings(domain, e.vertex, host, log.added(i), crossings);
+      for (const SpokeCrossing& c : crossings) {
+        const Vec3 before = (1.0 - c.u) * removed_at + c.u * motion.position(c.r);
+        const Vec3 after = (1.0 - c.w) * motion.position(c.a) + c.w * motion.position(c.b);
+        jump = std::max(jump, (before - after).norm());
+      }
     } else if (removed.size() == 2) {
       std::array<int, 4> quad{};
-      if (swap_quad(replay.triangle(removed[0]).v, replay.triangle(removed[1]).v, quad)) {
+      if (swap_quad(host[0], host[1], quad)) {
         const auto [p, x, q, y] = quad;
         const auto [u, w] = segment_crossing(domain[p], domain[q], domain[x], domain[y]);
         const Vec3 before = (1.0 - u) * motion.position(p) + u * motion.position(q);

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <future>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -370,9 +369,6 @@ class MeshSide {
   int steiner_ = 0;
 };
 
-/// Meshes from this size on trace the two sides of a layout path on two threads.
-constexpr int kParallelTraceVertices = 100000;
-
 struct Corner {
   int feature;
   int edge;  ///< the wedge after this layout edge (counter-clockwise)
@@ -521,19 +517,10 @@ class LayoutBuilder {
       return sides_[side].trace(c.from.feature, c.from.edge, c.to.feature, c.to.edge, edges_at_,
                                 length, room);
     };
-    std::optional<std::vector<int>> ps, pt;
-    if (std::min(sides_[0].mesh().num_vertices(), sides_[1].mesh().num_vertices()) >=
-        kParallelTraceVertices) {
-      // The two meshes' searches are independent (each side has its own search state): on large
-      // meshes the target's runs on a second thread (a thread costs more than a small search).
-      auto target_trace = std::async(std::launch::async, [&] { return trace_side(1, &lt); });
-      ps = trace_side(0, &ls);
-      pt = target_trace.get();
-    } else {
-      ps = trace_side(0, &ls);
-      if (ps) pt = trace_side(1, &lt);
-    }
-    if (!ps || !pt) return false;
+    std::optional<std::vector<int>> ps = trace_side(0, &ls);
+    if (!ps) return false;
+    std::optional<std::vector<int>> pt = trace_side(1, &lt);
+    if (!pt) return false;
     c.key = ls / sides_[0].scale() + lt / sides_[1].scale();
     c.source_path = std::move(*ps);
     c.target_path = std::move(*pt);

@@ -638,19 +638,17 @@ void write_mesh(const fs::path& path, const TriangleMesh& mesh) {
 }
 
 void write_mesh_atomically(const fs::path& path, const TriangleMesh& mesh) {
-  const MeshFormat format = mesh_format_from_path(path);
+  mesh_format_from_path(path);  // an unknown extension is refused before anything is written
   // The temporary keeps the extension, which selects the format.
   const fs::path temporary =
       path.parent_path() / (".tmp-" + std::to_string(::getpid()) + "-" + path.filename().string());
   const RemoveOnInterrupt cleanup(temporary);
   try {
     write_mesh(temporary, mesh);
-  } catch (const InputError&) {
+  } catch (const InputError& e) {
     std::error_code ec;
     fs::remove(temporary, ec);
-    throw InputError(path, format == MeshFormat::stl
-                               ? "writing STL is not supported (it loses connectivity)"
-                               : "cannot be written");
+    throw InputError(path, e.problem());  // the same problem, named by the real file
   }
   std::error_code ec;
   fs::rename(temporary, path, ec);
