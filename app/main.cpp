@@ -15,6 +15,7 @@
 #include "browser_pages.h"
 #include "core/errors.h"
 #include "core/interrupt_cleanup.h"
+#include "core/output_files.h"
 #include "frames/morph_file.h"
 #include "mesh/generate.h"
 #include "mesh/mesh_io.h"
@@ -55,8 +56,11 @@ int run(int argc, char** argv) {
       app.add_subcommand("morph", "Morph SOURCE into TARGET and write the frames into a folder");
   morph->add_option("source", source, "Source mesh (OBJ, OFF, PLY or STL)")->required();
   morph->add_option("target", target, "Target mesh (OBJ, OFF, PLY or STL)")->required();
-  morph->add_option("-o,--output", output, "Output folder (created; replaced if it exists)")
-      ->required();
+  morph->add_option("-o,--output", output, "Output folder (created; see --force)")->required();
+  bool force = false;
+  const std::string force_help =
+      "Replace the output if it exists (it is replaced only once the new one is complete)";
+  morph->add_flag("--force", force, force_help);
   morph->add_option(
       "--pairs", pairs,
       "Corresponding vertex pairs, one 'source_index target_index' per line (0-based, '#' "
@@ -146,8 +150,9 @@ int run(int argc, char** argv) {
       ->required();
   extract->add_option("--at", extract_at, "Time in [0, 1]")->required();
   extract
-      ->add_option("-o,--output", extract_output, "Mesh file to write (.ply, .obj, .off or .stl)")
+      ->add_option("-o,--output", extract_output, "Mesh file to write (.ply, .obj or .off)")
       ->required();
+  extract->add_flag("--force", force, force_help);
 
   std::string view_folder;
   int view_port = 8765;
@@ -184,6 +189,7 @@ int run(int argc, char** argv) {
       ".png contact sheet (ffmpeg)");
   render->add_option("folder", render_folder, "An output folder of 'metamorph morph'")->required();
   render->add_option("-o,--output", render_output, "morph.mp4, morph.gif or sheet.png")->required();
+  render->add_flag("--force", force, force_help);
   render->add_option("--sheet", render_sheet, "Frames on a .png contact sheet")
       ->check(CLI::Range(2, 24))
       ->default_val(6);
@@ -201,6 +207,7 @@ int run(int argc, char** argv) {
   CLI::App* generate =
       app.add_subcommand("generate", "Write a random mesh (for experiments without data)");
   generate->add_option("output", gen_output, "Mesh file to write (.obj, .off or .ply)")->required();
+  generate->add_flag("--force", force, force_help);
   generate->add_option("--vertices", gen_vertices, "Approximate vertex count")
       ->check(CLI::Range(16, 10000000));
   generate->add_option("--seed", gen_seed, "Random seed");
@@ -285,6 +292,7 @@ int run(int argc, char** argv) {
     return 0;
   }
   if (*render) {
+    check_output_path(render_output, OutputKind::file, force);
     render_folder_to(render_folder, render_output, render_sheet, render_size, render_fps,
                      render_up);
     return 0;
@@ -293,12 +301,14 @@ int run(int argc, char** argv) {
     if (!(extract_at >= 0.0 && extract_at <= 1.0))
       throw UsageError("--at " + format_double(extract_at) + " is outside [0, 1]");
     mesh_format_from_path(extract_output);  // a clear error before the work
+    check_output_path(extract_output, OutputKind::file, force);
     const LoadedMorph loaded = read_morph_file(extract_file);
     write_mesh_atomically(extract_output, loaded.frame_at(extract_at).mesh);
     return 0;
   }
   if (*generate) {
-    write_mesh(gen_output,
+    check_output_path(gen_output, OutputKind::file, force);
+    write_mesh_atomically(gen_output,
                gen_shape == "disk"
                    ? make_random_disk(gen_vertices, gen_seed)
                    : make_random_closed(gen_vertices, gen_seed,
@@ -311,6 +321,7 @@ int run(int argc, char** argv) {
   job.source = source;
   job.target = target;
   job.output = output;
+  job.force = force;
   if (!pairs.empty()) job.pairs = pairs;
   if (!layout.empty()) job.layout = layout;
   if (!features.empty()) job.features = features;

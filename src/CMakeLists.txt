@@ -2,6 +2,7 @@ add_library(metamorph_lib
   core/predicates.cpp
   core/index_file.cpp
   core/interrupt_cleanup.cpp
+  core/output_files.cpp
   mesh/mesh_io.cpp
   mesh/mesh_topology.cpp
   mesh/generate.cpp

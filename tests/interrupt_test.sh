@@ -9,7 +9,7 @@ trap 'rm -rf "$out"' EXIT
 "$cli" generate "$out/s.ply" --vertices 60000 --seed 7 --shape blobby
 "$cli" generate "$out/t.ply" --vertices 60000 --seed 8 --shape ellipsoid
 interrupt_while_writing() {  # signal, output folder
-  "$cli" morph "$out/s.ply" "$out/t.ply" -o "$2" --frames 200 -q &
+  "$cli" morph "$out/s.ply" "$out/t.ply" -o "$2" --frames 200 -q --force &
   local pid=$! staged=""
   for _ in $(seq 600); do  # until the temporary sibling has frames in it
     staged=$(ls -d "$2".tmp-* 2>/dev/null | head -1 || true)

@@ -350,20 +350,40 @@ TEST_F(Cli, BadUsageExitsTwo) {
   EXPECT_FALSE(fs::exists(dir_ / "x"));
 }
 
-TEST_F(Cli, ReplacesAnExistingOutputFolderOnlyOnSuccess) {
+TEST_F(Cli, RefusesAnExistingOutputAndWithForceReplacesItOnlyOnSuccess) {
   fs::create_directories(dir_ / "keep");
   std::ofstream(dir_ / "keep" / "marker") << "x";
+  const std::string ab = p("a.obj") + " " + p("b.off");
   std::string out;
-  EXPECT_EQ(run_cli("morph " + p("missing.obj") + " " + p("b.off") + " -o " + p("keep"), out), 1);
+  EXPECT_EQ(run_cli("morph " + ab + " -o " + p("keep") + " --frames 2 -q", out), 1);
+  EXPECT_EQ(out,
+            "metamorph: error: " + p("keep") + ": already exists (pass --force to replace it)\n");
+  EXPECT_EQ(
+      run_cli("morph " + p("missing.obj") + " " + p("b.off") + " -o " + p("keep") + " --force",
+              out),
+      1);
   EXPECT_TRUE(fs::exists(dir_ / "keep" / "marker"))
       << "a failed run must not touch the existing output";
+  EXPECT_EQ(run_cli("morph " + ab + " -o " + p("keep") + " --frames 2 -q --force", out), 0) << out;
+  EXPECT_FALSE(fs::exists(dir_ / "keep" / "marker"));
+  EXPECT_TRUE(fs::exists(dir_ / "keep" / "stats.json"));
+
+  // The file outputs follow the same rule.
+  ASSERT_EQ(run_cli("extract " + p("keep/morph.morph") + " --at 0.5 -o " + p("half.ply"), out), 0)
+      << out;
+  EXPECT_EQ(run_cli("extract " + p("keep/morph.morph") + " --at 0.5 -o " + p("half.ply"), out), 1);
+  EXPECT_EQ(out, "metamorph: error: " + p("half.ply") +
+                     ": already exists (pass --force to replace it)\n");
   EXPECT_EQ(
-      run_cli("morph " + p("a.obj") + " " + p("b.off") + " -o " + p("keep") + " --frames 2 -q",
+      run_cli("extract " + p("keep/morph.morph") + " --at 0.25 -o " + p("half.ply") + " --force",
               out),
       0)
       << out;
-  EXPECT_FALSE(fs::exists(dir_ / "keep" / "marker"));
-  EXPECT_TRUE(fs::exists(dir_ / "keep" / "stats.json"));
+  EXPECT_EQ(run_cli("generate " + p("a.obj"), out), 1);
+  EXPECT_EQ(
+      run_cli("morph " + ab + " -o " + p("other") + " --morph-file " + p("half.ply") + " -q", out),
+      1);
+  EXPECT_FALSE(fs::exists(dir_ / "other"));
 }
 
 }  // namespace

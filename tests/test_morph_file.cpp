@@ -32,6 +32,7 @@ class MorphFile : public ::testing::Test {
   void expect_frames_rebuilt(MorphJob job) {
     job.frames = 8;
     job.output = dir() / "out";
+    job.force = true;  // one folder for every option combination
     const nlohmann::json stats = run_morph_job(job);
     EXPECT_GT(stats["bytes"]["morph_file"].get<long long>(), 0);
     const LoadedMorph loaded = read_morph_file(job.output / "morph.morph");

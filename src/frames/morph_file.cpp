@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "core/errors.h"
-#include "core/interrupt_cleanup.h"
+#include "core/output_files.h"
 #include "mesh/mesh_topology.h"
 
 namespace metamorph {
@@ -212,24 +212,7 @@ void write_morph_file(const fs::path& file, const SurfaceMorph& morph,
   bytes.insert(bytes.end(), p, p + sizeof sum);
 
   // Atomic: a temporary sibling, renamed over the file only when completely written.
-  const fs::path temporary = file.string() + ".tmp-" + std::to_string(::getpid());
-  const RemoveOnInterrupt cleanup(temporary);
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(temporary, ec);
-      throw InputError(file, "cannot write the morph file");
-    }
-  }
-  std::error_code ec;
-  fs::rename(temporary, file, ec);
-  if (ec) {
-    fs::remove(temporary, ec);
-    throw InputError(file, "cannot write the morph file (" + ec.message() + ")");
-  }
+  write_file_atomically(file, std::string_view(bytes.data(), bytes.size()));
 }
 
 LoadedMorph read_morph_file(const fs::path& file) {

@@ -5,7 +5,6 @@
 #include <string>
 
 #include "core/errors.h"
-#include "core/staging_folder.h"
 #include "mesh/mesh_io.h"
 #include "pipeline/closed_pipeline.h"
 
@@ -42,7 +41,9 @@ std::array<int, 3> patch_colour(int patch) {
   return {byte(r), byte(g), byte(b)};
 }
 
+// close() flushes: a full disk shows up here, not silently in the destructor.
 void check(std::ofstream& out, const fs::path& file) {
+  out.close();
   if (!out) throw InputError(file, "write failed");
 }
 
@@ -115,23 +116,22 @@ void write_paths_obj(const fs::path& file, const TriangleMesh& mesh,
 }  // namespace
 
 void write_layout_files(const fs::path& folder, const ClosedPair& pair) {
-  StagingFolder staging(folder);
   const PatchLayout& layout = pair.layout;
   const int patches = static_cast<int>(layout.patches.size());
-  write_patch_ply(staging.path() / "source_patches.ply", pair.source.mesh,
+  write_patch_ply(folder / "source_patches.ply", pair.source.mesh,
                   layout.source_face_patch);
-  write_patch_ply(staging.path() / "target_patches.ply", pair.target.mesh,
+  write_patch_ply(folder / "target_patches.ply", pair.target.mesh,
                   layout.target_face_patch);
-  write_patch_obj(staging.path() / "source_patches.obj", pair.source.mesh, layout.source_face_patch,
+  write_patch_obj(folder / "source_patches.obj", pair.source.mesh, layout.source_face_patch,
                   patches);
-  write_patch_obj(staging.path() / "target_patches.obj", pair.target.mesh, layout.target_face_patch,
+  write_patch_obj(folder / "target_patches.obj", pair.target.mesh, layout.target_face_patch,
                   patches);
-  write_paths_obj(staging.path() / "source_paths.obj", pair.source.mesh, layout.source_paths,
+  write_paths_obj(folder / "source_paths.obj", pair.source.mesh, layout.source_paths,
                   layout.edges);
-  write_paths_obj(staging.path() / "target_paths.obj", pair.target.mesh, layout.target_paths,
+  write_paths_obj(folder / "target_paths.obj", pair.target.mesh, layout.target_paths,
                   layout.edges);
   {
-    const fs::path file = staging.path() / "layout.txt";
+    const fs::path file = folder / "layout.txt";
     std::ofstream out(file);
     out << "# patch triangles as pair indices (counter-clockwise seen from outside); "
            "metamorph morph --layout accepts this file\n";
@@ -143,13 +143,12 @@ void write_layout_files(const fs::path& folder, const ClosedPair& pair) {
     check(out, file);
   }
   {
-    const fs::path file = staging.path() / "pairs.txt";
+    const fs::path file = folder / "pairs.txt";
     std::ofstream out(file);
     out << "# the layout's features as a --pairs file (source_index target_index)\n";
     for (const VertexPair& p : layout.features) out << p.source << ' ' << p.target << '\n';
     check(out, file);
   }
-  staging.commit();
 }
 
 }  // namespace metamorph

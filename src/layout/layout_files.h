@@ -10,7 +10,7 @@ namespace metamorph {
 
 struct ClosedPair;
 
-/// Writes the layout files into `folder` (created or replaced atomically).
+/// Writes the layout files into the existing `folder` (the caller stages it: core/staging_folder.h).
 /// \throw InputError naming the folder when it cannot be written.
 void write_layout_files(const std::filesystem::path& folder, const ClosedPair& pair);
 

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "core/errors.h"
-#include "core/interrupt_cleanup.h"
+#include "core/output_files.h"
 
 namespace metamorph {
 namespace fs = std::filesystem;
@@ -616,46 +616,32 @@ TriangleMesh read_mesh(const fs::path& path) {
   throw InputError(path, "unknown mesh format");
 }
 
-void write_mesh(const fs::path& path, const TriangleMesh& mesh) {
-  std::string bytes;
+namespace {
+
+/// The file content of `mesh` in the format `path`'s extension names.
+std::string mesh_bytes(const fs::path& path, const TriangleMesh& mesh) {
   switch (mesh_format_from_path(path)) {
     case MeshFormat::obj:
-      bytes = obj_text(mesh);
-      break;
+      return obj_text(mesh);
     case MeshFormat::off:
-      bytes = off_text(mesh);
-      break;
+      return off_text(mesh);
     case MeshFormat::ply:
-      bytes = ply_bytes(mesh);
-      break;
+      return ply_bytes(mesh);
     case MeshFormat::stl:
-      throw InputError(path, "writing STL is not supported (it loses connectivity)");
+      break;
   }
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw InputError(path, "cannot be opened for writing");
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  if (!out) throw InputError(path, "write failed (disk full?)");
+  throw InputError(path, "writing STL is not supported (it loses connectivity)");
+}
+
+}  // namespace
+
+void write_mesh(const fs::path& path, const TriangleMesh& mesh) {
+  write_bytes(path, mesh_bytes(path, mesh));
 }
 
 void write_mesh_atomically(const fs::path& path, const TriangleMesh& mesh) {
-  mesh_format_from_path(path);  // an unknown extension is refused before anything is written
-  // The temporary keeps the extension, which selects the format.
-  const fs::path temporary =
-      path.parent_path() / (".tmp-" + std::to_string(::getpid()) + "-" + path.filename().string());
-  const RemoveOnInterrupt cleanup(temporary);
-  try {
-    write_mesh(temporary, mesh);
-  } catch (const InputError& e) {
-    std::error_code ec;
-    fs::remove(temporary, ec);
-    throw InputError(path, e.problem());  // the same problem, named by the real file
-  }
-  std::error_code ec;
-  fs::rename(temporary, path, ec);
-  if (ec) {
-    fs::remove(temporary, ec);
-    throw InputError(path, "cannot be written (" + ec.message() + ")");
-  }
+  // mesh_bytes refuses an unknown extension before anything is written.
+  write_file_atomically(path, mesh_bytes(path, mesh));
 }
 
 }  // namespace metamorph

@@ -11,6 +11,7 @@
 #include <system_error>
 
 #include "core/errors.h"
+#include "core/output_files.h"
 #include "core/parallel.h"
 #include "core/staging_folder.h"
 #include "frames/frame_sequence.h"
@@ -57,11 +58,15 @@ nlohmann::json run_morph_job(const MorphJob& job) {
       throw UsageError("--at " + format_double(t) +
                        " repeats a time (times must differ by at least 1e-6)");
   }
-  {
-    std::error_code ec;
-    if (fs::exists(job.output, ec) && !fs::is_directory(job.output, ec))
-      throw UsageError("output " + job.output.string() + " exists and is not a folder");
-  }
+  // Refused before any work: an output that exists (without --force), or that cannot be
+  // created, is found now and not after minutes of computing. The staging folders are created
+  // now for the same reason; they replace the real ones only at the very end.
+  check_output_path(job.output, OutputKind::folder, job.force);
+  if (job.save_layout) check_output_path(*job.save_layout, OutputKind::folder, job.force);
+  if (job.morph_file) check_output_path(*job.morph_file, OutputKind::file, job.force);
+  StagingFolder staging(job.output);
+  std::optional<StagingFolder> layout_staging;
+  if (job.save_layout) layout_staging.emplace(*job.save_layout);
   const auto start = Clock::now();
   nlohmann::json seconds;
 
@@ -133,7 +138,7 @@ nlohmann::json run_morph_job(const MorphJob& job) {
     seconds["embed"] = closed->embed_seconds;
     seconds["layout"] = seconds_since(t0) - closed->embed_seconds;
     seconds["features"] = closed->feature_seconds;  // part of "layout"
-    if (job.save_layout) write_layout_files(*job.save_layout, *closed);
+    if (layout_staging) write_layout_files(layout_staging->path(), *closed);
 
     if (job.stage) job.stage("scheduling the transformation");
     t0 = Clock::now();
@@ -188,7 +193,6 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   }
 
   t0 = Clock::now();
-  StagingFolder staging(job.output);
   std::vector<double> times = job.at;
   if (times.empty())
     for (int i = 0; i <= job.frames; ++i)
@@ -316,11 +320,7 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   stats["frames"] = frames;
   seconds["total"] = seconds_since(start);
   stats["seconds"] = seconds;
-  {
-    std::ofstream out(staging.path() / "stats.json");
-    out << stats.dump(2) << '\n';
-    if (!out) throw InputError(staging.path() / "stats.json", "write failed");
-  }
+  write_bytes(staging.path() / "stats.json", stats.dump(2) + '\n');
   if (job.morph_file) {
     // Beside the folder, written before the folder is committed: a failure leaves neither.
     std::error_code ec;
@@ -329,10 +329,12 @@ nlohmann::json run_morph_job(const MorphJob& job) {
                   fs::copy_options::overwrite_existing, ec);
     if (!ec) fs::rename(job.morph_file->string() + ".tmp-copy", *job.morph_file, ec);
     if (ec) {
-      fs::remove(job.morph_file->string() + ".tmp-copy", ec);
-      throw InputError(*job.morph_file, "cannot write the morph file");
+      std::error_code ignored;
+      fs::remove(job.morph_file->string() + ".tmp-copy", ignored);
+      throw InputError(*job.morph_file, "cannot be written (" + ec.message() + ")");
     }
   }
+  if (layout_staging) layout_staging->commit();
   staging.commit();
   return stats;
 }

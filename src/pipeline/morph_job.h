@@ -23,7 +23,10 @@ enum class MorphMethod { progressive, overlay };
 struct MorphJob {
   std::filesystem::path source;
   std::filesystem::path target;
-  std::filesystem::path output;                      ///< folder to create (replaced if it exists)
+  std::filesystem::path output;                      ///< folder to create
+  /// Replace `output`, `save_layout` and `morph_file` if they exist (else an existing one is an
+  /// InputError); they are replaced only when the whole run succeeded.
+  bool force = false;
   std::optional<std::filesystem::path> pairs;        ///< --pairs file
   std::optional<std::filesystem::path> layout;       ///< --layout file (closed meshes)
   std::optional<std::filesystem::path> features;     ///< --features file (closed meshes)
@@ -51,8 +54,9 @@ struct MorphJob {
 };
 
 /// Runs the job and returns the content of stats.json.
-/// \throw InputError, NotSupportedError, UsageError as the steps do; the output folder is left
-///        untouched on failure.
+/// \throw InputError, NotSupportedError, UsageError as the steps do; InputError also when an
+///        output exists (without `force`), is of the wrong kind or cannot be created. The
+///        outputs are left untouched on failure.
 nlohmann::json run_morph_job(const MorphJob& job);
 
 /// File name of the frame at time t: frame_NNNN for the regular sequence, frame_t<t> for --at.
