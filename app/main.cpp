@@ -149,8 +149,7 @@ int run(int argc, char** argv) {
   extract->add_option("morph_file", extract_file, "A .morph file written by 'metamorph morph'")
       ->required();
   extract->add_option("--at", extract_at, "Time in [0, 1]")->required();
-  extract
-      ->add_option("-o,--output", extract_output, "Mesh file to write (.ply, .obj or .off)")
+  extract->add_option("-o,--output", extract_output, "Mesh file to write (.ply, .obj or .off)")
       ->required();
   extract->add_flag("--force", force, force_help);
 
@@ -308,13 +307,13 @@ int run(int argc, char** argv) {
   }
   if (*generate) {
     check_output_path(gen_output, OutputKind::file, force);
-    write_mesh_atomically(gen_output,
-               gen_shape == "disk"
-                   ? make_random_disk(gen_vertices, gen_seed)
-                   : make_random_closed(gen_vertices, gen_seed,
-                                        gen_shape == "sphere"      ? ClosedShape::sphere
-                                        : gen_shape == "ellipsoid" ? ClosedShape::ellipsoid
-                                                                   : ClosedShape::blobby));
+    write_mesh_atomically(
+        gen_output, gen_shape == "disk"
+                        ? make_random_disk(gen_vertices, gen_seed)
+                        : make_random_closed(gen_vertices, gen_seed,
+                                             gen_shape == "sphere"      ? ClosedShape::sphere
+                                             : gen_shape == "ellipsoid" ? ClosedShape::ellipsoid
+                                                                        : ClosedShape::blobby));
     return 0;
   }
 
@@ -344,6 +343,9 @@ int run(int argc, char** argv) {
   job.second_pass = !no_second_pass;
   job.geomorph = !no_geomorph;
   job.method = method == "overlay" ? MorphMethod::overlay : MorphMethod::progressive;
+  job.warning = [](const std::string& line) {
+    std::cerr << "metamorph: warning: " << line << std::endl;
+  };
   if (!quiet && ::isatty(STDERR_FILENO)) {
     job.progress = print_progress;
     job.stage = [](const std::string& step) { std::fprintf(stderr, "  %s...\n", step.c_str()); };

@@ -4,6 +4,7 @@ add_library(metamorph_lib
   core/interrupt_cleanup.cpp
   core/output_files.cpp
   mesh/mesh_io.cpp
+  mesh/polygon_triangulation.cpp
   mesh/mesh_topology.cpp
   mesh/generate.cpp
   embedding/boundary_layout.cpp

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <fstream>
 #include <random>
+#include <sstream>
 
 #include "core/errors.h"
 #include "mesh/generate.h"
@@ -140,6 +141,56 @@ TEST_F(MeshIo, StlAsciiAndBinaryAreWelded) {
   EXPECT_EQ(b.num_faces(), 2);
 }
 
+double signed_area_z(const TriangleMesh& m, const Face& f) {
+  const Vec3 a = m.positions[f[0]], b = m.positions[f[1]], c = m.positions[f[2]];
+  return 0.5 * (b - a).cross(c - a).z();
+}
+
+TEST_F(MeshIo, PolygonFacesAreTriangulatedInPlaceWithTheirOrientation) {
+  // A quad, then a triangle, then a non-convex hexagon (an L, naming a vertex read later) and a
+  // pentagon with a reflex corner, all counter-clockwise in the z = 0 plane.
+  const std::string obj =
+      "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\nv 2 0 0\nf 2 5 3\n"
+      "v 0 2 0\nv 2 2 0\nv 2 3 0\nv 3 3 0\nv 3 4 0\nf 6 7 8 9 10 11\nv 0 4 0\n"
+      "v 5 0 0\nv 7 0 0\nv 7 2 0\nv 6 0.5 0\nv 5 2 0\nf 12 13 14 15 16\n";
+  MeshReadNotes notes;
+  const TriangleMesh m = read_mesh(write("polygons.obj", obj), &notes);
+  EXPECT_EQ(notes.polygons, 3);
+  EXPECT_EQ(notes.polygon_triangles, 2 + 4 + 3);
+  EXPECT_EQ(notes.largest_polygon, 6);
+  ASSERT_EQ(m.num_faces(), 2 + 1 + 4 + 3);
+  EXPECT_EQ(m.faces[2], (Face{1, 4, 2})) << "the triangle keeps its place between the polygons";
+  // Each polygon's triangles are positive and add up to its area: a valid triangulation.
+  auto area = [&](int first, int count) {
+    double sum = 0;
+    for (int f = first; f < first + count; ++f) {
+      EXPECT_GT(signed_area_z(m, m.faces[f]), 0) << "face " << f;
+      sum += signed_area_z(m, m.faces[f]);
+    }
+    return sum;
+  };
+  EXPECT_DOUBLE_EQ(area(0, 2), 1.0);
+  EXPECT_DOUBLE_EQ(area(3, 4), 5.0);
+  EXPECT_DOUBLE_EQ(area(7, 3), 2.5);
+
+  // The same quad as OFF and as PLY; a file of triangles has no notes.
+  MeshReadNotes off_notes;
+  const TriangleMesh q = read_mesh(
+      write("quad.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n"), &off_notes);
+  EXPECT_EQ(q.num_faces(), 2);
+  EXPECT_EQ(off_notes.polygons, 1);
+  const TriangleMesh ply = read_mesh(write("quad.ply",
+                                           "ply\nformat ascii 1.0\nelement vertex 4\nproperty "
+                                           "float x\nproperty float y\nproperty float z\nelement "
+                                           "face 1\nproperty list uchar int vertex_indices\n"
+                                           "end_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n"));
+  EXPECT_EQ(ply.faces, q.faces);
+  MeshReadNotes none;
+  write_mesh(dir_ / "tri.off", q);
+  read_mesh(dir_ / "tri.off", &none);
+  EXPECT_EQ(none.polygons, 0);
+}
+
 TEST_F(MeshIo, ErrorsNameTheFileAndTheProblem) {
   auto expect_error = [&](const fs::path& p, const std::string& fragment) {
     try {
@@ -157,9 +208,24 @@ TEST_F(MeshIo, ErrorsNameTheFileAndTheProblem) {
   expect_error(write("trunc.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n"), "truncated");
   expect_error(write("trunc2.off", "OFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), "truncated");
   expect_error(write("huge.off", "OFF\n100000000000 1 0\n0 0 0\n"), "truncated");
-  expect_error(write("quad.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n"),
-               "triangles");
-  expect_error(write("quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n"), "triangles");
+  expect_error(write("line.off", "OFF\n2 1 0\n0 0 0\n1 0 0\n2 0 1\n"), "at least 3");
+  expect_error(write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nv 3 0 0\nf 1 2 3 4\n"),
+               "line 5: a face with 4 vertices that cannot be triangulated");
+  expect_error(write("bowtie.obj", "v 0 0 0\nv 1 1 0\nv 1 0 0\nv 0 1 0\nf 1 2 3 4\n"),
+               "cannot be triangulated");
+  expect_error(write("repeat.off", "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n5 0 1 2 3 1\n"),
+               "cannot be triangulated");
+  expect_error(write("later.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nf 1 2 3 9\n"),
+               "line 4: a face refers to vertex 8, which does not exist");
+  {
+    std::string big = "OFF\n300 1 0\n";
+    std::ostringstream text;
+    for (int i = 0; i < 300; ++i) text << i << " 0 0\n";
+    text << "300";
+    for (int i = 0; i < 300; ++i) text << ' ' << i;
+    big += text.str();
+    expect_error(write("big.off", big + "\n"), "polygons of up to 256");
+  }
   expect_error(write("bad.obj", "v 0 zero 0\n"), "line 1");
   expect_error(write("trunc.ply",
                      "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"

@@ -15,6 +15,7 @@
 
 #include "core/errors.h"
 #include "core/output_files.h"
+#include "mesh/polygon_triangulation.h"
 
 namespace metamorph {
 namespace fs = std::filesystem;
@@ -106,20 +107,74 @@ bool parse_int(std::string_view token, long long& value) {
   throw InputError(path, "line " + std::to_string(line) + ": " + problem);
 }
 
-void add_face(const fs::path& path, TriangleMesh& mesh, const std::vector<long long>& idx,
-              const std::string& where) {
-  if (idx.size() != 3)
+/// A polygon face, triangulated once all vertices are read (an OBJ face may name vertices that
+/// come later); a placeholder face keeps its place in the face order.
+struct PendingPolygon {
+  std::vector<int> indices;
+  std::string where;
+};
+using PendingPolygons = std::vector<PendingPolygon>;
+constexpr Face kPolygonPlaceholder{-1, -1, -1};
+
+void add_face(const fs::path& path, TriangleMesh& mesh, PendingPolygons& polygons,
+              const std::vector<long long>& idx, const std::string& where) {
+  if (idx.size() < 3)
     throw InputError(path, where + ": a face with " + std::to_string(idx.size()) +
-                               " vertices (metamorph needs triangles only)");
-  Face f;
-  for (int i = 0; i < 3; ++i) {
-    if (idx[i] < 0 || idx[i] > INT32_MAX) throw InputError(path, where + ": bad vertex index");
-    f[i] = static_cast<int>(idx[i]);
+                               " vertices (a face needs at least 3)");
+  if (idx.size() > static_cast<std::size_t>(kMaxPolygonVertices))
+    throw InputError(path, where + ": a face with " + std::to_string(idx.size()) +
+                               " vertices (metamorph triangulates polygons of up to " +
+                               std::to_string(kMaxPolygonVertices) + ")");
+  std::vector<int> indices;
+  for (const long long i : idx) {
+    if (i < 0 || i > INT32_MAX) throw InputError(path, where + ": bad vertex index");
+    indices.push_back(static_cast<int>(i));
   }
-  mesh.faces.push_back(f);
+  if (indices.size() == 3) {
+    mesh.faces.push_back({indices[0], indices[1], indices[2]});
+    return;
+  }
+  polygons.push_back({std::move(indices), where});
+  mesh.faces.push_back(kPolygonPlaceholder);
 }
 
-TriangleMesh read_obj(const fs::path& path, std::string_view text) {
+/// Replaces each placeholder by its polygon's triangles.
+void triangulate_pending(const fs::path& path, TriangleMesh& mesh, const PendingPolygons& polygons,
+                         MeshReadNotes* notes) {
+  if (polygons.empty()) return;
+  std::vector<Face> faces;
+  faces.reserve(mesh.faces.size() + polygons.size());
+  std::size_t next = 0;
+  int triangles = 0, largest = 0;
+  for (const Face& f : mesh.faces) {
+    if (f != kPolygonPlaceholder) {
+      faces.push_back(f);
+      continue;
+    }
+    const PendingPolygon& polygon = polygons[next++];
+    for (const int v : polygon.indices)
+      if (v >= mesh.num_vertices())
+        throw InputError(path, polygon.where + ": a face refers to vertex " + std::to_string(v) +
+                                   ", which does not exist");
+    const auto split = triangulate_polygon(mesh.positions, polygon.indices);
+    if (!split)
+      throw InputError(path, polygon.where + ": a face with " +
+                                 std::to_string(polygon.indices.size()) +
+                                 " vertices that cannot be triangulated (it repeats a vertex, "
+                                 "has no area or crosses itself)");
+    faces.insert(faces.end(), split->begin(), split->end());
+    triangles += static_cast<int>(split->size());
+    largest = std::max(largest, static_cast<int>(polygon.indices.size()));
+  }
+  mesh.faces = std::move(faces);
+  if (notes) {
+    notes->polygons = static_cast<int>(polygons.size());
+    notes->polygon_triangles = triangles;
+    notes->largest_polygon = largest;
+  }
+}
+
+TriangleMesh read_obj(const fs::path& path, std::string_view text, PendingPolygons& polygons) {
   TriangleMesh mesh;
   LineReader lines(text);
   std::string_view line, token;
@@ -143,14 +198,14 @@ TriangleMesh read_obj(const fs::path& path, std::string_view text) {
         // OBJ indices are 1-based; negative ones count back from the last vertex read.
         idx.push_back(i > 0 ? i - 1 : static_cast<long long>(mesh.positions.size()) + i);
       }
-      add_face(path, mesh, idx, "line " + std::to_string(lines.line_number()));
+      add_face(path, mesh, polygons, idx, "line " + std::to_string(lines.line_number()));
     }
     // vt, vn, g, o, s, usemtl, mtllib, l, ... carry nothing metamorph needs.
   }
   return mesh;
 }
 
-TriangleMesh read_off(const fs::path& path, std::string_view text) {
+TriangleMesh read_off(const fs::path& path, std::string_view text, PendingPolygons& polygons) {
   TriangleMesh mesh;
   LineReader lines(text);
   std::string_view line, token;
@@ -215,7 +270,7 @@ TriangleMesh read_off(const fs::path& path, std::string_view text) {
         fail_line(path, lines.line_number(), "face has fewer indices than its count");
       idx.push_back(x);
     }
-    add_face(path, mesh, idx, "line " + std::to_string(lines.line_number()));
+    add_face(path, mesh, polygons, idx, "line " + std::to_string(lines.line_number()));
   }
   return mesh;
 }
@@ -335,8 +390,10 @@ class PlyAsciiCursor {
 
 template <class Cursor>
 void read_ply_body(const fs::path& path, Cursor& cursor, const std::vector<PlyElement>& elements,
-                   TriangleMesh& mesh) {
+                   TriangleMesh& mesh, PendingPolygons& polygons) {
   for (const PlyElement& el : elements) {
+    // An element without properties holds no bytes; its count alone must not make a loop.
+    if (el.properties.empty()) continue;
     int ix = -1, iy = -1, iz = -1, iface = -1;
     for (int i = 0; i < static_cast<int>(el.properties.size()); ++i) {
       const std::string& n = el.properties[i].name;
@@ -353,12 +410,15 @@ void read_ply_body(const fs::path& path, Cursor& cursor, const std::vector<PlyEl
         const PlyProperty& prop = el.properties[i];
         if (prop.is_list) {
           const double n = cursor.read(prop.count_type);
-          if (n < 0 || n > 1e6) throw InputError(path, "bad PLY list length");
+          if (!(n >= 0 && n <= 1e6)) throw InputError(path, "bad PLY list length");
           std::vector<long long> idx;
-          for (int k = 0; k < static_cast<int>(n); ++k)
-            idx.push_back(static_cast<long long>(cursor.read(prop.type)));
+          for (int k = 0; k < static_cast<int>(n); ++k) {
+            const double x = cursor.read(prop.type);
+            // A float "index" may be anything: out-of-range ones become -1 (a bad index).
+            idx.push_back(x >= 0 && x <= INT32_MAX ? static_cast<long long>(x) : -1);
+          }
           if (el.name == "face" && i == iface)
-            add_face(path, mesh, idx, "face " + std::to_string(r));
+            add_face(path, mesh, polygons, idx, "face " + std::to_string(r));
         } else {
           const double v = cursor.read(prop.type);
           if (i == ix) p.x() = v;
@@ -371,7 +431,7 @@ void read_ply_body(const fs::path& path, Cursor& cursor, const std::vector<PlyEl
   }
 }
 
-TriangleMesh read_ply(const fs::path& path, std::string_view data) {
+TriangleMesh read_ply(const fs::path& path, std::string_view data, PendingPolygons& polygons) {
   const std::size_t header_end = data.find("end_header");
   if (data.substr(0, 3) != "ply") throw InputError(path, "not a PLY file (no 'ply' magic)");
   if (header_end == std::string_view::npos) throw InputError(path, "truncated PLY header");
@@ -414,10 +474,10 @@ TriangleMesh read_ply(const fs::path& path, std::string_view data) {
   const std::string_view payload = data.substr(body);
   if (format == "ascii") {
     PlyAsciiCursor cursor(path, payload);
-    read_ply_body(path, cursor, elements, mesh);
+    read_ply_body(path, cursor, elements, mesh, polygons);
   } else if (format == "binary_little_endian" || format == "binary_big_endian") {
     PlyBinaryCursor cursor(path, payload, format == "binary_big_endian");
-    read_ply_body(path, cursor, elements, mesh);
+    read_ply_body(path, cursor, elements, mesh, polygons);
   } else {
     throw InputError(path, "unknown PLY format '" + format + "'");
   }
@@ -600,20 +660,27 @@ std::string extension_of(MeshFormat format) {
   return "";
 }
 
-TriangleMesh read_mesh(const fs::path& path) {
+TriangleMesh read_mesh(const fs::path& path, MeshReadNotes* notes) {
   const MeshFormat format = mesh_format_from_path(path);
   const std::string data = read_file(path);
+  PendingPolygons polygons;
+  TriangleMesh mesh;
   switch (format) {
     case MeshFormat::obj:
-      return read_obj(path, data);
+      mesh = read_obj(path, data, polygons);
+      break;
     case MeshFormat::off:
-      return read_off(path, data);
+      mesh = read_off(path, data, polygons);
+      break;
     case MeshFormat::ply:
-      return read_ply(path, data);
+      mesh = read_ply(path, data, polygons);
+      break;
     case MeshFormat::stl:
-      return read_stl(path, data);
+      mesh = read_stl(path, data);
+      break;
   }
-  throw InputError(path, "unknown mesh format");
+  triangulate_pending(path, mesh, polygons, notes);
+  return mesh;
 }
 
 namespace {

@@ -20,11 +20,20 @@ MeshFormat mesh_format_from_path(const std::filesystem::path& path);
 /// File extension (without dot) of a format.
 std::string extension_of(MeshFormat format);
 
-/// Reads a mesh. Polygons are an error (metamorph morphs triangle meshes only). STL's triangle
-/// soup is welded by identical coordinates; in the indexed formats two vertices at identical
-/// coordinates stay two vertices.
-/// \throw InputError naming the file: unreadable, empty, truncated, malformed, not triangles.
-TriangleMesh read_mesh(const std::filesystem::path& path);
+/// What reading changed about the file's faces (for a warning and stats.json).
+struct MeshReadNotes {
+  int polygons = 0;           ///< polygon faces (4 or more vertices) triangulated
+  int polygon_triangles = 0;  ///< triangles they became
+  int largest_polygon = 0;    ///< vertices of the largest one
+};
+
+/// Reads a mesh. Polygon faces are triangulated (mesh/polygon_triangulation.h) in place, and
+/// `notes` (if given) says how many. STL's triangle soup is welded by identical coordinates; in
+/// the indexed formats two vertices at identical coordinates stay two vertices.
+/// \throw InputError naming the file: unreadable, empty, truncated, malformed, a face with fewer
+///        than 3 or more than kMaxPolygonVertices vertices, a polygon that cannot be
+///        triangulated.
+TriangleMesh read_mesh(const std::filesystem::path& path, MeshReadNotes* notes = nullptr);
 
 /// Writes a mesh; the format follows the extension (obj, off, ply; ply is binary).
 /// \throw InputError when the file cannot be written.

@@ -212,9 +212,23 @@ MeshTopology validate_mesh(const TriangleMesh& mesh, const std::filesystem::path
       const int b = static_cast<int>(halves[i].undirected & 0xffffffffu);
       return "edge (" + std::to_string(a) + ", " + std::to_string(b) + ")";
     };
-    if (j - i > 2)
+    if (j - i > 2) {
+      // The commonest cause in real files is one triangle written twice: say so.
+      auto corners = [&](int f) {
+        Face c = mesh.faces[f];
+        std::sort(c.begin(), c.end());
+        return c;
+      };
+      const std::size_t end = std::min(j, i + 64);  // a hostile file may put millions here
+      for (std::size_t x = i; x < end; ++x)
+        for (std::size_t y = x + 1; y < end; ++y)
+          if (corners(halves[x].face) == corners(halves[y].face))
+            throw InputError(file, "faces " + std::to_string(halves[x].face) + " and " +
+                                       std::to_string(halves[y].face) +
+                                       " are the same triangle (a duplicate face)");
       throw InputError(
           file, "non-manifold " + edge() + " is shared by " + std::to_string(j - i) + " faces");
+    }
     if (j - i == 2 && halves[i].from == halves[i + 1].from) {
       if (halves[i].face == halves[i + 1].face)
         throw InputError(file, "face " + std::to_string(halves[i].face) + " is degenerate");

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <mutex>
 #include <set>
+#include <sstream>
 #include <system_error>
 
 #include "core/errors.h"
@@ -48,6 +49,19 @@ std::string frame_file_name(const MorphJob& job, int index, double t) {
   return name;
 }
 
+namespace {
+
+/// One line saying which polygon faces reading `input` triangulated.
+std::string polygon_warning(const InputMesh& input) {
+  std::ostringstream line;
+  line << input.file.string() << ": triangulated " << input.notes.polygons
+       << " polygon faces (up to " << input.notes.largest_polygon << " vertices) into "
+       << input.notes.polygon_triangles << " triangles; the frames use the triangulated mesh";
+  return line.str();
+}
+
+}  // namespace
+
 nlohmann::json run_morph_job(const MorphJob& job) {
   if (job.frames < 1) throw UsageError("--frames must be at least 1");
   std::set<std::string> names;
@@ -74,6 +88,8 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   auto t0 = Clock::now();
   const InputMesh source = load_input_mesh(job.source);
   const InputMesh target = load_input_mesh(job.target);
+  for (const InputMesh* input : {&source, &target})
+    if (input->notes.polygons > 0 && job.warning) job.warning(polygon_warning(*input));
   std::optional<std::vector<VertexPair>> pairs;
   if (job.pairs)
     pairs = read_vertex_pairs(*job.pairs, source.mesh.num_vertices(), target.mesh.num_vertices());
@@ -266,6 +282,8 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   stats["target"] = mesh_counts(target.topology);
   stats["source"]["file"] = source.file.string();
   stats["target"]["file"] = target.file.string();
+  stats["source"]["triangulated_polygons"] = source.notes.polygons;
+  stats["target"]["triangulated_polygons"] = target.notes.polygons;
   stats["surface"] = kind == SurfaceKind::disk ? "disk" : "closed";
   stats["method"] = overlay ? "overlay" : "progressive";
   if (overlay)

@@ -49,6 +49,9 @@ struct MorphJob {
   int threads = 0;  ///< frame threads; 0: one per core (the frames do not depend on it)
   /// Called after each frame is written with (frames done, frames total).
   std::function<void(int, int)> progress;
+  /// Called with one line for each thing the run changed about its input (polygon faces
+  /// triangulated), before the work.
+  std::function<void(const std::string&)> warning;
   /// Called when a step starts ("loading", "embedding", ...), for a progress display.
   std::function<void(const std::string&)> stage;
 };

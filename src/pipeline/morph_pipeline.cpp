@@ -90,7 +90,10 @@ InputMesh make_input_mesh(TriangleMesh mesh, const std::filesystem::path& name) 
 }
 
 InputMesh load_input_mesh(const std::filesystem::path& file) {
-  return make_input_mesh(read_mesh(file), file);
+  MeshReadNotes notes;
+  InputMesh input = make_input_mesh(read_mesh(file, &notes), file);
+  input.notes = notes;
+  return input;
 }
 
 DiskPatchPair embed_disk_pair(const InputMesh& source, const InputMesh& target,

@@ -14,6 +14,7 @@
 #include "embedding/embedding.h"
 #include "frames/frame_builder.h"
 #include "matching/vertex_matching.h"
+#include "mesh/mesh_io.h"
 #include "mesh/mesh_topology.h"
 #include "mesh/triangle_mesh.h"
 #include "priority/priority_control.h"
@@ -26,6 +27,7 @@ struct InputMesh {
   std::filesystem::path file;
   TriangleMesh mesh;
   MeshTopology topology;
+  MeshReadNotes notes;  ///< polygon faces triangulated on reading
 };
 
 /// Reads and validates a mesh file.
