@@ -25,6 +25,7 @@ set(test_sources
   test_geomorph.cpp
   test_embedding_overlay.cpp
   test_morph_file.cpp
+  test_hostile_inputs.cpp
 )
 foreach(src ${test_sources})
   get_filename_component(name ${src} NAME_WE)
@@ -68,3 +69,9 @@ set_tests_properties(Render.VideoGifAndContactSheet PROPERTIES SKIP_RETURN_CODE 
 add_test(NAME Cli.InterruptedRunsLeaveNoPartialOutput
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.sh $<TARGET_FILE:metamorph>)
 set_tests_properties(Cli.InterruptedRunsLeaveNoPartialOutput PROPERTIES TIMEOUT 300)
+
+# A full disk (tmpfs, file-size limit) and a read-only folder while writing: one line, exit 1,
+# the previous output unchanged.
+add_test(NAME Cli.OutputFaultsLeaveThePreviousOutput
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_faults_test.sh $<TARGET_FILE:metamorph>)
+set_tests_properties(Cli.OutputFaultsLeaveThePreviousOutput PROPERTIES TIMEOUT 300)

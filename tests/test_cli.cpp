@@ -199,21 +199,50 @@ TEST_F(Cli, OutputsAreByteIdenticalAcrossRunsAndThreadCounts) {
 }
 
 TEST_F(Cli, BadInputIsOneLineExitOneAndLeavesNoOutput) {
-  std::ofstream(p("quad.off")) << "OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n";
   std::ofstream(p("pairs.txt")) << "# comment\n0 0\n1 1 1\n";
   const std::vector<ErrorCase> cases = {
       {"morph " + p("missing.obj") + " " + p("b.off") + " -o " + p("o1"),
        "missing.obj: no such file"},
-      {"morph " + p("quad.off") + " " + p("b.off") + " -o " + p("o2"), "quad.off"},
       {"morph " + p("a.obj") + " " + p("b.off") + " -o " + p("o3") + " --pairs " + p("pairs.txt"),
        "pairs.txt: line 3"},
       {"morph " + p("a.obj") + " " + p("b.off") + " -o " + p("o4") + " --pairs " + p("nopairs.txt"),
        "nopairs.txt"},
   };
   expect_one_line_errors(cases);
-  for (const char* o : {"o1", "o2", "o3", "o4"}) EXPECT_FALSE(fs::exists(dir_ / o)) << o;
+  for (const char* o : {"o1", "o3", "o4"}) EXPECT_FALSE(fs::exists(dir_ / o)) << o;
   for (const auto& e : fs::directory_iterator(dir_))
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
+TEST_F(Cli, QuadMeshesAreTriangulatedWithAWarning) {
+  // A 12 x 12 grid of quads, as modelling tools write it.
+  std::ostringstream obj;
+  const int n = 12;
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i)
+      obj << "v " << i << ' ' << j << ' ' << 0.05 * ((i * j) % 3) << '\n';
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const int a = j * (n + 1) + i + 1;
+      obj << "f " << a << ' ' << a + 1 << ' ' << a + n + 2 << ' ' << a + n + 1 << '\n';
+    }
+  std::ofstream(p("quads.obj")) << obj.str();
+  std::string out;
+  ASSERT_EQ(
+      run_cli("morph " + p("quads.obj") + " " + p("b.off") + " -o " + p("out") + " --frames 2 -q",
+              out),
+      0)
+      << out;
+  EXPECT_EQ(out, "metamorph: warning: " + p("quads.obj") +
+                     ": triangulated 144 polygon faces (up to 4 vertices) into 288 triangles; the "
+                     "frames use the triangulated mesh\n");
+  nlohmann::json stats;
+  std::ifstream(dir_ / "out" / "stats.json") >> stats;
+  EXPECT_EQ(stats["source"]["triangulated_polygons"], 144);
+  EXPECT_EQ(stats["source"]["faces"], 288);
+  EXPECT_EQ(stats["target"]["triangulated_polygons"], 0);
+  EXPECT_TRUE(identical(read_mesh(dir_ / "out" / "frame_0000.ply"), read_mesh(p("quads.obj"))))
+      << "frame 0 is the triangulated source";
 }
 
 TEST_F(Cli, ClosedMeshesMorphAndWriteTheirLayout) {

@@ -15,14 +15,28 @@
 
 namespace metamorph {
 
+/// The temporary sibling in which `output` is staged by this process.
+inline std::filesystem::path staging_path_for(const std::filesystem::path& output) {
+  const std::filesystem::path absolute = std::filesystem::absolute(output);
+  return absolute.parent_path() /
+         (absolute.filename().string() + ".tmp-" + std::to_string(::getpid()));
+}
+
+/// `error` with a file inside the staging folder of `output` named as the file it becomes, so a
+/// message names the user's output and not a temporary that no longer exists.
+inline InputError named_by_output(const InputError& error, const std::filesystem::path& output) {
+  const std::string staged = staging_path_for(output).string(), file = error.file().string();
+  if (file.rfind(staged, 0) != 0) return error;
+  return InputError(output.string() + file.substr(staged.size()), error.problem());
+}
+
 /// A temporary folder beside the output that is removed unless committed.
 class StagingFolder {
  public:
   explicit StagingFolder(const std::filesystem::path& output)
       : output_(std::filesystem::absolute(output)) {
     namespace fs = std::filesystem;
-    path_ = output_.parent_path() /
-            (output_.filename().string() + ".tmp-" + std::to_string(::getpid()));
+    path_ = staging_path_for(output);
     std::error_code ec;
     fs::remove_all(path_, ec);
     if (!fs::create_directories(path_, ec) || ec)

@@ -236,15 +236,17 @@ SurfaceKind surface_kind(const MeshTopology& topology) {
 }
 
 SurfaceKind require_same_kind(const InputMesh& source, const InputMesh& target) {
-  for (const InputMesh* m : {&source, &target})
-    if (surface_kind(m->topology) == SurfaceKind::other)
-      throw NotSupportedError(
-          m->file, "is " + describe(m->topology) +
-                       "; metamorph morphs disks (one boundary loop) and closed genus-0 meshes");
-  if (surface_kind(source.topology) != surface_kind(target.topology))
+  // A mismatch first: no version of metamorph will morph a sphere into a torus, while two tori
+  // are only not supported yet.
+  if (source.topology.genus != target.topology.genus ||
+      source.topology.boundary_loops.size() != target.topology.boundary_loops.size())
     throw InputError(target.file, "is " + describe(target.topology) + " but the source " +
                                       source.file.string() + " is " + describe(source.topology) +
                                       "; both must be of the same kind");
+  if (surface_kind(source.topology) == SurfaceKind::other)
+    throw NotSupportedError(
+        source.file, "is " + describe(source.topology) +
+                         "; metamorph morphs disks (one boundary loop) and closed genus-0 meshes");
   return surface_kind(source.topology);
 }
 

@@ -60,9 +60,7 @@ std::string polygon_warning(const InputMesh& input) {
   return line.str();
 }
 
-}  // namespace
-
-nlohmann::json run_morph_job(const MorphJob& job) {
+nlohmann::json run_staged_morph_job(const MorphJob& job) {
   if (job.frames < 1) throw UsageError("--frames must be at least 1");
   std::set<std::string> names;
   for (double t : job.at) {
@@ -355,6 +353,19 @@ nlohmann::json run_morph_job(const MorphJob& job) {
   if (layout_staging) layout_staging->commit();
   staging.commit();
   return stats;
+}
+
+}  // namespace
+
+nlohmann::json run_morph_job(const MorphJob& job) {
+  try {
+    return run_staged_morph_job(job);
+  } catch (const InputError& e) {
+    const InputError named = named_by_output(e, job.output);
+    const InputError renamed = job.save_layout ? named_by_output(named, *job.save_layout) : named;
+    if (renamed.file() == e.file()) throw;  // keeps its type (NotSupportedError)
+    throw renamed;
+  }
 }
 
 }  // namespace metamorph
