@@ -7,6 +7,9 @@ endif()
 
 option(METAMORPH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(METAMORPH_BUILD_BENCH "Build the benchmark program" ON)
+option(METAMORPH_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(METAMORPH_FUZZ "Build the libFuzzer harnesses in tests/fuzz (clang; implies METAMORPH_SANITIZE)"
+       OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
@@ -21,6 +24,23 @@ target_compile_options(metamorph_warnings INTERFACE -Wall -Wextra -Wshadow -Wped
                                                     -Wno-missing-field-initializers)
 target_compile_features(metamorph_warnings INTERFACE cxx_std_20)
 
+# Sanitizers and fuzzing instrumentation, also per target through the same interface library
+# (every metamorph target links it; a static library passes its link options on).
+if(METAMORPH_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "METAMORPH_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(METAMORPH_SANITIZE ON)
+  # Coverage feedback for the fuzzer in every target; the harnesses add -fsanitize=fuzzer.
+  target_compile_options(metamorph_warnings INTERFACE -fsanitize=fuzzer-no-link)
+endif()
+if(METAMORPH_SANITIZE)
+  set(sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined
+                 -fno-omit-frame-pointer)
+  target_compile_options(metamorph_warnings INTERFACE ${sanitizers})
+  target_link_options(metamorph_warnings INTERFACE ${sanitizers})
+endif()
+
 add_subdirectory(src)
 add_subdirectory(app)
 
@@ -30,4 +50,7 @@ if(METAMORPH_BUILD_TESTS)
 endif()
 if(METAMORPH_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(METAMORPH_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

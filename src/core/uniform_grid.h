@@ -62,12 +62,8 @@ class UniformGrid {
   int nx() const { return nx_; }
   int ny() const { return ny_; }
   double cell_size() const { return cell_size_; }
-  int cell_x(double x) const {
-    return std::clamp(static_cast<int>((x - min_.x) / cell_size_), 0, nx_ - 1);
-  }
-  int cell_y(double y) const {
-    return std::clamp(static_cast<int>((y - min_.y) / cell_size_), 0, ny_ - 1);
-  }
+  int cell_x(double x) const { return cell_of((x - min_.x) / cell_size_, nx_); }
+  int cell_y(double y) const { return cell_of((y - min_.y) / cell_size_, ny_); }
   int index(int x, int y) const { return y * nx_ + x; }
   /// Items whose bounds touch cell (x, y).
   std::span<const int> bucket(int x, int y) const {
@@ -77,6 +73,14 @@ class UniformGrid {
   bool empty() const { return items_.empty(); }
 
  private:
+  /// Clamped before the conversion: a query far outside the box (or NaN) would overflow int,
+  /// which is undefined (x86 makes it INT_MIN, the wrong end of the row).
+  static int cell_of(double cells, int count) {
+    if (!(cells > 0)) return 0;
+    if (cells >= count - 1) return count - 1;
+    return static_cast<int>(cells);
+  }
+
   Point2 min_;
   double cell_size_ = 1.0;
   int nx_ = 1, ny_ = 1;

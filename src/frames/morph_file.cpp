@@ -222,6 +222,11 @@ LoadedMorph read_morph_file(const fs::path& file) {
     if (!in) throw InputError(file, "cannot open the morph file");
     bytes.assign(std::istreambuf_iterator<char>(in), {});
   }
+  return parse_morph_file(file, bytes);
+}
+
+LoadedMorph parse_morph_file(const fs::path& file, const std::vector<char>& bytes,
+                             bool verify_checksum) {
   if (bytes.size() < sizeof kMagic + 4 + 8 || std::memcmp(bytes.data(), kMagic, 8) != 0)
     throw InputError(file, "not a metamorph morph file (no METAMORF header)");
   const std::size_t end = bytes.size() - 8;
@@ -234,7 +239,7 @@ LoadedMorph read_morph_file(const fs::path& file) {
                                std::to_string(kMorphFileVersion) + ")");
   std::uint64_t stored;
   std::memcpy(&stored, bytes.data() + end, sizeof stored);
-  if (checksum(bytes.data(), end) != stored)
+  if (verify_checksum && checksum(bytes.data(), end) != stored)
     throw InputError(file, "corrupt or truncated morph file (checksum mismatch)");
 
   LoadedMorph out;

@@ -44,4 +44,10 @@ void write_morph_file(const std::filesystem::path& file, const SurfaceMorph& mor
 ///        newer-version file, or one whose contents are inconsistent
 LoadedMorph read_morph_file(const std::filesystem::path& file);
 
+/// The same on the file's bytes in memory; `file` is used in messages. `verify_checksum` false
+/// is for the fuzzer only (tests/fuzz), which could never get past the checksum to the parser.
+/// \throw InputError naming `file`.
+LoadedMorph parse_morph_file(const std::filesystem::path& file, const std::vector<char>& bytes,
+                             bool verify_checksum = true);
+
 }  // namespace metamorph

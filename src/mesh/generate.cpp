@@ -71,9 +71,18 @@ TriangleMesh make_random_closed(int vertices, std::uint64_t seed, ClosedShape sh
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::normal_distribution<double> normal(0.0, 1.0);
+  // The order of function arguments' evaluation is unspecified (GCC goes right to left, clang
+  // left to right): draws are sequenced explicitly, z first, so every compiler makes the same
+  // mesh as the GCC builds always did.
+  auto random_vector = [&](auto& distribution, double scale, double offset) {
+    const double z = offset + scale * distribution(rng);
+    const double y = offset + scale * distribution(rng);
+    const double x = offset + scale * distribution(rng);
+    return Vec3(x, y, z);
+  };
   std::vector<Point> points;
   while (static_cast<int>(points.size()) < vertices) {
-    const Vec3 d(normal(rng), normal(rng), normal(rng));
+    const Vec3 d = random_vector(normal, 1.0, 0.0);
     if (d.norm() < 1e-6) continue;
     const Vec3 p = d.normalized();
     points.emplace_back(p.x(), p.y(), p.z());
@@ -82,14 +91,14 @@ TriangleMesh make_random_closed(int vertices, std::uint64_t seed, ClosedShape sh
   CGAL::convex_hull_3(points.begin(), points.end(), hull);
 
   // Star-shaped deformations keep every face facing outwards.
-  const Vec3 axes(0.4 + 1.2 * unit(rng), 0.4 + 1.2 * unit(rng), 0.4 + 1.2 * unit(rng));
+  const Vec3 axes = random_vector(unit, 1.2, 0.4);
   struct Bump {
     Vec3 direction;
     double height, sharpness;
   };
   std::vector<Bump> bumps;
   for (int k = 0; k < 5; ++k) {
-    const Vec3 d = Vec3(normal(rng), normal(rng), normal(rng)).normalized();
+    const Vec3 d = random_vector(normal, 1.0, 0.0).normalized();
     bumps.push_back({d, k < 2 ? 0.6 + 0.6 * unit(rng) : 0.2 * unit(rng), k < 2 ? 12.0 : 3.0});
   }
   auto radius = [&](const Vec3& d) {

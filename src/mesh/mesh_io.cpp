@@ -31,7 +31,6 @@ std::string read_file(const fs::path& path) {
   std::ostringstream buffer;
   buffer << in.rdbuf();
   std::string data = buffer.str();
-  if (data.empty()) throw InputError(path, "the file is empty");
   return data;
 }
 
@@ -660,27 +659,32 @@ std::string extension_of(MeshFormat format) {
   return "";
 }
 
-TriangleMesh read_mesh(const fs::path& path, MeshReadNotes* notes) {
-  const MeshFormat format = mesh_format_from_path(path);
-  const std::string data = read_file(path);
+TriangleMesh parse_mesh(const fs::path& name, MeshFormat format, std::string_view data,
+                        MeshReadNotes* notes) {
+  if (data.empty()) throw InputError(name, "the file is empty");
   PendingPolygons polygons;
   TriangleMesh mesh;
   switch (format) {
     case MeshFormat::obj:
-      mesh = read_obj(path, data, polygons);
+      mesh = read_obj(name, data, polygons);
       break;
     case MeshFormat::off:
-      mesh = read_off(path, data, polygons);
+      mesh = read_off(name, data, polygons);
       break;
     case MeshFormat::ply:
-      mesh = read_ply(path, data, polygons);
+      mesh = read_ply(name, data, polygons);
       break;
     case MeshFormat::stl:
-      mesh = read_stl(path, data);
+      mesh = read_stl(name, data);
       break;
   }
-  triangulate_pending(path, mesh, polygons, notes);
+  triangulate_pending(name, mesh, polygons, notes);
   return mesh;
+}
+
+TriangleMesh read_mesh(const fs::path& path, MeshReadNotes* notes) {
+  const MeshFormat format = mesh_format_from_path(path);
+  return parse_mesh(path, format, read_file(path), notes);
 }
 
 namespace {

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 #include "mesh/triangle_mesh.h"
 
@@ -34,6 +35,11 @@ struct MeshReadNotes {
 ///        than 3 or more than kMaxPolygonVertices vertices, a polygon that cannot be
 ///        triangulated.
 TriangleMesh read_mesh(const std::filesystem::path& path, MeshReadNotes* notes = nullptr);
+
+/// The same on a file's content in memory; `name` is used in messages (fuzzing, tests).
+/// \throw InputError naming `name`.
+TriangleMesh parse_mesh(const std::filesystem::path& name, MeshFormat format,
+                        std::string_view data, MeshReadNotes* notes = nullptr);
 
 /// Writes a mesh; the format follows the extension (obj, off, ply; ply is binary).
 /// \throw InputError when the file cannot be written.

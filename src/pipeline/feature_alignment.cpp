@@ -18,7 +18,10 @@ namespace {
 
 std::string patch_name(const PatchLayout& layout, int p) {
   const auto& c = layout.patches[p];
-  return "(" + std::to_string(c[0]) + " " + std::to_string(c[1]) + " " + std::to_string(c[2]) + ")";
+  // Appended piece by piece: GCC 12 warns (-Wrestrict, falsely) about "(" + std::to_string().
+  std::string name = "(";
+  name += std::to_string(c[0]) + " " + std::to_string(c[1]) + " " + std::to_string(c[2]);
+  return name + ")";
 }
 
 /// The patch of every vertex: the patch of its faces, or -1 when they lie in several (a vertex

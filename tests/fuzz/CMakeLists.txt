@@ -1,0 +1,17 @@
+# libFuzzer harnesses (clang, -fsanitize=fuzzer,address,undefined): every reader of user files
+# and the whole pipeline. scripts/fuzz runs each for a bounded time on its corpus in
+# corpus/<harness>/ (seeds in the repository, findings in build-sanitize/fuzz-findings/).
+function(metamorph_fuzzer name source)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE metamorph_lib metamorph_warnings)
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(${name} PRIVATE ${ARGN})
+endfunction()
+
+foreach(format obj off ply stl)
+  metamorph_fuzzer(fuzz_read_${format} fuzz_mesh_reader.cpp METAMORPH_FUZZ_FORMAT=${format})
+endforeach()
+metamorph_fuzzer(fuzz_index_files fuzz_index_files.cpp)
+metamorph_fuzzer(fuzz_morph_file fuzz_morph_file.cpp)
+metamorph_fuzzer(fuzz_pipeline fuzz_pipeline.cpp)
