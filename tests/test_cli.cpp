@@ -214,6 +214,35 @@ TEST_F(Cli, BadInputIsOneLineExitOneAndLeavesNoOutput) {
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
 }
 
+TEST_F(Cli, EndFramesAreTheInputFilesByteForByte) {
+  // Faces in the inputs' own order too, for disks and closed meshes, with every interpolation
+  // (found by fuzz_pipeline: the last disk frame had the target's faces in another order).
+  write_mesh(dir_ / "a.ply", make_random_disk(200, 5));
+  write_mesh(dir_ / "b.ply", make_random_disk(300, 6));
+  write_mesh(dir_ / "s.ply", make_random_closed(200, 7, ClosedShape::blobby));
+  write_mesh(dir_ / "t.ply", make_random_closed(300, 8, ClosedShape::ellipsoid));
+  auto bytes = [](const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(in)), {});
+  };
+  int run = 0;
+  for (const char* pair : {"a.ply b.ply", "s.ply t.ply"})
+    for (const char* interpolation : {"linear", "rigid"}) {
+      const std::string names = pair, out = "out" + std::to_string(run++);
+      const std::string s = names.substr(0, names.find(' ')), t = names.substr(names.find(' ') + 1);
+      std::string log;
+      ASSERT_EQ(run_cli("morph " + p(s) + " " + p(t) + " -o " + p(out) +
+                            " --frames 3 -q --interpolation " + interpolation,
+                        log),
+                0)
+          << log;
+      EXPECT_EQ(bytes(dir_ / out / "frame_0000.ply"), bytes(dir_ / s))
+          << pair << " " << interpolation;
+      EXPECT_EQ(bytes(dir_ / out / "frame_0003.ply"), bytes(dir_ / t))
+          << pair << " " << interpolation;
+    }
+}
+
 TEST_F(Cli, QuadMeshesAreTriangulatedWithAWarning) {
   // A 12 x 12 grid of quads, as modelling tools write it.
   std::ostringstream obj;

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <bit>
 #include <cstring>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include "core/errors.h"
 #include "core/output_files.h"
 #include "mesh/mesh_topology.h"
+#include "transform/triangulation.h"
 
 namespace metamorph {
 namespace fs = std::filesystem;
@@ -215,6 +217,36 @@ void write_morph_file(const fs::path& file, const SurfaceMorph& morph,
   write_file_atomically(file, std::string_view(bytes.data(), bytes.size()));
 }
 
+namespace {
+
+/// Replays a patch's log on its start connectivity in the domain with the checks of --check
+/// after every edit: a file could hold any triangles and edits, and the frames (second pass,
+/// geomorphs) rely on a fold-over free manifold at every step, as metamorph writes it.
+void replay_checked(const fs::path& file, const PatchMorph& patch) {
+  const MorphProblem& p = patch.problem;
+  std::vector<Point2> domain;
+  domain.reserve(p.vertices.size());
+  for (const MorphVertex& v : p.vertices) domain.push_back(v.domain);
+  const OperationLog& log = patch.transformation.log;
+  std::size_t i = 0;
+  try {
+    Triangulation replay(domain, p.source_faces);
+    replay.check_consistency();
+    std::vector<int> ids;
+    for (; i < log.size(); ++i) {
+      replay.replace(log.removed(i), log.added(i), &ids);
+      replay.check_local(ids);
+    }
+  } catch (const InternalError& e) {
+    throw InputError(file, "corrupt morph file (" +
+                               (i == 0 ? std::string("start connectivity")
+                                       : "operation " + std::to_string(i)) +
+                               " of a patch: " + e.what() + ")");
+  }
+}
+
+}  // namespace
+
 LoadedMorph read_morph_file(const fs::path& file) {
   std::vector<char> bytes;
   {
@@ -337,6 +369,12 @@ LoadedMorph parse_morph_file(const fs::path& file, const std::vector<char>& byte
         if (t < 0 || static_cast<std::size_t>(t) >= triangles_made)
           throw InputError(file, "corrupt morph file (an operation removes an unknown triangle)");
       }
+      {
+        std::vector<int> distinct = removed;
+        std::sort(distinct.begin(), distinct.end());
+        if (std::adjacent_find(distinct.begin(), distinct.end()) != distinct.end())
+          throw InputError(file, "corrupt morph file (an operation removes a triangle twice)");
+      }
       const std::vector<Face> added = r.get_faces(local);
       triangles_made += added.size();
       try {
@@ -347,6 +385,7 @@ LoadedMorph parse_morph_file(const fs::path& file, const std::vector<char>& byte
     }
   }
   if (!r.at_end()) throw InputError(file, "corrupt morph file (extra bytes after the patches)");
+  for (const PatchMorph& patch : morph.patches) replay_checked(file, patch);
   try {
     // Replaying every log once validates the triangle ids it refers to (and builds the glides).
     out.glides = compute_geomorphs(

@@ -128,6 +128,10 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
     t0 = Clock::now();
     morph = single_patch_morph(
         make_morph_problem(source, target, pair, matching, job.control, job.interpolation));
+    // The end frames are the input files themselves, faces in their own order too (the
+    // triangulation at t = 1 holds the target's faces, but in the order they were made).
+    morph.source_mesh = source.mesh;
+    morph.target_mesh = target.mesh;
     nlohmann::json corners = nlohmann::json::array();
     for (const VertexPair& c : pair.corners.corners) corners.push_back({c.source, c.target});
     layout_stats["corners"] = corners;

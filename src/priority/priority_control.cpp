@@ -1,5 +1,8 @@
 #include "priority/priority_control.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include <charconv>
 #include <sstream>
 
@@ -56,7 +59,9 @@ double PriorityCurve::operator()(double p) const {
     const auto [x1, y1] = points_[i];
     if (p <= x1) {
       const auto [x0, y0] = points_[i - 1];
-      return y0 + (y1 - y0) * (p - x0) / (x1 - x0);
+      // std::lerp is exact at both ends and stays within [y0, y1]; y0 + (y1 - y0) * s can
+      // round past y1 (0:0,0.6:0.2,1:1 gave 1.0000000000000002 at p = 1).
+      return std::lerp(y0, y1, std::clamp((p - x0) / (x1 - x0), 0.0, 1.0));
     }
   }
   return points_.back().second;

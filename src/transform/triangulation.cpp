@@ -164,7 +164,8 @@ void Triangulation::replace(std::span<const int> old_tris, std::span<const Face>
     return std::find(old_tris.begin(), old_tris.end(), t) != old_tris.end();
   };
   for (int t : old_tris) {
-    if (!alive_[t]) throw InternalError("replace() of a dead " + tri_name(t));
+    if (t < 0 || t >= static_cast<int>(alive_.size()) || !alive_[t])
+      throw InternalError("replace() of a dead or unknown triangle " + std::to_string(t));
     const Triangle& tr = triangles_[t];
     for (int i = 0; i < 3; ++i)
       if (tr.n[i] < 0 || !is_old(tr.n[i]))

@@ -32,13 +32,12 @@ void expect_clean_failure_or_success(Body&& body) {
   }
 }
 
-/// A folder of this process for the files a harness must write (readers take paths).
+/// A folder of this process for the files a harness must write (readers take paths), under
+/// $TMPDIR (scripts/fuzz points it at a RAM folder it removes afterwards).
 inline const std::filesystem::path& scratch_folder() {
   static const std::filesystem::path folder = [] {
-    const std::filesystem::path shm = "/dev/shm";
-    const std::filesystem::path base =
-        std::filesystem::is_directory(shm) ? shm : std::filesystem::temp_directory_path();
-    std::filesystem::path p = base / ("metamorph-fuzz-" + std::to_string(::getpid()));
+    std::filesystem::path p = std::filesystem::temp_directory_path() /
+                              ("metamorph-fuzz-" + std::to_string(::getpid()));
     std::filesystem::create_directories(p);
     return p;
   }();
