@@ -213,8 +213,8 @@ int run(int argc, char** argv) {
   std::string gen_shape = "disk";
   generate
       ->add_option("--shape", gen_shape,
-                   "disk (open), or a closed genus-0 sphere, ellipsoid or blobby shape")
-      ->check(CLI::IsMember({"disk", "sphere", "ellipsoid", "blobby"}))
+                   "disk (open), or a closed genus-0 sphere, ellipsoid, blobby or spiky shape")
+      ->check(CLI::IsMember({"disk", "sphere", "ellipsoid", "blobby", "spiky"}))
       ->default_val("disk");
 
   std::string near_mesh;
@@ -313,6 +313,7 @@ int run(int argc, char** argv) {
                         : make_random_closed(gen_vertices, gen_seed,
                                              gen_shape == "sphere"      ? ClosedShape::sphere
                                              : gen_shape == "ellipsoid" ? ClosedShape::ellipsoid
+                                             : gen_shape == "spiky"     ? ClosedShape::spiky
                                                                         : ClosedShape::blobby));
     return 0;
   }

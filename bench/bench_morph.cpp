@@ -8,7 +8,10 @@
 // --series a generated closed pair from 5k to 500k vertices end to end, each size in its own
 // process so that its peak memory is its own.
 //
-// usage: bench_morph [--frames N] [--threads T] [--closed-only] [--series] [SIZE...]
+// usage: bench_morph [--frames N] [--threads T] [--closed-only] [--series]
+//                    [--series-sizes N,N,...] [--max-rss-mib M] [SIZE...]
+// --series-sizes replaces the series' sizes (e.g. 1000000 for the million-vertex pair);
+// --max-rss-mib fails the run when a series child's peak memory exceeds M MiB.
 
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -22,6 +25,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -254,6 +258,8 @@ int main(int argc, char** argv) {
   int threads = 0;
   bool closed_only = false;
   bool series = false;
+  std::vector<int> series_sizes = {5000, 10000, 20000, 50000, 100000, 200000, 500000};
+  long max_rss_mib = 0;
   std::vector<int> sizes;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -265,6 +271,13 @@ int main(int argc, char** argv) {
       closed_only = true;
     else if (a == "--series")
       series = true;
+    else if (a == "--series-sizes" && i + 1 < argc) {
+      series = true;
+      series_sizes.clear();
+      std::istringstream list(argv[++i]);
+      for (std::string n; std::getline(list, n, ',');) series_sizes.push_back(std::atoi(n.c_str()));
+    } else if (a == "--max-rss-mib" && i + 1 < argc)
+      max_rss_mib = std::atol(argv[++i]);
     else
       sizes.push_back(std::atoi(argv[i]));
   }
@@ -273,9 +286,15 @@ int main(int argc, char** argv) {
   // shares with its parent at the fork.
   std::vector<SeriesRow> rows_n;
   if (series)
-    for (int n : {5000, 10000, 20000, 50000, 100000, 200000, 500000}) {
+    for (int n : series_sizes) {
       rows_n.push_back(series_row(n, frames, threads));
       std::fprintf(stderr, "done series %d\n", n);
+      // The documented memory bound (docs/reliability.md), checked where it is claimed.
+      if (max_rss_mib > 0 && rows_n.back().peak_kib / 1024 > max_rss_mib) {
+        std::fprintf(stderr, "series %d: peak %ld MiB exceeds --max-rss-mib %ld\n", n,
+                     rows_n.back().peak_kib / 1024, max_rss_mib);
+        return 1;
+      }
     }
   std::vector<Row> rows;
   for (int size : sizes) {

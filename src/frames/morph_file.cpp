@@ -232,11 +232,20 @@ void replay_checked(const fs::path& file, const PatchMorph& patch) {
   try {
     Triangulation replay(domain, p.source_faces);
     replay.check_consistency();
+    // The ends: only source vertices at t = 0, only target vertices at t = 1.
+    auto check_present = [&](const char* when, auto is_end_vertex) {
+      for (int v = 0; v < replay.vertex_capacity(); ++v)
+        if (replay.has_vertex(v) && !is_end_vertex(p.vertices[v]))
+          throw InternalError(std::string("vertex ") + std::to_string(v) + " is present at " +
+                              when + " but not a vertex of that mesh");
+    };
+    check_present("t = 0", [](const MorphVertex& mv) { return mv.source_index >= 0; });
     std::vector<int> ids;
     for (; i < log.size(); ++i) {
       replay.replace(log.removed(i), log.added(i), &ids);
       replay.check_local(ids);
     }
+    check_present("t = 1", [](const MorphVertex& mv) { return mv.target_index >= 0; });
   } catch (const InternalError& e) {
     throw InputError(file, "corrupt morph file (" +
                                (i == 0 ? std::string("start connectivity")

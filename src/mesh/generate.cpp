@@ -101,6 +101,12 @@ TriangleMesh make_random_closed(int vertices, std::uint64_t seed, ClosedShape sh
     const Vec3 d = random_vector(normal, 1.0, 0.0).normalized();
     bumps.push_back({d, k < 2 ? 0.6 + 0.6 * unit(rng) : 0.2 * unit(rng), k < 2 ? 12.0 : 3.0});
   }
+  // Long thin spikes (drawn after everything the other shapes draw, which stay as they were).
+  if (shape == ClosedShape::spiky)
+    for (int k = 0; k < 6; ++k) {
+      const Vec3 d = random_vector(normal, 1.0, 0.0).normalized();
+      bumps.push_back({d, 1.5 + 2.0 * unit(rng), 300.0});
+    }
   auto radius = [&](const Vec3& d) {
     double r = 1.0;
     for (const Bump& b : bumps) r += b.height * std::exp(-b.sharpness * (1.0 - d.dot(b.direction)));
@@ -126,7 +132,7 @@ TriangleMesh make_random_closed(int vertices, std::uint64_t seed, ClosedShape sh
     const Vec3 d(points[i].x(), points[i].y(), points[i].z());
     Vec3 q = d;
     if (shape == ClosedShape::ellipsoid) q = d.cwiseProduct(axes);
-    if (shape == ClosedShape::blobby) q = radius(d) * d;
+    if (shape == ClosedShape::blobby || shape == ClosedShape::spiky) q = radius(d) * d;
     index_of_input[i] = mesh.num_vertices();
     mesh.positions.push_back(q);
   }

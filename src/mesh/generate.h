@@ -17,6 +17,7 @@ enum class ClosedShape {
   sphere,     ///< the unit sphere
   ellipsoid,  ///< random semi-axes in [0.4, 1.6]
   blobby,     ///< a sphere with a few random smooth bumps and long protrusions (star-shaped)
+  spiky,      ///< blobby plus six long thin spikes of a few vertices each (needle triangles)
 };
 
 /// A closed genus-0 mesh with `vertices` vertices (at least 8): random points on the unit
