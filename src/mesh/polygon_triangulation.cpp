@@ -4,6 +4,8 @@
 #include <cmath>
 #include <set>
 
+#include "core/ear_clipping.h"
+
 namespace metamorph {
 namespace {
 
@@ -50,33 +52,20 @@ std::optional<std::vector<Face>> triangulate_polygon(const std::vector<Vec3>& po
     plane[i] = Vec2(d.dot(u), d.dot(v));
   }
 
-  std::vector<int> left(n);  // polygon positions still on the boundary, in order
-  for (int i = 0; i < n; ++i) left[i] = i;
+  // Positions in the polygon stand for its vertices while clipping; mapped back at the end.
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i) order[i] = i;
   std::vector<Face> triangles;
-  while (left.size() > 3) {
-    const int m = static_cast<int>(left.size());
-    int best = -1;
-    double best_angle = -1;
-    for (int k = 0; k < m; ++k) {
-      const int a = left[(k + m - 1) % m], b = left[k], c = left[(k + 1) % m];
-      if (!(cross(plane[a], plane[b], plane[c]) > 0)) continue;  // reflex or flat corner
-      bool empty = true;
-      for (int j = 0; j < m && empty; ++j) {
-        const int w = left[j];
-        if (w != a && w != b && w != c && in_triangle(plane[w], plane[a], plane[b], plane[c]))
-          empty = false;
-      }
-      if (!empty) continue;
-      const double angle = smallest_angle(plane[a], plane[b], plane[c]);
-      if (angle > best_angle) best_angle = angle, best = k;
-    }
-    if (best < 0) return std::nullopt;  // self-intersecting (a simple polygon has two ears)
-    triangles.push_back(
-        {polygon[left[(best + m - 1) % m]], polygon[left[best]], polygon[left[(best + 1) % m]]});
-    left.erase(left.begin() + best);
-  }
-  if (!(cross(plane[left[0]], plane[left[1]], plane[left[2]]) > 0)) return std::nullopt;
-  triangles.push_back({polygon[left[0]], polygon[left[1]], polygon[left[2]]});
+  const bool ok = clip_best_ears(
+      std::move(order),
+      [&](int a, int b, int c) { return cross(plane[a], plane[b], plane[c]) > 0; },
+      [&](int a, int b, int c, int w) {
+        return in_triangle(plane[w], plane[a], plane[b], plane[c]);
+      },
+      [&](int a, int b, int c) { return smallest_angle(plane[a], plane[b], plane[c]); }, triangles);
+  if (!ok) return std::nullopt;  // self-intersecting or degenerate (a simple polygon has ears)
+  for (Face& f : triangles)
+    for (int& corner : f) corner = polygon[corner];
   return triangles;
 }
 

@@ -1,7 +1,7 @@
 #include "transform/vertex_removal.h"
 
 #include <string>
-
+#include "core/ear_clipping.h"
 #include "core/errors.h"
 #include "transform/edge_swap.h"
 
@@ -27,34 +27,14 @@ RemovalHole triangulate_removal_hole(const TransformContext& ctx, int v) {
   link_polygon(tri, v, fan, polygon);
   RemovalHole hole;
   for (const auto& c : fan) hole.star.push_back(c.tri);
-  std::vector<Face>& faces = hole.faces;
-  while (polygon.size() > 3) {
-    const int n = static_cast<int>(polygon.size());
-    int best = -1;
-    double best_quality = -1.0;
-    for (int k = 0; k < n; ++k) {
-      const int a = polygon[(k + n - 1) % n], b = polygon[k], c = polygon[(k + 1) % n];
-      const Point2 &pa = tri.position(a), &pb = tri.position(b), &pc = tri.position(c);
-      if (orient2d(pa, pb, pc) <= 0) continue;
-      bool empty = true;
-      for (int j = 0; j < n && empty; ++j) {
-        const int w = polygon[j];
-        if (w != a && w != b && w != c && in_closed_triangle(pa, pb, pc, tri.position(w)))
-          empty = false;
-      }
-      if (!empty) continue;
-      const double q = ctx.quality(a, b, c);
-      if (q > best_quality) best_quality = q, best = k;
-    }
-    if (best < 0)
-      throw InternalError("VRO: the hole of vertex " + std::to_string(v) + " has no valid ear");
-    faces.push_back({polygon[(best + n - 1) % n], polygon[best], polygon[(best + 1) % n]});
-    polygon.erase(polygon.begin() + best);
-  }
-  if (orient2d(tri.position(polygon[0]), tri.position(polygon[1]), tri.position(polygon[2])) <= 0)
-    throw InternalError("VRO: the last triangle of the hole of vertex " + std::to_string(v) +
-                        " is degenerate");
-  faces.push_back({polygon[0], polygon[1], polygon[2]});
+  const auto at = [&](int w) -> const Point2& { return tri.position(w); };
+  const bool ok = clip_best_ears(
+      std::move(polygon), [&](int a, int b, int c) { return orient2d(at(a), at(b), at(c)) > 0; },
+      [&](int a, int b, int c, int w) { return in_closed_triangle(at(a), at(b), at(c), at(w)); },
+      [&](int a, int b, int c) { return ctx.quality(a, b, c); }, hole.faces);
+  if (!ok)
+    throw InternalError("VRO: the hole of vertex " + std::to_string(v) +
+                        " has no valid ear or a degenerate last triangle");
   return hole;
 }
 
