@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <string>
@@ -90,9 +91,10 @@ class Reader {
                                   " items runs past the end)");
     return n;
   }
-  int get_index(int bound, const char* what) {
+  /// An index in [0, bound), or -1 ("none") where `may_be_none`.
+  int get_index(int bound, const char* what, bool may_be_none = false) {
     const std::int32_t v = get<std::int32_t>();
-    if (v < -1 || v >= bound)
+    if (v < (may_be_none ? -1 : 0) || v >= bound)
       throw InputError(file_, std::string("corrupt morph file (") + what + " " + std::to_string(v) +
                                   " out of range)");
     return v;
@@ -242,15 +244,23 @@ void replay_checked(const fs::path& file, const PatchMorph& patch) {
     check_present("t = 0", [](const MorphVertex& mv) { return mv.source_index >= 0; });
     std::vector<int> ids;
     for (; i < log.size(); ++i) {
+      const OperationLog::Entry& e = log.entry(i);
+      const bool vertex_op = e.kind == OperationKind::vso || e.kind == OperationKind::vro;
+      if (vertex_op &&
+          (e.vertex < 0 || replay.has_vertex(e.vertex) != (e.kind == OperationKind::vro)))
+        throw InternalError(e.kind == OperationKind::vso ? "a VSO of a present vertex"
+                                                         : "a VRO of an absent vertex");
       replay.replace(log.removed(i), log.added(i), &ids);
       replay.check_local(ids);
+      if (vertex_op && replay.has_vertex(e.vertex) != (e.kind == OperationKind::vso))
+        throw InternalError("a vertex operation that does not insert or remove its vertex");
     }
     check_present("t = 1", [](const MorphVertex& mv) { return mv.target_index >= 0; });
   } catch (const InternalError& e) {
-    throw InputError(file, "corrupt morph file (" +
-                               (i == 0 ? std::string("start connectivity")
-                                       : "operation " + std::to_string(i)) +
-                               " of a patch: " + e.what() + ")");
+    throw InputError(
+        file, "corrupt morph file (" +
+                  (i == 0 ? std::string("start connectivity") : "operation " + std::to_string(i)) +
+                  " of a patch: " + e.what() + ")");
   }
 }
 
@@ -310,8 +320,8 @@ LoadedMorph parse_morph_file(const fs::path& file, const std::vector<char>& byte
   for (MorphVertex& v : morph.vertices) {
     v.source = r.get_vec3();
     v.target = r.get_vec3();
-    v.source_index = r.get_index(morph.source_vertex_count, "source vertex");
-    v.target_index = r.get_index(morph.target_vertex_count, "target vertex");
+    v.source_index = r.get_index(morph.source_vertex_count, "source vertex", true);
+    v.target_index = r.get_index(morph.target_vertex_count, "target vertex", true);
     v.insertion = r.get<double>();
     v.removal = r.get<double>();
   }
@@ -336,8 +346,10 @@ LoadedMorph parse_morph_file(const fs::path& file, const std::vector<char>& byte
       MorphVertex mv = morph.vertices[g];
       mv.domain.x = r.get<double>();
       mv.domain.y = r.get<double>();
-      mv.source_index = r.get_index(static_cast<int>(nv), "patch source vertex");
-      mv.target_index = r.get_index(static_cast<int>(nv), "patch target vertex");
+      if (!std::isfinite(mv.domain.x) || !std::isfinite(mv.domain.y))
+        throw InputError(file, "corrupt morph file (a domain point is not finite)");
+      mv.source_index = r.get_index(static_cast<int>(nv), "patch source vertex", true);
+      mv.target_index = r.get_index(static_cast<int>(nv), "patch target vertex", true);
       p.vertices[v] = mv;
     }
     p.source_vertex_count = r.get<std::int32_t>();
@@ -371,7 +383,7 @@ LoadedMorph parse_morph_file(const fs::path& file, const std::vector<char>& byte
       const auto kind = r.get<std::uint8_t>();
       if (kind > static_cast<std::uint8_t>(OperationKind::eso_first_pass))
         throw InputError(file, "corrupt morph file (unknown operation kind)");
-      const int vertex = r.get_index(local, "operation vertex");
+      const int vertex = r.get_index(local, "operation vertex", true);
       removed.resize(r.get_count(4));
       for (int& t : removed) {
         t = r.get<std::int32_t>();
