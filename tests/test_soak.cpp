@@ -106,6 +106,9 @@ TEST(Soak, RandomPairsMorphFoldOverFreeWithExactEnds) {
   const int pairs = static_cast<int>(env_or("METAMORPH_SOAK_PAIRS", 100));
   const int max_vertices = static_cast<int>(env_or("METAMORPH_SOAK_MAX_VERTICES", 3000));
   const auto seed = static_cast<std::uint64_t>(env_or("METAMORPH_SOAK_SEED", 1));
+  // Pairs before this one are generated (the random sequence is the same) but not morphed: to
+  // rerun one pair of a long soak.
+  const int first = static_cast<int>(env_or("METAMORPH_SOAK_FIRST", 0));
   std::mt19937_64 rng(seed);
   const auto& presets = priority_control_presets();
   int closed_pairs = 0, disk_pairs = 0;
@@ -117,6 +120,7 @@ TEST(Soak, RandomPairsMorphFoldOverFreeWithExactEnds) {
     SoakMesh s = random_soak_mesh(rng, closed, max_vertices);
     SoakMesh t = random_soak_mesh(rng, closed, max_vertices);
     const std::string& preset = presets[rng() % presets.size()];
+    if (i < first) continue;
     SCOPED_TRACE("pair " + std::to_string(i) + " (seed " + std::to_string(seed) +
                  "): " + s.description + " -> " + t.description + ", " + preset);
     largest = std::max<long long>(largest, s.mesh.num_vertices() + t.mesh.num_vertices());

@@ -380,6 +380,10 @@ LoadedMorph parse_morph_file(const fs::path& file, const std::vector<char>& byte
     std::size_t triangles_made = p.source_faces.size();
     for (std::size_t i = 0; i < entries; ++i) {
       const double time = r.get<double>();
+      // Frames apply the operations stamped up to their time: a stamp outside [0, 1] (or NaN)
+      // would never be applied and leave the last frame short of the target.
+      if (!(time >= 0.0 && time <= 1.0))
+        throw InputError(file, "corrupt morph file (an operation stamp outside [0, 1])");
       const auto kind = r.get<std::uint8_t>();
       if (kind > static_cast<std::uint8_t>(OperationKind::eso_first_pass))
         throw InputError(file, "corrupt morph file (unknown operation kind)");

@@ -404,8 +404,10 @@ ClosedPair prepare_closed_pair(const InputMesh& source, const InputMesh& target,
   ClosedLayoutOptions attempt = options;
   constexpr int kRetries = 3;
   for (int retry = 0;; ++retry) {
-    ClosedPair pair = layout_closed_pair(source, target, attempt);
     try {
+      // Automatic features that no layout or embedding takes are chosen again with more
+      // extremity samples (a different set), up to kRetries times.
+      ClosedPair pair = layout_closed_pair(source, target, attempt);
       const auto start = std::chrono::steady_clock::now();
       embed_patches(pair, options.threads);
       if (!options.inside_features.empty()) align_inside_features(pair, source, target, attempt);

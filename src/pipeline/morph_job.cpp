@@ -73,6 +73,8 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
   // Refused before any work: an output that exists (without --force), or that cannot be
   // created, is found now and not after minutes of computing. The staging folders are created
   // now for the same reason; they replace the real ones only at the very end.
+  if (job.save_layout && fs::absolute(*job.save_layout) == fs::absolute(job.output))
+    throw UsageError("--save-layout must be another folder than the output folder");
   check_output_path(job.output, OutputKind::folder, job.force);
   if (job.save_layout) check_output_path(*job.save_layout, OutputKind::folder, job.force);
   if (job.morph_file) check_output_path(*job.morph_file, OutputKind::file, job.force);
