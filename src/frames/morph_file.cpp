@@ -255,6 +255,7 @@ void replay_checked(const fs::path& file, const PatchMorph& patch) {
       if (vertex_op && replay.has_vertex(e.vertex) != (e.kind == OperationKind::vso))
         throw InternalError("a vertex operation that does not insert or remove its vertex");
     }
+    replay.check_consistency();
     check_present("t = 1", [](const MorphVertex& mv) { return mv.target_index >= 0; });
   } catch (const InternalError& e) {
     throw InputError(
