@@ -95,7 +95,8 @@ SoakMesh random_soak_mesh(std::mt19937_64& rng, bool closed, int max_vertices) {
     if (k >= 0) ++k;  // 10^-3 .. 10^3, never 1
     const int axis = static_cast<int>(rng() % 3);
     for (Vec3& p : out.mesh.positions) p[axis] *= std::pow(10.0, k);
-    description << " stretched 1e" << k << " along " << "xyz"[axis];
+    description << " stretched 1e" << k << " along "
+                << "xyz"[axis];
   }
   if (unit(rng) < 0.3) description << " slivers " << make_slivers(out.mesh, rng, 0.05);
   out.description = description.str();

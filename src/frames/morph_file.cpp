@@ -7,6 +7,9 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <map>
+#include <set>
+#include <span>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -224,6 +227,48 @@ namespace {
 /// Replays a patch's log on its start connectivity in the domain with the checks of --check
 /// after every edit: a file could hold any triangles and edits, and the frames (second pass,
 /// geomorphs) rely on a fold-over free manifold at every step, as metamorph writes it.
+/// The boundary of a set of faces as directed edges, after checking that the faces form a
+/// topological disk: V - E + F = 1 and the boundary one simple loop. Every edit metamorph makes
+/// replaces a disk by a disk with the same boundary; a file could name any triangles, and a
+/// region pinched at a vertex would leave that vertex without its triangle.
+/// \throw InternalError describing the problem.
+std::vector<std::array<int, 2>> disk_boundary(std::span<const Face> faces, const char* what) {
+  std::map<std::pair<int, int>, int> directed;  // small regions: a map is plenty
+  std::set<int> vertices;
+  for (const Face& f : faces)
+    for (int k = 0; k < 3; ++k) {
+      vertices.insert(f[k]);
+      if (++directed[{f[k], f[(k + 1) % 3]}] > 1)
+        throw InternalError(std::string(what) + " uses an edge twice in one direction");
+    }
+  std::vector<std::array<int, 2>> boundary;
+  std::size_t interior_halves = 0;
+  for (const auto& [edge, count] : directed) {
+    if (directed.count({edge.second, edge.first}))
+      ++interior_halves;
+    else
+      boundary.push_back({edge.first, edge.second});
+  }
+  const long long edges = static_cast<long long>(boundary.size() + interior_halves / 2);
+  std::map<int, int> next;
+  for (const auto& [a, b] : boundary)
+    if (!next.emplace(a, b).second)
+      throw InternalError(std::string(what) + " is pinched at vertex " + std::to_string(a));
+  if (static_cast<long long>(vertices.size()) - edges + static_cast<long long>(faces.size()) != 1 ||
+      boundary.empty())
+    throw InternalError(std::string(what) + " is not a disk");
+  std::size_t loop = 0;
+  for (int v = boundary.front()[0];;) {  // one loop through every boundary edge
+    v = next.at(v);
+    ++loop;
+    if (v == boundary.front()[0] || loop > boundary.size()) break;
+  }
+  if (loop != boundary.size())
+    throw InternalError(std::string(what) + " has more than one boundary loop");
+  std::sort(boundary.begin(), boundary.end());
+  return boundary;
+}
+
 void replay_checked(const fs::path& file, const PatchMorph& patch) {
   const MorphProblem& p = patch.problem;
   std::vector<Point2> domain;
@@ -250,6 +295,30 @@ void replay_checked(const fs::path& file, const PatchMorph& patch) {
           (e.vertex < 0 || replay.has_vertex(e.vertex) != (e.kind == OperationKind::vro)))
         throw InternalError(e.kind == OperationKind::vso ? "a VSO of a present vertex"
                                                          : "a VRO of an absent vertex");
+      {
+        // Both sides of the edit are disks, and every edge the removed region shares with a
+        // triangle that stays is an edge of the added boundary (only edges on the domain
+        // boundary may change: a VRO of a boundary vertex, a VSO on a boundary edge).
+        const auto old_tris = log.removed(i);
+        std::vector<Face> removed;
+        std::vector<std::array<int, 2>> shared;
+        for (const int t : old_tris) {
+          if (t < 0 || t >= replay.triangle_capacity() || !replay.is_alive(t))
+            throw InternalError("an edit of a dead or unknown triangle");
+          const auto& tri = replay.triangle(t);
+          removed.push_back(tri.v);
+          for (int k = 0; k < 3; ++k)
+            if (tri.n[k] >= 0 &&
+                std::find(old_tris.begin(), old_tris.end(), tri.n[k]) == old_tris.end())
+              shared.push_back({tri.v[(k + 1) % 3], tri.v[(k + 2) % 3]});
+        }
+        if (removed.empty()) throw InternalError("an edit that removes no triangle");
+        disk_boundary(removed, "the region an edit removes");
+        const auto added = disk_boundary(log.added(i), "the triangles an edit adds");
+        for (const auto& edge : shared)
+          if (!std::binary_search(added.begin(), added.end(), edge))
+            throw InternalError("the triangles an edit adds do not fit the region it removes");
+      }
       replay.replace(log.removed(i), log.added(i), &ids);
       replay.check_local(ids);
       if (vertex_op && replay.has_vertex(e.vertex) != (e.kind == OperationKind::vso))

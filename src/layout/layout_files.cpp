@@ -118,18 +118,14 @@ void write_paths_obj(const fs::path& file, const TriangleMesh& mesh,
 void write_layout_files(const fs::path& folder, const ClosedPair& pair) {
   const PatchLayout& layout = pair.layout;
   const int patches = static_cast<int>(layout.patches.size());
-  write_patch_ply(folder / "source_patches.ply", pair.source.mesh,
-                  layout.source_face_patch);
-  write_patch_ply(folder / "target_patches.ply", pair.target.mesh,
-                  layout.target_face_patch);
+  write_patch_ply(folder / "source_patches.ply", pair.source.mesh, layout.source_face_patch);
+  write_patch_ply(folder / "target_patches.ply", pair.target.mesh, layout.target_face_patch);
   write_patch_obj(folder / "source_patches.obj", pair.source.mesh, layout.source_face_patch,
                   patches);
   write_patch_obj(folder / "target_patches.obj", pair.target.mesh, layout.target_face_patch,
                   patches);
-  write_paths_obj(folder / "source_paths.obj", pair.source.mesh, layout.source_paths,
-                  layout.edges);
-  write_paths_obj(folder / "target_paths.obj", pair.target.mesh, layout.target_paths,
-                  layout.edges);
+  write_paths_obj(folder / "source_paths.obj", pair.source.mesh, layout.source_paths, layout.edges);
+  write_paths_obj(folder / "target_paths.obj", pair.target.mesh, layout.target_paths, layout.edges);
   {
     const fs::path file = folder / "layout.txt";
     std::ofstream out(file);

@@ -10,8 +10,8 @@ namespace metamorph {
 
 struct ClosedPair;
 
-/// Writes the layout files into the existing `folder` (the caller stages it: core/staging_folder.h).
-/// \throw InputError naming the folder when it cannot be written.
+/// Writes the layout files into the existing `folder` (the caller stages it:
+/// core/staging_folder.h). \throw InputError naming the folder when it cannot be written.
 void write_layout_files(const std::filesystem::path& folder, const ClosedPair& pair);
 
 }  // namespace metamorph

@@ -38,8 +38,8 @@ TriangleMesh read_mesh(const std::filesystem::path& path, MeshReadNotes* notes =
 
 /// The same on a file's content in memory; `name` is used in messages (fuzzing, tests).
 /// \throw InputError naming `name`.
-TriangleMesh parse_mesh(const std::filesystem::path& name, MeshFormat format,
-                        std::string_view data, MeshReadNotes* notes = nullptr);
+TriangleMesh parse_mesh(const std::filesystem::path& name, MeshFormat format, std::string_view data,
+                        MeshReadNotes* notes = nullptr);
 
 /// Writes a mesh; the format follows the extension (obj, off, ply; ply is binary).
 /// \throw InputError when the file cannot be written.

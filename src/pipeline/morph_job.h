@@ -23,7 +23,7 @@ enum class MorphMethod { progressive, overlay };
 struct MorphJob {
   std::filesystem::path source;
   std::filesystem::path target;
-  std::filesystem::path output;                      ///< folder to create
+  std::filesystem::path output;  ///< folder to create
   /// Replace `output`, `save_layout` and `morph_file` if they exist (else an existing one is an
   /// InputError); they are replaced only when the whole run succeeded.
   bool force = false;

@@ -1,9 +1,8 @@
 #include "priority/priority_control.h"
 
 #include <algorithm>
-#include <cmath>
-
 #include <charconv>
+#include <cmath>
 #include <sstream>
 
 #include "core/errors.h"

@@ -1,6 +1,7 @@
 #include "transform/vertex_removal.h"
 
 #include <string>
+
 #include "core/ear_clipping.h"
 #include "core/errors.h"
 #include "transform/edge_swap.h"

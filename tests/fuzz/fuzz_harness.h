@@ -36,8 +36,8 @@ void expect_clean_failure_or_success(Body&& body) {
 /// $TMPDIR (scripts/fuzz points it at a RAM folder it removes afterwards).
 inline const std::filesystem::path& scratch_folder() {
   static const std::filesystem::path folder = [] {
-    std::filesystem::path p = std::filesystem::temp_directory_path() /
-                              ("metamorph-fuzz-" + std::to_string(::getpid()));
+    std::filesystem::path p =
+        std::filesystem::temp_directory_path() / ("metamorph-fuzz-" + std::to_string(::getpid()));
     std::filesystem::create_directories(p);
     return p;
   }();
