@@ -259,7 +259,9 @@ std::vector<std::array<int, 2>> disk_boundary(std::span<const Face> faces, const
     throw InternalError(std::string(what) + " is not a disk");
   std::size_t loop = 0;
   for (int v = boundary.front()[0];;) {  // one loop through every boundary edge
-    v = next.at(v);
+    const auto step = next.find(v);
+    if (step == next.end()) throw InternalError(std::string(what) + " has an open boundary");
+    v = step->second;
     ++loop;
     if (v == boundary.front()[0] || loop > boundary.size()) break;
   }
