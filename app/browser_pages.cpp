@@ -1,11 +1,11 @@
 #include "browser_pages.h"
 
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "core/errors.h"
+#include "core/output_files.h"
 #include "layout/feature_selection.h"
 #include "serve.h"
 
@@ -36,7 +36,7 @@ void write_pick_data(const fs::path& file, const InputMesh& source, const InputM
                             {"source_file", source.file.string()},
                             {"target_file", target.file.string()},
                             {"pairs", pairs}};
-  std::ofstream(file) << data.dump();
+  write_bytes(file, data.dump());
 }
 
 std::string save_pairs(const std::string& body, const fs::path& output, const InputMesh& source,
@@ -53,13 +53,7 @@ std::string save_pairs(const std::string& body, const fs::path& output, const In
     text << s << ' ' << t << '\n';
     ++count;
   }
-  const fs::path temporary = output.string() + ".tmp";
-  {
-    std::ofstream out(temporary);
-    out << text.str();
-    if (!out) throw InputError(output, "cannot be written");
-  }
-  fs::rename(temporary, output);
+  write_file_atomically(output, text.str());
   std::cout << "metamorph: saved " << count << " pairs to " << output.string() << std::endl;
   return "saved " + std::to_string(count) + " pairs to " + output.string();
 }
