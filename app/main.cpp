@@ -17,6 +17,7 @@
 #include "core/interrupt_cleanup.h"
 #include "core/output_files.h"
 #include "frames/morph_file.h"
+#include "frames/morph_glb.h"
 #include "mesh/generate.h"
 #include "mesh/mesh_io.h"
 #include "pipeline/morph_job.h"
@@ -38,6 +39,26 @@ void print_progress(int done, int total) {
 using namespace metamorph;
 namespace fs = std::filesystem;
 
+bool is_glb_path(const fs::path& path) {
+  std::string extension = path.extension().string();
+  for (char& c : extension) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return extension == ".glb";
+}
+
+/// --format obj|off|ply|glb, comma-separated: at most one frame file format, and glb.
+void apply_formats(const std::vector<std::string>& formats, MorphJob& job) {
+  job.frame_files = false;
+  for (const std::string& format : formats) {
+    if (format == "glb") {
+      job.glb = true;
+    } else {
+      if (job.frame_files) throw UsageError("--format: give one frame file format (obj, off or ply)");
+      job.frame_files = true;
+      job.format = mesh_format_from_path("x." + format);
+    }
+  }
+}
+
 int run(int argc, char** argv) {
   using namespace metamorph;
   CLI::App app{
@@ -48,8 +69,7 @@ int run(int argc, char** argv) {
   app.require_subcommand(1);
 
   MorphJob job;
-  std::string source, target, output, pairs, layout, save_layout, features, format = "ply",
-                                                                            pcf = "ease";
+  std::string source, target, output, pairs, layout, save_layout, features, pcf = "ease";
   std::vector<std::string> pcf_vs, pcf_es, pcf_vt, pcf_et;
   bool quiet = false, check = false, no_second_pass = false;
   CLI::App* morph =
@@ -85,9 +105,22 @@ int run(int argc, char** argv) {
       ->default_val(50);
   morph->add_option("--at", job.at, "Write only the frame at this time in [0, 1] (repeatable)")
       ->check(CLI::Range(0.0, 1.0));
-  morph->add_option("--format", format, "Frame format")
-      ->check(CLI::IsMember({"obj", "off", "ply"}))
-      ->default_val("ply");
+  std::vector<std::string> formats = {"ply"};
+  morph
+      ->add_option("--format", formats,
+                   "What to write, comma-separated: one frame file per frame as obj, off or ply, "
+                   "and/or glb: the whole morph as one animated glTF file DIR/morph.glb "
+                   "(glb,ply: both)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"obj", "off", "ply", "glb"}))
+      ->default_str("ply");
+  const std::string fps_help =
+      "morph.glb: frames per second of its animation (default: the whole morph in 2 s)";
+  morph->add_option("--fps", job.glb_options.fps, fps_help);
+  const std::string compress_help =
+      "morph.glb: EXT_meshopt_compression (lossless, smaller; needs a viewer with the meshopt "
+      "decoder, e.g. three.js; Blender 3.4 cannot read it)";
+  morph->add_flag("--glb-compress", job.glb_options.compress, compress_help);
   morph->add_option("--pcf", pcf, "Priority control preset: linear, ease, split, subdivide")
       ->check(CLI::IsMember(priority_control_presets()))
       ->default_val("ease");
@@ -144,13 +177,27 @@ int run(int argc, char** argv) {
 
   std::string extract_file, extract_output;
   double extract_at = 0.0;
+  int extract_frames = 0;
+  GlbOptions extract_glb;
   CLI::App* extract = app.add_subcommand(
-      "extract", "Write the frame at one time from a morph file, identical to what 'morph' writes");
+      "extract",
+      "Write the frame at one time, or the whole morph as a .glb, from a morph file, identical "
+      "to what 'morph' writes");
   extract->add_option("morph_file", extract_file, "A .morph file written by 'metamorph morph'")
       ->required();
-  extract->add_option("--at", extract_at, "Time in [0, 1]")->required();
-  extract->add_option("-o,--output", extract_output, "Mesh file to write (.ply, .obj or .off)")
+  CLI::Option* extract_at_option = extract->add_option("--at", extract_at, "Time in [0, 1]");
+  extract
+      ->add_option("--frames", extract_frames,
+                   "Number of frame intervals N: a .glb of t = i/N for i = 0..N (as 'morph "
+                   "--frames N --format glb' writes it)")
+      ->check(CLI::Range(1, 1000000))
+      ->excludes(extract_at_option);
+  extract->add_option("-o,--output", extract_output,
+                      "File to write: a mesh (.ply, .obj or .off) for --at, a .glb for --frames "
+                      "(or --at: a one-frame .glb)")
       ->required();
+  extract->add_option("--fps", extract_glb.fps, fps_help);
+  extract->add_flag("--glb-compress", extract_glb.compress, compress_help);
   extract->add_flag("--force", force, force_help);
 
   std::string view_folder;
@@ -297,12 +344,24 @@ int run(int argc, char** argv) {
     return 0;
   }
   if (*extract) {
-    if (!(extract_at >= 0.0 && extract_at <= 1.0))
+    const bool at = extract->count("--at") > 0;
+    if (!at && extract_frames == 0) throw UsageError("extract needs --at T or --frames N");
+    if (at && !(extract_at >= 0.0 && extract_at <= 1.0))
       throw UsageError("--at " + format_double(extract_at) + " is outside [0, 1]");
-    mesh_format_from_path(extract_output);  // a clear error before the work
+    if (!is_glb_path(extract_output)) {
+      if (!at || extract->count("--fps") || extract_glb.compress)
+        throw UsageError("--frames, --fps and --glb-compress write a .glb: -o NAME.glb");
+      mesh_format_from_path(extract_output);  // a clear error before the work
+    }
+    const std::vector<double> times =
+        at ? std::vector<double>{extract_at} : regular_frame_times(extract_frames);
+    if (is_glb_path(extract_output)) glb_frame_seconds(extract_glb, times.size());
     check_output_path(extract_output, OutputKind::file, force);
     const LoadedMorph loaded = read_morph_file(extract_file);
-    write_mesh_atomically(extract_output, loaded.frame_at(extract_at).mesh);
+    if (is_glb_path(extract_output))
+      write_file_atomically(extract_output, encode_loaded_morph_glb(loaded, times, extract_glb));
+    else
+      write_mesh_atomically(extract_output, loaded.frame_at(extract_at).mesh);
     return 0;
   }
   if (*generate) {
@@ -327,7 +386,9 @@ int run(int argc, char** argv) {
   if (!features.empty()) job.features = features;
   if (!save_layout.empty()) job.save_layout = save_layout;
   if (!morph_file.empty()) job.morph_file = morph_file;
-  job.format = mesh_format_from_path("x." + format);
+  apply_formats(formats, job);
+  if (!job.glb && (morph->count("--fps") || job.glb_options.compress))
+    throw UsageError("--fps and --glb-compress are for morph.glb: add glb to --format");
   job.preset = pcf;
   job.control = priority_control_preset(pcf);
   if (!pcf_vs.empty()) job.control.source_vertices = PriorityCurve::parse(pcf_vs.back());

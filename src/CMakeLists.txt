@@ -40,6 +40,9 @@ add_library(metamorph_lib
   frames/morph_file.cpp
   frames/popping.cpp
   frames/triangle_quality.cpp
+  frames/gltf_writer.cpp
+  frames/glb_meshopt.cpp
+  frames/morph_glb.cpp
   overlay/embedding_overlay.cpp
   pipeline/morph_pipeline.cpp
   pipeline/closed_pipeline.cpp
@@ -49,7 +52,11 @@ add_library(metamorph_lib
 set_target_properties(metamorph_lib PROPERTIES OUTPUT_NAME metamorph)
 target_include_directories(metamorph_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(Threads REQUIRED)
+# --format glb: Debian's tinygltf is a shared library (its stb and JSON inside); --glb-compress:
+# meshoptimizer's codecs (docs/gltf.md says why these two).
+find_package(TinyGLTF REQUIRED)
+find_package(meshoptimizer REQUIRED)
 target_link_libraries(metamorph_lib
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE CGAL::CGAL metamorph_warnings)
+  PRIVATE CGAL::CGAL TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer metamorph_warnings)
 target_compile_features(metamorph_lib PUBLIC cxx_std_20)

@@ -40,6 +40,13 @@ nlohmann::json mesh_counts(const MeshTopology& t) {
 
 }  // namespace
 
+std::vector<double> regular_frame_times(int intervals) {
+  std::vector<double> times;
+  for (int i = 0; i <= intervals; ++i)
+    times.push_back(i == intervals ? 1.0 : static_cast<double>(i) / intervals);
+  return times;
+}
+
 std::string frame_file_name(const MorphJob& job, int index, double t) {
   char name[64];
   if (job.at.empty())
@@ -62,6 +69,8 @@ std::string polygon_warning(const InputMesh& input) {
 
 nlohmann::json run_staged_morph_job(const MorphJob& job) {
   if (job.frames < 1) throw UsageError("--frames must be at least 1");
+  if (!job.frame_files && !job.glb) throw UsageError("nothing to write: no frame format");
+  if (job.glb) glb_frame_seconds(job.glb_options, job.at.empty() ? job.frames + 1 : job.at.size());
   std::set<std::string> names;
   for (double t : job.at) {
     if (!(t >= 0.0 && t <= 1.0))
@@ -213,17 +222,17 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
   }
 
   t0 = Clock::now();
-  std::vector<double> times = job.at;
-  if (times.empty())
-    for (int i = 0; i <= job.frames; ++i)
-      times.push_back(i == job.frames ? 1.0 : static_cast<double>(i) / job.frames);
+  const std::vector<double> times = job.at.empty() ? regular_frame_times(job.frames) : job.at;
   nlohmann::json frames = nlohmann::json::array();
   std::vector<nlohmann::json> frame_rows(times.size());
   std::atomic<long long> second_pass_swaps{0};
   std::mutex progress_mutex;
   int done = 0;
+  std::vector<GlbFrame> glb_frames(job.glb ? times.size() : 0);
   auto record = [&](std::size_t k, const TriangleMesh& mesh) {
-    write_mesh(staging.path() / frame_file_name(job, static_cast<int>(k), times[k]), mesh);
+    if (job.frame_files)
+      write_mesh(staging.path() / frame_file_name(job, static_cast<int>(k), times[k]), mesh);
+    if (job.glb) glb_frames[k] = make_glb_frame(times[k], mesh);
     const TriangleQuality quality = measure_triangle_quality(mesh);
     frame_rows[k] = {{"t", times[k]},
                      {"vertices", mesh.num_vertices()},
@@ -251,6 +260,12 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
     });
   }
   seconds["frames"] = seconds_since(t0);
+  if (job.glb) {
+    t0 = Clock::now();
+    write_bytes(staging.path() / "morph.glb", encode_morph_glb(glb_frames, job.glb_options));
+    glb_frames = {};
+    seconds["glb"] = seconds_since(t0);
+  }
 
   if (!overlay) {
     t0 = Clock::now();
@@ -263,10 +278,11 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
   nlohmann::json sizes;
   {
     std::uintmax_t frame_bytes = 0;
-    for (std::size_t k = 0; k < times.size(); ++k)
+    for (std::size_t k = 0; job.frame_files && k < times.size(); ++k)
       frame_bytes +=
           fs::file_size(staging.path() / frame_file_name(job, static_cast<int>(k), times[k]));
-    sizes["frames"] = frame_bytes;
+    if (job.frame_files) sizes["frames"] = frame_bytes;
+    if (job.glb) sizes["glb"] = fs::file_size(staging.path() / "morph.glb");
     if (!overlay) sizes["morph_file"] = fs::file_size(staging.path() / "morph.morph");
   }
 

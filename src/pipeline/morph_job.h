@@ -1,6 +1,6 @@
 #pragma once
 // A whole `metamorph morph` run as a library call: load, embed, match, prioritize, build the
-// log, write the frames and stats.json into a temporary folder beside the output, and rename it
+// log, write the frames (files and/or morph.glb) and stats.json into a temporary folder beside the output, and rename it
 // into place only when everything succeeded (nothing half-written on failure).
 
 #include <filesystem>
@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "frames/gltf_writer.h"
 #include "mesh/mesh_io.h"
 #include "priority/priority_control.h"
 #include "transform/transform_context.h"
@@ -37,6 +38,10 @@ struct MorphJob {
   int frames = 50;         ///< t = i / frames for i = 0..frames
   std::vector<double> at;  ///< if not empty: only these times
   MeshFormat format = MeshFormat::ply;
+  bool frame_files = true;  ///< one file per frame in `format` (frame_file_name)
+  /// Also the whole morph as one animated glTF file, DIR/morph.glb (frames/gltf_writer.h).
+  bool glb = false;
+  GlbOptions glb_options;
   std::string preset = "ease";
   PriorityControl control = priority_control_preset("ease");
   CheckLevel check_level = CheckLevel::none;
@@ -61,6 +66,10 @@ struct MorphJob {
 ///        output exists (without `force`), is of the wrong kind or cannot be created. The
 ///        outputs are left untouched on failure.
 nlohmann::json run_morph_job(const MorphJob& job);
+
+/// The regular sequence's times: t = i / intervals for i = 0..intervals, the last exactly 1.
+/// \pre intervals >= 1
+std::vector<double> regular_frame_times(int intervals);
 
 /// File name of the frame at time t: frame_NNNN for the regular sequence, frame_t<t> for --at.
 std::string frame_file_name(const MorphJob& job, int index, double t);

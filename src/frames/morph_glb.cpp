@@ -1,0 +1,20 @@
+#include "frames/morph_glb.h"
+
+#include "frames/frame_sequence.h"
+
+namespace metamorph {
+
+std::string encode_loaded_morph_glb(const LoadedMorph& loaded, const std::vector<double>& times,
+                                    const GlbOptions& options, int threads) {
+  glb_frame_seconds(options, times.size());
+  std::vector<GlbFrame> frames(times.size());
+  const FrameOptions frame_options{
+      .second_pass = loaded.options.second_pass,
+      .geomorph = loaded.options.geomorph ? &loaded.glides : nullptr};
+  for_each_frame(loaded.morph, times, frame_options, threads, [&](std::size_t k, Frame&& frame) {
+    frames[k] = make_glb_frame(times[k], frame.mesh);
+  });
+  return encode_morph_glb(frames, options);
+}
+
+}  // namespace metamorph
