@@ -54,8 +54,8 @@ target_include_directories(metamorph_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(Threads REQUIRED)
 # --format glb: Debian's tinygltf is a shared library (its stb and JSON inside); --glb-compress:
 # meshoptimizer's codecs (docs/gltf.md says why these two).
-find_package(TinyGLTF REQUIRED)
-find_package(meshoptimizer REQUIRED)
+find_package(TinyGLTF REQUIRED GLOBAL)  # GLOBAL: tests/test_gltf reads the files back with them
+find_package(meshoptimizer REQUIRED GLOBAL)
 target_link_libraries(metamorph_lib
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE CGAL::CGAL TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer metamorph_warnings)

@@ -27,6 +27,7 @@ set(test_sources
   test_morph_file.cpp
   test_hostile_inputs.cpp
   test_soak.cpp
+  test_gltf.cpp
 )
 foreach(src ${test_sources})
   get_filename_component(name ${src} NAME_WE)
@@ -35,6 +36,8 @@ foreach(src ${test_sources})
   add_dependencies(${name} metamorph)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()
+# test_gltf reads the files back with tinygltf's parser and meshoptimizer's decoder.
+target_link_libraries(test_gltf PRIVATE TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer)
 
 # The independent checker from ../shared/tools on a real CLI run (exit 77 = skipped when the
 # shared models or numpy are missing).
@@ -76,3 +79,21 @@ set_tests_properties(Cli.InterruptedRunsLeaveNoPartialOutput PROPERTIES TIMEOUT 
 add_test(NAME Cli.OutputFaultsLeaveThePreviousOutput
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_faults_test.sh $<TARGET_FILE:metamorph>)
 set_tests_properties(Cli.OutputFaultsLeaveThePreviousOutput PROPERTIES TIMEOUT 300)
+
+# morph.glb in independent readers (tests/gltf_test.sh): the files are written once by the
+# setup fixture; the Khronos validator, three.js in Chromium and Blender each skip (77) when
+# their tools are missing.
+set(gltf_work ${CMAKE_CURRENT_BINARY_DIR}/gltf-files)
+add_test(NAME Gltf.WritesTheTestFiles
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gltf_test.sh setup $<TARGET_FILE:metamorph> ${gltf_work}
+                 ${CMAKE_SOURCE_DIR}/../shared)
+set_tests_properties(Gltf.WritesTheTestFiles PROPERTIES FIXTURES_SETUP gltf_files TIMEOUT 300)
+foreach(mode validate three blender)
+  set(name_validate Gltf.PassesTheKhronosValidator)
+  set(name_three Gltf.ThreeJsPlaysExactlyTheFrames)
+  set(name_blender Gltf.BlenderImportsOneObjectPerFrame)
+  add_test(NAME ${name_${mode}}
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gltf_test.sh ${mode} $<TARGET_FILE:metamorph> ${gltf_work})
+  set_tests_properties(${name_${mode}} PROPERTIES FIXTURES_REQUIRED gltf_files SKIP_RETURN_CODE 77
+                       TIMEOUT 300)
+endforeach()
