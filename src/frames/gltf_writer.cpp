@@ -8,7 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <sstream>
+#include <ostream>
+#include <streambuf>
 
 #include "core/errors.h"
 #include "frames/glb_meshopt.h"
@@ -62,9 +63,30 @@ tinygltf::Value t_extras(double t) {
   return tinygltf::Value(tinygltf::Value::Object{{"t", tinygltf::Value(t)}});
 }
 
+/// An ostream appending to a string reserved for the whole file: an ostringstream would double
+/// its buffer as it grows and then copy it out, several times the file in memory at once.
+class StringSink : public std::streambuf {
+ public:
+  explicit StringSink(std::string& out) : out_(out) {}
+
+ protected:
+  int_type overflow(int_type c) override {
+    if (c != traits_type::eof()) out_.push_back(traits_type::to_char_type(c));
+    return traits_type::not_eof(c);
+  }
+  std::streamsize xsputn(const char* s, std::streamsize n) override {
+    out_.append(s, static_cast<std::size_t>(n));
+    return n;
+  }
+
+ private:
+  std::string& out_;
+};
+
 /// Mesh and node frame_NNNN for frame k; the node is shown (scale 1) at rest only for frame 0,
-/// so a viewer that does not play the animation shows the source.
-void add_frame(tinygltf::Model& model, std::size_t k, const GlbFrame& frame) {
+/// so a viewer that does not play the animation shows the source. The frame's arrays are
+/// released once they are in the buffer.
+void add_frame(tinygltf::Model& model, std::size_t k, GlbFrame&& frame) {
   const std::size_t vertices = frame.positions.size() / 3;
   const int positions = add_accessor(
       model,
@@ -100,6 +122,7 @@ void add_frame(tinygltf::Model& model, std::size_t k, const GlbFrame& frame) {
   if (k > 0) node.scale = {0.0, 0.0, 0.0};
   node.extras = t_extras(frame.t);
   model.nodes.push_back(std::move(node));
+  frame = GlbFrame{};
 }
 
 /// Node k's scale track: shown from k * step to (k + 1) * step, hidden before and after (the
@@ -175,20 +198,24 @@ double glb_frame_seconds(const GlbOptions& options, std::size_t frame_count) {
                            : kDefaultGlbSeconds / static_cast<double>(frame_count);
 }
 
-std::string encode_morph_glb(const std::vector<GlbFrame>& frames, const GlbOptions& options) {
+std::string encode_morph_glb(std::vector<GlbFrame> frames, const GlbOptions& options) {
   if (frames.empty()) throw InternalError("encode_morph_glb: no frames");
   const double step = glb_frame_seconds(options, frames.size());
   tinygltf::Model model;
   model.asset.version = "2.0";
   model.asset.generator = "metamorph";
   model.buffers.emplace_back();
+  std::size_t bytes = 0;
+  for (const GlbFrame& f : frames)
+    bytes += 4 * (f.positions.size() + f.normals.size() + f.indices.size()) + 48;  // 48: track
+  model.buffers.front().data.reserve(bytes);
   model.materials.push_back(surface_material());
   tinygltf::Scene scene;
   scene.name = "morph";
   tinygltf::Animation animation;
   animation.name = "morph";
   for (std::size_t k = 0; k < frames.size(); ++k) {
-    add_frame(model, k, frames[k]);
+    add_frame(model, k, std::move(frames[k]));
     scene.nodes.push_back(static_cast<int>(k));
   }
   for (std::size_t k = 0; k < frames.size(); ++k)
@@ -200,13 +227,16 @@ std::string encode_morph_glb(const std::vector<GlbFrame>& frames, const GlbOptio
   model.defaultScene = 0;
   model.animations.push_back(std::move(animation));
 
-  std::ostringstream out;
+  std::string glb;
+  glb.reserve(bytes + 512 * frames.size() + 4096);  // the JSON: about 400 bytes per frame
+  StringSink sink(glb);
+  std::ostream out(&sink);
   tinygltf::TinyGLTF writer;
   if (!writer.WriteGltfSceneToStream(&model, out, /*prettyPrint=*/false, /*writeBinary=*/true) ||
       !out)
     throw InternalError("tinygltf could not serialize the morph");
-  std::string bytes = std::move(out).str();
-  return options.compress ? compress_glb_with_meshopt(bytes) : bytes;
+  model = tinygltf::Model{};
+  return options.compress ? compress_glb_with_meshopt(glb) : glb;
 }
 
 }  // namespace metamorph

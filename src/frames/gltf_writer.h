@@ -46,8 +46,9 @@ double glb_frame_seconds(const GlbOptions& options, std::size_t frame_count);
 
 /// The .glb file's bytes: frames in the given order, frame i shown from i * step to (i + 1) *
 /// step (the last one stays until the end). The bytes depend on the frames and options alone.
+/// `frames` is consumed (each frame's arrays are released once copied into the file's buffer).
 /// \pre frames is not empty
 /// \throw UsageError as glb_frame_seconds
-std::string encode_morph_glb(const std::vector<GlbFrame>& frames, const GlbOptions& options);
+std::string encode_morph_glb(std::vector<GlbFrame> frames, const GlbOptions& options);
 
 }  // namespace metamorph

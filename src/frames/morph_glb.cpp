@@ -1,5 +1,7 @@
 #include "frames/morph_glb.h"
 
+#include <utility>
+
 #include "frames/frame_sequence.h"
 
 namespace metamorph {
@@ -14,7 +16,7 @@ std::string encode_loaded_morph_glb(const LoadedMorph& loaded, const std::vector
   for_each_frame(loaded.morph, times, frame_options, threads, [&](std::size_t k, Frame&& frame) {
     frames[k] = make_glb_frame(times[k], frame.mesh);
   });
-  return encode_morph_glb(frames, options);
+  return encode_morph_glb(std::move(frames), options);
 }
 
 }  // namespace metamorph

@@ -262,8 +262,8 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
   seconds["frames"] = seconds_since(t0);
   if (job.glb) {
     t0 = Clock::now();
-    write_bytes(staging.path() / "morph.glb", encode_morph_glb(glb_frames, job.glb_options));
-    glb_frames = {};
+    write_bytes(staging.path() / "morph.glb",
+                encode_morph_glb(std::move(glb_frames), job.glb_options));
     seconds["glb"] = seconds_since(t0);
   }
 
