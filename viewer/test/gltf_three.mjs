@@ -2,7 +2,8 @@
 // by playwright-core, played by a stock AnimationMixer: at rest and at the middle of every
 // checked frame's time step exactly one mesh is shown (world scale 1, every other 0), it is that
 // frame, and its positions and triangles are exactly (float32) those of `metamorph extract --at
-// t` of the morph file, parsed here from its PLY. Also renders one picture per file.
+// t` of the morph file, parsed here from its PLY. --screenshot: pictures of the first, middle and
+// last frame (PREFIX<file>-frame_NNNN.png).
 // usage: node gltf_three.mjs --cli METAMORPH --morph FILE.morph --frames N [--step SECONDS]
 //                            [--screenshot PREFIX] [--check all|K] FILE.glb...
 // --frames N: the file must hold t = i/N for i = 0..N; --step: the expected seconds per frame
@@ -164,9 +165,9 @@ try {
       if (mesh.normals !== positions.length / 3) fail(`${file}: ${names[i]} has ${mesh.normals} normals`);
       vertices += positions.length / 3;
     }
-    if (args.screenshot) {
-      await tab.evaluate((s) => { window.at(s); window.render(); }, (Math.floor(count / 2) + 0.5) * step);
-      const png = await tab.locator('canvas').screenshot({ path: `${args.screenshot}${g}.png` });
+    for (const i of args.screenshot ? [0, Math.floor(count / 2), count - 1] : []) {
+      await tab.evaluate((s) => { window.at(s); window.render(); }, (i + 0.5) * step);
+      const png = await tab.locator('canvas').screenshot({ path: `${args.screenshot}${g}-${names[i]}.png` });
       if (new Set(png.subarray(100, 20000)).size < 40) fail(`${file}: the rendered picture looks blank`);
     }
     console.log(`three.js ok: ${file}: ${count} frames, ${checked.length} checked (${vertices} vertices ` +
