@@ -56,13 +56,15 @@ case $mode in
     [ -x /usr/bin/chromium ] || skip "no /usr/bin/chromium"
     [ -d "$viewer/node_modules/playwright-core" ] || skip "no playwright-core (npm ci in viewer/)"
     [ -d "$viewer/node_modules/three" ] || skip "no three (npm ci in viewer/)"
+    groups=()  # one browser for every case
     while read -r name intervals step; do
       check=all
-      [ "$(stat -c %s "$work/$name/morph.glb")" -gt 3000000 ] && check=3  # real pairs: 3 frames
-      node "$viewer/test/gltf_three.mjs" --cli "$cli" --morph "$work/$name/morph.morph" \
-        --frames "$intervals" --step "$step" --check "$check" \
-        ${GLTF_SCREENSHOTS:+--screenshot "$GLTF_SCREENSHOTS/$name-"} "$work/$name"/morph*.glb
+      [ "$(stat -c %s "$work/$name/morph.glb")" -gt 3000000 ] && check=3  # big ones: 3 frames
+      groups+=(--morph "$work/$name/morph.morph" --frames "$intervals" --step "$step"
+               --check "$check" "$work/$name"/morph*.glb)
     done < "$work/cases"
+    node "$viewer/test/gltf_three.mjs" --cli "$cli" \
+      ${GLTF_SCREENSHOTS:+--screenshot "$GLTF_SCREENSHOTS/"} "${groups[@]}"
     ;;
   blender)
     command -v blender >/dev/null || skip "no blender"

@@ -3,28 +3,31 @@
 // checked frame's time step exactly one mesh is shown (world scale 1, every other 0), it is that
 // frame, and its positions and triangles are exactly (float32) those of `metamorph extract --at
 // t` of the morph file, parsed here from its PLY. --screenshot: pictures of the first, middle and
-// last frame (PREFIX<file>-frame_NNNN.png).
-// usage: node gltf_three.mjs --cli METAMORPH --morph FILE.morph --frames N [--step SECONDS]
-//                            [--screenshot PREFIX] [--check all|K] FILE.glb...
-// --frames N: the file must hold t = i/N for i = 0..N; --step: the expected seconds per frame
-// (default 2 / (N + 1)); --check K: K frames spread over the morph (first and last included).
+// last frame (PREFIX<folder>-<file>-frame_NNNN.png).
+// usage: node gltf_three.mjs --cli METAMORPH [--screenshot PREFIX]
+//            { --morph FILE.morph --frames N [--step SECONDS] [--check all|K] FILE.glb... }...
+// Each --morph starts a group (one browser for all): its files must hold t = i/N for i = 0..N of
+// that morph file; --step: the expected seconds per frame (default 2 / (N + 1)); --check K: K
+// frames spread over the morph (first and last included), default all.
 import { chromium } from 'playwright-core';
 import { execFileSync } from 'node:child_process';
 import { createServer } from 'node:http';
 import { mkdtempSync, readFileSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { dirname, join, normalize } from 'node:path';
+import { basename, dirname, join, normalize } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 const fail = (message) => { console.error('FAIL: ' + message); process.exit(1); };
-const args = { check: 'all', files: [] };
+const args = {}, files = [];  // files: { file, morph, frames, step, check }
+let group = null;
 for (let i = 2; i < process.argv.length; ++i) {
   const a = process.argv[i];
-  if (a.startsWith('--')) args[a.slice(2)] = process.argv[++i]; else args.files.push(a);
+  if (a === '--cli' || a === '--screenshot') args[a.slice(2)] = process.argv[++i];
+  else if (a === '--morph') group = { morph: process.argv[++i], check: 'all' };
+  else if (a.startsWith('--')) group[a.slice(2)] = process.argv[++i];
+  else if (group) files.push({ ...group, file: a });
+  else fail(`${a}: give --morph FILE.morph first`);
 }
-const intervals = Number(args.frames);
-const count = intervals + 1;
-const step = args.step ? Number(args.step) : 2 / count;
 const three = join(dirname(fileURLToPath(import.meta.url)), '..', 'node_modules', 'three');
 
 const page = `<!doctype html><html><body style="margin:0">
@@ -92,7 +95,7 @@ const server = createServer((request, response) => {
   let file = null, type = 'application/octet-stream';
   if (url === '/') { response.writeHead(200, { 'Content-Type': 'text/html' }); response.end(page); return; }
   if (url.startsWith('/three/')) { file = join(three, normalize(url.slice(7)).replace(/^(\.\.[/\\])+/, '')); type = 'text/javascript'; }
-  if (url.startsWith('/glb/')) file = args.files[Number(url.slice(5))];
+  if (url.startsWith('/glb/')) file = files[Number(url.slice(5))]?.file;
   try {
     const body = readFileSync(file);
     response.writeHead(200, { 'Content-Type': type }); response.end(body);
@@ -104,10 +107,11 @@ const origin = `http://127.0.0.1:${server.address().port}`;
 // The reference: `metamorph extract --at t` as binary PLY (double x y z; uchar n, int indices).
 const scratch = mkdtempSync(join(tmpdir(), 'gltf-three-'));
 const extracted = new Map();
-const reference = (t) => {
-  if (extracted.has(t)) return extracted.get(t);
+const reference = (morph, t) => {
+  const key = `${morph} ${t}`;
+  if (extracted.has(key)) return extracted.get(key);
   const file = join(scratch, `frame_${extracted.size}.ply`);
-  execFileSync(args.cli, ['extract', args.morph, '--at', String(t), '-o', file]);
+  execFileSync(args.cli, ['extract', morph, '--at', String(t), '-o', file]);
   const bytes = readFileSync(file);
   const end = bytes.indexOf('end_header\n') + 'end_header\n'.length;
   const header = bytes.subarray(0, end).toString();
@@ -120,8 +124,8 @@ const reference = (t) => {
     if (bytes[at] !== 3) fail(`${file}: face ${f} is not a triangle`);
     for (let c = 0; c < 3; ++c) index[3 * f + c] = bytes.readInt32LE(at + 1 + 4 * c);
   }
-  extracted.set(t, { positions, index });
-  return extracted.get(t);
+  extracted.set(key, { positions, index });
+  return extracted.get(key);
 };
 const sameArrays = (a, b) => a.length === b.length && a.every((v, i) => Object.is(v, b[i]));
 
@@ -137,8 +141,11 @@ try {
   tab.on('pageerror', (e) => errors.push(e.message));
   await tab.goto(origin + '/');
   await tab.waitForFunction(() => window.ready === true, null, { timeout: 30000 });
-  for (let g = 0; g < args.files.length; ++g) {
-    const file = args.files[g];
+  for (let g = 0; g < files.length; ++g) {
+    const { file, morph } = files[g];
+    const intervals = Number(files[g].frames), count = intervals + 1;
+    const step = files[g].step ? Number(files[g].step) : 2 / count;
+    const check = files[g].check;
     const info = await tab.evaluate((url) => window.load(url), `/glb/${g}`);
     const names = Array.from({ length: count }, (_, i) => `frame_${String(i).padStart(4, '0')}`);
     if (!sameArrays(info.names, names)) fail(`${file}: meshes ${info.names.slice(0, 5)}... (${info.names.length}), expected ${count}`);
@@ -148,9 +155,9 @@ try {
     if (info.animations !== 1) fail(`${file}: ${info.animations} animations`);
     if (Math.abs(info.duration - count * step) > 1e-5 * count * step) fail(`${file}: duration ${info.duration}, expected ${count * step}`);
     if (!sameArrays(info.rest, [names[0]])) fail(`${file}: at rest ${info.rest} is shown, expected ${names[0]} alone`);
-    const checked = args.check === 'all' || Number(args.check) >= count
+    const checked = check === 'all' || Number(check) >= count
       ? names.map((_, i) => i)
-      : [...new Set(Array.from({ length: Number(args.check) }, (_, j) => Math.round(j * intervals / (Number(args.check) - 1))))];
+      : [...new Set(Array.from({ length: Number(check) }, (_, j) => Math.round(j * intervals / (Number(check) - 1))))];
     let vertices = 0;
     for (const i of checked) {
       const shown = await tab.evaluate((s) => window.at(s), (i + 0.5) * step);
@@ -159,7 +166,7 @@ try {
       const mesh = await tab.evaluate((name) => window.geometry(name), names[i]);
       const positions = new Float32Array(Buffer.from(mesh.positions, 'base64').buffer.slice(0));
       const index = new Uint32Array(Buffer.from(mesh.index, 'base64').buffer.slice(0));
-      const expected = reference(info.ts[i]);
+      const expected = reference(morph, info.ts[i]);
       if (!sameArrays(positions, expected.positions)) fail(`${file}: ${names[i]} positions differ from extract --at ${info.ts[i]}`);
       if (!sameArrays(index, expected.index)) fail(`${file}: ${names[i]} triangles differ from extract --at ${info.ts[i]}`);
       if (mesh.normals !== positions.length / 3) fail(`${file}: ${names[i]} has ${mesh.normals} normals`);
@@ -167,7 +174,8 @@ try {
     }
     for (const i of args.screenshot ? [0, Math.floor(count / 2), count - 1] : []) {
       await tab.evaluate((s) => { window.at(s); window.render(); }, (i + 0.5) * step);
-      const png = await tab.locator('canvas').screenshot({ path: `${args.screenshot}${g}-${names[i]}.png` });
+      const shot = `${args.screenshot}${basename(dirname(file))}-${basename(file, '.glb')}-${names[i]}.png`;
+      const png = await tab.locator('canvas').screenshot({ path: shot });
       if (new Set(png.subarray(100, 20000)).size < 40) fail(`${file}: the rendered picture looks blank`);
     }
     console.log(`three.js ok: ${file}: ${count} frames, ${checked.length} checked (${vertices} vertices ` +
