@@ -53,7 +53,8 @@ void apply_formats(const std::vector<std::string>& formats, MorphJob& job) {
     if (format == "glb") {
       job.glb = true;
     } else {
-      if (job.frame_files) throw UsageError("--format: give one frame file format (obj, off or ply)");
+      if (job.frame_files)
+        throw UsageError("--format: give one frame file format (obj, off or ply)");
       job.frame_files = true;
       job.format = mesh_format_from_path("x." + format);
     }
@@ -193,9 +194,10 @@ int run(int argc, char** argv) {
                    "--frames N --format glb' writes it)")
       ->check(CLI::Range(1, 1000000))
       ->excludes(extract_at_option);
-  extract->add_option("-o,--output", extract_output,
-                      "File to write: a mesh (.ply, .obj or .off) for --at, a .glb for --frames "
-                      "(or --at: a one-frame .glb)")
+  extract
+      ->add_option("-o,--output", extract_output,
+                   "File to write: a mesh (.ply, .obj or .off) for --at, a .glb for --frames "
+                   "(or --at: a one-frame .glb)")
       ->required();
   extract->add_option("--fps", extract_glb.fps, fps_help);
   extract->add_flag("--glb-compress", extract_glb.compress, compress_help);

@@ -37,9 +37,9 @@ tinygltf::Model parse_glb(const std::string& bytes) {
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
   std::string error, warning;
-  const bool ok = loader.LoadBinaryFromMemory(
-      &model, &error, &warning, reinterpret_cast<const unsigned char*>(bytes.data()),
-      static_cast<unsigned>(bytes.size()));
+  const bool ok = loader.LoadBinaryFromMemory(&model, &error, &warning,
+                                              reinterpret_cast<const unsigned char*>(bytes.data()),
+                                              static_cast<unsigned>(bytes.size()));
   EXPECT_TRUE(ok) << error;
   return model;
 }
@@ -48,7 +48,9 @@ template <class T>
 std::vector<T> accessor_values(const tinygltf::Model& model, int index) {
   const tinygltf::Accessor& a = model.accessors[index];
   const tinygltf::BufferView& v = model.bufferViews[a.bufferView];
-  const std::size_t width = a.type == TINYGLTF_TYPE_SCALAR ? 1 : a.type == TINYGLTF_TYPE_VEC3 ? 3 : 0;
+  const std::size_t width = a.type == TINYGLTF_TYPE_SCALAR ? 1
+                            : a.type == TINYGLTF_TYPE_VEC3 ? 3
+                                                           : 0;
   std::vector<T> values(a.count * width);
   EXPECT_EQ(v.byteLength, values.size() * sizeof(T));
   std::memcpy(values.data(), model.buffers[v.buffer].data.data() + v.byteOffset + a.byteOffset,
@@ -181,7 +183,8 @@ TEST_F(Gltf, CompressedViewsDecodeToThePlainBytes) {
     const nlohmann::json& ext = view["extensions"]["EXT_meshopt_compression"];
     const std::size_t count = ext["count"], stride = ext["byteStride"];
     std::vector<unsigned char> decoded(count * stride);
-    const auto* source = reinterpret_cast<const unsigned char*>(bin) + ext["byteOffset"].get<std::size_t>();
+    const auto* source =
+        reinterpret_cast<const unsigned char*>(bin) + ext["byteOffset"].get<std::size_t>();
     const std::size_t length = ext["byteLength"];
     const int rc = ext["mode"] == "INDICES"
                        ? meshopt_decodeIndexSequence(decoded.data(), count, stride, source, length)
@@ -202,17 +205,17 @@ TEST_F(Gltf, RefusesABadFrameRateBeforeTheWork) {
     EXPECT_THROW(run_morph_job(job("bad", false, {.fps = fps})), UsageError) << fps;
   EXPECT_FALSE(fs::exists(dir() / "bad"));
   std::string output;
-  EXPECT_EQ(testing::run_cli("morph " + (dir() / "a.off").string() + " " +
-                                 (dir() / "b.ply").string() + " -o " + (dir() / "x").string() +
-                                 " --format glb --fps nan",
-                             output),
-            2)
+  EXPECT_EQ(
+      testing::run_cli("morph " + (dir() / "a.off").string() + " " + (dir() / "b.ply").string() +
+                           " -o " + (dir() / "x").string() + " --format glb --fps nan",
+                       output),
+      2)
       << output;
-  EXPECT_EQ(testing::run_cli("morph " + (dir() / "a.off").string() + " " +
-                                 (dir() / "b.ply").string() + " -o " + (dir() / "x").string() +
-                                 " --glb-compress",
-                             output),
-            2)
+  EXPECT_EQ(
+      testing::run_cli("morph " + (dir() / "a.off").string() + " " + (dir() / "b.ply").string() +
+                           " -o " + (dir() / "x").string() + " --glb-compress",
+                       output),
+      2)
       << output;
   EXPECT_NE(output.find("add glb to --format"), std::string::npos) << output;
 }

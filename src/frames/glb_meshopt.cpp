@@ -14,7 +14,7 @@
 namespace metamorph {
 namespace {
 
-constexpr std::uint32_t kGlbMagic = 0x46546C67;  // "glTF"
+constexpr std::uint32_t kGlbMagic = 0x46546C67;   // "glTF"
 constexpr std::uint32_t kJsonChunk = 0x4E4F534A;  // "JSON"
 constexpr std::uint32_t kBinChunk = 0x004E4942;   // "BIN\0"
 constexpr int kElementArrayBuffer = 34963;
@@ -70,9 +70,8 @@ std::string join_glb(const nlohmann::json& json, std::string_view bin) {
 int element_bytes(const nlohmann::json& accessor) {
   static const std::map<int, int> component = {{5120, 1}, {5121, 1}, {5122, 2},
                                                {5123, 2}, {5125, 4}, {5126, 4}};
-  static const std::map<std::string, int> width = {{"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3},
-                                                   {"VEC4", 4},   {"MAT2", 4}, {"MAT3", 9},
-                                                   {"MAT4", 16}};
+  static const std::map<std::string, int> width = {
+      {"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4}, {"MAT2", 4}, {"MAT3", 9}, {"MAT4", 16}};
   return component.at(accessor.at("componentType").get<int>()) *
          width.at(accessor.at("type").get<std::string>());
 }
@@ -131,8 +130,7 @@ std::string compress_glb_with_meshopt(std::string_view glb) {
       unexpected("a buffer view without a whole number of elements");
     const std::size_t compressed_at = bin.size();
     const bool indices = view.value("target", 0) == kElementArrayBuffer;
-    const std::string mode =
-        encode_view(file.bin.substr(offset, length), strides[i], indices, bin);
+    const std::string mode = encode_view(file.bin.substr(offset, length), strides[i], indices, bin);
     const std::size_t compressed_length = bin.size() - compressed_at;
     bin.append((4 - bin.size() % 4) % 4, '\0');  // the next view starts 4-byte aligned
     view["buffer"] = 1;  // the fallback: the uncompressed layout, without data
@@ -143,10 +141,11 @@ std::string compress_glb_with_meshopt(std::string_view glb) {
                                       {"count", length / strides[i]},
                                       {"mode", mode}};
   }
-  gltf["buffers"] = {{{"byteLength", bin.size()}},
-                     {{"byteLength", file.bin.size()},
-                      {"extensions", {{kExtension, {{"fallback", true}}}}}}};
-  for (const char* list : {"extensionsUsed", "extensionsRequired"}) gltf[list].push_back(kExtension);
+  gltf["buffers"] = {
+      {{"byteLength", bin.size()}},
+      {{"byteLength", file.bin.size()}, {"extensions", {{kExtension, {{"fallback", true}}}}}}};
+  for (const char* list : {"extensionsUsed", "extensionsRequired"})
+    gltf[list].push_back(kExtension);
   return join_glb(gltf, bin);
 }
 

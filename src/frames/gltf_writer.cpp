@@ -97,11 +97,11 @@ void add_frame(tinygltf::Model& model, std::size_t k, GlbFrame&& frame) {
       model,
       append_view(model, frame.normals.data(), frame.normals.size(), TINYGLTF_TARGET_ARRAY_BUFFER),
       TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, vertices, 3);
-  const int indices = add_accessor(
-      model,
-      append_view(model, frame.indices.data(), frame.indices.size(),
-                  TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
-      TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR, frame.indices.size(), 1);
+  const int indices = add_accessor(model,
+                                   append_view(model, frame.indices.data(), frame.indices.size(),
+                                               TINYGLTF_TARGET_ELEMENT_ARRAY_BUFFER),
+                                   TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT, TINYGLTF_TYPE_SCALAR,
+                                   frame.indices.size(), 1);
 
   char name[32];
   std::snprintf(name, sizeof name, "frame_%04zu", k);
@@ -143,8 +143,8 @@ void add_visibility_track(tinygltf::Model& model, tinygltf::Animation& animation
   }
   tinygltf::AnimationSampler sampler;
   sampler.input = add_accessor(model, append_view(model, times.data(), times.size(), 0),
-                               TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, times.size(),
-                               1, times.data());
+                               TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_SCALAR, times.size(), 1,
+                               times.data());
   sampler.output = add_accessor(model, append_view(model, scales.data(), scales.size(), 0),
                                 TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_TYPE_VEC3, times.size(), 3);
   sampler.interpolation = "STEP";
@@ -184,7 +184,8 @@ GlbFrame make_glb_frame(double t, const TriangleMesh& mesh) {
   for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
     for (int c = 0; c < 3; ++c) frame.positions.push_back(static_cast<float>(mesh.positions[v][c]));
     const double length = normals[v].norm();
-    const Vec3 n = length > 0.0 && std::isfinite(length) ? Vec3(normals[v] / length) : Vec3::UnitZ();
+    const Vec3 n =
+        length > 0.0 && std::isfinite(length) ? Vec3(normals[v] / length) : Vec3::UnitZ();
     for (int c = 0; c < 3; ++c) frame.normals.push_back(static_cast<float>(n[c]));
   }
   return frame;
@@ -220,9 +221,9 @@ std::string encode_morph_glb(std::vector<GlbFrame> frames, const GlbOptions& opt
   }
   for (std::size_t k = 0; k < frames.size(); ++k)
     add_visibility_track(model, animation, k, frames.size(), step);
-  scene.extras = tinygltf::Value(tinygltf::Value::Object{
-      {"frames", tinygltf::Value(static_cast<int>(frames.size()))},
-      {"seconds_per_frame", tinygltf::Value(step)}});
+  scene.extras = tinygltf::Value(
+      tinygltf::Value::Object{{"frames", tinygltf::Value(static_cast<int>(frames.size()))},
+                              {"seconds_per_frame", tinygltf::Value(step)}});
   model.scenes.push_back(std::move(scene));
   model.defaultScene = 0;
   model.animations.push_back(std::move(animation));

@@ -30,8 +30,8 @@ struct GlbOptions {
 /// need not be kept as doubles until the file is written.
 struct GlbFrame {
   double t = 0.0;
-  std::vector<float> positions;  ///< x y z per vertex
-  std::vector<float> normals;    ///< unit x y z per vertex
+  std::vector<float> positions;        ///< x y z per vertex
+  std::vector<float> normals;          ///< unit x y z per vertex
   std::vector<std::uint32_t> indices;  ///< a b c per triangle
 };
 

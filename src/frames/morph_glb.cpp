@@ -10,9 +10,8 @@ std::string encode_loaded_morph_glb(const LoadedMorph& loaded, const std::vector
                                     const GlbOptions& options, int threads) {
   glb_frame_seconds(options, times.size());
   std::vector<GlbFrame> frames(times.size());
-  const FrameOptions frame_options{
-      .second_pass = loaded.options.second_pass,
-      .geomorph = loaded.options.geomorph ? &loaded.glides : nullptr};
+  const FrameOptions frame_options{.second_pass = loaded.options.second_pass,
+                                   .geomorph = loaded.options.geomorph ? &loaded.glides : nullptr};
   for_each_frame(loaded.morph, times, frame_options, threads, [&](std::size_t k, Frame&& frame) {
     frames[k] = make_glb_frame(times[k], frame.mesh);
   });

@@ -1,7 +1,8 @@
 #pragma once
 // A whole `metamorph morph` run as a library call: load, embed, match, prioritize, build the
-// log, write the frames (files and/or morph.glb) and stats.json into a temporary folder beside the output, and rename it
-// into place only when everything succeeded (nothing half-written on failure).
+// log, write the frames (files and/or morph.glb) and stats.json into a temporary folder beside the
+// output, and rename it into place only when everything succeeded (nothing half-written on
+// failure).
 
 #include <filesystem>
 #include <functional>
