@@ -9,3 +9,16 @@ target_link_libraries(paper_tables PRIVATE metamorph_lib metamorph_warnings)
 target_compile_definitions(paper_tables PRIVATE
   METAMORPH_SHARED_MODELS="${CMAKE_SOURCE_DIR}/../shared/models"
   METAMORPH_EXAMPLES="${CMAKE_SOURCE_DIR}/examples")
+
+# Correspondence ground truth (issue 14): cases with a known true map, read by
+# bench/correspondence_eval.py. CGAL (isotropic remeshing, AABB tree) only inside its .cpp files.
+add_library(metamorph_ground_truth STATIC
+  ground_truth/remesh.cpp
+  ground_truth/surface_projection.cpp
+  ground_truth/spatial_maps.cpp
+  ground_truth/symmetrize.cpp
+  ground_truth/ground_truth_case.cpp)
+target_include_directories(metamorph_ground_truth PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(metamorph_ground_truth PUBLIC metamorph_lib PRIVATE CGAL::CGAL metamorph_warnings)
+add_executable(make_ground_truth make_ground_truth.cpp)
+target_link_libraries(make_ground_truth PRIVATE metamorph_ground_truth CLI11::CLI11 metamorph_warnings)

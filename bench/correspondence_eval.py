@@ -1,0 +1,437 @@
+#!/usr/bin/python3
+"""Correspondence benchmark of metamorph's automatic stage (issue 14, "How it is measured").
+
+Runs the CLI on each case and prints one checked table row per case:
+  dense-map median / max error (distance of each mapped source vertex to its true image,
+  relative to the target's bounding-box diagonal), landmark median / max (mapped landmark to its
+  partner vertex), the orientation-preserving fraction of the source triangles, and the time.
+
+Cases:
+  --case DIR      a folder written by bench/make_ground_truth (case.json, source.off, target.off,
+                  true_map.txt, landmarks.pairs), or a folder of such folders
+  --pair S T P    a real pair with hand-picked landmarks P (a --pairs file); no dense truth
+  --shared DIR    the four shared pairs in DIR (cow->horse, pig->triceratops, bunny->horse,
+                  max-planck->venus) against examples/*.pairs
+  --suite DIR     generate cases (with --make-ground-truth BIN) from the shared meshes in DIR and
+                  from Debian's libcgal-demo meshes, then evaluate them
+
+The map comes from `metamorph match SOURCE TARGET -o OUT` (OUT/source_to_target.txt) when the
+binary has that command (`metamorph match --help` exits 0), else from
+`metamorph morph SOURCE TARGET -o OUT` (where OUT/morph.morph sends each source vertex: its end
+position on the target). `--use-map NAME` reads NAME from each generated case folder instead of
+running the CLI (true_map.txt must give 0 error; reflected_map.txt must fail the orientation).
+
+Thresholds (issue 14), shown per row and enforced with --assert (exit 1 when any row fails):
+  generated cases with a true map: dense median <= 0.03; every case: orientation >= 0.9;
+  shared pairs: landmark median <= 0.03 and max <= 0.10 (bunny->horse: median <= 0.10).
+Uses numpy and scipy only.
+"""
+import argparse
+import json
+import os
+import shutil
+import struct
+import subprocess
+import sys
+import tarfile
+import tempfile
+import time
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+EXAMPLES = os.path.join(os.path.dirname(HERE), 'examples')
+CGAL_DATA = '/usr/share/doc/libcgal-dev/data.tar.gz'
+
+DENSE_MEDIAN = 0.03
+ORIENTATION = 0.9
+SHARED = [  # source, target, pairs file, landmark median, landmark max
+    ('cow.off', 'horse.off', 'cow-horse.pairs', 0.03, 0.10),
+    ('pig.off', 'triceratops.off', 'pig-triceratops.pairs', 0.03, 0.10),
+    ('bunny.off', 'horse.off', 'bunny-horse.pairs', 0.10, None),
+    ('max-planck.obj', 'venus.off', 'max-planck-venus.pairs', 0.03, 0.10),
+]
+
+
+class CaseError(Exception):
+    """A case whose inputs do not check out: reported, never measured."""
+
+
+# ---------------------------------------------------------------- reading (OFF, OBJ, text maps)
+
+def read_off(path):
+    words = []
+    with open(path) as f:
+        for line in f:
+            words.extend(line.split('#')[0].split())
+    if not words or not words[0].endswith('OFF'):
+        raise CaseError('%s: not an OFF file' % path)
+    skip = 3 if words[0] == 'COFF' else 0
+    nv, nf = int(words[1]), int(words[2])
+    pos, k = [], 4
+    for _ in range(nv):
+        pos.append([float(w) for w in words[k:k + 3]])
+        k += 3 + skip
+    faces = []
+    for _ in range(nf):
+        n = int(words[k])
+        idx = [int(w) for w in words[k + 1:k + 1 + n]]
+        faces.extend([idx[0], idx[i], idx[i + 1]] for i in range(1, n - 1))
+        k += 1 + n
+        while k < len(words) and not words[k].isdigit():  # per-face colours
+            k += 1
+    return np.array(pos, float), np.array(faces, int)
+
+
+def read_obj(path):
+    pos, faces = [], []
+    with open(path) as f:
+        for line in f:
+            w = line.split('#')[0].split()
+            if not w:
+                continue
+            if w[0] == 'v':
+                pos.append([float(x) for x in w[1:4]])
+            elif w[0] == 'f':
+                idx = [int(x.split('/')[0]) for x in w[1:]]
+                idx = [i - 1 if i > 0 else len(pos) + i for i in idx]
+                faces.extend([idx[0], idx[i], idx[i + 1]] for i in range(1, len(idx) - 1))
+    return np.array(pos, float), np.array(faces, int)
+
+
+def read_mesh(path):
+    if not os.path.isfile(path):
+        raise CaseError('%s: missing' % path)
+    V, F = read_obj(path) if path.lower().endswith('.obj') else read_off(path)
+    if len(V) == 0 or len(F) == 0 or F.min() < 0 or F.max() >= len(V):
+        raise CaseError('%s: empty mesh or face index out of range' % path)
+    return V, F
+
+
+def read_points(path, count):
+    if not os.path.isfile(path):
+        raise CaseError('%s: missing' % path)
+    rows = [l.split('#')[0].split() for l in open(path)]
+    rows = [r for r in rows if r]
+    if any(len(r) != 3 for r in rows):
+        raise CaseError('%s: a line without exactly 3 numbers' % path)
+    P = np.array(rows, float).reshape(-1, 3)
+    if len(P) != count:
+        raise CaseError('%s: %d points for %d source vertices' % (path, len(P), count))
+    if not np.isfinite(P).all():
+        raise CaseError('%s: a coordinate is not finite' % path)
+    return P
+
+
+def read_pairs(path, ns, nt):
+    if not os.path.isfile(path):
+        raise CaseError('%s: missing' % path)
+    pairs = []
+    for n, line in enumerate(open(path), 1):
+        w = line.split('#')[0].split()
+        if not w:
+            continue
+        if len(w) != 2 or not (0 <= int(w[0]) < ns and 0 <= int(w[1]) < nt):
+            raise CaseError('%s: line %d: not a pair of vertex indices of these meshes' % (path, n))
+        pairs.append((int(w[0]), int(w[1])))
+    return np.array(pairs, int).reshape(-1, 2)
+
+
+def morph_file_images(path, count):
+    """Where morph.morph (version 1, docs/morph-file.md) sends each source vertex."""
+    if not os.path.isfile(path):
+        raise CaseError('%s: missing' % path)
+    b = open(path, 'rb').read()
+    if b[:8] != b'METAMORF' or struct.unpack_from('<I', b, 8)[0] != 1:
+        raise CaseError('%s: not a version-1 morph file' % path)
+    off = 8 + 4 + 4 + 8 + 4 + 32 + 32 + 32 + 12
+    (n,) = struct.unpack_from('<I', b, off)
+    rec = np.frombuffer(b, dtype=np.dtype([('s', '<f8', 3), ('t', '<f8', 3), ('si', '<i4'),
+                                           ('ti', '<i4'), ('ins', '<f8'), ('rem', '<f8')]),
+                        count=n, offset=off + 4)
+    src = rec[(rec['si'] >= 0) & (rec['si'] < count)]
+    if len(np.unique(src['si'])) != count:
+        raise CaseError('%s: holds %d of the %d source vertices' % (path, len(np.unique(src['si'])), count))
+    images = np.empty((count, 3))
+    images[src['si']] = src['t']
+    return images
+
+
+# ---------------------------------------------------------------- running the CLI
+
+def has_match(metamorph):
+    """`metamorph match --help` exits 0 and is the help of a match command (a binary without one
+    prints its top-level help, also with exit 0)."""
+    try:
+        r = subprocess.run([metamorph, 'match', '--help'], stdout=subprocess.PIPE,
+                           stderr=subprocess.DEVNULL, text=True, timeout=60)
+    except (OSError, subprocess.TimeoutExpired):
+        return False
+    return r.returncode == 0 and 'metamorph match' in r.stdout
+
+
+def run_cli(metamorph, runner, source, target, ns, work):
+    out = os.path.join(work, 'out')
+    shutil.rmtree(out, ignore_errors=True)
+    if runner == 'match':
+        cmd = [metamorph, 'match', source, target, '-o', out]
+    else:
+        cmd = [metamorph, 'morph', source, target, '-o', out, '--frames', '1', '--quiet']
+    t0 = time.monotonic()
+    r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    seconds = time.monotonic() - t0
+    if r.returncode != 0:
+        last = (r.stderr.strip().splitlines() or ['exit %d' % r.returncode])[-1]
+        raise CaseError('metamorph %s failed: %s' % (runner, last))
+    if runner == 'match':
+        return read_points(os.path.join(out, 'source_to_target.txt'), ns), seconds
+    return morph_file_images(os.path.join(out, 'morph.morph'), ns), seconds
+
+
+# ---------------------------------------------------------------- measures
+
+def diagonal(V):
+    return float(np.linalg.norm(V.max(axis=0) - V.min(axis=0)))
+
+
+def face_normals(V, F):
+    return np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
+
+
+def orientation_fraction(S, SF, M, T, TF):
+    """Fraction of the source surface (by triangle area) whose mapped triangles face the way the
+    target does where they land (the target face with the nearest centroid); a collapsed mapped
+    triangle does not count as preserving. A reflected map gives about 0, a right one about 1
+    (the true maps of the generated cases: 0.97 to 1; small triangles in creases flip under
+    the closest-point projection that defines them)."""
+    n = face_normals(M, SF)
+    area = np.linalg.norm(face_normals(S, SF), axis=1)
+    centroids = M[SF].mean(axis=1)
+    _, nearest = cKDTree(T[TF].mean(axis=1)).query(centroids)
+    nt = face_normals(T, TF)[nearest]
+    length = np.linalg.norm(n, axis=1)
+    alive = length > 1e-12 * diagonal(T) ** 2
+    agree = np.einsum('ij,ij->i', n, nt) > 0
+    return float(np.sum(area * (agree & alive)) / np.sum(area))
+
+
+def measure(S, SF, T, TF, M, truth, pairs):
+    diag = diagonal(T)
+    row = {'source_vertices': len(S), 'target_vertices': len(T)}
+    if truth is not None:
+        e = np.linalg.norm(M - truth, axis=1) / diag
+        row['dense_median'], row['dense_max'] = float(np.median(e)), float(e.max())
+    if len(pairs):
+        e = np.linalg.norm(M[pairs[:, 0]] - T[pairs[:, 1]], axis=1) / diag
+        row['landmark_median'], row['landmark_max'] = float(np.median(e)), float(e.max())
+    row['orientation'] = orientation_fraction(S, SF, M, T, TF)
+    return row
+
+
+def verdict(row):
+    """The thresholds this row misses (empty: passes)."""
+    misses = []
+    if 'dense_median' in row and row['dense_median'] > DENSE_MEDIAN:
+        misses.append('dense median > %g' % DENSE_MEDIAN)
+    if row.get('landmark_limits'):
+        med, mx = row['landmark_limits']
+        if row['landmark_median'] > med:
+            misses.append('landmark median > %g' % med)
+        if mx is not None and row['landmark_max'] > mx:
+            misses.append('landmark max > %g' % mx)
+    if row['orientation'] < ORIENTATION:
+        misses.append('orientation < %g (reflected)' % ORIENTATION)
+    return misses
+
+
+# ---------------------------------------------------------------- cases
+
+def generated_cases(folder):
+    if os.path.isfile(os.path.join(folder, 'case.json')):
+        return [folder]
+    subs = sorted(os.path.join(folder, d) for d in os.listdir(folder))
+    found = [d for d in subs if os.path.isfile(os.path.join(d, 'case.json'))]
+    if not found:
+        raise CaseError('%s: no case.json in it or its sub-folders' % folder)
+    return found
+
+
+def load_generated(folder):
+    info = json.load(open(os.path.join(folder, 'case.json')))
+    source, target = os.path.join(folder, 'source.off'), os.path.join(folder, 'target.off')
+    S, SF = read_mesh(source)
+    T, TF = read_mesh(target)
+    for key, n in (('source_vertices', len(S)), ('target_vertices', len(T))):
+        if info.get(key) != n:
+            raise CaseError('%s: case.json says %s %s, the mesh has %d' % (folder, key, info.get(key), n))
+    truth = read_points(os.path.join(folder, 'true_map.txt'), len(S)) if info['dense_truth'] else None
+    pairs = read_pairs(os.path.join(folder, 'landmarks.pairs'), len(S), len(T))
+    name = '%s/%s' % (os.path.basename(os.path.dirname(os.path.abspath(folder))), info['kind'])
+    return dict(name=name, source=source, target=target, S=S, SF=SF, T=T, TF=TF, truth=truth,
+                pairs=pairs, folder=folder, limits=None)
+
+
+def load_pair(source, target, pairs_file, limits=None):
+    S, SF = read_mesh(source)
+    T, TF = read_mesh(target)
+    pairs = read_pairs(pairs_file, len(S), len(T))
+    name = '%s -> %s' % (os.path.splitext(os.path.basename(source))[0],
+                         os.path.splitext(os.path.basename(target))[0])
+    return dict(name=name, source=source, target=target, S=S, SF=SF, T=T, TF=TF, truth=None,
+                pairs=pairs, folder=None, limits=limits)
+
+
+# ---------------------------------------------------------------- the suite
+
+SUITE_SHARED = [  # mesh, landmarks file, side, resize
+    ('cow.off', 'cow-horse.pairs', 'source', 0),
+    ('horse.off', 'cow-horse.pairs', 'target', 0),
+    ('pig.off', 'pig-triceratops.pairs', 'source', 0),
+    ('triceratops.off', 'pig-triceratops.pairs', 'target', 0),
+    ('bunny.off', 'bunny-horse.pairs', 'source', 0),
+    ('max-planck.obj', 'max-planck-venus.pairs', 'source', 0),
+    ('venus.off', 'max-planck-venus.pairs', 'target', 10000),
+]
+SUITE_CGAL = ['bull.off', 'camel.off', 'elephant.off']
+
+
+def make_suite(models, make_gt, work):
+    """Generates every case kind from the shared meshes and the libcgal-demo meshes."""
+    folders = []
+    meshes = [(os.path.join(models, m), os.path.join(EXAMPLES, p), side, resize)
+              for m, p, side, resize in SUITE_SHARED]
+    if os.path.isfile(CGAL_DATA):
+        with tarfile.open(CGAL_DATA) as tar:
+            for m in SUITE_CGAL:
+                member = tar.getmember('data/meshes/' + m)
+                member.name = m
+                tar.extract(member, os.path.join(work, 'cgal'))
+                meshes.append((os.path.join(work, 'cgal', m), None, None, 0))
+    for mesh, pairs, side, resize in meshes:
+        name = os.path.splitext(os.path.basename(mesh))[0]
+        out = os.path.join(work, 'cases', name)
+        cmd = [make_gt, mesh, '-o', out, '--force']
+        if pairs:
+            cmd += ['--landmarks', pairs, '--landmark-side', side]
+        if resize:
+            cmd += ['--resize', str(resize)]
+        r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        if r.returncode != 0:
+            raise CaseError('make_ground_truth %s failed: %s' % (mesh, r.stderr.strip()))
+        folders.append(out)
+    return folders
+
+
+# ---------------------------------------------------------------- table
+
+def fmt(row, key):
+    return '%.3f' % row[key] if key in row else '—'
+
+
+HEADER = ('| case | S → T vertices | dense median | dense max | landmark median | landmark max '
+          '| orientation | time s | verdict |\n|---|---|---|---|---|---|---|---|---|')
+
+
+def print_row(row):
+    if 'error' in row:
+        print('| %s | — | — | — | — | — | — | — | FAILED: %s |' % (row['name'], row['error']), flush=True)
+        return
+    misses = verdict(row)
+    print('| %s | %d → %d | %s | %s | %s | %s | %.3f | %s | %s |' % (
+        row['name'], row['source_vertices'], row['target_vertices'], fmt(row, 'dense_median'),
+        fmt(row, 'dense_max'), fmt(row, 'landmark_median'), fmt(row, 'landmark_max'),
+        row['orientation'], '%.2f' % row['seconds'] if 'seconds' in row else '—',
+        'ok' if not misses else 'FAIL: ' + '; '.join(misses)), flush=True)
+
+
+def evaluate(case, args, runner, work):
+    if args.use_map:
+        if case['folder'] is None:
+            raise CaseError('%s: --use-map needs generated cases' % case['name'])
+        path = os.path.join(case['folder'], args.use_map)
+        if not os.path.isfile(path) and case['truth'] is None:
+            return None  # no such map for this case (mirror: no true map)
+        M, seconds = read_points(path, len(case['S'])), None
+    else:
+        M, seconds = run_cli(args.metamorph, runner, case['source'], case['target'],
+                             len(case['S']), work)
+    row = measure(case['S'], case['SF'], case['T'], case['TF'], M, case['truth'], case['pairs'])
+    row['name'] = case['name']
+    row['landmark_limits'] = case['limits']
+    if seconds is not None:
+        row['seconds'] = seconds
+    return row
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument('--metamorph', help='the metamorph binary')
+    ap.add_argument('--runner', choices=['auto', 'match', 'morph'], default='auto')
+    ap.add_argument('--case', action='append', default=[], metavar='DIR')
+    ap.add_argument('--pair', action='append', nargs=3, default=[], metavar=('S', 'T', 'PAIRS'))
+    ap.add_argument('--shared', metavar='MODELS')
+    ap.add_argument('--suite', metavar='MODELS')
+    ap.add_argument('--make-ground-truth', metavar='BIN')
+    ap.add_argument('--use-map', metavar='NAME')
+    ap.add_argument('--work', metavar='DIR', help='scratch folder (default: a temporary one)')
+    ap.add_argument('--json', metavar='FILE', help='also write the rows as JSON')
+    ap.add_argument('--assert', dest='check', action='store_true', help='exit 1 when a row fails')
+    args = ap.parse_args()
+    if not args.use_map and not args.metamorph:
+        ap.error('--metamorph is required unless --use-map')
+    if args.suite and not args.make_ground_truth:
+        ap.error('--suite needs --make-ground-truth')
+    work = args.work or tempfile.mkdtemp(prefix='correspondence-eval-')
+    os.makedirs(work, exist_ok=True)
+    try:
+        return run(args, work)
+    except CaseError as e:
+        print('correspondence_eval: error: %s' % e, file=sys.stderr)
+        return 1
+    finally:
+        if not args.work:
+            shutil.rmtree(work, ignore_errors=True)
+
+
+def run(args, work):
+    # Every input is loaded and checked before the first row is printed.
+    cases = []
+    folders = list(args.case)
+    if args.suite:
+        folders += make_suite(args.suite, args.make_ground_truth, work)
+    for folder in folders:
+        cases += [load_generated(d) for d in generated_cases(folder)]
+    for s, t, p in args.pair:
+        cases.append(load_pair(s, t, p))
+    if args.shared:
+        for s, t, p, med, mx in SHARED:
+            cases.append(load_pair(os.path.join(args.shared, s), os.path.join(args.shared, t),
+                                   os.path.join(EXAMPLES, p), (med, mx)))
+    if not cases:
+        raise CaseError('no cases (give --case, --pair, --shared or --suite)')
+    runner = 'map file ' + args.use_map if args.use_map else args.runner
+    if runner == 'auto':
+        runner = 'match' if has_match(args.metamorph) else 'morph'
+    print('correspondence from: %s' % (runner if args.use_map else 'metamorph ' + runner))
+    print(HEADER)
+    rows, failed = [], 0
+    for case in cases:
+        try:
+            row = evaluate(case, args, runner, work)
+        except CaseError as e:
+            row = {'name': case['name'], 'error': str(e)}
+        if row is None:
+            continue
+        print_row(row)
+        failed += 'error' in row or bool(verdict(row))
+        row.pop('landmark_limits', None)
+        rows.append(row)
+    print('%d of %d cases pass the thresholds' % (len(rows) - failed, len(rows)))
+    if args.json:
+        json.dump({'runner': runner, 'rows': rows}, open(args.json, 'w'), indent=1)
+    return 1 if args.check and failed else 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
