@@ -241,7 +241,7 @@ def verdict(row):
         if mx is not None and row['landmark_max'] > mx:
             misses.append('landmark max > %g' % mx)
     if row['orientation'] < ORIENTATION:
-        misses.append('orientation < %g (reflected)' % ORIENTATION)
+        misses.append('orientation < %g' % ORIENTATION)
     return misses
 
 

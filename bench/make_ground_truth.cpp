@@ -11,6 +11,7 @@
 
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -73,13 +74,25 @@ int run(const Arguments& args) {
 
   metamorph::check_output_path(args.output, metamorph::OutputKind::folder, args.force);
   metamorph::StagingFolder staging(args.output);
+  int made_count = 0;
   for (gt::CaseKind kind : kinds) {
-    const gt::GroundTruthCase made = gt::make_case(source, kind, marks, args.options);
-    gt::write_case(staging.path() / gt::case_name(kind), made);
-    std::cout << gt::case_name(kind) << ": " << made.source.num_vertices() << " -> "
-              << made.target.num_vertices() << " vertices, " << made.landmarks.size()
+    // A shape may not allow a case (a symmetry plane that cuts it into a torus); the others are
+    // still made, and the missing one is said on stderr.
+    std::optional<gt::GroundTruthCase> made;
+    try {
+      made = gt::make_case(source, kind, marks, args.options);
+    } catch (const InputError& e) {
+      std::cerr << "make_ground_truth: warning: " << args.source << ": no " << gt::case_name(kind)
+                << " case: " << e.problem() << '\n';
+      continue;
+    }
+    gt::write_case(staging.path() / gt::case_name(kind), *made);
+    ++made_count;
+    std::cout << gt::case_name(kind) << ": " << made->source.num_vertices() << " -> "
+              << made->target.num_vertices() << " vertices, " << made->landmarks.size()
               << " landmarks\n";
   }
+  if (made_count == 0) throw InputError(args.source, "no case could be made");
   staging.commit();
   return 0;
 }

@@ -76,3 +76,23 @@ set_tests_properties(Cli.InterruptedRunsLeaveNoPartialOutput PROPERTIES TIMEOUT 
 add_test(NAME Cli.OutputFaultsLeaveThePreviousOutput
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_faults_test.sh $<TARGET_FILE:metamorph>)
 set_tests_properties(Cli.OutputFaultsLeaveThePreviousOutput PROPERTIES TIMEOUT 300)
+
+# Correspondence benchmark on ground-truth cases (bench/make_ground_truth + correspondence_eval.py,
+# issue 14). ChecksItself must always pass; Thresholds asserts the issue's targets on the automatic
+# stage and fails on today's stage: it carries the label `correspondence` (`ctest -LE
+# correspondence` leaves it out) until the new stage lands.
+if(METAMORPH_BUILD_BENCH)
+  foreach(mode checks-itself thresholds)
+    if(mode STREQUAL checks-itself)
+      set(name CorrespondenceEval.ChecksItself)
+    else()
+      set(name Correspondence.GroundTruthThresholds)
+    endif()
+    add_test(NAME ${name}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/correspondence_eval.sh ${mode}
+                     $<TARGET_FILE:metamorph> $<TARGET_FILE:make_ground_truth>
+                     ${CMAKE_SOURCE_DIR}/bench/correspondence_eval.py ${CMAKE_SOURCE_DIR}/../shared)
+    set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  endforeach()
+  set_tests_properties(Correspondence.GroundTruthThresholds PROPERTIES LABELS correspondence)
+endif()

@@ -1,7 +1,9 @@
 #include "ground_truth/symmetrize.h"
 
 #include <cmath>
+#include <algorithm>
 #include <limits>
+#include <numeric>
 #include <unordered_map>
 #include <vector>
 
@@ -69,6 +71,39 @@ Half positive_half(const TriangleMesh& mesh, const Reflection& plane) {
   return half;
 }
 
+int find_root(std::vector<int>& parent, int v) {
+  while (parent[v] != v) v = parent[v] = parent[parent[v]];
+  return v;
+}
+
+/// The half's largest connected piece (by faces), vertices renumbered: a tail or an ear tip that
+/// crosses the plane leaves a separate small piece on the kept side, which is dropped.
+Half largest_piece(const Half& half) {
+  std::vector<int> parent(half.positions.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  for (const Face& f : half.faces)
+    for (int k = 1; k < 3; ++k) parent[find_root(parent, f[k])] = find_root(parent, f[0]);
+  std::vector<int> size(parent.size(), 0);
+  for (const Face& f : half.faces) ++size[find_root(parent, f[0])];
+  const int root = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
+  Half out;
+  std::vector<int> index(parent.size(), -1);
+  for (const Face& f : half.faces) {
+    if (find_root(parent, f[0]) != root) continue;
+    Face g{};
+    for (int k = 0; k < 3; ++k) {
+      if (index[f[k]] < 0) {
+        index[f[k]] = static_cast<int>(out.positions.size());
+        out.positions.push_back(half.positions[f[k]]);
+        out.distance.push_back(half.distance[f[k]]);
+      }
+      g[k] = index[f[k]];
+    }
+    out.faces.push_back(g);
+  }
+  return out;
+}
+
 /// Mean distance of the reflected vertices to the surface.
 double mirror_error(const TriangleMesh& mesh, const SurfaceProjector& projector,
                     const Reflection& plane) {
@@ -96,7 +131,7 @@ Reflection best_mirror_plane(const TriangleMesh& mesh) {
 }
 
 TriangleMesh symmetrized(const TriangleMesh& mesh, const Reflection& plane) {
-  const Half half = positive_half(mesh, plane);
+  const Half half = largest_piece(positive_half(mesh, plane));
   TriangleMesh out;
   out.positions = half.positions;
   std::vector<int> mirror(half.positions.size());

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# The correspondence benchmark on small ground-truth cases (issue 14):
+#   checks-itself  METAMORPH MAKE_GT EVAL SHARED: the evaluator passes the true maps of generated
+#                  cases and fails the reflected map and a map with a wrong vertex count, so the
+#                  thresholds test below can fail;
+#   thresholds     METAMORPH MAKE_GT EVAL SHARED: metamorph's automatic correspondence on the
+#                  generated cases (two blobby shapes from `metamorph generate`, the cow at 1500
+#                  vertices when ../shared is there) must reach a dense-map median error <= 0.03
+#                  of the diagonal and preserve orientation (no reflected map).
+# Exit 77 (skipped) without numpy/scipy.
+set -euo pipefail
+mode=$1 metamorph=$2 make_gt=$3 eval=$4 shared=$5
+/usr/bin/python3 -c 'import numpy, scipy.spatial' 2>/dev/null || { echo "no numpy/scipy"; exit 77; }
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+cases=()
+for seed in 1 2; do
+  "$metamorph" generate "$work/blobby$seed.off" --shape blobby --vertices 1500 --seed "$seed" >/dev/null
+  "$make_gt" "$work/blobby$seed.off" -o "$work/blobby$seed" --seed "$seed" >/dev/null
+  cases+=(--case "$work/blobby$seed")
+done
+
+if [ "$mode" = checks-itself ]; then
+  /usr/bin/python3 "$eval" --use-map true_map.txt "${cases[@]}" --assert
+  if /usr/bin/python3 "$eval" --use-map reflected_map.txt --case "$work/blobby1/mirror-symmetric" \
+       --assert > "$work/reflected.txt"; then
+    echo "the reflected map passed"; cat "$work/reflected.txt"; exit 1
+  fi
+  grep -q 'orientation < 0.9' "$work/reflected.txt" || { echo "reflection not reported"; exit 1; }
+  head -n 5 "$work/blobby1/bend/true_map.txt" > "$work/short_map.txt"
+  cp "$work/short_map.txt" "$work/blobby1/bend/short_map.txt"
+  if /usr/bin/python3 "$eval" --use-map short_map.txt --case "$work/blobby1/bend" --assert \
+       > "$work/short.txt"; then
+    echo "a map with 4 points passed"; exit 1
+  fi
+  grep -q '4 points for 1500 source vertices' "$work/short.txt" || { cat "$work/short.txt"; exit 1; }
+  echo "correspondence_eval checks itself: ok"
+  exit 0
+fi
+
+if [ -f "$shared/models/cow.off" ]; then
+  "$make_gt" "$shared/models/cow.off" -o "$work/cow1500" --resize 1500 \
+    --landmarks "$(dirname "$eval")/../examples/cow-horse.pairs" >/dev/null
+  cases+=(--case "$work/cow1500")
+fi
+/usr/bin/python3 "$eval" --metamorph "$metamorph" "${cases[@]}" --assert
