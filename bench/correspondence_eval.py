@@ -266,6 +266,9 @@ def load_generated(folder):
         if info.get(key) != n:
             raise CaseError('%s: case.json says %s %s, the mesh has %d' % (folder, key, info.get(key), n))
     truth = read_points(os.path.join(folder, 'true_map.txt'), len(S)) if info['dense_truth'] else None
+    if truth is not None and not info.get('true_map_max_distance_to_target', 1.0) < 1e-6:
+        raise CaseError('%s: the true map is not on the target (case.json: %s)' % (
+            folder, info.get('true_map_max_distance_to_target')))
     pairs = read_pairs(os.path.join(folder, 'landmarks.pairs'), len(S), len(T))
     name = '%s/%s' % (os.path.basename(os.path.dirname(os.path.abspath(folder))), info['kind'])
     return dict(name=name, source=source, target=target, S=S, SF=SF, T=T, TF=TF, truth=truth,
@@ -293,10 +296,10 @@ SUITE_SHARED = [  # mesh, landmarks file, side, resize
     ('max-planck.obj', 'max-planck-venus.pairs', 'source', 0),
     ('venus.off', 'max-planck-venus.pairs', 'target', 10000),
 ]
-SUITE_CGAL = ['bull.off', 'camel.off', 'elephant.off']
+SUITE_CGAL = ['bull.off', 'camel.off', 'dino.off', 'homer.off']  # closed genus 0
 
 
-def make_suite(models, make_gt, work):
+def make_suite(models, make_gt, work, notes):
     """Generates every case kind from the shared meshes and the libcgal-demo meshes."""
     folders = []
     meshes = [(os.path.join(models, m), os.path.join(EXAMPLES, p), side, resize)
@@ -319,6 +322,7 @@ def make_suite(models, make_gt, work):
         r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
         if r.returncode != 0:
             raise CaseError('make_ground_truth %s failed: %s' % (mesh, r.stderr.strip()))
+        notes += ['note: ' + l for l in r.stderr.strip().splitlines()]  # cases a shape cannot make
         folders.append(out)
     return folders
 
@@ -343,6 +347,22 @@ def print_row(row):
         fmt(row, 'dense_max'), fmt(row, 'landmark_median'), fmt(row, 'landmark_max'),
         row['orientation'], '%.2f' % row['seconds'] if 'seconds' in row else '—',
         'ok' if not misses else 'FAIL: ' + '; '.join(misses)), flush=True)
+
+
+def print_summary(rows):
+    """Per case kind (the part after '/' of a generated case's name): passing rows and the median
+    of the dense medians."""
+    kinds = {}
+    for row in rows:
+        kind = row['name'].split('/')[-1] if '/' in row['name'] else 'shared pairs'
+        kinds.setdefault(kind, []).append(row)
+    for kind, group in sorted(kinds.items()):
+        ok = sum(1 for r in group if 'error' not in r and not verdict(r))
+        med = [r['dense_median'] for r in group if 'dense_median' in r]
+        lm = [r['landmark_median'] for r in group if 'landmark_median' in r]
+        print('  %-17s %2d of %2d pass; median of dense medians %s, of landmark medians %s' % (
+            kind, ok, len(group), '%.3f' % np.median(med) if med else '—',
+            '%.3f' % np.median(lm) if lm else '—'))
 
 
 def evaluate(case, args, runner, work):
@@ -396,10 +416,10 @@ def main():
 
 def run(args, work):
     # Every input is loaded and checked before the first row is printed.
-    cases = []
+    cases, notes = [], []
     folders = list(args.case)
     if args.suite:
-        folders += make_suite(args.suite, args.make_ground_truth, work)
+        folders += make_suite(args.suite, args.make_ground_truth, work, notes)
     for folder in folders:
         cases += [load_generated(d) for d in generated_cases(folder)]
     for s, t, p in args.pair:
@@ -414,6 +434,8 @@ def run(args, work):
     if runner == 'auto':
         runner = 'match' if has_match(args.metamorph) else 'morph'
     print('correspondence from: %s' % (runner if args.use_map else 'metamorph ' + runner))
+    for note in notes:
+        print(note)
     print(HEADER)
     rows, failed = [], 0
     for case in cases:
@@ -428,6 +450,7 @@ def run(args, work):
         row.pop('landmark_limits', None)
         rows.append(row)
     print('%d of %d cases pass the thresholds' % (len(rows) - failed, len(rows)))
+    print_summary(rows)
     if args.json:
         json.dump({'runner': runner, 'rows': rows}, open(args.json, 'w'), indent=1)
     return 1 if args.check and failed else 0

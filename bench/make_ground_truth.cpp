@@ -10,6 +10,7 @@
 // Exit codes: 0 done, 1 bad input (the message names the file), 2 bad usage.
 
 #include <CLI/CLI.hpp>
+#include <fstream>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -39,15 +40,31 @@ struct Arguments {
   bool force = false;
 };
 
-/// One side of a --pairs file as source landmarks, with each line's comment as its note.
+/// The comment of each line of a text file (after '#', trimmed), by line number from 1.
+std::vector<std::string> line_comments(const std::string& file) {
+  std::vector<std::string> out{""};
+  std::ifstream in(file);
+  for (std::string line; std::getline(in, line);) {
+    const std::size_t hash = line.find('#');
+    std::string comment = hash == std::string::npos ? "" : line.substr(hash + 1);
+    comment.erase(0, comment.find_first_not_of(" \t"));
+    out.push_back(comment);
+  }
+  return out;
+}
+
+/// One side of a --pairs file as source landmarks, with each line's comment ("nose") as note.
 std::vector<gt::LandmarkPair> read_landmarks(const std::string& file, bool target_side,
                                              const TriangleMesh& mesh) {
   std::vector<gt::LandmarkPair> out;
+  const std::vector<std::string> comments = line_comments(file);
   metamorph::read_index_lines(file, [&](int line, const std::vector<std::string>& words) {
-    const auto index = metamorph::parse_index(words.at(target_side ? 1 : 0));
-    if (words.size() < 2 || !index || *index >= mesh.num_vertices())
+    const auto index =
+        words.size() == 2 ? metamorph::parse_index(words[target_side ? 1 : 0]) : std::nullopt;
+    if (!index || *index >= mesh.num_vertices())
       throw InputError(file, "line " + std::to_string(line) + ": not a vertex pair of this mesh");
-    out.push_back({static_cast<int>(*index), -1, "pairs line " + std::to_string(line)});
+    const std::string note = line < static_cast<int>(comments.size()) ? comments[line] : "";
+    out.push_back({static_cast<int>(*index), -1, note.empty() ? "line " + std::to_string(line) : note});
   });
   return out;
 }

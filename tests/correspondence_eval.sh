@@ -35,6 +35,22 @@ if [ "$mode" = checks-itself ]; then
     echo "a map with 4 points passed"; exit 1
   fi
   grep -q '4 points for 1500 source vertices' "$work/short.txt" || { cat "$work/short.txt"; exit 1; }
+  # The similarity case's true map, recomputed from case.json: scale * R * v + t of every source
+  # vertex, up to the remeshed surface's distance from the source (< 1% of the diagonal).
+  /usr/bin/python3 - "$work/blobby1/similarity" "$(dirname "$eval")" <<'PY'
+import json, sys
+import numpy as np
+sys.path.insert(0, sys.argv[2])
+import correspondence_eval as ce
+case = ce.load_generated(sys.argv[1])
+info = json.load(open(sys.argv[1] + '/case.json'))
+R, s, t = np.array(info['rotation']), info['scale'], np.array(info['translation'])
+expected = s * case['S'] @ R.T + t
+err = np.linalg.norm(expected - case['truth'], axis=1).max() / ce.diagonal(case['T'])
+assert 0.1 <= s <= 10 and abs(np.linalg.det(R) - 1) < 1e-12, (s, np.linalg.det(R))
+assert err < 0.01, err
+print('similarity truth within %.4f of the diagonal of s R v + t' % err)
+PY
   echo "correspondence_eval checks itself: ok"
   exit 0
 fi

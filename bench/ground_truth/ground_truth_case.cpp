@@ -119,6 +119,21 @@ void make_mirror_symmetric(const TriangleMesh& mesh, const CaseOptions& options,
   out.parameters["plane"] = {{"point", vec(plane.point)}, {"normal", vec(plane.normal)}};
 }
 
+double diagonal(const TriangleMesh& mesh) {
+  Vec3 lo = mesh.positions.front(), hi = lo;
+  for (const Vec3& p : mesh.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  return (hi - lo).norm();
+}
+
+/// How far the true images are from the target surface (0 up to rounding: they are built on
+/// it), relative to the target's diagonal; the evaluator refuses a case where this is not tiny.
+void record_truth_checks(GroundTruthCase& out) {
+  const SurfaceProjector projector(out.target);
+  double worst = 0.0;
+  for (const Vec3& p : *out.true_map) worst = std::max(worst, (projector.closest(p).position - p).norm());
+  out.parameters["true_map_max_distance_to_target"] = worst / diagonal(out.target);
+}
+
 }  // namespace
 
 std::string_view case_name(CaseKind kind) {
@@ -159,6 +174,8 @@ GroundTruthCase make_case(const TriangleMesh& source, CaseKind kind,
     case CaseKind::similarity: {
       const Similarity map = random_similarity(source, options.seed);
       deformed(map, false);
+      out.parameters["rotation"] = nlohmann::json::array();
+      for (int r = 0; r < 3; ++r) out.parameters["rotation"].push_back(vec(map.rotation.row(r)));
       out.parameters["scale"] = map.scale;
       out.parameters["translation"] = vec(map.translation);
       out.parameters["seed"] = options.seed;
@@ -195,6 +212,7 @@ GroundTruthCase make_case(const TriangleMesh& source, CaseKind kind,
     for (LandmarkPair& pair : out.landmarks)
       pair.target = nearest_vertex(out.target, (*out.true_map)[pair.source]);
   }
+  if (out.true_map) record_truth_checks(out);
   out.parameters["source_vertices"] = out.source.num_vertices();
   out.parameters["target_vertices"] = out.target.num_vertices();
   out.parameters["dense_truth"] = out.true_map.has_value();
