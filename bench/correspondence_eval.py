@@ -447,7 +447,6 @@ def run(args, work):
             continue
         print_row(row)
         failed += 'error' in row or bool(verdict(row))
-        row.pop('landmark_limits', None)
         rows.append(row)
     print('%d of %d cases pass the thresholds' % (len(rows) - failed, len(rows)))
     print_summary(rows)
