@@ -4,7 +4,9 @@
 Runs the CLI on each case and prints one checked table row per case:
   dense-map median / max error (distance of each mapped source vertex to its true image,
   relative to the target's bounding-box diagonal), landmark median / max (mapped landmark to its
-  partner vertex), the orientation-preserving fraction of the source triangles, and the time.
+  partner vertex), the orientation-preserving fraction (patches of radius 0.04 of the diagonal
+  whose least-squares tangent map has a positive determinant; and, as a diagnostic, the fraction
+  of single triangles that keep their facing), and the time.
 
 Cases:
   --case DIR      a folder written by bench/make_ground_truth (case.json, source.off, target.off,
@@ -199,12 +201,12 @@ def face_normals(V, F):
     return np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]])
 
 
-def orientation_fraction(S, SF, M, T, TF):
+def triangle_orientation(S, SF, M, T, TF):
     """Fraction of the source surface (by triangle area) whose mapped triangles face the way the
     target does where they land (the target face with the nearest centroid); a collapsed mapped
-    triangle does not count as preserving. A reflected map gives about 0, a right one about 1
-    (the true maps of the generated cases: 0.97 to 1; small triangles in creases flip under
-    the closest-point projection that defines them)."""
+    triangle does not count. Exact maps score 0.97 to 1, a reflected one about 0 — but a right
+    map with noise at the scale of one triangle flips many small triangles (0.6 to 0.8 for a map
+    with a dense median error of 0.01), so this is a diagnostic, not the verdict."""
     n = face_normals(M, SF)
     area = np.linalg.norm(face_normals(S, SF), axis=1)
     centroids = M[SF].mean(axis=1)
@@ -214,6 +216,62 @@ def orientation_fraction(S, SF, M, T, TF):
     alive = length > 1e-12 * diagonal(T) ** 2
     agree = np.einsum('ij,ij->i', n, nt) > 0
     return float(np.sum(area * (agree & alive)) / np.sum(area))
+
+
+def vertex_normals(V, F):
+    n = face_normals(V, F)  # area-weighted
+    out = np.zeros_like(V)
+    for k in range(3):
+        np.add.at(out, F[:, k], n)
+    return out / np.maximum(np.linalg.norm(out, axis=1), 1e-300)[:, None]
+
+
+def tangent_basis(n):
+    a = np.where(np.abs(n[0]) < 0.9, np.array([1.0, 0, 0]), np.array([0, 1.0, 0]))
+    e1 = np.cross(n, a)
+    e1 /= np.linalg.norm(e1)
+    return e1, np.cross(n, e1)  # (e1, e2, n) right-handed
+
+
+NEIGHBOURHOOD = 0.04  # radius of the orientation patches, relative to the source diagonal
+SAMPLES = 2000        # patch centres (a seeded random subset of the source vertices)
+
+
+def orientation_fraction(S, SF, M, T, TF):
+    """Fraction of the source surface whose map preserves orientation at the scale of a patch
+    (radius 0.04 of the diagonal): around each sampled source vertex, the least-squares linear
+    map from the patch's source tangent plane to the tangent plane where it lands must have a
+    positive determinant. The planes' normals are patch averages (source: the vertex normals of
+    the patch, those facing the centre's way so not the far side of a thin part; target: the
+    normal of the target face nearest each mapped patch vertex), so one vertex mapped to the far
+    side of a leg does not flip its patch. A reflected map gives 0, the true maps 0.97 to 1, and
+    noise smaller than a patch does not count against a right map (it does in
+    triangle_orientation)."""
+    ns = vertex_normals(S, SF)
+    nt = face_normals(T, TF)
+    nt /= np.maximum(np.linalg.norm(nt, axis=1), 1e-300)[:, None]
+    _, near = cKDTree(T[TF].mean(axis=1)).query(M)
+    image_normal = nt[near]  # the target's normal where each source vertex lands
+    tree = cKDTree(S)
+    rng = np.random.default_rng(1)
+    centres = rng.choice(len(S), size=min(SAMPLES, len(S)), replace=False)
+    radius = NEIGHBOURHOOD * diagonal(S)
+    preserving = 0
+    for i in centres:
+        patch = np.array(tree.query_ball_point(S[i], radius), int)
+        patch = patch[ns[patch] @ ns[i] > 0.3]
+        if len(patch) < 4:
+            patch = np.array(tree.query(S[i], k=min(8, len(S)))[1], int)
+        source_normal, target_normal = ns[patch].sum(axis=0), image_normal[patch].sum(axis=0)
+        if np.linalg.norm(source_normal) == 0 or np.linalg.norm(target_normal) == 0:
+            continue  # a patch whose images face every way: not preserving
+        e1, e2 = tangent_basis(source_normal / np.linalg.norm(source_normal))
+        f1, f2 = tangent_basis(target_normal / np.linalg.norm(target_normal))
+        X = (S[patch] - S[patch].mean(axis=0)) @ np.stack([e1, e2], axis=1)
+        Y = (M[patch] - M[patch].mean(axis=0)) @ np.stack([f1, f2], axis=1)
+        A, *_ = np.linalg.lstsq(X, Y, rcond=None)
+        preserving += np.linalg.det(A) > 0
+    return float(preserving / len(centres))
 
 
 def measure(S, SF, T, TF, M, truth, pairs):
@@ -226,6 +284,7 @@ def measure(S, SF, T, TF, M, truth, pairs):
         e = np.linalg.norm(M[pairs[:, 0]] - T[pairs[:, 1]], axis=1) / diag
         row['landmark_median'], row['landmark_max'] = float(np.median(e)), float(e.max())
     row['orientation'] = orientation_fraction(S, SF, M, T, TF)
+    row['triangles_preserved'] = triangle_orientation(S, SF, M, T, TF)
     return row
 
 
@@ -334,18 +393,18 @@ def fmt(row, key):
 
 
 HEADER = ('| case | S → T vertices | dense median | dense max | landmark median | landmark max '
-          '| orientation | time s | verdict |\n|---|---|---|---|---|---|---|---|---|')
+          '| orientation | triangles kept | time s | verdict |\n|---|---|---|---|---|---|---|---|---|---|')
 
 
 def print_row(row):
     if 'error' in row:
-        print('| %s | — | — | — | — | — | — | — | FAILED: %s |' % (row['name'], row['error']), flush=True)
+        print('| %s | — | — | — | — | — | — | — | — | FAILED: %s |' % (row['name'], row['error']), flush=True)
         return
     misses = verdict(row)
-    print('| %s | %d → %d | %s | %s | %s | %s | %.3f | %s | %s |' % (
+    print('| %s | %d → %d | %s | %s | %s | %s | %.3f | %.3f | %s | %s |' % (
         row['name'], row['source_vertices'], row['target_vertices'], fmt(row, 'dense_median'),
         fmt(row, 'dense_max'), fmt(row, 'landmark_median'), fmt(row, 'landmark_max'),
-        row['orientation'], '%.2f' % row['seconds'] if 'seconds' in row else '—',
+        row['orientation'], row['triangles_preserved'], '%.2f' % row['seconds'] if 'seconds' in row else '—',
         'ok' if not misses else 'FAIL: ' + '; '.join(misses)), flush=True)
 
 
@@ -370,8 +429,8 @@ def evaluate(case, args, runner, work):
         if case['folder'] is None:
             raise CaseError('%s: --use-map needs generated cases' % case['name'])
         path = os.path.join(case['folder'], args.use_map)
-        if not os.path.isfile(path) and case['truth'] is None:
-            return None  # no such map for this case (mirror: no true map)
+        if not os.path.isfile(path):
+            return None  # no such map in this case (reflected_map.txt: only the mirror cases)
         M, seconds = read_points(path, len(case['S'])), None
     else:
         M, seconds = run_cli(args.metamorph, runner, case['source'], case['target'],

@@ -23,11 +23,13 @@ done
 
 if [ "$mode" = checks-itself ]; then
   /usr/bin/python3 "$eval" --use-map true_map.txt "${cases[@]}" --assert
-  if /usr/bin/python3 "$eval" --use-map reflected_map.txt --case "$work/blobby1/mirror-symmetric" \
-       --assert > "$work/reflected.txt"; then
-    echo "the reflected map passed"; cat "$work/reflected.txt"; exit 1
-  fi
-  grep -q 'orientation < 0.9' "$work/reflected.txt" || { echo "reflection not reported"; exit 1; }
+  for kind in mirror mirror-symmetric; do
+    if /usr/bin/python3 "$eval" --use-map reflected_map.txt --case "$work/blobby1/$kind" \
+         --assert > "$work/reflected.txt"; then
+      echo "the reflected map of $kind passed"; cat "$work/reflected.txt"; exit 1
+    fi
+    grep -q 'orientation < 0.9' "$work/reflected.txt" || { echo "reflection not reported"; exit 1; }
+  done
   head -n 5 "$work/blobby1/bend/true_map.txt" > "$work/short_map.txt"
   cp "$work/short_map.txt" "$work/blobby1/bend/short_map.txt"
   if /usr/bin/python3 "$eval" --use-map short_map.txt --case "$work/blobby1/bend" --assert \
@@ -51,6 +53,19 @@ assert 0.1 <= s <= 10 and abs(np.linalg.det(R) - 1) < 1e-12, (s, np.linalg.det(R
 assert err < 0.01, err
 print('similarity truth within %.4f of the diagonal of s R v + t' % err)
 PY
+  # A binary with a `match` command is used automatically: a stand-in that answers with the true map.
+  cat > "$work/metamorph-with-match" <<SH
+#!/usr/bin/env bash
+if [ "\$1 \$2" = "match --help" ]; then echo "Usage: metamorph match [OPTIONS] source target"; exit 0; fi
+if [ "\$1" = match ]; then mkdir -p "\$5" && cp "\$(dirname "\$2")/true_map.txt" "\$5/source_to_target.txt"; exit; fi
+exec "$metamorph" "\$@"
+SH
+  chmod +x "$work/metamorph-with-match"
+  /usr/bin/python3 "$eval" --metamorph "$work/metamorph-with-match" --case "$work/blobby1/bend" \
+    --case "$work/blobby1/similarity" --assert > "$work/match.txt" || { cat "$work/match.txt"; exit 1; }
+  grep -q '^correspondence from: metamorph match$' "$work/match.txt" || { cat "$work/match.txt"; exit 1; }
+  grep -q '^correspondence from: metamorph morph$' <(/usr/bin/python3 "$eval" --metamorph "$metamorph" \
+    --case "$work/blobby1/bend") || { echo "today's binary was not run as morph"; exit 1; }
   echo "correspondence_eval checks itself: ok"
   exit 0
 fi

@@ -163,7 +163,8 @@ GroundTruthCase make_case(const TriangleMesh& source, CaseKind kind,
   const auto deformed = [&](const auto& map, bool reverses) {
     const TriangleMesh copy = remeshed(source, options.remesh_factor);
     out.target = mapped_mesh(copy, map, reverses);
-    if (!reverses) out.true_map = true_images(source, copy, out.target);
+    // Carried through a reflection, the images are the reflected map: wrong by construction.
+    (reverses ? out.reflected_map : out.true_map) = true_images(source, copy, out.target);
   };
   switch (kind) {
     case CaseKind::remesh_half:

@@ -54,7 +54,8 @@ struct GroundTruthCase {
   /// Per source vertex its true image on the target (absent for `mirror`, where only the
   /// orientation of a map is known to be right or wrong).
   std::optional<std::vector<Vec3>> true_map;
-  /// `mirror_symmetric` only: the reflected map (wrong by construction), for checking the checker.
+  /// `mirror` and `mirror_symmetric`: the reflected map (wrong by construction), for checking
+  /// the checker.
   std::optional<std::vector<Vec3>> reflected_map;
   std::vector<LandmarkPair> landmarks;  ///< source landmark -> target vertex nearest its image
   nlohmann::json parameters;            ///< what was done, for case.json
