@@ -105,7 +105,10 @@ def read_obj(path):
 def read_mesh(path):
     if not os.path.isfile(path):
         raise CaseError('%s: missing' % path)
-    V, F = read_obj(path) if path.lower().endswith('.obj') else read_off(path)
+    try:
+        V, F = read_obj(path) if path.lower().endswith('.obj') else read_off(path)
+    except (ValueError, IndexError) as e:
+        raise CaseError('%s: cannot parse (%s)' % (path, e))
     if len(V) == 0 or len(F) == 0 or F.min() < 0 or F.max() >= len(V):
         raise CaseError('%s: empty mesh or face index out of range' % path)
     return V, F
@@ -118,7 +121,10 @@ def read_points(path, count):
     rows = [r for r in rows if r]
     if any(len(r) != 3 for r in rows):
         raise CaseError('%s: a line without exactly 3 numbers' % path)
-    P = np.array(rows, float).reshape(-1, 3)
+    try:
+        P = np.array(rows, float).reshape(-1, 3)
+    except ValueError:
+        raise CaseError('%s: a coordinate is not a number' % path)
     if len(P) != count:
         raise CaseError('%s: %d points for %d source vertices' % (path, len(P), count))
     if not np.isfinite(P).all():
@@ -134,7 +140,7 @@ def read_pairs(path, ns, nt):
         w = line.split('#')[0].split()
         if not w:
             continue
-        if len(w) != 2 or not (0 <= int(w[0]) < ns and 0 <= int(w[1]) < nt):
+        if len(w) != 2 or not all(x.isdigit() for x in w) or not (int(w[0]) < ns and int(w[1]) < nt):
             raise CaseError('%s: line %d: not a pair of vertex indices of these meshes' % (path, n))
         pairs.append((int(w[0]), int(w[1])))
     return np.array(pairs, int).reshape(-1, 2)
@@ -307,6 +313,8 @@ def verdict(row):
 # ---------------------------------------------------------------- cases
 
 def generated_cases(folder):
+    if not os.path.isdir(folder):
+        raise CaseError('%s: not a folder' % folder)
     if os.path.isfile(os.path.join(folder, 'case.json')):
         return [folder]
     subs = sorted(os.path.join(folder, d) for d in os.listdir(folder))
@@ -317,7 +325,11 @@ def generated_cases(folder):
 
 
 def load_generated(folder):
-    info = json.load(open(os.path.join(folder, 'case.json')))
+    try:
+        info = json.load(open(os.path.join(folder, 'case.json')))
+        info['kind'], info['dense_truth']
+    except (ValueError, KeyError) as e:
+        raise CaseError('%s/case.json: not a make_ground_truth case (%s)' % (folder, e))
     source, target = os.path.join(folder, 'source.off'), os.path.join(folder, 'target.off')
     S, SF = read_mesh(source)
     T, TF = read_mesh(target)
@@ -489,6 +501,8 @@ def run(args, work):
                                    os.path.join(EXAMPLES, p), (med, mx)))
     if not cases:
         raise CaseError('no cases (give --case, --pair, --shared or --suite)')
+    if not args.use_map and not (os.path.isfile(args.metamorph) and os.access(args.metamorph, os.X_OK)):
+        raise CaseError('%s: not an executable metamorph binary' % args.metamorph)
     runner = 'map file ' + args.use_map if args.use_map else args.runner
     if runner == 'auto':
         runner = 'match' if has_match(args.metamorph) else 'morph'
