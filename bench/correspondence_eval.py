@@ -232,52 +232,58 @@ def vertex_normals(V, F):
     return out / np.maximum(np.linalg.norm(out, axis=1), 1e-300)[:, None]
 
 
-def tangent_basis(n):
-    a = np.where(np.abs(n[0]) < 0.9, np.array([1.0, 0, 0]), np.array([0, 1.0, 0]))
-    e1 = np.cross(n, a)
-    e1 /= np.linalg.norm(e1)
-    return e1, np.cross(n, e1)  # (e1, e2, n) right-handed
-
-
 NEIGHBOURHOOD = 0.04  # radius of the orientation patches, relative to the source diagonal
 SAMPLES = 2000        # patch centres (a seeded random subset of the source vertices)
+MEMBERS = 4000        # patch members are drawn from this many source vertices, so that a patch
+PATCH = 32            # of at most 32 members spans the radius on dense meshes too
+
+
+def tangent_bases(n):
+    """Rows: unit e1, e2 with (e1, e2, n) right-handed, for each row of n (unit)."""
+    a = np.where((np.abs(n[:, 0]) < 0.9)[:, None], [1.0, 0, 0], [0, 1.0, 0])
+    e1 = np.cross(n, a)
+    e1 /= np.linalg.norm(e1, axis=1)[:, None]
+    return e1, np.cross(n, e1)
+
+
+def unit_rows(v):
+    length = np.linalg.norm(v, axis=1)
+    return v / np.maximum(length, 1e-300)[:, None], length > 0
 
 
 def orientation_fraction(S, SF, M, T, TF):
     """Fraction of the source surface whose map preserves orientation at the scale of a patch
     (radius 0.04 of the diagonal): around each sampled source vertex, the least-squares linear
-    map from the patch's source tangent plane to the tangent plane where it lands must have a
-    positive determinant. The planes' normals are patch averages (source: the vertex normals of
-    the patch, those facing the centre's way so not the far side of a thin part; target: the
-    normal of the target face nearest each mapped patch vertex), so one vertex mapped to the far
-    side of a leg does not flip its patch. A reflected map gives 0, the true maps 0.97 to 1, and
-    noise smaller than a patch does not count against a right map (it does in
-    triangle_orientation)."""
+    map A from the patch's source tangent plane to the tangent plane where it lands must have
+    det A > 0 (det A has the sign of det(X^T Y), X and Y the centred patch coordinates in the
+    two planes). The planes' normals are patch averages (source: the vertex normals of the
+    members facing the centre's way, so not the far side of a thin part; target: the normal of
+    the target face nearest each mapped member), so one vertex mapped to the far side of a leg
+    does not flip its patch. A reflected map gives 0, the true maps 0.985 to 1, and noise smaller
+    than a patch does not count against a right map (it does in triangle_orientation)."""
     ns = vertex_normals(S, SF)
-    nt = face_normals(T, TF)
-    nt /= np.maximum(np.linalg.norm(nt, axis=1), 1e-300)[:, None]
+    nt = unit_rows(face_normals(T, TF))[0]
     _, near = cKDTree(T[TF].mean(axis=1)).query(M)
     image_normal = nt[near]  # the target's normal where each source vertex lands
-    tree = cKDTree(S)
     rng = np.random.default_rng(1)
-    centres = rng.choice(len(S), size=min(SAMPLES, len(S)), replace=False)
-    radius = NEIGHBOURHOOD * diagonal(S)
-    preserving = 0
-    for i in centres:
-        patch = np.array(tree.query_ball_point(S[i], radius), int)
-        patch = patch[ns[patch] @ ns[i] > 0.3]
-        if len(patch) < 4:
-            patch = np.array(tree.query(S[i], k=min(8, len(S)))[1], int)
-        source_normal, target_normal = ns[patch].sum(axis=0), image_normal[patch].sum(axis=0)
-        if np.linalg.norm(source_normal) == 0 or np.linalg.norm(target_normal) == 0:
-            continue  # a patch whose images face every way: not preserving
-        e1, e2 = tangent_basis(source_normal / np.linalg.norm(source_normal))
-        f1, f2 = tangent_basis(target_normal / np.linalg.norm(target_normal))
-        X = (S[patch] - S[patch].mean(axis=0)) @ np.stack([e1, e2], axis=1)
-        Y = (M[patch] - M[patch].mean(axis=0)) @ np.stack([f1, f2], axis=1)
-        A, *_ = np.linalg.lstsq(X, Y, rcond=None)
-        preserving += np.linalg.det(A) > 0
-    return float(preserving / len(centres))
+    members = rng.choice(len(S), size=min(MEMBERS, len(S)), replace=False)
+    centres = members[:min(SAMPLES, len(members))]
+    dist, idx = cKDTree(S[members]).query(S[centres], k=min(PATCH, len(members)))
+    idx = members[idx]  # (C, k) source vertices
+    use = (dist <= NEIGHBOURHOOD * diagonal(S)) & (np.einsum('ckj,cj->ck', ns[idx], ns[centres]) > 0.3)
+    use[:, :4] = True  # the nearest few always: a patch needs 3 points to have a plane
+    w = use[:, :, None].astype(float)
+    source_n, ok_s = unit_rows((ns[idx] * w).sum(axis=1))
+    target_n, ok_t = unit_rows((image_normal[idx] * w).sum(axis=1))
+    e1, e2 = tangent_bases(source_n)
+    f1, f2 = tangent_bases(target_n)
+    count = w.sum(axis=1)
+    P = S[idx] - (S[idx] * w).sum(axis=1)[:, None] / count[:, None]
+    Q = M[idx] - (M[idx] * w).sum(axis=1)[:, None] / count[:, None]
+    X = np.stack([np.einsum('ckj,cj->ck', P, e1), np.einsum('ckj,cj->ck', P, e2)], axis=2) * w
+    Y = np.stack([np.einsum('ckj,cj->ck', Q, f1), np.einsum('ckj,cj->ck', Q, f2)], axis=2) * w
+    det = np.linalg.det(np.einsum('cki,ckj->cij', X, Y))
+    return float(np.mean((det > 0) & ok_s & ok_t))
 
 
 def measure(S, SF, T, TF, M, truth, pairs):
