@@ -1,12 +1,11 @@
 #include "ground_truth/ground_truth_case.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
-#include <limits>
 #include <numbers>
 #include <numeric>
 #include <random>
-#include <algorithm>
 
 #include "core/errors.h"
 #include "core/output_files.h"
