@@ -86,8 +86,19 @@ def run_cli(metamorph, runner, source, target, ns, work):
         last = (r.stderr.strip().splitlines() or ['exit %d' % r.returncode])[-1]
         raise CaseError('metamorph %s failed: %s' % (runner, last))
     if runner == 'match':
-        return read_points(os.path.join(out, 'source_to_target.txt'), ns), seconds
-    return morph_file_images(os.path.join(out, 'morph.morph'), ns), seconds
+        images = read_points(os.path.join(out, 'source_to_target.txt'), ns)
+    else:
+        images = morph_file_images(os.path.join(out, 'morph.morph'), ns)
+    return images, seconds, stage_seconds(os.path.join(out, 'stats.json'))
+
+
+def stage_seconds(stats):
+    """`seconds.correspondence` of OUT/stats.json when the CLI writes it (issue 14), else None."""
+    try:
+        value = json.load(open(stats))['seconds']['correspondence']
+        return float(value)
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
 
 
 # ---------------------------------------------------------------- measures
@@ -304,7 +315,15 @@ def fmt(row, key):
 
 
 HEADER = ('| case | S → T vertices | dense median | dense max | landmark median | landmark max '
-          '| orientation | triangles kept | time s | verdict |\n|---|---|---|---|---|---|---|---|---|---|')
+          '| orientation | triangles kept | time s (stage) | verdict |\n|---|---|---|---|---|---|---|---|---|---|')
+
+
+def fmt_time(row):
+    """CLI wall time, and the stage's own seconds.correspondence in brackets when reported."""
+    if 'seconds' not in row:
+        return '—'
+    stage = ' (%.2f)' % row['stage_seconds'] if 'stage_seconds' in row else ''
+    return '%.2f%s' % (row['seconds'], stage)
 
 
 def print_row(row):
@@ -315,7 +334,7 @@ def print_row(row):
     print('| %s | %d → %d | %s | %s | %s | %s | %.3f | %.3f | %s | %s |' % (
         row['name'], row['source_vertices'], row['target_vertices'], fmt(row, 'dense_median'),
         fmt(row, 'dense_max'), fmt(row, 'landmark_median'), fmt(row, 'landmark_max'),
-        row['orientation'], row['triangles_preserved'], '%.2f' % row['seconds'] if 'seconds' in row else '—',
+        row['orientation'], row['triangles_preserved'], fmt_time(row),
         'ok' if not misses else 'FAIL: ' + '; '.join(misses)), flush=True)
 
 
@@ -342,15 +361,17 @@ def evaluate(case, args, runner, work):
         path = os.path.join(case['folder'], args.use_map)
         if not os.path.isfile(path):
             return None  # no such map in this case (reflected_map.txt: only the mirror cases)
-        M, seconds = read_points(path, len(case['S'])), None
+        M, seconds, stage = read_points(path, len(case['S'])), None, None
     else:
-        M, seconds = run_cli(args.metamorph, runner, case['source'], case['target'],
-                             len(case['S']), work)
+        M, seconds, stage = run_cli(args.metamorph, runner, case['source'], case['target'],
+                                    len(case['S']), work)
     row = measure(case['S'], case['SF'], case['T'], case['TF'], M, case['truth'], case['pairs'])
     row['name'] = case['name']
     row['landmark_limits'] = case['limits']
     if seconds is not None:
         row['seconds'] = seconds
+    if stage is not None:
+        row['stage_seconds'] = stage
     return row
 
 
