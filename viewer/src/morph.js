@@ -1,9 +1,31 @@
-// Reading a .morph file (docs/morph-file.md) and replaying it at any time t: the connectivity by
-// the operation log, the positions by the interpolation and the geomorph glides. This mirrors
-// src/frames/{morph_file,frame_builder,geomorph}.cpp for display; the files metamorph writes
-// (and `metamorph extract`) are the exact reference. The per-frame second pass is not replayed.
+// Reading a .morph file (docs/morph-file.md) and rebuilding the frame at any time t exactly as
+// `metamorph extract --at t` does: the same vertices in the same order, the same triangles. This
+// is a line-by-line port of the C++ frame path, kept in the same operation order so that doubles
+// round the same way:
+//   src/transform/triangulation.cpp   Triangulation (replace, find_edge, quad, is_flip_ok, flip)
+//   src/frames/geomorph.cpp           the glide anchors and MotionAt (memo, cycle passes)
+//   src/transform/morph_problem.h     position_at / motion_frame (Eigen's slerp and products)
+//   src/frames/second_pass_edge_swap.cpp and transform_context.{h,cpp} (triangle_quality)
+//   src/frames/frame_builder.cpp      FrameBuilder / SurfaceFrameBuilder (output order)
+// The exact 2D orientation is Shewchuk's adaptive predicate (npm robust-predicates; the C++ uses
+// a static filter and CGAL's exact predicate: both give the exact sign). Only Math.acos, sin and
+// pow (the rigid slerp, the normalized size) can differ from glibc by an ulp: see docs/viewer.md.
 
-const KINDS = ['vro', 'vso', 'eso_refine', 'eso_vro', 'eso_first_pass'];
+import { orient2d as robustOrient2d } from 'robust-predicates';
+
+const KIND_VRO = 0, KIND_VSO = 1;
+const NARROW = 0.35;             // second_pass_edge_swap.cpp kNarrow
+const MAX_GLIDE_DEPTH = 512;     // geomorph.cpp kMaxGlideDepth
+const CYCLE_PASSES = 8;          // geomorph.cpp kCyclePasses
+const QUALITY_SCALE = 36 / Math.sqrt(3);
+const EPSILON = 2.220446049250313e-16;  // NumTraits<double>::epsilon()
+
+/// Exact sign of the signed area of (a, b, c) in the flat 2D array d: +1 counter-clockwise.
+/// (robust-predicates' y axis points down, so its sign is the opposite.)
+function orient(d, a, b, c) {
+  const r = robustOrient2d(d[2 * a], d[2 * a + 1], d[2 * b], d[2 * b + 1], d[2 * c], d[2 * c + 1]);
+  return r < 0 ? 1 : r > 0 ? -1 : 0;
+}
 
 class Cursor {
   constructor(buffer) {
@@ -64,319 +86,760 @@ export function parseMorph(buffer) {
   morph.targetMesh = c.u8() ? c.mesh() : null;
   const patchCount = c.u32();
   morph.patches = [];
-  for (let p = 0; p < patchCount; ++p) {
-    const nv = c.u32();
-    const patch = { global: new Int32Array(nv), domain: new Float64Array(nv * 2) };
-    for (let v = 0; v < nv; ++v) {
-      patch.global[v] = c.i32();
-      patch.domain[2 * v] = c.f64();
-      patch.domain[2 * v + 1] = c.f64();
-      c.i32(); c.i32();
-    }
-    c.i32(); c.i32(); c.i32();
-    patch.sourceFaces = c.faces();
-    for (let e = c.u32(); e > 0; --e) { c.i32(); c.i32(); c.f64(); }
-    for (let e = c.u32(); e > 0; --e) { c.i32(); c.i32(); c.f64(); }
-    const ops = c.u32();
-    patch.ops = [];
-    for (let i = 0; i < ops; ++i) {
-      const time = c.f64(), kind = KINDS[c.u8()], vertex = c.i32();
-      const removed = new Int32Array(c.u32());
-      for (let k = 0; k < removed.length; ++k) removed[k] = c.i32();
-      patch.ops.push({ time, kind, vertex, removed, added: c.faces() });
-    }
-    morph.patches.push(patch);
-  }
-  for (const patch of morph.patches) computeAnchors(morph, patch);
+  for (let p = 0; p < patchCount; ++p) morph.patches.push(parsePatch(c));
+  for (const patch of morph.patches) patch.anchors = morph.geomorph ? computeAnchors(patch, morph.window) : null;
   return morph;
 }
 
-/// The triangulation of one patch as flat arrays with the C++ id allocation (LIFO free list),
-/// so the triangle ids the log names are the ids here.
-class Replay {
-  constructor(patch) {
-    this.patch = patch;
-    this.reset();
+function parsePatch(c) {
+  const nv = c.u32();
+  const patch = { global: new Int32Array(nv), domain: new Float64Array(nv * 2), targetIndex: new Int32Array(nv) };
+  for (let v = 0; v < nv; ++v) {
+    patch.global[v] = c.i32();
+    patch.domain[2 * v] = c.f64();
+    patch.domain[2 * v + 1] = c.f64();
+    c.i32();
+    patch.targetIndex[v] = c.i32();
   }
-  reset() {
-    const f = this.patch.sourceFaces;
-    this.tris = Array.from(f);
-    this.alive = new Array(f.length / 3).fill(1);
-    this.free = [];
-    this.applied = 0;
+  c.i32(); c.i32(); c.i32();
+  patch.sourceFaces = c.faces();
+  // The edges the second pass must not swap: source edges until their dissolve stamp, target
+  // edges always (MorphProblem::is_free_edge). Keyed by min * nv + max.
+  patch.dissolve = new Map();
+  for (let e = c.u32(); e > 0; --e) { const a = c.i32(), b = c.i32(); patch.dissolve.set(edgeKey(a, b, nv), c.f64()); }
+  patch.targetEdges = new Set();
+  for (let e = c.u32(); e > 0; --e) { const a = c.i32(), b = c.i32(); c.f64(); patch.targetEdges.add(edgeKey(a, b, nv)); }
+  // The log, flat: operation i removes removed[removedStart[i] .. removedStart[i + 1]) and adds
+  // the faces added[3 * addedStart[i] .. 3 * addedStart[i + 1]).
+  const count = c.u32();
+  const time = new Float64Array(count), kind = new Uint8Array(count), vertex = new Int32Array(count);
+  const removedStart = new Int32Array(count + 1), addedStart = new Int32Array(count + 1);
+  const removed = [], added = [];
+  for (let i = 0; i < count; ++i) {
+    time[i] = c.f64(); kind[i] = c.u8(); vertex[i] = c.i32();
+    removedStart[i] = removed.length;
+    for (let k = c.u32(); k > 0; --k) removed.push(c.i32());
+    addedStart[i] = added.length / 3;
+    for (let k = 3 * c.u32(); k > 0; --k) added.push(c.i32());
   }
-  apply(op) {
-    for (const t of op.removed) { this.alive[t] = 0; this.free.push(t); }
-    for (let k = 0; k < op.added.length; k += 3) {
-      let t;
-      if (this.free.length) t = this.free.pop();
-      else { t = this.alive.length; this.alive.push(0); }
+  removedStart[count] = removed.length;
+  addedStart[count] = added.length / 3;
+  patch.log = { count, time, kind, vertex, removedStart, addedStart, removed: Int32Array.from(removed), added: Int32Array.from(added) };
+  return patch;
+}
+
+function edgeKey(a, b, n) { return a < b ? a * n + b : b * n + a; }
+
+/// Triangulation (src/transform/triangulation.cpp) in flat typed arrays: per triangle its
+/// vertices V[3t..3t+2] counter-clockwise and neighbours N[3t + i] across edge (v[i+1], v[i+2]),
+/// -1 on the boundary; the same LIFO id allocation and vertex incidences, so a replay makes the
+/// same ids and find_edge finds the same side of an edge.
+class Triangulation {
+  constructor(vertexCount, capacity) {
+    this.V = new Int32Array(3 * capacity);
+    this.N = new Int32Array(3 * capacity);
+    this.alive = new Uint8Array(capacity);
+    this.freeList = new Int32Array(capacity);
+    this.freeCount = 0;
+    this.size = 0;  // triangle_capacity()
+    this.vt = new Int32Array(vertexCount).fill(-1);  // vertex_triangle_
+    this.border = [];
+    this.ids = [];
+  }
+
+  /// The constructor of the C++ class: adjacency of a triangulated disk.
+  static fromFaces(vertexCount, faces, capacity) {
+    const tr = new Triangulation(vertexCount, Math.max(capacity, faces.length / 3));
+    const n = vertexCount, V = tr.V, N = tr.N;
+    const offset = new Int32Array(n + 1);
+    for (let k = 0; k < faces.length; ++k) ++offset[faces[k] + 1];
+    for (let v = 0; v < n; ++v) offset[v + 1] += offset[v];
+    const fill = offset.slice(0, n);
+    const code = new Int32Array(offset[n]);
+    for (let f = 0; f < faces.length / 3; ++f) {
+      const t = tr.allocate();
+      for (let i = 0; i < 3; ++i) { V[3 * t + i] = faces[3 * f + i]; N[3 * t + i] = -1; }
+      for (let i = 0; i < 3; ++i) {
+        code[fill[V[3 * t + (i === 2 ? 0 : i + 1)]]++] = 3 * t + i;
+        tr.vt[V[3 * t + i]] = t;
+      }
+    }
+    const edgeEnd = (cd) => V[3 * ((cd / 3) | 0) + (cd % 3 === 0 ? 2 : cd % 3 - 1)];
+    for (let a = 0; a < n; ++a)
+      for (let k = offset[a]; k < offset[a + 1]; ++k) {
+        const cd = code[k], b = edgeEnd(cd);
+        if (b < a) continue;
+        for (let j = offset[b]; j < offset[b + 1]; ++j)
+          if (edgeEnd(code[j]) === a) {
+            N[cd] = (code[j] / 3) | 0;
+            N[code[j]] = (cd / 3) | 0;
+            break;
+          }
+      }
+    return tr;
+  }
+
+  copyFrom(o) {
+    if (this.alive.length < o.alive.length) {
+      this.V = new Int32Array(o.V.length); this.N = new Int32Array(o.N.length);
+      this.alive = new Uint8Array(o.alive.length); this.freeList = new Int32Array(o.freeList.length);
+    }
+    this.V.set(o.V.subarray(0, 3 * o.size));
+    this.N.set(o.N.subarray(0, 3 * o.size));
+    this.alive.set(o.alive.subarray(0, o.size));
+    this.freeList.set(o.freeList.subarray(0, o.freeCount));
+    this.freeCount = o.freeCount;
+    this.size = o.size;
+    this.vt.set(o.vt);
+  }
+
+  grow() {
+    const cap = Math.max(16, 2 * this.alive.length);
+    const V = new Int32Array(3 * cap), N = new Int32Array(3 * cap), alive = new Uint8Array(cap), free = new Int32Array(cap);
+    V.set(this.V); N.set(this.N); alive.set(this.alive); free.set(this.freeList);
+    this.V = V; this.N = N; this.alive = alive; this.freeList = free;
+  }
+
+  allocate() {
+    if (this.freeCount > 0) {
+      const t = this.freeList[--this.freeCount];
       this.alive[t] = 1;
-      this.tris[3 * t] = op.added[k]; this.tris[3 * t + 1] = op.added[k + 1]; this.tris[3 * t + 2] = op.added[k + 2];
+      return t;
     }
+    if (this.size === this.alive.length) this.grow();
+    this.alive[this.size] = 1;
+    return this.size++;
   }
-  triangle(t) { return [this.tris[3 * t], this.tris[3 * t + 1], this.tris[3 * t + 2]]; }
-  /// Applies every operation stamped <= t (replaying from the start when t went back).
-  advance(t) {
-    const ops = this.patch.ops;
-    if (this.applied > 0 && ops[this.applied - 1].time > t) this.reset();
-    while (this.applied < ops.length && ops[this.applied].time <= t) this.apply(ops[this.applied++]);
-  }
-}
 
-function orient(ax, ay, bx, by, cx, cy) { return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax); }
-
-function barycentric(d, f, px, py) {
-  const ax = d[2 * f[0]], ay = d[2 * f[0] + 1], bx = d[2 * f[1]], by = d[2 * f[1] + 1];
-  const cx = d[2 * f[2]], cy = d[2 * f[2] + 1];
-  const w = [Math.max(0, orient(px, py, bx, by, cx, cy)), Math.max(0, orient(ax, ay, px, py, cx, cy)),
-             Math.max(0, orient(ax, ay, bx, by, px, py))];
-  const s = w[0] + w[1] + w[2];
-  return s > 0 ? w.map((x) => x / s) : [1 / 3, 1 / 3, 1 / 3];
-}
-
-function holding(d, faces, px, py) {
-  for (const f of faces) {
-    const ax = d[2 * f[0]], ay = d[2 * f[0] + 1], bx = d[2 * f[1]], by = d[2 * f[1] + 1];
-    const cx = d[2 * f[2]], cy = d[2 * f[2] + 1];
-    const eps = -1e-15;
-    if (orient(ax, ay, bx, by, px, py) >= eps && orient(bx, by, cx, cy, px, py) >= eps &&
-        orient(cx, cy, ax, ay, px, py) >= eps) return f;
-  }
-  return null;
-}
-
-function crossing(d, p, q, x, y) {
-  const d1x = d[2 * q] - d[2 * p], d1y = d[2 * q + 1] - d[2 * p + 1];
-  const d2x = d[2 * y] - d[2 * x], d2y = d[2 * y + 1] - d[2 * x + 1];
-  const pxx = d[2 * x] - d[2 * p], pxy = d[2 * x + 1] - d[2 * p + 1];
-  const den = d1x * d2y - d1y * d2x;
-  if (den === 0) return null;
-  const u = (pxx * d2y - pxy * d2x) / den, w = (pxx * d1y - pxy * d1x) / den;
-  return u > 0 && u < 1 && w > 0 && w < 1 ? [u, w] : null;
-}
-
-/// The geomorph anchors (src/frames/geomorph.cpp): where each inserted vertex starts and where
-/// each removed one ends, as affine combinations of patch vertices.
-function computeAnchors(morph, patch) {
-  patch.insertion = new Map();
-  patch.removal = new Map();
-  if (!morph.geomorph) return;
-  const d = patch.domain, w = morph.window;
-  const replay = new Replay(patch);
-  for (const op of patch.ops) {
-    const v = op.vertex;
-    let star = null;
-    if (op.kind === 'vso' || op.kind === 'vro') star = Array.from(op.removed, (t) => replay.triangle(t));
-    if (op.kind === 'vso') {
-      const f = holding(d, star, d[2 * v], d[2 * v + 1]);
-      if (f) {
-        const b = barycentric(d, f, d[2 * v], d[2 * v + 1]);
-        patch.insertion.set(v, { begin: op.time, end: Math.min(1, op.time + w), terms: f.map((u, k) => [u, b[k]]) });
+  /// Triangulation::replace: removes old[oldBegin..oldEnd), adds faces[3*fBegin .. 3*fEnd);
+  /// the new ids are in this.ids.
+  replace(old, oldBegin, oldEnd, faces, fBegin, fEnd) {
+    const V = this.V, N = this.N, vt = this.vt, border = this.border, ids = this.ids;
+    border.length = 0;
+    ids.length = 0;
+    const isOld = (t) => { for (let k = oldBegin; k < oldEnd; ++k) if (old[k] === t) return true; return false; };
+    for (let k = oldBegin; k < oldEnd; ++k) {
+      const t = old[k];
+      if (t < 0 || t >= this.size || !this.alive[t]) throw new Error(`replace() of a dead or unknown triangle ${t}`);
+      for (let i = 0; i < 3; ++i) {
+        const nb = N[3 * t + i];
+        if (nb < 0 || !isOld(nb)) border.push(V[3 * t + (i === 2 ? 0 : i + 1)], V[3 * t + (i === 0 ? 2 : i - 1)], nb);
       }
+      for (let i = 0; i < 3; ++i) vt[V[3 * t + i]] = -1;
     }
-    replay.apply(op);
-    if (op.kind !== 'vro') continue;
-    const hole = [];
-    for (let k = 0; k < op.added.length; k += 3) hole.push([op.added[k], op.added[k + 1], op.added[k + 2]]);
-    const f = holding(d, hole, d[2 * v], d[2 * v + 1]);
-    if (!f) continue;
-    const b = barycentric(d, f, d[2 * v], d[2 * v + 1]);
-    const terms = f.map((u, k) => [u, b[k]]);
-    const spokes = [...new Set(star.flat())].filter((u) => u !== v);
-    let denominator = 1;
-    for (const face of hole) for (let k = 0; k < 3; ++k) {
-      const a = face[k], bb = face[(k + 1) % 3];
-      if (a > bb) continue;
-      for (const r of spokes) {
-        if (r === a || r === bb) continue;
-        const c = crossing(d, v, r, a, bb);
-        if (!c) continue;
-        const [u, al] = c;
-        terms.push([a, (1 - u) * (1 - al)], [bb, (1 - u) * al], [r, -(1 - u) * u]);
-        denominator += (1 - u) * (1 - u);
+    for (let k = oldBegin; k < oldEnd; ++k) {
+      this.alive[old[k]] = 0;
+      if (this.freeCount === this.freeList.length) this.grow();
+      this.freeList[this.freeCount++] = old[k];
+    }
+    for (let f = fBegin; f < fEnd; ++f) {
+      const t = this.allocate();
+      for (let i = 0; i < 3; ++i) { this.V[3 * t + i] = faces[3 * f + i]; this.N[3 * t + i] = -2; }
+      ids.push(t);
+    }
+    this.link(ids, border);
+  }
+
+  /// The adjacency and incidence half of replace().
+  link(ids, border) {
+    const V = this.V, N = this.N, vt = this.vt;
+    for (let k = 0; k < ids.length; ++k) {
+      const t = ids[k];
+      for (let i = 0; i < 3; ++i) {
+        if (N[3 * t + i] !== -2) continue;
+        const a = V[3 * t + (i === 2 ? 0 : i + 1)], b = V[3 * t + (i === 0 ? 2 : i - 1)];
+        let linked = false;
+        for (let e = 0; e < border.length; e += 3)
+          if (border[e] === a && border[e + 1] === b) {
+            const out = border[e + 2];
+            N[3 * t + i] = out;
+            if (out >= 0)
+              for (let j = 0; j < 3; ++j)
+                if (V[3 * out + (j === 2 ? 0 : j + 1)] === b && V[3 * out + (j === 0 ? 2 : j - 1)] === a) N[3 * out + j] = t;
+            linked = true;
+            break;
+          }
+        if (linked) continue;
+        for (let m = 0; m < ids.length && !linked; ++m) {
+          if (m === k) continue;
+          const o = ids[m];
+          for (let j = 0; j < 3; ++j)
+            if (V[3 * o + (j === 2 ? 0 : j + 1)] === b && V[3 * o + (j === 0 ? 2 : j - 1)] === a) {
+              N[3 * t + i] = o;
+              N[3 * o + j] = t;
+              linked = true;
+              break;
+            }
+        }
+        if (!linked) N[3 * t + i] = -1;  // a new domain-boundary edge
       }
+      for (let i = 0; i < 3; ++i) vt[V[3 * t + i]] = t;
     }
-    for (const t of terms) t[1] /= denominator;
-    patch.removal.set(v, { begin: Math.max(0, op.time - w), end: op.time, terms });
+    for (let e = 0; e < border.length; e += 3) {
+      const out = border[e + 2];
+      if (out < 0) continue;
+      if (vt[border[e]] < 0) vt[border[e]] = out;
+      if (vt[border[e + 1]] < 0) vt[border[e + 1]] = out;
+    }
+  }
+
+  /// Triangulation::find_edge: the edge (a, b) as 3 * tri + i, or -1.
+  findEdge(a, b) {
+    const V = this.V, N = this.N;
+    const t0 = this.vt[a];
+    if (t0 < 0) return -1;
+    let i = 0, found = -1;
+    const check = (t) => {
+      i = V[3 * t] === a ? 0 : V[3 * t + 1] === a ? 1 : 2;
+      if (V[3 * t + (i === 2 ? 0 : i + 1)] === b) found = 3 * t + (i === 0 ? 2 : i - 1);
+      else if (V[3 * t + (i === 0 ? 2 : i - 1)] === b) found = 3 * t + (i === 2 ? 0 : i + 1);
+    };
+    let t = t0;
+    for (let guard = 0; guard <= this.size; ++guard) {
+      check(t);
+      if (found >= 0) return found;
+      t = N[3 * t + (i === 2 ? 0 : i + 1)];
+      if (t === t0) return -1;
+      if (t < 0) break;
+    }
+    t = t0;
+    check(t);
+    for (let guard = 0; guard <= this.size; ++guard) {
+      t = N[3 * t + (i === 0 ? 2 : i - 1)];
+      if (t < 0) return -1;
+      check(t);
+      if (found >= 0) return found;
+    }
+    throw new Error('find_edge: vertex star does not close');
   }
 }
 
-function slerpIdentity(q, t) {
-  // slerp(identity, q, t) for a unit quaternion q = [w, x, y, z] (shortest arc).
-  let [w, x, y, z] = q;
-  if (w < 0) { w = -w; x = -x; y = -y; z = -z; }
-  const angle = Math.acos(Math.min(1, w));
-  if (angle < 1e-12) return [1, 0, 0, 0];
-  const s = Math.sin(t * angle) / Math.sin(angle);
-  return [Math.cos(t * angle), x * s, y * s, z * s];
-}
-
-function rotate(q, v) {
-  const [w, x, y, z] = q;
-  const [vx, vy, vz] = v;
-  const tx = 2 * (y * vz - z * vy), ty = 2 * (z * vx - x * vz), tz = 2 * (x * vy - y * vx);
-  return [vx + w * tx + (y * tz - z * ty), vy + w * ty + (z * tx - x * tz), vz + w * tz + (x * ty - y * tx)];
-}
-
-/// Flat arrays of one patch's anchors (no per-frame allocation): for local vertex v,
-/// insBegin/insEnd (NaN: none) and terms insFirst[v] .. insFirst[v + 1] in insVertex/insWeight;
-/// the same for removals.
-function flattenAnchors(patch) {
-  const n = patch.global.length;
-  const flat = (map) => {
-    const begin = new Float64Array(n).fill(NaN), end = new Float64Array(n).fill(NaN);
-    const first = new Int32Array(n + 1);
-    let count = 0;
-    for (let v = 0; v < n; ++v) { first[v] = count; const a = map.get(v); if (a) count += a.terms.length; }
-    first[n] = count;
-    const vertex = new Int32Array(count), weight = new Float64Array(count);
-    for (let v = 0; v < n; ++v) {
-      const a = map.get(v);
-      if (!a) continue;
-      begin[v] = a.begin; end[v] = a.end;
-      a.terms.forEach(([u, w], k) => { vertex[first[v] + k] = u; weight[first[v] + k] = w; });
+/// The quadrilateral (x, p, y, q) of edge e = 3 * tri + i (Triangulation::quad) into out.
+function quad(tr, e, out) {
+  const tri = (e / 3) | 0, i = e - 3 * tri, V = tr.V;
+  out.tri = tri;
+  out.x = V[e];
+  out.p = V[3 * tri + (i === 2 ? 0 : i + 1)];
+  out.q = V[3 * tri + (i === 0 ? 2 : i - 1)];
+  out.other = tr.N[e];
+  out.y = -1;
+  if (out.other >= 0)
+    for (let k = 0; k < 3; ++k) {
+      const v = V[3 * out.other + k];
+      if (v !== out.p && v !== out.q) out.y = v;
     }
-    return { begin, end, first, vertex, weight };
+}
+
+/// Glide anchors of one patch (the Geomorph constructor): per local vertex an insertion and a
+/// removal anchor (begin, end, terms), in flat arrays. Null when there is none at all.
+function computeAnchors(patch, window) {
+  const n = patch.global.length, d = patch.domain, log = patch.log;
+  const insertion = new Int32Array(n).fill(-1), removal = new Int32Array(n).fill(-1);
+  const begin = [], end = [], first = [], termCount = [], termVertex = [], termWeight = [];
+  const replay = Triangulation.fromFaces(n, patch.sourceFaces, 16);
+  window = atLeast0(window);
+  const addAnchor = (slot, v, b, e) => {
+    slot[v] = begin.length;
+    begin.push(b); end.push(e); first.push(termVertex.length); termCount.push(0);
   };
-  patch.ins = flat(patch.insertion);
-  patch.rem = flat(patch.removal);
+  const addTerm = (v, w) => { termVertex.push(v); termWeight.push(w); ++termCount[termCount.length - 1]; };
+  const inClosed = (a, b, c, p) => orient(d, a, b, p) >= 0 && orient(d, b, c, p) >= 0 && orient(d, c, a, p) >= 0;
+  const holding = (faces, p) => {  // index into faces (flat) of the first face holding p, or -1
+    for (let f = 0; f < faces.length; f += 3) if (inClosed(faces[f], faces[f + 1], faces[f + 2], p)) return f;
+    return -1;
+  };
+  const area = (u, v, w) => (d[2 * v] - d[2 * u]) * (d[2 * w + 1] - d[2 * u + 1]) - (d[2 * v + 1] - d[2 * u + 1]) * (d[2 * w] - d[2 * u]);
+  const barycentric = (a, b, c, p) => {  // barycentric_weights
+    const w = [atLeast0(area(p, b, c)), atLeast0(area(a, p, c)), atLeast0(area(a, b, p))];
+    const sum = w[0] + w[1] + w[2];
+    if (!(sum > 0)) return [1 / 3, 1 / 3, 1 / 3];
+    return [w[0] / sum, w[1] / sum, w[2] / sum];
+  };
+  const crossProperly = (a, b, c, e) => {
+    const o1 = orient(d, a, b, c), o2 = orient(d, a, b, e);
+    if (o1 === 0 || o2 === 0 || o1 === o2) return false;
+    const o3 = orient(d, c, e, a), o4 = orient(d, c, e, b);
+    return o3 !== 0 && o4 !== 0 && o3 !== o4;
+  };
+  const crossing = (p, q, x, y) => {  // segment_crossing
+    const d1x = d[2 * q] - d[2 * p], d1y = d[2 * q + 1] - d[2 * p + 1];
+    const d2x = d[2 * y] - d[2 * x], d2y = d[2 * y + 1] - d[2 * x + 1];
+    const pxx = d[2 * x] - d[2 * p], pxy = d[2 * x + 1] - d[2 * p + 1];
+    const den = d1x * d2y - d1y * d2x;
+    if (den === 0) return [0.5, 0.5];
+    return [clamp01((pxx * d2y - pxy * d2x) / den), clamp01((pxx * d1y - pxy * d1x) / den)];
+  };
+  const host = [];
+  for (let i = 0; i < log.count; ++i) {
+    const v = log.vertex[i], p = v < 0 ? 0 : v, kind = log.kind[i];
+    host.length = 0;
+    for (let k = log.removedStart[i]; k < log.removedStart[i + 1]; ++k) {
+      const t = log.removed[k];
+      host.push(replay.V[3 * t], replay.V[3 * t + 1], replay.V[3 * t + 2]);
+    }
+    if (kind === KIND_VSO) {
+      const f = holding(host, p);
+      if (f >= 0) {
+        addAnchor(insertion, v, log.time[i], min(1, log.time[i] + window));
+        const w = barycentric(host[f], host[f + 1], host[f + 2], p);
+        for (let k = 0; k < 3; ++k) if (w[k] !== 0) addTerm(host[f + k], w[k]);
+      }
+    }
+    replay.replace(log.removed, log.removedStart[i], log.removedStart[i + 1], log.added, log.addedStart[i], log.addedStart[i + 1]);
+    if (kind !== KIND_VRO) continue;
+    const hole = log.added.subarray(3 * log.addedStart[i], 3 * log.addedStart[i + 1]);
+    const f = holding(hole, p);
+    if (f < 0) continue;
+    addAnchor(removal, v, atLeast0(log.time[i] - window), log.time[i]);
+    let denominator = 1;
+    const w = barycentric(hole[f], hole[f + 1], hole[f + 2], p);
+    for (let k = 0; k < 3; ++k) if (w[k] !== 0) addTerm(hole[f + k], w[k]);
+    // spoke_crossings: the spokes in order of first appearance in the star, each hole edge once.
+    const spokes = [];
+    for (const k of host) if (k !== v && !spokes.includes(k)) spokes.push(k);
+    for (let h = 0; h < hole.length; h += 3)
+      for (let k = 0; k < 3; ++k) {
+        const a = hole[h + k], b = hole[h + (k + 1) % 3];
+        if (a > b) continue;
+        for (const r of spokes) {
+          if (r === a || r === b || !crossProperly(v, r, a, b)) continue;
+          const [u, cw] = crossing(v, r, a, b);
+          addTerm(a, (1 - u) * (1 - cw));
+          addTerm(b, (1 - u) * cw);
+          addTerm(r, -(1 - u) * u);
+          denominator += (1 - u) * (1 - u);
+        }
+      }
+    const last = begin.length - 1;
+    for (let k = 0; k < termCount[last]; ++k) termWeight[first[last] + k] /= denominator;
+  }
+  if (begin.length === 0) return null;  // Geomorph::empty(): MotionAt uses plain trajectories
+  return {
+    insertion, removal, begin: Float64Array.from(begin), end: Float64Array.from(end),
+    first: Int32Array.from(first), termCount: Int32Array.from(termCount),
+    termVertex: Int32Array.from(termVertex), termWeight: Float64Array.from(termWeight),
+  };
 }
 
-/// The morph at time t: positions of every global vertex and the faces of every patch.
+/// Eigen's Quaternion::slerp(t, other) from the identity, then toRotationMatrix() (row major).
+function slerpMatrix(q, t) {
+  const [qw, qx, qy, qz] = q;
+  const one = 1 - EPSILON;
+  const d = qw;  // dot(identity, q): the other coefficients are multiplied by 0
+  const absD = Math.abs(d);
+  let scale0, scale1;
+  if (absD >= one) {
+    scale0 = 1 - t;
+    scale1 = t;
+  } else {
+    const theta = Math.acos(absD);
+    const sinTheta = Math.sin(theta);
+    scale0 = Math.sin((1 - t) * theta) / sinTheta;
+    scale1 = Math.sin(t * theta) / sinTheta;
+  }
+  if (d < 0) scale1 = -scale1;
+  return rotationMatrix(scale0 * 1 + scale1 * qw, scale0 * 0 + scale1 * qx, scale0 * 0 + scale1 * qy, scale0 * 0 + scale1 * qz);
+}
+
+/// Eigen's QuaternionBase::toRotationMatrix, row major.
+function rotationMatrix(w, x, y, z) {
+  const tx = 2 * x, ty = 2 * y, tz = 2 * z;
+  const twx = tx * w, twy = ty * w, twz = tz * w;
+  const txx = tx * x, txy = ty * x, txz = tz * x;
+  const tyy = ty * y, tyz = tz * y, tzz = tz * z;
+  return Float64Array.of(1 - (tyy + tzz), txy - twz, txz + twy,
+                         txy + twz, 1 - (txx + tzz), tyz - twx,
+                         txz - twy, tyz + twx, 1 - (txx + tyy));
+}
+
+/// MorphProblem::MotionFrame and position_at for the whole surface (all patches share them).
+class Motion {
+  constructor(morph) {
+    this.morph = morph;
+    this.t = 0;
+    this.turn = null;
+    this.back = null;
+    this.size = 1;
+    this.center = new Float64Array(3);
+  }
+  reset(t) {
+    const m = this.morph;
+    this.t = t;
+    if (m.interpolation === 0 || t <= 0 || t >= 1) return;
+    this.turn = slerpMatrix(m.rotation, t);
+    const [w, x, y, z] = m.rotation;
+    this.back = rotationMatrix(w, -x, -y, -z);
+    this.size = Math.pow(m.sourcePlacement.size, 1 - t) * Math.pow(m.targetPlacement.size, t);
+    for (let k = 0; k < 3; ++k) this.center[k] = (1 - t) * m.sourcePlacement.center[k] + t * m.targetPlacement.center[k];
+  }
+  /// The plain trajectory of global vertex g into out[o..o+2], in Eigen's operation order.
+  position(g, out, o) {
+    const m = this.morph, t = this.t, s = m.source, e = m.target, i = 3 * g;
+    if (t <= 0) { out[o] = s[i]; out[o + 1] = s[i + 1]; out[o + 2] = s[i + 2]; return; }
+    if (t >= 1) { out[o] = e[i]; out[o + 1] = e[i + 1]; out[o + 2] = e[i + 2]; return; }
+    if (m.interpolation === 0) {
+      out[o] = (1 - t) * s[i] + t * e[i];
+      out[o + 1] = (1 - t) * s[i + 1] + t * e[i + 1];
+      out[o + 2] = (1 - t) * s[i + 2] + t * e[i + 2];
+      return;
+    }
+    const cs = m.sourcePlacement.center, ss = m.sourcePlacement.size;
+    const ct = m.targetPlacement.center, st = m.targetPlacement.size;
+    const sx = (s[i] - cs[0]) / ss, sy = (s[i + 1] - cs[1]) / ss, sz = (s[i + 2] - cs[2]) / ss;
+    const ex = (e[i] - ct[0]) / st, ey = (e[i + 1] - ct[1]) / st, ez = (e[i + 2] - ct[2]) / st;
+    // Matrix3d * Vector3d with SSE2 packets: rows 0 and 1 sum (a0 + a1) + a2, row 2 a0 + (a1 + a2).
+    const B = this.back;
+    const bx = (B[0] * ex + B[1] * ey) + B[2] * ez;
+    const by = (B[3] * ex + B[4] * ey) + B[5] * ez;
+    const bz = B[6] * ex + (B[7] * ey + B[8] * ez);
+    const hx = (1 - t) * sx + t * bx, hy = (1 - t) * sy + t * by, hz = (1 - t) * sz + t * bz;
+    // size * (turn * shape): Eigen evaluates it as (size * turn) * shape.
+    const T = this.turn, k = this.size, c = this.center;
+    out[o] = c[0] + (((k * T[0]) * hx + (k * T[1]) * hy) + (k * T[2]) * hz);
+    out[o + 1] = c[1] + (((k * T[3]) * hx + (k * T[4]) * hy) + (k * T[5]) * hz);
+    out[o + 2] = c[2] + ((k * T[6]) * hx + ((k * T[7]) * hy + (k * T[8]) * hz));
+  }
+}
+
+// std::max(0.0, x), std::clamp(x, 0.0, 1.0) and std::min exactly (signed zeros and NaN as in C++).
+function atLeast0(x) { return 0 < x ? x : 0; }
+function clamp01(x) { return x < 0 ? 0 : 1 < x ? 1 : x; }
+function min(a, b) { return b < a ? b : a; }
+
+function smoothstep(x) {
+  x = clamp01(x);
+  return x * x * (3 - 2 * x);
+}
+
+/// MotionAt for one patch: positions of local vertices at one t with the glides, memoized, with
+/// the C++ handling of glide cycles (repeated passes from the previous pass's values). Results
+/// come back in this.x, this.y, this.z.
+class PatchMotion {
+  constructor(patch, motion) {
+    const n = patch.global.length;
+    this.patch = patch;
+    this.anchors = patch.anchors;
+    this.motion = motion;
+    this.epochOf = new Uint32Array(n);
+    this.state = new Uint8Array(n);
+    this.hasValue = new Uint8Array(n);
+    this.value = new Float64Array(3 * n);
+    this.epoch = 1;
+    this.depth = 0;
+    this.cycle = false;
+    this.touched = [];
+    this.own = new Float64Array(3);
+    this.x = 0; this.y = 0; this.z = 0;
+  }
+  reset() { this.epoch += 1; }
+  memo(v) {
+    if (this.epochOf[v] !== this.epoch) {
+      this.epochOf[v] = this.epoch; this.state[v] = 0; this.hasValue[v] = 0;
+      this.value[3 * v] = 0; this.value[3 * v + 1] = 0; this.value[3 * v + 2] = 0;
+    }
+  }
+  plain(v) {
+    this.motion.position(this.patch.global[v], this.own, 0);
+    this.x = this.own[0]; this.y = this.own[1]; this.z = this.own[2];
+  }
+  position(v) {
+    if (!this.anchors) return this.plain(v);
+    this.memo(v);
+    const val = this.value;
+    if (this.state[v] === 2) { this.x = val[3 * v]; this.y = val[3 * v + 1]; this.z = val[3 * v + 2]; return; }
+    if (this.state[v] === 1 || this.depth >= MAX_GLIDE_DEPTH) {
+      this.cycle = true;
+      if (this.hasValue[v]) { this.x = val[3 * v]; this.y = val[3 * v + 1]; this.z = val[3 * v + 2]; return; }
+      return this.plain(v);
+    }
+    if (this.depth > 0) return this.resolve(v);
+    for (let pass = 0; ; ++pass) {
+      this.cycle = false;
+      this.touched.length = 0;
+      this.resolve(v);
+      if (!this.cycle || pass + 1 === CYCLE_PASSES) return;
+      for (const u of this.touched) { this.memo(u); this.state[u] = 0; }
+    }
+  }
+  resolve(v) {
+    this.memo(v);
+    this.state[v] = 1;
+    this.touched.push(v);
+    ++this.depth;
+    this.evaluate(v);
+    --this.depth;
+    this.memo(v);
+    this.state[v] = 2;
+    this.value[3 * v] = this.x; this.value[3 * v + 1] = this.y; this.value[3 * v + 2] = this.z;
+    this.hasValue[v] = 1;
+  }
+  /// The point of anchor a (a sum of weight * position, from zero) into this.x/y/z.
+  anchorPoint(a) {
+    const A = this.anchors;
+    let x = 0, y = 0, z = 0;
+    for (let k = A.first[a], e = A.first[a] + A.termCount[a]; k < e; ++k) {
+      const w = A.termWeight[k];
+      this.position(A.termVertex[k]);
+      x = x + w * this.x; y = y + w * this.y; z = z + w * this.z;
+    }
+    this.x = x; this.y = y; this.z = z;
+  }
+  evaluate(v) {
+    this.plain(v);
+    const A = this.anchors, t = this.motion.t;
+    const ins = A.insertion[v], out = A.removal[v];
+    if (ins >= 0 && t < A.begin[ins]) return this.anchorPoint(ins);
+    if (out >= 0 && t >= A.end[out]) return this.anchorPoint(out);
+    let px = this.x, py = this.y, pz = this.z;
+    if (ins >= 0 && t < A.end[ins]) {
+      const onOwn = smoothstep((t - A.begin[ins]) / (A.end[ins] - A.begin[ins]));
+      this.anchorPoint(ins);
+      const a = 1 - onOwn;
+      px = px + a * (this.x - px); py = py + a * (this.y - py); pz = pz + a * (this.z - pz);
+    }
+    if (out >= 0 && A.end[out] > A.begin[out]) {
+      let onSurface = 0;
+      if (t > A.begin[out]) onSurface = smoothstep((t - A.begin[out]) / (A.end[out] - A.begin[out]));
+      if (onSurface > 0) {
+        this.anchorPoint(out);
+        px = px + onSurface * (this.x - px); py = py + onSurface * (this.y - py); pz = pz + onSurface * (this.z - pz);
+      }
+    }
+    this.x = px; this.y = py; this.z = pz;
+  }
+}
+
+/// triangle_quality (transform_context.cpp) of the triangle (a, b, c) of flat positions P.
+function triangleQuality(P, a, b, c) {
+  a *= 3; b *= 3; c *= 3;
+  const ux = P[b] - P[a], uy = P[b + 1] - P[a + 1], uz = P[b + 2] - P[a + 2];
+  const wx = P[c] - P[a], wy = P[c + 1] - P[a + 1], wz = P[c + 2] - P[a + 2];
+  const cx = uy * wz - uz * wy, cy = uz * wx - ux * wz, cz = ux * wy - uy * wx;
+  const area2 = Math.sqrt((cx * cx + cy * cy) + cz * cz);
+  const vx = P[c] - P[b], vy = P[c + 1] - P[b + 1], vz = P[c + 2] - P[b + 2];
+  const rx = P[a] - P[c], ry = P[a + 1] - P[c + 1], rz = P[a + 2] - P[c + 2];
+  const perimeter = Math.sqrt((ux * ux + uy * uy) + uz * uz) + Math.sqrt((vx * vx + vy * vy) + vz * vz) +
+                    Math.sqrt((rx * rx + ry * ry) + rz * rz);
+  if (perimeter <= 0) return 0;
+  return area2 * 0.5 / (perimeter * perimeter) * QUALITY_SCALE;
+}
+
+/// FrameBuilder for one patch: the connectivity at t (the log replayed), positions, and the
+/// per-frame SecondPassEdgeSwap on a copy.
+class PatchFrames {
+  constructor(morph, patch, motion) {
+    const n = patch.global.length, log = patch.log;
+    this.morph = morph;
+    this.patch = patch;
+    let alive = patch.sourceFaces.length / 3, most = alive;
+    for (let i = 0; i < log.count; ++i) {
+      alive += log.addedStart[i + 1] - log.addedStart[i] - (log.removedStart[i + 1] - log.removedStart[i]);
+      most = Math.max(most, alive);
+    }
+    this.maxFaces = most;
+    this.initial = Triangulation.fromFaces(n, patch.sourceFaces, most + 8);
+    this.replay = new Triangulation(n, most + 8);
+    this.replay.copyFrom(this.initial);
+    this.frame = new Triangulation(n, most + 8);
+    this.applied = 0;
+    this.motion = new PatchMotion(patch, motion);
+    this.positions = new Float64Array(3 * n);
+    this.quality = new Float64Array(most + 8);
+    this.stack = [];
+    this.k = { x: 0, p: 0, y: 0, q: 0, tri: 0, other: 0 };
+    this.swaps = 0;
+  }
+
+  /// connectivity_at(t): every operation stamped <= t applied.
+  advance(t) {
+    const log = this.patch.log;
+    let end = this.applied;
+    // (upper_bound: the first operation stamped > t)
+    let lo = 0, hi = log.count;
+    while (lo < hi) { const mid = (lo + hi) >> 1; if (t < log.time[mid]) hi = mid; else lo = mid + 1; }
+    end = lo;
+    if (end < this.applied) { this.replay.copyFrom(this.initial); this.applied = 0; }
+    for (; this.applied < end; ++this.applied) {
+      const i = this.applied;
+      this.replay.replace(log.removed, log.removedStart[i], log.removedStart[i + 1], log.added, log.addedStart[i], log.addedStart[i + 1]);
+    }
+  }
+
+  /// FrameBuilder::frame_at without the output ordering: this.frame and this.positions.
+  build(t, secondPass) {
+    this.advance(t);
+    const fr = this.frame;
+    fr.copyFrom(this.replay);
+    const m = this.motion, P = this.positions, vt = fr.vt;
+    m.reset();
+    for (let v = 0; v < vt.length; ++v)
+      if (vt[v] >= 0) { m.position(v); P[3 * v] = m.x; P[3 * v + 1] = m.y; P[3 * v + 2] = m.z; }
+    this.swaps = secondPass ? this.secondPass(t) : 0;
+  }
+
+  /// second_pass_edge_swap on this.frame at t.
+  secondPass(t) {
+    const fr = this.frame, P = this.positions, Q = this.quality, V = fr.V, N = fr.N;
+    const capacity = fr.size, patch = this.patch, nv = patch.global.length;
+    for (let tri = 0; tri < capacity; ++tri)
+      Q[tri] = fr.alive[tri] ? triangleQuality(P, V[3 * tri], V[3 * tri + 1], V[3 * tri + 2]) : 1;
+    const stack = this.stack, k = this.k;
+    stack.length = 0;
+    let swaps = 0;
+    const isFree = (a, b) => {
+      const key = edgeKey(a, b, nv);
+      if (patch.targetEdges.has(key)) return false;
+      const s = patch.dissolve.get(key);
+      return (s === undefined ? -Infinity : s) <= t;
+    };
+    const d = patch.domain;
+    const attempt = (e) => {
+      quad(fr, e, k);
+      if (k.other < 0 || min(Q[k.tri], Q[k.other]) >= NARROW) return;
+      if (!isFree(k.p, k.q)) return;
+      if (!(orient(d, k.x, k.p, k.y) > 0 && orient(d, k.x, k.y, k.q) > 0)) return;  // is_flip_ok
+      const before = min(triangleQuality(P, k.x, k.p, k.q), triangleQuality(P, k.q, k.p, k.y));
+      const after = min(triangleQuality(P, k.x, k.p, k.y), triangleQuality(P, k.x, k.y, k.q));
+      if (!(after > before * (1 + 1e-9) + 1e-15)) return;  // flip_improves
+      const { x, p, y, q } = k;
+      FLIP_OLD[0] = k.tri; FLIP_OLD[1] = k.other;
+      FLIP_FACES[0] = x; FLIP_FACES[1] = p; FLIP_FACES[2] = y;
+      FLIP_FACES[3] = x; FLIP_FACES[4] = y; FLIP_FACES[5] = q;
+      fr.replace(FLIP_OLD, 0, 2, FLIP_FACES, 0, 2);
+      for (const id of fr.ids) Q[id] = triangleQuality(P, V[3 * id], V[3 * id + 1], V[3 * id + 2]);
+      ++swaps;
+      stack.push(q, x, y, q, p, y, x, p);
+    };
+    const drain = (budget) => {
+      for (let attempts = 0; stack.length > 0 && attempts < budget; ++attempts) {
+        const q = stack.pop(), p = stack.pop();
+        const e = fr.findEdge(p, q);
+        if (e >= 0) attempt(e);
+      }
+      stack.length = 0;
+    };
+    for (let tri = 0; tri < capacity; ++tri)
+      for (let i = 0; i < 3; ++i) {
+        if (!fr.alive[tri]) break;
+        const nb = N[3 * tri + i];
+        if (nb > tri && min(Q[tri], Q[nb]) < NARROW) attempt(3 * tri + i);
+        if (stack.length > 0) drain(64);
+      }
+    return swaps;
+  }
+}
+const FLIP_OLD = new Int32Array(2), FLIP_FACES = new Int32Array(6);
+
+/// The morph at time t: the frame `metamorph extract --at t` writes (SurfaceFrameBuilder), as
+/// flat arrays in its vertex order, plus float copies for display.
 export class MorphPlayer {
   constructor(morph) {
     this.morph = morph;
-    this.replays = morph.patches.map((p) => new Replay(p));
-    this.positions = new Float32Array(morph.vertexCount * 3);
+    this.motion = new Motion(morph);
+    this.patches = morph.patches.map((p) => new PatchFrames(morph, p, this.motion));
     let maxFaces = 0;
-    for (const p of morph.patches) {
-      let alive = p.sourceFaces.length / 3, most = alive;
-      for (const op of p.ops) { alive += op.added.length / 3 - op.removed.length; most = Math.max(most, alive); }
-      maxFaces += most;
-      if (!p.ins) flattenAnchors(p);
-      p.memo = new Float64Array(3 * p.global.length);
-      p.stamp = new Int32Array(p.global.length);  // == this.epoch: memo valid (-epoch: in progress)
-    }
-    this.index = new Uint32Array(maxFaces * 3);
+    for (const p of this.patches) maxFaces += p.maxFaces;
+    let maxVertices = morph.vertexCount;
+    for (const end of [morph.sourceMesh, morph.targetMesh])
+      if (end) { maxVertices = Math.max(maxVertices, end.positions.length / 3); maxFaces = Math.max(maxFaces, end.faces.length / 3); }
+    this.framePositions = new Float64Array(3 * maxVertices);  // the exact frame
+    this.frameFaces = new Int32Array(3 * maxFaces);
+    this.positions = new Float32Array(3 * maxVertices);  // for display
+    this.index = new Uint32Array(3 * maxFaces);
     this.present = new Uint8Array(morph.vertexCount);
-    this.epoch = 0;
-    this.faces = 0;
+    this.globalPositions = new Float64Array(3 * morph.vertexCount);
+    this.indexOf = new Int32Array(morph.vertexCount);
+    this.order = new Int32Array(morph.vertexCount);
     this.vertices = 0;
+    this.faces = 0;
+    this.swaps = 0;
     this.box = { min: [0, 0, 0], max: [0, 0, 0] };
-    this.own3 = new Float64Array(3);
   }
 
-  /// The plain trajectory of global vertex g into out[0..2].
-  own(g, t, out) {
-    const m = this.morph, s = m.source, e = m.target;
-    if (t <= 0 || t >= 1 || m.interpolation === 0) {
-      const a = t <= 0 ? 0 : t >= 1 ? 1 : t;
-      for (let k = 0; k < 3; ++k) out[k] = (1 - a) * s[3 * g + k] + a * e[3 * g + k];
-      return;
-    }
-    const ps = m.sourcePlacement, pt = m.targetPlacement;
-    const back = this.back;
-    const tgt = rotate(back, [0, 1, 2].map((k) => (e[3 * g + k] - pt.center[k]) / pt.size));
-    const size = this.size;
-    const shape = [0, 1, 2].map((k) => (1 - t) * (s[3 * g + k] - ps.center[k]) / ps.size + t * tgt[k]);
-    const turned = rotate(this.turn, shape);
-    for (let k = 0; k < 3; ++k) out[k] = (1 - t) * ps.center[k] + t * pt.center[k] + size * turned[k];
+  /// {positions, faces} of the current frame (copies, flat; faces index positions).
+  mesh() {
+    return { positions: Array.from(this.framePositions.subarray(0, 3 * this.vertices)),
+             faces: Array.from(this.frameFaces.subarray(0, 3 * this.faces)) };
   }
 
-  /// Position of local vertex v of patch p at t, with glides, memoized for this update.
-  position(p, v, t, depth) {
-    const patch = this.morph.patches[p], memo = patch.memo, stamp = patch.stamp;
-    if (stamp[v] === this.epoch) return memo.subarray(3 * v, 3 * v + 3);
-    const out = memo.subarray(3 * v, 3 * v + 3);
-    this.own(patch.global[v], t, out);
-    if (stamp[v] === -this.epoch || depth > 64) return out;  // a cycle: the plain trajectory
-    stamp[v] = -this.epoch;
-    const smooth = (x) => { x = Math.min(1, Math.max(0, x)); return x * x * (3 - 2 * x); };
-    const point = (a) => {
-      let x = 0, y = 0, z = 0;
-      for (let k = a.first[v]; k < a.first[v + 1]; ++k) {
-        const q = this.position(p, a.vertex[k], t, depth + 1), w = a.weight[k];
-        x += w * q[0]; y += w * q[1]; z += w * q[2];
-      }
-      return [x, y, z];
-    };
-    const ins = patch.ins, rem = patch.rem;
-    const ib = ins.begin[v], ie = ins.end[v], rb = rem.begin[v], re = rem.end[v];
-    let px = out[0], py = out[1], pz = out[2];
-    if (ib === ib && t < ib) [px, py, pz] = point(ins);
-    else if (rb === rb && t >= re) [px, py, pz] = point(rem);
-    else {
-      if (ib === ib && t < ie) {
-        const a = 1 - smooth((t - ib) / (ie - ib)), q = point(ins);
-        px += a * (q[0] - px); py += a * (q[1] - py); pz += a * (q[2] - pz);
-      }
-      if (rb === rb && re > rb && t > rb) {
-        const b = smooth((t - rb) / (re - rb)), q = point(rem);
-        px += b * (q[0] - px); py += b * (q[1] - py); pz += b * (q[2] - pz);
-      }
-    }
-    out[0] = px; out[1] = py; out[2] = pz;
-    stamp[v] = this.epoch;
-    return out;
-  }
-
-  /// Fills this.positions (and this.index when the connectivity changed) for time t; returns
-  /// the counts and whether the faces changed.
+  /// Builds the frame at t; returns the counts (the connectivity may change with every t: the
+  /// second pass runs per frame).
   update(t) {
+    if (!(t >= 0 && t <= 1)) throw new Error('frame time must lie in [0, 1]');
     const m = this.morph;
-    this.turn = slerpIdentity(m.rotation, t);
-    this.back = [m.rotation[0], -m.rotation[1], -m.rotation[2], -m.rotation[3]];
-    this.size = Math.pow(m.sourcePlacement.size, 1 - t) * Math.pow(m.targetPlacement.size, t);
-    let changed = this.lastT === undefined;
-    for (const replay of this.replays) {
-      const before = replay.applied;
-      replay.advance(t);
-      if (replay.applied !== before) changed = true;
-    }
-    this.lastT = t;
-    if (changed) {
-      this.present.fill(0);
-      let faces = 0;
-      for (let p = 0; p < m.patches.length; ++p) {
-        const replay = this.replays[p], patch = m.patches[p];
-        const tris = replay.tris, alive = replay.alive, n = tris.length / 3;
-        for (let k = 0; k < n; ++k) {
-          if (!alive[k]) continue;
-          for (let j = 0; j < 3; ++j) {
-            const g = patch.global[tris[3 * k + j]];
-            this.index[3 * faces + j] = g;
-            this.present[g] = 1;
-          }
-          ++faces;
-        }
+    const end = t === 0 ? m.sourceMesh : t === 1 ? m.targetMesh : null;
+    if (end) this.copyEnd(end);
+    else this.assemble(t);
+    this.toDisplay();
+    return { vertices: this.vertices, faces: this.faces, changed: true, swaps: this.swaps };
+  }
+
+  copyEnd(end) {  // the input mesh itself, as SurfaceFrameBuilder returns it
+    this.framePositions.set(end.positions);
+    this.frameFaces.set(end.faces);
+    this.vertices = end.positions.length / 3;
+    this.faces = end.faces.length / 3;
+    this.swaps = 0;
+  }
+
+  /// SurfaceFrameBuilder::frame_at (and FrameBuilder's output order for one patch).
+  assemble(t) {
+    const m = this.morph, single = this.patches.length === 1;
+    this.motion.reset(t);
+    const present = this.present, G = this.globalPositions;
+    present.fill(0);
+    let swaps = 0;
+    for (const pf of this.patches) {
+      pf.build(t, m.secondPass);
+      swaps += pf.swaps;
+      const global = pf.patch.global, vt = pf.frame.vt, P = pf.positions;
+      for (let v = 0; v < vt.length; ++v) {
+        if (vt[v] < 0) continue;
+        const g = single ? v : global[v];
+        present[g] = 1;
+        G[3 * g] = P[3 * v]; G[3 * g + 1] = P[3 * v + 1]; G[3 * g + 2] = P[3 * v + 2];
       }
-      this.faces = faces;
     }
-    this.epoch += 1;
-    const done = new Uint8Array(m.vertexCount);
+    this.swaps = swaps;
+    let count = 0;
+    const order = this.order;
+    for (let g = 0; g < present.length; ++g) if (present[g]) order[count++] = g;
+    if (t === 1) {
+      const rank = single ? this.patches[0].patch.targetIndex : m.targetIndex;
+      const ids = Array.from(order.subarray(0, count)).sort((a, b) => rank[a] - rank[b]);
+      order.set(ids);
+    }
+    const indexOf = this.indexOf, out = this.framePositions;
+    for (let i = 0; i < count; ++i) {
+      const g = order[i];
+      indexOf[g] = i;
+      out[3 * i] = G[3 * g]; out[3 * i + 1] = G[3 * g + 1]; out[3 * i + 2] = G[3 * g + 2];
+    }
+    this.vertices = count;
+    let faces = 0;
+    const F = this.frameFaces;
+    for (const pf of this.patches) {
+      const fr = pf.frame, global = pf.patch.global, V = fr.V;
+      for (let tri = 0; tri < fr.size; ++tri) {
+        if (!fr.alive[tri]) continue;
+        for (let j = 0; j < 3; ++j) F[3 * faces + j] = indexOf[single ? V[3 * tri + j] : global[V[3 * tri + j]]];
+        ++faces;
+      }
+    }
+    this.faces = faces;
+  }
+
+  toDisplay() {
+    const n = 3 * this.vertices, P = this.framePositions, D = this.positions;
     const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
-    let vertices = 0;
-    const glides = m.geomorph;
-    for (let p = 0; p < m.patches.length; ++p) {
-      const patch = m.patches[p], ins = patch.ins, rem = patch.rem;
-      for (let v = 0; v < patch.global.length; ++v) {
-        const g = patch.global[v];
-        if (!this.present[g] || done[g]) continue;
-        done[g] = 1;
-        ++vertices;
-        let q;
-        if (glides && (ins.begin[v] === ins.begin[v] || rem.begin[v] === rem.begin[v])) q = this.position(p, v, t, 0);
-        else { this.own(g, t, this.own3); q = this.own3; }
-        for (let k = 0; k < 3; ++k) {
-          this.positions[3 * g + k] = q[k];
-          if (q[k] < lo[k]) lo[k] = q[k];
-          if (q[k] > hi[k]) hi[k] = q[k];
-        }
+    for (let i = 0; i < n; i += 3)
+      for (let k = 0; k < 3; ++k) {
+        const x = P[i + k];
+        D[i + k] = x;
+        if (x < lo[k]) lo[k] = x;
+        if (x > hi[k]) hi[k] = x;
       }
-    }
-    this.vertices = vertices;
+    this.index.set(this.frameFaces.subarray(0, 3 * this.faces));
     this.box = { min: lo, max: hi };
-    return { vertices, faces: this.faces, changed };
   }
 }
