@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # The browser player and picker end to end: morph two generated closed meshes, serve the result
-# with `metamorph view`, open it in Chromium (playwright-core), then pick pairs with `metamorph
-# pick` and morph with the saved file. Skipped (77) without Chromium or the npm packages.
+# with `metamorph view`, open it in Chromium (playwright-core): the player's meshes must equal
+# `metamorph extract`'s frames on several small morphs (viewer/test/frames_test.mjs; with
+# METAMORPH_VIEWER_SHOTS=DIR it also writes the screenshots of docs/viewer.md there), then the
+# controls; then pick pairs with `metamorph pick` and morph with the saved file. Skipped (77)
+# without Chromium or the npm packages.
 set -euo pipefail
 cli=$1 here=$(cd "$(dirname "$0")" && pwd)
 [ -x /usr/bin/chromium ] || { echo "no /usr/bin/chromium"; exit 77; }
@@ -13,6 +16,46 @@ trap cleanup EXIT
 "$cli" generate "$out/s.off" --vertices 1500 --seed 3 --shape blobby
 "$cli" generate "$out/t.ply" --vertices 2000 --seed 4 --shape ellipsoid
 "$cli" morph "$out/s.off" "$out/t.ply" -o "$out/morph" --frames 4 -q
+
+# The frames the player must show exactly: small morphs served beside the main one (files under
+# the served folder), each frame extracted at a few t. Disks and closed meshes, with and without
+# pairs, geomorphs on and off, every interpolation.
+cases=$out/morph/cases refs=$out/refs
+mkdir -p "$cases" "$refs"
+"$cli" generate "$out/d1.off" --vertices 300 --seed 5 --shape disk
+"$cli" generate "$out/d2.off" --vertices 400 --seed 6 --shape disk
+"$cli" generate "$out/c1.off" --vertices 500 --seed 7 --shape blobby
+"$cli" generate "$out/c2.off" --vertices 600 --seed 8 --shape spiky
+morph_case() {  # NAME SOURCE TARGET OPTIONS...
+  local name=$1 s=$2 t=$3; shift 3
+  "$cli" morph "$s" "$t" -o "$cases/$name" --frames 1 -q "$@"
+}
+morph_case disk-linear "$out/d1.off" "$out/d2.off" --interpolation linear
+morph_case disk-rigid-plain "$out/d1.off" "$out/d2.off" --interpolation rigid --no-geomorph
+morph_case closed-linear-plain "$out/c1.off" "$out/c2.off" --interpolation linear --no-geomorph \
+  --save-layout "$out/layout"
+morph_case closed-pairs-normalized "$out/c1.off" "$out/c2.off" --interpolation normalized \
+  --pairs "$out/layout/pairs.txt"
+morph_case closed-pairs-rigid "$out/c1.off" "$out/c2.off" --interpolation rigid --pairs "$out/layout/pairs.txt"
+cp "$out/morph/morph.morph" "$cases/main.morph"  # blobby -> ellipsoid, automatic (rigid), geomorphs
+{
+  echo '{"screenshot": "closed-pairs-rigid", "cases": ['
+  sep=
+  for m in main.morph disk-linear disk-rigid-plain closed-linear-plain closed-pairs-normalized closed-pairs-rigid; do
+    file=$cases/$m; url=../cases/$m
+    [ -d "$file" ] && file=$file/morph.morph url=$url/morph.morph
+    printf '%s{"name": "%s", "morph": "%s", "frames": [' "$sep" "${m%.morph}" "$url"
+    fsep=
+    for t in 0 0.13 0.5 0.71 1; do
+      "$cli" extract "$file" --at "$t" -o "$refs/${m%.morph}-$t.ply"
+      printf '%s{"t": %s, "ply": "%s"}' "$fsep" "$t" "$refs/${m%.morph}-$t.ply"
+      fsep=', '
+    done
+    echo ']}'
+    sep=', '
+  done
+  echo ']}'
+} > "$out/cases.json"
 url_of() {  # waits for the server's address line in its log
   for _ in $(seq 100); do
     if grep -o 'http://127.0.0.1:[0-9]*[^ ]*' "$1" 2>/dev/null | head -1; then return 0; fi
@@ -26,6 +69,7 @@ player=$(url_of "$out/view.log")
 grep -q 'https\?://[a-z]' "$out/morph/viewer/index.html" && grep -o 'src="https\?://[^"]*' "$out/morph/viewer/index.html" && { echo "the page loads something from the network"; exit 1; }
 "$cli" pick "$out/s.off" "$out/t.ply" -o "$out/pairs.txt" --folder "$out/pick" --port 0 > "$out/pick.log" 2>&1 & pids+=($!)
 picker=$(url_of "$out/pick.log")
+node "$here/../viewer/test/frames_test.mjs" "$player" "$out/cases.json"
 node "$here/../viewer/test/browser_test.mjs" "$player" "$picker" "$out/pairs.txt"
 "$cli" morph "$out/s.off" "$out/t.ply" -o "$out/picked" --frames 2 --pairs "$out/pairs.txt" -q
 echo "morph accepted the picked pairs"

@@ -1,5 +1,6 @@
-// Bundles the player/picker into one self-contained page: three.js (from node_modules), the morph
-// reader and the app are inlined, so nothing is fetched at view time but the data files.
+// Bundles the player/picker into one self-contained page: three.js and robust-predicates' orient2d
+// (from node_modules), the morph reader and the app are inlined, so nothing is fetched at view
+// time but the data files.
 // usage: node build.mjs OUTPUT.html
 import { readFileSync, writeFileSync, renameSync } from 'node:fs';
 import { dirname, join } from 'node:path';
@@ -16,7 +17,22 @@ try {
   console.error('viewer/build.mjs: three.js is not installed (run npm ci in viewer/, or scripts/setup)');
   process.exit(1);
 }
-const morph = read('src', 'morph.js').replace(/^export /gm, '');
+// robust-predicates' ES modules (util.js + orient2d.js) in a function scope of their own: their
+// imports and exports dropped, orient2d returned as the binding morph.js imports.
+let predicates;
+try {
+  const strip = (file) => read('node_modules', 'robust-predicates', 'esm', file)
+    .replace(/^import .*$/gm, '').replace(/^export /gm, '');
+  predicates = `const { orient2d } = (() => {\n${strip('util.js')}\n${strip('orient2d.js')}\nreturn { orient2d };\n})();`;
+} catch {
+  console.error('viewer/build.mjs: robust-predicates is not installed (run npm ci in viewer/, or scripts/setup)');
+  process.exit(1);
+}
+const importLine = "import { orient2d as robustOrient2d } from 'robust-predicates';";
+const source = read('src', 'morph.js');
+if (!source.includes(importLine)) { console.error('viewer/build.mjs: morph.js no longer imports orient2d as expected'); process.exit(1); }
+const morph = source.replace(importLine, () => predicates.replace('const { orient2d }', 'const { orient2d: robustOrient2d }'))
+  .replace(/^export /gm, '');
 const app = read('src', 'app.js');
 const guard = (code) => code.replaceAll('</script', '<\\/script');
 const page = read('src', 'page.html')

@@ -77,12 +77,14 @@ async function player() {
   group.add(model);
   scene.add(group);
 
-  // The two ends beside the morph (as at t = 0 and t = 1), for comparison.
+  // The frame at t as a geometry of its own (its own player: the frames depend on t alone).
   const endAt = (t) => {
-    const p = new MorphPlayer(morph);
-    const c = p.update(t);
-    return meshGeometry(p.positions, p.index.subarray(0, 3 * c.faces));
+    const { positions, faces } = new MorphPlayer(morph).frameAt(t);
+    return meshGeometry(positions, faces);
   };
+  // The two ends beside the morph: the input meshes stored in the morph file (a closed morph's
+  // frames at t = 0 and 1), read directly, not replayed; a disk morph's ends are its frames.
+  const endGeometry = (mesh, t) => (mesh ? meshGeometry(mesh.positions, mesh.faces) : endAt(t));
   // The two ends in their own viewports (left and right of the morph), redrawn only when the
   // view turns: while playing, only the middle viewport is drawn again.
   const sideScene = () => {
@@ -96,7 +98,8 @@ async function player() {
   const [startScene, startGroup] = sideScene(), [finishScene, finishGroup] = sideScene();
   const ends = { visible: true };
   const endMaterial = new THREE.MeshLambertMaterial({ color: 0x9fb4c7, flatShading: true, side });
-  const start = new THREE.Mesh(endAt(0), endMaterial), finish = new THREE.Mesh(endAt(1), endMaterial);
+  const start = new THREE.Mesh(endGeometry(morph.sourceMesh, 0), endMaterial);
+  const finish = new THREE.Mesh(endGeometry(morph.targetMesh, 1), endMaterial);
   startGroup.add(start);
   finishGroup.add(finish);
   // The ends are shown at the size of the morph's middle (the inputs may differ in size and
@@ -127,12 +130,14 @@ async function player() {
     t = Math.min(1, Math.max(0, value));
     const started = performance.now();
     counts = play.update(t);
+    // (Only the part in use goes to the GPU. The triangles change with every t: the second pass
+    // runs per frame.)
+    position.updateRange.offset = 0;
+    position.updateRange.count = 3 * counts.vertices;
     position.needsUpdate = true;
-    if (counts.changed) {
-      index.updateRange.offset = 0;  // (only the indices in use go to the GPU)
-      index.updateRange.count = 3 * counts.faces;
-      index.needsUpdate = true;
-    }
+    index.updateRange.offset = 0;
+    index.updateRange.count = 3 * counts.faces;
+    index.needsUpdate = true;
     geometry.setDrawRange(0, 3 * counts.faces);
     if (!material.flatShading) geometry.computeVertexNormals();
     recenter();
@@ -187,6 +192,11 @@ async function player() {
     renderer.clear();
     renderer.render(sc, cam);
   };
+  // The middle viewport in CSS pixels of the canvas: {x, y, width, height}.
+  const viewportOfMorph = () => {
+    const width = view.clientWidth, side = ends.visible ? Math.round(width * 0.25) : 0;
+    return { x: side, y: 0, width: width - 2 * side, height: view.clientHeight };
+  };
   const render = () => {
     const width = view.clientWidth;
     if (!ends.visible) return draw(scene, camera, 0, width);
@@ -217,10 +227,22 @@ async function player() {
     requestAnimationFrame(loop);
   };
   requestAnimationFrame(loop);
-  setStatus(`${morph.patches.length} patch${morph.patches.length > 1 ? 'es' : ''}, ${morph.patches.reduce((n, p) => n + p.ops.length, 0)} operations`);
-  // For tests and scripts: the state and a way to set the time.
+  setStatus(`${morph.patches.length} patch${morph.patches.length > 1 ? 'es' : ''}, ${morph.patches.reduce((n, p) => n + p.log.count, 0)} operations`);
+  // For tests: the middle viewport shows the morph (`which` = 'morph') or the source mesh in its
+  // place, with the morph's material, placement and camera ('source'), to compare pictures.
+  const sourceGeometry = endGeometry(morph.sourceMesh, 0);
+  const show = (which) => {
+    model.geometry = which === 'source' ? sourceGeometry : geometry;
+    model.material = material;
+    dirty = true;
+    window.metamorph.rendered = false;
+  };
+  // For tests and scripts: the state, a way to set the time, and the middle mesh at that time:
+  // {positions, faces} flat, exactly the frame `metamorph extract --at t` writes (its vertex
+  // order, its triangles).
   window.metamorph = {
     ready: true, setTime, get t() { return t; }, get counts() { return counts; },
+    mesh: () => play.mesh(), show, viewport: () => viewportOfMorph(),
     play: () => { if (!playing) $('play').onclick(); }, pause: () => { if (playing) $('play').onclick(); },
     frameTimes, updateTimes,
   };

@@ -762,6 +762,12 @@ export class MorphPlayer {
              faces: Array.from(this.frameFaces.subarray(0, 3 * this.faces)) };
   }
 
+  /// The frame at t as {positions, faces} (typed copies).
+  frameAt(t) {
+    this.update(t);
+    return { positions: this.framePositions.slice(0, 3 * this.vertices), faces: this.frameFaces.slice(0, 3 * this.faces) };
+  }
+
   /// Builds the frame at t; returns the counts (the connectivity may change with every t: the
   /// second pass runs per frame).
   update(t) {

@@ -1,0 +1,110 @@
+// The player shows exactly the frames: in Debian's Chromium (playwright-core), for every case the
+// page's window.metamorph.mesh() after setTime(t) is compared with the PLY `metamorph extract
+// --at t` wrote: the same vertex count and order, the same triangles (index for index), positions
+// equal up to 1e-12 of the bounding-box diagonal (bit-identical but for an ulp where Math.acos /
+// sin / pow differ from glibc: the normalized and rigid interpolation; docs/viewer.md). Then,
+// for the case named by `screenshot`, the middle view at t = 0 is compared with the source mesh
+// (read from the morph file, not replayed) drawn in its place with the same camera: a wrong
+// surface fails even where the numbers were not compared.
+// usage: node frames_test.mjs PLAYER_URL CASES.json [SHOTS_DIR]
+//   CASES.json: {"cases": [{"name", "morph" (URL relative to the page), "frames": [{"t", "ply"}]}],
+//                "screenshot": NAME}
+//   SHOTS_DIR (or $METAMORPH_VIEWER_SHOTS): writes viewer-t0.png, viewer-t0.5.png, viewer-t1.png
+//   of the screenshot case there.
+import { chromium } from 'playwright-core';
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { readPly, compareFrames } from './frame_compare.mjs';
+
+const [playerUrl, casesFile, shotsArg] = process.argv.slice(2);
+const shots = shotsArg || process.env.METAMORPH_VIEWER_SHOTS || '';
+const { cases, screenshot } = JSON.parse(readFileSync(casesFile, 'utf8'));
+const TOLERANCE = 1e-12;       // of the diagonal
+const MAX_PIXELS_DIFFERING = 0.005;  // of the middle viewport
+const failures = [];
+const fail = (message) => { failures.push(message); console.error('FAIL: ' + message); };
+
+const browser = await chromium.launch({
+  executablePath: '/usr/bin/chromium',
+  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking',
+         '--disable-component-update', '--disable-sync', '--no-first-run',
+         '--enable-unsafe-swiftshader', '--use-angle=swiftshader'],
+});
+
+/// Pixels (RGBA) of the middle viewport after the page drew `which` ('morph' or 'source').
+async function middlePixels(page, which) {
+  await page.evaluate((w) => window.metamorph.show(w), which);
+  await page.waitForFunction(() => window.metamorph.rendered, null, { timeout: 20000 });
+  return page.evaluate(() => {
+    const canvas = document.querySelector('#view canvas'), vp = window.metamorph.viewport();
+    const copy = document.createElement('canvas');
+    copy.width = vp.width; copy.height = vp.height;
+    const g = copy.getContext('2d');
+    g.drawImage(canvas, vp.x, vp.y, vp.width, vp.height, 0, 0, vp.width, vp.height);
+    return Array.from(g.getImageData(0, 0, vp.width, vp.height).data);
+  });
+}
+
+async function comparePictures(page, name) {
+  await page.evaluate(() => window.metamorph.setTime(0));
+  const morph = await middlePixels(page, 'morph');
+  const source = await middlePixels(page, 'source');
+  await page.evaluate(() => window.metamorph.show('morph'));
+  const background = source.slice(0, 3);  // (a corner: the clear colour)
+  let differing = 0, covered = 0;
+  for (let i = 0; i < source.length; i += 4) {
+    let d = 0, b = 0;
+    for (let k = 0; k < 3; ++k) {
+      d = Math.max(d, Math.abs(morph[i + k] - source[i + k]));
+      b = Math.max(b, Math.abs(source[i + k] - background[k]));
+    }
+    if (d > 24) ++differing;
+    if (b > 24) ++covered;
+  }
+  const pixels = source.length / 4;
+  console.log(`${name}: middle view at t = 0 vs the source in its place: ${(100 * differing / pixels).toFixed(3)} % of pixels differ (the surface covers ${(100 * covered / pixels).toFixed(1)} %)`);
+  if (covered < 0.02 * pixels) fail(`${name}: the source view is nearly empty (${covered} pixels)`);
+  if (differing > MAX_PIXELS_DIFFERING * pixels)
+    fail(`${name}: the middle view at t = 0 does not look like the source (${(100 * differing / pixels).toFixed(2)} % of pixels differ)`);
+}
+
+try {
+  const page = await browser.newPage({ viewport: { width: 1000, height: 640 } });
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(e.message));
+  for (const c of cases) {
+    await page.goto(`${playerUrl}?morph=${encodeURIComponent(c.morph)}`);
+    await page.waitForFunction(() => window.metamorph && (window.metamorph.error || window.metamorph.rendered), null, { timeout: 60000 });
+    const error = await page.evaluate(() => window.metamorph.error);
+    if (error) { fail(`${c.name}: the player failed: ${error}`); continue; }
+    const lines = [];
+    for (const { t, ply } of c.frames) {
+      const got = await page.evaluate((time) => { window.metamorph.setTime(time); return window.metamorph.mesh(); }, t);
+      const r = compareFrames(got, readPly(ply));
+      const what = `${c.name} at t = ${t}`;
+      if (r.vertices[0] !== r.vertices[1]) fail(`${what}: ${r.vertices[0]} vertices, the frame has ${r.vertices[1]}`);
+      else if (r.faces[0] !== r.faces[1]) fail(`${what}: ${r.faces[0]} triangles, the frame has ${r.faces[1]}`);
+      else if (r.firstFaceDiff >= 0) fail(`${what}: triangle ${r.firstFaceDiff} differs from the frame's`);
+      if (!(r.maxRelative <= TOLERANCE)) fail(`${what}: positions differ by ${r.maxRelative.toExponential(2)} of the diagonal`);
+      lines.push(`t=${t}: ${r.vertices[1]} v, ${r.faces[1]} f, ${r.coordinatesDiffering ? `${r.coordinatesDiffering} coordinates off by <= ${r.maxRelative.toExponential(1)}` : 'bit-identical'}`);
+    }
+    console.log(`${c.name}: ${lines.join('; ')}`);
+    if (c.name === screenshot) {
+      await comparePictures(page, c.name);
+      if (shots)
+        for (const t of [0, 0.5, 1]) {
+          await page.evaluate((time) => { window.metamorph.rendered = false; window.metamorph.setTime(time); }, t);
+          await page.waitForFunction(() => window.metamorph.rendered, null, { timeout: 20000 });
+          await page.screenshot({ path: join(shots, `viewer-t${t}.png`) });
+        }
+    }
+  }
+  if (errors.length) fail('page errors: ' + errors.join('; '));
+} finally {
+  await browser.close();
+}
+if (failures.length) {
+  console.error(`${failures.length} failure(s)`);
+  process.exit(1);
+}
+console.log('every frame compared equals its extracted frame');
