@@ -103,12 +103,14 @@ function parsePatch(c) {
   }
   c.i32(); c.i32(); c.i32();
   patch.sourceFaces = c.faces();
-  // The edges the second pass must not swap: source edges until their dissolve stamp, target
-  // edges always (MorphProblem::is_free_edge). Keyed by min * nv + max.
-  patch.dissolve = new Map();
-  for (let e = c.u32(); e > 0; --e) { const a = c.i32(), b = c.i32(); patch.dissolve.set(edgeKey(a, b, nv), c.f64()); }
-  patch.targetEdges = new Set();
-  for (let e = c.u32(); e > 0; --e) { const a = c.i32(), b = c.i32(); c.f64(); patch.targetEdges.add(edgeKey(a, b, nv)); }
+  // The edges the second pass must not swap (MorphProblem::is_free_edge): target edges always,
+  // source edges until their dissolve stamp. One table: a target edge (set last) stamps +inf.
+  const sourceEdges = c.u32();
+  patch.protectedEdges = new EdgeStamps(sourceEdges);
+  for (let e = sourceEdges; e > 0; --e) { const a = c.i32(), b = c.i32(); patch.protectedEdges.set(a, b, c.f64()); }
+  const targetEdges = c.u32();
+  patch.protectedEdges.reserve(sourceEdges + targetEdges);
+  for (let e = targetEdges; e > 0; --e) { const a = c.i32(), b = c.i32(); c.f64(); patch.protectedEdges.set(a, b, Infinity); }
   // The log, flat: operation i removes removed[removedStart[i] .. removedStart[i + 1]) and adds
   // the faces added[3 * addedStart[i] .. 3 * addedStart[i + 1]).
   const count = c.u32();
@@ -128,7 +130,47 @@ function parsePatch(c) {
   return patch;
 }
 
-function edgeKey(a, b, n) { return a < b ? a * n + b : b * n + a; }
+/// Undirected edge -> stamp, open addressing in typed arrays (a Map with number keys costs a
+/// quarter of a frame's second pass).
+class EdgeStamps {
+  constructor(expected) {
+    let cap = 16;
+    while (cap < 2 * expected) cap *= 2;
+    this.keys = new Int32Array(2 * cap).fill(-1);  // (lo, hi) pairs side by side: one cache line
+    this.value = new Float64Array(cap);
+    this.mask = cap - 1;
+    this.count = 0;
+  }
+  slot(a, b) {
+    let h = Math.imul(a, 0x9E3779B1) ^ b;  // (mixed well: the low bits pick the slot)
+    h = Math.imul(h ^ (h >>> 16), 0x85EBCA6B);
+    h = Math.imul(h ^ (h >>> 13), 0xC2B2AE35);
+    const keys = this.keys, mask = this.mask;
+    let s = (h ^ (h >>> 16)) & mask;
+    while (keys[2 * s] !== -1 && (keys[2 * s] !== a || keys[2 * s + 1] !== b)) s = (s + 1) & mask;
+    return s;
+  }
+  reserve(expected) {
+    if (2 * expected <= this.value.length) return;
+    const bigger = new EdgeStamps(expected);
+    for (let s = 0; s <= this.mask; ++s)
+      if (this.keys[2 * s] !== -1) bigger.set(this.keys[2 * s], this.keys[2 * s + 1], this.value[s]);
+    Object.assign(this, bigger);
+  }
+  set(a, b, v) {
+    if (a > b) [a, b] = [b, a];
+    if (2 * (this.count + 1) > this.value.length) this.reserve(2 * (this.count + 1));
+    const s = this.slot(a, b);
+    if (this.keys[2 * s] === -1) { this.keys[2 * s] = a; this.keys[2 * s + 1] = b; ++this.count; }
+    this.value[s] = v;
+  }
+  /// The stamp, or -inf for an edge not in the table.
+  get(a, b) {
+    if (a > b) { const x = a; a = b; b = x; }
+    const s = this.slot(a, b);
+    return this.keys[2 * s] === -1 ? -Infinity : this.value[s];
+  }
+}
 
 /// Triangulation (src/transform/triangulation.cpp) in flat typed arrays: per triangle its
 /// vertices V[3t..3t+2] counter-clockwise and neighbours N[3t + i] across edge (v[i+1], v[i+2]),
@@ -281,6 +323,37 @@ class Triangulation {
       if (vt[border[e]] < 0) vt[border[e]] = out;
       if (vt[border[e + 1]] < 0) vt[border[e + 1]] = out;
     }
+  }
+
+  /// Triangulation::flip of the edge (p, q) between tri = (x, p, q) and other = (y, q, p): what
+  /// replace({tri, other}, {(x, p, y), (x, y, q)}) does, written out (the second pass flips a
+  /// thousand edges per frame on large morphs). The ids come back LIFO: (x, p, y) takes `other`,
+  /// (x, y, q) takes `tri`; the incidences end as replace() leaves them.
+  flip(tri, other, x, p, y, q) {
+    const V = this.V, N = this.N, vt = this.vt;
+    // The outside neighbours across the four sides of the quadrilateral.
+    const across = (t, a, b) => {  // neighbour of t across its directed edge (a, b)
+      for (let i = 0; i < 3; ++i)
+        if (V[3 * t + (i === 2 ? 0 : i + 1)] === a && V[3 * t + (i === 0 ? 2 : i - 1)] === b) return N[3 * t + i];
+      throw new Error('flip: not an edge of the triangle');
+    };
+    const xp = across(tri, x, p), qx = across(tri, q, x), py = across(other, p, y), yq = across(other, y, q);
+    // (the free list: tri and other pushed, then popped in reverse: no net change)
+    const A = other, B = tri;
+    V[3 * A] = x; V[3 * A + 1] = p; V[3 * A + 2] = y;
+    N[3 * A] = py; N[3 * A + 1] = B; N[3 * A + 2] = xp;   // across (p, y), (y, x), (x, p)
+    V[3 * B] = x; V[3 * B + 1] = y; V[3 * B + 2] = q;
+    N[3 * B] = yq; N[3 * B + 1] = qx; N[3 * B + 2] = A;   // across (y, q), (q, x), (x, y)
+    const relink = (out, a, b, t) => {  // the outside triangle's side (b, a) now faces t
+      if (out < 0) return;
+      for (let j = 0; j < 3; ++j)
+        if (V[3 * out + (j === 2 ? 0 : j + 1)] === b && V[3 * out + (j === 0 ? 2 : j - 1)] === a) N[3 * out + j] = t;
+    };
+    relink(py, p, y, A);
+    relink(xp, x, p, A);
+    relink(yq, y, q, B);
+    relink(qx, q, x, B);
+    vt[p] = A; vt[x] = B; vt[y] = B; vt[q] = B;
   }
 
   /// Triangulation::find_edge: the edge (a, b) as 3 * tri + i, or -1.
@@ -453,51 +526,61 @@ function rotationMatrix(w, x, y, z) {
 }
 
 /// MorphProblem::MotionFrame and position_at for the whole surface (all patches share them).
+/// The parts of position_at that do not depend on t (each vertex's source shape and its turned
+/// target shape) are computed once, with the same operations, so the values are the same.
 class Motion {
   constructor(morph) {
     this.morph = morph;
     this.t = 0;
-    this.turn = null;
-    this.back = null;
-    this.size = 1;
+    this.u = 1;  // 1 - t
+    this.scaled = new Float64Array(9);  // size * turn, coefficient by coefficient (row major)
     this.center = new Float64Array(3);
+    if (morph.interpolation === 0) return;
+    const n = morph.vertexCount, s = morph.source, e = morph.target;
+    const cs = morph.sourcePlacement.center, ss = morph.sourcePlacement.size;
+    const ct = morph.targetPlacement.center, st = morph.targetPlacement.size;
+    const [w, x, y, z] = morph.rotation;
+    const B = rotationMatrix(w, -x, -y, -z);  // rotation.conjugate().toRotationMatrix()
+    this.sourceShape = new Float64Array(3 * n);
+    this.targetShape = new Float64Array(3 * n);
+    for (let i = 0; i < 3 * n; i += 3) {
+      for (let k = 0; k < 3; ++k) this.sourceShape[i + k] = (s[i + k] - cs[k]) / ss;
+      const ex = (e[i] - ct[0]) / st, ey = (e[i + 1] - ct[1]) / st, ez = (e[i + 2] - ct[2]) / st;
+      // Matrix3d * Vector3d with SSE2 packets: rows 0 and 1 sum (a0 + a1) + a2, row 2 a0 + (a1 + a2).
+      this.targetShape[i] = (B[0] * ex + B[1] * ey) + B[2] * ez;
+      this.targetShape[i + 1] = (B[3] * ex + B[4] * ey) + B[5] * ez;
+      this.targetShape[i + 2] = B[6] * ex + (B[7] * ey + B[8] * ez);
+    }
   }
   reset(t) {
     const m = this.morph;
     this.t = t;
+    this.u = 1 - t;
     if (m.interpolation === 0 || t <= 0 || t >= 1) return;
-    this.turn = slerpMatrix(m.rotation, t);
-    const [w, x, y, z] = m.rotation;
-    this.back = rotationMatrix(w, -x, -y, -z);
-    this.size = Math.pow(m.sourcePlacement.size, 1 - t) * Math.pow(m.targetPlacement.size, t);
+    const turn = slerpMatrix(m.rotation, t);
+    const size = Math.pow(m.sourcePlacement.size, 1 - t) * Math.pow(m.targetPlacement.size, t);
+    // size * (turn * shape): Eigen evaluates it as (size * turn) * shape.
+    for (let k = 0; k < 9; ++k) this.scaled[k] = size * turn[k];
     for (let k = 0; k < 3; ++k) this.center[k] = (1 - t) * m.sourcePlacement.center[k] + t * m.targetPlacement.center[k];
   }
   /// The plain trajectory of global vertex g into out[o..o+2], in Eigen's operation order.
   position(g, out, o) {
-    const m = this.morph, t = this.t, s = m.source, e = m.target, i = 3 * g;
-    if (t <= 0) { out[o] = s[i]; out[o + 1] = s[i + 1]; out[o + 2] = s[i + 2]; return; }
-    if (t >= 1) { out[o] = e[i]; out[o + 1] = e[i + 1]; out[o + 2] = e[i + 2]; return; }
+    const m = this.morph, t = this.t, u = this.u, i = 3 * g;
+    if (t <= 0) { const s = m.source; out[o] = s[i]; out[o + 1] = s[i + 1]; out[o + 2] = s[i + 2]; return; }
+    if (t >= 1) { const e = m.target; out[o] = e[i]; out[o + 1] = e[i + 1]; out[o + 2] = e[i + 2]; return; }
     if (m.interpolation === 0) {
-      out[o] = (1 - t) * s[i] + t * e[i];
-      out[o + 1] = (1 - t) * s[i + 1] + t * e[i + 1];
-      out[o + 2] = (1 - t) * s[i + 2] + t * e[i + 2];
+      const s = m.source, e = m.target;
+      out[o] = u * s[i] + t * e[i];
+      out[o + 1] = u * s[i + 1] + t * e[i + 1];
+      out[o + 2] = u * s[i + 2] + t * e[i + 2];
       return;
     }
-    const cs = m.sourcePlacement.center, ss = m.sourcePlacement.size;
-    const ct = m.targetPlacement.center, st = m.targetPlacement.size;
-    const sx = (s[i] - cs[0]) / ss, sy = (s[i + 1] - cs[1]) / ss, sz = (s[i + 2] - cs[2]) / ss;
-    const ex = (e[i] - ct[0]) / st, ey = (e[i + 1] - ct[1]) / st, ez = (e[i + 2] - ct[2]) / st;
-    // Matrix3d * Vector3d with SSE2 packets: rows 0 and 1 sum (a0 + a1) + a2, row 2 a0 + (a1 + a2).
-    const B = this.back;
-    const bx = (B[0] * ex + B[1] * ey) + B[2] * ez;
-    const by = (B[3] * ex + B[4] * ey) + B[5] * ez;
-    const bz = B[6] * ex + (B[7] * ey + B[8] * ez);
-    const hx = (1 - t) * sx + t * bx, hy = (1 - t) * sy + t * by, hz = (1 - t) * sz + t * bz;
-    // size * (turn * shape): Eigen evaluates it as (size * turn) * shape.
-    const T = this.turn, k = this.size, c = this.center;
-    out[o] = c[0] + (((k * T[0]) * hx + (k * T[1]) * hy) + (k * T[2]) * hz);
-    out[o + 1] = c[1] + (((k * T[3]) * hx + (k * T[4]) * hy) + (k * T[5]) * hz);
-    out[o + 2] = c[2] + ((k * T[6]) * hx + ((k * T[7]) * hy + (k * T[8]) * hz));
+    const S = this.sourceShape, E = this.targetShape;
+    const hx = u * S[i] + t * E[i], hy = u * S[i + 1] + t * E[i + 1], hz = u * S[i + 2] + t * E[i + 2];
+    const K = this.scaled, c = this.center;
+    out[o] = c[0] + ((K[0] * hx + K[1] * hy) + K[2] * hz);
+    out[o + 1] = c[1] + ((K[3] * hx + K[4] * hy) + K[5] * hz);
+    out[o + 2] = c[2] + (K[6] * hx + (K[7] * hy + K[8] * hz));
   }
 }
 
@@ -519,6 +602,8 @@ class PatchMotion {
     const n = patch.global.length;
     this.patch = patch;
     this.anchors = patch.anchors;
+    this.glides = new Uint8Array(n);
+    if (this.anchors) for (let v = 0; v < n; ++v) this.glides[v] = this.anchors.insertion[v] >= 0 || this.anchors.removal[v] >= 0 ? 1 : 0;
     this.motion = motion;
     this.epochOf = new Uint32Array(n);
     this.state = new Uint8Array(n);
@@ -527,7 +612,8 @@ class PatchMotion {
     this.epoch = 1;
     this.depth = 0;
     this.cycle = false;
-    this.touched = [];
+    this.touched = new Int32Array(n);  // (resolved at most once per pass)
+    this.touchedCount = 0;
     this.own = new Float64Array(3);
     this.x = 0; this.y = 0; this.z = 0;
   }
@@ -543,7 +629,9 @@ class PatchMotion {
     this.x = this.own[0]; this.y = this.own[1]; this.z = this.own[2];
   }
   position(v) {
-    if (!this.anchors) return this.plain(v);
+    // A vertex without glides is its plain trajectory: nothing it depends on can be in progress,
+    // so skipping the memo gives what MotionAt gives.
+    if (!this.anchors || this.glides[v] === 0) return this.plain(v);
     this.memo(v);
     const val = this.value;
     if (this.state[v] === 2) { this.x = val[3 * v]; this.y = val[3 * v + 1]; this.z = val[3 * v + 2]; return; }
@@ -555,16 +643,16 @@ class PatchMotion {
     if (this.depth > 0) return this.resolve(v);
     for (let pass = 0; ; ++pass) {
       this.cycle = false;
-      this.touched.length = 0;
+      this.touchedCount = 0;
       this.resolve(v);
       if (!this.cycle || pass + 1 === CYCLE_PASSES) return;
-      for (const u of this.touched) { this.memo(u); this.state[u] = 0; }
+      for (let k = 0; k < this.touchedCount; ++k) { const u = this.touched[k]; this.memo(u); this.state[u] = 0; }
     }
   }
   resolve(v) {
     this.memo(v);
     this.state[v] = 1;
-    this.touched.push(v);
+    this.touched[this.touchedCount++] = v;
     ++this.depth;
     this.evaluate(v);
     --this.depth;
@@ -645,7 +733,7 @@ class PatchFrames {
     this.motion = new PatchMotion(patch, motion);
     this.positions = new Float64Array(3 * n);
     this.quality = new Float64Array(most + 8);
-    this.stack = [];
+    this.stack = new Int32Array(2 * 4 * 80);  // (a drain pushes at most 4 edges per attempt)
     this.k = { x: 0, p: 0, y: 0, q: 0, tri: 0, other: 0 };
     this.swaps = 0;
   }
@@ -684,51 +772,46 @@ class PatchFrames {
     for (let tri = 0; tri < capacity; ++tri)
       Q[tri] = fr.alive[tri] ? triangleQuality(P, V[3 * tri], V[3 * tri + 1], V[3 * tri + 2]) : 1;
     const stack = this.stack, k = this.k;
-    stack.length = 0;
-    let swaps = 0;
-    const isFree = (a, b) => {
-      const key = edgeKey(a, b, nv);
-      if (patch.targetEdges.has(key)) return false;
-      const s = patch.dissolve.get(key);
-      return (s === undefined ? -Infinity : s) <= t;
-    };
+    let top = 0, swaps = 0;
+    const edges = patch.protectedEdges;
     const d = patch.domain;
     const attempt = (e) => {
       quad(fr, e, k);
       if (k.other < 0 || min(Q[k.tri], Q[k.other]) >= NARROW) return;
-      if (!isFree(k.p, k.q)) return;
-      if (!(orient(d, k.x, k.p, k.y) > 0 && orient(d, k.x, k.y, k.q) > 0)) return;  // is_flip_ok
+      // is_flip_ok, then is_free_edge (C++ asks them the other way round; both are pure, and
+      // the table lookup is a cache miss that most candidates need not pay).
+      if (!(orient(d, k.x, k.p, k.y) > 0 && orient(d, k.x, k.y, k.q) > 0)) return;
+      if (!(edges.get(k.p, k.q) <= t)) return;
       const before = min(triangleQuality(P, k.x, k.p, k.q), triangleQuality(P, k.q, k.p, k.y));
       const after = min(triangleQuality(P, k.x, k.p, k.y), triangleQuality(P, k.x, k.y, k.q));
       if (!(after > before * (1 + 1e-9) + 1e-15)) return;  // flip_improves
       const { x, p, y, q } = k;
-      FLIP_OLD[0] = k.tri; FLIP_OLD[1] = k.other;
-      FLIP_FACES[0] = x; FLIP_FACES[1] = p; FLIP_FACES[2] = y;
-      FLIP_FACES[3] = x; FLIP_FACES[4] = y; FLIP_FACES[5] = q;
-      fr.replace(FLIP_OLD, 0, 2, FLIP_FACES, 0, 2);
-      for (const id of fr.ids) Q[id] = triangleQuality(P, V[3 * id], V[3 * id + 1], V[3 * id + 2]);
+      fr.flip(k.tri, k.other, x, p, y, q);
+      Q[k.other] = triangleQuality(P, x, p, y);
+      Q[k.tri] = triangleQuality(P, x, y, q);
       ++swaps;
-      stack.push(q, x, y, q, p, y, x, p);
+      // The four sides, tried again last first: (x, p), (p, y), (y, q), (q, x).
+      stack[top++] = q; stack[top++] = x; stack[top++] = y; stack[top++] = q;
+      stack[top++] = p; stack[top++] = y; stack[top++] = x; stack[top++] = p;
     };
     const drain = (budget) => {
-      for (let attempts = 0; stack.length > 0 && attempts < budget; ++attempts) {
-        const q = stack.pop(), p = stack.pop();
+      for (let attempts = 0; top > 0 && attempts < budget; ++attempts) {
+        const q = stack[--top], p = stack[--top];
         const e = fr.findEdge(p, q);
         if (e >= 0) attempt(e);
       }
-      stack.length = 0;
+      top = 0;
     };
     for (let tri = 0; tri < capacity; ++tri)
       for (let i = 0; i < 3; ++i) {
         if (!fr.alive[tri]) break;
         const nb = N[3 * tri + i];
         if (nb > tri && min(Q[tri], Q[nb]) < NARROW) attempt(3 * tri + i);
-        if (stack.length > 0) drain(64);
+        if (top > 0) drain(64);
       }
     return swaps;
   }
 }
-const FLIP_OLD = new Int32Array(2), FLIP_FACES = new Int32Array(6);
 
 /// The morph at time t: the frame `metamorph extract --at t` writes (SurfaceFrameBuilder), as
 /// flat arrays in its vertex order, plus float copies for display.
