@@ -132,11 +132,12 @@ async function player() {
     counts = play.update(t);
     // (Only the part in use goes to the GPU. The triangles change with every t: the second pass
     // runs per frame.)
-    position.updateRange.offset = 0;
-    position.updateRange.count = 3 * counts.vertices;
+    // (addUpdateRange: the updateRange getter of three r160 logs a deprecation on every call.)
+    position.clearUpdateRanges();
+    position.addUpdateRange(0, 3 * counts.vertices);
     position.needsUpdate = true;
-    index.updateRange.offset = 0;
-    index.updateRange.count = 3 * counts.faces;
+    index.clearUpdateRanges();
+    index.addUpdateRange(0, 3 * counts.faces);
     index.needsUpdate = true;
     geometry.setDrawRange(0, 3 * counts.faces);
     if (!material.flatShading) geometry.computeVertexNormals();

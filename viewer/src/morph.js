@@ -105,12 +105,10 @@ function parsePatch(c) {
   patch.sourceFaces = c.faces();
   // The edges the second pass must not swap (MorphProblem::is_free_edge): target edges always,
   // source edges until their dissolve stamp. One table: a target edge (set last) stamps +inf.
-  const sourceEdges = c.u32();
-  patch.protectedEdges = new EdgeStamps(sourceEdges);
-  for (let e = sourceEdges; e > 0; --e) { const a = c.i32(), b = c.i32(); patch.protectedEdges.set(a, b, c.f64()); }
-  const targetEdges = c.u32();
-  patch.protectedEdges.reserve(sourceEdges + targetEdges);
-  for (let e = targetEdges; e > 0; --e) { const a = c.i32(), b = c.i32(); c.f64(); patch.protectedEdges.set(a, b, Infinity); }
+  const ends = [], stamps = [];
+  for (let e = c.u32(); e > 0; --e) { ends.push(c.i32(), c.i32()); stamps.push(c.f64()); }
+  for (let e = c.u32(); e > 0; --e) { ends.push(c.i32(), c.i32()); c.f64(); stamps.push(Infinity); }
+  patch.protectedEdges = new EdgeStamps(nv, ends, stamps);
   // The log, flat: operation i removes removed[removedStart[i] .. removedStart[i + 1]) and adds
   // the faces added[3 * addedStart[i] .. 3 * addedStart[i + 1]).
   const count = c.u32();
@@ -130,45 +128,33 @@ function parsePatch(c) {
   return patch;
 }
 
-/// Undirected edge -> stamp, open addressing in typed arrays (a Map with number keys costs a
-/// quarter of a frame's second pass).
+/// Undirected edge -> stamp: per smaller end vertex its larger neighbours and their stamps, side by
+/// side (compressed rows). A hash table of the same edges spent a tenth of a large frame in cache
+/// misses; the rows are small and a lookup reads a few neighbouring entries.
 class EdgeStamps {
-  constructor(expected) {
-    let cap = 16;
-    while (cap < 2 * expected) cap *= 2;
-    this.keys = new Int32Array(2 * cap).fill(-1);  // (lo, hi) pairs side by side: one cache line
-    this.value = new Float64Array(cap);
-    this.mask = cap - 1;
-    this.count = 0;
-  }
-  slot(a, b) {
-    let h = Math.imul(a, 0x9E3779B1) ^ b;  // (mixed well: the low bits pick the slot)
-    h = Math.imul(h ^ (h >>> 16), 0x85EBCA6B);
-    h = Math.imul(h ^ (h >>> 13), 0xC2B2AE35);
-    const keys = this.keys, mask = this.mask;
-    let s = (h ^ (h >>> 16)) & mask;
-    while (keys[2 * s] !== -1 && (keys[2 * s] !== a || keys[2 * s + 1] !== b)) s = (s + 1) & mask;
-    return s;
-  }
-  reserve(expected) {
-    if (2 * expected <= this.value.length) return;
-    const bigger = new EdgeStamps(expected);
-    for (let s = 0; s <= this.mask; ++s)
-      if (this.keys[2 * s] !== -1) bigger.set(this.keys[2 * s], this.keys[2 * s + 1], this.value[s]);
-    Object.assign(this, bigger);
-  }
-  set(a, b, v) {
-    if (a > b) [a, b] = [b, a];
-    if (2 * (this.count + 1) > this.value.length) this.reserve(2 * (this.count + 1));
-    const s = this.slot(a, b);
-    if (this.keys[2 * s] === -1) { this.keys[2 * s] = a; this.keys[2 * s + 1] = b; ++this.count; }
-    this.value[s] = v;
+  /// \pre ends holds (a, b) pairs, stamps one value per pair; a later pair of the same edge wins
+  constructor(vertexCount, ends, stamps) {
+    const first = new Int32Array(vertexCount + 1);
+    for (let e = 0; e < stamps.length; ++e) ++first[Math.min(ends[2 * e], ends[2 * e + 1]) + 1];
+    for (let v = 0; v < vertexCount; ++v) first[v + 1] += first[v];
+    const fill = first.slice(0, vertexCount);
+    this.first = first;
+    this.other = new Int32Array(stamps.length).fill(-1);
+    this.stamp = new Float64Array(stamps.length);
+    for (let e = 0; e < stamps.length; ++e) {
+      const a = Math.min(ends[2 * e], ends[2 * e + 1]), b = Math.max(ends[2 * e], ends[2 * e + 1]);
+      let k = first[a];
+      while (k < fill[a] && this.other[k] !== b) ++k;
+      if (k === fill[a]) { this.other[k] = b; ++fill[a]; }
+      this.stamp[k] = stamps[e];
+    }
   }
   /// The stamp, or -inf for an edge not in the table.
   get(a, b) {
     if (a > b) { const x = a; a = b; b = x; }
-    const s = this.slot(a, b);
-    return this.keys[2 * s] === -1 ? -Infinity : this.value[s];
+    const other = this.other;
+    for (let k = this.first[a], e = this.first[a + 1]; k < e; ++k) if (other[k] === b) return this.stamp[k];
+    return -Infinity;
   }
 }
 

@@ -2,15 +2,16 @@
 // page's window.metamorph.mesh() after setTime(t) is compared with the PLY `metamorph extract
 // --at t` wrote: the same vertex count and order, the same triangles (index for index), positions
 // equal up to 1e-12 of the bounding-box diagonal (bit-identical but for an ulp where Math.acos /
-// sin / pow differ from glibc: the normalized and rigid interpolation; docs/viewer.md). Then,
-// for the case named by `screenshot`, the middle view at t = 0 is compared with the source mesh
+// sin / pow differ from glibc: the normalized and rigid interpolation; docs/viewer.md), first as
+// loaded, then after setTime(t). For the case named by `screenshot`, the middle view as loaded
+// (t = 0) is compared with the source mesh
 // (read from the morph file, not replayed) drawn in its place with the same camera: a wrong
 // surface fails even where the numbers were not compared.
 // usage: node frames_test.mjs PLAYER_URL CASES.json [SHOTS_DIR]
 //   CASES.json: {"cases": [{"name", "morph" (URL relative to the page), "frames": [{"t", "ply"}]}],
 //                "screenshot": NAME}
-//   SHOTS_DIR (or $METAMORPH_VIEWER_SHOTS): writes viewer-t0.png, viewer-t0.5.png, viewer-t1.png
-//   of the screenshot case there.
+//   SHOTS_DIR (or $METAMORPH_VIEWER_SHOTS): writes viewer-loaded.png (as loaded), viewer-t0.png,
+//   viewer-t0.5.png, viewer-t1.png (after setTime) of the screenshot case there.
 import { chromium } from 'playwright-core';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -20,7 +21,7 @@ const [playerUrl, casesFile, shotsArg] = process.argv.slice(2);
 const shots = shotsArg || process.env.METAMORPH_VIEWER_SHOTS || '';
 const { cases, screenshot } = JSON.parse(readFileSync(casesFile, 'utf8'));
 const TOLERANCE = 1e-12;       // of the diagonal
-const MAX_PIXELS_DIFFERING = 0.005;  // of the middle viewport
+const MAX_PIXELS_DIFFERING = 0.01;  // of the pixels the surface covers in either picture
 const failures = [];
 const fail = (message) => { failures.push(message); console.error('FAIL: ' + message); };
 
@@ -45,27 +46,29 @@ async function middlePixels(page, which) {
   });
 }
 
+/// The page as loaded shows t = 0 (no setTime yet: the state right after loading is what a user
+/// sees first, and what a stale-state bug spoils).
 async function comparePictures(page, name) {
-  await page.evaluate(() => window.metamorph.setTime(0));
   const morph = await middlePixels(page, 'morph');
   const source = await middlePixels(page, 'source');
   await page.evaluate(() => window.metamorph.show('morph'));
   const background = source.slice(0, 3);  // (a corner: the clear colour)
-  let differing = 0, covered = 0;
+  let differing = 0, covered = 0;  // covered: pixels either picture draws the surface on
   for (let i = 0; i < source.length; i += 4) {
-    let d = 0, b = 0;
+    let d = 0, a = 0, b = 0;
     for (let k = 0; k < 3; ++k) {
       d = Math.max(d, Math.abs(morph[i + k] - source[i + k]));
+      a = Math.max(a, Math.abs(morph[i + k] - background[k]));
       b = Math.max(b, Math.abs(source[i + k] - background[k]));
     }
     if (d > 24) ++differing;
-    if (b > 24) ++covered;
+    if (a > 24 || b > 24) ++covered;
   }
-  const pixels = source.length / 4;
-  console.log(`${name}: middle view at t = 0 vs the source in its place: ${(100 * differing / pixels).toFixed(3)} % of pixels differ (the surface covers ${(100 * covered / pixels).toFixed(1)} %)`);
-  if (covered < 0.02 * pixels) fail(`${name}: the source view is nearly empty (${covered} pixels)`);
-  if (differing > MAX_PIXELS_DIFFERING * pixels)
-    fail(`${name}: the middle view at t = 0 does not look like the source (${(100 * differing / pixels).toFixed(2)} % of pixels differ)`);
+  const pixels = source.length / 4, share = differing / Math.max(1, covered);
+  console.log(`${name}: middle view as loaded (t = 0) vs the source in its place: ${(100 * share).toFixed(2)} % of the surface's ${covered} pixels differ`);
+  if (covered < 0.02 * pixels) fail(`${name}: the pictures are nearly empty (${covered} pixels)`);
+  if (share > MAX_PIXELS_DIFFERING)
+    fail(`${name}: the middle view at t = 0 does not look like the source (${(100 * share).toFixed(1)} % of its pixels differ)`);
 }
 
 try {
@@ -77,9 +80,18 @@ try {
     await page.waitForFunction(() => window.metamorph && (window.metamorph.error || window.metamorph.rendered), null, { timeout: 60000 });
     const error = await page.evaluate(() => window.metamorph.error);
     if (error) { fail(`${c.name}: the player failed: ${error}`); continue; }
+    if (c.name === screenshot) {
+      if (shots) await page.screenshot({ path: join(shots, 'viewer-loaded.png') });
+      await comparePictures(page, c.name);
+    }
     const lines = [];
-    for (const { t, ply } of c.frames) {
-      const got = await page.evaluate((time) => { window.metamorph.setTime(time); return window.metamorph.mesh(); }, t);
+    // First the frame as loaded (t = 0, before any setTime), then each t set like the slider does.
+    const loaded = c.frames.find((f) => f.t === 0);
+    for (const { t, ply } of [...(loaded ? [{ t: 'as loaded', ply: loaded.ply }] : []), ...c.frames]) {
+      const got = await page.evaluate((time) => {
+        if (time !== 'as loaded') window.metamorph.setTime(time);
+        return window.metamorph.mesh();
+      }, t);
       const r = compareFrames(got, readPly(ply));
       const what = `${c.name} at t = ${t}`;
       if (r.vertices[0] !== r.vertices[1]) fail(`${what}: ${r.vertices[0]} vertices, the frame has ${r.vertices[1]}`);
@@ -90,7 +102,6 @@ try {
     }
     console.log(`${c.name}: ${lines.join('; ')}`);
     if (c.name === screenshot) {
-      await comparePictures(page, c.name);
       if (shots)
         for (const t of [0, 0.5, 1]) {
           await page.evaluate((time) => { window.metamorph.rendered = false; window.metamorph.setTime(time); }, t);
