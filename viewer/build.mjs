@@ -34,9 +34,11 @@ if (!source.includes(importLine)) { console.error('viewer/build.mjs: morph.js no
 const morph = source.replace(importLine, () => predicates.replace('const { orient2d }', 'const { orient2d: robustOrient2d }'))
   .replace(/^export /gm, '');
 const app = read('src', 'app.js');
+// The worker that builds frames while the morph plays (app.js starts it from this text).
+const worker = `const FRAME_WORKER_SOURCE = ${JSON.stringify(morph + '\n' + read('src', 'frame_worker.js'))};\n`;
 const guard = (code) => code.replaceAll('</script', '<\\/script');
 const page = read('src', 'page.html')
   .replace('/*THREE*/', () => guard(three))
-  .replace('/*APP*/', () => guard(morph + '\n' + app));
+  .replace('/*APP*/', () => guard(morph + '\n' + worker + app));
 writeFileSync(output + '.tmp', page);
 renameSync(output + '.tmp', output);

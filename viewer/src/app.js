@@ -57,10 +57,26 @@ async function fetchOk(url, kind) {
   return kind === 'json' ? r.json() : r.arrayBuffer();
 }
 
+/// The worker that builds frames while the morph plays (frame_worker.js, bundled as text by
+/// build.mjs), or null where the page cannot start one (?noworker: never).
+function startFrameWorker(bytes) {
+  if (typeof FRAME_WORKER_SOURCE === 'undefined' || typeof Worker === 'undefined' || params.has('noworker')) return null;
+  try {
+    const url = URL.createObjectURL(new Blob([FRAME_WORKER_SOURCE], { type: 'text/javascript' }));
+    const worker = new Worker(url);
+    worker.postMessage({ load: bytes }, [bytes]);
+    return worker;
+  } catch {
+    return null;
+  }
+}
+
 async function player() {
   const { view, renderer, scene, camera } = makeRenderer();
-  const morph = parseMorph(await fetchOk(params.get('morph') || '../morph.morph'));
+  const bytes = await fetchOk(params.get('morph') || '../morph.morph');
+  const morph = parseMorph(bytes);
   const play = new MorphPlayer(morph);
+  let frameWorker = startFrameWorker(bytes);  // (takes the bytes: parseMorph copied what it needs)
   // Closed surfaces (several patches) are seen from outside only: culling the back faces halves the
   // fill work, which is what software WebGL spends its time on. Disks can be seen from both sides.
   const side = morph.patches.length > 1 ? THREE.FrontSide : THREE.DoubleSide;
@@ -118,37 +134,78 @@ async function player() {
   camera.far = size * 100;
   camera.updateProjectionMatrix();
   model.frustumCulled = false;  // (its box changes every frame; it is always in view)
-  const recenter = () => {  // the morph moves between the two placements: keep it in view
-    const { min, max } = play.box;
+  const recenter = (box) => {  // the morph moves between the two placements: keep it in view
+    const { min, max } = box;
     model.position.set(-(min[0] + max[0]) / 2, -(min[1] + max[1]) / 2, -(min[2] + max[2]) / 2);
   };
 
   let t = Number(params.get('t') || 0), playing = false, speed = 1, dirty = true, dirtyAll = true;
   let counts = null;
+  let playT = t;  // the time of the frame `play` holds (the worker's frames are shown without it)
+  let clock = t;  // where playing has got to (the frame shown is at most one frame behind)
+  let generation = 0, waiting = false, lastShown = 0;
+  let spare = { positions: new ArrayBuffer(play.positions.byteLength), index: new ArrayBuffer(play.index.byteLength) };
   const frameTimes = [], updateTimes = [];
-  const setTime = (value) => {
-    t = Math.min(1, Math.max(0, value));
-    const started = performance.now();
-    counts = play.update(t);
+  const note = (list, value) => { list.push(value); if (list.length > 600) list.shift(); };
+  /// Shows the frame in play.positions / play.index (c: its counts) at time shownT.
+  const display = (shownT, c, box) => {
+    t = shownT;
+    counts = c;
     // (Only the part in use goes to the GPU. The triangles change with every t: the second pass
-    // runs per frame.)
-    // (addUpdateRange: the updateRange getter of three r160 logs a deprecation on every call.)
+    // runs per frame. addUpdateRange: the updateRange getter of three r160 logs a deprecation on
+    // every call.)
     position.clearUpdateRanges();
-    position.addUpdateRange(0, 3 * counts.vertices);
+    position.addUpdateRange(0, 3 * c.vertices);
     position.needsUpdate = true;
     index.clearUpdateRanges();
-    index.addUpdateRange(0, 3 * counts.faces);
+    index.addUpdateRange(0, 3 * c.faces);
     index.needsUpdate = true;
-    geometry.setDrawRange(0, 3 * counts.faces);
+    geometry.setDrawRange(0, 3 * c.faces);
     if (!material.flatShading) geometry.computeVertexNormals();
-    recenter();
-    updateTimes.push(performance.now() - started);
-    if (updateTimes.length > 600) updateTimes.shift();
+    recenter(box);
     $('time').value = Math.round(t * 1000);
     $('t').textContent = t.toFixed(3);
-    $('counts').textContent = `${counts.vertices} vertices, ${counts.faces} faces`;
+    $('counts').textContent = `${c.vertices} vertices, ${c.faces} faces`;
     dirty = true;
   };
+  /// The frame at `value`, built here and now (a frame the worker is still building is dropped).
+  const setTime = (value) => {
+    const time = Math.min(1, Math.max(0, value));
+    clock = time;
+    ++generation;
+    const started = performance.now();
+    const c = play.update(time);
+    playT = time;
+    note(updateTimes, performance.now() - started);
+    display(time, c, play.box);
+  };
+  /// While playing: the worker builds the frame at `time` into the spare buffers.
+  const request = (time) => {
+    waiting = true;
+    frameWorker.postMessage({ t: time, generation, positions: spare.positions, index: spare.index },
+                            [spare.positions, spare.index]);
+  };
+  if (frameWorker) {
+    frameWorker.onmessage = (e) => {
+      const f = e.data;
+      waiting = false;
+      spare = { positions: f.positions, index: f.index };
+      if (f.generation !== generation || !playing) return;
+      play.positions.set(new Float32Array(f.positions, 0, 3 * f.vertices));
+      play.index.set(new Uint32Array(f.index, 0, 3 * f.faces));
+      const now = performance.now();
+      if (lastShown) note(frameTimes, (now - lastShown) / 1000);
+      lastShown = now;
+      note(updateTimes, f.ms);
+      display(f.t, { vertices: f.vertices, faces: f.faces }, f.box);
+      if (f.t >= 1) $('play').onclick();
+    };
+    frameWorker.onerror = (e) => {  // (e.g. a policy that forbids workers): build frames here
+      e.preventDefault();
+      frameWorker = null;
+      waiting = false;
+    };
+  }
   // While playing the page draws at half resolution (a quarter of the pixels: without a GPU the
   // fill rate decides the frame rate), and sharp again when paused.
   const setResolution = (ratio) => {
@@ -158,6 +215,7 @@ async function player() {
   };
   $('play').onclick = () => {
     playing = !playing;
+    lastShown = 0;
     if (playing && t >= 1) setTime(0);
     setResolution(playing ? 0.5 : 1);
     $('play').textContent = playing ? 'Pause' : 'Play';
@@ -215,10 +273,14 @@ async function player() {
     last = now;
     if (playing) {
       // A whole morph takes 5 s at speed 1.
-      setTime(t + (dt * speed) / 5);
-      if (t >= 1) $('play').onclick();
-      frameTimes.push(dt);
-      if (frameTimes.length > 600) frameTimes.shift();
+      clock = Math.min(1, clock + (dt * speed) / 5);
+      if (frameWorker) {
+        if (!waiting) request(clock);
+      } else {
+        setTime(clock);
+        note(frameTimes, dt);
+        if (t >= 1) $('play').onclick();
+      }
     }
     if (dirty || dirtyAll) {
       render();
@@ -243,7 +305,11 @@ async function player() {
   // order, its triangles).
   window.metamorph = {
     ready: true, setTime, get t() { return t; }, get counts() { return counts; },
-    mesh: () => play.mesh(), show, viewport: () => viewportOfMorph(),
+    mesh: () => { if (playT !== t) { play.update(t); playT = t; } return play.mesh(); },
+    show, viewport: () => viewportOfMorph(), get worker() { return frameWorker !== null; },
+    // What the GPU was last given (float positions, faces), e.g. a frame the worker built.
+    shown: () => ({ positions: Array.from(play.positions.subarray(0, 3 * counts.vertices)),
+                    faces: Array.from(play.index.subarray(0, 3 * counts.faces)) }),
     play: () => { if (!playing) $('play').onclick(); }, pause: () => { if (playing) $('play').onclick(); },
     frameTimes, updateTimes,
   };

@@ -102,6 +102,20 @@ try {
     }
     console.log(`${c.name}: ${lines.join('; ')}`);
     if (c.name === screenshot) {
+      // While playing, the frames come from a worker: what it gave the GPU must be the frame
+      // at the time shown (mesh() builds that one on the page's own thread).
+      await page.evaluate(() => { window.metamorph.setTime(0.2); window.metamorph.play(); });
+      await page.waitForTimeout(700);
+      const played = await page.evaluate(() => {
+        window.metamorph.pause();
+        const shown = window.metamorph.shown();
+        return { t: window.metamorph.t, worker: window.metamorph.worker, shown, exact: window.metamorph.mesh() };
+      });
+      const floats = { positions: Array.from(Float32Array.from(played.exact.positions)), faces: played.exact.faces };
+      const r = compareFrames(played.shown, floats);
+      if (!(played.t > 0.2)) fail(`${c.name}: playing did not advance (t = ${played.t})`);
+      if (!r.same || r.maxRelative !== 0) fail(`${c.name}: the frame shown while playing (t = ${played.t}) is not the frame at that time`);
+      console.log(`${c.name}: played to t = ${played.t.toFixed(3)} (frames from ${played.worker ? 'the worker' : 'the page'}): shown = exact frame`);
       if (shots)
         for (const t of [0, 0.5, 1]) {
           await page.evaluate((time) => { window.metamorph.rendered = false; window.metamorph.setTime(time); }, t);
