@@ -18,7 +18,7 @@ try {
   process.exit(1);
 }
 // robust-predicates' ES modules (util.js + orient2d.js) in a function scope of their own: their
-// imports and exports dropped, orient2d returned as the binding morph.js imports.
+// imports and exports dropped, orient2d returned as the binding exact.js imports.
 let predicates;
 try {
   const strip = (file) => read('node_modules', 'robust-predicates', 'esm', file)
@@ -28,11 +28,22 @@ try {
   console.error('viewer/build.mjs: robust-predicates is not installed (run npm ci in viewer/, or scripts/setup)');
   process.exit(1);
 }
+// The frame code's ES modules (src/*.js, each importing the ones before it) as one script: their
+// relative imports dropped, `export` dropped, robust-predicates' import replaced by its code.
+const MODULES = ['exact.js', 'triangulation.js', 'motion.js', 'geomorph.js', 'morph_file.js', 'morph.js'];
 const importLine = "import { orient2d as robustOrient2d } from 'robust-predicates';";
-const source = read('src', 'morph.js');
-if (!source.includes(importLine)) { console.error('viewer/build.mjs: morph.js no longer imports orient2d as expected'); process.exit(1); }
-const morph = source.replace(importLine, () => predicates.replace('const { orient2d }', 'const { orient2d: robustOrient2d }'))
-  .replace(/^export /gm, '');
+const morph = MODULES.map((file) => {
+  let code = read('src', file);
+  if (file === 'exact.js') {
+    if (!code.includes(importLine)) { console.error('viewer/build.mjs: exact.js no longer imports orient2d as expected'); process.exit(1); }
+    code = code.replace(importLine, () => predicates.replace('const { orient2d }', 'const { orient2d: robustOrient2d }'));
+  }
+  code = code.replace(/^import \{[^}]*\} from '\.\/[a-z_]+\.js';$/gm, '')
+    .replace(/^export \{[^}]*\} from '\.\/[a-z_]+\.js';$/gm, '')
+    .replace(/^export /gm, '');
+  if (/^\s*(import|export)\b/m.test(code)) { console.error(`viewer/build.mjs: ${file} has an import or export this bundler does not handle`); process.exit(1); }
+  return `// --- ${file}\n${code}`;
+}).join('\n');
 const app = read('src', 'app.js');
 // The worker that builds frames while the morph plays (app.js starts it from this text).
 const worker = `const FRAME_WORKER_SOURCE = ${JSON.stringify(morph + '\n' + read('src', 'frame_worker.js'))};\n`;

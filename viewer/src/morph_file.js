@@ -1,0 +1,136 @@
+// Reading a .morph file (docs/morph-file.md, src/frames/morph_file.cpp): the motion, the global
+// vertices, the two input meshes and per patch its vertices, start connectivity, protected edges
+// and operation log (flat typed arrays); the glide anchors are recomputed as the C++ reader does.
+
+import { computeAnchors } from './geomorph.js';
+
+class Cursor {
+  constructor(buffer) {
+    this.view = new DataView(buffer);
+    this.pos = 0;
+  }
+  u8() { const v = this.view.getUint8(this.pos); this.pos += 1; return v; }
+  u32() { const v = this.view.getUint32(this.pos, true); this.pos += 4; return v; }
+  i32() { const v = this.view.getInt32(this.pos, true); this.pos += 4; return v; }
+  f64() { const v = this.view.getFloat64(this.pos, true); this.pos += 8; return v; }
+  vec3() { return [this.f64(), this.f64(), this.f64()]; }
+  faces() {
+    const n = this.u32();
+    const out = new Int32Array(n * 3);
+    for (let i = 0; i < n * 3; ++i) out[i] = this.i32();
+    return out;
+  }
+  mesh() {
+    const nv = this.u32();
+    const positions = new Float64Array(nv * 3);
+    for (let i = 0; i < nv * 3; ++i) positions[i] = this.f64();
+    return { positions, faces: this.faces() };
+  }
+}
+
+export function parseMorph(buffer) {
+  const c = new Cursor(buffer);
+  const magic = String.fromCharCode(...new Uint8Array(buffer, 0, 8));
+  if (magic !== 'METAMORF') throw new Error('not a metamorph morph file');
+  c.pos = 8;
+  const version = c.u32();
+  if (version !== 1) throw new Error(`morph file version ${version} (this player reads 1)`);
+  const flags = c.u32();
+  const morph = {
+    secondPass: (flags & 1) !== 0,
+    geomorph: (flags & 2) !== 0,
+    window: c.f64(),
+    interpolation: c.u32(),
+    sourcePlacement: { center: c.vec3(), size: c.f64() },
+    targetPlacement: { center: c.vec3(), size: c.f64() },
+    rotation: [c.f64(), c.f64(), c.f64(), c.f64()],  // w x y z
+    sourceCount: c.i32(), targetCount: c.i32(), matched: c.i32(),
+  };
+  const n = c.u32();
+  morph.source = new Float64Array(n * 3);
+  morph.target = new Float64Array(n * 3);
+  morph.sourceIndex = new Int32Array(n);
+  morph.targetIndex = new Int32Array(n);
+  for (let v = 0; v < n; ++v) {
+    for (let k = 0; k < 3; ++k) morph.source[3 * v + k] = c.f64();
+    for (let k = 0; k < 3; ++k) morph.target[3 * v + k] = c.f64();
+    morph.sourceIndex[v] = c.i32();
+    morph.targetIndex[v] = c.i32();
+    c.f64(); c.f64();  // stamps (the log has the times)
+  }
+  morph.vertexCount = n;
+  morph.sourceMesh = c.u8() ? c.mesh() : null;
+  morph.targetMesh = c.u8() ? c.mesh() : null;
+  const patchCount = c.u32();
+  morph.patches = [];
+  for (let p = 0; p < patchCount; ++p) morph.patches.push(parsePatch(c));
+  for (const patch of morph.patches) patch.anchors = morph.geomorph ? computeAnchors(patch, morph.window) : null;
+  return morph;
+}
+
+function parsePatch(c) {
+  const nv = c.u32();
+  const patch = { global: new Int32Array(nv), domain: new Float64Array(nv * 2), targetIndex: new Int32Array(nv) };
+  for (let v = 0; v < nv; ++v) {
+    patch.global[v] = c.i32();
+    patch.domain[2 * v] = c.f64();
+    patch.domain[2 * v + 1] = c.f64();
+    c.i32();
+    patch.targetIndex[v] = c.i32();
+  }
+  c.i32(); c.i32(); c.i32();
+  patch.sourceFaces = c.faces();
+  // The edges the second pass must not swap (MorphProblem::is_free_edge): target edges always,
+  // source edges until their dissolve stamp. One table: a target edge (set last) stamps +inf.
+  const ends = [], stamps = [];
+  for (let e = c.u32(); e > 0; --e) { ends.push(c.i32(), c.i32()); stamps.push(c.f64()); }
+  for (let e = c.u32(); e > 0; --e) { ends.push(c.i32(), c.i32()); c.f64(); stamps.push(Infinity); }
+  patch.protectedEdges = new EdgeStamps(nv, ends, stamps);
+  // The log, flat: operation i removes removed[removedStart[i] .. removedStart[i + 1]) and adds
+  // the faces added[3 * addedStart[i] .. 3 * addedStart[i + 1]).
+  const count = c.u32();
+  const time = new Float64Array(count), kind = new Uint8Array(count), vertex = new Int32Array(count);
+  const removedStart = new Int32Array(count + 1), addedStart = new Int32Array(count + 1);
+  const removed = [], added = [];
+  for (let i = 0; i < count; ++i) {
+    time[i] = c.f64(); kind[i] = c.u8(); vertex[i] = c.i32();
+    removedStart[i] = removed.length;
+    for (let k = c.u32(); k > 0; --k) removed.push(c.i32());
+    addedStart[i] = added.length / 3;
+    for (let k = 3 * c.u32(); k > 0; --k) added.push(c.i32());
+  }
+  removedStart[count] = removed.length;
+  addedStart[count] = added.length / 3;
+  patch.log = { count, time, kind, vertex, removedStart, addedStart, removed: Int32Array.from(removed), added: Int32Array.from(added) };
+  return patch;
+}
+
+/// Undirected edge -> stamp: per smaller end vertex its larger neighbours and their stamps, side by
+/// side (compressed rows). A hash table of the same edges spent a tenth of a large frame in cache
+/// misses; the rows are small and a lookup reads a few neighbouring entries.
+class EdgeStamps {
+  /// \pre ends holds (a, b) pairs, stamps one value per pair; a later pair of the same edge wins
+  constructor(vertexCount, ends, stamps) {
+    const first = new Int32Array(vertexCount + 1);
+    for (let e = 0; e < stamps.length; ++e) ++first[Math.min(ends[2 * e], ends[2 * e + 1]) + 1];
+    for (let v = 0; v < vertexCount; ++v) first[v + 1] += first[v];
+    const fill = first.slice(0, vertexCount);
+    this.first = first;
+    this.other = new Int32Array(stamps.length).fill(-1);
+    this.stamp = new Float64Array(stamps.length);
+    for (let e = 0; e < stamps.length; ++e) {
+      const a = Math.min(ends[2 * e], ends[2 * e + 1]), b = Math.max(ends[2 * e], ends[2 * e + 1]);
+      let k = first[a];
+      while (k < fill[a] && this.other[k] !== b) ++k;
+      if (k === fill[a]) { this.other[k] = b; ++fill[a]; }
+      this.stamp[k] = stamps[e];
+    }
+  }
+  /// The stamp, or -inf for an edge not in the table.
+  get(a, b) {
+    if (a > b) { const x = a; a = b; b = x; }
+    const other = this.other;
+    for (let k = this.first[a], e = this.first[a + 1]; k < e; ++k) if (other[k] === b) return this.stamp[k];
+    return -Infinity;
+  }
+}
