@@ -14,7 +14,8 @@ if(NODE_EXECUTABLE AND EXISTS ${viewer_dir}/node_modules/three/build/three.min.j
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/viewer
     COMMAND ${NODE_EXECUTABLE} ${viewer_dir}/build.mjs ${viewer_page}
     DEPENDS ${viewer_dir}/build.mjs ${viewer_dir}/src/page.html ${viewer_dir}/src/app.js
-            ${viewer_dir}/src/exact.js ${viewer_dir}/src/triangulation.js ${viewer_dir}/src/motion.js
+            ${viewer_dir}/src/exact.js ${viewer_dir}/src/libm.js ${viewer_dir}/src/triangulation.js
+            ${viewer_dir}/src/motion.js
             ${viewer_dir}/src/geomorph.js ${viewer_dir}/src/morph_file.js ${viewer_dir}/src/morph.js
             ${viewer_dir}/src/frame_worker.js
             ${viewer_dir}/node_modules/three/build/three.min.js

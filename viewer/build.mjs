@@ -28,9 +28,10 @@ try {
   console.error('viewer/build.mjs: robust-predicates is not installed (run npm ci in viewer/, or scripts/setup)');
   process.exit(1);
 }
-// The frame code's ES modules (src/*.js, each importing the ones before it) as one script: their
-// relative imports dropped, `export` dropped, robust-predicates' import replaced by its code.
-const MODULES = ['exact.js', 'triangulation.js', 'motion.js', 'geomorph.js', 'morph_file.js', 'morph.js'];
+// The frame code's ES modules (src/*.js, each importing only ones before it) as one script: each
+// module in a function scope of its own that returns its exports (so internal names cannot clash),
+// relative imports resolved by scope, robust-predicates' import replaced by its code.
+const MODULES = ['exact.js', 'libm.js', 'triangulation.js', 'motion.js', 'geomorph.js', 'morph_file.js', 'morph.js'];
 const importLine = "import { orient2d as robustOrient2d } from 'robust-predicates';";
 const morph = MODULES.map((file) => {
   let code = read('src', file);
@@ -38,11 +39,12 @@ const morph = MODULES.map((file) => {
     if (!code.includes(importLine)) { console.error('viewer/build.mjs: exact.js no longer imports orient2d as expected'); process.exit(1); }
     code = code.replace(importLine, () => predicates.replace('const { orient2d }', 'const { orient2d: robustOrient2d }'));
   }
+  const exported = [...code.matchAll(/^export (?:function|class|const|let) ([A-Za-z_$][\w$]*)/gm)].map((m) => m[1]);
   code = code.replace(/^import \{[^}]*\} from '\.\/[a-z_]+\.js';$/gm, '')
     .replace(/^export \{[^}]*\} from '\.\/[a-z_]+\.js';$/gm, '')
     .replace(/^export /gm, '');
   if (/^\s*(import|export)\b/m.test(code)) { console.error(`viewer/build.mjs: ${file} has an import or export this bundler does not handle`); process.exit(1); }
-  return `// --- ${file}\n${code}`;
+  return `// --- ${file}\nconst { ${exported.join(', ')} } = (() => {\n${code}\nreturn { ${exported.join(', ')} };\n})();`;
 }).join('\n');
 const app = read('src', 'app.js');
 // The worker that builds frames while the morph plays (app.js starts it from this text).

@@ -2,14 +2,15 @@
 // the same vertices in the same order, the same triangles. The modules port the C++ frame path
 // line by line, in the same operation order, so that doubles round the same way:
 //   exact.js          core/predicates.h (exact orient2d), std::min / max / clamp
+//   libm.js           sin, acos, pow rounded correctly (glibc's are, but for ~1 argument in 1000)
 //   triangulation.js  src/transform/triangulation.cpp (replace, find_edge, quad, flip)
 //   motion.js         src/transform/morph_problem.h (motion_frame, position_at: Eigen's order)
 //   geomorph.js       src/frames/geomorph.cpp (the glide anchors, MotionAt)
 //   morph_file.js     src/frames/morph_file.cpp (the reader)
 //   morph.js          src/frames/second_pass_edge_swap.cpp, transform_context.cpp
 //                     (triangle_quality) and frame_builder.cpp (FrameBuilder, SurfaceFrameBuilder)
-// Only Math.acos, sin and pow (the rigid slerp, the normalized size) can differ from glibc's by
-// an ulp: see docs/viewer.md.
+// So the frames are bit-identical to the files' but where glibc's sin / acos / pow are not
+// correctly rounded (the rigid slerp, the normalized size): then by an ulp (docs/viewer.md).
 
 import { orient, min } from './exact.js';
 import { Triangulation, quad } from './triangulation.js';

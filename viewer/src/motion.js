@@ -1,6 +1,9 @@
 // The interpolation of src/transform/morph_problem.h (MorphProblem::motion_frame, position_at):
 // linear, normalized and rigid, in Eigen's operation order (its slerp, toRotationMatrix and the
-// 3 x 3 product as GCC compiles them here: SSE2, no FMA), so the doubles are the C++ ones.
+// 3 x 3 product as GCC compiles them here: SSE2, no FMA), so the doubles are the C++ ones; sin,
+// acos and pow rounded correctly (libm.js), as glibc's are but for about one argument in 1000.
+
+import { sin, acos, pow } from './libm.js';
 
 const EPSILON = 2.220446049250313e-16;  // NumTraits<double>::epsilon()
 
@@ -15,10 +18,10 @@ function slerpMatrix(q, t) {
     scale0 = 1 - t;
     scale1 = t;
   } else {
-    const theta = Math.acos(absD);
-    const sinTheta = Math.sin(theta);
-    scale0 = Math.sin((1 - t) * theta) / sinTheta;
-    scale1 = Math.sin(t * theta) / sinTheta;
+    const theta = acos(absD);
+    const sinTheta = sin(theta);
+    scale0 = sin((1 - t) * theta) / sinTheta;
+    scale1 = sin(t * theta) / sinTheta;
   }
   if (d < 0) scale1 = -scale1;
   return rotationMatrix(scale0 * 1 + scale1 * qw, scale0 * 0 + scale1 * qx, scale0 * 0 + scale1 * qy, scale0 * 0 + scale1 * qz);
@@ -68,7 +71,7 @@ export class Motion {
     this.u = 1 - t;
     if (m.interpolation === 0 || t <= 0 || t >= 1) return;
     const turn = slerpMatrix(m.rotation, t);
-    const size = Math.pow(m.sourcePlacement.size, 1 - t) * Math.pow(m.targetPlacement.size, t);
+    const size = pow(m.sourcePlacement.size, 1 - t) * pow(m.targetPlacement.size, t);
     // size * (turn * shape): Eigen evaluates it as (size * turn) * shape.
     for (let k = 0; k < 9; ++k) this.scaled[k] = size * turn[k];
     for (let k = 0; k < 3; ++k) this.center[k] = (1 - t) * m.sourcePlacement.center[k] + t * m.targetPlacement.center[k];

@@ -1,8 +1,9 @@
 // The player shows exactly the frames: in Debian's Chromium (playwright-core), for every case the
 // page's window.metamorph.mesh() after setTime(t) is compared with the PLY `metamorph extract
 // --at t` wrote: the same vertex count and order, the same triangles (index for index), positions
-// equal up to 1e-12 of the bounding-box diagonal (bit-identical but for an ulp where Math.acos /
-// sin / pow differ from glibc: the normalized and rigid interpolation; docs/viewer.md), first as
+// equal up to 1e-12 of the bounding-box diagonal (bit-identical but for an ulp where glibc's
+// sin / acos / pow are not correctly rounded, in the rigid and normalized interpolation; the
+// page's are: src/libm.js, docs/viewer.md), first as
 // loaded, then after setTime(t). For the case named by `screenshot`, the middle view as loaded
 // (t = 0) is compared with the source mesh
 // (read from the morph file, not replayed) drawn in its place with the same camera: a wrong
