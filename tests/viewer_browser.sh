@@ -44,7 +44,9 @@ cp "$out/morph/morph.morph" "$cases/main.morph"  # blobby -> ellipsoid, automati
   for m in main.morph disk-linear disk-rigid-plain closed-linear-plain closed-pairs-normalized closed-pairs-rigid; do
     file=$cases/$m; url=../cases/$m
     [ -d "$file" ] && file=$file/morph.morph url=$url/morph.morph
-    printf '%s{"name": "%s", "morph": "%s", "frames": [' "$sep" "${m%.morph}" "$url"
+    exact=false  # linear interpolation has no transcendental function: bit for bit
+    case $m in *linear*) exact=true ;; esac
+    printf '%s{"name": "%s", "morph": "%s", "bitIdentical": %s, "frames": [' "$sep" "${m%.morph}" "$url" "$exact"
     fsep=
     for t in 0 0.13 0.5 0.71 1; do
       "$cli" extract "$file" --at "$t" -o "$refs/${m%.morph}-$t.ply"

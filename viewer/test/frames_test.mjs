@@ -9,7 +9,8 @@
 // (read from the morph file, not replayed) drawn in its place with the same camera: a wrong
 // surface fails even where the numbers were not compared.
 // usage: node frames_test.mjs PLAYER_URL CASES.json [SHOTS_DIR]
-//   CASES.json: {"cases": [{"name", "morph" (URL relative to the page), "frames": [{"t", "ply"}]}],
+//   CASES.json: {"cases": [{"name", "morph" (URL relative to the page), "bitIdentical" (positions
+//                exactly equal: linear interpolation), "frames": [{"t", "ply"}]}],
 //                "screenshot": NAME}
 //   SHOTS_DIR (or $METAMORPH_VIEWER_SHOTS): writes viewer-loaded.png (as loaded), viewer-t0.png,
 //   viewer-t0.5.png, viewer-t1.png (after setTime) of the screenshot case there.
@@ -99,6 +100,7 @@ try {
       else if (r.faces[0] !== r.faces[1]) fail(`${what}: ${r.faces[0]} triangles, the frame has ${r.faces[1]}`);
       else if (r.firstFaceDiff >= 0) fail(`${what}: triangle ${r.firstFaceDiff} differs from the frame's`);
       if (!(r.maxRelative <= TOLERANCE)) fail(`${what}: positions differ by ${r.maxRelative.toExponential(2)} of the diagonal`);
+      else if (c.bitIdentical && r.coordinatesDiffering) fail(`${what}: ${r.coordinatesDiffering} coordinates are not bit-identical (linear interpolation)`);
       lines.push(`t=${t}: ${r.vertices[1]} v, ${r.faces[1]} f, ${r.coordinatesDiffering ? `${r.coordinatesDiffering} coordinates off by <= ${r.maxRelative.toExponential(1)}` : 'bit-identical'}`);
     }
     console.log(`${c.name}: ${lines.join('; ')}`);
