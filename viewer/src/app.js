@@ -142,7 +142,11 @@ async function player() {
   let t = Number(params.get('t') || 0), playing = false, speed = 1, dirty = true, dirtyAll = true;
   let counts = null;
   let playT = t;  // the time of the frame `play` holds (the worker's frames are shown without it)
-  let clock = t;  // where playing has got to (the frame shown is at most one frame behind)
+  // Where playing has got to: a whole morph takes 5 s at speed 1, from (clockT, clockWall). The
+  // frame shown is the last one built, at most one frame behind.
+  let clockT = t, clockWall = performance.now();
+  const clock = () => Math.min(1, clockT + ((performance.now() - clockWall) / 1000) * speed / 5);
+  const restartClock = (time) => { clockT = time; clockWall = performance.now(); };
   let generation = 0, waiting = false, lastShown = 0;
   let spare = { positions: new ArrayBuffer(play.positions.byteLength), index: new ArrayBuffer(play.index.byteLength) };
   const frameTimes = [], updateTimes = [];
@@ -171,7 +175,7 @@ async function player() {
   /// The frame at `value`, built here and now (a frame the worker is still building is dropped).
   const setTime = (value) => {
     const time = Math.min(1, Math.max(0, value));
-    clock = time;
+    restartClock(time);
     ++generation;
     const started = performance.now();
     const c = play.update(time);
@@ -199,6 +203,7 @@ async function player() {
       note(updateTimes, f.ms);
       display(f.t, { vertices: f.vertices, faces: f.faces }, f.box);
       if (f.t >= 1) $('play').onclick();
+      else request(clock());  // at once: the worker builds the next frame while this one is drawn
     };
     frameWorker.onerror = (e) => {  // (e.g. a policy that forbids workers): build frames here
       e.preventDefault();
@@ -216,12 +221,14 @@ async function player() {
   $('play').onclick = () => {
     playing = !playing;
     lastShown = 0;
+    ++generation;  // (a frame still being built belongs to the last run)
     if (playing && t >= 1) setTime(0);
+    restartClock(t);
     setResolution(playing ? 0.5 : 1);
     $('play').textContent = playing ? 'Pause' : 'Play';
   };
   $('time').oninput = (e) => setTime(e.target.value / 1000);
-  $('speed').onchange = (e) => { speed = Number(e.target.value); };
+  $('speed').onchange = (e) => { restartClock(clock()); speed = Number(e.target.value); };
   $('wire').onchange = (e) => { material.wireframe = e.target.checked; dirty = true; };  // (the morph only)
   $('flat').onchange = (e) => {
     material.flatShading = e.target.checked;
@@ -272,12 +279,10 @@ async function player() {
     const dt = (now - last) / 1000;
     last = now;
     if (playing) {
-      // A whole morph takes 5 s at speed 1.
-      clock = Math.min(1, clock + (dt * speed) / 5);
       if (frameWorker) {
-        if (!waiting) request(clock);
+        if (!waiting) request(clock());  // (the first frame; then each reply asks for the next)
       } else {
-        setTime(clock);
+        setTime(clock());
         note(frameTimes, dt);
         if (t >= 1) $('play').onclick();
       }
