@@ -19,7 +19,7 @@ trap cleanup EXIT
 
 # The frames the player must show exactly: small morphs served beside the main one (files under
 # the served folder), each frame extracted at a few t. Disks and closed meshes, with and without
-# pairs, geomorphs on and off, every interpolation.
+# pairs, geomorphs on and off, every interpolation, the second pass on and off.
 cases=$out/morph/cases refs=$out/refs
 mkdir -p "$cases" "$refs"
 "$cli" generate "$out/d1.off" --vertices 300 --seed 5 --shape disk
@@ -31,7 +31,7 @@ morph_case() {  # NAME SOURCE TARGET OPTIONS...
   "$cli" morph "$s" "$t" -o "$cases/$name" --frames 1 -q "$@"
 }
 morph_case disk-linear "$out/d1.off" "$out/d2.off" --interpolation linear
-morph_case disk-rigid-plain "$out/d1.off" "$out/d2.off" --interpolation rigid --no-geomorph
+morph_case disk-rigid-plain "$out/d1.off" "$out/d2.off" --interpolation rigid --no-geomorph --no-second-pass
 morph_case closed-linear-plain "$out/c1.off" "$out/c2.off" --interpolation linear --no-geomorph \
   --save-layout "$out/layout"
 morph_case closed-pairs-normalized "$out/c1.off" "$out/c2.off" --interpolation normalized \

@@ -141,8 +141,9 @@ export class PatchMotion {
   }
   position(v) {
     // A vertex without glides is its plain trajectory: nothing it depends on can be in progress,
-    // so skipping the memo gives what MotionAt gives.
-    if (!this.anchors || this.glides[v] === 0) return this.plain(v);
+    // so skipping the memo gives what MotionAt gives (but at the depth limit, where MotionAt
+    // flags a cycle and makes more passes).
+    if (!this.anchors || (this.glides[v] === 0 && this.depth < MAX_GLIDE_DEPTH)) return this.plain(v);
     this.memo(v);
     const val = this.value;
     if (this.state[v] === 2) { this.x = val[3 * v]; this.y = val[3 * v + 1]; this.z = val[3 * v + 2]; return; }
