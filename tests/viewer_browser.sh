@@ -71,6 +71,7 @@ player=$(url_of "$out/view.log")
 grep -q 'https\?://[a-z]' "$out/morph/viewer/index.html" && grep -o 'src="https\?://[^"]*' "$out/morph/viewer/index.html" && { echo "the page loads something from the network"; exit 1; }
 "$cli" pick "$out/s.off" "$out/t.ply" -o "$out/pairs.txt" --folder "$out/pick" --port 0 > "$out/pick.log" 2>&1 & pids+=($!)
 picker=$(url_of "$out/pick.log")
+node "$here/../viewer/test/libm_test.mjs"
 node "$here/../viewer/test/frames_test.mjs" "$player" "$out/cases.json"
 node "$here/../viewer/test/browser_test.mjs" "$player" "$picker" "$out/pairs.txt"
 "$cli" morph "$out/s.off" "$out/t.ply" -o "$out/picked" --frames 2 --pairs "$out/pairs.txt" -q
