@@ -113,8 +113,6 @@ export class PatchMotion {
     const n = patch.global.length;
     this.patch = patch;
     this.anchors = patch.anchors;
-    this.glides = new Uint8Array(n);
-    if (this.anchors) for (let v = 0; v < n; ++v) this.glides[v] = this.anchors.insertion[v] >= 0 || this.anchors.removal[v] >= 0 ? 1 : 0;
     this.motion = motion;
     this.epochOf = new Uint32Array(n);
     this.state = new Uint8Array(n);
@@ -140,10 +138,10 @@ export class PatchMotion {
     this.x = this.own[0]; this.y = this.own[1]; this.z = this.own[2];
   }
   position(v) {
-    // A vertex without glides is its plain trajectory: nothing it depends on can be in progress,
-    // so skipping the memo gives what MotionAt gives (but at the depth limit, where MotionAt
-    // flags a cycle and makes more passes).
-    if (!this.anchors || (this.glides[v] === 0 && this.depth < MAX_GLIDE_DEPTH)) return this.plain(v);
+    // A vertex whose glides are not under way at t is its plain trajectory: it depends on no
+    // other vertex, so skipping the memo gives what MotionAt gives (but at the depth limit, where
+    // MotionAt flags a cycle and makes more passes).
+    if (!this.anchors || (this.depth < MAX_GLIDE_DEPTH && !this.gliding(v))) return this.plain(v);
     this.memo(v);
     const val = this.value;
     if (this.state[v] === 2) { this.x = val[3 * v]; this.y = val[3 * v + 1]; this.z = val[3 * v + 2]; return; }
@@ -160,6 +158,12 @@ export class PatchMotion {
       if (!this.cycle || pass + 1 === CYCLE_PASSES) return;
       for (let k = 0; k < this.touchedCount; ++k) { const u = this.touched[k]; this.memo(u); this.state[u] = 0; }
     }
+  }
+  /// Whether evaluate(v) at this t uses an anchor (it is the plain trajectory otherwise).
+  gliding(v) {
+    const A = this.anchors, t = this.motion.t, ins = A.insertion[v], out = A.removal[v];
+    if (ins >= 0 && t < A.end[ins]) return true;  // (before begin: on the anchor; then the blend)
+    return out >= 0 && (t >= A.end[out] || (A.end[out] > A.begin[out] && t > A.begin[out]));
   }
   resolve(v) {
     this.memo(v);
