@@ -9,6 +9,40 @@ const KIND_VRO = 0, KIND_VSO = 1;
 const MAX_GLIDE_DEPTH = 512;     // geomorph.cpp kMaxGlideDepth
 const CYCLE_PASSES = 8;          // geomorph.cpp kCyclePasses
 
+// The 2D geometry of the anchors (frames/geomorph.cpp), on the flat domain array d.
+/// Index into the flat `faces` of the first face whose closed triangle holds vertex p, or -1.
+function faceHolding(d, faces, p) {
+  for (let f = 0; f < faces.length; f += 3) {
+    const a = faces[f], b = faces[f + 1], c = faces[f + 2];
+    if (orient(d, a, b, p) >= 0 && orient(d, b, c, p) >= 0 && orient(d, c, a, p) >= 0) return f;
+  }
+  return -1;
+}
+/// barycentric_weights of vertex p in (a, b, c): clamped to be non-negative, summing to 1.
+function barycentricWeights(d, a, b, c, p) {
+  const area = (u, v, w) => (d[2 * v] - d[2 * u]) * (d[2 * w + 1] - d[2 * u + 1]) - (d[2 * v + 1] - d[2 * u + 1]) * (d[2 * w] - d[2 * u]);
+  const w = [atLeast0(area(p, b, c)), atLeast0(area(a, p, c)), atLeast0(area(a, b, p))];
+  const sum = w[0] + w[1] + w[2];
+  if (!(sum > 0)) return [1 / 3, 1 / 3, 1 / 3];
+  return [w[0] / sum, w[1] / sum, w[2] / sum];
+}
+/// segments_cross_properly for segments (a, b) and (c, e).
+function crossProperly(d, a, b, c, e) {
+  const o1 = orient(d, a, b, c), o2 = orient(d, a, b, e);
+  if (o1 === 0 || o2 === 0 || o1 === o2) return false;
+  const o3 = orient(d, c, e, a), o4 = orient(d, c, e, b);
+  return o3 !== 0 && o4 !== 0 && o3 !== o4;
+}
+/// segment_crossing: the parameters along p -> q and x -> y of the crossing, clamped to [0, 1].
+function segmentCrossing(d, p, q, x, y) {
+  const d1x = d[2 * q] - d[2 * p], d1y = d[2 * q + 1] - d[2 * p + 1];
+  const d2x = d[2 * y] - d[2 * x], d2y = d[2 * y + 1] - d[2 * x + 1];
+  const pxx = d[2 * x] - d[2 * p], pxy = d[2 * x + 1] - d[2 * p + 1];
+  const den = d1x * d2y - d1y * d2x;
+  if (den === 0) return [0.5, 0.5];
+  return [clamp01((pxx * d2y - pxy * d2x) / den), clamp01((pxx * d1y - pxy * d1x) / den)];
+}
+
 /// Glide anchors of one patch (the Geomorph constructor): per local vertex an insertion and a
 /// removal anchor (begin, end, terms), in flat arrays. Null when there is none at all.
 export function computeAnchors(patch, window) {
@@ -22,31 +56,9 @@ export function computeAnchors(patch, window) {
     begin.push(b); end.push(e); first.push(termVertex.length); termCount.push(0);
   };
   const addTerm = (v, w) => { termVertex.push(v); termWeight.push(w); ++termCount[termCount.length - 1]; };
-  const inClosed = (a, b, c, p) => orient(d, a, b, p) >= 0 && orient(d, b, c, p) >= 0 && orient(d, c, a, p) >= 0;
-  const holding = (faces, p) => {  // index into faces (flat) of the first face holding p, or -1
-    for (let f = 0; f < faces.length; f += 3) if (inClosed(faces[f], faces[f + 1], faces[f + 2], p)) return f;
-    return -1;
-  };
-  const area = (u, v, w) => (d[2 * v] - d[2 * u]) * (d[2 * w + 1] - d[2 * u + 1]) - (d[2 * v + 1] - d[2 * u + 1]) * (d[2 * w] - d[2 * u]);
-  const barycentric = (a, b, c, p) => {  // barycentric_weights
-    const w = [atLeast0(area(p, b, c)), atLeast0(area(a, p, c)), atLeast0(area(a, b, p))];
-    const sum = w[0] + w[1] + w[2];
-    if (!(sum > 0)) return [1 / 3, 1 / 3, 1 / 3];
-    return [w[0] / sum, w[1] / sum, w[2] / sum];
-  };
-  const crossProperly = (a, b, c, e) => {
-    const o1 = orient(d, a, b, c), o2 = orient(d, a, b, e);
-    if (o1 === 0 || o2 === 0 || o1 === o2) return false;
-    const o3 = orient(d, c, e, a), o4 = orient(d, c, e, b);
-    return o3 !== 0 && o4 !== 0 && o3 !== o4;
-  };
-  const crossing = (p, q, x, y) => {  // segment_crossing
-    const d1x = d[2 * q] - d[2 * p], d1y = d[2 * q + 1] - d[2 * p + 1];
-    const d2x = d[2 * y] - d[2 * x], d2y = d[2 * y + 1] - d[2 * x + 1];
-    const pxx = d[2 * x] - d[2 * p], pxy = d[2 * x + 1] - d[2 * p + 1];
-    const den = d1x * d2y - d1y * d2x;
-    if (den === 0) return [0.5, 0.5];
-    return [clamp01((pxx * d2y - pxy * d2x) / den), clamp01((pxx * d1y - pxy * d1x) / den)];
+  const addBarycentric = (faces, f, p) => {
+    const w = barycentricWeights(d, faces[f], faces[f + 1], faces[f + 2], p);
+    for (let k = 0; k < 3; ++k) if (w[k] !== 0) addTerm(faces[f + k], w[k]);
   };
   const host = [];
   for (let i = 0; i < log.count; ++i) {
@@ -57,23 +69,22 @@ export function computeAnchors(patch, window) {
       host.push(replay.V[3 * t], replay.V[3 * t + 1], replay.V[3 * t + 2]);
     }
     if (kind === KIND_VSO) {
-      const f = holding(host, p);
+      const f = faceHolding(d, host, p);
       if (f >= 0) {
         addAnchor(insertion, v, log.time[i], min(1, log.time[i] + window));
-        const w = barycentric(host[f], host[f + 1], host[f + 2], p);
-        for (let k = 0; k < 3; ++k) if (w[k] !== 0) addTerm(host[f + k], w[k]);
+        addBarycentric(host, f, p);
       }
     }
     replay.replace(log.removed, log.removedStart[i], log.removedStart[i + 1], log.added, log.addedStart[i], log.addedStart[i + 1]);
     if (kind !== KIND_VRO) continue;
     const hole = log.added.subarray(3 * log.addedStart[i], 3 * log.addedStart[i + 1]);
-    const f = holding(hole, p);
+    const f = faceHolding(d, hole, p);
     if (f < 0) continue;
     addAnchor(removal, v, atLeast0(log.time[i] - window), log.time[i]);
+    addBarycentric(hole, f, p);
+    // The least-squares terms of spoke_crossings: the spokes in order of first appearance in the
+    // star, each hole edge once.
     let denominator = 1;
-    const w = barycentric(hole[f], hole[f + 1], hole[f + 2], p);
-    for (let k = 0; k < 3; ++k) if (w[k] !== 0) addTerm(hole[f + k], w[k]);
-    // spoke_crossings: the spokes in order of first appearance in the star, each hole edge once.
     const spokes = [];
     for (const k of host) if (k !== v && !spokes.includes(k)) spokes.push(k);
     for (let h = 0; h < hole.length; h += 3)
@@ -81,8 +92,8 @@ export function computeAnchors(patch, window) {
         const a = hole[h + k], b = hole[h + (k + 1) % 3];
         if (a > b) continue;
         for (const r of spokes) {
-          if (r === a || r === b || !crossProperly(v, r, a, b)) continue;
-          const [u, cw] = crossing(v, r, a, b);
+          if (r === a || r === b || !crossProperly(d, v, r, a, b)) continue;
+          const [u, cw] = segmentCrossing(d, v, r, a, b);
           addTerm(a, (1 - u) * (1 - cw));
           addTerm(b, (1 - u) * cw);
           addTerm(r, -(1 - u) * u);
@@ -99,11 +110,11 @@ export function computeAnchors(patch, window) {
     termVertex: Int32Array.from(termVertex), termWeight: Float64Array.from(termWeight),
   };
 }
+
 function smoothstep(x) {
   x = clamp01(x);
   return x * x * (3 - 2 * x);
 }
-
 
 /// MotionAt for one patch: positions of local vertices at one t with the glides, memoized, with
 /// the C++ handling of glide cycles (repeated passes from the previous pass's values). Results
