@@ -57,17 +57,39 @@ async function fetchOk(url, kind) {
   return kind === 'json' ? r.json() : r.arrayBuffer();
 }
 
-/// The worker that builds frames while the morph plays (frame_worker.js, bundled as text by
-/// build.mjs), or null where the page cannot start one (?noworker: never).
-function startFrameWorker(bytes) {
-  if (typeof FRAME_WORKER_SOURCE === 'undefined' || typeof Worker === 'undefined' || params.has('noworker')) return null;
-  try {
-    const url = URL.createObjectURL(new Blob([FRAME_WORKER_SOURCE], { type: 'text/javascript' }));
-    const worker = new Worker(url);
+/// While the morph plays a worker builds the frames (frame_worker.js, bundled as text by
+/// build.mjs), so building frame k + 1 overlaps drawing frame k. ask(t, generation) hands it the
+/// spare buffers; onFrame gets them back filled ({t, generation, vertices, faces, box, ms,
+/// positions, index}); onFail, if the worker cannot run (e.g. a policy forbids workers).
+class WorkerFrames {
+  /// null where the page cannot start one (and with ?noworker). Takes `bytes` (the morph file).
+  static start(bytes, play) {
+    if (typeof FRAME_WORKER_SOURCE === 'undefined' || typeof Worker === 'undefined' || params.has('noworker')) return null;
+    try {
+      const url = URL.createObjectURL(new Blob([FRAME_WORKER_SOURCE], { type: 'text/javascript' }));
+      return new WorkerFrames(new Worker(url), bytes, play);
+    } catch {
+      return null;
+    }
+  }
+  constructor(worker, bytes, play) {
+    this.worker = worker;
+    this.busy = false;
+    this.spare = { positions: new ArrayBuffer(play.positions.byteLength), index: new ArrayBuffer(play.index.byteLength) };
+    this.onFrame = () => {};
+    this.onFail = () => {};
     worker.postMessage({ load: bytes }, [bytes]);
-    return worker;
-  } catch {
-    return null;
+    worker.onmessage = (e) => {
+      this.busy = false;
+      this.spare = { positions: e.data.positions, index: e.data.index };
+      this.onFrame(e.data);
+    };
+    worker.onerror = (e) => { e.preventDefault(); this.busy = false; this.onFail(); };
+  }
+  ask(t, generation) {
+    this.busy = true;
+    const { positions, index } = this.spare;
+    this.worker.postMessage({ t, generation, positions, index }, [positions, index]);
   }
 }
 
@@ -76,7 +98,7 @@ async function player() {
   const bytes = await fetchOk(params.get('morph') || '../morph.morph');
   const morph = parseMorph(bytes);
   const play = new MorphPlayer(morph);
-  let frameWorker = startFrameWorker(bytes);  // (takes the bytes: parseMorph copied what it needs)
+  let frameWorker = WorkerFrames.start(bytes, play);  // (takes the bytes: parseMorph copied them)
   // Closed surfaces (several patches) are seen from outside only: culling the back faces halves the
   // fill work, which is what software WebGL spends its time on. Disks can be seen from both sides.
   const side = morph.patches.length > 1 ? THREE.FrontSide : THREE.DoubleSide;
@@ -147,8 +169,7 @@ async function player() {
   let clockT = t, clockWall = performance.now();
   const clock = () => Math.min(1, clockT + ((performance.now() - clockWall) / 1000) * speed / 5);
   const restartClock = (time) => { clockT = time; clockWall = performance.now(); };
-  let generation = 0, waiting = false, lastShown = 0;
-  let spare = { positions: new ArrayBuffer(play.positions.byteLength), index: new ArrayBuffer(play.index.byteLength) };
+  let generation = 0, lastShown = 0;  // (a frame asked for in an older generation is dropped)
   const frameTimes = [], updateTimes = [];
   const note = (list, value) => { list.push(value); if (list.length > 600) list.shift(); };
   /// Shows the frame in play.positions / play.index (c: its counts) at time shownT.
@@ -183,17 +204,8 @@ async function player() {
     note(updateTimes, performance.now() - started);
     display(time, c, play.box);
   };
-  /// While playing: the worker builds the frame at `time` into the spare buffers.
-  const request = (time) => {
-    waiting = true;
-    frameWorker.postMessage({ t: time, generation, positions: spare.positions, index: spare.index },
-                            [spare.positions, spare.index]);
-  };
   if (frameWorker) {
-    frameWorker.onmessage = (e) => {
-      const f = e.data;
-      waiting = false;
-      spare = { positions: f.positions, index: f.index };
+    frameWorker.onFrame = (f) => {
       if (f.generation !== generation || !playing) return;
       play.positions.set(new Float32Array(f.positions, 0, 3 * f.vertices));
       play.index.set(new Uint32Array(f.index, 0, 3 * f.faces));
@@ -203,13 +215,9 @@ async function player() {
       note(updateTimes, f.ms);
       display(f.t, { vertices: f.vertices, faces: f.faces }, f.box);
       if (f.t >= 1) $('play').onclick();
-      else request(clock());  // at once: the worker builds the next frame while this one is drawn
+      else frameWorker.ask(clock(), generation);  // at once: built while this one is drawn
     };
-    frameWorker.onerror = (e) => {  // (e.g. a policy that forbids workers): build frames here
-      e.preventDefault();
-      frameWorker = null;
-      waiting = false;
-    };
+    frameWorker.onFail = () => { frameWorker = null; };  // then the frames are built here
   }
   // While playing the page draws at half resolution (a quarter of the pixels: without a GPU the
   // fill rate decides the frame rate), and sharp again when paused.
@@ -280,7 +288,7 @@ async function player() {
     last = now;
     if (playing) {
       if (frameWorker) {
-        if (!waiting) request(clock());  // (the first frame; then each reply asks for the next)
+        if (!frameWorker.busy) frameWorker.ask(clock(), generation);  // (then each frame asks)
       } else {
         setTime(clock());
         note(frameTimes, dt);
