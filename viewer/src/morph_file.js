@@ -28,10 +28,22 @@ class Cursor {
   }
 }
 
+/// \throw Error for a file without the magic, of another version, or cut short or padded. (The
+/// checksum and the log are verified by `metamorph view` before it serves the file, with the C++
+/// reader: in JavaScript the checksum alone would take a quarter of a second per 10 MB.)
 export function parseMorph(buffer) {
+  try {
+    return parseChecked(buffer);
+  } catch (e) {
+    if (e instanceof RangeError) throw new Error('truncated or corrupt morph file (it ends inside its data)');
+    throw e;
+  }
+}
+
+function parseChecked(buffer) {
+  if (buffer.byteLength < 20 || String.fromCharCode(...new Uint8Array(buffer, 0, 8)) !== 'METAMORF')
+    throw new Error('not a metamorph morph file');
   const c = new Cursor(buffer);
-  const magic = String.fromCharCode(...new Uint8Array(buffer, 0, 8));
-  if (magic !== 'METAMORF') throw new Error('not a metamorph morph file');
   c.pos = 8;
   const version = c.u32();
   if (version !== 1) throw new Error(`morph file version ${version} (this player reads 1)`);
@@ -64,6 +76,7 @@ export function parseMorph(buffer) {
   const patchCount = c.u32();
   morph.patches = [];
   for (let p = 0; p < patchCount; ++p) morph.patches.push(parsePatch(c));
+  if (c.pos !== buffer.byteLength - 8) throw new Error('corrupt morph file (extra bytes after the patches)');
   for (const patch of morph.patches) patch.anchors = morph.geomorph ? computeAnchors(patch, morph.window) : null;
   return morph;
 }
