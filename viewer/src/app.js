@@ -169,7 +169,8 @@ async function player() {
   let clockT = t, clockWall = performance.now();
   const clock = () => Math.min(1, clockT + ((performance.now() - clockWall) / 1000) * speed / 5);
   const restartClock = (time) => { clockT = time; clockWall = performance.now(); };
-  let generation = 0, lastShown = 0;  // (a frame asked for in an older generation is dropped)
+  let generation = 0;  // (a frame asked for in an older generation is dropped)
+  let fresh = false, lastShown = 0;  // a new frame to draw; when the last new one was drawn
   const frameTimes = [], updateTimes = [];
   const note = (list, value) => { list.push(value); if (list.length > 600) list.shift(); };
   /// Shows the frame in play.positions / play.index (c: its counts) at time shownT.
@@ -191,7 +192,7 @@ async function player() {
     $('time').value = Math.round(t * 1000);
     $('t').textContent = t.toFixed(3);
     $('counts').textContent = `${c.vertices} vertices, ${c.faces} faces`;
-    dirty = true;
+    dirty = fresh = true;
   };
   /// The frame at `value`, built here and now (a frame the worker is still building is dropped).
   const setTime = (value) => {
@@ -209,13 +210,13 @@ async function player() {
       if (f.generation !== generation || !playing) return;
       play.positions.set(new Float32Array(f.positions, 0, 3 * f.vertices));
       play.index.set(new Uint32Array(f.index, 0, 3 * f.faces));
-      const now = performance.now();
-      if (lastShown) note(frameTimes, (now - lastShown) / 1000);
-      lastShown = now;
       note(updateTimes, f.ms);
+      const drawn = !fresh;  // (the frame shown before this one has been drawn)
       display(f.t, { vertices: f.vertices, faces: f.faces }, f.box);
       if (f.t >= 1) $('play').onclick();
-      else frameWorker.ask(clock(), generation);  // at once: built while this one is drawn
+      // The worker builds the next frame while this one waits to be drawn (unless drawing is the
+      // slower part: then the loop asks when it draws, and no frame is built only to be dropped).
+      else if (drawn) frameWorker.ask(clock(), generation);
     };
     frameWorker.onFail = () => { frameWorker = null; };  // then the frames are built here
   }
@@ -287,15 +288,20 @@ async function player() {
     const dt = (now - last) / 1000;
     last = now;
     if (playing) {
+      // (Asked for before this frame is drawn, the next one is built meanwhile.)
       if (frameWorker) {
-        if (!frameWorker.busy) frameWorker.ask(clock(), generation);  // (then each frame asks)
+        if (!frameWorker.busy) frameWorker.ask(clock(), generation);
       } else {
         setTime(clock());
-        note(frameTimes, dt);
         if (t >= 1) $('play').onclick();
       }
     }
     if (dirty || dirtyAll) {
+      if (fresh && playing) {  // (the frame rate counts new frames drawn)
+        if (lastShown) note(frameTimes, (now - lastShown) / 1000);
+        lastShown = now;
+      }
+      fresh = false;
       render();
       dirty = dirtyAll = false;
       if (window.metamorph) window.metamorph.rendered = true;
