@@ -211,12 +211,8 @@ async function player() {
       play.positions.set(new Float32Array(f.positions, 0, 3 * f.vertices));
       play.index.set(new Uint32Array(f.index, 0, 3 * f.faces));
       note(updateTimes, f.ms);
-      const drawn = !fresh;  // (the frame shown before this one has been drawn)
       display(f.t, { vertices: f.vertices, faces: f.faces }, f.box);
       if (f.t >= 1) $('play').onclick();
-      // The worker builds the next frame while this one waits to be drawn (unless drawing is the
-      // slower part: then the loop asks when it draws, and no frame is built only to be dropped).
-      else if (drawn) frameWorker.ask(clock(), generation);
     };
     frameWorker.onFail = () => { frameWorker = null; };  // then the frames are built here
   }
@@ -288,7 +284,10 @@ async function player() {
     const dt = (now - last) / 1000;
     last = now;
     if (playing) {
-      // (Asked for before this frame is drawn, the next one is built meanwhile.)
+      // The next frame is asked for just before this one is drawn, so the worker builds it
+      // meanwhile: a frame takes the longer of building and drawing, not their sum, and none is
+      // built only to be dropped (asking as soon as one arrives built two per drawn frame when
+      // frames are cheap).
       if (frameWorker) {
         if (!frameWorker.busy) frameWorker.ask(clock(), generation);
       } else {
