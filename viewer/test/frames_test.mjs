@@ -108,7 +108,7 @@ try {
       // While playing, the frames come from a worker: what it gave the GPU must be the frame
       // at the time shown (mesh() builds that one on the page's own thread).
       await page.evaluate(() => { window.metamorph.setTime(0.2); window.metamorph.play(); });
-      await page.waitForTimeout(700);
+      await page.waitForFunction(() => window.metamorph.t > 0.3, null, { timeout: 20000 }).catch(() => {});
       const played = await page.evaluate(() => {
         window.metamorph.pause();
         const shown = window.metamorph.shown();
