@@ -1,5 +1,6 @@
-// Bundles the player/picker into one self-contained page: three.js (from node_modules), the morph
-// reader and the app are inlined, so nothing is fetched at view time but the data files.
+// Bundles the player/picker into one self-contained page: three.js and robust-predicates' orient2d
+// (from node_modules), the morph reader and the app are inlined, so nothing is fetched at view
+// time but the data files.
 // usage: node build.mjs OUTPUT.html
 import { readFileSync, writeFileSync, renameSync } from 'node:fs';
 import { dirname, join } from 'node:path';
@@ -16,11 +17,41 @@ try {
   console.error('viewer/build.mjs: three.js is not installed (run npm ci in viewer/, or scripts/setup)');
   process.exit(1);
 }
-const morph = read('src', 'morph.js').replace(/^export /gm, '');
+// robust-predicates' ES modules (util.js + orient2d.js) in a function scope of their own: their
+// imports and exports dropped, orient2d returned as the binding exact.js imports.
+let predicates;
+try {
+  const strip = (file) => read('node_modules', 'robust-predicates', 'esm', file)
+    .replace(/^import .*$/gm, '').replace(/^export /gm, '');
+  predicates = `const { orient2d } = (() => {\n${strip('util.js')}\n${strip('orient2d.js')}\nreturn { orient2d };\n})();`;
+} catch {
+  console.error('viewer/build.mjs: robust-predicates is not installed (run npm ci in viewer/, or scripts/setup)');
+  process.exit(1);
+}
+// The frame code's ES modules (src/*.js, each importing only ones before it) as one script: each
+// module in a function scope of its own that returns its exports (so internal names cannot clash),
+// relative imports resolved by scope, robust-predicates' import replaced by its code.
+const MODULES = ['exact.js', 'libm.js', 'triangulation.js', 'motion.js', 'geomorph.js', 'morph_file.js', 'morph.js'];
+const importLine = "import { orient2d as robustOrient2d } from 'robust-predicates';";
+const morph = MODULES.map((file) => {
+  let code = read('src', file);
+  if (file === 'exact.js') {
+    if (!code.includes(importLine)) { console.error('viewer/build.mjs: exact.js no longer imports orient2d as expected'); process.exit(1); }
+    code = code.replace(importLine, () => predicates.replace('const { orient2d }', 'const { orient2d: robustOrient2d }'));
+  }
+  const exported = [...code.matchAll(/^export (?:function|class|const|let) ([A-Za-z_$][\w$]*)/gm)].map((m) => m[1]);
+  code = code.replace(/^import \{[^}]*\} from '\.\/[a-z_]+\.js';$/gm, '')
+    .replace(/^export \{[^}]*\} from '\.\/[a-z_]+\.js';$/gm, '')
+    .replace(/^export /gm, '');
+  if (/^\s*(import|export)\b/m.test(code)) { console.error(`viewer/build.mjs: ${file} has an import or export this bundler does not handle`); process.exit(1); }
+  return `// --- ${file}\nconst { ${exported.join(', ')} } = (() => {\n${code}\nreturn { ${exported.join(', ')} };\n})();`;
+}).join('\n');
 const app = read('src', 'app.js');
+// The worker that builds frames while the morph plays (app.js starts it from this text).
+const worker = `const FRAME_WORKER_SOURCE = ${JSON.stringify(morph + '\n' + read('src', 'frame_worker.js'))};\n`;
 const guard = (code) => code.replaceAll('</script', '<\\/script');
 const page = read('src', 'page.html')
   .replace('/*THREE*/', () => guard(three))
-  .replace('/*APP*/', () => guard(morph + '\n' + app));
+  .replace('/*APP*/', () => guard(morph + '\n' + worker + app));
 writeFileSync(output + '.tmp', page);
 renameSync(output + '.tmp', output);

@@ -57,10 +57,48 @@ async function fetchOk(url, kind) {
   return kind === 'json' ? r.json() : r.arrayBuffer();
 }
 
+/// While the morph plays a worker builds the frames (frame_worker.js, bundled as text by
+/// build.mjs), so building frame k + 1 overlaps drawing frame k. ask(t, generation) hands it the
+/// spare buffers; onFrame gets them back filled ({t, generation, vertices, faces, box, ms,
+/// positions, index}); onFail, if the worker cannot run (e.g. a policy forbids workers).
+class WorkerFrames {
+  /// null where the page cannot start one (and with ?noworker). Takes `bytes` (the morph file).
+  static start(bytes, play) {
+    if (typeof FRAME_WORKER_SOURCE === 'undefined' || typeof Worker === 'undefined' || params.has('noworker')) return null;
+    try {
+      const url = URL.createObjectURL(new Blob([FRAME_WORKER_SOURCE], { type: 'text/javascript' }));
+      return new WorkerFrames(new Worker(url), bytes, play);
+    } catch {
+      return null;
+    }
+  }
+  constructor(worker, bytes, play) {
+    this.worker = worker;
+    this.busy = false;
+    this.spare = { positions: new ArrayBuffer(play.positions.byteLength), index: new ArrayBuffer(play.index.byteLength) };
+    this.onFrame = () => {};
+    this.onFail = () => {};
+    worker.postMessage({ load: bytes }, [bytes]);
+    worker.onmessage = (e) => {
+      this.busy = false;
+      this.spare = { positions: e.data.positions, index: e.data.index };
+      this.onFrame(e.data);
+    };
+    worker.onerror = (e) => { e.preventDefault(); this.busy = false; this.onFail(); };
+  }
+  ask(t, generation) {
+    this.busy = true;
+    const { positions, index } = this.spare;
+    this.worker.postMessage({ t, generation, positions, index }, [positions, index]);
+  }
+}
+
 async function player() {
   const { view, renderer, scene, camera } = makeRenderer();
-  const morph = parseMorph(await fetchOk(params.get('morph') || '../morph.morph'));
+  const bytes = await fetchOk(params.get('morph') || '../morph.morph');
+  const morph = parseMorph(bytes);
   const play = new MorphPlayer(morph);
+  let frameWorker = WorkerFrames.start(bytes, play);  // (takes the bytes: parseMorph copied them)
   // Closed surfaces (several patches) are seen from outside only: culling the back faces halves the
   // fill work, which is what software WebGL spends its time on. Disks can be seen from both sides.
   const side = morph.patches.length > 1 ? THREE.FrontSide : THREE.DoubleSide;
@@ -77,12 +115,14 @@ async function player() {
   group.add(model);
   scene.add(group);
 
-  // The two ends beside the morph (as at t = 0 and t = 1), for comparison.
+  // The frame at t as a geometry of its own (its own player: the frames depend on t alone).
   const endAt = (t) => {
-    const p = new MorphPlayer(morph);
-    const c = p.update(t);
-    return meshGeometry(p.positions, p.index.subarray(0, 3 * c.faces));
+    const { positions, faces } = new MorphPlayer(morph).frameAt(t);
+    return meshGeometry(positions, faces);
   };
+  // The two ends beside the morph: the input meshes stored in the morph file (a closed morph's
+  // frames at t = 0 and 1), read directly, not replayed; a disk morph's ends are its frames.
+  const endGeometry = (mesh, t) => (mesh ? meshGeometry(mesh.positions, mesh.faces) : endAt(t));
   // The two ends in their own viewports (left and right of the morph), redrawn only when the
   // view turns: while playing, only the middle viewport is drawn again.
   const sideScene = () => {
@@ -96,7 +136,8 @@ async function player() {
   const [startScene, startGroup] = sideScene(), [finishScene, finishGroup] = sideScene();
   const ends = { visible: true };
   const endMaterial = new THREE.MeshLambertMaterial({ color: 0x9fb4c7, flatShading: true, side });
-  const start = new THREE.Mesh(endAt(0), endMaterial), finish = new THREE.Mesh(endAt(1), endMaterial);
+  const start = new THREE.Mesh(endGeometry(morph.sourceMesh, 0), endMaterial);
+  const finish = new THREE.Mesh(endGeometry(morph.targetMesh, 1), endMaterial);
   startGroup.add(start);
   finishGroup.add(finish);
   // The ends are shown at the size of the morph's middle (the inputs may differ in size and
@@ -115,34 +156,66 @@ async function player() {
   camera.far = size * 100;
   camera.updateProjectionMatrix();
   model.frustumCulled = false;  // (its box changes every frame; it is always in view)
-  const recenter = () => {  // the morph moves between the two placements: keep it in view
-    const { min, max } = play.box;
+  const recenter = (box) => {  // the morph moves between the two placements: keep it in view
+    const { min, max } = box;
     model.position.set(-(min[0] + max[0]) / 2, -(min[1] + max[1]) / 2, -(min[2] + max[2]) / 2);
   };
 
   let t = Number(params.get('t') || 0), playing = false, speed = 1, dirty = true, dirtyAll = true;
   let counts = null;
+  let playT = t;  // the time of the frame `play` holds (the worker's frames are shown without it)
+  // Where playing has got to: a whole morph takes 5 s at speed 1, from (clockT, clockWall). The
+  // frame shown is the last one built, at most one frame behind.
+  let clockT = t, clockWall = performance.now();
+  const clock = () => Math.min(1, clockT + ((performance.now() - clockWall) / 1000) * speed / 5);
+  const restartClock = (time) => { clockT = time; clockWall = performance.now(); };
+  let generation = 0;  // (a frame asked for in an older generation is dropped)
+  let fresh = false, lastShown = 0;  // a new frame to draw; when the last new one was drawn
   const frameTimes = [], updateTimes = [];
-  const setTime = (value) => {
-    t = Math.min(1, Math.max(0, value));
-    const started = performance.now();
-    counts = play.update(t);
+  const note = (list, value) => { list.push(value); if (list.length > 600) list.shift(); };
+  /// Shows the frame in play.positions / play.index (c: its counts) at time shownT.
+  const display = (shownT, c, box) => {
+    t = shownT;
+    counts = c;
+    // (Only the part in use goes to the GPU. The triangles change with every t: the second pass
+    // runs per frame. addUpdateRange: the updateRange getter of three r160 logs a deprecation on
+    // every call.)
+    position.clearUpdateRanges();
+    position.addUpdateRange(0, 3 * c.vertices);
     position.needsUpdate = true;
-    if (counts.changed) {
-      index.updateRange.offset = 0;  // (only the indices in use go to the GPU)
-      index.updateRange.count = 3 * counts.faces;
-      index.needsUpdate = true;
-    }
-    geometry.setDrawRange(0, 3 * counts.faces);
+    index.clearUpdateRanges();
+    index.addUpdateRange(0, 3 * c.faces);
+    index.needsUpdate = true;
+    geometry.setDrawRange(0, 3 * c.faces);
     if (!material.flatShading) geometry.computeVertexNormals();
-    recenter();
-    updateTimes.push(performance.now() - started);
-    if (updateTimes.length > 600) updateTimes.shift();
+    recenter(box);
     $('time').value = Math.round(t * 1000);
     $('t').textContent = t.toFixed(3);
-    $('counts').textContent = `${counts.vertices} vertices, ${counts.faces} faces`;
-    dirty = true;
+    $('counts').textContent = `${c.vertices} vertices, ${c.faces} faces`;
+    dirty = fresh = true;
   };
+  /// The frame at `value`, built here and now (a frame the worker is still building is dropped).
+  const setTime = (value) => {
+    const time = Math.min(1, Math.max(0, value));
+    restartClock(time);
+    ++generation;
+    const started = performance.now();
+    const c = play.update(time);
+    playT = time;
+    note(updateTimes, performance.now() - started);
+    display(time, c, play.box);
+  };
+  if (frameWorker) {
+    frameWorker.onFrame = (f) => {
+      if (f.generation !== generation || !playing) return;
+      play.positions.set(new Float32Array(f.positions, 0, 3 * f.vertices));
+      play.index.set(new Uint32Array(f.index, 0, 3 * f.faces));
+      note(updateTimes, f.ms);
+      display(f.t, { vertices: f.vertices, faces: f.faces }, f.box);
+      if (f.t >= 1) $('play').onclick();
+    };
+    frameWorker.onFail = () => { frameWorker = null; };  // then the frames are built here
+  }
   // While playing the page draws at half resolution (a quarter of the pixels: without a GPU the
   // fill rate decides the frame rate), and sharp again when paused.
   const setResolution = (ratio) => {
@@ -152,12 +225,15 @@ async function player() {
   };
   $('play').onclick = () => {
     playing = !playing;
+    lastShown = 0;
+    ++generation;  // (a frame still being built belongs to the last run)
     if (playing && t >= 1) setTime(0);
+    restartClock(t);
     setResolution(playing ? 0.5 : 1);
     $('play').textContent = playing ? 'Pause' : 'Play';
   };
   $('time').oninput = (e) => setTime(e.target.value / 1000);
-  $('speed').onchange = (e) => { speed = Number(e.target.value); };
+  $('speed').onchange = (e) => { restartClock(clock()); speed = Number(e.target.value); };
   $('wire').onchange = (e) => { material.wireframe = e.target.checked; dirty = true; };  // (the morph only)
   $('flat').onchange = (e) => {
     material.flatShading = e.target.checked;
@@ -187,6 +263,11 @@ async function player() {
     renderer.clear();
     renderer.render(sc, cam);
   };
+  // The middle viewport in CSS pixels of the canvas: {x, y, width, height}.
+  const viewportOfMorph = () => {
+    const width = view.clientWidth, side = ends.visible ? Math.round(width * 0.25) : 0;
+    return { x: side, y: 0, width: width - 2 * side, height: view.clientHeight };
+  };
   const render = () => {
     const width = view.clientWidth;
     if (!ends.visible) return draw(scene, camera, 0, width);
@@ -203,13 +284,23 @@ async function player() {
     const dt = (now - last) / 1000;
     last = now;
     if (playing) {
-      // A whole morph takes 5 s at speed 1.
-      setTime(t + (dt * speed) / 5);
-      if (t >= 1) $('play').onclick();
-      frameTimes.push(dt);
-      if (frameTimes.length > 600) frameTimes.shift();
+      // The next frame is asked for just before this one is drawn, so the worker builds it
+      // meanwhile: a frame takes the longer of building and drawing, not their sum, and none is
+      // built only to be dropped (asking as soon as one arrives built two per drawn frame when
+      // frames are cheap).
+      if (frameWorker) {
+        if (!frameWorker.busy) frameWorker.ask(clock(), generation);
+      } else {
+        setTime(clock());
+        if (t >= 1) $('play').onclick();
+      }
     }
     if (dirty || dirtyAll) {
+      if (fresh && playing) {  // (the frame rate counts new frames drawn)
+        if (lastShown) note(frameTimes, (now - lastShown) / 1000);
+        lastShown = now;
+      }
+      fresh = false;
       render();
       dirty = dirtyAll = false;
       if (window.metamorph) window.metamorph.rendered = true;
@@ -217,10 +308,26 @@ async function player() {
     requestAnimationFrame(loop);
   };
   requestAnimationFrame(loop);
-  setStatus(`${morph.patches.length} patch${morph.patches.length > 1 ? 'es' : ''}, ${morph.patches.reduce((n, p) => n + p.ops.length, 0)} operations`);
-  // For tests and scripts: the state and a way to set the time.
+  setStatus(`${morph.patches.length} patch${morph.patches.length > 1 ? 'es' : ''}, ${morph.patches.reduce((n, p) => n + p.log.count, 0)} operations`);
+  // For tests: the middle viewport shows the morph (`which` = 'morph') or the source mesh in its
+  // place, with the morph's material, placement and camera ('source'), to compare pictures.
+  const sourceGeometry = endGeometry(morph.sourceMesh, 0);
+  const show = (which) => {
+    model.geometry = which === 'source' ? sourceGeometry : geometry;
+    model.material = material;
+    dirty = true;
+    window.metamorph.rendered = false;
+  };
+  // For tests and scripts: the state, a way to set the time, and the middle mesh at that time:
+  // {positions, faces} flat, exactly the frame `metamorph extract --at t` writes (its vertex
+  // order, its triangles).
   window.metamorph = {
     ready: true, setTime, get t() { return t; }, get counts() { return counts; },
+    mesh: () => { if (playT !== t) { play.update(t); playT = t; } return play.mesh(); },
+    show, viewport: () => viewportOfMorph(), get worker() { return frameWorker !== null; },
+    // What the GPU was last given (float positions, faces), e.g. a frame the worker built.
+    shown: () => ({ positions: Array.from(play.positions.subarray(0, 3 * counts.vertices)),
+                    faces: Array.from(play.index.subarray(0, 3 * counts.faces)) }),
     play: () => { if (!playing) $('play').onclick(); }, pause: () => { if (playing) $('play').onclick(); },
     frameTimes, updateTimes,
   };

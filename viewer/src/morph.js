@@ -1,382 +1,258 @@
-// Reading a .morph file (docs/morph-file.md) and replaying it at any time t: the connectivity by
-// the operation log, the positions by the interpolation and the geomorph glides. This mirrors
-// src/frames/{morph_file,frame_builder,geomorph}.cpp for display; the files metamorph writes
-// (and `metamorph extract`) are the exact reference. The per-frame second pass is not replayed.
+// Rebuilding the frame of a .morph file at any time t exactly as `metamorph extract --at t` does:
+// the same vertices in the same order, the same triangles. The modules port the C++ frame path
+// line by line, in the same operation order, so that doubles round the same way:
+//   exact.js          core/predicates.h (exact orient2d), std::min / max / clamp
+//   libm.js           sin, acos, pow rounded correctly (glibc's are, but for ~1 argument in 1000)
+//   triangulation.js  src/transform/triangulation.cpp (replace, find_edge, quad, flip)
+//   motion.js         src/transform/morph_problem.h (motion_frame, position_at: Eigen's order)
+//   geomorph.js       src/frames/geomorph.cpp (the glide anchors, MotionAt)
+//   morph_file.js     src/frames/morph_file.cpp (the reader)
+//   morph.js          src/frames/second_pass_edge_swap.cpp, transform_context.cpp
+//                     (triangle_quality) and frame_builder.cpp (FrameBuilder, SurfaceFrameBuilder)
+// So the frames are bit-identical to the files' but where glibc's sin / acos / pow are not
+// correctly rounded (the rigid slerp, the normalized size): then by an ulp (docs/viewer.md).
 
-const KINDS = ['vro', 'vso', 'eso_refine', 'eso_vro', 'eso_first_pass'];
+import { orient, min } from './exact.js';
+import { Triangulation, quad } from './triangulation.js';
+import { Motion } from './motion.js';
+import { PatchMotion } from './geomorph.js';
+export { parseMorph } from './morph_file.js';
 
-class Cursor {
-  constructor(buffer) {
-    this.view = new DataView(buffer);
-    this.pos = 0;
-  }
-  u8() { const v = this.view.getUint8(this.pos); this.pos += 1; return v; }
-  u32() { const v = this.view.getUint32(this.pos, true); this.pos += 4; return v; }
-  i32() { const v = this.view.getInt32(this.pos, true); this.pos += 4; return v; }
-  f64() { const v = this.view.getFloat64(this.pos, true); this.pos += 8; return v; }
-  vec3() { return [this.f64(), this.f64(), this.f64()]; }
-  faces() {
-    const n = this.u32();
-    const out = new Int32Array(n * 3);
-    for (let i = 0; i < n * 3; ++i) out[i] = this.i32();
-    return out;
-  }
-  mesh() {
-    const nv = this.u32();
-    const positions = new Float64Array(nv * 3);
-    for (let i = 0; i < nv * 3; ++i) positions[i] = this.f64();
-    return { positions, faces: this.faces() };
-  }
+const NARROW = 0.35;             // second_pass_edge_swap.cpp kNarrow
+const QUALITY_SCALE = 36 / Math.sqrt(3);
+
+/// triangle_quality (transform_context.cpp) of the triangle (a, b, c) of flat positions P.
+function triangleQuality(P, a, b, c) {
+  a *= 3; b *= 3; c *= 3;
+  const ux = P[b] - P[a], uy = P[b + 1] - P[a + 1], uz = P[b + 2] - P[a + 2];
+  const wx = P[c] - P[a], wy = P[c + 1] - P[a + 1], wz = P[c + 2] - P[a + 2];
+  const cx = uy * wz - uz * wy, cy = uz * wx - ux * wz, cz = ux * wy - uy * wx;
+  const area2 = Math.sqrt((cx * cx + cy * cy) + cz * cz);
+  const vx = P[c] - P[b], vy = P[c + 1] - P[b + 1], vz = P[c + 2] - P[b + 2];
+  const rx = P[a] - P[c], ry = P[a + 1] - P[c + 1], rz = P[a + 2] - P[c + 2];
+  const perimeter = Math.sqrt((ux * ux + uy * uy) + uz * uz) + Math.sqrt((vx * vx + vy * vy) + vz * vz) +
+                    Math.sqrt((rx * rx + ry * ry) + rz * rz);
+  if (perimeter <= 0) return 0;
+  return area2 * 0.5 / (perimeter * perimeter) * QUALITY_SCALE;
 }
 
-export function parseMorph(buffer) {
-  const c = new Cursor(buffer);
-  const magic = String.fromCharCode(...new Uint8Array(buffer, 0, 8));
-  if (magic !== 'METAMORF') throw new Error('not a metamorph morph file');
-  c.pos = 8;
-  const version = c.u32();
-  if (version !== 1) throw new Error(`morph file version ${version} (this player reads 1)`);
-  const flags = c.u32();
-  const morph = {
-    secondPass: (flags & 1) !== 0,
-    geomorph: (flags & 2) !== 0,
-    window: c.f64(),
-    interpolation: c.u32(),
-    sourcePlacement: { center: c.vec3(), size: c.f64() },
-    targetPlacement: { center: c.vec3(), size: c.f64() },
-    rotation: [c.f64(), c.f64(), c.f64(), c.f64()],  // w x y z
-    sourceCount: c.i32(), targetCount: c.i32(), matched: c.i32(),
-  };
-  const n = c.u32();
-  morph.source = new Float64Array(n * 3);
-  morph.target = new Float64Array(n * 3);
-  morph.sourceIndex = new Int32Array(n);
-  morph.targetIndex = new Int32Array(n);
-  for (let v = 0; v < n; ++v) {
-    for (let k = 0; k < 3; ++k) morph.source[3 * v + k] = c.f64();
-    for (let k = 0; k < 3; ++k) morph.target[3 * v + k] = c.f64();
-    morph.sourceIndex[v] = c.i32();
-    morph.targetIndex[v] = c.i32();
-    c.f64(); c.f64();  // stamps (the log has the times)
-  }
-  morph.vertexCount = n;
-  morph.sourceMesh = c.u8() ? c.mesh() : null;
-  morph.targetMesh = c.u8() ? c.mesh() : null;
-  const patchCount = c.u32();
-  morph.patches = [];
-  for (let p = 0; p < patchCount; ++p) {
-    const nv = c.u32();
-    const patch = { global: new Int32Array(nv), domain: new Float64Array(nv * 2) };
-    for (let v = 0; v < nv; ++v) {
-      patch.global[v] = c.i32();
-      patch.domain[2 * v] = c.f64();
-      patch.domain[2 * v + 1] = c.f64();
-      c.i32(); c.i32();
-    }
-    c.i32(); c.i32(); c.i32();
-    patch.sourceFaces = c.faces();
-    for (let e = c.u32(); e > 0; --e) { c.i32(); c.i32(); c.f64(); }
-    for (let e = c.u32(); e > 0; --e) { c.i32(); c.i32(); c.f64(); }
-    const ops = c.u32();
-    patch.ops = [];
-    for (let i = 0; i < ops; ++i) {
-      const time = c.f64(), kind = KINDS[c.u8()], vertex = c.i32();
-      const removed = new Int32Array(c.u32());
-      for (let k = 0; k < removed.length; ++k) removed[k] = c.i32();
-      patch.ops.push({ time, kind, vertex, removed, added: c.faces() });
-    }
-    morph.patches.push(patch);
-  }
-  for (const patch of morph.patches) computeAnchors(morph, patch);
-  return morph;
-}
-
-/// The triangulation of one patch as flat arrays with the C++ id allocation (LIFO free list),
-/// so the triangle ids the log names are the ids here.
-class Replay {
-  constructor(patch) {
+/// FrameBuilder for one patch: the connectivity at t (the log replayed), positions, and the
+/// per-frame SecondPassEdgeSwap on a copy.
+class PatchFrames {
+  constructor(morph, patch, motion) {
+    const n = patch.global.length, log = patch.log;
+    this.morph = morph;
     this.patch = patch;
-    this.reset();
-  }
-  reset() {
-    const f = this.patch.sourceFaces;
-    this.tris = Array.from(f);
-    this.alive = new Array(f.length / 3).fill(1);
-    this.free = [];
+    let alive = patch.sourceFaces.length / 3, most = alive;
+    for (let i = 0; i < log.count; ++i) {
+      alive += log.addedStart[i + 1] - log.addedStart[i] - (log.removedStart[i + 1] - log.removedStart[i]);
+      most = Math.max(most, alive);
+    }
+    this.maxFaces = most;
+    this.initial = Triangulation.fromFaces(n, patch.sourceFaces, most + 8);
+    this.replay = new Triangulation(n, most + 8);
+    this.replay.copyFrom(this.initial);
+    this.frame = new Triangulation(n, most + 8);
     this.applied = 0;
+    this.motion = new PatchMotion(patch, motion);
+    this.positions = new Float64Array(3 * n);
+    this.quality = new Float64Array(most + 8);
+    this.stack = new Int32Array(2 * 4 * 80);  // (a drain pushes at most 4 edges per attempt)
+    this.k = { x: 0, p: 0, y: 0, q: 0, tri: 0, other: 0 };
+    this.swaps = 0;
   }
-  apply(op) {
-    for (const t of op.removed) { this.alive[t] = 0; this.free.push(t); }
-    for (let k = 0; k < op.added.length; k += 3) {
-      let t;
-      if (this.free.length) t = this.free.pop();
-      else { t = this.alive.length; this.alive.push(0); }
-      this.alive[t] = 1;
-      this.tris[3 * t] = op.added[k]; this.tris[3 * t + 1] = op.added[k + 1]; this.tris[3 * t + 2] = op.added[k + 2];
-    }
-  }
-  triangle(t) { return [this.tris[3 * t], this.tris[3 * t + 1], this.tris[3 * t + 2]]; }
-  /// Applies every operation stamped <= t (replaying from the start when t went back).
+
+  /// connectivity_at(t): every operation stamped <= t applied.
   advance(t) {
-    const ops = this.patch.ops;
-    if (this.applied > 0 && ops[this.applied - 1].time > t) this.reset();
-    while (this.applied < ops.length && ops[this.applied].time <= t) this.apply(ops[this.applied++]);
+    const log = this.patch.log;
+    let end = this.applied;
+    // (upper_bound: the first operation stamped > t)
+    let lo = 0, hi = log.count;
+    while (lo < hi) { const mid = (lo + hi) >> 1; if (t < log.time[mid]) hi = mid; else lo = mid + 1; }
+    end = lo;
+    if (end < this.applied) { this.replay.copyFrom(this.initial); this.applied = 0; }
+    for (; this.applied < end; ++this.applied) {
+      const i = this.applied;
+      this.replay.replace(log.removed, log.removedStart[i], log.removedStart[i + 1], log.added, log.addedStart[i], log.addedStart[i + 1]);
+    }
   }
-}
 
-function orient(ax, ay, bx, by, cx, cy) { return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax); }
-
-function barycentric(d, f, px, py) {
-  const ax = d[2 * f[0]], ay = d[2 * f[0] + 1], bx = d[2 * f[1]], by = d[2 * f[1] + 1];
-  const cx = d[2 * f[2]], cy = d[2 * f[2] + 1];
-  const w = [Math.max(0, orient(px, py, bx, by, cx, cy)), Math.max(0, orient(ax, ay, px, py, cx, cy)),
-             Math.max(0, orient(ax, ay, bx, by, px, py))];
-  const s = w[0] + w[1] + w[2];
-  return s > 0 ? w.map((x) => x / s) : [1 / 3, 1 / 3, 1 / 3];
-}
-
-function holding(d, faces, px, py) {
-  for (const f of faces) {
-    const ax = d[2 * f[0]], ay = d[2 * f[0] + 1], bx = d[2 * f[1]], by = d[2 * f[1] + 1];
-    const cx = d[2 * f[2]], cy = d[2 * f[2] + 1];
-    const eps = -1e-15;
-    if (orient(ax, ay, bx, by, px, py) >= eps && orient(bx, by, cx, cy, px, py) >= eps &&
-        orient(cx, cy, ax, ay, px, py) >= eps) return f;
+  /// FrameBuilder::frame_at without the output ordering: this.frame and this.positions.
+  build(t, secondPass) {
+    this.advance(t);
+    const fr = this.frame;
+    fr.copyFrom(this.replay);
+    const m = this.motion, P = this.positions, vt = fr.vt;
+    m.reset();
+    for (let v = 0; v < vt.length; ++v)
+      if (vt[v] >= 0) { m.position(v); P[3 * v] = m.x; P[3 * v + 1] = m.y; P[3 * v + 2] = m.z; }
+    this.swaps = secondPass ? this.secondPass(t) : 0;
   }
-  return null;
-}
 
-function crossing(d, p, q, x, y) {
-  const d1x = d[2 * q] - d[2 * p], d1y = d[2 * q + 1] - d[2 * p + 1];
-  const d2x = d[2 * y] - d[2 * x], d2y = d[2 * y + 1] - d[2 * x + 1];
-  const pxx = d[2 * x] - d[2 * p], pxy = d[2 * x + 1] - d[2 * p + 1];
-  const den = d1x * d2y - d1y * d2x;
-  if (den === 0) return null;
-  const u = (pxx * d2y - pxy * d2x) / den, w = (pxx * d1y - pxy * d1x) / den;
-  return u > 0 && u < 1 && w > 0 && w < 1 ? [u, w] : null;
-}
-
-/// The geomorph anchors (src/frames/geomorph.cpp): where each inserted vertex starts and where
-/// each removed one ends, as affine combinations of patch vertices.
-function computeAnchors(morph, patch) {
-  patch.insertion = new Map();
-  patch.removal = new Map();
-  if (!morph.geomorph) return;
-  const d = patch.domain, w = morph.window;
-  const replay = new Replay(patch);
-  for (const op of patch.ops) {
-    const v = op.vertex;
-    let star = null;
-    if (op.kind === 'vso' || op.kind === 'vro') star = Array.from(op.removed, (t) => replay.triangle(t));
-    if (op.kind === 'vso') {
-      const f = holding(d, star, d[2 * v], d[2 * v + 1]);
-      if (f) {
-        const b = barycentric(d, f, d[2 * v], d[2 * v + 1]);
-        patch.insertion.set(v, { begin: op.time, end: Math.min(1, op.time + w), terms: f.map((u, k) => [u, b[k]]) });
+  /// second_pass_edge_swap on this.frame at t.
+  secondPass(t) {
+    const fr = this.frame, P = this.positions, Q = this.quality, V = fr.V, N = fr.N;
+    const capacity = fr.size, patch = this.patch, nv = patch.global.length;
+    for (let tri = 0; tri < capacity; ++tri)
+      Q[tri] = fr.alive[tri] ? triangleQuality(P, V[3 * tri], V[3 * tri + 1], V[3 * tri + 2]) : 1;
+    const stack = this.stack, k = this.k;
+    let top = 0, swaps = 0;
+    const edges = patch.protectedEdges;
+    const d = patch.domain;
+    const attempt = (e) => {
+      quad(fr, e, k);
+      if (k.other < 0 || min(Q[k.tri], Q[k.other]) >= NARROW) return;
+      // is_flip_ok, then is_free_edge (C++ asks them the other way round; both are pure, and
+      // the table lookup is a cache miss that most candidates need not pay).
+      if (!(orient(d, k.x, k.p, k.y) > 0 && orient(d, k.x, k.y, k.q) > 0)) return;
+      if (!(edges.get(k.p, k.q) <= t)) return;
+      const before = min(triangleQuality(P, k.x, k.p, k.q), triangleQuality(P, k.q, k.p, k.y));
+      const after = min(triangleQuality(P, k.x, k.p, k.y), triangleQuality(P, k.x, k.y, k.q));
+      if (!(after > before * (1 + 1e-9) + 1e-15)) return;  // flip_improves
+      const { x, p, y, q } = k;
+      fr.flip(k.tri, k.other, x, p, y, q);
+      Q[k.other] = triangleQuality(P, x, p, y);
+      Q[k.tri] = triangleQuality(P, x, y, q);
+      ++swaps;
+      // The four sides, tried again last first: (x, p), (p, y), (y, q), (q, x).
+      stack[top++] = q; stack[top++] = x; stack[top++] = y; stack[top++] = q;
+      stack[top++] = p; stack[top++] = y; stack[top++] = x; stack[top++] = p;
+    };
+    const drain = (budget) => {
+      for (let attempts = 0; top > 0 && attempts < budget; ++attempts) {
+        const q = stack[--top], p = stack[--top];
+        const e = fr.findEdge(p, q);
+        if (e >= 0) attempt(e);
       }
-    }
-    replay.apply(op);
-    if (op.kind !== 'vro') continue;
-    const hole = [];
-    for (let k = 0; k < op.added.length; k += 3) hole.push([op.added[k], op.added[k + 1], op.added[k + 2]]);
-    const f = holding(d, hole, d[2 * v], d[2 * v + 1]);
-    if (!f) continue;
-    const b = barycentric(d, f, d[2 * v], d[2 * v + 1]);
-    const terms = f.map((u, k) => [u, b[k]]);
-    const spokes = [...new Set(star.flat())].filter((u) => u !== v);
-    let denominator = 1;
-    for (const face of hole) for (let k = 0; k < 3; ++k) {
-      const a = face[k], bb = face[(k + 1) % 3];
-      if (a > bb) continue;
-      for (const r of spokes) {
-        if (r === a || r === bb) continue;
-        const c = crossing(d, v, r, a, bb);
-        if (!c) continue;
-        const [u, al] = c;
-        terms.push([a, (1 - u) * (1 - al)], [bb, (1 - u) * al], [r, -(1 - u) * u]);
-        denominator += (1 - u) * (1 - u);
+      top = 0;
+    };
+    for (let tri = 0; tri < capacity; ++tri)
+      for (let i = 0; i < 3; ++i) {
+        if (!fr.alive[tri]) break;
+        const nb = N[3 * tri + i];
+        if (nb > tri && min(Q[tri], Q[nb]) < NARROW) attempt(3 * tri + i);
+        if (top > 0) drain(64);
       }
-    }
-    for (const t of terms) t[1] /= denominator;
-    patch.removal.set(v, { begin: Math.max(0, op.time - w), end: op.time, terms });
+    return swaps;
   }
 }
 
-function slerpIdentity(q, t) {
-  // slerp(identity, q, t) for a unit quaternion q = [w, x, y, z] (shortest arc).
-  let [w, x, y, z] = q;
-  if (w < 0) { w = -w; x = -x; y = -y; z = -z; }
-  const angle = Math.acos(Math.min(1, w));
-  if (angle < 1e-12) return [1, 0, 0, 0];
-  const s = Math.sin(t * angle) / Math.sin(angle);
-  return [Math.cos(t * angle), x * s, y * s, z * s];
-}
-
-function rotate(q, v) {
-  const [w, x, y, z] = q;
-  const [vx, vy, vz] = v;
-  const tx = 2 * (y * vz - z * vy), ty = 2 * (z * vx - x * vz), tz = 2 * (x * vy - y * vx);
-  return [vx + w * tx + (y * tz - z * ty), vy + w * ty + (z * tx - x * tz), vz + w * tz + (x * ty - y * tx)];
-}
-
-/// Flat arrays of one patch's anchors (no per-frame allocation): for local vertex v,
-/// insBegin/insEnd (NaN: none) and terms insFirst[v] .. insFirst[v + 1] in insVertex/insWeight;
-/// the same for removals.
-function flattenAnchors(patch) {
-  const n = patch.global.length;
-  const flat = (map) => {
-    const begin = new Float64Array(n).fill(NaN), end = new Float64Array(n).fill(NaN);
-    const first = new Int32Array(n + 1);
-    let count = 0;
-    for (let v = 0; v < n; ++v) { first[v] = count; const a = map.get(v); if (a) count += a.terms.length; }
-    first[n] = count;
-    const vertex = new Int32Array(count), weight = new Float64Array(count);
-    for (let v = 0; v < n; ++v) {
-      const a = map.get(v);
-      if (!a) continue;
-      begin[v] = a.begin; end[v] = a.end;
-      a.terms.forEach(([u, w], k) => { vertex[first[v] + k] = u; weight[first[v] + k] = w; });
-    }
-    return { begin, end, first, vertex, weight };
-  };
-  patch.ins = flat(patch.insertion);
-  patch.rem = flat(patch.removal);
-}
-
-/// The morph at time t: positions of every global vertex and the faces of every patch.
+/// The morph at time t: the frame `metamorph extract --at t` writes (SurfaceFrameBuilder), as
+/// flat arrays in its vertex order, plus float copies for display.
 export class MorphPlayer {
   constructor(morph) {
     this.morph = morph;
-    this.replays = morph.patches.map((p) => new Replay(p));
-    this.positions = new Float32Array(morph.vertexCount * 3);
+    this.motion = new Motion(morph);
+    this.patches = morph.patches.map((p) => new PatchFrames(morph, p, this.motion));
     let maxFaces = 0;
-    for (const p of morph.patches) {
-      let alive = p.sourceFaces.length / 3, most = alive;
-      for (const op of p.ops) { alive += op.added.length / 3 - op.removed.length; most = Math.max(most, alive); }
-      maxFaces += most;
-      if (!p.ins) flattenAnchors(p);
-      p.memo = new Float64Array(3 * p.global.length);
-      p.stamp = new Int32Array(p.global.length);  // == this.epoch: memo valid (-epoch: in progress)
-    }
-    this.index = new Uint32Array(maxFaces * 3);
+    for (const p of this.patches) maxFaces += p.maxFaces;
+    let maxVertices = morph.vertexCount;
+    for (const end of [morph.sourceMesh, morph.targetMesh])
+      if (end) { maxVertices = Math.max(maxVertices, end.positions.length / 3); maxFaces = Math.max(maxFaces, end.faces.length / 3); }
+    this.framePositions = new Float64Array(3 * maxVertices);  // the exact frame
+    this.frameFaces = new Int32Array(3 * maxFaces);
+    this.positions = new Float32Array(3 * maxVertices);  // for display
+    this.index = new Uint32Array(3 * maxFaces);
     this.present = new Uint8Array(morph.vertexCount);
-    this.epoch = 0;
-    this.faces = 0;
+    this.globalPositions = new Float64Array(3 * morph.vertexCount);
+    this.indexOf = new Int32Array(morph.vertexCount);
+    this.order = new Int32Array(morph.vertexCount);
     this.vertices = 0;
+    this.faces = 0;
+    this.swaps = 0;
     this.box = { min: [0, 0, 0], max: [0, 0, 0] };
-    this.own3 = new Float64Array(3);
   }
 
-  /// The plain trajectory of global vertex g into out[0..2].
-  own(g, t, out) {
-    const m = this.morph, s = m.source, e = m.target;
-    if (t <= 0 || t >= 1 || m.interpolation === 0) {
-      const a = t <= 0 ? 0 : t >= 1 ? 1 : t;
-      for (let k = 0; k < 3; ++k) out[k] = (1 - a) * s[3 * g + k] + a * e[3 * g + k];
-      return;
-    }
-    const ps = m.sourcePlacement, pt = m.targetPlacement;
-    const back = this.back;
-    const tgt = rotate(back, [0, 1, 2].map((k) => (e[3 * g + k] - pt.center[k]) / pt.size));
-    const size = this.size;
-    const shape = [0, 1, 2].map((k) => (1 - t) * (s[3 * g + k] - ps.center[k]) / ps.size + t * tgt[k]);
-    const turned = rotate(this.turn, shape);
-    for (let k = 0; k < 3; ++k) out[k] = (1 - t) * ps.center[k] + t * pt.center[k] + size * turned[k];
+  /// {positions, faces} of the current frame (copies, flat; faces index positions).
+  mesh() {
+    return { positions: Array.from(this.framePositions.subarray(0, 3 * this.vertices)),
+             faces: Array.from(this.frameFaces.subarray(0, 3 * this.faces)) };
   }
 
-  /// Position of local vertex v of patch p at t, with glides, memoized for this update.
-  position(p, v, t, depth) {
-    const patch = this.morph.patches[p], memo = patch.memo, stamp = patch.stamp;
-    if (stamp[v] === this.epoch) return memo.subarray(3 * v, 3 * v + 3);
-    const out = memo.subarray(3 * v, 3 * v + 3);
-    this.own(patch.global[v], t, out);
-    if (stamp[v] === -this.epoch || depth > 64) return out;  // a cycle: the plain trajectory
-    stamp[v] = -this.epoch;
-    const smooth = (x) => { x = Math.min(1, Math.max(0, x)); return x * x * (3 - 2 * x); };
-    const point = (a) => {
-      let x = 0, y = 0, z = 0;
-      for (let k = a.first[v]; k < a.first[v + 1]; ++k) {
-        const q = this.position(p, a.vertex[k], t, depth + 1), w = a.weight[k];
-        x += w * q[0]; y += w * q[1]; z += w * q[2];
-      }
-      return [x, y, z];
-    };
-    const ins = patch.ins, rem = patch.rem;
-    const ib = ins.begin[v], ie = ins.end[v], rb = rem.begin[v], re = rem.end[v];
-    let px = out[0], py = out[1], pz = out[2];
-    if (ib === ib && t < ib) [px, py, pz] = point(ins);
-    else if (rb === rb && t >= re) [px, py, pz] = point(rem);
-    else {
-      if (ib === ib && t < ie) {
-        const a = 1 - smooth((t - ib) / (ie - ib)), q = point(ins);
-        px += a * (q[0] - px); py += a * (q[1] - py); pz += a * (q[2] - pz);
-      }
-      if (rb === rb && re > rb && t > rb) {
-        const b = smooth((t - rb) / (re - rb)), q = point(rem);
-        px += b * (q[0] - px); py += b * (q[1] - py); pz += b * (q[2] - pz);
-      }
-    }
-    out[0] = px; out[1] = py; out[2] = pz;
-    stamp[v] = this.epoch;
-    return out;
+  /// The frame at t as {positions, faces} (typed copies).
+  frameAt(t) {
+    this.update(t);
+    return { positions: this.framePositions.slice(0, 3 * this.vertices), faces: this.frameFaces.slice(0, 3 * this.faces) };
   }
 
-  /// Fills this.positions (and this.index when the connectivity changed) for time t; returns
-  /// the counts and whether the faces changed.
+  /// Builds the frame at t; returns the counts (the connectivity may change with every t: the
+  /// second pass runs per frame).
   update(t) {
+    if (!(t >= 0 && t <= 1)) throw new Error('frame time must lie in [0, 1]');
     const m = this.morph;
-    this.turn = slerpIdentity(m.rotation, t);
-    this.back = [m.rotation[0], -m.rotation[1], -m.rotation[2], -m.rotation[3]];
-    this.size = Math.pow(m.sourcePlacement.size, 1 - t) * Math.pow(m.targetPlacement.size, t);
-    let changed = this.lastT === undefined;
-    for (const replay of this.replays) {
-      const before = replay.applied;
-      replay.advance(t);
-      if (replay.applied !== before) changed = true;
-    }
-    this.lastT = t;
-    if (changed) {
-      this.present.fill(0);
-      let faces = 0;
-      for (let p = 0; p < m.patches.length; ++p) {
-        const replay = this.replays[p], patch = m.patches[p];
-        const tris = replay.tris, alive = replay.alive, n = tris.length / 3;
-        for (let k = 0; k < n; ++k) {
-          if (!alive[k]) continue;
-          for (let j = 0; j < 3; ++j) {
-            const g = patch.global[tris[3 * k + j]];
-            this.index[3 * faces + j] = g;
-            this.present[g] = 1;
-          }
-          ++faces;
-        }
+    const end = t === 0 ? m.sourceMesh : t === 1 ? m.targetMesh : null;
+    if (end) this.copyEnd(end);
+    else this.assemble(t);
+    this.toDisplay();
+    return { vertices: this.vertices, faces: this.faces, changed: true, swaps: this.swaps };
+  }
+
+  copyEnd(end) {  // the input mesh itself, as SurfaceFrameBuilder returns it
+    this.framePositions.set(end.positions);
+    this.frameFaces.set(end.faces);
+    this.vertices = end.positions.length / 3;
+    this.faces = end.faces.length / 3;
+    this.swaps = 0;
+  }
+
+  /// SurfaceFrameBuilder::frame_at (and FrameBuilder's output order for one patch).
+  assemble(t) {
+    const m = this.morph, single = this.patches.length === 1;
+    this.motion.reset(t);
+    const present = this.present, G = this.globalPositions;
+    present.fill(0);
+    let swaps = 0;
+    for (const pf of this.patches) {
+      pf.build(t, m.secondPass);
+      swaps += pf.swaps;
+      const global = pf.patch.global, vt = pf.frame.vt, P = pf.positions;
+      for (let v = 0; v < vt.length; ++v) {
+        if (vt[v] < 0) continue;
+        const g = single ? v : global[v];
+        present[g] = 1;
+        G[3 * g] = P[3 * v]; G[3 * g + 1] = P[3 * v + 1]; G[3 * g + 2] = P[3 * v + 2];
       }
-      this.faces = faces;
     }
-    this.epoch += 1;
-    const done = new Uint8Array(m.vertexCount);
+    this.swaps = swaps;
+    let count = 0;
+    const order = this.order;
+    for (let g = 0; g < present.length; ++g) if (present[g]) order[count++] = g;
+    if (t === 1) {
+      const rank = single ? this.patches[0].patch.targetIndex : m.targetIndex;
+      const ids = Array.from(order.subarray(0, count)).sort((a, b) => rank[a] - rank[b]);
+      order.set(ids);
+    }
+    const indexOf = this.indexOf, out = this.framePositions;
+    for (let i = 0; i < count; ++i) {
+      const g = order[i];
+      indexOf[g] = i;
+      out[3 * i] = G[3 * g]; out[3 * i + 1] = G[3 * g + 1]; out[3 * i + 2] = G[3 * g + 2];
+    }
+    this.vertices = count;
+    let faces = 0;
+    const F = this.frameFaces;
+    for (const pf of this.patches) {
+      const fr = pf.frame, global = pf.patch.global, V = fr.V;
+      for (let tri = 0; tri < fr.size; ++tri) {
+        if (!fr.alive[tri]) continue;
+        for (let j = 0; j < 3; ++j) F[3 * faces + j] = indexOf[single ? V[3 * tri + j] : global[V[3 * tri + j]]];
+        ++faces;
+      }
+    }
+    this.faces = faces;
+  }
+
+  toDisplay() {
+    const n = 3 * this.vertices, P = this.framePositions, D = this.positions;
     const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
-    let vertices = 0;
-    const glides = m.geomorph;
-    for (let p = 0; p < m.patches.length; ++p) {
-      const patch = m.patches[p], ins = patch.ins, rem = patch.rem;
-      for (let v = 0; v < patch.global.length; ++v) {
-        const g = patch.global[v];
-        if (!this.present[g] || done[g]) continue;
-        done[g] = 1;
-        ++vertices;
-        let q;
-        if (glides && (ins.begin[v] === ins.begin[v] || rem.begin[v] === rem.begin[v])) q = this.position(p, v, t, 0);
-        else { this.own(g, t, this.own3); q = this.own3; }
-        for (let k = 0; k < 3; ++k) {
-          this.positions[3 * g + k] = q[k];
-          if (q[k] < lo[k]) lo[k] = q[k];
-          if (q[k] > hi[k]) hi[k] = q[k];
-        }
+    for (let i = 0; i < n; i += 3)
+      for (let k = 0; k < 3; ++k) {
+        const x = P[i + k];
+        D[i + k] = x;
+        if (x < lo[k]) lo[k] = x;
+        if (x > hi[k]) hi[k] = x;
       }
-    }
-    this.vertices = vertices;
+    this.index.set(this.frameFaces.subarray(0, 3 * this.faces));
     this.box = { min: lo, max: hi };
-    return { vertices, faces: this.faces, changed };
   }
 }
