@@ -660,6 +660,7 @@ class LayoutBuilder {
 
   // Phase 2: split every face by its shortest realizable diagonal until all are triangles.
   void fill_faces() {
+    int attempt = 0;
     for (int round = 0;; ++round) {
       const std::vector<std::vector<Corner>> stuck = try_fill();
       if (stuck.empty()) return;
@@ -667,7 +668,9 @@ class LayoutBuilder {
         throw InputError(message_file(), "no consistent patch layout: the paths around " +
                                              feature_name(stuck.front().front().feature) +
                                              " cannot be completed to triangles");
-      refine_faces(stuck, round >= 4);
+      // A wide round that finds nothing to split for the wanted diagonals would repeat itself
+      // (the meshes did not change): the next round refines for the next shortest diagonals.
+      if (refine_faces(stuck, round >= 4, attempt) == 0 && round >= 4) ++attempt;
     }
   }
 
@@ -738,24 +741,29 @@ class LayoutBuilder {
   /// gets one by splitting the first ring edge inside the wedge; a mesh whose corners all have
   /// room but whose face is still stuck (paths too close together) has every edge that joins
   /// two path vertices inside the face split.
-  void refine_faces(const std::vector<std::vector<Corner>>& stuck, bool wide) {
+  /// Returns the number of edges split (on both meshes).
+  int refine_faces(const std::vector<std::vector<Corner>>& stuck, bool wide, int attempt) {
     // Per stuck face, the one diagonal to make room for: the shortest allowed one (by the
     // straight-line bound). Only its two corners are refined, so every round adds a handful
     // of vertices instead of refining every corner of the face.
+    // After a round that could not refine anything for it, the next shortest one.
     std::vector<std::array<Corner, 2>> wanted;
     for (const auto& face : stuck) {
-      double best = kInf;
-      std::array<Corner, 2> pick{face.front(), face.front()};
+      std::vector<std::pair<double, std::array<Corner, 2>>> options;
       const int n = static_cast<int>(face.size());
       for (int i = 0; i < n; ++i)
         for (int j = i + 2; j < n; ++j) {
           if (i == 0 && j == n - 1) continue;
           if (!allowed_diagonal(face[i], face[j])) continue;
-          if (const double key = lower_bound(face[i].feature, face[j].feature); key < best)
-            best = key, pick = {face[i], face[j]};
+          options.push_back({lower_bound(face[i].feature, face[j].feature), {face[i], face[j]}});
         }
-      wanted.push_back(pick);
+      // Stable: among equal bounds the first in face order, as a strict "<" scan picks it.
+      std::stable_sort(options.begin(), options.end(),
+                       [](const auto& x, const auto& y) { return x.first < y.first; });
+      wanted.push_back(options.empty() ? std::array<Corner, 2>{face.front(), face.front()}
+                                       : options[attempt % options.size()].second);
     }
+    int split_count = 0;
     for (MeshSide& side : sides_) {
       std::vector<std::array<int, 2>> splits;
       std::unordered_set<std::uint64_t> chosen;
@@ -778,7 +786,15 @@ class LayoutBuilder {
           }
           if (has_free) continue;
           any_empty = true;
-          add(ring[start], ring[(start + 1) % n]);
+          // The wedge's first ring edge lies on a path when the path that bounds the wedge
+          // runs back along the ring (it left through a ring vertex and passes the next one):
+          // then the spoke to that next vertex is split instead, which puts a free vertex
+          // next to the feature inside the wedge all the same.
+          const int next = ring[(start + 1) % n];
+          if (side.is_path_edge(ring[start], next))
+            add(a, next);
+          else
+            add(ring[start], next);
         }
         if (any_empty) continue;
         // Both corners have room on this mesh; if the diagonal still cannot be traced here, the
@@ -806,8 +822,10 @@ class LayoutBuilder {
               add(tri[i], tri[(i + 1) % 3]);
         }
       }
+      split_count += static_cast<int>(splits.size());
       side.split_edges(splits);
     }
+    return split_count;
   }
 
   /// A diagonal the layout may gain between two corners of one face: distinct features not
