@@ -116,4 +116,11 @@ if(METAMORPH_BUILD_BENCH)
     set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
   endforeach()
   set_tests_properties(Correspondence.GroundTruthThresholds PROPERTIES LABELS correspondence)
+  # The true landmark pairs of ground-truth cases (generated meshes, the cow) must lay out and
+  # morph, verified by ../shared/tools/verify_morph.py (docs/layout.md).
+  add_test(NAME Layout.TrueLandmarkPairsLayOut
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/layout_landmarks.sh $<TARGET_FILE:metamorph>
+                   $<TARGET_FILE:make_ground_truth> ${CMAKE_SOURCE_DIR}/../shared
+                   ${CMAKE_SOURCE_DIR}/examples)
+  set_tests_properties(Layout.TrueLandmarkPairsLayOut PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
