@@ -3,11 +3,16 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
+#include "contact_sheet.h"
 #include "core/errors.h"
 #include "core/interrupt_cleanup.h"
+#include "core/output_files.h"
 
 namespace metamorph {
 namespace fs = std::filesystem;
@@ -33,6 +38,66 @@ fs::path tools_dir() {
   throw InputError({}, "tools/blender/render_morph.py not found (set METAMORPH_TOOLS)");
 }
 
+/// The background of every render (sRGB); a contact sheet fills around its cells with it.
+constexpr const char* background = "2a2c33";
+
+/// The time of each frame: stats.json's when it lists one per frame, else evenly spaced.
+std::vector<double> frame_times(const fs::path& folder, int frames) {
+  std::vector<double> times;
+  std::ifstream in(folder / "stats.json");
+  const nlohmann::json stats = nlohmann::json::parse(in, nullptr, false);
+  if (!stats.is_discarded() && stats.contains("frames") && stats["frames"].is_array() &&
+      static_cast<int>(stats["frames"].size()) == frames)
+    for (const auto& frame : stats["frames"])
+      if (frame.contains("t") && frame["t"].is_number()) times.push_back(frame["t"]);
+  if (static_cast<int>(times.size()) == frames) return times;
+  times.clear();
+  for (int i = 0; i < frames; ++i) times.push_back(frames > 1 ? double(i) / (frames - 1) : 0.0);
+  return times;
+}
+
+int count_frames(const fs::path& folder) {
+  int frames = 0;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(folder, ec))
+    frames += e.path().filename().string().rfind("frame_", 0) == 0;
+  if (ec || frames == 0)
+    throw InputError(folder, "no frame_NNNN files here (an output folder of 'metamorph morph')");
+  return frames;
+}
+
+struct ImageSize {
+  int width = 0, height = 0;
+};
+
+ImageSize parse_size(const std::string& size) {
+  ImageSize s;
+  char tail = 0;
+  if (std::sscanf(size.c_str(), "%dx%d%c", &s.width, &s.height, &tail) != 2 || s.width < 16 ||
+      s.height < 16 || s.width > 8192 || s.height > 8192)
+    throw UsageError("--size is WxH with sides in [16, 8192], e.g. 640x480, not '" + size + "'");
+  return s;
+}
+
+/// The ffmpeg command that stacks the sheet's images (img_0000.png ...) into `output`.
+std::string sheet_command(const fs::path& work, int sheet, int frames, const fs::path& folder,
+                          ImageSize size, const fs::path& output) {
+  const SheetLayout layout = sheet_layout(sheet);
+  const std::vector<double> times = frame_times(folder, frames);
+  std::vector<std::string> labels;
+  for (int index : sheet_frame_indices(frames, sheet)) labels.push_back(sheet_label(times[index]));
+  write_bytes(
+      work / "sheet.txt", sheet_filter_graph(layout, size.width, size.height, labels, background));
+  std::string command = "ffmpeg -loglevel error -y";
+  for (int i = 0; i < sheet; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "img_%04d.png", i);
+    command += " -i " + quoted(work / "images" / name);
+  }
+  return command + " -filter_complex_script " + quoted(work / "sheet.txt") +
+         " -map '[sheet]' -frames:v 1 -update 1 " + quoted(output);
+}
+
 }  // namespace
 
 void render_folder_to(const fs::path& folder, const fs::path& output, int sheet,
@@ -40,13 +105,8 @@ void render_folder_to(const fs::path& folder, const fs::path& output, int sheet,
   const std::string ext = output.extension().string();
   if (ext != ".mp4" && ext != ".gif" && ext != ".png")
     throw UsageError("render writes .mp4, .gif or .png (a contact sheet), not '" + ext + "'");
-  if (size.find('x') == std::string::npos) throw UsageError("--size is WxH, e.g. 640x480");
-  bool has_frames = false;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(folder, ec))
-    has_frames |= e.path().filename().string().rfind("frame_", 0) == 0;
-  if (ec || !has_frames)
-    throw InputError(folder, "no frame_NNNN files here (an output folder of 'metamorph morph')");
+  const ImageSize image = parse_size(size);
+  const int frames = count_frames(folder);
   for (const char* program : {"blender", "ffmpeg"})
     if (std::system((std::string("command -v ") + program + " > /dev/null 2>&1").c_str()) != 0)
       throw InputError({}, std::string("render needs ") + program + " on the PATH");
@@ -61,14 +121,18 @@ void render_folder_to(const fs::path& folder, const fs::path& output, int sheet,
       fs::remove_all(dir, e);
     }
   } cleanup{work};
-  int frames = 0;
-  for (const auto& e : fs::directory_iterator(folder))
-    frames += e.path().filename().string().rfind("frame_", 0) == 0;
-  const int every = ext == ".png" ? std::max(1, (frames - 1) / (sheet - 1)) : 1;
-  const std::string blender = "blender -b --factory-startup --python-exit-code 1 --python " +
-                              quoted(tools_dir() / "blender" / "render_morph.py") + " -- " +
-                              quoted(folder) + " " + quoted(work / "images") + " --size " + size +
-                              " --every " + std::to_string(every) + " --up " + up;
+  // A sheet shows `sheet` distinct frames (all of them when there are fewer).
+  sheet = std::min(sheet, frames);
+  std::string blender = "blender -b --factory-startup --python-exit-code 1 --python " +
+                        quoted(tools_dir() / "blender" / "render_morph.py") + " -- " +
+                        quoted(folder) + " " + quoted(work / "images") + " --size " + size +
+                        " --up " + up + " --background " + background;
+  if (ext == ".png") {
+    std::string picked;
+    for (int index : sheet_frame_indices(frames, sheet))
+      picked.append(picked.empty() ? "" : ",").append(std::to_string(index));
+    blender += " --transparent --frames " + picked;
+  }
   if (!run_command(blender, work / "blender.log"))
     throw InputError(folder,
                      "Blender could not render the frames (see blender -b ... "
@@ -76,20 +140,14 @@ void render_folder_to(const fs::path& folder, const fs::path& output, int sheet,
   const fs::path temporary = output.parent_path() / (".tmp-" + std::to_string(::getpid()) + ext);
   const RemoveOnInterrupt remove_temporary(temporary);
   const std::string images = quoted(work / "images" / "img_%04d.png");
-  std::string encode =
+  const std::string encode =
       "ffmpeg -loglevel error -y -framerate " + std::to_string(fps) + " -i " + images;
-  if (ext == ".mp4")
-    encode += " -c:v libx264 -pix_fmt yuv420p -movflags +faststart ";
-  else if (ext == ".gif")
-    encode += " -vf 'split[a][b];[a]palettegen[p];[b][p]paletteuse' ";
-  else {
-    int count = 0;
-    for (const auto& e : fs::directory_iterator(work / "images")) count += e.is_regular_file();
-    const int columns = std::min(count, 6), rows = (count + columns - 1) / columns;
-    encode += " -vf 'tile=" + std::to_string(columns) + "x" + std::to_string(rows) +
-              "' -frames:v 1 -update 1 ";
-  }
-  if (!run_command(encode + quoted(temporary), work / "ffmpeg.log")) {
+  const std::string command =
+      ext == ".mp4"   ? encode + " -c:v libx264 -pix_fmt yuv420p -movflags +faststart "
+      : ext == ".gif" ? encode + " -vf 'split[a][b];[a]palettegen[p];[b][p]paletteuse' "
+                      : sheet_command(work, sheet, frames, folder, image, temporary);
+  std::error_code ec;
+  if (!run_command(ext == ".png" ? command : command + quoted(temporary), work / "ffmpeg.log")) {
     fs::remove(temporary, ec);
     throw InputError(output, "ffmpeg could not encode the frames");
   }

@@ -1,12 +1,15 @@
 """Render a metamorph frame sequence to PNG images with Blender's Workbench engine (headless).
 
     blender -b --factory-startup --python-exit-code 1 --python tools/blender/render_morph.py -- \\
-        OUTDIR IMAGEDIR [--size 640x480] [--every N]
+        OUTDIR IMAGEDIR [--size 640x480] [--frames 0,3,6] [--background 2a2c33]
+        [--transparent]
 
 Imports the sequence as one animated object (import_morph.py), turns it Y-up to Blender's Z-up
 (most mesh files are Y-up; --up z keeps it), frames the camera on each frame's bounding box (the
 inputs may differ in size: the view follows the shape smoothly), and writes
-IMAGEDIR/img_NNNN.png for every N-th scene frame. `metamorph render` calls this and encodes the images with ffmpeg.
+IMAGEDIR/img_NNNN.png for every frame (or the listed 0-based frame indices). `metamorph render`
+calls this and encodes the images with ffmpeg. The background is exactly the sRGB colour given
+(Standard view transform, no dither), so a contact sheet can fill around its cells with it.
 Why Workbench: it is Blender's fast, deterministic, GPU-free-capable preview renderer (studio
 lighting, no sampling noise), and Blender is already what artists take the frames into.
 """
@@ -42,10 +45,17 @@ def frame_camera(camera, obj):
     camera.data.clip_start, camera.data.clip_end = size / 100, size * 100
 
 
+def srgb_to_linear(c):
+    return c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4
+
+
 def main(argv):
     folder, images = argv[0], argv[1]
     size = argv[argv.index("--size") + 1] if "--size" in argv else "640x480"
-    every = int(argv[argv.index("--every") + 1]) if "--every" in argv else 1
+    picked = None
+    if "--frames" in argv:
+        picked = {int(i) for i in argv[argv.index("--frames") + 1].split(",")}
+    background = argv[argv.index("--background") + 1] if "--background" in argv else "2a2c33"
     width, height = (int(x) for x in size.split("x"))
     bpy.ops.wm.read_factory_settings(use_empty=True)
     parent, frames = import_morph.import_sequence(folder)
@@ -55,7 +65,9 @@ def main(argv):
     bpy.context.view_layer.update()
     camera = make_camera(scene)
     world = bpy.data.worlds.new("metamorph")
-    world.color = (0.16, 0.17, 0.2)
+    world.color = tuple(srgb_to_linear(int(background[i:i + 2], 16) / 255) for i in (0, 2, 4))
+    scene.view_settings.view_transform = "Standard"  # the background pixel is the colour given
+    scene.render.dither_intensity = 0.0
     scene.world = world
     scene.render.engine = "BLENDER_WORKBENCH"
     scene.display.shading.light = "STUDIO"
@@ -65,10 +77,13 @@ def main(argv):
     scene.render.resolution_x, scene.render.resolution_y = width, height
     scene.render.resolution_percentage = 100
     scene.render.image_settings.file_format = "PNG"
+    if "--transparent" in argv:  # a contact sheet puts the cells on the background itself
+        scene.render.film_transparent = True
+        scene.render.image_settings.color_mode = "RGBA"
     os.makedirs(images, exist_ok=True)
     count = 0
     for index, frame in enumerate(range(scene.frame_start, scene.frame_end + 1)):
-        if index % every and frame != scene.frame_end:
+        if picked is not None and index not in picked:
             continue
         scene.frame_set(frame)
         frame_camera(camera, frames[index])
