@@ -275,19 +275,22 @@ int run(int argc, char** argv) {
     write_pick_data(folder / "pick.json", source_mesh, target_mesh);
     if (pick_no_serve) return 0;
     const fs::path pairs_file = fs::absolute(pick_output);
+    // The save token is only in the printed address: no other site can learn it (serve.h).
+    const std::string token = make_token();
     serve_folder(folder, {.port = pick_port,
                           .on_listening =
                               [&](int port) {
                                 std::cout << "metamorph: pick at http://127.0.0.1:" << port
-                                          << "/viewer/index.html?pick (saves "
-                                          << pairs_file.string() << "; Ctrl-C to stop)"
-                                          << std::endl;
+                                          << "/viewer/index.html?pick&token=" << token
+                                          << " (saves " << pairs_file.string()
+                                          << "; Ctrl-C to stop)" << std::endl;
                               },
                           .post_path = "/save-pairs",
                           .on_post =
                               [&](const std::string& body) {
                                 return save_pairs(body, pairs_file, source_mesh, target_mesh);
-                              }});
+                              },
+                          .post_token = token});
     return 0;
   }
   if (*render) {

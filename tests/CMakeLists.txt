@@ -61,6 +61,12 @@ add_test(NAME Viewer.PlaysAndPicksInChromium
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewer_browser.sh $<TARGET_FILE:metamorph>)
 set_tests_properties(Viewer.PlaysAndPicksInChromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
+# view and pick serve only their user: other Hosts refused, the picker's save needs the token.
+add_test(NAME Viewer.ServersRefuseOtherHostsAndTokenlessSaves
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/serve_test.sh $<TARGET_FILE:metamorph>)
+set_tests_properties(Viewer.ServersRefuseOtherHostsAndTokenlessSaves
+                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
 # metamorph render through Blender (Workbench) and ffmpeg: skipped (77) without them.
 add_test(NAME Render.VideoGifAndContactSheet
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/render_test.sh $<TARGET_FILE:metamorph>)

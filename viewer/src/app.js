@@ -311,7 +311,9 @@ async function picker() {
   });
   $('undo').onclick = () => { if (pending !== null) pending = null; else pairs.pop(); redraw(); };
   $('save').onclick = async () => {
-    const r = await fetch('/save-pairs', { method: 'POST', body: JSON.stringify({ pairs }) });
+    // The run's token from the address `metamorph pick` printed (app/serve.h: no other site has it).
+    const headers = { 'X-Metamorph-Token': params.get('token') || '' };
+    const r = await fetch('/save-pairs', { method: 'POST', headers, body: JSON.stringify({ pairs }) });
     setStatus(r.ok ? await r.text() : `saving failed: ${r.status}`);
   };
   const loop = () => {
