@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -38,6 +39,28 @@ void print_progress(int done, int total) {
 using namespace metamorph;
 namespace fs = std::filesystem;
 
+/// Every floating-point option is checked with this first: CLI::Range lets NaN through (every
+/// comparison with it is false) and no option of metamorph means anything at infinity.
+const CLI::Validator finite_number(
+    [](std::string& text) {
+      return std::isfinite(std::strtod(text.c_str(), nullptr))
+                 ? std::string()
+                 : "'" + text + "' is not a finite number";
+    },
+    "", "FINITE");
+
+/// A --pcf-* curve is checked while parsing, so its error names the option.
+const CLI::Validator priority_curve(
+    [](std::string& text) {
+      try {
+        PriorityCurve::parse(text);
+        return std::string();
+      } catch (const UsageError& e) {
+        return std::string(e.what());
+      }
+    },
+    "", "CURVE");
+
 int run(int argc, char** argv) {
   using namespace metamorph;
   CLI::App app{
@@ -46,6 +69,10 @@ int run(int argc, char** argv) {
       "metamorph"};
   app.set_version_flag("--version", std::string("metamorph ") + METAMORPH_VERSION);
   app.require_subcommand(1);
+  // Usage errors are one line like every other error (CLI11 adds a "Run with --help" line).
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return std::string("metamorph: usage error: ") + e.what() + "\n";
+  });
 
   MorphJob job;
   std::string source, target, output, pairs, layout, save_layout, features, format = "ply",
@@ -84,6 +111,7 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(1, 1000000))
       ->default_val(50);
   morph->add_option("--at", job.at, "Write only the frame at this time in [0, 1] (repeatable)")
+      ->check(finite_number)
       ->check(CLI::Range(0.0, 1.0));
   morph->add_option("--format", format, "Frame format")
       ->check(CLI::IsMember({"obj", "off", "ply"}))
@@ -93,10 +121,18 @@ int run(int argc, char** argv) {
       ->default_val("ease");
   const std::string curve_help =
       " priority control curve as x:y control points, e.g. 0:0,0.5:0.2,1:1";
-  morph->add_option("--pcf-vs", pcf_vs, "Source-vertex (VRO order)" + curve_help)->expected(1);
-  morph->add_option("--pcf-es", pcf_es, "Source-edge (dissolve order)" + curve_help)->expected(1);
-  morph->add_option("--pcf-vt", pcf_vt, "Target-vertex (VSO order)" + curve_help)->expected(1);
-  morph->add_option("--pcf-et", pcf_et, "Target-edge (creation order)" + curve_help)->expected(1);
+  morph->add_option("--pcf-vs", pcf_vs, "Source-vertex (VRO order)" + curve_help)
+      ->expected(1)
+      ->check(priority_curve);
+  morph->add_option("--pcf-es", pcf_es, "Source-edge (dissolve order)" + curve_help)
+      ->expected(1)
+      ->check(priority_curve);
+  morph->add_option("--pcf-vt", pcf_vt, "Target-vertex (VSO order)" + curve_help)
+      ->expected(1)
+      ->check(priority_curve);
+  morph->add_option("--pcf-et", pcf_et, "Target-edge (creation order)" + curve_help)
+      ->expected(1)
+      ->check(priority_curve);
   std::string interpolation = "auto";
   morph
       ->add_option("--interpolation", interpolation,
@@ -133,6 +169,7 @@ int run(int argc, char** argv) {
   morph
       ->add_option("--geomorph-window", job.geomorph_window,
                    "Length of each geomorph glide in morph time")
+      ->check(finite_number)
       ->check(CLI::Range(0.0, 1.0))
       ->default_val(0.1);
   morph
@@ -148,7 +185,7 @@ int run(int argc, char** argv) {
       "extract", "Write the frame at one time from a morph file, identical to what 'morph' writes");
   extract->add_option("morph_file", extract_file, "A .morph file written by 'metamorph morph'")
       ->required();
-  extract->add_option("--at", extract_at, "Time in [0, 1]")->required();
+  extract->add_option("--at", extract_at, "Time in [0, 1]")->required()->check(finite_number);
   extract->add_option("-o,--output", extract_output, "Mesh file to write (.ply, .obj or .off)")
       ->required();
   extract->add_flag("--force", force, force_help);
@@ -223,7 +260,9 @@ int run(int argc, char** argv) {
       "nearest",
       "List the vertices of MESH nearest to given points (to write --pairs files by hand)");
   nearest->add_option("mesh", near_mesh, "Mesh file")->required();
-  nearest->add_option("points", near_points, "x y z [x y z ...]")->required();
+  nearest->add_option("points", near_points, "x y z [x y z ...]")
+      ->required()
+      ->check(finite_number);
 
   try {
     app.parse(argc, argv);

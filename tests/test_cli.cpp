@@ -408,6 +408,37 @@ TEST_F(Cli, BadUsageExitsTwo) {
   EXPECT_FALSE(fs::exists(dir_ / "x"));
 }
 
+// CLI::Range lets NaN through (every comparison with it is false): each floating-point option
+// is checked for a finite value first, and the one-line usage error names the option.
+TEST_F(Cli, NonFiniteNumbersAreOneLineUsageErrorsNamingTheOption) {
+  const std::string morph = "morph " + p("a.obj") + " " + p("b.off") + " -o " + p("x");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {morph + " --geomorph-window nan", "--geomorph-window"},
+      {morph + " --geomorph-window NaN", "--geomorph-window"},
+      {morph + " --geomorph-window inf", "--geomorph-window"},
+      {morph + " --geomorph-window -nan", "--geomorph-window"},
+      {morph + " --at nan", "--at"},
+      {morph + " --at 0.5 --at -inf", "--at"},
+      {morph + " --pcf-vs 0:nan,1:1", "--pcf-vs"},
+      {morph + " --pcf-et 0:0,nan:0.5,1:1", "--pcf-et"},
+      {morph + " --pcf-vt 0:0,1:inf", "--pcf-vt"},
+      {"extract " + p("none.morph") + " --at nan -o " + p("f.ply"), "--at"},
+      {"extract " + p("none.morph") + " --at infinity -o " + p("f.ply"), "--at"},
+      {"nearest " + p("a.obj") + " 0 nan 0", "points"},
+      {"nearest " + p("a.obj") + " 0 0 inf", "points"},
+  };
+  for (const auto& [args, option] : cases) {
+    std::string out;
+    EXPECT_EQ(run_cli(args, out), 2) << args << "\n" << out;
+    EXPECT_EQ(out.rfind("metamorph: usage error: " + option + ":", 0), 0) << args << "\n" << out;
+    EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << "one line: " << out;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "x"));
+  EXPECT_FALSE(fs::exists(dir_ / "f.ply"));
+  std::string out;  // finite values still pass
+  EXPECT_EQ(run_cli(morph + " --geomorph-window 0.2 --at 0.5 -q", out), 0) << out;
+}
+
 TEST_F(Cli, RefusesAnExistingOutputAndWithForceReplacesItOnlyOnSuccess) {
   fs::create_directories(dir_ / "keep");
   std::ofstream(dir_ / "keep" / "marker") << "x";
