@@ -177,6 +177,12 @@ int run(int argc, char** argv) {
                    "Threads for the frames (0: one per core; output is identical)")
       ->check(CLI::Range(0, 256))
       ->default_val(0);
+  bool repair = false;
+  morph->add_flag("--repair", repair,
+                  "Clean the inputs first: merge duplicated vertices (STL-style), remove faces "
+                  "repeating a vertex, duplicate and zero-area faces and isolated vertices, turn "
+                  "faces against their neighbours, drop tiny extra components (CGAL Polygon Mesh "
+                  "Processing); one line per repair, listed in stats.json");
   morph->add_flag("-q,--quiet", quiet, "No progress output");
 
   std::string extract_file, extract_output;
@@ -386,6 +392,10 @@ int run(int argc, char** argv) {
   job.second_pass = !no_second_pass;
   job.geomorph = !no_geomorph;
   job.method = method == "overlay" ? MorphMethod::overlay : MorphMethod::progressive;
+  if (repair) job.repair = RepairOptions{};
+  job.repaired = [](const std::string& line) {
+    std::cerr << "metamorph: repaired " << line << std::endl;
+  };
   job.warning = [](const std::string& line) {
     std::cerr << "metamorph: warning: " << line << std::endl;
   };

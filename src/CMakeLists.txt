@@ -6,6 +6,7 @@ add_library(metamorph_lib
   mesh/mesh_io.cpp
   mesh/polygon_triangulation.cpp
   mesh/mesh_topology.cpp
+  mesh/mesh_repair.cpp
   mesh/generate.cpp
   embedding/boundary_layout.cpp
   embedding/disk_corners.cpp

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <functional>
 
 #include "core/errors.h"
@@ -15,6 +16,17 @@ namespace metamorph::testing {
 std::filesystem::path shared_model(const std::string& name) {
   const std::filesystem::path p = std::filesystem::path(METAMORPH_SHARED_MODELS) / name;
   return std::filesystem::exists(p) ? p : std::filesystem::path();
+}
+
+std::filesystem::path shared_tool(const std::string& name) {
+  const char* dir = std::getenv("METAMORPH_SHARED_TOOLS");
+  const std::filesystem::path p =
+      (dir ? std::filesystem::path(dir)
+           : std::filesystem::path(METAMORPH_SHARED_MODELS).parent_path() / "tools") /
+      name;
+  return std::filesystem::exists(p) && std::filesystem::exists("/usr/bin/python3")
+             ? p
+             : std::filesystem::path();
 }
 
 PipelineRun run_pipeline(InputMesh source, InputMesh target,
@@ -185,8 +197,37 @@ ScratchFolder::~ScratchFolder() {
   std::filesystem::remove_all(path_, ec);
 }
 
+namespace {
+
+int run_command(const std::string& command, std::string& output);
+
+}  // namespace
+
+int run_python(const std::filesystem::path& script, const std::vector<std::filesystem::path>& args,
+               std::string& output) {
+  auto quoted = [](const std::filesystem::path& p) {
+    std::string out = "'";
+    for (char c : p.string()) {
+      if (c == '\'')
+        out += "'\\''";
+      else
+        out += c;
+    }
+    out += '\'';
+    return out;
+  };
+  std::string command = "/usr/bin/python3 " + quoted(script);
+  for (const auto& a : args) command.append(1, ' ').append(quoted(a));
+  return run_command(command.append(" 2>&1"), output);
+}
+
 int run_cli(const std::string& arguments, std::string& output) {
-  const std::string command = std::string(METAMORPH_CLI) + " " + arguments + " 2>&1";
+  return run_command(std::string(METAMORPH_CLI) + " " + arguments + " 2>&1", output);
+}
+
+namespace {
+
+int run_command(const std::string& command, std::string& output) {
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return -1;
   output.clear();
@@ -195,5 +236,7 @@ int run_cli(const std::string& arguments, std::string& output) {
   const int status = pclose(pipe);
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
+
+}  // namespace
 
 }  // namespace metamorph::testing

@@ -16,6 +16,10 @@ namespace metamorph::testing {
 /// Path of a mesh in ../shared/models, or empty when that folder is not there.
 std::filesystem::path shared_model(const std::string& name);
 
+/// Path of a checker in ../shared/tools (or $METAMORPH_SHARED_TOOLS, for worktrees beside
+/// another checkout), or empty when it is not there or /usr/bin/python3 is missing.
+std::filesystem::path shared_tool(const std::string& name);
+
 struct PipelineRun {
   InputMesh source;
   InputMesh target;
@@ -88,5 +92,9 @@ class ScratchFolder {
 
 /// Runs the CLI; returns the exit code, stdout+stderr in `output`.
 int run_cli(const std::string& arguments, std::string& output);
+
+/// Runs /usr/bin/python3 SCRIPT ARGS...; returns the exit code, stdout+stderr in `output`.
+int run_python(const std::filesystem::path& script, const std::vector<std::filesystem::path>& args,
+               std::string& output);
 
 }  // namespace metamorph::testing

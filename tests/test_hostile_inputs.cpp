@@ -6,14 +6,18 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
 #include "mesh/generate.h"
 #include "mesh/mesh_io.h"
+#include "mesh/mesh_repair.h"
+#include "mesh/mesh_topology.h"
 #include "support.h"
 
 namespace metamorph::testing {
@@ -91,6 +95,51 @@ int nearest_to_direction(const TriangleMesh& mesh, const Vec3& d) {
 }
 
 const Vec3 kTetrahedron[4] = {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}};
+
+TriangleMesh sphere_s() { return make_random_closed(300, 3, ClosedShape::sphere); }
+
+/// Every face with its own three vertices, as some OBJ exporters write meshes.
+TriangleMesh soup(const TriangleMesh& mesh) {
+  TriangleMesh out;
+  for (const Face& f : mesh.faces) {
+    out.faces.push_back({out.num_vertices(), out.num_vertices() + 1, out.num_vertices() + 2});
+    for (int v : f) out.positions.push_back(mesh.positions[v]);
+  }
+  return out;
+}
+
+/// The faces whose centre is above `height` use copies of the vertices they share with the
+/// others (appended after the originals), as exporters split meshes along texture seams.
+TriangleMesh seam(const TriangleMesh& mesh, double height = 0.3) {
+  TriangleMesh out = mesh;
+  auto above = [&](const Face& f) {
+    return (mesh.positions[f[0]] + mesh.positions[f[1]] + mesh.positions[f[2]]).z() > 3 * height;
+  };
+  std::vector<int> in_above(mesh.num_vertices(), 0), in_below(mesh.num_vertices(), 0);
+  for (const Face& f : mesh.faces)
+    for (int v : f) ++(above(f) ? in_above : in_below)[v];
+  std::vector<int> copy(mesh.num_vertices(), -1);
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    if (in_above[v] && in_below[v]) {
+      copy[v] = out.num_vertices();
+      out.positions.push_back(mesh.positions[v]);
+    }
+  for (Face& f : out.faces)
+    if (above(f))
+      for (int& v : f)
+        if (copy[v] >= 0) v = copy[v];
+  return out;
+}
+
+/// `mesh` and a small closed tetrahedron beside it (a speck a scanner left).
+TriangleMesh with_speck(const TriangleMesh& mesh) {
+  TriangleMesh out = mesh;
+  const int base = out.num_vertices();
+  for (const Vec3& corner : kTetrahedron) out.positions.push_back(Vec3(4, 4, 4) + 0.05 * corner);
+  for (const Face& f : std::vector<Face>{{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}})
+    out.faces.push_back({base + f[0], base + f[1], base + f[2]});
+  return out;
+}
 
 // ---- the catalog --------------------------------------------------------------------------
 
@@ -219,11 +268,11 @@ std::vector<HostileCase> catalog() {
                           m.positions[m.faces[0][1]] = m.positions[m.faces[0][0]];
                           return m;
                         }()),
-               morph_source("flat.off"), "{d}/flat.off: face 0 has zero area"});
+               morph_source("flat.off"), "{d}/flat.off: face 0 has zero area (--repair fixes this)"});
   c.push_back({"DegenerateFaceRepeatsAVertex",
                text_file("repeat.off", off_with(disk(), [](auto&, auto& f) { f[9] = "3 4 4 5"; })),
                morph_source("repeat.off"),
-               "{d}/repeat.off: face 9 repeats a vertex (degenerate face)"});
+               "{d}/repeat.off: face 9 repeats a vertex (degenerate face) (--repair fixes this)"});
   c.push_back({"DuplicateFace",
                off_file("twice.off",
                         [] {
@@ -233,7 +282,7 @@ std::vector<HostileCase> catalog() {
                         }()),
                morph_source("twice.off"),
                "{d}/twice.off: faces 10 and " + std::to_string(disk().num_faces()) +
-                   " are the same triangle (a duplicate face)"});
+                   " are the same triangle (a duplicate face) (--repair fixes this)"});
   c.push_back({"IsolatedVertex",
                off_file("lonely.off",
                         [] {
@@ -241,10 +290,22 @@ std::vector<HostileCase> catalog() {
                           m.positions.emplace_back(5, 5, 5);
                           return m;
                         }()),
-               morph_source("lonely.off"), "{d}/lonely.off: vertex 300 is isolated (in no face)"});
+               morph_source("lonely.off"), "{d}/lonely.off: vertex 300 is isolated (in no face) (--repair fixes this)"});
   c.push_back({"TwoComponents", off_file("pair.off", two_copies(disk(), Vec3(3, 0, 0), -1)),
                morph_source("pair.off"),
                "{d}/pair.off: the mesh has 2 connected components; metamorph needs exactly one"});
+  c.push_back({"DuplicatedVerticesPerFace", off_file("soup.off", soup(disk())),
+               morph_source("soup.off"),
+               "{d}/soup.off: the mesh has " + std::to_string(disk().num_faces()) +
+                   " connected components; metamorph needs exactly one (--repair fixes this)"});
+  c.push_back({"DuplicatedVerticesAlongASeam", off_file("seam.off", seam(sphere_s())),
+               "morph {d}/seam.off {d}/t.off -o {d}/out",
+               "{d}/seam.off: the mesh has 2 connected components; metamorph needs exactly one "
+               "(--repair fixes this)"});
+  c.push_back({"ExtraSmallComponent", off_file("speck.off", with_speck(disk())),
+               morph_source("speck.off"),
+               "{d}/speck.off: the mesh has 2 connected components; metamorph needs exactly one "
+               "(--repair fixes this)"});
   c.push_back({"NonManifoldEdge",
                off_file("fin.off",
                         [] {
@@ -254,7 +315,7 @@ std::vector<HostileCase> catalog() {
                           return m;
                         }()),
                morph_source("fin.off"),
-               "{d}/fin.off: non-manifold edge (119, 148) is shared by 3 faces"});
+               "{d}/fin.off: non-manifold edge (119, 148) is shared by 3 faces (--repair fixes this)"});
   c.push_back({"NonManifoldVertex", off_file("bowtie.off", two_copies(disk(), Vec3(3, 0, 0), 0)),
                morph_source("bowtie.off"),
                "{d}/bowtie.off: non-manifold vertex 0 joins 2 separate fans of faces"});
@@ -268,7 +329,7 @@ std::vector<HostileCase> catalog() {
                 }()),
        morph_source("flipped.off"),
        "{d}/flipped.off: inconsistent orientation: faces 0 and 298 traverse edge (119, 148) "
-       "in the same direction"});
+       "in the same direction (--repair fixes this)"});
   // -- pairs of meshes that cannot be morphed
   c.push_back({"OpenSourceClosedTarget", [](const fs::path&) {},
                "morph {d}/a.off {d}/s.off -o {d}/out",
@@ -414,6 +475,156 @@ INSTANTIATE_TEST_SUITE_P(Catalog, HostileInput, ::testing::ValuesIn(catalog()),
                          [](const ::testing::TestParamInfo<HostileCase>& test) {
                            return test.param.name;
                          });
+
+// ---- --repair: every case whose message says "--repair fixes this" morphs with it -----------
+
+bool repair_fixes(const HostileCase& c) {
+  return c.message.ends_with("(--repair fixes this)");
+}
+
+std::vector<HostileCase> repairable_cases() {
+  std::vector<HostileCase> cases;
+  for (const HostileCase& c : catalog())
+    if (repair_fixes(c)) cases.push_back(c);
+  return cases;
+}
+
+std::vector<std::string> words(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<std::string> out;
+  for (std::string w; in >> w;) out.push_back(w);
+  return out;
+}
+
+std::vector<fs::path> frame_files(const fs::path& folder) {
+  std::vector<fs::path> frames;
+  for (const auto& e : fs::directory_iterator(folder))
+    if (e.path().filename().string().rfind("frame_", 0) == 0) frames.push_back(e.path());
+  std::sort(frames.begin(), frames.end());
+  return frames;
+}
+
+class RepairableInput : public ::testing::TestWithParam<HostileCase> {};
+
+// The same file that fails without --repair (the catalog test above) morphs with it: one line per
+// repair naming the file, stats.json lists them, frame 0 is the repaired source exactly (the
+// library's repair_mesh of the file, which must itself be valid), the last frame is the target
+// exactly, and every frame is a clean manifold of the inputs' kind. With ../shared/tools the
+// independent verify_morph.py checks the same against the repaired source written out.
+TEST_P(RepairableInput, MorphsWithRepairAndEveryFrameIsClean) {
+  const HostileCase& c = GetParam();
+  ScratchFolder scratch("metamorph_repair_" + c.name);
+  const fs::path& dir = scratch.path();
+  write_mesh(dir / "b.off", make_random_disk(400, 2));
+  write_mesh(dir / "t.off", make_random_closed(300, 4, ClosedShape::sphere));
+  c.prepare(dir);
+  const std::vector<std::string> args = words(replace_folder(c.arguments, dir));
+  const fs::path source = args.at(1), target = args.at(2), out = dir / "out";
+  std::string log;
+  ASSERT_EQ(run_cli(replace_folder(c.arguments, dir) + " --repair --frames 4 -q", log), 0) << log;
+  EXPECT_EQ(log.rfind("metamorph: repaired " + source.string() + ": ", 0), 0) << log;
+  std::ifstream stats_file(out / "stats.json");
+  const nlohmann::json stats = nlohmann::json::parse(stats_file);
+  ASSERT_FALSE(stats["repairs"]["source"].empty()) << stats["repairs"].dump();
+  EXPECT_TRUE(stats["repairs"]["target"].empty()) << stats["repairs"].dump();
+  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), stats["repairs"]["source"].size()) << log;
+
+  TriangleMesh repaired = read_mesh(source);
+  ASSERT_FALSE(repair_mesh(repaired).repairs.empty());
+  const MeshTopology topology = validate_mesh(repaired, source);
+  const std::vector<fs::path> frames = frame_files(out);
+  ASSERT_EQ(frames.size(), 5u);
+  EXPECT_TRUE(identical(read_mesh(frames.front()), repaired)) << "frame 0 is not the repaired source";
+  EXPECT_TRUE(identical(read_mesh(frames.back()), read_mesh(target)));
+  for (const fs::path& frame : frames) {
+    const MeshTopology t = validate_mesh(read_mesh(frame), frame);
+    EXPECT_EQ(t.euler_characteristic, topology.euler_characteristic) << frame;
+    EXPECT_EQ(t.boundary_loops.size(), topology.boundary_loops.size()) << frame;
+  }
+  if (const fs::path verify = shared_tool("verify_morph.py"); !verify.empty()) {
+    write_mesh(dir / "repaired.off", repaired);
+    EXPECT_EQ(run_python(verify, {dir / "repaired.off", target, out}, log), 0) << log;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalog, RepairableInput, ::testing::ValuesIn(repairable_cases()),
+                         [](const ::testing::TestParamInfo<HostileCase>& test) {
+                           return test.param.name;
+                         });
+
+TEST(RepairCatalog, CoversEveryFaultTheRepairIsFor) {
+  std::set<std::string> names;
+  for (const HostileCase& c : repairable_cases()) names.insert(c.name);
+  for (const char* name : {"DuplicatedVerticesPerFace", "DuplicatedVerticesAlongASeam",
+                           "DuplicateFace", "DegenerateFaceRepeatsAVertex", "ZeroAreaFace",
+                           "InconsistentOrientation", "IsolatedVertex", "ExtraSmallComponent"})
+    EXPECT_TRUE(names.count(name)) << name << " does not say that --repair fixes it";
+  // Not repairs: a second object of its own size, a pinched vertex joining two such.
+  EXPECT_FALSE(names.count("TwoComponents"));
+  EXPECT_FALSE(names.count("NonManifoldVertex"));
+}
+
+// --repair on clean inputs changes nothing: no line, no repair listed, frame 0 is the file.
+TEST(Repair, LeavesACleanMeshExactlyAsItIs) {
+  ScratchFolder scratch("metamorph_repair_clean");
+  const fs::path& dir = scratch.path();
+  write_mesh(dir / "a.off", disk());
+  write_mesh(dir / "b.off", make_random_disk(400, 2));
+  TriangleMesh m = disk();
+  const RepairReport report = repair_mesh(m);
+  EXPECT_TRUE(report.repairs.empty());
+  EXPECT_TRUE(identical(m, disk()));
+  std::string log;
+  const std::string d = dir.string();
+  ASSERT_EQ(run_cli("morph " + d + "/a.off " + d + "/b.off -o " + d + "/out --repair --frames 2 -q",
+                    log),
+            0)
+      << log;
+  EXPECT_EQ(log, "");
+  EXPECT_TRUE(identical(read_mesh(dir / "out" / "frame_0000.ply"), read_mesh(dir / "a.off")));
+}
+
+// --pairs indices refer to the file as given: a pair naming a seam copy means its original.
+TEST(Repair, PairsIntoTheFileGoThroughTheRepairVertexMap) {
+  ScratchFolder scratch("metamorph_repair_pairs");
+  const fs::path& dir = scratch.path();
+  const TriangleMesh sphere = sphere_s();
+  // The seam through the first pair's source vertex, so that the file names it by its copy.
+  const TriangleMesh split = seam(sphere, sphere.positions[nearest_to_direction(sphere, kTetrahedron[0])].z());
+  write_mesh(dir / "seam.off", split);
+  write_mesh(dir / "t.off", make_random_closed(300, 4, ClosedShape::sphere));
+  std::vector<int> copy_of(sphere.num_vertices(), -1);
+  for (int v = sphere.num_vertices(); v < split.num_vertices(); ++v)
+    for (int u = 0; u < sphere.num_vertices(); ++u)
+      if (split.positions[u] == split.positions[v]) copy_of[u] = v;
+  std::istringstream pairs(tetrahedron_pairs());
+  std::ostringstream through_copies;
+  std::set<int> originals;
+  int copies = 0;
+  for (int s, t; pairs >> s >> t;) {
+    originals.insert(s);
+    copies += copy_of[s] >= 0;
+    through_copies << (copy_of[s] >= 0 ? copy_of[s] : s) << ' ' << t << '\n';
+  }
+  ASSERT_GE(copies, 1) << "no pair on the seam's top: the test checks nothing";
+  write_text(dir / "p.txt", through_copies.str());
+  TriangleMesh repaired = split;
+  const RepairReport report = repair_mesh(repaired);
+  ASSERT_EQ(report.vertex_map.size(), std::size_t(split.num_vertices()));
+  EXPECT_TRUE(identical(repaired, sphere)) << "merging the seam gives back the sphere";
+  std::string log;
+  const std::string d = dir.string();
+  ASSERT_EQ(run_cli("morph " + d + "/seam.off " + d + "/t.off -o " + d + "/out --repair --pairs " +
+                        d + "/p.txt --frames 2 -q",
+                    log),
+            0)
+      << log;
+  std::ifstream stats_file(dir / "out" / "stats.json");
+  const nlohmann::json stats = nlohmann::json::parse(stats_file);
+  std::set<int> corners;
+  for (const auto& pair : stats["corners"]) corners.insert(pair[0].get<int>());
+  EXPECT_EQ(corners, originals) << stats["corners"].dump();
+}
 
 TEST(HostileInputCatalog, HasAtLeastThirtyDistinctCases) {
   std::set<std::string> names, messages;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
+#include <optional>
 #include <string>
 #include <unordered_map>
 
@@ -162,30 +163,30 @@ MeshTopology analyze_topology(const TriangleMesh& mesh) {
   return topo;
 }
 
-MeshTopology validate_mesh(const TriangleMesh& mesh, const std::filesystem::path& file) {
+std::optional<std::string> mesh_problem(const TriangleMesh& mesh) {
   const int nv = mesh.num_vertices();
-  if (nv == 0) throw InputError(file, "the mesh has no vertices");
-  if (mesh.faces.empty()) throw InputError(file, "the mesh has no faces");
+  if (nv == 0) return std::string("the mesh has no vertices");
+  if (mesh.faces.empty()) return std::string("the mesh has no faces");
   for (int v = 0; v < nv; ++v) {
     const Vec3& p = mesh.positions[v];
     if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
-      throw InputError(file, "vertex " + std::to_string(v) + " has a NaN or infinite coordinate");
+      return std::string("vertex " + std::to_string(v) + " has a NaN or infinite coordinate");
   }
   std::vector<int> valence(nv, 0);
   for (int f = 0; f < mesh.num_faces(); ++f) {
     const Face& face = mesh.faces[f];
     for (int i = 0; i < 3; ++i) {
       if (face[i] < 0 || face[i] >= nv)
-        throw InputError(file, "face " + std::to_string(f) + " refers to vertex " +
+        return std::string("face " + std::to_string(f) + " refers to vertex " +
                                    std::to_string(face[i]) + ", which does not exist");
       ++valence[face[i]];
     }
     if (face[0] == face[1] || face[1] == face[2] || face[0] == face[2])
-      throw InputError(file, "face " + std::to_string(f) + " repeats a vertex (degenerate face)");
+      return std::string("face " + std::to_string(f) + " repeats a vertex (degenerate face)");
   }
   for (int v = 0; v < nv; ++v)
     if (valence[v] == 0)
-      throw InputError(file, "vertex " + std::to_string(v) + " is isolated (in no face)");
+      return std::string("vertex " + std::to_string(v) + " is isolated (in no face)");
 
   // Edges: each undirected edge in at most two faces, and then once in each direction.
   struct Half {
@@ -223,16 +224,15 @@ MeshTopology validate_mesh(const TriangleMesh& mesh, const std::filesystem::path
       for (std::size_t x = i; x < end; ++x)
         for (std::size_t y = x + 1; y < end; ++y)
           if (corners(halves[x].face) == corners(halves[y].face))
-            throw InputError(file, "faces " + std::to_string(halves[x].face) + " and " +
+            return std::string("faces " + std::to_string(halves[x].face) + " and " +
                                        std::to_string(halves[y].face) +
                                        " are the same triangle (a duplicate face)");
-      throw InputError(
-          file, "non-manifold " + edge() + " is shared by " + std::to_string(j - i) + " faces");
+      return std::string("non-manifold " + edge() + " is shared by " + std::to_string(j - i) + " faces");
     }
     if (j - i == 2 && halves[i].from == halves[i + 1].from) {
       if (halves[i].face == halves[i + 1].face)
-        throw InputError(file, "face " + std::to_string(halves[i].face) + " is degenerate");
-      throw InputError(file, "inconsistent orientation: faces " + std::to_string(halves[i].face) +
+        return std::string("face " + std::to_string(halves[i].face) + " is degenerate");
+      return std::string("inconsistent orientation: faces " + std::to_string(halves[i].face) +
                                  " and " + std::to_string(halves[i + 1].face) + " traverse " +
                                  edge() + " in the same direction");
     }
@@ -261,14 +261,14 @@ MeshTopology validate_mesh(const TriangleMesh& mesh, const std::filesystem::path
     int fans = 0;
     for (int i = 0; i < count; ++i) fans += find(i) == i;
     if (fans > 1)
-      throw InputError(file, "non-manifold vertex " + std::to_string(v) + " joins " +
+      return std::string("non-manifold vertex " + std::to_string(v) + " joins " +
                                  std::to_string(fans) + " separate fans of faces");
   }
 
   for (int f = 0; f < mesh.num_faces(); ++f) {
     const Face& face = mesh.faces[f];
     if (zero_area(mesh.positions[face[0]], mesh.positions[face[1]], mesh.positions[face[2]]))
-      throw InputError(file, "face " + std::to_string(f) + " has zero area");
+      return std::string("face " + std::to_string(f) + " has zero area");
   }
 
   UnionFind components(nv);
@@ -279,8 +279,13 @@ MeshTopology validate_mesh(const TriangleMesh& mesh, const std::filesystem::path
   int count = 0;
   for (int v = 0; v < nv; ++v) count += components.find(v) == v;
   if (count > 1)
-    throw InputError(file, "the mesh has " + std::to_string(count) +
+    return std::string("the mesh has " + std::to_string(count) +
                                " connected components; metamorph needs exactly one");
+  return std::nullopt;
+}
+
+MeshTopology validate_mesh(const TriangleMesh& mesh, const std::filesystem::path& file) {
+  if (const std::optional<std::string> problem = mesh_problem(mesh)) throw InputError(file, *problem);
   return analyze_topology(mesh);
 }
 

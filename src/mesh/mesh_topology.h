@@ -2,6 +2,8 @@
 // Validation and topological facts of an input mesh (boundary loops, genus, edges).
 
 #include <filesystem>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "mesh/triangle_mesh.h"
@@ -18,6 +20,10 @@ struct MeshTopology {
   /// interior lies to the left of every step.
   std::vector<std::vector<int>> boundary_loops;
 };
+
+/// The first reason `mesh` is not a clean, consistently oriented, connected triangle
+/// 2-manifold (the problems validate_mesh lists), or nothing.
+std::optional<std::string> mesh_problem(const TriangleMesh& mesh);
 
 /// Checks that `mesh` is a clean, consistently oriented, connected triangle 2-manifold and
 /// returns its topology.

@@ -60,6 +60,33 @@ std::string polygon_warning(const InputMesh& input) {
   return line.str();
 }
 
+/// A --pairs or --features file: indices into the files as given, so with --repair they go
+/// through the repair's vertex map.
+std::vector<VertexPair> read_repaired_pairs(const fs::path& file, const InputMesh& source,
+                                            const InputMesh& target) {
+  const std::vector<int>&sm = source.repair.vertex_map, &tm = target.repair.vertex_map;
+  std::vector<VertexPair> pairs = read_vertex_pairs(
+      file, sm.empty() ? source.mesh.num_vertices() : static_cast<int>(sm.size()),
+      tm.empty() ? target.mesh.num_vertices() : static_cast<int>(tm.size()));
+  for (std::size_t i = 0; i < pairs.size(); ++i) {
+    VertexPair& p = pairs[i];
+    const int s = sm.empty() ? p.source : sm[p.source], t = tm.empty() ? p.target : tm[p.target];
+    if (s < 0 || t < 0)
+      throw InputError(file, "pair " + std::to_string(i) + " (" + std::to_string(p.source) + " " +
+                                 std::to_string(p.target) + "): --repair removed its " +
+                                 (s < 0 ? "source" : "target") + " vertex");
+    p = {s, t};
+  }
+  return pairs;
+}
+
+nlohmann::json repair_stats(const InputMesh& input) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const RepairAction& a : input.repair.repairs)
+    list.push_back({{"kind", a.kind}, {"count", a.count}, {"text", a.text}});
+  return list;
+}
+
 nlohmann::json run_staged_morph_job(const MorphJob& job) {
   if (job.frames < 1) throw UsageError("--frames must be at least 1");
   std::set<std::string> names;
@@ -86,17 +113,18 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
 
   if (job.stage) job.stage("loading");
   auto t0 = Clock::now();
-  const InputMesh source = load_input_mesh(job.source);
-  const InputMesh target = load_input_mesh(job.target);
-  for (const InputMesh* input : {&source, &target})
+  const InputOptions input_options{.repair = job.repair};
+  const InputMesh source = load_input_mesh(job.source, input_options);
+  const InputMesh target = load_input_mesh(job.target, input_options);
+  for (const InputMesh* input : {&source, &target}) {
     if (input->notes.polygons > 0 && job.warning) job.warning(polygon_warning(*input));
+    for (const RepairAction& action : input->repair.repairs)
+      if (job.repaired) job.repaired(input->file.string() + ": " + action.text);
+  }
   std::optional<std::vector<VertexPair>> pairs;
-  if (job.pairs)
-    pairs = read_vertex_pairs(*job.pairs, source.mesh.num_vertices(), target.mesh.num_vertices());
+  if (job.pairs) pairs = read_repaired_pairs(*job.pairs, source, target);
   std::vector<VertexPair> inside_features;
-  if (job.features)
-    inside_features =
-        read_vertex_pairs(*job.features, source.mesh.num_vertices(), target.mesh.num_vertices());
+  if (job.features) inside_features = read_repaired_pairs(*job.features, source, target);
   seconds["load"] = seconds_since(t0);
 
   const SurfaceKind kind = require_same_kind(source, target);
@@ -288,6 +316,7 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
   stats["target"]["file"] = target.file.string();
   stats["source"]["triangulated_polygons"] = source.notes.polygons;
   stats["target"]["triangulated_polygons"] = target.notes.polygons;
+  stats["repairs"] = {{"source", repair_stats(source)}, {"target", repair_stats(target)}};
   stats["surface"] = kind == SurfaceKind::disk ? "disk" : "closed";
   stats["method"] = overlay ? "overlay" : "progressive";
   if (overlay)

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "mesh/mesh_io.h"
+#include "mesh/mesh_repair.h"
 #include "priority/priority_control.h"
 #include "transform/transform_context.h"
 
@@ -52,6 +53,11 @@ struct MorphJob {
   /// Called with one line for each thing the run changed about its input (polygon faces
   /// triangulated), before the work.
   std::function<void(const std::string&)> warning;
+  /// --repair: clean the inputs first (mesh/mesh_repair.h); --pairs and --features indices
+  /// still refer to the files as given.
+  std::optional<RepairOptions> repair;
+  /// Called with one line ("FILE: what was repaired") for each repair made, before the work.
+  std::function<void(const std::string&)> repaired;
   /// Called when a step starts ("loading", "embedding", ...), for a progress display.
   std::function<void(const std::string&)> stage;
 };

@@ -89,10 +89,26 @@ InputMesh make_input_mesh(TriangleMesh mesh, const std::filesystem::path& name) 
   return in;
 }
 
-InputMesh load_input_mesh(const std::filesystem::path& file) {
+InputMesh load_input_mesh(const std::filesystem::path& file, const InputOptions& options) {
   MeshReadNotes notes;
-  InputMesh input = make_input_mesh(read_mesh(file, &notes), file);
+  TriangleMesh mesh = read_mesh(file, &notes);
+  RepairReport repair;
+  if (options.repair) repair = repair_mesh(mesh, *options.repair);
+  if (const std::optional<std::string> problem = mesh_problem(mesh)) {
+    std::string message = *problem;
+    if (!options.repair) {  // would the repair help? Said only when it would make it valid
+      TriangleMesh repaired = mesh;
+      if (!repair_mesh(repaired).repairs.empty() && !mesh_problem(repaired))
+        message += " (--repair fixes this)";
+    }
+    throw InputError(file, message);
+  }
+  InputMesh input;
+  input.file = file;
+  input.topology = analyze_topology(mesh);  // valid: mesh_problem found nothing
+  input.mesh = std::move(mesh);
   input.notes = notes;
+  input.repair = std::move(repair);
   return input;
 }
 

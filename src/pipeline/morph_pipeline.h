@@ -15,6 +15,7 @@
 #include "frames/frame_builder.h"
 #include "matching/vertex_matching.h"
 #include "mesh/mesh_io.h"
+#include "mesh/mesh_repair.h"
 #include "mesh/mesh_topology.h"
 #include "mesh/triangle_mesh.h"
 #include "priority/priority_control.h"
@@ -28,11 +29,18 @@ struct InputMesh {
   TriangleMesh mesh;
   MeshTopology topology;
   MeshReadNotes notes;  ///< polygon faces triangulated on reading
+  RepairReport repair;  ///< what --repair changed (nothing without it)
 };
 
-/// Reads and validates a mesh file.
-/// \throw InputError naming the file and the problem.
-InputMesh load_input_mesh(const std::filesystem::path& file);
+struct InputOptions {
+  /// --repair: mesh/mesh_repair.h before the validation.
+  std::optional<RepairOptions> repair;
+};
+
+/// Reads, (with options.repair) repairs and validates a mesh file.
+/// \throw InputError naming the file and the problem; without options.repair the message ends
+///        with "(--repair fixes this)" when the repair would make the mesh valid.
+InputMesh load_input_mesh(const std::filesystem::path& file, const InputOptions& options = {});
 
 /// Wraps an in-memory mesh (validated like a file; `name` is used in messages).
 InputMesh make_input_mesh(TriangleMesh mesh, const std::filesystem::path& name);
