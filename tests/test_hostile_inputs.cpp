@@ -18,6 +18,7 @@
 #include "mesh/mesh_io.h"
 #include "mesh/mesh_repair.h"
 #include "mesh/mesh_topology.h"
+#include "pipeline/morph_pipeline.h"
 #include "support.h"
 
 namespace metamorph::testing {
@@ -306,6 +307,17 @@ std::vector<HostileCase> catalog() {
                morph_source("speck.off"),
                "{d}/speck.off: the mesh has 2 connected components; metamorph needs exactly one "
                "(--repair fixes this)"});
+  c.push_back({"SmallHoleTheOtherMeshHasNot",
+               off_file("pinhole.off",
+                        [] {
+                          TriangleMesh m = make_random_closed(300, 4, ClosedShape::sphere);
+                          m.faces.erase(m.faces.begin() + 17);
+                          return m;
+                        }()),
+               "morph {d}/s.off {d}/pinhole.off -o {d}/out",
+               "{d}/pinhole.off: is an open mesh with 1 boundary loop(s) and genus 0 but the source "
+               "{d}/s.off is a closed mesh of genus 0; both must be of the same kind (--repair "
+               "fixes this)"});
   c.push_back({"NonManifoldEdge",
                off_file("fin.off",
                         [] {
@@ -454,14 +466,19 @@ std::set<std::string> listing(const fs::path& dir) {
   return names;
 }
 
+/// The clean a.off, b.off (disks), s.off, t.off (spheres) beside each case's own files.
+void write_clean_inputs(const fs::path& dir) {
+  write_mesh(dir / "a.off", disk());
+  write_mesh(dir / "b.off", make_random_disk(400, 2));
+  write_mesh(dir / "s.off", sphere_s());
+  write_mesh(dir / "t.off", make_random_closed(300, 4, ClosedShape::sphere));
+}
+
 TEST_P(HostileInput, IsOneExactLineExitOneAndLeavesTheFolderAsItWas) {
   const HostileCase& c = GetParam();
   ScratchFolder scratch("metamorph_hostile_" + c.name);
   const fs::path& dir = scratch.path();
-  write_mesh(dir / "a.off", disk());
-  write_mesh(dir / "b.off", make_random_disk(400, 2));
-  write_mesh(dir / "s.off", make_random_closed(300, 3, ClosedShape::sphere));
-  write_mesh(dir / "t.off", make_random_closed(300, 4, ClosedShape::sphere));
+  write_clean_inputs(dir);
   c.prepare(dir);
   const std::set<std::string> before = listing(dir);
   std::string out;
@@ -508,42 +525,56 @@ class RepairableInput : public ::testing::TestWithParam<HostileCase> {};
 
 // The same file that fails without --repair (the catalog test above) morphs with it: one line per
 // repair naming the file, stats.json lists them, frame 0 is the repaired source exactly (the
-// library's repair_mesh of the file, which must itself be valid), the last frame is the target
+// library's repair of the pair, which must itself be valid), the last frame is the target
 // exactly, and every frame is a clean manifold of the inputs' kind. With ../shared/tools the
 // independent verify_morph.py checks the same against the repaired source written out.
 TEST_P(RepairableInput, MorphsWithRepairAndEveryFrameIsClean) {
   const HostileCase& c = GetParam();
   ScratchFolder scratch("metamorph_repair_" + c.name);
   const fs::path& dir = scratch.path();
-  write_mesh(dir / "b.off", make_random_disk(400, 2));
-  write_mesh(dir / "t.off", make_random_closed(300, 4, ClosedShape::sphere));
+  write_clean_inputs(dir);
   c.prepare(dir);
   const std::vector<std::string> args = words(replace_folder(c.arguments, dir));
   const fs::path source = args.at(1), target = args.at(2), out = dir / "out";
   std::string log;
   ASSERT_EQ(run_cli(replace_folder(c.arguments, dir) + " --repair --frames 4 -q", log), 0) << log;
-  EXPECT_EQ(log.rfind("metamorph: repaired " + source.string() + ": ", 0), 0) << log;
   std::ifstream stats_file(out / "stats.json");
   const nlohmann::json stats = nlohmann::json::parse(stats_file);
-  ASSERT_FALSE(stats["repairs"]["source"].empty()) << stats["repairs"].dump();
-  EXPECT_TRUE(stats["repairs"]["target"].empty()) << stats["repairs"].dump();
-  EXPECT_EQ(std::count(log.begin(), log.end(), '\n'), stats["repairs"]["source"].size()) << log;
+  const std::size_t repairs = stats["repairs"]["source"].size() + stats["repairs"]["target"].size();
+  ASSERT_GE(repairs, 1u) << stats["repairs"].dump();
+  std::istringstream lines(log);
+  std::size_t line_count = 0;
+  for (std::string line; std::getline(lines, line); ++line_count)
+    EXPECT_TRUE(line.rfind("metamorph: repaired " + source.string() + ": ", 0) == 0 ||
+                line.rfind("metamorph: repaired " + target.string() + ": ", 0) == 0)
+        << line;
+  EXPECT_EQ(line_count, repairs) << "one line per repair: " << log;
 
-  TriangleMesh repaired = read_mesh(source);
-  ASSERT_FALSE(repair_mesh(repaired).repairs.empty());
+  // The library's repair of the pair: each file, then the holes the other mesh has not.
+  const InputOptions with_repair{.repair = RepairOptions{}};
+  InputMesh repaired_source = load_input_mesh(source, with_repair);
+  InputMesh repaired_target = load_input_mesh(target, with_repair);
+  fill_holes_to_match(repaired_source, repaired_target, RepairOptions{});
+  EXPECT_EQ(repaired_source.repair.repairs.size(), stats["repairs"]["source"].size());
+  EXPECT_EQ(repaired_target.repair.repairs.size(), stats["repairs"]["target"].size());
+  const TriangleMesh& repaired = repaired_source.mesh;
   const MeshTopology topology = validate_mesh(repaired, source);
   const std::vector<fs::path> frames = frame_files(out);
   ASSERT_EQ(frames.size(), 5u);
   EXPECT_TRUE(identical(read_mesh(frames.front()), repaired)) << "frame 0 is not the repaired source";
-  EXPECT_TRUE(identical(read_mesh(frames.back()), read_mesh(target)));
+  EXPECT_TRUE(identical(read_mesh(frames.back()), repaired_target.mesh))
+      << "the last frame is not the (repaired) target";
   for (const fs::path& frame : frames) {
     const MeshTopology t = validate_mesh(read_mesh(frame), frame);
     EXPECT_EQ(t.euler_characteristic, topology.euler_characteristic) << frame;
     EXPECT_EQ(t.boundary_loops.size(), topology.boundary_loops.size()) << frame;
   }
   if (const fs::path verify = shared_tool("verify_morph.py"); !verify.empty()) {
-    write_mesh(dir / "repaired.off", repaired);
-    EXPECT_EQ(run_python(verify, {dir / "repaired.off", target, out}, log), 0) << log;
+    write_mesh(dir / "repaired_source.off", repaired);
+    write_mesh(dir / "repaired_target.off", repaired_target.mesh);
+    EXPECT_EQ(run_python(verify, {dir / "repaired_source.off", dir / "repaired_target.off", out}, log),
+              0)
+        << log;
   }
 }
 
@@ -557,7 +588,8 @@ TEST(RepairCatalog, CoversEveryFaultTheRepairIsFor) {
   for (const HostileCase& c : repairable_cases()) names.insert(c.name);
   for (const char* name : {"DuplicatedVerticesPerFace", "DuplicatedVerticesAlongASeam",
                            "DuplicateFace", "DegenerateFaceRepeatsAVertex", "ZeroAreaFace",
-                           "InconsistentOrientation", "IsolatedVertex", "ExtraSmallComponent"})
+                           "InconsistentOrientation", "IsolatedVertex", "ExtraSmallComponent",
+                           "SmallHoleTheOtherMeshHasNot"})
     EXPECT_TRUE(names.count(name)) << name << " does not say that --repair fixes it";
   // Not repairs: a second object of its own size, a pinched vertex joining two such.
   EXPECT_FALSE(names.count("TwoComponents"));

@@ -9,6 +9,7 @@
 #include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
 #include <CGAL/Polygon_mesh_processing/repair_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/shape_predicates.h>
+#include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 #include <CGAL/Surface_mesh.h>
 #include <algorithm>
 #include <cmath>
@@ -193,6 +194,50 @@ RepairReport repair_mesh(TriangleMesh& mesh, const RepairOptions& options) {
   const TriangleMesh input = mesh;
   read_back(surface, input, mesh, report.vertex_map);
   return report;
+}
+
+std::vector<int> small_holes_to_fill(const TriangleMesh& mesh,
+                                     const std::vector<std::vector<int>>& loops,
+                                     int loops_to_keep, const RepairOptions& options) {
+  if (loops_to_keep < 0 || static_cast<int>(loops.size()) <= loops_to_keep) return {};
+  std::vector<int> order(loops.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return loops[a].size() < loops[b].size(); });
+  order.resize(loops.size() - loops_to_keep);  // the shortest ones
+  for (int loop : order)
+    if (double(loops[loop].size()) > options.max_hole_fraction * mesh.num_vertices()) return {};
+  std::sort(order.begin(), order.end());
+  return order;
+}
+
+void fill_holes(TriangleMesh& mesh, const std::vector<std::vector<int>>& loops,
+                const std::vector<int>& holes, RepairReport& report) {
+  Surface surface;
+  for (const Vec3& p : mesh.positions) surface.add_vertex(Point(p.x(), p.y(), p.z()));
+  for (const Face& f : mesh.faces)
+    surface.add_face(Surface::Vertex_index(f[0]), Surface::Vertex_index(f[1]),
+                     Surface::Vertex_index(f[2]));
+  std::size_t added = 0;
+  for (int hole : holes) {
+    // A loop steps along its faces' half-edges, so the border half-edge runs the other way.
+    const std::vector<int>& loop = loops[hole];
+    const Surface::Halfedge_index border =
+        surface.halfedge(Surface::Vertex_index(loop[1]), Surface::Vertex_index(loop[0]));
+    std::vector<Surface::Face_index> patch;
+    PMP::triangulate_hole(surface, border, std::back_inserter(patch));
+    added += patch.size();
+    for (Surface::Face_index f : patch) {  // the file's faces stay as they are
+      Face face;
+      int i = 0;
+      for (Surface::Vertex_index v : surface.vertices_around_face(surface.halfedge(f)))
+        face[i++] = static_cast<int>(v);
+      mesh.faces.push_back(face);
+    }
+  }
+  note(report, "holes", holes.size(),
+       "filled " + plural(holes.size(), "small hole", "small holes") + " (" +
+           plural(added, "new face", "new faces") + ") to match the other mesh");
 }
 
 }  // namespace metamorph

@@ -114,8 +114,9 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
   if (job.stage) job.stage("loading");
   auto t0 = Clock::now();
   const InputOptions input_options{.repair = job.repair};
-  const InputMesh source = load_input_mesh(job.source, input_options);
-  const InputMesh target = load_input_mesh(job.target, input_options);
+  InputMesh source = load_input_mesh(job.source, input_options);
+  InputMesh target = load_input_mesh(job.target, input_options);
+  if (job.repair) fill_holes_to_match(source, target, *job.repair);
   for (const InputMesh* input : {&source, &target}) {
     if (input->notes.polygons > 0 && job.warning) job.warning(polygon_warning(*input));
     for (const RepairAction& action : input->repair.repairs)

@@ -112,6 +112,33 @@ InputMesh load_input_mesh(const std::filesystem::path& file, const InputOptions&
   return input;
 }
 
+namespace {
+
+/// The holes of `more` to fill so that it has as many loops as `fewer` (empty: none or not so).
+std::vector<int> holes_to_match(const InputMesh& more, const InputMesh& fewer,
+                                const RepairOptions& options) {
+  if (more.topology.genus != fewer.topology.genus) return {};
+  return small_holes_to_fill(more.mesh, more.topology.boundary_loops,
+                             static_cast<int>(fewer.topology.boundary_loops.size()), options);
+}
+
+}  // namespace
+
+void fill_holes_to_match(InputMesh& source, InputMesh& target, const RepairOptions& options) {
+  for (auto [more, fewer] : {std::pair(&source, &target), std::pair(&target, &source)}) {
+    const std::vector<int> holes = holes_to_match(*more, *fewer, options);
+    if (holes.empty()) continue;
+    fill_holes(more->mesh, more->topology.boundary_loops, holes, more->repair);
+    more->topology = validate_mesh(more->mesh, more->file);
+  }
+}
+
+bool holes_would_match(const InputMesh& source, const InputMesh& target,
+                       const RepairOptions& options) {
+  return !holes_to_match(source, target, options).empty() ||
+         !holes_to_match(target, source, options).empty();
+}
+
 DiskPatchPair embed_disk_pair(const InputMesh& source, const InputMesh& target,
                               const std::optional<std::vector<VertexPair>>& pairs,
                               const std::filesystem::path& pairs_file) {

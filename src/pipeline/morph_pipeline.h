@@ -42,6 +42,14 @@ struct InputOptions {
 ///        with "(--repair fixes this)" when the repair would make the mesh valid.
 InputMesh load_input_mesh(const std::filesystem::path& file, const InputOptions& options = {});
 
+/// --repair for the pair: closes the small holes of the mesh with more boundary loops until
+/// both have as many (mesh/mesh_repair.h small_holes_to_fill), same genus only; revalidates.
+void fill_holes_to_match(InputMesh& source, InputMesh& target, const RepairOptions& options);
+
+/// Would fill_holes_to_match make the numbers of boundary loops equal? (For the hint.)
+bool holes_would_match(const InputMesh& source, const InputMesh& target,
+                       const RepairOptions& options = {});
+
 /// Wraps an in-memory mesh (validated like a file; `name` is used in messages).
 InputMesh make_input_mesh(TriangleMesh mesh, const std::filesystem::path& name);
 
