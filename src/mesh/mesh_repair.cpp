@@ -159,9 +159,13 @@ void repair_soup(Soup& soup, RepairReport& report) {
   const std::size_t unused = PMP::remove_isolated_points_in_polygon_soup(soup.points, soup.polygons);
   note(report, "isolated_vertices", unused,
        "removed " + plural(unused, "isolated vertex", "isolated vertices"));
+  const std::size_t points = soup.points.size();
   const std::size_t flipped = orient(soup);
   note(report, "orientation", flipped,
        "turned " + plural(flipped, "face", "faces") + " to agree with their neighbours");
+  const std::size_t split = soup.points.size() - points;  // orienting splits pinched points
+  note(report, "pinched_vertices", split,
+       "split " + plural(split, "vertex", "vertices") + " where the surface is pinched");
 }
 
 }  // namespace
