@@ -12,9 +12,11 @@
 #include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 #include <CGAL/Surface_mesh.h>
 #include <algorithm>
-#include <cmath>
+#include <array>
 #include <map>
 #include <numeric>
+
+#include "mesh/mesh_topology.h"
 
 namespace metamorph {
 namespace {
@@ -37,6 +39,14 @@ bool can_repair(const TriangleMesh& mesh) {
     for (int v : f)
       if (v < 0 || v >= mesh.num_vertices()) return false;
   return true;
+}
+
+bool has_coincident_vertices(const TriangleMesh& mesh) {
+  std::vector<std::array<double, 3>> sorted;
+  sorted.reserve(mesh.positions.size());
+  for (const Vec3& p : mesh.positions) sorted.push_back({p.x(), p.y(), p.z()});
+  std::sort(sorted.begin(), sorted.end());
+  return std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end();
 }
 
 void note(RepairReport& report, const std::string& kind, std::size_t count,
@@ -106,33 +116,34 @@ std::size_t drop_small_components(Surface& surface, const RepairOptions& options
   return PMP::keep_largest_connected_components(surface, 1);
 }
 
-/// The repaired surface as a TriangleMesh, its vertices in the order of the first input vertex
-/// at their position (so an untouched mesh keeps its numbering), and the input -> repaired map.
+/// The repaired surface (garbage collected) as a TriangleMesh, its vertices in the order of the
+/// first input vertex at their position (so an untouched mesh keeps its numbering), and the
+/// input -> repaired map.
 void read_back(const Surface& surface, const TriangleMesh& input, TriangleMesh& mesh,
                std::vector<int>& vertex_map) {
   auto key = [](const Vec3& p) { return std::array<double, 3>{p.x(), p.y(), p.z()}; };
   std::map<std::array<double, 3>, int> first_input;
   for (int v = input.num_vertices() - 1; v >= 0; --v) first_input[key(input.positions[v])] = v;
-  std::vector<Surface::Vertex_index> order(surface.vertices().begin(), surface.vertices().end());
-  auto rank = [&](Surface::Vertex_index v) {
-    const Point& p = surface.point(v);
+  const int n = static_cast<int>(surface.number_of_vertices());
+  std::vector<std::pair<int, int>> rank(n);  // (first input vertex there, surface index)
+  for (int v = 0; v < n; ++v) {
+    const Point& p = surface.point(Surface::Vertex_index(v));
     const auto it = first_input.find({p.x(), p.y(), p.z()});
-    return std::pair(it == first_input.end() ? input.num_vertices() : it->second, int(v));
-  };
-  std::stable_sort(order.begin(), order.end(),
-                   [&](auto a, auto b) { return rank(a) < rank(b); });
-  std::map<Surface::Vertex_index, int> index;
+    rank[v] = {it == first_input.end() ? input.num_vertices() : it->second, v};
+  }
+  std::sort(rank.begin(), rank.end());
+  std::vector<int> index(n);
   mesh = {};
-  for (Surface::Vertex_index v : order) {
+  for (const auto& [first, v] : rank) {
     index[v] = mesh.num_vertices();
-    const Point& p = surface.point(v);
+    const Point& p = surface.point(Surface::Vertex_index(v));
     mesh.positions.emplace_back(p.x(), p.y(), p.z());
   }
   for (Surface::Face_index f : surface.faces()) {
     Face face;
     int i = 0;
     for (Surface::Vertex_index v : surface.vertices_around_face(surface.halfedge(f)))
-      face[i++] = index.at(v);
+      face[i++] = index[static_cast<int>(v)];
     mesh.faces.push_back(face);
   }
   std::map<std::array<double, 3>, int> repaired;
@@ -175,6 +186,9 @@ RepairReport repair_mesh(TriangleMesh& mesh, const RepairOptions& options) {
   report.vertex_map.resize(mesh.num_vertices());
   std::iota(report.vertex_map.begin(), report.vertex_map.end(), 0);
   if (!can_repair(mesh) || mesh.faces.empty()) return report;
+  // A valid mesh can only need its coincident vertices merged: say so at the cost of a sort
+  // instead of CGAL's soup orientation (1-2 s for 100k vertices).
+  if (!mesh_problem(mesh) && !has_coincident_vertices(mesh)) return report;
   Soup soup;
   for (const Vec3& p : mesh.positions) soup.points.emplace_back(p.x(), p.y(), p.z());
   for (const Face& f : mesh.faces)
