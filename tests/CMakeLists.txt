@@ -26,6 +26,7 @@ set(test_sources
   test_embedding_overlay.cpp
   test_morph_file.cpp
   test_hostile_inputs.cpp
+  test_mesh_repair.cpp
   test_soak.cpp
 )
 foreach(src ${test_sources})
