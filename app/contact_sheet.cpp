@@ -62,8 +62,8 @@ std::string sheet_filter_graph(const SheetLayout& layout, int image_width, int i
   const std::string font = std::to_string(sheet_font_size(image_height));
   for (int i = 0; i < layout.cells; ++i)
     graph += ",\ndrawtext=font=Sans:fontsize=" + font +
-             ":fontcolor=0xf0f0f0:expansion=none:text='" + labels[i] + "':x=" +
-             std::to_string(cells[i].x) + "+(" + std::to_string(image_width) +
+             ":fontcolor=0xf0f0f0:expansion=none:text='" + labels[i] +
+             "':x=" + std::to_string(cells[i].x) + "+(" + std::to_string(image_width) +
              "-tw)/2:y=" + std::to_string(cells[i].y + image_height) + "+(" +
              std::to_string(sheet_label_band(image_height)) + "-th)/2";
   return graph + ",\nformat=rgb24[sheet]";

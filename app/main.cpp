@@ -266,9 +266,7 @@ int run(int argc, char** argv) {
       "nearest",
       "List the vertices of MESH nearest to given points (to write --pairs files by hand)");
   nearest->add_option("mesh", near_mesh, "Mesh file")->required();
-  nearest->add_option("points", near_points, "x y z [x y z ...]")
-      ->required()
-      ->check(finite_number);
+  nearest->add_option("points", near_points, "x y z [x y z ...]")->required()->check(finite_number);
 
   try {
     app.parse(argc, argv);
@@ -326,9 +324,9 @@ int run(int argc, char** argv) {
                           .on_listening =
                               [&](int port) {
                                 std::cout << "metamorph: pick at http://127.0.0.1:" << port
-                                          << "/viewer/index.html?pick&token=" << token
-                                          << " (saves " << pairs_file.string()
-                                          << "; Ctrl-C to stop)" << std::endl;
+                                          << "/viewer/index.html?pick&token=" << token << " (saves "
+                                          << pairs_file.string() << "; Ctrl-C to stop)"
+                                          << std::endl;
                               },
                           .post_path = "/save-pairs",
                           .on_post =

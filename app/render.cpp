@@ -86,8 +86,8 @@ std::string sheet_command(const fs::path& work, int sheet, int frames, const fs:
   const std::vector<double> times = frame_times(folder, frames);
   std::vector<std::string> labels;
   for (int index : sheet_frame_indices(frames, sheet)) labels.push_back(sheet_label(times[index]));
-  write_bytes(
-      work / "sheet.txt", sheet_filter_graph(layout, size.width, size.height, labels, background));
+  write_bytes(work / "sheet.txt",
+              sheet_filter_graph(layout, size.width, size.height, labels, background));
   std::string command = "ffmpeg -loglevel error -y";
   for (int i = 0; i < sheet; ++i) {
     char name[32];

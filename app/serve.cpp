@@ -7,9 +7,9 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <map>
 #include <random>
-#include <fstream>
 #include <sstream>
 
 #include "core/errors.h"
@@ -121,7 +121,8 @@ bool same_token(const std::string& a, const std::string& b) {
 
 void answer_post(int fd, const Request& request, int port, const ServeOptions& options) {
   const std::string origin = header(request, "origin");
-  if (!origin.empty() && !(origin.rfind("http://", 0) == 0 && is_own_address(origin.substr(7), port)))
+  if (!origin.empty() &&
+      !(origin.rfind("http://", 0) == 0 && is_own_address(origin.substr(7), port)))
     return respond(fd, 403, "Forbidden", "text/plain", "a save from another site\n");
   if (!same_token(header(request, "x-metamorph-token"), options.post_token))
     return respond(fd, 403, "Forbidden", "text/plain",
@@ -138,10 +139,9 @@ void handle(int fd, const fs::path& folder, int port, const ServeOptions& option
   if (!read_request(fd, request)) return;
   if (!is_own_address(header(request, "host"), port))
     return respond(fd, 403, "Forbidden", "text/plain",
-                   "only http://127.0.0.1:" + std::to_string(port) + " or http://localhost:" +
-                       std::to_string(port) + " is served here\n");
-  if (request.method == "POST" && !options.post_path.empty() &&
-      request.path == options.post_path)
+                   "only http://127.0.0.1:" + std::to_string(port) +
+                       " or http://localhost:" + std::to_string(port) + " is served here\n");
+  if (request.method == "POST" && !options.post_path.empty() && request.path == options.post_path)
     return answer_post(fd, request, port, options);
   if (request.method != "GET")
     return respond(fd, 405, "Method Not Allowed", "text/plain", "GET only\n");

@@ -269,7 +269,8 @@ std::vector<HostileCase> catalog() {
                           m.positions[m.faces[0][1]] = m.positions[m.faces[0][0]];
                           return m;
                         }()),
-               morph_source("flat.off"), "{d}/flat.off: face 0 has zero area (--repair fixes this)"});
+               morph_source("flat.off"),
+               "{d}/flat.off: face 0 has zero area (--repair fixes this)"});
   c.push_back({"DegenerateFaceRepeatsAVertex",
                text_file("repeat.off", off_with(disk(), [](auto&, auto& f) { f[9] = "3 4 4 5"; })),
                morph_source("repeat.off"),
@@ -291,7 +292,8 @@ std::vector<HostileCase> catalog() {
                           m.positions.emplace_back(5, 5, 5);
                           return m;
                         }()),
-               morph_source("lonely.off"), "{d}/lonely.off: vertex 300 is isolated (in no face) (--repair fixes this)"});
+               morph_source("lonely.off"),
+               "{d}/lonely.off: vertex 300 is isolated (in no face) (--repair fixes this)"});
   c.push_back({"TwoComponents", off_file("pair.off", two_copies(disk(), Vec3(3, 0, 0), -1)),
                morph_source("pair.off"),
                "{d}/pair.off: the mesh has 2 connected components; metamorph needs exactly one"});
@@ -307,27 +309,29 @@ std::vector<HostileCase> catalog() {
                morph_source("speck.off"),
                "{d}/speck.off: the mesh has 2 connected components; metamorph needs exactly one "
                "(--repair fixes this)"});
-  c.push_back({"SmallHoleTheOtherMeshHasNot",
-               off_file("pinhole.off",
-                        [] {
-                          TriangleMesh m = make_random_closed(300, 4, ClosedShape::sphere);
-                          m.faces.erase(m.faces.begin() + 17);
-                          return m;
-                        }()),
-               "morph {d}/s.off {d}/pinhole.off -o {d}/out",
-               "{d}/pinhole.off: is an open mesh with 1 boundary loop(s) and genus 0 but the source "
-               "{d}/s.off is a closed mesh of genus 0; both must be of the same kind (--repair "
-               "fixes this)"});
-  c.push_back({"NonManifoldEdge",
-               off_file("fin.off",
-                        [] {
-                          TriangleMesh m = disk();
-                          m.positions.emplace_back(0.1, 0.1, 1.0);
-                          m.faces.push_back({m.faces[0][0], m.faces[0][1], m.num_vertices() - 1});
-                          return m;
-                        }()),
-               morph_source("fin.off"),
-               "{d}/fin.off: non-manifold edge (119, 148) is shared by 3 faces (--repair fixes this)"});
+  c.push_back(
+      {"SmallHoleTheOtherMeshHasNot",
+       off_file("pinhole.off",
+                [] {
+                  TriangleMesh m = make_random_closed(300, 4, ClosedShape::sphere);
+                  m.faces.erase(m.faces.begin() + 17);
+                  return m;
+                }()),
+       "morph {d}/s.off {d}/pinhole.off -o {d}/out",
+       "{d}/pinhole.off: is an open mesh with 1 boundary loop(s) and genus 0 but the source "
+       "{d}/s.off is a closed mesh of genus 0; both must be of the same kind (--repair "
+       "fixes this)"});
+  c.push_back(
+      {"NonManifoldEdge",
+       off_file("fin.off",
+                [] {
+                  TriangleMesh m = disk();
+                  m.positions.emplace_back(0.1, 0.1, 1.0);
+                  m.faces.push_back({m.faces[0][0], m.faces[0][1], m.num_vertices() - 1});
+                  return m;
+                }()),
+       morph_source("fin.off"),
+       "{d}/fin.off: non-manifold edge (119, 148) is shared by 3 faces (--repair fixes this)"});
   c.push_back({"NonManifoldVertex", off_file("bowtie.off", two_copies(disk(), Vec3(3, 0, 0), 0)),
                morph_source("bowtie.off"),
                "{d}/bowtie.off: non-manifold vertex 0 joins 2 separate fans of faces"});
@@ -495,9 +499,7 @@ INSTANTIATE_TEST_SUITE_P(Catalog, HostileInput, ::testing::ValuesIn(catalog()),
 
 // ---- --repair: every case whose message says "--repair fixes this" morphs with it -----------
 
-bool repair_fixes(const HostileCase& c) {
-  return c.message.ends_with("(--repair fixes this)");
-}
+bool repair_fixes(const HostileCase& c) { return c.message.ends_with("(--repair fixes this)"); }
 
 std::vector<HostileCase> repairable_cases() {
   std::vector<HostileCase> cases;
@@ -561,7 +563,8 @@ TEST_P(RepairableInput, MorphsWithRepairAndEveryFrameIsClean) {
   const MeshTopology topology = validate_mesh(repaired, source);
   const std::vector<fs::path> frames = frame_files(out);
   ASSERT_EQ(frames.size(), 5u);
-  EXPECT_TRUE(identical(read_mesh(frames.front()), repaired)) << "frame 0 is not the repaired source";
+  EXPECT_TRUE(identical(read_mesh(frames.front()), repaired))
+      << "frame 0 is not the repaired source";
   EXPECT_TRUE(identical(read_mesh(frames.back()), repaired_target.mesh))
       << "the last frame is not the (repaired) target";
   for (const fs::path& frame : frames) {
@@ -572,8 +575,8 @@ TEST_P(RepairableInput, MorphsWithRepairAndEveryFrameIsClean) {
   if (const fs::path verify = shared_tool("verify_morph.py"); !verify.empty()) {
     write_mesh(dir / "repaired_source.off", repaired);
     write_mesh(dir / "repaired_target.off", repaired_target.mesh);
-    EXPECT_EQ(run_python(verify, {dir / "repaired_source.off", dir / "repaired_target.off", out}, log),
-              0)
+    EXPECT_EQ(
+        run_python(verify, {dir / "repaired_source.off", dir / "repaired_target.off", out}, log), 0)
         << log;
   }
 }
@@ -586,10 +589,10 @@ INSTANTIATE_TEST_SUITE_P(Catalog, RepairableInput, ::testing::ValuesIn(repairabl
 TEST(RepairCatalog, CoversEveryFaultTheRepairIsFor) {
   std::set<std::string> names;
   for (const HostileCase& c : repairable_cases()) names.insert(c.name);
-  for (const char* name : {"DuplicatedVerticesPerFace", "DuplicatedVerticesAlongASeam",
-                           "DuplicateFace", "DegenerateFaceRepeatsAVertex", "ZeroAreaFace",
-                           "InconsistentOrientation", "IsolatedVertex", "ExtraSmallComponent",
-                           "SmallHoleTheOtherMeshHasNot"})
+  for (const char* name :
+       {"DuplicatedVerticesPerFace", "DuplicatedVerticesAlongASeam", "DuplicateFace",
+        "DegenerateFaceRepeatsAVertex", "ZeroAreaFace", "InconsistentOrientation", "IsolatedVertex",
+        "ExtraSmallComponent", "SmallHoleTheOtherMeshHasNot"})
     EXPECT_TRUE(names.count(name)) << name << " does not say that --repair fixes it";
   // Not repairs: a second object of its own size, a pinched vertex joining two such.
   EXPECT_FALSE(names.count("TwoComponents"));
@@ -608,9 +611,9 @@ TEST(Repair, LeavesACleanMeshExactlyAsItIs) {
   EXPECT_TRUE(identical(m, disk()));
   std::string log;
   const std::string d = dir.string();
-  ASSERT_EQ(run_cli("morph " + d + "/a.off " + d + "/b.off -o " + d + "/out --repair --frames 2 -q",
-                    log),
-            0)
+  ASSERT_EQ(
+      run_cli("morph " + d + "/a.off " + d + "/b.off -o " + d + "/out --repair --frames 2 -q", log),
+      0)
       << log;
   EXPECT_EQ(log, "");
   EXPECT_TRUE(identical(read_mesh(dir / "out" / "frame_0000.ply"), read_mesh(dir / "a.off")));
@@ -622,7 +625,8 @@ TEST(Repair, PairsIntoTheFileGoThroughTheRepairVertexMap) {
   const fs::path& dir = scratch.path();
   const TriangleMesh sphere = sphere_s();
   // The seam through the first pair's source vertex, so that the file names it by its copy.
-  const TriangleMesh split = seam(sphere, sphere.positions[nearest_to_direction(sphere, kTetrahedron[0])].z());
+  const TriangleMesh split =
+      seam(sphere, sphere.positions[nearest_to_direction(sphere, kTetrahedron[0])].z());
   write_mesh(dir / "seam.off", split);
   write_mesh(dir / "t.off", make_random_closed(300, 4, ClosedShape::sphere));
   std::vector<int> copy_of(sphere.num_vertices(), -1);

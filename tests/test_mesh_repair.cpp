@@ -23,7 +23,8 @@ TriangleMesh disk() { return make_random_disk(200, 11); }
 /// The repairs made, as "kind count" strings in order.
 std::vector<std::string> kinds(const RepairReport& report) {
   std::vector<std::string> out;
-  for (const RepairAction& a : report.repairs) out.push_back(a.kind + " " + std::to_string(a.count));
+  for (const RepairAction& a : report.repairs)
+    out.push_back(a.kind + " " + std::to_string(a.count));
   return out;
 }
 
@@ -51,10 +52,13 @@ struct Fault {
 TEST(MeshRepair, EachFaultIsRepairedAndCountedAndTheResultIsTheMesh) {
   const TriangleMesh clean = disk();
   const std::vector<Fault> faults = {
-      {"duplicate face", [](TriangleMesh& m) { m.faces.push_back(m.faces[3]); },
+      {"duplicate face",
+       [](TriangleMesh& m) { m.faces.push_back(m.faces[3]); },
        {"duplicate_faces 1"}},
       {"reversed duplicate face",
-       [](TriangleMesh& m) { m.faces.push_back({m.faces[3][0], m.faces[3][2], m.faces[3][1]}); },
+       [](TriangleMesh& m) {
+         m.faces.push_back({m.faces[3][0], m.faces[3][2], m.faces[3][1]});
+       },
        {"duplicate_faces 1"}},
       {"two isolated vertices",
        [](TriangleMesh& m) {
@@ -62,14 +66,18 @@ TEST(MeshRepair, EachFaultIsRepairedAndCountedAndTheResultIsTheMesh) {
          m.positions.emplace_back(8, 9, 9);
        },
        {"isolated_vertices 2"}},
-      {"face repeating a vertex", [](TriangleMesh& m) { m.faces.push_back({4, 4, 7}); },
+      {"face repeating a vertex",
+       [](TriangleMesh& m) {
+         m.faces.push_back({4, 4, 7});
+       },
        {"degenerate_faces 1"}},
       {"three faces turned",
        [](TriangleMesh& m) {
          for (int f : {0, 50, 100}) std::swap(m.faces[f][1], m.faces[f][2]);
        },
        {"orientation 3"}},
-      {"a soup", [](TriangleMesh& m) {
+      {"a soup",
+       [](TriangleMesh& m) {
          TriangleMesh s;
          for (const Face& f : m.faces) {
            s.faces.push_back({s.num_vertices(), s.num_vertices() + 1, s.num_vertices() + 2});
@@ -114,7 +122,8 @@ TEST(MeshRepair, DropsOnlySmallExtraComponents) {
   const TriangleMesh other = make_random_disk(200, 12);
   const int offset = twin.num_vertices();
   for (const Vec3& p : other.positions) twin.positions.push_back(p + Vec3(5, 0, 0));
-  for (const Face& f : other.faces) twin.faces.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
+  for (const Face& f : other.faces)
+    twin.faces.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
   const TriangleMesh before = twin;
   EXPECT_TRUE(repair_mesh(twin).repairs.empty());
   EXPECT_TRUE(identical(twin, before));
@@ -163,20 +172,28 @@ TEST(MeshRepair, RandomDamageNeverCrashesAndKeepsPositions) {
       for (int k = 0; k < 1 + it % 5; ++k) {
         const int f = static_cast<int>(rng() % m.faces.size());
         switch (rng() % 5) {
-          case 0: std::swap(m.faces[f][1], m.faces[f][2]); break;
-          case 1: m.faces.push_back(m.faces[f]); break;
-          case 2: m.faces[f][1] = m.faces[f][0]; break;
+          case 0:
+            std::swap(m.faces[f][1], m.faces[f][2]);
+            break;
+          case 1:
+            m.faces.push_back(m.faces[f]);
+            break;
+          case 2:
+            m.faces[f][1] = m.faces[f][0];
+            break;
           case 3:
             m.positions.push_back(m.positions[m.faces[f][0]]);
             m.faces[f][0] = m.num_vertices() - 1;
             break;
-          default: m.faces.erase(m.faces.begin() + f);
+          default:
+            m.faces.erase(m.faces.begin() + f);
         }
       }
     } else {
       std::uniform_real_distribution<double> u(-1, 1);
       const int n = 4 + static_cast<int>(rng() % 12);
-      for (int i = 0; i < n; ++i) m.positions.emplace_back(u(rng), u(rng), rng() % 4 ? u(rng) : 0.0);
+      for (int i = 0; i < n; ++i)
+        m.positions.emplace_back(u(rng), u(rng), rng() % 4 ? u(rng) : 0.0);
       m.positions.push_back(m.positions[0]);
       for (int f = 0, count = 1 + static_cast<int>(rng() % 30); f < count; ++f)
         m.faces.push_back({static_cast<int>(rng() % m.positions.size()),

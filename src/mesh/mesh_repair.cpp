@@ -11,6 +11,7 @@
 #include <CGAL/Polygon_mesh_processing/shape_predicates.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 #include <CGAL/Surface_mesh.h>
+
 #include <algorithm>
 #include <array>
 #include <map>
@@ -51,8 +52,7 @@ bool has_coincident_vertices(const TriangleMesh& mesh) {
 
 void note(RepairReport& report, const std::string& kind, std::size_t count,
           const std::string& text) {
-  if (count > 0)
-    report.repairs.push_back({kind, static_cast<int>(count), text});
+  if (count > 0) report.repairs.push_back({kind, static_cast<int>(count), text});
 }
 
 std::string plural(std::size_t count, const std::string& one, const std::string& many) {
@@ -157,7 +157,8 @@ void read_back(const Surface& surface, const TriangleMesh& input, TriangleMesh& 
 /// The soup steps: duplicated points, repeated corners, duplicate faces, unused points,
 /// orientation.
 void repair_soup(Soup& soup, RepairReport& report) {
-  const std::size_t merged = PMP::merge_duplicate_points_in_polygon_soup(soup.points, soup.polygons);
+  const std::size_t merged =
+      PMP::merge_duplicate_points_in_polygon_soup(soup.points, soup.polygons);
   note(report, "duplicate_vertices", merged,
        "merged " + plural(merged, "duplicated vertex", "duplicated vertices"));
   const std::size_t repeated = remove_repeated_corner_faces(soup);
@@ -167,7 +168,8 @@ void repair_soup(Soup& soup, RepairReport& report) {
       PMP::merge_duplicate_polygons_in_polygon_soup(soup.points, soup.polygons);
   note(report, "duplicate_faces", twice,
        "removed " + plural(twice, "duplicate face", "duplicate faces"));
-  const std::size_t unused = PMP::remove_isolated_points_in_polygon_soup(soup.points, soup.polygons);
+  const std::size_t unused =
+      PMP::remove_isolated_points_in_polygon_soup(soup.points, soup.polygons);
   note(report, "isolated_vertices", unused,
        "removed " + plural(unused, "isolated vertex", "isolated vertices"));
   const std::size_t points = soup.points.size();
@@ -206,7 +208,7 @@ RepairReport repair_mesh(TriangleMesh& mesh, const RepairOptions& options) {
   note(report, "small_components", dropped,
        "removed " + plural(dropped, "small extra component", "small extra components") + " (" +
            plural(dropped_faces, "face", "faces") + ")");
-  PMP::remove_isolated_vertices(surface);  // left by the two steps above, part of them
+  PMP::remove_isolated_vertices(surface);     // left by the two steps above, part of them
   if (report.repairs.empty()) return report;  // untouched: keep the mesh exactly as read
   surface.collect_garbage();
   const TriangleMesh input = mesh;
@@ -215,8 +217,8 @@ RepairReport repair_mesh(TriangleMesh& mesh, const RepairOptions& options) {
 }
 
 std::vector<int> small_holes_to_fill(const TriangleMesh& mesh,
-                                     const std::vector<std::vector<int>>& loops,
-                                     int loops_to_keep, const RepairOptions& options) {
+                                     const std::vector<std::vector<int>>& loops, int loops_to_keep,
+                                     const RepairOptions& options) {
   if (loops_to_keep < 0 || static_cast<int>(loops.size()) <= loops_to_keep) return {};
   std::vector<int> order(loops.size());
   std::iota(order.begin(), order.end(), 0);

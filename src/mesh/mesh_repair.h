@@ -49,8 +49,8 @@ RepairReport repair_mesh(TriangleMesh& mesh, const RepairOptions& options = {});
 /// the `loops_to_keep` with the most vertices, when each of them is small (options); empty when
 /// that is not the case or nothing is to be closed.
 std::vector<int> small_holes_to_fill(const TriangleMesh& mesh,
-                                     const std::vector<std::vector<int>>& loops,
-                                     int loops_to_keep, const RepairOptions& options = {});
+                                     const std::vector<std::vector<int>>& loops, int loops_to_keep,
+                                     const RepairOptions& options = {});
 
 /// Closes these boundary loops with new triangles (CGAL's triangulate_hole: no new vertex, the
 /// others unchanged) and notes it in `report`.

@@ -178,7 +178,7 @@ std::optional<std::string> mesh_problem(const TriangleMesh& mesh) {
     for (int i = 0; i < 3; ++i) {
       if (face[i] < 0 || face[i] >= nv)
         return std::string("face " + std::to_string(f) + " refers to vertex " +
-                                   std::to_string(face[i]) + ", which does not exist");
+                           std::to_string(face[i]) + ", which does not exist");
       ++valence[face[i]];
     }
     if (face[0] == face[1] || face[1] == face[2] || face[0] == face[2])
@@ -225,16 +225,17 @@ std::optional<std::string> mesh_problem(const TriangleMesh& mesh) {
         for (std::size_t y = x + 1; y < end; ++y)
           if (corners(halves[x].face) == corners(halves[y].face))
             return std::string("faces " + std::to_string(halves[x].face) + " and " +
-                                       std::to_string(halves[y].face) +
-                                       " are the same triangle (a duplicate face)");
-      return std::string("non-manifold " + edge() + " is shared by " + std::to_string(j - i) + " faces");
+                               std::to_string(halves[y].face) +
+                               " are the same triangle (a duplicate face)");
+      return std::string("non-manifold " + edge() + " is shared by " + std::to_string(j - i) +
+                         " faces");
     }
     if (j - i == 2 && halves[i].from == halves[i + 1].from) {
       if (halves[i].face == halves[i + 1].face)
         return std::string("face " + std::to_string(halves[i].face) + " is degenerate");
       return std::string("inconsistent orientation: faces " + std::to_string(halves[i].face) +
-                                 " and " + std::to_string(halves[i + 1].face) + " traverse " +
-                                 edge() + " in the same direction");
+                         " and " + std::to_string(halves[i + 1].face) + " traverse " + edge() +
+                         " in the same direction");
     }
     i = j;
   }
@@ -262,7 +263,7 @@ std::optional<std::string> mesh_problem(const TriangleMesh& mesh) {
     for (int i = 0; i < count; ++i) fans += find(i) == i;
     if (fans > 1)
       return std::string("non-manifold vertex " + std::to_string(v) + " joins " +
-                                 std::to_string(fans) + " separate fans of faces");
+                         std::to_string(fans) + " separate fans of faces");
   }
 
   for (int f = 0; f < mesh.num_faces(); ++f) {
@@ -280,12 +281,13 @@ std::optional<std::string> mesh_problem(const TriangleMesh& mesh) {
   for (int v = 0; v < nv; ++v) count += components.find(v) == v;
   if (count > 1)
     return std::string("the mesh has " + std::to_string(count) +
-                               " connected components; metamorph needs exactly one");
+                       " connected components; metamorph needs exactly one");
   return std::nullopt;
 }
 
 MeshTopology validate_mesh(const TriangleMesh& mesh, const std::filesystem::path& file) {
-  if (const std::optional<std::string> problem = mesh_problem(mesh)) throw InputError(file, *problem);
+  if (const std::optional<std::string> problem = mesh_problem(mesh))
+    throw InputError(file, *problem);
   return analyze_topology(mesh);
 }
 

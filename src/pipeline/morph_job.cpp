@@ -65,9 +65,9 @@ std::string polygon_warning(const InputMesh& input) {
 std::vector<VertexPair> read_repaired_pairs(const fs::path& file, const InputMesh& source,
                                             const InputMesh& target) {
   const std::vector<int>&sm = source.repair.vertex_map, &tm = target.repair.vertex_map;
-  std::vector<VertexPair> pairs = read_vertex_pairs(
-      file, sm.empty() ? source.mesh.num_vertices() : static_cast<int>(sm.size()),
-      tm.empty() ? target.mesh.num_vertices() : static_cast<int>(tm.size()));
+  std::vector<VertexPair> pairs =
+      read_vertex_pairs(file, sm.empty() ? source.mesh.num_vertices() : static_cast<int>(sm.size()),
+                        tm.empty() ? target.mesh.num_vertices() : static_cast<int>(tm.size()));
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     VertexPair& p = pairs[i];
     const int s = sm.empty() ? p.source : sm[p.source], t = tm.empty() ? p.target : tm[p.target];
