@@ -240,10 +240,11 @@ SurfaceKind require_same_kind(const InputMesh& source, const InputMesh& target) 
   // are only not supported yet.
   if (source.topology.genus != target.topology.genus ||
       source.topology.boundary_loops.size() != target.topology.boundary_loops.size())
-    throw InputError(target.file,
-                     "is " + describe(target.topology) + " but the source " + source.file.string() +
-                         " is " + describe(source.topology) + "; both must be of the same kind" +
-                         (holes_would_match(source, target) ? " (--repair fixes this)" : ""));
+    throw InputError(
+        target.file,
+        "is " + describe(target.topology) + " but the source " + source.file.string() + " is " +
+            describe(source.topology) + "; both must be of the same kind" +
+            (repair_would_match_kinds(source, target) ? " (--repair fixes this)" : ""));
   if (surface_kind(source.topology) == SurfaceKind::other)
     throw NotSupportedError(
         source.file, "is " + describe(source.topology) +

@@ -133,10 +133,23 @@ void fill_holes_to_match(InputMesh& source, InputMesh& target, const RepairOptio
   }
 }
 
-bool holes_would_match(const InputMesh& source, const InputMesh& target,
-                       const RepairOptions& options) {
-  return !holes_to_match(source, target, options).empty() ||
-         !holes_to_match(target, source, options).empty();
+bool repair_would_match_kinds(const InputMesh& source, const InputMesh& target,
+                              const RepairOptions& options) {
+  // Decided by repairing copies (only on the error path): merging a seam or filling a pinhole
+  // are both possible reasons, and a guess would send the user on a useless run.
+  InputMesh copies[2] = {source, target};
+  bool changed = false;
+  for (InputMesh& copy : copies) {
+    changed |= !repair_mesh(copy.mesh, options).repairs.empty();
+    if (mesh_problem(copy.mesh)) return false;
+    copy.topology = analyze_topology(copy.mesh);
+  }
+  const std::size_t repairs_before =
+      copies[0].repair.repairs.size() + copies[1].repair.repairs.size();
+  fill_holes_to_match(copies[0], copies[1], options);
+  changed |= copies[0].repair.repairs.size() + copies[1].repair.repairs.size() > repairs_before;
+  return changed && copies[0].topology.genus == copies[1].topology.genus &&
+         copies[0].topology.boundary_loops.size() == copies[1].topology.boundary_loops.size();
 }
 
 DiskPatchPair embed_disk_pair(const InputMesh& source, const InputMesh& target,

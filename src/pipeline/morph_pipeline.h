@@ -46,9 +46,10 @@ InputMesh load_input_mesh(const std::filesystem::path& file, const InputOptions&
 /// both have as many (mesh/mesh_repair.h small_holes_to_fill), same genus only; revalidates.
 void fill_holes_to_match(InputMesh& source, InputMesh& target, const RepairOptions& options);
 
-/// Would fill_holes_to_match make the numbers of boundary loops equal? (For the hint.)
-bool holes_would_match(const InputMesh& source, const InputMesh& target,
-                       const RepairOptions& options = {});
+/// Would --repair (each mesh, then fill_holes_to_match) give both meshes the same genus and
+/// number of boundary loops? (For the "(--repair fixes this)" hint.)
+bool repair_would_match_kinds(const InputMesh& source, const InputMesh& target,
+                              const RepairOptions& options = {});
 
 /// Wraps an in-memory mesh (validated like a file; `name` is used in messages).
 InputMesh make_input_mesh(TriangleMesh mesh, const std::filesystem::path& name);
