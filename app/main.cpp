@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -61,6 +62,28 @@ void apply_formats(const std::vector<std::string>& formats, MorphJob& job) {
   }
 }
 
+/// Every floating-point option is checked with this first: CLI::Range lets NaN through (every
+/// comparison with it is false) and no option of metamorph means anything at infinity.
+const CLI::Validator finite_number(
+    [](std::string& text) {
+      return std::isfinite(std::strtod(text.c_str(), nullptr))
+                 ? std::string()
+                 : "'" + text + "' is not a finite number";
+    },
+    "", "FINITE");
+
+/// A --pcf-* curve is checked while parsing, so its error names the option.
+const CLI::Validator priority_curve(
+    [](std::string& text) {
+      try {
+        PriorityCurve::parse(text);
+        return std::string();
+      } catch (const UsageError& e) {
+        return std::string(e.what());
+      }
+    },
+    "", "CURVE");
+
 int run(int argc, char** argv) {
   using namespace metamorph;
   CLI::App app{
@@ -69,6 +92,10 @@ int run(int argc, char** argv) {
       "metamorph"};
   app.set_version_flag("--version", std::string("metamorph ") + METAMORPH_VERSION);
   app.require_subcommand(1);
+  // Usage errors are one line like every other error (CLI11 adds a "Run with --help" line).
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return std::string("metamorph: usage error: ") + e.what() + "\n";
+  });
 
   MorphJob job;
   std::string source, target, output, pairs, layout, save_layout, features, pcf = "ease";
@@ -106,6 +133,7 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(1, 1000000))
       ->default_val(50);
   morph->add_option("--at", job.at, "Write only the frame at this time in [0, 1] (repeatable)")
+      ->check(finite_number)
       ->check(CLI::Range(0.0, 1.0));
   std::vector<std::string> formats = {"ply"};
   morph
@@ -118,7 +146,7 @@ int run(int argc, char** argv) {
       ->default_str("ply");
   const std::string fps_help =
       "morph.glb: frames per second of its animation (default: the whole morph in 2 s)";
-  morph->add_option("--fps", job.glb_options.fps, fps_help);
+  morph->add_option("--fps", job.glb_options.fps, fps_help)->check(finite_number);
   const std::string compress_help =
       "morph.glb: EXT_meshopt_compression (lossless, smaller; needs a viewer with the meshopt "
       "decoder, e.g. three.js; Blender 3.4 cannot read it)";
@@ -128,10 +156,18 @@ int run(int argc, char** argv) {
       ->default_val("ease");
   const std::string curve_help =
       " priority control curve as x:y control points, e.g. 0:0,0.5:0.2,1:1";
-  morph->add_option("--pcf-vs", pcf_vs, "Source-vertex (VRO order)" + curve_help)->expected(1);
-  morph->add_option("--pcf-es", pcf_es, "Source-edge (dissolve order)" + curve_help)->expected(1);
-  morph->add_option("--pcf-vt", pcf_vt, "Target-vertex (VSO order)" + curve_help)->expected(1);
-  morph->add_option("--pcf-et", pcf_et, "Target-edge (creation order)" + curve_help)->expected(1);
+  morph->add_option("--pcf-vs", pcf_vs, "Source-vertex (VRO order)" + curve_help)
+      ->expected(1)
+      ->check(priority_curve);
+  morph->add_option("--pcf-es", pcf_es, "Source-edge (dissolve order)" + curve_help)
+      ->expected(1)
+      ->check(priority_curve);
+  morph->add_option("--pcf-vt", pcf_vt, "Target-vertex (VSO order)" + curve_help)
+      ->expected(1)
+      ->check(priority_curve);
+  morph->add_option("--pcf-et", pcf_et, "Target-edge (creation order)" + curve_help)
+      ->expected(1)
+      ->check(priority_curve);
   std::string interpolation = "auto";
   morph
       ->add_option("--interpolation", interpolation,
@@ -168,6 +204,7 @@ int run(int argc, char** argv) {
   morph
       ->add_option("--geomorph-window", job.geomorph_window,
                    "Length of each geomorph glide in morph time")
+      ->check(finite_number)
       ->check(CLI::Range(0.0, 1.0))
       ->default_val(0.1);
   morph
@@ -175,6 +212,12 @@ int run(int argc, char** argv) {
                    "Threads for the frames (0: one per core; output is identical)")
       ->check(CLI::Range(0, 256))
       ->default_val(0);
+  bool repair = false;
+  morph->add_flag("--repair", repair,
+                  "Clean the inputs first: merge duplicated vertices (STL-style), remove faces "
+                  "repeating a vertex, duplicate and zero-area faces and isolated vertices, turn "
+                  "faces against their neighbours, drop tiny extra components (CGAL Polygon Mesh "
+                  "Processing); one line per repair, listed in stats.json");
   morph->add_flag("-q,--quiet", quiet, "No progress output");
 
   std::string extract_file, extract_output;
@@ -187,7 +230,8 @@ int run(int argc, char** argv) {
       "to what 'morph' writes");
   extract->add_option("morph_file", extract_file, "A .morph file written by 'metamorph morph'")
       ->required();
-  CLI::Option* extract_at_option = extract->add_option("--at", extract_at, "Time in [0, 1]");
+  CLI::Option* extract_at_option = extract->add_option("--at", extract_at, "Time in [0, 1]")
+                                       ->check(finite_number);
   extract
       ->add_option("--frames", extract_frames,
                    "Number of frame intervals N: a .glb of t = i/N for i = 0..N (as 'morph "
@@ -199,7 +243,7 @@ int run(int argc, char** argv) {
                    "File to write: a mesh (.ply, .obj or .off) for --at, a .glb for --frames "
                    "(or --at: a one-frame .glb)")
       ->required();
-  extract->add_option("--fps", extract_glb.fps, fps_help);
+  extract->add_option("--fps", extract_glb.fps, fps_help)->check(finite_number);
   extract->add_flag("--glb-compress", extract_glb.compress, compress_help);
   extract->add_flag("--force", force, force_help);
 
@@ -273,7 +317,7 @@ int run(int argc, char** argv) {
       "nearest",
       "List the vertices of MESH nearest to given points (to write --pairs files by hand)");
   nearest->add_option("mesh", near_mesh, "Mesh file")->required();
-  nearest->add_option("points", near_points, "x y z [x y z ...]")->required();
+  nearest->add_option("points", near_points, "x y z [x y z ...]")->required()->check(finite_number);
 
   try {
     app.parse(argc, argv);
@@ -325,11 +369,13 @@ int run(int argc, char** argv) {
     write_pick_data(folder / "pick.json", source_mesh, target_mesh);
     if (pick_no_serve) return 0;
     const fs::path pairs_file = fs::absolute(pick_output);
+    // The save token is only in the printed address: no other site can learn it (serve.h).
+    const std::string token = make_token();
     serve_folder(folder, {.port = pick_port,
                           .on_listening =
                               [&](int port) {
                                 std::cout << "metamorph: pick at http://127.0.0.1:" << port
-                                          << "/viewer/index.html?pick (saves "
+                                          << "/viewer/index.html?pick&token=" << token << " (saves "
                                           << pairs_file.string() << "; Ctrl-C to stop)"
                                           << std::endl;
                               },
@@ -337,7 +383,8 @@ int run(int argc, char** argv) {
                           .on_post =
                               [&](const std::string& body) {
                                 return save_pairs(body, pairs_file, source_mesh, target_mesh);
-                              }});
+                              },
+                          .post_token = token});
     return 0;
   }
   if (*render) {
@@ -408,6 +455,10 @@ int run(int argc, char** argv) {
   job.second_pass = !no_second_pass;
   job.geomorph = !no_geomorph;
   job.method = method == "overlay" ? MorphMethod::overlay : MorphMethod::progressive;
+  if (repair) job.repair = RepairOptions{};
+  job.repaired = [](const std::string& line) {
+    std::cerr << "metamorph: repaired " << line << std::endl;
+  };
   job.warning = [](const std::string& line) {
     std::cerr << "metamorph: warning: " << line << std::endl;
   };

@@ -26,6 +26,7 @@ set(test_sources
   test_embedding_overlay.cpp
   test_morph_file.cpp
   test_hostile_inputs.cpp
+  test_mesh_repair.cpp
   test_soak.cpp
   test_gltf.cpp
 )
@@ -63,6 +64,12 @@ endif()
 add_test(NAME Viewer.PlaysAndPicksInChromium
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewer_browser.sh $<TARGET_FILE:metamorph>)
 set_tests_properties(Viewer.PlaysAndPicksInChromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
+# view and pick serve only their user: other Hosts refused, the picker's save needs the token.
+add_test(NAME Viewer.ServersRefuseOtherHostsAndTokenlessSaves
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/serve_test.sh $<TARGET_FILE:metamorph>)
+set_tests_properties(Viewer.ServersRefuseOtherHostsAndTokenlessSaves
+                     PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
 
 # metamorph render through Blender (Workbench) and ffmpeg: skipped (77) without them.
 add_test(NAME Render.VideoGifAndContactSheet
