@@ -1,4 +1,4 @@
-add_executable(metamorph main.cpp serve.cpp browser_pages.cpp render.cpp)
+add_executable(metamorph main.cpp serve.cpp browser_pages.cpp render.cpp match_command.cpp)
 target_link_libraries(metamorph PRIVATE metamorph_lib CLI11::CLI11 metamorph_warnings)
 target_compile_definitions(metamorph PRIVATE METAMORPH_VERSION="${PROJECT_VERSION}"
                                             METAMORPH_SOURCE_TOOLS="${CMAKE_SOURCE_DIR}/tools")

@@ -17,6 +17,7 @@
 #include "core/interrupt_cleanup.h"
 #include "core/output_files.h"
 #include "frames/morph_file.h"
+#include "match_command.h"
 #include "mesh/generate.h"
 #include "mesh/mesh_io.h"
 #include "pipeline/morph_job.h"
@@ -225,12 +226,29 @@ int run(int argc, char** argv) {
   nearest->add_option("mesh", near_mesh, "Mesh file")->required();
   nearest->add_option("points", near_points, "x y z [x y z ...]")->required();
 
+  MatchCommand match_command;
+  std::string match_pairs;
+  CLI::App* match = app.add_subcommand(
+      "match", "Write what the automatic correspondence decides: pairs.txt, the dense map "
+               "(source_to_target.txt) and colour-coded PLYs");
+  match->add_option("source", match_command.source, "Source mesh")->required();
+  match->add_option("target", match_command.target, "Target mesh")->required();
+  match->add_option("-o,--output", match_command.output, "Output folder (created; see --force)")
+      ->required();
+  match->add_option("--pairs", match_pairs, "1-3 corresponding pairs that seed the matching");
+  match->add_flag("--force", match_command.force, "Replace the output folder if it exists");
+  match->add_flag("--quiet", match_command.quiet, "Print nothing but errors");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
 
+  if (*match) {
+    if (!match_pairs.empty()) match_command.pairs = match_pairs;
+    return run_match(match_command);
+  }
   if (*nearest) {
     if (near_points.size() % 3 != 0) throw UsageError("points come as x y z triples");
     const InputMesh in = load_input_mesh(near_mesh);

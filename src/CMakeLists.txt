@@ -41,6 +41,18 @@ add_library(metamorph_lib
   frames/popping.cpp
   frames/triangle_quality.cpp
   overlay/embedding_overlay.cpp
+  correspondence/mesh_proxy.cpp
+  correspondence/laplace_beltrami.cpp
+  correspondence/spectral_descriptors.cpp
+  correspondence/orientation_operator.cpp
+  correspondence/functional_map.cpp
+  correspondence/zoomout.cpp
+  correspondence/geodesic_extremities.cpp
+  correspondence/map_orientation.cpp
+  correspondence/tip_matching.cpp
+  correspondence/spectral_shape.cpp
+  correspondence/correspondence.cpp
+  correspondence/correspondence_files.cpp
   pipeline/morph_pipeline.cpp
   pipeline/closed_pipeline.cpp
   pipeline/feature_alignment.cpp
@@ -51,5 +63,5 @@ target_include_directories(metamorph_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(Threads REQUIRED)
 target_link_libraries(metamorph_lib
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE CGAL::CGAL metamorph_warnings)
+  PRIVATE CGAL::CGAL meshoptimizer metamorph_warnings)
 target_compile_features(metamorph_lib PUBLIC cxx_std_20)

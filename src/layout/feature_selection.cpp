@@ -140,8 +140,7 @@ int extreme_vertex(const std::vector<Vec3>& points, const Vec3& direction) {
 
 }  // namespace
 
-std::vector<VertexPair> choose_features(const TriangleMesh& source, const TriangleMesh& target,
-                                        const FeatureSelectionOptions& options) {
+ExtrinsicFit fit_extrinsically(const TriangleMesh& source, const TriangleMesh& target) {
   // Alignment: each of the 24 rotations that map principal axes onto principal axes (any
   // order, any signs, right-handed) starts a similarity ICP of the target onto the source (equal
   // RMS size); the best final fit wins. Axis order matters (a horse's height and length are
@@ -169,10 +168,17 @@ std::vector<VertexPair> choose_features(const TriangleMesh& source, const Triang
         best_rotation = r;
       }
     }
-  const AlignedMesh sa = aligned(source, source_frame, Eigen::Matrix3d::Identity(), true);
-  AlignedMesh t = aligned(target, target_frame, best_rotation, true);
-  refine_alignment(sa.points, t.points);
+  ExtrinsicFit fit;
+  fit.source = aligned(source, source_frame, Eigen::Matrix3d::Identity(), true).points;
+  fit.target = aligned(target, target_frame, best_rotation, true).points;
+  refine_alignment(fit.source, fit.target);
+  return fit;
+}
 
+std::vector<VertexPair> choose_features(const TriangleMesh& source, const TriangleMesh& target,
+                                        const FeatureSelectionOptions& options) {
+  const ExtrinsicFit fit = fit_extrinsically(source, target);
+  const AlignedMesh sa{fit.source}, t{fit.target};
   std::vector<VertexPair> pairs;
   auto separated = [&](const VertexPair& p) {
     for (const VertexPair& q : pairs)

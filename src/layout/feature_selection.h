@@ -30,6 +30,15 @@ struct FeatureSelectionOptions {
 /// features 28 s without frames; more features cost layout paths).
 int min_features_for_size(int vertices);
 
+/// Both meshes' vertices in one frame: the source's principal frame with every axis at unit RMS
+/// extent, the target turned there by the best of the 24 axis-to-axis rotations (similarity
+/// ICP) and then by an affine ICP. The extrinsic fit the automatic features pair by, and the
+/// tie-breaker of the intrinsic correspondence.
+struct ExtrinsicFit {
+  std::vector<Vec3> source, target;  ///< per vertex, in the common frame
+};
+ExtrinsicFit fit_extrinsically(const TriangleMesh& source, const TriangleMesh& target);
+
 /// At least options.min_features pairs (axis extremes, then diagonal extremes, fill up when too
 /// few extremities agree), most prominent first.
 /// \pre both meshes closed and valid

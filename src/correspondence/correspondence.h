@@ -1,0 +1,67 @@
+#pragma once
+// The automatic correspondence between two meshes of the same kind of object (two quadrupeds,
+// two heads, two busts), in any position, orientation, scale and pose:
+//   1. a proxy of each mesh (mesh_proxy.h) with its Laplace-Beltrami basis, wave kernel
+//      signatures and geodesic extremities (spectral_shape.h);
+//   2. functional maps from descriptor preservation, Laplacian commutativity and orientation
+//      preservation (functional_map.h, orientation_operator.h), for both orientations, and
+//      one started from the extrinsic fit (layout/feature_selection.h), each refined by ZoomOut
+//      (zoomout.h) into a dense point-to-point map;
+//   3. the candidates that turn triangles over are reflections and never chosen
+//      (map_orientation.h); of the others the one whose geodesic distances agree best wins,
+//      the extrinsic fit breaking near-ties; the runner-up is kept;
+//   4. the extremities matched with pairwise-geodesic consistency near their dense images
+//      (tip_matching.h) become the feature pairs.
+// 1-3 seed pairs (--pairs) become landmark descriptors and fixed features.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "correspondence/spectral_shape.h"
+#include "correspondence/tip_matching.h"
+#include "correspondence/zoomout.h"
+#include "embedding/disk_corners.h"
+#include "mesh/triangle_mesh.h"
+
+namespace metamorph {
+
+struct CorrespondenceOptions {
+  SpectralShapeOptions shape;
+  int initial_basis = 20;  ///< eigenfunctions of the first functional map
+  ZoomOutOptions zoomout;
+  TipMatchingOptions tips;
+  std::vector<VertexPair> seeds;  ///< 1-3 user pairs (full mesh vertices)
+  std::filesystem::path seeds_file;  ///< named in the error when the seeds contradict
+  int threads = 0;                ///< the two meshes are prepared in parallel (0: per core)
+};
+
+struct FeatureMatch {
+  int source = -1, target = -1;  ///< full mesh vertices
+  double confidence = 0.0;       ///< in [0, 1]
+  std::string label;             ///< "extremity 3", "your pair 1", "dense map sample 2"
+};
+
+struct Correspondence {
+  std::string method;
+  std::vector<FeatureMatch> features;  ///< most prominent first
+  std::vector<int> dense;              ///< per full source vertex: the target vertex it maps to
+  double confidence = 0.0;             ///< in [0, 1]
+  std::string runner_up_method;        ///< the second-best candidate ("" when none)
+  std::vector<int> runner_up;          ///< its dense map (empty when none)
+  double runner_up_confidence = 0.0;
+  bool unsure = false;
+  std::string reason;  ///< why unsure
+  double seconds = 0.0;
+};
+
+/// \pre both meshes valid, connected, of the same kind, at least 100 vertices
+/// \throw InputError naming options.seeds_file when the seeds contradict each
+///        other or ask for a reflected map
+Correspondence find_correspondence(const TriangleMesh& source, const TriangleMesh& target,
+                                   const CorrespondenceOptions& options = {});
+
+/// The features as layout pairs (distinct vertices on both sides).
+std::vector<VertexPair> feature_pairs(const Correspondence& correspondence);
+
+}  // namespace metamorph

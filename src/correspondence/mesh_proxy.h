@@ -1,0 +1,33 @@
+#pragma once
+// A simplified stand-in of a mesh for the spectral correspondence: a few thousand vertices
+// carry the shape's intrinsic geometry (the low Laplace-Beltrami eigenfunctions are smooth), so
+// every spectral step runs on the proxy and its results are carried to the full mesh through
+// two nearest-point maps.
+
+#include <vector>
+
+#include "mesh/triangle_mesh.h"
+
+namespace metamorph {
+
+struct ProxyOptions {
+  /// Vertices of the proxy (meshes at most this size are used as they are). 2500 resolves
+  /// ears, hooves and noses of the shared models while the eigenproblem stays well under 0.1 s.
+  int vertices = 2500;
+};
+
+struct MeshProxy {
+  TriangleMesh mesh;            ///< the simplified mesh (same orientation as the input)
+  std::vector<int> of_full;     ///< per full vertex: its nearest proxy vertex
+  std::vector<int> full_of;     ///< per proxy vertex: its nearest full vertex
+};
+
+/// Quadric edge collapse (meshoptimizer's simplifier: Garland-Heckbert error quadrics with
+/// topology kept) down to about options.vertices vertices, unused vertices dropped.
+/// \pre mesh valid (closed or a disk)
+MeshProxy make_proxy(const TriangleMesh& mesh, const ProxyOptions& options = {});
+
+/// Nearest of `points` to each of `queries` (a kd-tree; ties by index).
+std::vector<int> nearest_points(const std::vector<Vec3>& points, const std::vector<Vec3>& queries);
+
+}  // namespace metamorph

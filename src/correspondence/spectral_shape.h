@@ -1,0 +1,32 @@
+#pragma once
+// Everything the correspondence needs of one mesh, computed once on its proxy: the
+// Laplace-Beltrami basis of the unit-area proxy, wave kernel signatures, the edge graph and
+// the geodesic extremities.
+
+#include "correspondence/geodesic_extremities.h"
+#include "correspondence/laplace_beltrami.h"
+#include "correspondence/mesh_proxy.h"
+#include "correspondence/spectral_descriptors.h"
+
+namespace metamorph {
+
+struct SpectralShapeOptions {
+  ProxyOptions proxy;
+  int eigenpairs = 60;  ///< basis size (ZoomOut's final size)
+  WaveKernelOptions wave_kernel;
+  ExtremityOptions extremities;
+};
+
+struct SpectralShape {
+  MeshProxy proxy;
+  Eigen::VectorXd mass;  ///< lumped mass of the proxy scaled to unit total area
+  Spectrum spectrum;
+  Eigen::MatrixXd descriptors;  ///< WKS, proxy vertices x energies
+  EdgeGraph graph;
+  Extremities extremities;
+};
+
+/// \pre mesh valid and connected, more than eigenpairs + 1 vertices
+SpectralShape make_spectral_shape(const TriangleMesh& mesh, const SpectralShapeOptions& options = {});
+
+}  // namespace metamorph

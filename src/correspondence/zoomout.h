@@ -1,0 +1,37 @@
+#pragma once
+// ZoomOut (Melzi, Ren, Rodola, Sharma, Wonka & Ovsjanikov, "ZoomOut: Spectral Upsampling for
+// Efficient Shape Correspondence", SIGGRAPH Asia 2019): alternate between a point-to-point map
+// and a functional map while the basis grows by a few eigenfunctions per step. Each step is
+// two projections (nearest neighbours in the spectral embedding, least squares), so a coarse,
+// noisy map from a small basis becomes a smooth dense one in the large basis.
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace metamorph {
+
+struct ZoomOutOptions {
+  int final_size = 60;  ///< eigenfunctions at the end (the map's resolution)
+  int step = 4;         ///< eigenfunctions added per iteration
+};
+
+/// Per source vertex, the target vertex whose spectral embedding Phi_t(y) C^T is nearest to
+/// Phi_s(x) (C: k_s x k_t, pull-back; only the first C.rows() / C.cols() columns are used).
+std::vector<int> pointwise_map(const Eigen::MatrixXd& source_basis,
+                               const Eigen::MatrixXd& target_basis, const Eigen::MatrixXd& c);
+
+/// The functional map of a point-to-point map, C = Phi_s^+ Pi Phi_t, in the first `k` basis
+/// functions (M_s-orthonormal basis: Phi_s^+ = Phi_s^T M_s).
+Eigen::MatrixXd functional_map_of(const std::vector<int>& map, const Eigen::MatrixXd& source_basis,
+                                  const Eigen::VectorXd& source_mass,
+                                  const Eigen::MatrixXd& target_basis, int k);
+
+/// Refines `map` (per source vertex a target vertex) starting from the map's own functional map
+/// at the size of `initial` (k_s x k_t), up to options.final_size; returns the final
+/// point-to-point map.
+/// \pre both bases have at least options.final_size columns
+std::vector<int> zoomout(const Eigen::MatrixXd& initial, const Eigen::MatrixXd& source_basis,
+                         const Eigen::VectorXd& source_mass, const Eigen::MatrixXd& target_basis,
+                         const ZoomOutOptions& options = {});
+
+}  // namespace metamorph
