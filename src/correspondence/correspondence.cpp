@@ -20,6 +20,7 @@ namespace {
 /// One candidate map on the proxies.
 struct Candidate {
   std::string method;
+  Eigen::MatrixXd fmap;       ///< the functional map after ZoomOut
   std::vector<int> map;       ///< source proxy vertex -> target proxy vertex
   double flipped = 0.5;       ///< fraction of turned-over image triangles
   double distortion = 1.0;    ///< mean geodesic disagreement between samples (/ diameter)
@@ -144,7 +145,7 @@ std::vector<Candidate> candidate_maps(const SpectralShape& src, const SpectralSh
     Candidate candidate;
     candidate.method = sign > 0 ? "functional map (orientation-preserving) + ZoomOut"
                                 : "functional map (orientation-reversing) + ZoomOut";
-    candidate.map = zoomout(c, src.spectrum.vectors, src.mass, tgt.spectrum.vectors, zoom);
+    candidate.fmap = zoomout(c, src.spectrum.vectors, src.mass, tgt.spectrum.vectors, zoom);
     out.push_back(std::move(candidate));
   }
   {
@@ -154,10 +155,18 @@ std::vector<Candidate> candidate_maps(const SpectralShape& src, const SpectralSh
     const std::vector<int> nearest = nearest_points(fit.target, fit.source);
     const Eigen::MatrixXd c =
         functional_map_of(nearest, src.spectrum.vectors, src.mass, tgt.spectrum.vectors, k);
-    candidate.map = zoomout(c, src.spectrum.vectors, src.mass, tgt.spectrum.vectors, zoom);
+    candidate.fmap = zoomout(c, src.spectrum.vectors, src.mass, tgt.spectrum.vectors, zoom);
     out.push_back(std::move(candidate));
   }
-  for (Candidate& c : out) evaluate(c, src, tgt, fit, seeds);
+  // Judged on every source vertex, with images among ZoomOut's target samples (the final,
+  // full-resolution map is made for the winner and the runner-up only).
+  std::vector<int> source_rows(src.spectrum.vectors.rows());
+  for (std::size_t v = 0; v < source_rows.size(); ++v) source_rows[v] = static_cast<int>(v);
+  const std::vector<int> target_rows = sample_rows(tgt.spectrum.vectors.rows(), zoom.target_samples);
+  for (Candidate& c : out) {
+    c.map = pointwise_map(src.spectrum.vectors, source_rows, tgt.spectrum.vectors, target_rows, c.fmap);
+    evaluate(c, src, tgt, fit, seeds);
+  }
   return out;
 }
 
@@ -244,6 +253,7 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
     seeds.push_back({src.proxy.of_full[p.source], tgt.proxy.of_full[p.target]});
   check_seed_distances(src, tgt, seeds, options);
   const ExtrinsicFit fit = fit_extrinsically(src.proxy.mesh, tgt.proxy.mesh);
+  lap("extrinsic fit");
   const std::vector<Candidate> candidates = candidate_maps(src, tgt, fit, seeds, options);
   lap("candidates");
   if (debug)
@@ -262,24 +272,29 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   }
   Correspondence out;
   const Candidate* best = ranked.empty() ? &candidates[0] : ranked[0];
+  auto full_map = [&](const Candidate& c) {
+    return dense_map(src, tgt, pointwise_map(src.spectrum.vectors, tgt.spectrum.vectors, c.fmap));
+  };
   out.method = best->method + " + geodesic extremities";
-  out.dense = dense_map(src, tgt, best->map);
+  const std::vector<int> best_map =
+      pointwise_map(src.spectrum.vectors, tgt.spectrum.vectors, best->fmap);
+  out.dense = dense_map(src, tgt, best_map);
   out.confidence = map_confidence(*best);
   if (ranked.size() > 1) {
     out.runner_up_method = ranked[1]->method;
-    out.runner_up = dense_map(src, tgt, ranked[1]->map);
+    out.runner_up = full_map(*ranked[1]);
     out.runner_up_confidence = map_confidence(*ranked[1]);
   } else {
     for (const Candidate& c : candidates)
       if (&c != best && out.runner_up.empty()) {
         out.runner_up_method = c.method;
-        out.runner_up = dense_map(src, tgt, c.map);
+        out.runner_up = full_map(c);
       }
   }
   for (std::size_t i = 0; i < options.seeds.size(); ++i)
     out.features.push_back({options.seeds[i].source, options.seeds[i].target, 1.0,
                             "your pair " + std::to_string(i + 1)});
-  for (FeatureMatch& f : matched_tips(src, tgt, best->map, options.tips)) {
+  for (FeatureMatch& f : matched_tips(src, tgt, best_map, options.tips)) {
     // A tip next to a seed is the seed.
     bool near_seed = false;
     for (const auto& [s, t] : seeds)

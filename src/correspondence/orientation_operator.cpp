@@ -1,14 +1,17 @@
 #include "correspondence/orientation_operator.h"
 
+#include <Eigen/SparseCore>
 #include <array>
+#include <vector>
 
 namespace metamorph {
 
 Eigen::MatrixXd orientation_operator(const TriangleMesh& mesh, const Eigen::MatrixXd& basis,
                                      const Eigen::VectorXd& f) {
-  const Eigen::Index k = basis.cols();
-  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(k, k);
-  Eigen::RowVectorXd face_value(k);
+  // The operator as a sparse vertex x vertex matrix first (3 x 3 entries per face), then
+  // Phi^T (W Phi): two sparse-dense products instead of a k x k update per face corner.
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(9 * mesh.faces.size());
   for (const Face& t : mesh.faces) {
     const Vec3& a = mesh.positions[t[0]];
     const Vec3& b = mesh.positions[t[1]];
@@ -26,13 +29,16 @@ Eigen::MatrixXd orientation_operator(const TriangleMesh& mesh, const Eigen::Matr
     }
     const Vec3 grad_f = f[t[0]] * grad[0] + f[t[1]] * grad[1] + f[t[2]] * grad[2];
     const Vec3 across = n.cross(grad_f);  // <n, grad f x grad h> = <grad h, n x grad f>
-    face_value.setZero();
-    for (int i = 0; i < 3; ++i) face_value += grad[i].dot(across) * basis.row(t[i]);
-    // Area-weighted: each corner vertex receives a third of the face's area.
-    face_value *= area2 / 6.0;
-    for (int i = 0; i < 3; ++i) out += basis.row(t[i]).transpose() * face_value;
+    // Area-weighted: each corner vertex receives a third of the face's value times its area.
+    for (int i = 0; i < 3; ++i) {
+      const double value = grad[i].dot(across) * area2 / 6.0;
+      for (int v = 0; v < 3; ++v) entries.emplace_back(t[v], t[i], value);
+    }
   }
-  return out;
+  Eigen::SparseMatrix<double> w(mesh.num_vertices(), mesh.num_vertices());
+  w.setFromTriplets(entries.begin(), entries.end());
+  const Eigen::MatrixXd applied = w * basis;
+  return basis.transpose() * applied;
 }
 
 }  // namespace metamorph

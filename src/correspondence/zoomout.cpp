@@ -1,28 +1,67 @@
 #include "correspondence/zoomout.h"
 
 #include <algorithm>
+#include <Eigen/Cholesky>
+#include <random>
 
 namespace metamorph {
 
+namespace {
+
+/// Rows of `basis` (first k columns) at `rows`, as floats: the nearest-neighbour search is a
+/// matrix product, and single precision halves its cost without changing any argmin that
+/// matters (embedding distances differ far above float resolution).
+Eigen::MatrixXf rows_of(const Eigen::MatrixXd& basis, const std::vector<int>& rows, Eigen::Index k) {
+  Eigen::MatrixXf out(rows.size(), k);
+  for (std::size_t i = 0; i < rows.size(); ++i) out.row(i) = basis.row(rows[i]).head(k).cast<float>();
+  return out;
+}
+
+std::vector<int> all_rows(Eigen::Index n) {
+  std::vector<int> out(n);
+  for (Eigen::Index i = 0; i < n; ++i) out[i] = static_cast<int>(i);
+  return out;
+}
+
+}  // namespace
+
+std::vector<int> sample_rows(Eigen::Index n, int count) {
+  std::vector<int> out = all_rows(n);
+  if (count >= n) return out;
+  std::mt19937 random(12345);
+  std::shuffle(out.begin(), out.end(), random);
+  out.resize(count);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 std::vector<int> pointwise_map(const Eigen::MatrixXd& source_basis,
-                               const Eigen::MatrixXd& target_basis, const Eigen::MatrixXd& c) {
+                               const std::vector<int>& source_rows,
+                               const Eigen::MatrixXd& target_basis,
+                               const std::vector<int>& target_rows, const Eigen::MatrixXd& c) {
   const Eigen::Index ks = c.rows(), kt = c.cols();
-  const Eigen::MatrixXd source = source_basis.leftCols(ks);               // ns x ks
-  const Eigen::MatrixXd target = target_basis.leftCols(kt) * c.transpose();  // nt x ks
-  const Eigen::VectorXd target_norms = target.rowwise().squaredNorm();
+  const Eigen::MatrixXf source = rows_of(source_basis, source_rows, ks);
+  const Eigen::MatrixXf target = rows_of(target_basis, target_rows, kt) * c.transpose().cast<float>();
+  const Eigen::VectorXf target_norms = target.rowwise().squaredNorm();
   std::vector<int> out(source.rows(), 0);
   // ||s - t||^2 = |s|^2 + |t|^2 - 2 s.t, in blocks of source rows (one matrix product each).
   constexpr Eigen::Index kBlock = 256;
   for (Eigen::Index start = 0; start < source.rows(); start += kBlock) {
     const Eigen::Index rows = std::min(kBlock, source.rows() - start);
-    const Eigen::MatrixXd dots = target * source.middleRows(start, rows).transpose();  // nt x rows
+    const Eigen::MatrixXf dots = target * source.middleRows(start, rows).transpose();
     for (Eigen::Index r = 0; r < rows; ++r) {
       Eigen::Index best = 0;
-      (target_norms - 2.0 * dots.col(r)).minCoeff(&best);
-      out[start + r] = static_cast<int>(best);
+      (target_norms - 2.0f * dots.col(r)).minCoeff(&best);
+      out[start + r] = target_rows[best];
     }
   }
   return out;
+}
+
+std::vector<int> pointwise_map(const Eigen::MatrixXd& source_basis,
+                               const Eigen::MatrixXd& target_basis, const Eigen::MatrixXd& c) {
+  return pointwise_map(source_basis, all_rows(source_basis.rows()), target_basis,
+                       all_rows(target_basis.rows()), c);
 }
 
 Eigen::MatrixXd functional_map_of(const std::vector<int>& map, const Eigen::MatrixXd& source_basis,
@@ -33,18 +72,25 @@ Eigen::MatrixXd functional_map_of(const std::vector<int>& map, const Eigen::Matr
   return source_basis.leftCols(k).transpose() * source_mass.asDiagonal() * pulled;
 }
 
-std::vector<int> zoomout(const Eigen::MatrixXd& initial, const Eigen::MatrixXd& source_basis,
-                         const Eigen::VectorXd& source_mass, const Eigen::MatrixXd& target_basis,
-                         const ZoomOutOptions& options) {
+Eigen::MatrixXd zoomout(const Eigen::MatrixXd& initial, const Eigen::MatrixXd& source_basis,
+                        const Eigen::VectorXd& /*source_mass*/, const Eigen::MatrixXd& target_basis,
+                        const ZoomOutOptions& options) {
+  const std::vector<int> source_rows = sample_rows(source_basis.rows(), options.source_samples);
+  const std::vector<int> target_rows = sample_rows(target_basis.rows(), options.target_samples);
   Eigen::MatrixXd c = initial;
-  std::vector<int> map = pointwise_map(source_basis, target_basis, c);
-  for (int k = static_cast<int>(c.rows()) + options.step; ; k += options.step) {
+  for (int k = static_cast<int>(c.rows()) + options.step;; k += options.step) {
     k = std::min(k, options.final_size);
-    c = functional_map_of(map, source_basis, source_mass, target_basis, k);
-    map = pointwise_map(source_basis, target_basis, c);
+    const std::vector<int> map = pointwise_map(source_basis, source_rows, target_basis, target_rows, c);
+    // On samples the basis is not orthonormal: C by least squares, Phi_s(S) C = Phi_t(T(S)).
+    Eigen::MatrixXd phi_s(source_rows.size(), k), phi_t(source_rows.size(), k);
+    for (std::size_t i = 0; i < source_rows.size(); ++i) {
+      phi_s.row(i) = source_basis.row(source_rows[i]).head(k);
+      phi_t.row(i) = target_basis.row(map[i]).head(k);
+    }
+    c = (phi_s.transpose() * phi_s).ldlt().solve(phi_s.transpose() * phi_t);
     if (k >= options.final_size) break;
   }
-  return map;
+  return c;
 }
 
 }  // namespace metamorph

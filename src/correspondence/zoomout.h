@@ -13,12 +13,28 @@ namespace metamorph {
 struct ZoomOutOptions {
   int final_size = 60;  ///< eigenfunctions at the end (the map's resolution)
   int step = 4;         ///< eigenfunctions added per iteration
+  /// The iterations run on this many evenly drawn vertices of each mesh (Melzi et al.'s
+  /// sampled variant: the map is smooth, a thousand points pin a 60-function basis); the
+  /// final map is computed for every source vertex.
+  int source_samples = 600;
+  int target_samples = 1200;
 };
+
+/// `count` of the rows 0 .. n-1 (all when fewer), drawn by a fixed-seed shuffle: evenly spread
+/// and the same on every run.
+std::vector<int> sample_rows(Eigen::Index n, int count);
 
 /// Per source vertex, the target vertex whose spectral embedding Phi_t(y) C^T is nearest to
 /// Phi_s(x) (C: k_s x k_t, pull-back; only the first C.rows() / C.cols() columns are used).
 std::vector<int> pointwise_map(const Eigen::MatrixXd& source_basis,
                                const Eigen::MatrixXd& target_basis, const Eigen::MatrixXd& c);
+
+/// The same for the source rows `source_rows` only, with images among `target_rows` only
+/// (returned as target vertices).
+std::vector<int> pointwise_map(const Eigen::MatrixXd& source_basis,
+                               const std::vector<int>& source_rows,
+                               const Eigen::MatrixXd& target_basis,
+                               const std::vector<int>& target_rows, const Eigen::MatrixXd& c);
 
 /// The functional map of a point-to-point map, C = Phi_s^+ Pi Phi_t, in the first `k` basis
 /// functions (M_s-orthonormal basis: Phi_s^+ = Phi_s^T M_s).
@@ -26,11 +42,10 @@ Eigen::MatrixXd functional_map_of(const std::vector<int>& map, const Eigen::Matr
                                   const Eigen::VectorXd& source_mass,
                                   const Eigen::MatrixXd& target_basis, int k);
 
-/// Refines `map` (per source vertex a target vertex) starting from the map's own functional map
-/// at the size of `initial` (k_s x k_t), up to options.final_size; returns the final
-/// point-to-point map.
+/// Refines the functional map `initial` (k x k) up to options.final_size and returns the final
+/// functional map (point-to-point: pointwise_map of it).
 /// \pre both bases have at least options.final_size columns
-std::vector<int> zoomout(const Eigen::MatrixXd& initial, const Eigen::MatrixXd& source_basis,
+Eigen::MatrixXd zoomout(const Eigen::MatrixXd& initial, const Eigen::MatrixXd& source_basis,
                          const Eigen::VectorXd& source_mass, const Eigen::MatrixXd& target_basis,
                          const ZoomOutOptions& options = {});
 
