@@ -1,6 +1,7 @@
 #include "match_command.h"
 
 #include <cstdio>
+#include <cstdlib>
 
 #include "core/errors.h"
 #include "core/output_files.h"
@@ -21,7 +22,7 @@ int run_match(const MatchCommand& command) {
     options.seeds =
         read_vertex_pairs(*command.pairs, source.mesh.num_vertices(), target.mesh.num_vertices());
     options.seeds_file = *command.pairs;
-    if (options.seeds.size() > 3)
+    if (options.seeds.size() > 3 && !std::getenv("METAMORPH_DEBUG_CORRESPONDENCE"))
       throw UsageError("match takes 1-3 seed pairs; with 4 or more, morph with --pairs directly");
   }
   const Correspondence c = find_correspondence(source.mesh, target.mesh, options);

@@ -30,9 +30,9 @@ struct Candidate {
 
 /// Heat kernel columns k_t(p, .) at the seed vertices, three time scales around the spectrum's
 /// middle: landmark descriptors that every candidate must preserve.
-Eigen::MatrixXd seed_descriptors(const SpectralShape& shape, const std::vector<int>& seeds) {
+Eigen::MatrixXd seed_descriptors(const SpectralShape& shape, const std::vector<int>& seeds,
+                                 double lambda_mid) {
   const Spectrum& s = shape.spectrum;
-  const double lambda_mid = s.values[s.values.size() / 2];
   Eigen::MatrixXd out(s.vectors.rows(), 3 * seeds.size());
   int column = 0;
   for (int seed : seeds)
@@ -44,30 +44,66 @@ Eigen::MatrixXd seed_descriptors(const SpectralShape& shape, const std::vector<i
   return out;
 }
 
-FunctionalMapTerms map_terms(const SpectralShape& src, const SpectralShape& tgt, int k,
-                             const Eigen::MatrixXd& src_seed, const Eigen::MatrixXd& tgt_seed) {
-  FunctionalMapTerms terms;
+/// What every candidate map shares: the two shapes, the fit, the basis sizes, the samples and
+/// the orientation operators.
+struct MapContext {
+  const SpectralShape& src;
+  const SpectralShape& tgt;
+  const ExtrinsicFit& fit;
+  std::vector<std::array<int, 2>> user_seeds;  ///< proxy vertices
+  int k = 20;
+  ZoomOutOptions zoom;
+  std::vector<int> source_rows, target_rows;  ///< every source vertex, the target samples
+  std::vector<Eigen::MatrixXd> source_operators, target_operators;
+};
+
+MapContext map_context(const SpectralShape& src, const SpectralShape& tgt, const ExtrinsicFit& fit,
+                       std::vector<std::array<int, 2>> user_seeds,
+                       const CorrespondenceOptions& options) {
+  MapContext ctx{src, tgt, fit, std::move(user_seeds), 0, options.zoomout, {}, {}, {}, {}};
+  const int n_eig = std::min<int>(src.spectrum.values.size(), tgt.spectrum.values.size());
+  ctx.k = std::min(options.initial_basis, n_eig);
+  ctx.zoom.final_size = std::min(ctx.zoom.final_size, n_eig);
+  ctx.source_rows.resize(src.spectrum.vectors.rows());
+  for (std::size_t v = 0; v < ctx.source_rows.size(); ++v) ctx.source_rows[v] = static_cast<int>(v);
+  ctx.target_rows = sample_rows(tgt.spectrum.vectors.rows(), ctx.zoom.target_samples);
+  // Orientation operators of every tenth energy (they vary slowly with the energy).
+  for (Eigen::Index e = 5; e < src.descriptors.cols(); e += 10) {
+    ctx.source_operators.push_back(orientation_operator(
+        src.proxy.mesh, src.spectrum.vectors.leftCols(ctx.k), src.descriptors.col(e)));
+    ctx.target_operators.push_back(orientation_operator(
+        tgt.proxy.mesh, tgt.spectrum.vectors.leftCols(ctx.k), tgt.descriptors.col(e)));
+  }
+  return ctx;
+}
+
+/// The functional map terms: wave kernel signatures and, for seeds, landmark heat kernels that
+/// weigh as much as all the wave kernel energies together.
+FunctionalMapTerms map_terms(const MapContext& ctx, const std::vector<std::array<int, 2>>& seeds) {
+  std::vector<int> ss, ts;
+  for (const auto& [s, t] : seeds) ss.push_back(s), ts.push_back(t);
+  // One time scale for both shapes (unit area): the geometric middle of the shared range.
+  const auto [lo, hi] = common_log_range(ctx.src.spectrum, ctx.tgt.spectrum);
+  const double lambda_mid = std::exp(0.5 * (lo + hi));
+  const Eigen::MatrixXd src_seed = seed_descriptors(ctx.src, ss, lambda_mid);
+  const Eigen::MatrixXd tgt_seed = seed_descriptors(ctx.tgt, ts, lambda_mid);
+  const int k = ctx.k;
   auto project = [k](const SpectralShape& s, const Eigen::MatrixXd& f) {
     return Eigen::MatrixXd(s.spectrum.vectors.leftCols(k).transpose() * s.mass.asDiagonal() * f);
   };
-  // Seeds weigh as much as all the wave kernel energies together.
   const double seed_weight =
-      src_seed.cols() ? std::sqrt(double(src.descriptors.cols()) / src_seed.cols()) : 0.0;
-  Eigen::MatrixXd fs(src.descriptors.rows(), src.descriptors.cols() + src_seed.cols());
-  fs << src.descriptors, seed_weight * src_seed;
-  Eigen::MatrixXd ft(tgt.descriptors.rows(), tgt.descriptors.cols() + tgt_seed.cols());
-  ft << tgt.descriptors, seed_weight * tgt_seed;
-  terms.source_descriptors = project(src, fs);
-  terms.target_descriptors = project(tgt, ft);
-  terms.source_values = src.spectrum.values.head(k);
-  terms.target_values = tgt.spectrum.values.head(k);
-  // Orientation operators of every tenth energy (they vary slowly with the energy).
-  for (Eigen::Index e = 5; e < src.descriptors.cols(); e += 10) {
-    terms.source_operators.push_back(orientation_operator(
-        src.proxy.mesh, src.spectrum.vectors.leftCols(k), src.descriptors.col(e)));
-    terms.target_operators.push_back(orientation_operator(
-        tgt.proxy.mesh, tgt.spectrum.vectors.leftCols(k), tgt.descriptors.col(e)));
-  }
+      src_seed.cols() ? std::sqrt(double(ctx.src.descriptors.cols()) / src_seed.cols()) : 0.0;
+  Eigen::MatrixXd fs(ctx.src.descriptors.rows(), ctx.src.descriptors.cols() + src_seed.cols());
+  fs << ctx.src.descriptors, seed_weight * src_seed;
+  Eigen::MatrixXd ft(ctx.tgt.descriptors.rows(), ctx.tgt.descriptors.cols() + tgt_seed.cols());
+  ft << ctx.tgt.descriptors, seed_weight * tgt_seed;
+  FunctionalMapTerms terms;
+  terms.source_descriptors = project(ctx.src, fs);
+  terms.target_descriptors = project(ctx.tgt, ft);
+  terms.source_values = ctx.src.spectrum.values.head(k);
+  terms.target_values = ctx.tgt.spectrum.values.head(k);
+  terms.source_operators = ctx.source_operators;
+  terms.target_operators = ctx.target_operators;
   return terms;
 }
 
@@ -104,70 +140,64 @@ void evaluate(Candidate& c, const SpectralShape& src, const SpectralShape& tgt,
   if (!seeds.empty()) c.seed_error /= static_cast<double>(seeds.size());
 }
 
-/// Seeds whose geodesic distances disagree by more than half the diameter contradict.
+/// Two seeds contradict when one side has them at (nearly) the same place, 3 % of the
+/// diameter, and the other far apart, a third of it: no continuous map does that. Distances
+/// alone cannot say more (the shared horse's tail touches its hock: 8 % apart, while the cow's
+/// tail and hoof are 73 % apart).
 void check_seed_distances(const SpectralShape& src, const SpectralShape& tgt,
                           const std::vector<std::array<int, 2>>& seeds,
                           const CorrespondenceOptions& options) {
+  const double near = 0.03, far = 1.0 / 3.0;
   for (std::size_t i = 0; i < seeds.size(); ++i) {
     const std::vector<double> ds = geodesic_distances(src.graph, seeds[i][0]);
     const std::vector<double> dt = geodesic_distances(tgt.graph, seeds[i][1]);
     for (std::size_t j = i + 1; j < seeds.size(); ++j) {
       const double a = ds[seeds[j][0]] / src.extremities.diameter;
       const double b = dt[seeds[j][1]] / tgt.extremities.diameter;
-      if (std::abs(a - b) > 0.5)
+      if ((a < near && b > far) || (b < near && a > far))
         throw InputError(options.seeds_file,
                          describe_pair(int(i), options.seeds[i]) + " and " +
                              describe_pair(int(j), options.seeds[j]) +
                              " contradict each other: their source vertices are " +
-                             std::to_string(int(100 * a)) + "% of the shape apart, their " +
-                             "targets " + std::to_string(int(100 * b)) + "%");
+                             std::to_string(int(std::round(100 * a))) +
+                             "% of the shape apart, their targets " +
+                             std::to_string(int(std::round(100 * b))) + "%");
     }
   }
 }
 
-std::vector<Candidate> candidate_maps(const SpectralShape& src, const SpectralShape& tgt,
-                                      const ExtrinsicFit& fit,
-                                      const std::vector<std::array<int, 2>>& seeds,
-                                      const CorrespondenceOptions& options) {
-  std::vector<int> ss, ts;
-  for (const auto& [s, t] : seeds) ss.push_back(s), ts.push_back(t);
-  const int k = std::min<int>(options.initial_basis, src.spectrum.values.size());
-  const FunctionalMapTerms terms =
-      map_terms(src, tgt, k, seed_descriptors(src, ss), seed_descriptors(tgt, ts));
-  ZoomOutOptions zoom = options.zoomout;
-  zoom.final_size = std::min<int>({zoom.final_size, int(src.spectrum.values.size()),
-                                   int(tgt.spectrum.values.size())});
-  std::vector<Candidate> out;
-  for (double sign : {1.0, -1.0}) {
-    FunctionalMapOptions fm;
-    fm.orientation_sign = sign;
-    const Eigen::MatrixXd c = estimate_functional_map(terms, fm);
-    Candidate candidate;
-    candidate.method = sign > 0 ? "functional map (orientation-preserving) + ZoomOut"
-                                : "functional map (orientation-reversing) + ZoomOut";
-    candidate.fmap = zoomout(c, src.spectrum.vectors, src.mass, tgt.spectrum.vectors, zoom);
-    out.push_back(std::move(candidate));
-  }
-  {
-    // The extrinsic fit as a start: nearest aligned target vertex, then ZoomOut.
-    Candidate candidate;
-    candidate.method = "extrinsic fit + ZoomOut";
-    const std::vector<int> nearest = nearest_points(fit.target, fit.source);
-    const Eigen::MatrixXd c =
-        functional_map_of(nearest, src.spectrum.vectors, src.mass, tgt.spectrum.vectors, k);
-    candidate.fmap = zoomout(c, src.spectrum.vectors, src.mass, tgt.spectrum.vectors, zoom);
-    out.push_back(std::move(candidate));
-  }
-  // Judged on every source vertex, with images among ZoomOut's target samples (the final,
-  // full-resolution map is made for the winner and the runner-up only).
-  std::vector<int> source_rows(src.spectrum.vectors.rows());
-  for (std::size_t v = 0; v < source_rows.size(); ++v) source_rows[v] = static_cast<int>(v);
-  const std::vector<int> target_rows = sample_rows(tgt.spectrum.vectors.rows(), zoom.target_samples);
-  for (Candidate& c : out) {
-    c.map = pointwise_map(src.spectrum.vectors, source_rows, tgt.spectrum.vectors, target_rows, c.fmap);
-    evaluate(c, src, tgt, fit, seeds);
-  }
-  return out;
+/// ZoomOut from `initial`, the map on every source vertex (images among the target samples:
+/// the full-resolution map is made for the winner and the runner-up only), and its scores.
+Candidate refined_candidate(const MapContext& ctx, const Eigen::MatrixXd& initial,
+                            std::string method) {
+  Candidate c;
+  c.method = std::move(method);
+  c.fmap = zoomout(initial, ctx.src.spectrum.vectors, ctx.src.mass, ctx.tgt.spectrum.vectors,
+                   ctx.zoom);
+  c.map = pointwise_map(ctx.src.spectrum.vectors, ctx.source_rows, ctx.tgt.spectrum.vectors,
+                        ctx.target_rows, c.fmap);
+  evaluate(c, ctx.src, ctx.tgt, ctx.fit, ctx.user_seeds);
+  return c;
+}
+
+/// A functional map from the descriptors (and the seeds: the user's and `more`), refined.
+Candidate seeded_candidate(const MapContext& ctx, const std::vector<std::array<int, 2>>& more,
+                           double orientation_sign, std::string method) {
+  std::vector<std::array<int, 2>> seeds = ctx.user_seeds;
+  seeds.insert(seeds.end(), more.begin(), more.end());
+  FunctionalMapOptions fm;
+  fm.orientation_sign = orientation_sign;
+  return refined_candidate(ctx, estimate_functional_map(map_terms(ctx, seeds), fm),
+                           std::move(method));
+}
+
+/// The extrinsic fit as a start: nearest aligned target vertex, its functional map, refined.
+Candidate extrinsic_candidate(const MapContext& ctx) {
+  const std::vector<int> nearest = nearest_points(ctx.fit.target, ctx.fit.source);
+  return refined_candidate(ctx,
+                           functional_map_of(nearest, ctx.src.spectrum.vectors, ctx.src.mass,
+                                             ctx.tgt.spectrum.vectors, ctx.k),
+                           "extrinsic fit + ZoomOut");
 }
 
 /// Valid candidates (not reflections) by geodesic distortion; within 10 % of each other the
@@ -202,19 +232,23 @@ std::vector<int> dense_map(const SpectralShape& src, const SpectralShape& tgt,
   return out;
 }
 
-/// The extremities matched near their dense images, as features.
-std::vector<FeatureMatch> matched_tips(const SpectralShape& src, const SpectralShape& tgt,
-                                       const std::vector<int>& map,
-                                       const TipMatchingOptions& options) {
+/// Tip assignments: unary = how unlike the two tips' prominence (average geodesic distance,
+/// diameter units) is, plus how far the prior map puts one from the other (weighted by the
+/// prior's own confidence: a poor map should not decide).
+std::vector<TipAssignment> tip_assignments(const SpectralShape& src, const SpectralShape& tgt,
+                                           const std::vector<int>& prior, double prior_weight,
+                                           const TipMatchingOptions& options) {
   const Extremities& se = src.extremities;
   const Extremities& te = tgt.extremities;
-  std::vector<std::vector<double>> map_distance, source_between, target_between;
+  std::vector<std::vector<double>> unary, source_between, target_between;
   for (std::size_t i = 0; i < se.tips.size(); ++i) {
-    std::vector<double> d = geodesic_distances(tgt.graph, map[se.tips[i]]);
+    const std::vector<double> d = geodesic_distances(tgt.graph, prior[se.tips[i]]);
     std::vector<double> row, between;
-    for (int t : te.tips) row.push_back(d[t] / te.diameter);
+    for (int t : te.tips)
+      row.push_back(std::abs(se.average[se.tips[i]] - te.average[t]) +
+                    prior_weight * d[t] / te.diameter);
     for (int s : se.tips) between.push_back(se.from_tip[i][s]);
-    map_distance.push_back(row);
+    unary.push_back(row);
     source_between.push_back(between);
   }
   for (std::size_t j = 0; j < te.tips.size(); ++j) {
@@ -222,12 +256,61 @@ std::vector<FeatureMatch> matched_tips(const SpectralShape& src, const SpectralS
     for (int t : te.tips) between.push_back(te.from_tip[j][t]);
     target_between.push_back(between);
   }
-  std::vector<FeatureMatch> out;
-  for (const TipMatch& m : match_tips(map_distance, source_between, target_between, options))
-    out.push_back({src.proxy.full_of[se.tips[m.source_tip]], tgt.proxy.full_of[te.tips[m.target_tip]],
-                   std::clamp(1.0 - m.cost / (2.0 * options.unmatched_cost), 0.0, 1.0),
-                   "extremity " + std::to_string(m.source_tip + 1)});
+  return match_tips(unary, source_between, target_between, options);
+}
+
+std::vector<std::array<int, 2>> tip_seeds(const SpectralShape& src, const SpectralShape& tgt,
+                                          const TipAssignment& a) {
+  std::vector<std::array<int, 2>> out;
+  for (std::size_t i = 0; i < a.target_of.size(); ++i)
+    if (a.target_of[i] >= 0)
+      out.push_back({src.extremities.tips[i], tgt.extremities.tips[a.target_of[i]]});
   return out;
+}
+
+/// The matched tips as features, except those next to a user seed (the seed is that feature).
+void add_tip_features(const SpectralShape& src, const SpectralShape& tgt, const TipAssignment& a,
+                      const std::vector<std::array<int, 2>>& seeds, double radius,
+                      const TipMatchingOptions& options, std::vector<FeatureMatch>& features) {
+  for (std::size_t i = 0; i < a.target_of.size(); ++i) {
+    if (a.target_of[i] < 0) continue;
+    const int s = src.extremities.tips[i];
+    bool near_seed = false;
+    for (const auto& seed : seeds)
+      near_seed = near_seed || geodesic_distances(src.graph, seed[0])[s] < radius;
+    if (near_seed) continue;
+    features.push_back({src.proxy.full_of[s],
+                        tgt.proxy.full_of[tgt.extremities.tips[a.target_of[i]]],
+                        std::clamp(1.0 - a.cost_of[i] / (2.0 * options.unmatched_cost), 0.0, 1.0),
+                        "extremity " + std::to_string(i + 1)});
+  }
+}
+
+/// The source tips no assignment matched, sent by the dense map: features that agree with
+/// the map, used after the matched ones (a layout needs at least four), unless their image is
+/// within a tip radius of a feature already there.
+void add_dense_tip_features(const SpectralShape& src, const SpectralShape& tgt,
+                            const std::vector<int>& map, double radius,
+                            std::vector<FeatureMatch>& features) {
+  for (std::size_t i = 0; i < src.extremities.tips.size(); ++i) {
+    const int s = src.extremities.tips[i];
+    const int image = map[s];
+    const std::vector<double> ds = geodesic_distances(src.graph, s, radius);
+    const std::vector<double> dt = geodesic_distances(tgt.graph, image, radius);
+    const bool taken = std::any_of(features.begin(), features.end(), [&](const FeatureMatch& f) {
+      return ds[src.proxy.of_full[f.source]] < radius || dt[tgt.proxy.of_full[f.target]] < radius;
+    });
+    if (taken) continue;
+    features.push_back({src.proxy.full_of[s], tgt.proxy.full_of[image], 0.5,
+                        "extremity " + std::to_string(i + 1) + " (dense map)"});
+  }
+}
+
+void debug_print(const std::vector<Candidate>& candidates) {
+  if (!std::getenv("METAMORPH_DEBUG_CORRESPONDENCE")) return;
+  for (const Candidate& c : candidates)
+    std::fprintf(stderr, "  candidate %s: flipped %.3f distortion %.4f extrinsic %.4f seeds %.3f\n",
+                 c.method.c_str(), c.flipped, c.distortion, c.extrinsic, c.seed_error);
 }
 
 }  // namespace
@@ -239,13 +322,7 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   parallel_for(2, options.threads, [&](std::size_t i) {
     shapes[i] = make_spectral_shape(i == 0 ? source : target, options.shape);
   });
-  const bool debug = std::getenv("METAMORPH_DEBUG_CORRESPONDENCE") != nullptr;
-  auto lap = [&](const char* what) {
-    if (debug)
-      std::fprintf(stderr, "  correspondence: %s at %.3f s\n", what,
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  };
-  lap("shapes");
+  add_wave_kernels(shapes[0], shapes[1], options.shape.wave_kernel);
   const SpectralShape& src = shapes[0];
   const SpectralShape& tgt = shapes[1];
   std::vector<std::array<int, 2>> seeds;
@@ -253,55 +330,83 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
     seeds.push_back({src.proxy.of_full[p.source], tgt.proxy.of_full[p.target]});
   check_seed_distances(src, tgt, seeds, options);
   const ExtrinsicFit fit = fit_extrinsically(src.proxy.mesh, tgt.proxy.mesh);
-  lap("extrinsic fit");
-  const std::vector<Candidate> candidates = candidate_maps(src, tgt, fit, seeds, options);
-  lap("candidates");
-  if (debug)
-    for (const Candidate& c : candidates)
-      std::fprintf(stderr, "  candidate %s: flipped %.3f distortion %.4f extrinsic %.4f seeds %.3f\n",
-                   c.method.c_str(), c.flipped, c.distortion, c.extrinsic, c.seed_error);
+  const MapContext ctx = map_context(src, tgt, fit, seeds, options);
+
+  // Candidates from the descriptors alone (both orientations) and from the extrinsic fit.
+  std::vector<Candidate> candidates;
+  candidates.push_back(
+      seeded_candidate(ctx, {}, 1.0, "functional map (orientation-preserving) + ZoomOut"));
+  candidates.push_back(
+      seeded_candidate(ctx, {}, -1.0, "functional map (orientation-reversing) + ZoomOut"));
+  candidates.push_back(extrinsic_candidate(ctx));
+  const std::vector<const Candidate*> prior_ranked = rank(candidates);
+  const Candidate& prior = prior_ranked.empty() ? candidates[0] : *prior_ranked[0];
+  // Candidates seeded by the best tip assignments: the mirrored assignment seeds a map that
+  // turns triangles over and is never chosen.
+  const std::vector<TipAssignment> assignments =
+      tip_assignments(src, tgt, prior.map, 1.0, options.tips);
+  std::vector<int> assignment_of(candidates.size(), -1);
+  if (std::getenv("METAMORPH_DEBUG_CORRESPONDENCE")) {
+    for (int t : src.extremities.tips) std::fprintf(stderr, " s%d", src.proxy.full_of[t]);
+    std::fprintf(stderr, "\n");
+    for (int t : tgt.extremities.tips) std::fprintf(stderr, " t%d", tgt.proxy.full_of[t]);
+    std::fprintf(stderr, "\n");
+    for (const TipAssignment& a : assignments) {
+      std::fprintf(stderr, "  assignment cost %.3f:", a.cost);
+      for (std::size_t i = 0; i < a.target_of.size(); ++i)
+        if (a.target_of[i] >= 0)
+          std::fprintf(stderr, " %d->%d", src.proxy.full_of[src.extremities.tips[i]],
+                       tgt.proxy.full_of[tgt.extremities.tips[a.target_of[i]]]);
+      std::fprintf(stderr, "\n");
+    }
+  }
+  for (std::size_t a = 0; a < assignments.size(); ++a) {
+    candidates.push_back(seeded_candidate(ctx, tip_seeds(src, tgt, assignments[a]), 1.0,
+                                          "extremities " + std::to_string(a + 1) +
+                                              " + functional map + ZoomOut"));
+    assignment_of.push_back(static_cast<int>(a));
+  }
+  debug_print(candidates);
   const std::vector<const Candidate*> ranked = rank(candidates);
-  if (ranked.empty() || (!seeds.empty() && ranked[0]->seed_error >= 0.1)) {
+  if (!seeds.empty() && (ranked.empty() || ranked[0]->seed_error >= 0.1)) {
     std::string names;
     for (std::size_t i = 0; i < options.seeds.size(); ++i)
       names += (i ? ", " : "") + describe_pair(int(i), options.seeds[i]);
-    if (!seeds.empty())
-      throw InputError(options.seeds_file,
-                       names + " ask for a mirrored (orientation-reversing) map or for one the " +
-                           "shapes do not support; check left and right");
+    throw InputError(options.seeds_file,
+                     names + " ask for a mirrored (orientation-reversing) map or for one the " +
+                         "shapes do not support; check left and right");
   }
   Correspondence out;
   const Candidate* best = ranked.empty() ? &candidates[0] : ranked[0];
   auto full_map = [&](const Candidate& c) {
     return dense_map(src, tgt, pointwise_map(src.spectrum.vectors, tgt.spectrum.vectors, c.fmap));
   };
-  out.method = best->method + " + geodesic extremities";
   const std::vector<int> best_map =
       pointwise_map(src.spectrum.vectors, tgt.spectrum.vectors, best->fmap);
+  out.method = best->method;
   out.dense = dense_map(src, tgt, best_map);
   out.confidence = map_confidence(*best);
-  if (ranked.size() > 1) {
-    out.runner_up_method = ranked[1]->method;
-    out.runner_up = full_map(*ranked[1]);
-    out.runner_up_confidence = map_confidence(*ranked[1]);
-  } else {
-    for (const Candidate& c : candidates)
-      if (&c != best && out.runner_up.empty()) {
-        out.runner_up_method = c.method;
-        out.runner_up = full_map(c);
-      }
-  }
+  for (const Candidate* c : ranked)
+    if (c != best && out.runner_up.empty()) {
+      out.runner_up_method = c->method;
+      out.runner_up = full_map(*c);
+      out.runner_up_confidence = map_confidence(*c);
+    }
   for (std::size_t i = 0; i < options.seeds.size(); ++i)
     out.features.push_back({options.seeds[i].source, options.seeds[i].target, 1.0,
                             "your pair " + std::to_string(i + 1)});
-  for (FeatureMatch& f : matched_tips(src, tgt, best_map, options.tips)) {
-    // A tip next to a seed is the seed.
-    bool near_seed = false;
-    for (const auto& [s, t] : seeds)
-      near_seed = near_seed || geodesic_distances(src.graph, s)[src.proxy.of_full[f.source]] <
-                                   options.shape.extremities.tip_radius * src.extremities.diameter;
-    if (!near_seed) out.features.push_back(f);
+  // The best map's own tips: those of the assignment that seeded it, else the tips matched
+  // near its images.
+  const int index = static_cast<int>(best - candidates.data());
+  const double radius = options.shape.extremities.tip_radius * src.extremities.diameter;
+  if (assignment_of[index] >= 0) {
+    add_tip_features(src, tgt, assignments[assignment_of[index]], seeds, radius, options.tips,
+                     out.features);
+  } else {
+    const auto own = tip_assignments(src, tgt, best_map, 1.0, options.tips);
+    if (!own.empty()) add_tip_features(src, tgt, own[0], seeds, radius, options.tips, out.features);
   }
+  add_dense_tip_features(src, tgt, best_map, radius, out.features);
   if (ranked.empty()) {
     out.unsure = true;
     out.reason = "every candidate map turns the surface over (a reflection)";
@@ -309,8 +414,7 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
     out.unsure = true;
     out.reason = "the geodesic distances disagree (shapes far from isometric)";
   } else if (ranked.size() > 1 && ranked[1]->distortion < 1.1 * best->distortion &&
-             best->method.find("extrinsic") == std::string::npos &&
-             ranked[1]->method.find("extrinsic") == std::string::npos) {
+             ranked[1]->flipped < 0.25 && full_map(*ranked[1]) != out.dense) {
     out.unsure = true;
     out.reason = "two candidate maps score alike";
   }

@@ -27,7 +27,7 @@ std::vector<double> geodesic_distances(const EdgeGraph& graph, int from,
 struct ExtremityOptions {
   int samples = 16;            ///< farthest-point samples the average distance is taken over
   double tip_radius = 0.1;     ///< a tip is the largest within this geodesic radius (of diameter)
-  int max_tips = 8;            ///< most prominent first
+  int max_tips = 10;           ///< most prominent first (four legs, head, tail, ears, horns)
 };
 
 struct Extremities {

@@ -25,12 +25,17 @@ SpectralShape make_spectral_shape(const TriangleMesh& mesh, const SpectralShapeO
   shape.spectrum = laplace_spectrum(laplacian, k);
   shape.mass = laplacian.mass;
   lap("spectrum");
-  shape.descriptors = wave_kernel_signature(shape.spectrum, shape.mass, options.wave_kernel);
   lap("descriptors");
   shape.graph = edge_graph(shape.proxy.mesh);
   shape.extremities = geodesic_extremities(shape.proxy.mesh, shape.graph, options.extremities);
   lap("extremities");
   return shape;
+}
+
+void add_wave_kernels(SpectralShape& a, SpectralShape& b, const WaveKernelOptions& options) {
+  const auto range = common_log_range(a.spectrum, b.spectrum);
+  a.descriptors = wave_kernel_signature(a.spectrum, a.mass, range, options);
+  b.descriptors = wave_kernel_signature(b.spectrum, b.mass, range, options);
 }
 
 }  // namespace metamorph

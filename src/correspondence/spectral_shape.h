@@ -21,12 +21,15 @@ struct SpectralShape {
   MeshProxy proxy;
   Eigen::VectorXd mass;  ///< lumped mass of the proxy scaled to unit total area
   Spectrum spectrum;
-  Eigen::MatrixXd descriptors;  ///< WKS, proxy vertices x energies
+  Eigen::MatrixXd descriptors;  ///< WKS, proxy vertices x energies (set by add_wave_kernels)
   EdgeGraph graph;
   Extremities extremities;
 };
 
 /// \pre mesh valid and connected, more than eigenpairs + 1 vertices
 SpectralShape make_spectral_shape(const TriangleMesh& mesh, const SpectralShapeOptions& options = {});
+
+/// The wave kernel signatures of both shapes, at the energies they share.
+void add_wave_kernels(SpectralShape& a, SpectralShape& b, const WaveKernelOptions& options = {});
 
 }  // namespace metamorph

@@ -257,20 +257,38 @@ ClosedPair layout_closed_pair(const InputMesh& source, const InputMesh& target,
                                       source.file.string() +
                                       " (the faces of one mesh face inwards)");
   const auto start = std::chrono::steady_clock::now();
-  std::vector<VertexPair> features =
-      options.pairs ? *options.pairs : choose_features(source.mesh, target.mesh, [&] {
-        FeatureSelectionOptions f = options.features;
-        f.min_features =
-            std::max(f.min_features, min_features_for_size(std::max(source.mesh.num_vertices(),
-                                                                    target.mesh.num_vertices())));
-        return f;
-      }());
+  // Four or more pairs are the corners; fewer seed the automatic stage.
+  const bool given = options.pairs && options.pairs->size() >= 4;
+  std::optional<Correspondence> correspondence;
+  std::vector<VertexPair> features;
+  if (given) {
+    features = *options.pairs;
+  } else if (options.intrinsic || options.pairs) {
+    CorrespondenceOptions c = options.correspondence;
+    if (options.pairs) c.seeds = *options.pairs, c.seeds_file = options.pairs_file;
+    c.threads = options.threads;
+    correspondence = find_correspondence(source.mesh, target.mesh, c);
+    features = feature_pairs(*correspondence);
+  }
+  if (!given && features.size() < 4) {
+    // Too few features agree (or the intrinsic stage is off): the extrinsic choice tops up.
+    FeatureSelectionOptions f = options.features;
+    f.min_features = std::max(f.min_features, min_features_for_size(std::max(
+                                                  source.mesh.num_vertices(), target.mesh.num_vertices())));
+    for (const VertexPair& p : choose_features(source.mesh, target.mesh, f)) {
+      if (features.size() >= static_cast<std::size_t>(f.min_features)) break;
+      if (std::none_of(features.begin(), features.end(), [&](const VertexPair& q) {
+            return q.source == p.source || q.target == p.target;
+          }))
+        features.push_back(p);
+    }
+  }
   std::vector<int> avoid_source, avoid_target;
   for (const VertexPair& f : options.inside_features) {
     avoid_source.push_back(f.source);
     avoid_target.push_back(f.target);
   }
-  if (!options.pairs)  // an automatic corner may not take a vertex the user wants inside
+  if (!given)  // an automatic corner may not take a vertex the user wants inside
     std::erase_if(features, [&](const VertexPair& c) {
       return std::count(avoid_source.begin(), avoid_source.end(), c.source) ||
              std::count(avoid_target.begin(), avoid_target.end(), c.target);
@@ -289,7 +307,8 @@ ClosedPair layout_closed_pair(const InputMesh& source, const InputMesh& target,
   }
   ClosedPair out;
   out.feature_seconds = feature_seconds;
-  out.features_automatic = !options.pairs;
+  out.features_automatic = !given;
+  out.correspondence = std::move(correspondence);
   out.unrefined_source = source.mesh;
   out.unrefined_target = target.mesh;
   for (;;) {
@@ -298,13 +317,13 @@ ClosedPair layout_closed_pair(const InputMesh& source, const InputMesh& target,
       out.layout =
           build_patch_layout({&sm, source.file}, {&tm, target.file}, features, layout_options);
     } catch (const InputError& e) {
-      if (options.pairs && !options.inside_features.empty())
+      if (given && !options.inside_features.empty())
         throw InputError(e.file(), e.problem() +
                                        " (no path may pass through a --features "
                                        "vertex; features right beside a pair can "
                                        "leave no room: move them or drop that pair)");
       // Automatic features that no consistent layout joins: give up the least prominent one.
-      if (options.pairs || features.size() <= 4) throw;
+      if (given || features.size() <= 4) throw;
       features.pop_back();
       ++out.features_dropped;
       continue;
@@ -417,7 +436,11 @@ ClosedPair prepare_closed_pair(const InputMesh& source, const InputMesh& target,
       pair.embedding_retries = retry;
       return pair;
     } catch (const InputError&) {
-      if (options.pairs || options.layout_file || retry == kRetries) throw;
+      const bool seeded = options.pairs && options.pairs->size() < 4;
+      if ((options.pairs && !seeded) || options.layout_file || retry == kRetries) throw;
+      // Seeds keep the intrinsic stage; automatic features fall back to the extrinsic choice
+      // with more extremity samples (a different set).
+      if (!seeded) attempt.intrinsic = false;
       attempt.features.extremity_samples += 6;
     }
   }

@@ -15,6 +15,7 @@
 #include "embedding/disk_corners.h"
 #include "embedding/disk_domain.h"
 #include "embedding/embedding.h"
+#include "correspondence/correspondence.h"
 #include "layout/feature_selection.h"
 #include "layout/patch_layout.h"
 #include "matching/vertex_matching.h"
@@ -34,10 +35,16 @@ SurfaceKind surface_kind(const MeshTopology& topology);
 SurfaceKind require_same_kind(const InputMesh& source, const InputMesh& target);
 
 struct ClosedLayoutOptions {
-  std::optional<std::vector<VertexPair>> pairs;  ///< --pairs; automatic features otherwise
+  /// --pairs: with 4 or more, the layout corners; with 1-3, seeds of the automatic
+  /// correspondence; without, automatic features.
+  std::optional<std::vector<VertexPair>> pairs;
   std::filesystem::path pairs_file;
   std::optional<std::filesystem::path> layout_file;  ///< --layout
   FeatureSelectionOptions features;                  ///< for automatic features
+  /// Automatic features from the intrinsic correspondence (correspondence/correspondence.h);
+  /// false: from the extrinsic alignment alone (feature_selection.h), as a fallback.
+  bool intrinsic = true;
+  CorrespondenceOptions correspondence;
   int threads = 0;                                   ///< for the patch embeddings (0: one per core)
   /// --features: pairs to align inside the patches (section 3.2); no layout path touches them.
   std::vector<VertexPair> inside_features;
@@ -81,6 +88,8 @@ struct ClosedPair {
   PatchLayout layout;
   bool features_automatic = false;
   double feature_seconds = 0.0;  ///< time spent choosing the automatic features
+  /// What the automatic correspondence decided (automatic features or 1-3 seed pairs).
+  std::optional<Correspondence> correspondence;
   int embedding_retries = 0;     ///< automatic layouts given more features to embed cleanly
   double embed_seconds = 0.0;    ///< time spent in embed_patches (the last, successful one)
   int features_dropped = 0;      ///< automatic features given up because no layout joined them

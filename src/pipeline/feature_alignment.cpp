@@ -87,7 +87,7 @@ class FeatureAligner {
         in_patch[ps].push_back(i);
         continue;
       }
-      if (first && options_.pairs)
+      if (first && options_.pairs && options_.pairs->size() >= 4)
         throw InputError(options_.features_file,
                          describe_pair(i, feature(i)) +
                              ": the source vertex lies in layout patch " + patch_name(layout, ps) +

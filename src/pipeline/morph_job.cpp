@@ -112,6 +112,7 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
     throw UsageError("--save-layout is for closed meshes; a disk pair has one patch");
 
   nlohmann::json layout_stats;
+  nlohmann::json correspondence_stats;  // closed meshes with automatic or seeded features
   SurfaceMorph morph;
   std::optional<ClosedPair> closed;
   if (kind == SurfaceKind::disk) {
@@ -158,6 +159,23 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
     seconds["embed"] = closed->embed_seconds;
     seconds["layout"] = seconds_since(t0) - closed->embed_seconds;
     seconds["features"] = closed->feature_seconds;  // part of "layout"
+    if (const auto& c = closed->correspondence) {
+      seconds["correspondence"] = c->seconds;  // part of "features"
+      nlohmann::json features = nlohmann::json::array();
+      for (const FeatureMatch& f : c->features)
+        features.push_back({{"source", f.source}, {"target", f.target},
+                            {"confidence", f.confidence}, {"label", f.label}});
+      correspondence_stats = {{"method", c->method},
+                                 {"features", features},
+                                 {"confidence", c->confidence},
+                                 {"unsure", c->unsure},
+                                 {"reason", c->reason},
+                                 {"runner_up", c->runner_up_method}};
+      if (c->unsure && job.warning)
+        job.warning("the automatic correspondence is unsure (" + c->reason +
+                    "); check it with `metamorph match`, fix it with `metamorph pick` or a few "
+                    "--pairs");
+    }
     if (layout_staging) write_layout_files(layout_staging->path(), *closed);
 
     if (job.stage) job.stage("scheduling the transformation");
@@ -282,6 +300,7 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
 
   const TransformationStats st = morph.stats();
   nlohmann::json stats;
+  if (!correspondence_stats.is_null()) stats["correspondence"] = correspondence_stats;
   stats["source"] = mesh_counts(source.topology);
   stats["target"] = mesh_counts(target.topology);
   stats["source"]["file"] = source.file.string();
