@@ -191,13 +191,13 @@ Candidate seeded_candidate(const MapContext& ctx, const std::vector<std::array<i
                            std::move(method));
 }
 
-/// The extrinsic fit as a start: nearest aligned target vertex, its functional map, refined.
-Candidate extrinsic_candidate(const MapContext& ctx) {
-  const std::vector<int> nearest = nearest_points(ctx.fit.target, ctx.fit.source);
+/// An extrinsic fit as a start: nearest aligned target vertex, its functional map, refined.
+Candidate extrinsic_candidate(const MapContext& ctx, const ExtrinsicFit& start, std::string method) {
+  const std::vector<int> nearest = nearest_points(start.target, start.source);
   return refined_candidate(ctx,
                            functional_map_of(nearest, ctx.src.spectrum.vectors, ctx.src.mass,
                                              ctx.tgt.spectrum.vectors, ctx.k),
-                           "extrinsic fit + ZoomOut");
+                           std::move(method));
 }
 
 /// Valid candidates (not reflections) by geodesic distortion; within 10 % of each other the
@@ -329,7 +329,9 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   for (const VertexPair& p : options.seeds)
     seeds.push_back({src.proxy.of_full[p.source], tgt.proxy.of_full[p.target]});
   check_seed_distances(src, tgt, seeds, options);
-  const ExtrinsicFit fit = fit_extrinsically(src.proxy.mesh, tgt.proxy.mesh);
+  const std::vector<ExtrinsicFit> fits =
+      extrinsic_fits(src.proxy.mesh, tgt.proxy.mesh, options.extrinsic_starts);
+  const ExtrinsicFit& fit = fits.front();
   const MapContext ctx = map_context(src, tgt, fit, seeds, options);
 
   // Candidates from the descriptors alone (both orientations) and from the extrinsic fit.
@@ -338,7 +340,10 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
       seeded_candidate(ctx, {}, 1.0, "functional map (orientation-preserving) + ZoomOut"));
   candidates.push_back(
       seeded_candidate(ctx, {}, -1.0, "functional map (orientation-reversing) + ZoomOut"));
-  candidates.push_back(extrinsic_candidate(ctx));
+  // The best few rigid starts, refined intrinsically: the geodesic distortion, not the
+  // extrinsic fit, chooses among them (a head's face and back fit a sphere alike).
+  for (std::size_t f = 0; f < fits.size(); ++f)
+    candidates.push_back(extrinsic_candidate(ctx, fits[f], "extrinsic fit " + std::to_string(f + 1) + " + ZoomOut"));
   const std::vector<const Candidate*> prior_ranked = rank(candidates);
   const Candidate& prior = prior_ranked.empty() ? candidates[0] : *prior_ranked[0];
   // Candidates seeded by the best tip assignments: the mirrored assignment seeds a map that
@@ -378,6 +383,7 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   }
   Correspondence out;
   const Candidate* best = ranked.empty() ? &candidates[0] : ranked[0];
+  if (const char* forced = std::getenv("METAMORPH_DEBUG_CANDIDATE")) best = &candidates[std::atoi(forced)];
   auto full_map = [&](const Candidate& c) {
     return dense_map(src, tgt, pointwise_map(src.spectrum.vectors, tgt.spectrum.vectors, c.fmap));
   };
@@ -407,6 +413,15 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
     if (!own.empty()) add_tip_features(src, tgt, own[0], seeds, radius, options.tips, out.features);
   }
   add_dense_tip_features(src, tgt, best_map, radius, out.features);
+  for (std::size_t i = 0; i < src.extremities.samples.size(); ++i) {
+    const int s = src.extremities.samples[i];
+    const std::vector<double> ds = geodesic_distances(src.graph, s, radius);
+    const bool near_feature = std::any_of(out.features.begin(), out.features.end(),
+        [&](const FeatureMatch& f) { return ds[src.proxy.of_full[f.source]] < radius; });
+    if (!near_feature)
+      out.samples.push_back({src.proxy.full_of[s], tgt.proxy.full_of[best_map[s]], out.confidence,
+                             "dense map sample " + std::to_string(i + 1)});
+  }
   if (ranked.empty()) {
     out.unsure = true;
     out.reason = "every candidate map turns the surface over (a reflection)";

@@ -29,6 +29,7 @@ namespace metamorph {
 struct CorrespondenceOptions {
   SpectralShapeOptions shape;
   int initial_basis = 20;  ///< eigenfunctions of the first functional map
+  int extrinsic_starts = 2;  ///< best rigid alignments (of 24) refined as candidates
   ZoomOutOptions zoomout;
   TipMatchingOptions tips;
   std::vector<VertexPair> seeds;  ///< 1-3 user pairs (full mesh vertices)
@@ -46,6 +47,9 @@ struct Correspondence {
   std::string method;
   std::vector<FeatureMatch> features;  ///< most prominent first
   std::vector<int> dense;              ///< per full source vertex: the target vertex it maps to
+  /// Evenly spread source points (geodesic farthest-point samples away from the features) and
+  /// their dense images: inside features that make a morph follow the dense map.
+  std::vector<FeatureMatch> samples;
   double confidence = 0.0;             ///< in [0, 1]
   std::string runner_up_method;        ///< the second-best candidate ("" when none)
   std::vector<int> runner_up;          ///< its dense map (empty when none)

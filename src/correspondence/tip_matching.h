@@ -17,7 +17,7 @@ struct TipMatchingOptions {
   /// when its unary cost plus its mean geodesic disagreement with the other matched tips is
   /// below this (the pairwise terms weigh 2 / (tips - 1) each).
   double unmatched_cost = 0.3;
-  int assignments = 4;  ///< distinct assignments returned, best first
+  int assignments = 2;  ///< distinct assignments returned, best first (a map and its mirror)
 };
 
 struct TipAssignment {

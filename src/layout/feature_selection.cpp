@@ -140,7 +140,8 @@ int extreme_vertex(const std::vector<Vec3>& points, const Vec3& direction) {
 
 }  // namespace
 
-ExtrinsicFit fit_extrinsically(const TriangleMesh& source, const TriangleMesh& target) {
+std::vector<ExtrinsicFit> extrinsic_fits(const TriangleMesh& source, const TriangleMesh& target,
+                                         int count) {
   // Alignment: each of the 24 rotations that map principal axes onto principal axes (any
   // order, any signs, right-handed) starts a similarity ICP of the target onto the source (equal
   // RMS size); the best final fit wins. Axis order matters (a horse's height and length are
@@ -152,8 +153,7 @@ ExtrinsicFit fit_extrinsically(const TriangleMesh& source, const TriangleMesh& t
   const AlignedMesh t_unturned = aligned(target, target_frame, Eigen::Matrix3d::Identity(), false);
   const std::vector<Vec3> s_sample = subsample(s.points, 200);
   const std::vector<Vec3> t_base = subsample(t_unturned.points, 200);
-  Eigen::Matrix3d best_rotation = Eigen::Matrix3d::Identity();
-  double best_fit = std::numeric_limits<double>::infinity();
+  std::vector<std::pair<double, Eigen::Matrix3d>> fits;  // (fit, rotation), in rotation order
   const int permutations[6][3] = {{0, 1, 2}, {1, 2, 0}, {2, 0, 1}, {0, 2, 1}, {2, 1, 0}, {1, 0, 2}};
   for (const auto& perm : permutations)
     for (int signs = 0; signs < 8; ++signs) {
@@ -162,17 +162,26 @@ ExtrinsicFit fit_extrinsically(const TriangleMesh& source, const TriangleMesh& t
       if (r.determinant() < 0) continue;
       std::vector<Vec3> t_sample = t_base;
       for (Vec3& p : t_sample) p = r * p;
-      const double fit = fit_similarity(s_sample, t_sample, 6);
-      if (fit < best_fit * (1.0 - 1e-12)) {
-        best_fit = fit;
-        best_rotation = r;
-      }
+      fits.push_back({fit_similarity(s_sample, t_sample, 6), r});
     }
-  ExtrinsicFit fit;
-  fit.source = aligned(source, source_frame, Eigen::Matrix3d::Identity(), true).points;
-  fit.target = aligned(target, target_frame, best_rotation, true).points;
-  refine_alignment(fit.source, fit.target);
-  return fit;
+  // Best first; a tie keeps the earlier rotation.
+  std::stable_sort(fits.begin(), fits.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<ExtrinsicFit> out;
+  const std::vector<Vec3> source_points =
+      aligned(source, source_frame, Eigen::Matrix3d::Identity(), true).points;
+  for (int i = 0; i < count && i < static_cast<int>(fits.size()); ++i) {
+    ExtrinsicFit fit;
+    fit.source = source_points;
+    fit.target = aligned(target, target_frame, fits[i].second, true).points;
+    refine_alignment(fit.source, fit.target);
+    out.push_back(std::move(fit));
+  }
+  return out;
+}
+
+ExtrinsicFit fit_extrinsically(const TriangleMesh& source, const TriangleMesh& target) {
+  return extrinsic_fits(source, target, 1).front();
 }
 
 std::vector<VertexPair> choose_features(const TriangleMesh& source, const TriangleMesh& target,

@@ -39,6 +39,10 @@ struct ExtrinsicFit {
 };
 ExtrinsicFit fit_extrinsically(const TriangleMesh& source, const TriangleMesh& target);
 
+/// The `count` best of the 24 starts, best first, each with its affine ICP.
+std::vector<ExtrinsicFit> extrinsic_fits(const TriangleMesh& source, const TriangleMesh& target,
+                                         int count);
+
 /// At least options.min_features pairs (axis extremes, then diagonal extremes, fill up when too
 /// few extremities agree), most prominent first.
 /// \pre both meshes closed and valid

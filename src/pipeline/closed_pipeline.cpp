@@ -283,8 +283,18 @@ ClosedPair layout_closed_pair(const InputMesh& source, const InputMesh& target,
         features.push_back(p);
     }
   }
+  std::vector<VertexPair> inside = options.inside_features;
+  if (correspondence && inside.empty() && options.dense_features)
+    for (const FeatureMatch& f : correspondence->samples)
+      if (std::none_of(features.begin(), features.end(), [&](const VertexPair& c) {
+            return c.source == f.source || c.target == f.target;
+          }) &&
+          std::none_of(inside.begin(), inside.end(), [&](const VertexPair& c) {
+            return c.source == f.source || c.target == f.target;
+          }))
+        inside.push_back({f.source, f.target});
   std::vector<int> avoid_source, avoid_target;
-  for (const VertexPair& f : options.inside_features) {
+  for (const VertexPair& f : inside) {
     avoid_source.push_back(f.source);
     avoid_target.push_back(f.target);
   }
@@ -309,6 +319,7 @@ ClosedPair layout_closed_pair(const InputMesh& source, const InputMesh& target,
   out.feature_seconds = feature_seconds;
   out.features_automatic = !given;
   out.correspondence = std::move(correspondence);
+  out.inside_features = std::move(inside);
   out.unrefined_source = source.mesh;
   out.unrefined_target = target.mesh;
   for (;;) {
@@ -429,7 +440,15 @@ ClosedPair prepare_closed_pair(const InputMesh& source, const InputMesh& target,
       ClosedPair pair = layout_closed_pair(source, target, attempt);
       const auto start = std::chrono::steady_clock::now();
       embed_patches(pair, options.threads);
-      if (!options.inside_features.empty()) align_inside_features(pair, source, target, attempt);
+      ClosedLayoutOptions aligned = attempt;  // --features, or the automatic samples
+      aligned.inside_features = pair.inside_features;
+      if (!aligned.inside_features.empty()) {
+        // A rebuilt layout (features made corners) has its own lists: keep what was decided.
+        std::optional<Correspondence> correspondence = std::move(pair.correspondence);
+        align_inside_features(pair, source, target, aligned);
+        pair.correspondence = std::move(correspondence);
+        pair.inside_features = aligned.inside_features;
+      }
       match_patches(pair, options.threads);
       pair.embed_seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -441,6 +460,7 @@ ClosedPair prepare_closed_pair(const InputMesh& source, const InputMesh& target,
       // Seeds keep the intrinsic stage; automatic features fall back to the extrinsic choice
       // with more extremity samples (a different set).
       if (!seeded) attempt.intrinsic = false;
+      attempt.dense_features = false;
       attempt.features.extremity_samples += 6;
     }
   }

@@ -44,6 +44,9 @@ struct ClosedLayoutOptions {
   /// Automatic features from the intrinsic correspondence (correspondence/correspondence.h);
   /// false: from the extrinsic alignment alone (feature_selection.h), as a fallback.
   bool intrinsic = true;
+  /// With automatic features and no --features: the correspondence's dense-map samples are
+  /// aligned inside the patches (section 3.2), so the morph follows the dense map.
+  bool dense_features = true;
   CorrespondenceOptions correspondence;
   int threads = 0;                                   ///< for the patch embeddings (0: one per core)
   /// --features: pairs to align inside the patches (section 3.2); no layout path touches them.
@@ -90,6 +93,8 @@ struct ClosedPair {
   double feature_seconds = 0.0;  ///< time spent choosing the automatic features
   /// What the automatic correspondence decided (automatic features or 1-3 seed pairs).
   std::optional<Correspondence> correspondence;
+  /// The pairs aligned inside the patches: --features, or the correspondence's samples.
+  std::vector<VertexPair> inside_features;
   int embedding_retries = 0;     ///< automatic layouts given more features to embed cleanly
   double embed_seconds = 0.0;    ///< time spent in embed_patches (the last, successful one)
   int features_dropped = 0;      ///< automatic features given up because no layout joined them

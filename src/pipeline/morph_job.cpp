@@ -194,11 +194,11 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
     layout_stats["features_as_corners"] = alignment.features_as_corners.size();
     nlohmann::json as_corners = nlohmann::json::array();
     for (int i : alignment.features_as_corners)
-      as_corners.push_back({inside_features[i].source, inside_features[i].target});
+      as_corners.push_back({closed->inside_features[i].source, closed->inside_features[i].target});
     layout_stats["feature_pairs_as_corners"] = as_corners;
     nlohmann::json unaligned = nlohmann::json::array();
     for (int i : alignment.features_unaligned)
-      unaligned.push_back({inside_features[i].source, inside_features[i].target});
+      unaligned.push_back({closed->inside_features[i].source, closed->inside_features[i].target});
     layout_stats["features_unaligned"] = unaligned;
     layout_stats["patches"] = layout.patches.size();
     layout_stats["layout_edges"] = layout.edges.size();
