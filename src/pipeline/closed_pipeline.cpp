@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <numeric>
 #include <string>
 #include <unordered_map>
@@ -442,6 +444,7 @@ ClosedPair prepare_closed_pair(const InputMesh& source, const InputMesh& target,
       embed_patches(pair, options.threads);
       ClosedLayoutOptions aligned = attempt;  // --features, or the automatic samples
       aligned.inside_features = pair.inside_features;
+      aligned.inside_features_optional = options.inside_features.empty();
       if (!aligned.inside_features.empty()) {
         // A rebuilt layout (features made corners) has its own lists: keep what was decided.
         std::optional<Correspondence> correspondence = std::move(pair.correspondence);
@@ -454,7 +457,9 @@ ClosedPair prepare_closed_pair(const InputMesh& source, const InputMesh& target,
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       pair.embedding_retries = retry;
       return pair;
-    } catch (const InputError&) {
+    } catch (const InputError& e) {
+      if (std::getenv("METAMORPH_DEBUG_CORRESPONDENCE"))
+        std::fprintf(stderr, "  attempt %d failed: %s\n", retry, e.what());
       const bool seeded = options.pairs && options.pairs->size() < 4;
       if ((options.pairs && !seeded) || options.layout_file || retry == kRetries) throw;
       // Seeds keep the intrinsic stage; automatic features fall back to the extrinsic choice

@@ -52,6 +52,9 @@ struct ClosedLayoutOptions {
   /// --features: pairs to align inside the patches (section 3.2); no layout path touches them.
   std::vector<VertexPair> inside_features;
   std::filesystem::path features_file;
+  /// The inside features are automatic (dense-map samples): one that no layout places, even
+  /// as a corner, is left unaligned (reported) instead of being an error.
+  bool inside_features_optional = false;
 };
 
 /// One layout triangle as a disk patch pair.

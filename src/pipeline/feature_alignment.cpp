@@ -277,7 +277,7 @@ class FeatureAligner {
     try {
       rebuilt = layout_closed_pair(source_, target_, rebuild);
     } catch (const InputError& e) {
-      if (after_fold) return leave_unaligned();
+      if (after_fold || options_.inside_features_optional) return leave_unaligned();
       throw InputError(options_.features_file, describe_pair(features.front(), first) +
                                                    " lies in different patches and cannot be "
                                                    "made a layout corner: " +
