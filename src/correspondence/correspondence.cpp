@@ -217,9 +217,22 @@ std::vector<const Candidate*> rank(const std::vector<Candidate>& candidates) {
   return valid;
 }
 
-/// Confidence of one map: 1 at no geodesic distortion, 0 at a tenth of the diameter.
+/// Confidence of one map: 1 at no geodesic distortion, 1/e at a tenth of the diameter, 0 for
+/// a map that turns half of the triangles over.
 double map_confidence(const Candidate& c) {
-  return std::clamp(1.0 - c.distortion / 0.1, 0.0, 1.0) * std::clamp(1.0 - 2.0 * c.flipped, 0.0, 1.0);
+  return std::exp(-c.distortion / 0.1) * std::clamp(1.0 - 2.0 * c.flipped, 0.0, 1.0);
+}
+
+/// Mean distance between the images of two maps at the samples, relative to the target's
+/// bounding-box diagonal.
+double map_difference(const SpectralShape& tgt, const std::vector<int>& a,
+                      const std::vector<int>& b, const std::vector<int>& samples) {
+  const std::vector<Vec3>& p = tgt.proxy.mesh.positions;
+  Vec3 lo = p[0], hi = p[0];
+  for (const Vec3& x : p) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+  double sum = 0.0;
+  for (int s : samples) sum += (p[a[s]] - p[b[s]]).norm();
+  return sum / std::max<std::size_t>(1, samples.size()) / std::max(1e-300, (hi - lo).norm());
 }
 
 /// Per full source vertex the target vertex: through the nearest source proxy vertex, its
@@ -391,13 +404,26 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
       pointwise_map(src.spectrum.vectors, tgt.spectrum.vectors, best->fmap);
   out.method = best->method;
   out.dense = dense_map(src, tgt, best_map);
-  out.confidence = map_confidence(*best);
+  // The runner-up is the best candidate that is a different map (a tenth of the diagonal
+  // apart on average: the mirror, the head turned round), not one that converged alike.
+  const Candidate* runner = nullptr;
   for (const Candidate* c : ranked)
-    if (c != best && out.runner_up.empty()) {
-      out.runner_up_method = c->method;
-      out.runner_up = full_map(*c);
-      out.runner_up_confidence = map_confidence(*c);
-    }
+    if (!runner && c != best && map_difference(tgt, best->map, c->map, src.extremities.samples) > 0.1)
+      runner = c;
+  if (!runner)  // else the best reflected one, for `metamorph pick` to offer
+    for (const Candidate& c : candidates)
+      if (!runner && &c != best && c.flipped >= 0.5) runner = &c;
+  if (runner) {
+    out.runner_up_method = runner->method;
+    out.runner_up = full_map(*runner);
+    out.runner_up_confidence = map_confidence(*runner);
+  }
+  // Confidence: the map's own quality, halved when a different, valid map scores as well.
+  const double margin =
+      runner && runner->flipped < 0.5
+          ? std::clamp((runner->distortion - best->distortion) / (0.2 * best->distortion), 0.0, 1.0)
+          : 1.0;
+  out.confidence = map_confidence(*best) * (0.5 + 0.5 * margin);
   for (std::size_t i = 0; i < options.seeds.size(); ++i)
     out.features.push_back({options.seeds[i].source, options.seeds[i].target, 1.0,
                             "your pair " + std::to_string(i + 1)});
@@ -425,13 +451,12 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   if (ranked.empty()) {
     out.unsure = true;
     out.reason = "every candidate map turns the surface over (a reflection)";
-  } else if (out.confidence < 0.5) {
+  } else if (margin < 0.5) {
+    out.unsure = true;
+    out.reason = "two different candidate maps score alike";
+  } else if (out.confidence < 0.1) {
     out.unsure = true;
     out.reason = "the geodesic distances disagree (shapes far from isometric)";
-  } else if (ranked.size() > 1 && ranked[1]->distortion < 1.1 * best->distortion &&
-             ranked[1]->flipped < 0.25 && full_map(*ranked[1]) != out.dense) {
-    out.unsure = true;
-    out.reason = "two candidate maps score alike";
   }
   out.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

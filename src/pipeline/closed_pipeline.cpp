@@ -286,7 +286,8 @@ ClosedPair layout_closed_pair(const InputMesh& source, const InputMesh& target,
     }
   }
   std::vector<VertexPair> inside = options.inside_features;
-  if (correspondence && inside.empty() && options.dense_features)
+  // Only a map the stage is sure of is worth following inside the patches.
+  if (correspondence && !correspondence->unsure && inside.empty() && options.dense_features)
     for (const FeatureMatch& f : correspondence->samples)
       if (std::none_of(features.begin(), features.end(), [&](const VertexPair& c) {
             return c.source == f.source || c.target == f.target;
