@@ -9,3 +9,9 @@ target_link_libraries(paper_tables PRIVATE metamorph_lib metamorph_warnings)
 target_compile_definitions(paper_tables PRIVATE
   METAMORPH_SHARED_MODELS="${CMAKE_SOURCE_DIR}/../shared/models"
   METAMORPH_EXAMPLES="${CMAKE_SOURCE_DIR}/examples")
+
+add_executable(bench_correspondence bench_correspondence.cpp)
+target_link_libraries(bench_correspondence PRIVATE metamorph_lib metamorph_warnings)
+target_compile_definitions(bench_correspondence PRIVATE
+  METAMORPH_SHARED_MODELS="${CMAKE_SOURCE_DIR}/../shared/models"
+  METAMORPH_EXAMPLES="${CMAKE_SOURCE_DIR}/examples")

@@ -351,8 +351,6 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   std::vector<Candidate> candidates;
   candidates.push_back(
       seeded_candidate(ctx, {}, 1.0, "functional map (orientation-preserving) + ZoomOut"));
-  candidates.push_back(
-      seeded_candidate(ctx, {}, -1.0, "functional map (orientation-reversing) + ZoomOut"));
   // The best few rigid starts, refined intrinsically: the geodesic distortion, not the
   // extrinsic fit, chooses among them (a head's face and back fit a sphere alike).
   for (std::size_t f = 0; f < fits.size(); ++f)
@@ -397,9 +395,8 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   Correspondence out;
   const Candidate* best = ranked.empty() ? &candidates[0] : ranked[0];
   if (const char* forced = std::getenv("METAMORPH_DEBUG_CANDIDATE")) best = &candidates[std::atoi(forced)];
-  auto full_map = [&](const Candidate& c) {
-    return dense_map(src, tgt, pointwise_map(src.spectrum.vectors, tgt.spectrum.vectors, c.fmap));
-  };
+  // The runner-up at the samples' resolution (it is shown, not used).
+  auto full_map = [&](const Candidate& c) { return dense_map(src, tgt, c.map); };
   const std::vector<int> best_map =
       pointwise_map(src.spectrum.vectors, tgt.spectrum.vectors, best->fmap);
   out.method = best->method;
