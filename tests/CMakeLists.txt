@@ -27,6 +27,7 @@ set(test_sources
   test_morph_file.cpp
   test_hostile_inputs.cpp
   test_soak.cpp
+  test_correspondence.cpp
 )
 foreach(src ${test_sources})
   get_filename_component(name ${src} NAME_WE)

@@ -110,7 +110,9 @@ TEST_F(Cli, GeomorphsAreOnByDefaultAndKeepTheEndFrames) {
   std::string out;
   for (const char* run : {"glide", "plain"})
     ASSERT_EQ(run_cli("morph " + p("s.off") + " " + p("t.ply") + " -o " + p(run) +
-                          " --frames 10 -q" + (std::string(run) == "plain" ? " --no-geomorph" : ""),
+                          // (the per-frame second pass swaps by in-between positions)
+                          " --frames 10 -q --no-second-pass" +
+                          (std::string(run) == "plain" ? " --no-geomorph" : ""),
                       out),
               0)
         << out;
@@ -331,7 +333,17 @@ TEST_F(Cli, ClosedMeshErrorsNameTheFileAndLeaveNoOutput) {
   TriangleMesh inside_out = make_random_closed(300, 5, ClosedShape::sphere);
   for (Face& f : inside_out.faces) std::swap(f[1], f[2]);
   write_mesh(dir_ / "inside_out.off", inside_out);
-  std::ofstream(dir_ / "three.txt") << "0 0\n1 1\n2 2\n";
+  {
+    // 1-3 pairs seed the automatic stage; two that send one place to two far-apart ones
+    // contradict each other.
+    const TriangleMesh sm = read_mesh(dir_ / "s.off"), tm = read_mesh(dir_ / "t.off");
+    const int a = sm.faces[0][0], b = sm.faces[0][1];
+    int far = 0;
+    for (int v = 0; v < tm.num_vertices(); ++v)
+      if ((tm.positions[v] - tm.positions[0]).norm() > (tm.positions[far] - tm.positions[0]).norm())
+        far = v;
+    std::ofstream(dir_ / "contradicting.txt") << a << " 0\n" << b << " " << far << "\n";
+  }
   std::ofstream(dir_ / "range.txt") << "0 0\n1 1\n2 2\n3 9999\n";
   std::ofstream(dir_ / "twice.txt") << "0 0\n1 1\n2 2\n1 3\n";
   std::ofstream(dir_ / "four.txt") << "0 0\n50 50\n100 100\n150 150\n";
@@ -341,7 +353,8 @@ TEST_F(Cli, ClosedMeshErrorsNameTheFileAndLeaveNoOutput) {
   const std::string st = p("s.off") + " " + p("t.off");
   const std::vector<ErrorCase> cases = {
       {"morph " + p("s.off") + " " + p("a.obj") + " -o " + p("o1"), "a.obj: is an open mesh"},
-      {"morph " + st + " -o " + p("o2") + " --pairs " + p("three.txt"), "at least 4"},
+      {"morph " + st + " -o " + p("o2") + " --pairs " + p("contradicting.txt"),
+       "contradict each other"},
       {"morph " + st + " -o " + p("o3") + " --pairs " + p("range.txt"), "does not exist"},
       {"morph " + st + " -o " + p("o4") + " --pairs " + p("twice.txt"), "two pairs"},
       {"morph " + st + " -o " + p("o5") + " --pairs " + p("four.txt") + " --layout " +

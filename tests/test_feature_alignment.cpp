@@ -104,7 +104,8 @@ Case make_case(std::uint64_t seed) {
   Case c{closed(1400, seed, ClosedShape::blobby, "s.off"),
          closed(1700, seed + 1, ClosedShape::ellipsoid, "t.off"),
          {}};
-  c.base = prepare_closed_pair(c.source, c.target, {});
+  // Without the correspondence's own inside features: the runs below bring theirs.
+  c.base = prepare_closed_pair(c.source, c.target, {.dense_features = false});
   return c;
 }
 

@@ -141,7 +141,7 @@ void evaluate(Candidate& c, const SpectralShape& src, const SpectralShape& tgt,
 }
 
 /// Two seeds contradict when one side has them at (nearly) the same place, 3 % of the
-/// diameter, and the other far apart, a third of it: no continuous map does that. Distances
+/// diameter or one edge, and the other far apart, a third of it: no continuous map does that. Distances
 /// alone cannot say more (the shared horse's tail touches its hock: 8 % apart, while the cow's
 /// tail and hoof are 73 % apart).
 void check_seed_distances(const SpectralShape& src, const SpectralShape& tgt,
@@ -154,7 +154,14 @@ void check_seed_distances(const SpectralShape& src, const SpectralShape& tgt,
     for (std::size_t j = i + 1; j < seeds.size(); ++j) {
       const double a = ds[seeds[j][0]] / src.extremities.diameter;
       const double b = dt[seeds[j][1]] / tgt.extremities.diameter;
-      if ((a < near && b > far) || (b < near && a > far))
+      auto adjacent = [](const SpectralShape& shape, int u, int v) {
+        const EdgeGraph& g = shape.graph;
+        return u == v || std::count(g.neighbours.begin() + g.offsets[u],
+                                    g.neighbours.begin() + g.offsets[u + 1], v) > 0;
+      };
+      const bool source_near = a < near || adjacent(src, seeds[i][0], seeds[j][0]);
+      const bool target_near = b < near || adjacent(tgt, seeds[i][1], seeds[j][1]);
+      if ((source_near && b > far) || (target_near && a > far))
         throw InputError(options.seeds_file,
                          describe_pair(int(i), options.seeds[i]) + " and " +
                              describe_pair(int(j), options.seeds[j]) +
@@ -393,7 +400,14 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
                          "shapes do not support; check left and right");
   }
   Correspondence out;
-  const Candidate* best = ranked.empty() ? &candidates[0] : ranked[0];
+  // With every candidate a reflection (nothing orientation-preserving fits), the least turned
+  // one, flagged unsure below.
+  const Candidate* best = ranked.empty()
+                              ? &*std::min_element(candidates.begin(), candidates.end(),
+                                                   [](const Candidate& a, const Candidate& b) {
+                                                     return a.flipped < b.flipped;
+                                                   })
+                              : ranked[0];
   if (const char* forced = std::getenv("METAMORPH_DEBUG_CANDIDATE")) best = &candidates[std::atoi(forced)];
   // The runner-up at the samples' resolution (it is shown, not used).
   auto full_map = [&](const Candidate& c) { return dense_map(src, tgt, c.map); };
@@ -444,6 +458,11 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
     if (!near_feature)
       out.samples.push_back({src.proxy.full_of[s], tgt.proxy.full_of[best_map[s]], out.confidence,
                              "dense map sample " + std::to_string(i + 1)});
+  }
+  // A layout needs four features: a round shape with few tips takes dense-map samples.
+  while (out.features.size() < 4 && !out.samples.empty()) {
+    out.features.push_back(out.samples.front());
+    out.samples.erase(out.samples.begin());
   }
   if (ranked.empty()) {
     out.unsure = true;

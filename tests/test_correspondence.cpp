@@ -1,0 +1,197 @@
+// The correspondence stage (src/correspondence/): the Laplacian and its spectrum against known
+// answers, and dense maps against ground truth made by construction (a rotated and scaled copy,
+// a remeshed copy, a mirrored copy that must not be matched reflected), seeds, `match`.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/errors.h"
+#include "correspondence/correspondence.h"
+#include "correspondence/laplace_beltrami.h"
+#include "correspondence/map_orientation.h"
+#include "correspondence/mesh_proxy.h"
+#include "mesh/generate.h"
+#include "mesh/mesh_io.h"
+#include "support.h"
+
+namespace metamorph {
+namespace {
+
+namespace fs = std::filesystem;
+
+double diagonal(const TriangleMesh& m) {
+  Vec3 lo = m.positions[0], hi = lo;
+  for (const Vec3& p : m.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  return (hi - lo).norm();
+}
+
+/// Median distance of each mapped source vertex to its true image, / target diagonal.
+double median_error(const TriangleMesh& target, const std::vector<int>& map,
+                    const std::vector<Vec3>& truth) {
+  std::vector<double> e;
+  for (std::size_t v = 0; v < map.size(); ++v)
+    e.push_back((target.positions[map[v]] - truth[v]).norm());
+  std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
+  return e[e.size() / 2] / diagonal(target);
+}
+
+TEST(Laplacian, CotangentWeightsAndLumpedMassOfARightTriangle) {
+  TriangleMesh m;
+  m.positions = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
+  m.faces = {{0, 1, 2}};
+  const CotanLaplacian l = cotan_laplacian(m);
+  // The hypotenuse faces the right angle (cot 90 = 0); the legs face 45 degrees (cot 1).
+  EXPECT_NEAR(l.stiffness.coeff(1, 2), 0.0, 1e-12);
+  EXPECT_NEAR(l.stiffness.coeff(0, 1), -0.5, 1e-12);
+  EXPECT_NEAR(l.stiffness.coeff(0, 2), -0.5, 1e-12);
+  EXPECT_NEAR(l.stiffness.coeff(0, 0), 1.0, 1e-12);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(l.mass[i], 1.0 / 6.0, 1e-12);
+    double row = 0.0;
+    for (int j = 0; j < 3; ++j) row += l.stiffness.coeff(i, j);
+    EXPECT_NEAR(row, 0.0, 1e-12);
+  }
+}
+
+TEST(Laplacian, SphereSpectrumHasMultiplicitiesOneThreeFive) {
+  const TriangleMesh sphere = make_random_closed(2000, 7, ClosedShape::sphere);
+  const CotanLaplacian l = cotan_laplacian(sphere);
+  const Spectrum s = laplace_spectrum(l, 9);
+  // Unit sphere: l (l + 1) with multiplicity 2l + 1: 0; 2, 2, 2; 6 x 5.
+  EXPECT_NEAR(s.values[0], 0.0, 1e-6);
+  for (int i = 1; i <= 3; ++i) EXPECT_NEAR(s.values[i], 2.0, 0.05) << i;
+  for (int i = 4; i <= 8; ++i) EXPECT_NEAR(s.values[i], 6.0, 0.15) << i;
+  // M-orthonormal.
+  const Eigen::MatrixXd gram = s.vectors.transpose() * l.mass.asDiagonal() * s.vectors;
+  EXPECT_LT((gram - Eigen::MatrixXd::Identity(9, 9)).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+TEST(Proxy, MapsEveryFullVertexToANearbyProxyVertex) {
+  const TriangleMesh mesh = make_random_closed(8000, 3, ClosedShape::blobby);
+  const MeshProxy proxy = make_proxy(mesh, {.vertices = 1000});
+  EXPECT_LE(proxy.mesh.num_vertices(), 1100);
+  EXPECT_GE(proxy.mesh.num_vertices(), 800);
+  ASSERT_EQ(proxy.of_full.size(), mesh.positions.size());
+  double worst = 0.0;
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    worst = std::max(worst, (proxy.mesh.positions[proxy.of_full[v]] - mesh.positions[v]).norm());
+  EXPECT_LT(worst / diagonal(mesh), 0.1);
+  for (int p = 0; p < proxy.mesh.num_vertices(); ++p)
+    EXPECT_EQ(mesh.positions[proxy.full_of[p]], proxy.mesh.positions[p]);
+}
+
+TEST(Correspondence, RotatedScaledCopyIsMatchedAlmostExactly) {
+  const TriangleMesh source = make_random_closed(2000, 11, ClosedShape::blobby);
+  const Eigen::Matrix3d r =
+      (Eigen::AngleAxisd(0.9, Vec3(1, 2, 3).normalized())).toRotationMatrix();
+  TriangleMesh target = source;
+  std::vector<Vec3> truth;
+  for (Vec3& p : target.positions) p = 3.5 * (r * p) + Vec3(10, -4, 2), truth.push_back(p);
+  const Correspondence c = find_correspondence(source, target);
+  EXPECT_LT(median_error(target, c.dense, truth), 0.02);
+  EXPECT_LT(flipped_fraction(source, target, c.dense), 0.2);
+  EXPECT_GE(c.features.size(), 4u);
+}
+
+TEST(Correspondence, RemeshedCopyIsMatchedWithoutReflection) {
+  const TriangleMesh source = make_random_closed(3000, 5, ClosedShape::blobby);
+  // A different connectivity on the same surface: the quadric simplification of the source.
+  const TriangleMesh target = make_proxy(source, {.vertices = 1800}).mesh;
+  const Correspondence c = find_correspondence(source, target);
+  EXPECT_LT(median_error(target, c.dense, source.positions), 0.02);
+  EXPECT_LT(flipped_fraction(source, target, c.dense), 0.2);
+}
+
+TEST(Correspondence, MirroredCopyIsNeverMatchedReflected) {
+  const TriangleMesh source = make_random_closed(2000, 13, ClosedShape::blobby);
+  TriangleMesh target = source;
+  for (Vec3& p : target.positions) p.x() = -p.x();
+  for (Face& f : target.faces) std::swap(f[1], f[2]);  // outward normals again
+  const Correspondence c = find_correspondence(source, target);
+  // The point-for-point mirror is a reflection: whatever is returned must not be one (or be
+  // flagged).
+  const double flipped = flipped_fraction(source, target, c.dense);
+  EXPECT_TRUE(flipped < 0.5 || c.unsure) << flipped;
+  EXPECT_GT(median_error(target, c.dense, target.positions), 0.0);
+}
+
+TEST(Correspondence, SeedsThatContradictEachOtherAreRefusedNamingThem) {
+  const TriangleMesh source = make_random_closed(1500, 17, ClosedShape::blobby);
+  const TriangleMesh target = source;
+  // Two source vertices of one face (the same place) sent to opposite ends of the target.
+  const int a = source.faces[0][0], b = source.faces[0][1];
+  int far = 0;
+  for (int v = 0; v < target.num_vertices(); ++v)
+    if ((target.positions[v] - target.positions[a]).norm() >
+        (target.positions[far] - target.positions[a]).norm())
+      far = v;
+  CorrespondenceOptions options;
+  options.seeds = {{a, a}, {b, far}};
+  options.seeds_file = "seeds.pairs";
+  try {
+    find_correspondence(source, target, options);
+    FAIL() << "contradicting seeds were accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("seeds.pairs"), std::string::npos) << what;
+    EXPECT_NE(what.find("pair 0"), std::string::npos) << what;  // 0-based, as everywhere
+    EXPECT_NE(what.find("pair 1"), std::string::npos) << what;
+  }
+}
+
+TEST(Correspondence, OneSeedIsKeptAsAFeature) {
+  const TriangleMesh source = make_random_closed(2000, 19, ClosedShape::blobby);
+  const TriangleMesh target = source;
+  CorrespondenceOptions options;
+  options.seeds = {{42, 42}};
+  const Correspondence c = find_correspondence(source, target, options);
+  ASSERT_FALSE(c.features.empty());
+  EXPECT_EQ(c.features[0].source, 42);
+  EXPECT_EQ(c.features[0].target, 42);
+  EXPECT_LT(median_error(target, c.dense, target.positions), 0.02);
+}
+
+TEST(MatchCommand, WritesPairsDenseMapAndColouredMeshes) {
+  const fs::path dir = fs::temp_directory_path() / "metamorph_test_match";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const TriangleMesh source = make_random_closed(1500, 23, ClosedShape::blobby);
+  TriangleMesh target = source;
+  for (Vec3& p : target.positions) p *= 2.0;
+  write_mesh(dir / "s.off", source);
+  write_mesh(dir / "t.off", target);
+  std::string out;
+  ASSERT_EQ(testing::run_cli("match " + (dir / "s.off").string() + " " + (dir / "t.off").string() +
+                                 " -o " + (dir / "m").string(),
+                             out),
+            0)
+      << out;
+  for (const char* f : {"pairs.txt", "source_to_target.txt", "source_colors.ply", "target_colors.ply"})
+    EXPECT_TRUE(fs::is_regular_file(dir / "m" / f)) << f;
+  std::ifstream map(dir / "m" / "source_to_target.txt");
+  std::string line;
+  int lines = 0;
+  std::vector<Vec3> images;
+  while (std::getline(map, line)) {
+    std::istringstream in(line);
+    Vec3 p;
+    ASSERT_TRUE(in >> p.x() >> p.y() >> p.z()) << line;
+    images.push_back(p);
+    ++lines;
+  }
+  EXPECT_EQ(lines, source.num_vertices());
+  double sum = 0.0;
+  for (int v = 0; v < source.num_vertices(); ++v) sum += (images[v] - target.positions[v]).norm();
+  EXPECT_LT(sum / source.num_vertices() / diagonal(target), 0.02);
+  // A --pairs file from match is accepted by morph's reader (comments per line).
+  EXPECT_GE(read_vertex_pairs(dir / "m" / "pairs.txt", source.num_vertices(), target.num_vertices()).size(), 1u);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace metamorph
