@@ -104,8 +104,9 @@ Case make_case(std::uint64_t seed) {
   Case c{closed(1400, seed, ClosedShape::blobby, "s.off"),
          closed(1700, seed + 1, ClosedShape::ellipsoid, "t.off"),
          {}};
-  // Without the correspondence's own inside features: the runs below bring theirs.
-  c.base = prepare_closed_pair(c.source, c.target, {.dense_features = false});
+  // The extrinsic automatic corners (feature_selection.h): these tests are about aligning
+  // features inside a layout, not about choosing its corners (tests/test_correspondence.cpp).
+  c.base = prepare_closed_pair(c.source, c.target, {.intrinsic = false});
   return c;
 }
 
@@ -155,7 +156,8 @@ TEST(FeatureAlignment, AFoldingWarpIsRepartitionedAndDenseFeaturesTerminate) {
         features_in_patch(c.base.patches[largest], 12, jitter, seed);
     ASSERT_EQ(features.size(), 12u);
     const ClosedRun run = run_closed_pipeline(
-        c.source, c.target, {.inside_features = features, .features_file = "features.txt"},
+        c.source, c.target,
+        {.intrinsic = false, .inside_features = features, .features_file = "features.txt"},
         priority_control_preset("ease"), CheckLevel::full);
     const FeatureAlignmentStats& a = run.pair.alignment;
     if (jitter > 0.05) {
@@ -211,7 +213,8 @@ TEST(FeatureAlignment, FeaturesInDifferentPatchesAreRefusedWithPairsAndCornersOt
   }
   // Without --pairs the layout is metamorph's choice: the feature becomes a corner instead.
   const ClosedRun run = run_closed_pipeline(
-      c.source, c.target, {.inside_features = crossed, .features_file = "features.txt"},
+      c.source, c.target,
+      {.intrinsic = false, .inside_features = crossed, .features_file = "features.txt"},
       priority_control_preset("ease"), CheckLevel::none);
   ASSERT_EQ(run.pair.alignment.features_as_corners.size(), 1u);
   EXPECT_EQ(run.pair.alignment.features_as_corners.front(), 0);
