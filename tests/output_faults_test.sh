@@ -30,6 +30,8 @@ expect_fault() {
   before=$(cd "$dir" && find . | sort && find . -type f -exec md5sum {} + | sort)
   out=$("$@" 2>&1)
   status=$?
+  # A warning of the run (e.g. an unsure automatic correspondence) may precede the error.
+  out=$(printf '%s\n' "$out" | grep -v '^metamorph: warning: ')
   after=$(cd "$dir" && find . | sort && find . -type f -exec md5sum {} + | sort)
   [ "$status" -eq 1 ] || fail "exit $status, not 1: $out"
   [ "$(printf '%s\n' "$out" | wc -l)" -eq 1 ] || fail "not one line: $out"

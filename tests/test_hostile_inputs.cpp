@@ -324,9 +324,24 @@ std::vector<HostileCase> catalog() {
                "{d}/p.txt: source vertex 150 is not on the boundary (a.off)"});
   c.push_back({"TooFewDiskPairs", text_file("p.txt", "0 0\n5 5\n"), disks + " --pairs {d}/p.txt",
                "{d}/p.txt: a disk needs at least 3 corner pairs, the file gives 2"});
-  c.push_back({"TooFewClosedPairs", text_file("p.txt", "0 0\n1 1\n2 2\n"),
-               spheres + " --pairs {d}/p.txt",
-               "{d}/p.txt: 3 pairs; a closed mesh needs at least 4 corresponding features"});
+  {
+    // 1-3 pairs seed the automatic correspondence; two that put one place (two vertices of a
+    // face) on two far-apart ones contradict each other.
+    const TriangleMesh s = make_random_closed(300, 3, ClosedShape::sphere);
+    const TriangleMesh t = make_random_closed(300, 4, ClosedShape::sphere);
+    const int a = s.faces[0][0], b = s.faces[0][1];
+    int far = 0;
+    for (int v = 0; v < t.num_vertices(); ++v)
+      if ((t.positions[v] - t.positions[a]).norm() > (t.positions[far] - t.positions[a]).norm())
+        far = v;
+    const std::string pairs = std::to_string(a) + " " + std::to_string(a) + "\n" +
+                              std::to_string(b) + " " + std::to_string(far) + "\n";
+    c.push_back({"ContradictingSeedPairs", text_file("p.txt", pairs), spheres + " --pairs {d}/p.txt",
+                 "{d}/p.txt: pair 0 (" + std::to_string(a) + " " + std::to_string(a) +
+                     ") and pair 1 (" + std::to_string(b) + " " + std::to_string(far) +
+                     ") contradict each other: side by side on the source, far apart on the "
+                     "target"});
+  }
   c.push_back({"LayoutNotASphere",
                [](const fs::path& dir) {
                  write_text(dir / "p.txt", tetrahedron_pairs());

@@ -165,10 +165,9 @@ void check_seed_distances(const SpectralShape& src, const SpectralShape& tgt,
         throw InputError(options.seeds_file,
                          describe_pair(int(i), options.seeds[i]) + " and " +
                              describe_pair(int(j), options.seeds[j]) +
-                             " contradict each other: their source vertices are " +
-                             std::to_string(int(std::round(100 * a))) +
-                             "% of the shape apart, their targets " +
-                             std::to_string(int(std::round(100 * b))) + "%");
+                             " contradict each other: side by side on the " +
+                             (source_near ? "source" : "target") + ", far apart on the " +
+                             (source_near ? "target" : "source"));
     }
   }
 }
