@@ -241,14 +241,35 @@ double map_difference(const SpectralShape& tgt, const std::vector<int>& a,
   return sum / std::max<std::size_t>(1, samples.size()) / std::max(1e-300, (hi - lo).norm());
 }
 
-/// Per full source vertex the target vertex: through the nearest source proxy vertex, its
-/// image on the target proxy, and that proxy vertex's full vertex.
-std::vector<int> dense_map(const SpectralShape& src, const SpectralShape& tgt,
-                           const std::vector<int>& proxy_map) {
-  std::vector<int> out(src.proxy.of_full.size());
-  for (std::size_t v = 0; v < out.size(); ++v)
-    out[v] = tgt.proxy.full_of[proxy_map[src.proxy.of_full[v]]];
-  return out;
+/// Per full source vertex the target vertex. On a mesh that is its own proxy, the map itself;
+/// else the images of the source vertex's 4 nearest proxy vertices, averaged with inverse
+/// distance weights and snapped to the nearest full target vertex: the full map then varies as
+/// smoothly as the surface (a nearest-proxy-vertex map would send a whole neighbourhood onto
+/// one point and turn the triangles between such neighbourhoods over).
+std::vector<int> dense_map(const TriangleMesh& source, const TriangleMesh& target,
+                           const SpectralShape& src, const SpectralShape& tgt,
+                           const std::vector<int>& proxy_map, bool smooth = true) {
+  const std::size_t n = source.positions.size();
+  if (!smooth || src.proxy.mesh.num_vertices() == source.num_vertices()) {
+    std::vector<int> out(n);
+    for (std::size_t v = 0; v < n; ++v) out[v] = tgt.proxy.full_of[proxy_map[src.proxy.of_full[v]]];
+    return out;
+  }
+  constexpr int k = 4;
+  const std::vector<int> near = nearest_points(src.proxy.mesh.positions, source.positions, k);
+  std::vector<Vec3> images(n);
+  for (std::size_t v = 0; v < n; ++v) {
+    Vec3 sum = Vec3::Zero();
+    double weights = 0.0;
+    for (int j = 0; j < k; ++j) {
+      const int p = near[v * k + j];
+      const double w = 1.0 / std::max(1e-12, (src.proxy.mesh.positions[p] - source.positions[v]).norm());
+      sum += w * tgt.proxy.mesh.positions[proxy_map[p]];
+      weights += w;
+    }
+    images[v] = sum / weights;
+  }
+  return nearest_points(target.positions, images);
 }
 
 /// Tip assignments: unary = how unlike the two tips' prominence (average geodesic distance,
@@ -409,11 +430,11 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
                               : ranked[0];
   if (const char* forced = std::getenv("METAMORPH_DEBUG_CANDIDATE")) best = &candidates[std::atoi(forced)];
   // The runner-up at the samples' resolution (it is shown, not used).
-  auto full_map = [&](const Candidate& c) { return dense_map(src, tgt, c.map); };
+  auto full_map = [&](const Candidate& c) { return dense_map(source, target, src, tgt, c.map, false); };
   const std::vector<int> best_map =
       pointwise_map(src.spectrum.vectors, tgt.spectrum.vectors, best->fmap);
   out.method = best->method;
-  out.dense = dense_map(src, tgt, best_map);
+  out.dense = dense_map(source, target, src, tgt, best_map);
   // The runner-up is the best candidate that is a different map (a tenth of the diagonal
   // apart on average: the mirror, the head turned round), not one that converged alike.
   const Candidate* runner = nullptr;

@@ -30,7 +30,8 @@ using Distance = Search::Distance;
 
 }  // namespace
 
-std::vector<int> nearest_points(const std::vector<Vec3>& points, const std::vector<Vec3>& queries) {
+std::vector<int> nearest_points(const std::vector<Vec3>& points, const std::vector<Vec3>& queries,
+                                int k) {
   std::vector<Point> cgal_points;
   cgal_points.reserve(points.size());
   for (const Vec3& p : points) cgal_points.emplace_back(p.x(), p.y(), p.z());
@@ -40,13 +41,19 @@ std::vector<int> nearest_points(const std::vector<Vec3>& points, const std::vect
             Tree::Splitter(), Traits(map));
   tree.build();
   const Distance distance(map);
-  std::vector<int> out(queries.size(), -1);
+  std::vector<int> out(queries.size() * k, -1);
   for (std::size_t i = 0; i < queries.size(); ++i) {
-    const Search search(tree, Point(queries[i].x(), queries[i].y(), queries[i].z()), 1, 0, true,
+    const Search search(tree, Point(queries[i].x(), queries[i].y(), queries[i].z()), k, 0, true,
                         distance);
-    if (search.begin() != search.end()) out[i] = search.begin()->first;
+    int j = 0;
+    for (auto it = search.begin(); it != search.end() && j < k; ++it, ++j) out[i * k + j] = it->first;
+    for (; j < k; ++j) out[i * k + j] = j > 0 ? out[i * k + j - 1] : 0;
   }
   return out;
+}
+
+std::vector<int> nearest_points(const std::vector<Vec3>& points, const std::vector<Vec3>& queries) {
+  return nearest_points(points, queries, 1);
 }
 
 MeshProxy make_proxy(const TriangleMesh& mesh, const ProxyOptions& options) {

@@ -30,4 +30,10 @@ MeshProxy make_proxy(const TriangleMesh& mesh, const ProxyOptions& options = {})
 /// Nearest of `points` to each of `queries` (a kd-tree; ties by index).
 std::vector<int> nearest_points(const std::vector<Vec3>& points, const std::vector<Vec3>& queries);
 
+/// The `k` nearest of `points` to each query, nearest first: k entries per query, flattened
+/// (fewer points than k: the missing entries repeat the last found).
+/// \pre points not empty, k >= 1
+std::vector<int> nearest_points(const std::vector<Vec3>& points, const std::vector<Vec3>& queries,
+                                int k);
+
 }  // namespace metamorph
