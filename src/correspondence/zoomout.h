@@ -12,12 +12,12 @@ namespace metamorph {
 
 struct ZoomOutOptions {
   int final_size = 60;  ///< eigenfunctions at the end (the map's resolution)
-  int step = 5;         ///< eigenfunctions added per iteration
+  int step = 4;         ///< eigenfunctions added per iteration
   /// The iterations run on this many evenly drawn vertices of each mesh (Melzi et al.'s
   /// sampled variant: the map is smooth, a thousand points pin a 60-function basis); the
   /// final map is computed for every source vertex.
-  int source_samples = 500;
-  int target_samples = 1000;
+  int source_samples = 600;
+  int target_samples = 1200;
 };
 
 /// `count` of the rows 0 .. n-1 (all when fewer), drawn by a fixed-seed shuffle: evenly spread
