@@ -1,7 +1,6 @@
 #include "match_command.h"
 
 #include <cstdio>
-#include <cstdlib>
 
 #include "core/errors.h"
 #include "core/output_files.h"
@@ -22,7 +21,7 @@ int run_match(const MatchCommand& command) {
     options.seeds =
         read_vertex_pairs(*command.pairs, source.mesh.num_vertices(), target.mesh.num_vertices());
     options.seeds_file = *command.pairs;
-    if (options.seeds.size() > 3 && !std::getenv("METAMORPH_DEBUG_CORRESPONDENCE"))
+    if (options.seeds.size() > 3)
       throw UsageError("match takes 1-3 seed pairs; with 4 or more, morph with --pairs directly");
   }
   const Correspondence c = find_correspondence(source.mesh, target.mesh, options);
@@ -33,8 +32,9 @@ int run_match(const MatchCommand& command) {
     std::printf("metamorph: %zu feature pairs, confidence %.2f (%s), %.2f s\n", c.features.size(),
                 c.confidence, c.method.c_str(), c.seconds);
     if (c.unsure)
-      std::printf("metamorph: warning: unsure (%s); fix it with `metamorph pick` or a few --pairs\n",
-                  c.reason.c_str());
+      std::printf(
+          "metamorph: warning: unsure (%s); fix it with `metamorph pick` or a few --pairs\n",
+          c.reason.c_str());
   }
   return 0;
 }

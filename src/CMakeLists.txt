@@ -51,6 +51,7 @@ add_library(metamorph_lib
   correspondence/map_orientation.cpp
   correspondence/tip_matching.cpp
   correspondence/spectral_shape.cpp
+  correspondence/candidate_maps.cpp
   correspondence/correspondence.cpp
   correspondence/correspondence_files.cpp
   pipeline/morph_pipeline.cpp

@@ -87,8 +87,7 @@ TEST(Proxy, MapsEveryFullVertexToANearbyProxyVertex) {
 
 TEST(Correspondence, RotatedScaledCopyIsMatchedAlmostExactly) {
   const TriangleMesh source = make_random_closed(2000, 11, ClosedShape::blobby);
-  const Eigen::Matrix3d r =
-      (Eigen::AngleAxisd(0.9, Vec3(1, 2, 3).normalized())).toRotationMatrix();
+  const Eigen::Matrix3d r = (Eigen::AngleAxisd(0.9, Vec3(1, 2, 3).normalized())).toRotationMatrix();
   TriangleMesh target = source;
   std::vector<Vec3> truth;
   for (Vec3& p : target.positions) p = 3.5 * (r * p) + Vec3(10, -4, 2), truth.push_back(p);
@@ -171,7 +170,8 @@ TEST(MatchCommand, WritesPairsDenseMapAndColouredMeshes) {
                              out),
             0)
       << out;
-  for (const char* f : {"pairs.txt", "source_to_target.txt", "source_colors.ply", "target_colors.ply"})
+  for (const char* f :
+       {"pairs.txt", "source_to_target.txt", "source_colors.ply", "target_colors.ply"})
     EXPECT_TRUE(fs::is_regular_file(dir / "m" / f)) << f;
   std::ifstream map(dir / "m" / "source_to_target.txt");
   std::string line;
@@ -189,7 +189,9 @@ TEST(MatchCommand, WritesPairsDenseMapAndColouredMeshes) {
   for (int v = 0; v < source.num_vertices(); ++v) sum += (images[v] - target.positions[v]).norm();
   EXPECT_LT(sum / source.num_vertices() / diagonal(target), 0.02);
   // A --pairs file from match is accepted by morph's reader (comments per line).
-  EXPECT_GE(read_vertex_pairs(dir / "m" / "pairs.txt", source.num_vertices(), target.num_vertices()).size(), 1u);
+  EXPECT_GE(read_vertex_pairs(dir / "m" / "pairs.txt", source.num_vertices(), target.num_vertices())
+                .size(),
+            1u);
   fs::remove_all(dir);
 }
 

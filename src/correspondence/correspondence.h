@@ -28,13 +28,13 @@ namespace metamorph {
 
 struct CorrespondenceOptions {
   SpectralShapeOptions shape;
-  int initial_basis = 20;  ///< eigenfunctions of the first functional map
+  int initial_basis = 20;    ///< eigenfunctions of the first functional map
   int extrinsic_starts = 2;  ///< best rigid alignments (of 24) refined as candidates
   ZoomOutOptions zoomout;
   TipMatchingOptions tips;
-  std::vector<VertexPair> seeds;  ///< 1-3 user pairs (full mesh vertices)
+  std::vector<VertexPair> seeds;     ///< 1-3 user pairs (full mesh vertices)
   std::filesystem::path seeds_file;  ///< named in the error when the seeds contradict
-  int threads = 0;                ///< the two meshes are prepared in parallel (0: per core)
+  int threads = 0;                   ///< the two meshes are prepared in parallel (0: per core)
 };
 
 struct FeatureMatch {
@@ -50,9 +50,9 @@ struct Correspondence {
   /// Evenly spread source points (geodesic farthest-point samples away from the features) and
   /// their dense images: inside features that make a morph follow the dense map.
   std::vector<FeatureMatch> samples;
-  double confidence = 0.0;             ///< in [0, 1]
-  std::string runner_up_method;        ///< the second-best candidate ("" when none)
-  std::vector<int> runner_up;          ///< its dense map (empty when none)
+  double confidence = 0.0;       ///< in [0, 1]
+  std::string runner_up_method;  ///< the second-best candidate ("" when none)
+  std::vector<int> runner_up;    ///< its dense map (empty when none)
   double runner_up_confidence = 0.0;
   bool unsure = false;
   std::string reason;  ///< why unsure

@@ -22,7 +22,8 @@ std::string colored_ply(const TriangleMesh& mesh, const std::vector<std::array<i
                     std::to_string(mesh.num_vertices()) +
                     "\nproperty double x\nproperty double y\nproperty double z\n"
                     "property uchar red\nproperty uchar green\nproperty uchar blue\n"
-                    "element face " + std::to_string(mesh.num_faces()) +
+                    "element face " +
+                    std::to_string(mesh.num_faces()) +
                     "\nproperty list uchar int vertex_indices\nend_header\n";
   for (int v = 0; v < mesh.num_vertices(); ++v) {
     for (int c = 0; c < 3; ++c) append_number(out, mesh.positions[v][c]), out += ' ';
@@ -30,7 +31,8 @@ std::string colored_ply(const TriangleMesh& mesh, const std::vector<std::array<i
            std::to_string(rgb[v][2]) + '\n';
   }
   for (const Face& f : mesh.faces)
-    out += "3 " + std::to_string(f[0]) + ' ' + std::to_string(f[1]) + ' ' + std::to_string(f[2]) + '\n';
+    out += "3 " + std::to_string(f[0]) + ' ' + std::to_string(f[1]) + ' ' + std::to_string(f[2]) +
+           '\n';
   return out;
 }
 

@@ -50,8 +50,10 @@ Eigen::MatrixXd estimate_functional_map(const FunctionalMapTerms& terms,
   // Orientation: C O_t = sign * O_s C, each pair normalized to unit Frobenius norm.
   const std::size_t operators = terms.source_operators.size();
   for (std::size_t f = 0; f < operators; ++f) {
-    const Eigen::MatrixXd os = terms.source_operators[f] / std::max(1e-300, terms.source_operators[f].norm());
-    const Eigen::MatrixXd ot = terms.target_operators[f] / std::max(1e-300, terms.target_operators[f].norm());
+    const Eigen::MatrixXd os =
+        terms.source_operators[f] / std::max(1e-300, terms.source_operators[f].norm());
+    const Eigen::MatrixXd ot =
+        terms.target_operators[f] / std::max(1e-300, terms.target_operators[f].norm());
     add_commutator(options.orientation_sign * os, ot,
                    scale * options.orientation_weight / static_cast<double>(operators), normal);
   }

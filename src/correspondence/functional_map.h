@@ -23,8 +23,8 @@ struct FunctionalMapOptions {
 };
 
 struct FunctionalMapTerms {
-  Eigen::MatrixXd source_descriptors;  ///< k_s x q: Phi_s^T M_s F_s
-  Eigen::MatrixXd target_descriptors;  ///< k_t x q: Phi_t^T M_t F_t
+  Eigen::MatrixXd source_descriptors;            ///< k_s x q: Phi_s^T M_s F_s
+  Eigen::MatrixXd target_descriptors;            ///< k_t x q: Phi_t^T M_t F_t
   Eigen::VectorXd source_values, target_values;  ///< the eigenvalues (unit-area meshes)
   std::vector<Eigen::MatrixXd> source_operators, target_operators;  ///< orientation, per f
 };

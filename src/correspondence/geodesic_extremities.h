@@ -13,7 +13,7 @@ namespace metamorph {
 
 /// Adjacency with edge lengths, for Dijkstra.
 struct EdgeGraph {
-  std::vector<int> offsets;   ///< per vertex, into neighbours / lengths
+  std::vector<int> offsets;  ///< per vertex, into neighbours / lengths
   std::vector<int> neighbours;
   std::vector<double> lengths;
 };
@@ -25,17 +25,17 @@ std::vector<double> geodesic_distances(const EdgeGraph& graph, int from,
                                        double radius = std::numeric_limits<double>::infinity());
 
 struct ExtremityOptions {
-  int samples = 16;            ///< farthest-point samples the average distance is taken over
-  double tip_radius = 0.1;     ///< a tip is the largest within this geodesic radius (of diameter)
-  int max_tips = 10;           ///< most prominent first (four legs, head, tail, ears, horns)
+  int samples = 16;         ///< farthest-point samples the average distance is taken over
+  double tip_radius = 0.1;  ///< a tip is the largest within this geodesic radius (of diameter)
+  int max_tips = 10;        ///< most prominent first (four legs, head, tail, ears, horns)
 };
 
 struct Extremities {
-  std::vector<int> tips;             ///< vertices, most prominent (largest AGD) first
-  std::vector<double> average;       ///< per vertex: average geodesic distance / diameter
-  double diameter = 0.0;             ///< largest geodesic distance found (edge graph)
+  std::vector<int> tips;                      ///< vertices, most prominent (largest AGD) first
+  std::vector<double> average;                ///< per vertex: average geodesic distance / diameter
+  double diameter = 0.0;                      ///< largest geodesic distance found (edge graph)
   std::vector<std::vector<double>> from_tip;  ///< per tip: distances to every vertex / diameter
-  std::vector<int> samples;  ///< the farthest-point samples
+  std::vector<int> samples;                   ///< the farthest-point samples
   std::vector<std::vector<double>> from_sample;  ///< per sample: distances / diameter
 };
 

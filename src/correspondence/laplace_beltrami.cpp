@@ -1,8 +1,9 @@
 #include "correspondence/laplace_beltrami.h"
 
-#include <Eigen/SparseCholesky>
 #include <Spectra/MatOp/SparseSymMatProd.h>
 #include <Spectra/SymGEigsShiftSolver.h>
+
+#include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <numeric>
 

@@ -1,11 +1,11 @@
 #include "correspondence/mesh_proxy.h"
 
-#include <meshoptimizer.h>
-
 #include <CGAL/Orthogonal_k_neighbor_search.h>
 #include <CGAL/Search_traits_3.h>
 #include <CGAL/Search_traits_adapter.h>
 #include <CGAL/Simple_cartesian.h>
+#include <meshoptimizer.h>
+
 #include <boost/iterator/counting_iterator.hpp>
 
 namespace metamorph {
@@ -37,8 +37,8 @@ std::vector<int> nearest_points(const std::vector<Vec3>& points, const std::vect
   for (const Vec3& p : points) cgal_points.emplace_back(p.x(), p.y(), p.z());
   const PointOf map{&cgal_points};
   Tree tree(boost::counting_iterator<int>(0),
-            boost::counting_iterator<int>(static_cast<int>(points.size())),
-            Tree::Splitter(), Traits(map));
+            boost::counting_iterator<int>(static_cast<int>(points.size())), Tree::Splitter(),
+            Traits(map));
   tree.build();
   const Distance distance(map);
   std::vector<int> out(queries.size() * k, -1);
@@ -46,7 +46,8 @@ std::vector<int> nearest_points(const std::vector<Vec3>& points, const std::vect
     const Search search(tree, Point(queries[i].x(), queries[i].y(), queries[i].z()), k, 0, true,
                         distance);
     int j = 0;
-    for (auto it = search.begin(); it != search.end() && j < k; ++it, ++j) out[i * k + j] = it->first;
+    for (auto it = search.begin(); it != search.end() && j < k; ++it, ++j)
+      out[i * k + j] = it->first;
     for (; j < k; ++j) out[i * k + j] = j > 0 ? out[i * k + j - 1] : 0;
   }
   return out;
@@ -83,10 +84,9 @@ MeshProxy make_proxy(const TriangleMesh& mesh, const ProxyOptions& options) {
   // A closed genus-0 mesh has about twice as many faces as vertices.
   const std::size_t target_indices = 3 * 2 * static_cast<std::size_t>(options.vertices);
   std::vector<unsigned> simplified(indices.size());
-  const std::size_t count =
-      meshopt_simplify(simplified.data(), indices.data(), indices.size(), xyz.data(), n,
-                       3 * sizeof(float), target_indices, /*target_error=*/1.0f,
-                       meshopt_SimplifyLockBorder, nullptr);
+  const std::size_t count = meshopt_simplify(
+      simplified.data(), indices.data(), indices.size(), xyz.data(), n, 3 * sizeof(float),
+      target_indices, /*target_error=*/1.0f, meshopt_SimplifyLockBorder, nullptr);
   std::vector<int> proxy_of(n, -1);
   for (std::size_t i = 0; i + 2 < count; i += 3) {
     Face f{};

@@ -17,9 +17,9 @@ struct ProxyOptions {
 };
 
 struct MeshProxy {
-  TriangleMesh mesh;            ///< the simplified mesh (same orientation as the input)
-  std::vector<int> of_full;     ///< per full vertex: its nearest proxy vertex
-  std::vector<int> full_of;     ///< per proxy vertex: its nearest full vertex
+  TriangleMesh mesh;         ///< the simplified mesh (same orientation as the input)
+  std::vector<int> of_full;  ///< per full vertex: its nearest proxy vertex
+  std::vector<int> full_of;  ///< per proxy vertex: its nearest full vertex
 };
 
 /// Quadric edge collapse (meshoptimizer's simplifier: Garland-Heckbert error quadrics with

@@ -17,8 +17,10 @@ Eigen::Index first_nonzero(const Spectrum& s) {
 }  // namespace
 
 std::pair<double, double> common_log_range(const Spectrum& a, const Spectrum& b) {
-  const double lo = std::max(std::log(a.values[first_nonzero(a)]), std::log(b.values[first_nonzero(b)]));
-  const double hi = std::min(std::log(a.values[a.values.size() - 1]), std::log(b.values[b.values.size() - 1]));
+  const double lo =
+      std::max(std::log(a.values[first_nonzero(a)]), std::log(b.values[first_nonzero(b)]));
+  const double hi =
+      std::min(std::log(a.values[a.values.size() - 1]), std::log(b.values[b.values.size() - 1]));
   return {lo, std::max(hi, lo + 1e-6)};
 }
 

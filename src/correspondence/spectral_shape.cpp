@@ -1,34 +1,20 @@
 #include "correspondence/spectral_shape.h"
 
 #include <algorithm>
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
 
 namespace metamorph {
 
 SpectralShape make_spectral_shape(const TriangleMesh& mesh, const SpectralShapeOptions& options) {
   SpectralShape shape;
-  const auto start = std::chrono::steady_clock::now();
-  const bool debug = std::getenv("METAMORPH_DEBUG_CORRESPONDENCE") != nullptr;
-  auto lap = [&](const char* what) {
-    if (debug)
-      std::fprintf(stderr, "    shape %d: %s at %.3f s\n", mesh.num_vertices(), what,
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  };
   shape.proxy = make_proxy(mesh, options.proxy);
-  lap("proxy");
   CotanLaplacian laplacian = cotan_laplacian(shape.proxy.mesh);
   // Unit area: eigenvalues and descriptors become scale invariant (W does not depend on scale).
   laplacian.mass /= laplacian.mass.sum();
   const int k = std::min(options.eigenpairs, shape.proxy.mesh.num_vertices() - 2);
   shape.spectrum = laplace_spectrum(laplacian, k);
   shape.mass = laplacian.mass;
-  lap("spectrum");
-  lap("descriptors");
   shape.graph = edge_graph(shape.proxy.mesh);
   shape.extremities = geodesic_extremities(shape.proxy.mesh, shape.graph, options.extremities);
-  lap("extremities");
   return shape;
 }
 

@@ -27,7 +27,8 @@ struct SpectralShape {
 };
 
 /// \pre mesh valid and connected, more than eigenpairs + 1 vertices
-SpectralShape make_spectral_shape(const TriangleMesh& mesh, const SpectralShapeOptions& options = {});
+SpectralShape make_spectral_shape(const TriangleMesh& mesh,
+                                  const SpectralShapeOptions& options = {});
 
 /// The wave kernel signatures of both shapes, at the energies they share.
 void add_wave_kernels(SpectralShape& a, SpectralShape& b, const WaveKernelOptions& options = {});

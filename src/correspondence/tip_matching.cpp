@@ -98,8 +98,9 @@ std::vector<TipAssignment> match_tips(const std::vector<std::vector<double>>& un
       a.cost_of[i] = unary[i][target_of[i]];
       for (int k = 0; k < ns; ++k)
         if (k != i && target_of[k] >= 0)
-          a.cost_of[i] += 0.5 * search.pair_weight * std::abs(source_between[i][k] -
-                                         target_between[target_of[i]][target_of[k]]);
+          a.cost_of[i] +=
+              0.5 * search.pair_weight *
+              std::abs(source_between[i][k] - target_between[target_of[i]][target_of[k]]);
     }
     out.push_back(std::move(a));
   }

@@ -21,7 +21,7 @@ struct TipMatchingOptions {
 };
 
 struct TipAssignment {
-  std::vector<int> target_of;  ///< per source tip: the target tip, or -1
+  std::vector<int> target_of;   ///< per source tip: the target tip, or -1
   std::vector<double> cost_of;  ///< per matched source tip: its share of the cost
   double cost = 0.0;
 };

@@ -1,7 +1,7 @@
 #include "correspondence/zoomout.h"
 
-#include <algorithm>
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <random>
 
 namespace metamorph {
@@ -11,9 +11,11 @@ namespace {
 /// Rows of `basis` (first k columns) at `rows`, as floats: the nearest-neighbour search is a
 /// matrix product, and single precision halves its cost without changing any argmin that
 /// matters (embedding distances differ far above float resolution).
-Eigen::MatrixXf rows_of(const Eigen::MatrixXd& basis, const std::vector<int>& rows, Eigen::Index k) {
+Eigen::MatrixXf rows_of(const Eigen::MatrixXd& basis, const std::vector<int>& rows,
+                        Eigen::Index k) {
   Eigen::MatrixXf out(rows.size(), k);
-  for (std::size_t i = 0; i < rows.size(); ++i) out.row(i) = basis.row(rows[i]).head(k).cast<float>();
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    out.row(i) = basis.row(rows[i]).head(k).cast<float>();
   return out;
 }
 
@@ -41,7 +43,8 @@ std::vector<int> pointwise_map(const Eigen::MatrixXd& source_basis,
                                const std::vector<int>& target_rows, const Eigen::MatrixXd& c) {
   const Eigen::Index ks = c.rows(), kt = c.cols();
   const Eigen::MatrixXf source = rows_of(source_basis, source_rows, ks);
-  const Eigen::MatrixXf target = rows_of(target_basis, target_rows, kt) * c.transpose().cast<float>();
+  const Eigen::MatrixXf target =
+      rows_of(target_basis, target_rows, kt) * c.transpose().cast<float>();
   const Eigen::VectorXf target_norms = target.rowwise().squaredNorm();
   std::vector<int> out(source.rows(), 0);
   // ||s - t||^2 = |s|^2 + |t|^2 - 2 s.t, in blocks of source rows (one matrix product each).
@@ -80,7 +83,8 @@ Eigen::MatrixXd zoomout(const Eigen::MatrixXd& initial, const Eigen::MatrixXd& s
   Eigen::MatrixXd c = initial;
   for (int k = static_cast<int>(c.rows()) + options.step;; k += options.step) {
     k = std::min(k, options.final_size);
-    const std::vector<int> map = pointwise_map(source_basis, source_rows, target_basis, target_rows, c);
+    const std::vector<int> map =
+        pointwise_map(source_basis, source_rows, target_basis, target_rows, c);
     // On samples the basis is not orthonormal: C by least squares, Phi_s(S) C = Phi_t(T(S)).
     Eigen::MatrixXd phi_s(source_rows.size(), k), phi_t(source_rows.size(), k);
     for (std::size_t i = 0; i < source_rows.size(); ++i) {

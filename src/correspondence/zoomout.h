@@ -46,7 +46,7 @@ Eigen::MatrixXd functional_map_of(const std::vector<int>& map, const Eigen::Matr
 /// functional map (point-to-point: pointwise_map of it).
 /// \pre both bases have at least options.final_size columns
 Eigen::MatrixXd zoomout(const Eigen::MatrixXd& initial, const Eigen::MatrixXd& source_basis,
-                         const Eigen::VectorXd& source_mass, const Eigen::MatrixXd& target_basis,
-                         const ZoomOutOptions& options = {});
+                        const Eigen::VectorXd& source_mass, const Eigen::MatrixXd& target_basis,
+                        const ZoomOutOptions& options = {});
 
 }  // namespace metamorph

@@ -2,8 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <numeric>
 #include <string>
 #include <unordered_map>
@@ -458,9 +456,7 @@ ClosedPair prepare_closed_pair(const InputMesh& source, const InputMesh& target,
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       pair.embedding_retries = retry;
       return pair;
-    } catch (const InputError& e) {
-      if (std::getenv("METAMORPH_DEBUG_CORRESPONDENCE"))
-        std::fprintf(stderr, "  attempt %d failed: %s\n", retry, e.what());
+    } catch (const InputError&) {
       const bool seeded = options.pairs && options.pairs->size() < 4;
       if ((options.pairs && !seeded) || options.layout_file || retry == kRetries) throw;
       // Seeds keep the intrinsic stage; automatic features fall back to the extrinsic choice

@@ -1,0 +1,187 @@
+#include "correspondence/candidate_maps.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+#include "correspondence/functional_map.h"
+#include "correspondence/map_orientation.h"
+#include "correspondence/mesh_proxy.h"
+#include "correspondence/orientation_operator.h"
+#include "correspondence/spectral_descriptors.h"
+
+namespace metamorph {
+namespace {
+
+/// Heat kernel columns k_t(p, .) at the seed vertices, three time scales around the spectrum's
+/// middle: landmark descriptors that every candidate must preserve.
+Eigen::MatrixXd seed_descriptors(const SpectralShape& shape, const std::vector<int>& seeds,
+                                 double lambda_mid) {
+  const Spectrum& s = shape.spectrum;
+  Eigen::MatrixXd out(s.vectors.rows(), 3 * seeds.size());
+  int column = 0;
+  for (int seed : seeds)
+    for (double scale : {0.5, 2.0, 8.0}) {
+      const Eigen::VectorXd w = (-(scale / lambda_mid) * s.values.array()).exp().matrix();
+      Eigen::VectorXd c = s.vectors * w.cwiseProduct(s.vectors.row(seed).transpose());
+      out.col(column++) = c / std::max(1e-300, std::sqrt(c.cwiseProduct(c).dot(shape.mass)));
+    }
+  return out;
+}
+
+/// The functional map terms: wave kernel signatures and, for seeds, landmark heat kernels that
+/// weigh as much as all the wave kernel energies together.
+FunctionalMapTerms map_terms(const MapContext& ctx, const std::vector<std::array<int, 2>>& seeds) {
+  std::vector<int> ss, ts;
+  for (const auto& [s, t] : seeds) ss.push_back(s), ts.push_back(t);
+  // One time scale for both shapes (unit area): the geometric middle of the shared range.
+  const auto [lo, hi] = common_log_range(ctx.src.spectrum, ctx.tgt.spectrum);
+  const double lambda_mid = std::exp(0.5 * (lo + hi));
+  const Eigen::MatrixXd src_seed = seed_descriptors(ctx.src, ss, lambda_mid);
+  const Eigen::MatrixXd tgt_seed = seed_descriptors(ctx.tgt, ts, lambda_mid);
+  const int k = ctx.k;
+  auto project = [k](const SpectralShape& s, const Eigen::MatrixXd& f) {
+    return Eigen::MatrixXd(s.spectrum.vectors.leftCols(k).transpose() * s.mass.asDiagonal() * f);
+  };
+  const double seed_weight =
+      src_seed.cols() ? std::sqrt(double(ctx.src.descriptors.cols()) / src_seed.cols()) : 0.0;
+  Eigen::MatrixXd fs(ctx.src.descriptors.rows(), ctx.src.descriptors.cols() + src_seed.cols());
+  fs << ctx.src.descriptors, seed_weight * src_seed;
+  Eigen::MatrixXd ft(ctx.tgt.descriptors.rows(), ctx.tgt.descriptors.cols() + tgt_seed.cols());
+  ft << ctx.tgt.descriptors, seed_weight * tgt_seed;
+  FunctionalMapTerms terms;
+  terms.source_descriptors = project(ctx.src, fs);
+  terms.target_descriptors = project(ctx.tgt, ft);
+  terms.source_values = ctx.src.spectrum.values.head(k);
+  terms.target_values = ctx.tgt.spectrum.values.head(k);
+  terms.source_operators = ctx.source_operators;
+  terms.target_operators = ctx.target_operators;
+  return terms;
+}
+
+/// Mean |d_s(a, b) - d_t(T a, T b)| over the farthest-point samples of the source.
+double geodesic_distortion(const SpectralShape& src, const SpectralShape& tgt,
+                           const std::vector<int>& map) {
+  const std::vector<int>& samples = src.extremities.samples;
+  std::vector<std::vector<double>> image_distances;
+  for (int s : samples) {
+    std::vector<double> d = geodesic_distances(tgt.graph, map[s]);
+    for (double& x : d) x /= tgt.extremities.diameter;
+    image_distances.push_back(std::move(d));
+  }
+  double sum = 0.0;
+  int count = 0;
+  for (std::size_t i = 0; i < samples.size(); ++i)
+    for (std::size_t j = i + 1; j < samples.size(); ++j, ++count)
+      sum += std::abs(src.extremities.from_sample[i][samples[j]] -
+                      image_distances[i][map[samples[j]]]);
+  return count ? sum / count : 0.0;
+}
+
+void evaluate(Candidate& c, const SpectralShape& src, const SpectralShape& tgt,
+              const ExtrinsicFit& fit, const std::vector<std::array<int, 2>>& seeds) {
+  c.flipped = flipped_fraction(src.proxy.mesh, tgt.proxy.mesh, c.map);
+  c.distortion = geodesic_distortion(src, tgt, c.map);
+  double sum = 0.0;
+  for (std::size_t v = 0; v < c.map.size(); ++v)
+    sum += (fit.source[v] - fit.target[c.map[v]]).norm();
+  c.extrinsic = sum / std::max<std::size_t>(1, c.map.size());
+  c.seed_error = 0.0;
+  for (const auto& [s, t] : seeds)
+    c.seed_error += geodesic_distances(tgt.graph, c.map[s])[t] / tgt.extremities.diameter;
+  if (!seeds.empty()) c.seed_error /= static_cast<double>(seeds.size());
+}
+
+/// ZoomOut from `initial`, the map on every source vertex (images among the target samples:
+/// the full-resolution map is made for the winner and the runner-up only), and its scores.
+Candidate refined_candidate(const MapContext& ctx, const Eigen::MatrixXd& initial,
+                            std::string method) {
+  Candidate c;
+  c.method = std::move(method);
+  c.fmap =
+      zoomout(initial, ctx.src.spectrum.vectors, ctx.src.mass, ctx.tgt.spectrum.vectors, ctx.zoom);
+  c.map = pointwise_map(ctx.src.spectrum.vectors, ctx.source_rows, ctx.tgt.spectrum.vectors,
+                        ctx.target_rows, c.fmap);
+  evaluate(c, ctx.src, ctx.tgt, ctx.fit, ctx.user_seeds);
+  return c;
+}
+
+}  // namespace
+
+MapContext map_context(const SpectralShape& src, const SpectralShape& tgt, const ExtrinsicFit& fit,
+                       std::vector<std::array<int, 2>> user_seeds,
+                       const CorrespondenceOptions& options) {
+  MapContext ctx{src, tgt, fit, std::move(user_seeds), 0, options.zoomout, {}, {}, {}, {}};
+  const int n_eig = std::min<int>(src.spectrum.values.size(), tgt.spectrum.values.size());
+  ctx.k = std::min(options.initial_basis, n_eig);
+  ctx.zoom.final_size = std::min(ctx.zoom.final_size, n_eig);
+  ctx.source_rows.resize(src.spectrum.vectors.rows());
+  for (std::size_t v = 0; v < ctx.source_rows.size(); ++v) ctx.source_rows[v] = static_cast<int>(v);
+  ctx.target_rows = sample_rows(tgt.spectrum.vectors.rows(), ctx.zoom.target_samples);
+  // Orientation operators of every tenth energy (they vary slowly with the energy).
+  for (Eigen::Index e = 5; e < src.descriptors.cols(); e += 10) {
+    ctx.source_operators.push_back(orientation_operator(
+        src.proxy.mesh, src.spectrum.vectors.leftCols(ctx.k), src.descriptors.col(e)));
+    ctx.target_operators.push_back(orientation_operator(
+        tgt.proxy.mesh, tgt.spectrum.vectors.leftCols(ctx.k), tgt.descriptors.col(e)));
+  }
+  return ctx;
+}
+
+/// A functional map from the descriptors (and the seeds: the user's and `more`), refined.
+Candidate seeded_candidate(const MapContext& ctx, const std::vector<std::array<int, 2>>& more,
+                           double orientation_sign, std::string method) {
+  std::vector<std::array<int, 2>> seeds = ctx.user_seeds;
+  seeds.insert(seeds.end(), more.begin(), more.end());
+  FunctionalMapOptions fm;
+  fm.orientation_sign = orientation_sign;
+  return refined_candidate(ctx, estimate_functional_map(map_terms(ctx, seeds), fm),
+                           std::move(method));
+}
+
+/// An extrinsic fit as a start: nearest aligned target vertex, its functional map, refined.
+Candidate extrinsic_candidate(const MapContext& ctx, const ExtrinsicFit& start,
+                              std::string method) {
+  const std::vector<int> nearest = nearest_points(start.target, start.source);
+  return refined_candidate(ctx,
+                           functional_map_of(nearest, ctx.src.spectrum.vectors, ctx.src.mass,
+                                             ctx.tgt.spectrum.vectors, ctx.k),
+                           std::move(method));
+}
+
+/// Valid candidates (not reflections) by geodesic distortion; within 10 % of each other the
+/// extrinsic fit decides. Seeds, when given, are a hard preference: the candidates that keep
+/// them (image within a tenth of the diameter) come first.
+std::vector<const Candidate*> rank(const std::vector<Candidate>& candidates) {
+  std::vector<const Candidate*> valid;
+  for (const Candidate& c : candidates)
+    if (c.flipped < 0.5) valid.push_back(&c);
+  std::sort(valid.begin(), valid.end(), [](const Candidate* a, const Candidate* b) {
+    const bool ka = a->seed_error < 0.1, kb = b->seed_error < 0.1;
+    if (ka != kb) return ka;
+    const double lo = std::min(a->distortion, b->distortion);
+    if (std::abs(a->distortion - b->distortion) > 0.1 * lo) return a->distortion < b->distortion;
+    return a->extrinsic < b->extrinsic;
+  });
+  return valid;
+}
+
+/// Confidence of one map: 1 at no geodesic distortion, 1/e at a tenth of the diameter, 0 for
+/// a map that turns half of the triangles over.
+double map_confidence(const Candidate& c) {
+  return std::exp(-c.distortion / 0.1) * std::clamp(1.0 - 2.0 * c.flipped, 0.0, 1.0);
+}
+
+/// Mean distance between the images of two maps at the samples, relative to the target's
+/// bounding-box diagonal.
+double map_difference(const SpectralShape& tgt, const std::vector<int>& a,
+                      const std::vector<int>& b, const std::vector<int>& samples) {
+  const std::vector<Vec3>& p = tgt.proxy.mesh.positions;
+  Vec3 lo = p[0], hi = p[0];
+  for (const Vec3& x : p) lo = lo.cwiseMin(x), hi = hi.cwiseMax(x);
+  double sum = 0.0;
+  for (int s : samples) sum += (p[a[s]] - p[b[s]]).norm();
+  return sum / std::max<std::size_t>(1, samples.size()) / std::max(1e-300, (hi - lo).norm());
+}
+
+}  // namespace metamorph

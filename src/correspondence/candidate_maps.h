@@ -1,0 +1,66 @@
+#pragma once
+// The candidate maps of the correspondence (correspondence.h) and how they are judged: each is
+// a functional map (descriptors, optionally seeds) or a rigid start, refined by ZoomOut into a
+// point-to-point map on the proxies, then scored by its reflection test (map_orientation.h),
+// its geodesic distortion and, as a tie-breaker only, its extrinsic fit.
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "correspondence/correspondence.h"
+#include "layout/feature_selection.h"
+
+namespace metamorph {
+
+/// One candidate map on the proxies.
+struct Candidate {
+  std::string method;
+  Eigen::MatrixXd fmap;     ///< the functional map after ZoomOut
+  std::vector<int> map;     ///< source proxy vertex -> target proxy vertex
+  double flipped = 0.5;     ///< fraction of turned-over image triangles
+  double distortion = 1.0;  ///< mean geodesic disagreement between samples (/ diameter)
+  double extrinsic = 0.0;   ///< mean aligned distance to the image (tie-breaker)
+  double seed_error = 0.0;  ///< mean distance of the seeds' images to their partners
+};
+
+/// What every candidate map shares: the two shapes, the fit, the basis sizes, the samples and
+/// the orientation operators.
+struct MapContext {
+  const SpectralShape& src;
+  const SpectralShape& tgt;
+  const ExtrinsicFit& fit;
+  std::vector<std::array<int, 2>> user_seeds;  ///< proxy vertices
+  int k = 20;
+  ZoomOutOptions zoom;
+  std::vector<int> source_rows, target_rows;  ///< every source vertex, the target samples
+  std::vector<Eigen::MatrixXd> source_operators, target_operators;
+};
+
+MapContext map_context(const SpectralShape& src, const SpectralShape& tgt, const ExtrinsicFit& fit,
+                       std::vector<std::array<int, 2>> user_seeds,
+                       const CorrespondenceOptions& options);
+
+/// A functional map from the descriptors (and the seeds: the user's and `more`), refined.
+Candidate seeded_candidate(const MapContext& ctx, const std::vector<std::array<int, 2>>& more,
+                           double orientation_sign, std::string method);
+
+/// A rigid start: nearest aligned target vertex, its functional map, refined.
+Candidate extrinsic_candidate(const MapContext& ctx, const ExtrinsicFit& start, std::string method);
+
+/// Valid candidates (not reflections), best first: by geodesic distortion; within 10 % of each
+/// other the extrinsic fit decides. Seeds, when given, are a hard preference: the candidates
+/// that keep them (image within a tenth of the diameter) come first.
+std::vector<const Candidate*> rank(const std::vector<Candidate>& candidates);
+
+/// 1 at no geodesic distortion, 1/e at a tenth of the diameter, 0 for a map that turns half of
+/// the triangles over.
+double map_confidence(const Candidate& c);
+
+/// Mean distance between the images of two maps at the samples, relative to the target's
+/// bounding-box diagonal.
+double map_difference(const SpectralShape& tgt, const std::vector<int>& a,
+                      const std::vector<int>& b, const std::vector<int>& samples);
+
+}  // namespace metamorph
