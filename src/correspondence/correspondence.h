@@ -3,15 +3,16 @@
 // two heads, two busts), in any position, orientation, scale and pose:
 //   1. a proxy of each mesh (mesh_proxy.h) with its Laplace-Beltrami basis, wave kernel
 //      signatures and geodesic extremities (spectral_shape.h);
-//   2. functional maps from descriptor preservation, Laplacian commutativity and orientation
-//      preservation (functional_map.h, orientation_operator.h), for both orientations, and
-//      one started from the extrinsic fit (layout/feature_selection.h), each refined by ZoomOut
-//      (zoomout.h) into a dense point-to-point map;
+//   2. candidate maps (candidate_maps.h): a functional map from descriptor preservation,
+//      Laplacian commutativity and orientation preservation (functional_map.h,
+//      orientation_operator.h); the best rigid starts of the extrinsic fit
+//      (layout/feature_selection.h); functional maps seeded by the two best tip assignments
+//      (tip_matching.h); each refined by ZoomOut (zoomout.h) into a point-to-point map;
 //   3. the candidates that turn triangles over are reflections and never chosen
 //      (map_orientation.h); of the others the one whose geodesic distances agree best wins,
-//      the extrinsic fit breaking near-ties; the runner-up is kept;
-//   4. the extremities matched with pairwise-geodesic consistency near their dense images
-//      (tip_matching.h) become the feature pairs.
+//      the extrinsic fit breaking near-ties; the runner-up (a different map) is kept;
+//   4. the winner's tips become the feature pairs, its dense map is carried to the full
+//      meshes, and its farthest-point samples are offered as inside features.
 // 1-3 seed pairs (--pairs) become landmark descriptors and fixed features.
 
 #include <filesystem>
