@@ -67,7 +67,8 @@ int run(int argc, char** argv) {
       "Corresponding vertex pairs, one 'source_index target_index' per line (0-based, '#' "
       "comments); "
       "for disks: >= 3 boundary vertices in the same cyclic order; for closed meshes: >= 4 "
-      "features (layout corners). Default: chosen automatically");
+      "features (layout corners), or 1-3 that seed the automatic correspondence. Default: "
+      "chosen automatically");
   morph->add_option(
       "--layout", layout,
       "Closed meshes: the patch triangles to realize, one 'a b c' per line (pair "
