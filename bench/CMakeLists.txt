@@ -22,3 +22,9 @@ target_include_directories(metamorph_ground_truth PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(metamorph_ground_truth PUBLIC metamorph_lib PRIVATE CGAL::CGAL metamorph_warnings)
 add_executable(make_ground_truth make_ground_truth.cpp)
 target_link_libraries(make_ground_truth PRIVATE metamorph_ground_truth CLI11::CLI11 metamorph_warnings)
+
+add_executable(bench_correspondence bench_correspondence.cpp)
+target_link_libraries(bench_correspondence PRIVATE metamorph_lib metamorph_warnings)
+target_compile_definitions(bench_correspondence PRIVATE
+  METAMORPH_SHARED_MODELS="${CMAKE_SOURCE_DIR}/../shared/models"
+  METAMORPH_EXAMPLES="${CMAKE_SOURCE_DIR}/examples")

@@ -45,6 +45,19 @@ add_library(metamorph_lib
   frames/glb_meshopt.cpp
   frames/morph_glb.cpp
   overlay/embedding_overlay.cpp
+  correspondence/mesh_proxy.cpp
+  correspondence/laplace_beltrami.cpp
+  correspondence/spectral_descriptors.cpp
+  correspondence/orientation_operator.cpp
+  correspondence/functional_map.cpp
+  correspondence/zoomout.cpp
+  correspondence/geodesic_extremities.cpp
+  correspondence/map_orientation.cpp
+  correspondence/tip_matching.cpp
+  correspondence/spectral_shape.cpp
+  correspondence/candidate_maps.cpp
+  correspondence/correspondence.cpp
+  correspondence/correspondence_files.cpp
   pipeline/morph_pipeline.cpp
   pipeline/closed_pipeline.cpp
   pipeline/feature_alignment.cpp

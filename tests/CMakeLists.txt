@@ -29,6 +29,7 @@ set(test_sources
   test_mesh_repair.cpp
   test_soak.cpp
   test_gltf.cpp
+  test_correspondence.cpp
 )
 foreach(src ${test_sources})
   get_filename_component(name ${src} NAME_WE)

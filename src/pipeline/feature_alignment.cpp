@@ -87,7 +87,7 @@ class FeatureAligner {
         in_patch[ps].push_back(i);
         continue;
       }
-      if (first && options_.pairs)
+      if (first && options_.pairs && options_.pairs->size() >= 4)
         throw InputError(options_.features_file,
                          describe_pair(i, feature(i)) +
                              ": the source vertex lies in layout patch " + patch_name(layout, ps) +
@@ -277,7 +277,7 @@ class FeatureAligner {
     try {
       rebuilt = layout_closed_pair(source_, target_, rebuild);
     } catch (const InputError& e) {
-      if (after_fold) return leave_unaligned();
+      if (after_fold || options_.inside_features_optional) return leave_unaligned();
       throw InputError(options_.features_file, describe_pair(features.front(), first) +
                                                    " lies in different patches and cannot be "
                                                    "made a layout corner: " +

@@ -1,0 +1,322 @@
+#include "correspondence/correspondence.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "core/errors.h"
+#include "core/parallel.h"
+#include "correspondence/candidate_maps.h"
+#include "correspondence/map_orientation.h"
+#include "correspondence/mesh_proxy.h"
+#include "correspondence/orientation_operator.h"
+#include "layout/feature_selection.h"
+
+namespace metamorph {
+namespace {
+
+/// Two seeds contradict when one side has them at (nearly) the same place, 3 % of the
+/// diameter or one edge, and the other far apart, a third of it: no continuous map does that.
+/// Distances alone cannot say more (the shared horse's tail touches its hock: 8 % apart, while the
+/// cow's tail and hoof are 73 % apart).
+void check_seed_distances(const SpectralShape& src, const SpectralShape& tgt,
+                          const std::vector<std::array<int, 2>>& seeds,
+                          const CorrespondenceOptions& options) {
+  const double near = 0.03, far = 1.0 / 3.0;
+  for (std::size_t i = 0; i < seeds.size(); ++i) {
+    const std::vector<double> ds = geodesic_distances(src.graph, seeds[i][0]);
+    const std::vector<double> dt = geodesic_distances(tgt.graph, seeds[i][1]);
+    for (std::size_t j = i + 1; j < seeds.size(); ++j) {
+      const double a = ds[seeds[j][0]] / src.extremities.diameter;
+      const double b = dt[seeds[j][1]] / tgt.extremities.diameter;
+      auto adjacent = [](const SpectralShape& shape, int u, int v) {
+        const EdgeGraph& g = shape.graph;
+        return u == v || std::count(g.neighbours.begin() + g.offsets[u],
+                                    g.neighbours.begin() + g.offsets[u + 1], v) > 0;
+      };
+      const bool source_near = a < near || adjacent(src, seeds[i][0], seeds[j][0]);
+      const bool target_near = b < near || adjacent(tgt, seeds[i][1], seeds[j][1]);
+      if ((source_near && b > far) || (target_near && a > far))
+        throw InputError(options.seeds_file, describe_pair(int(i), options.seeds[i]) + " and " +
+                                                 describe_pair(int(j), options.seeds[j]) +
+                                                 " contradict each other: side by side on the " +
+                                                 (source_near ? "source" : "target") +
+                                                 ", far apart on the " +
+                                                 (source_near ? "target" : "source"));
+    }
+  }
+}
+
+/// Per full source vertex the target vertex. On a mesh that is its own proxy, the map itself;
+/// else the images of the source vertex's 4 nearest proxy vertices, averaged with inverse
+/// distance weights and snapped to the nearest full target vertex: the full map then varies as
+/// smoothly as the surface (a nearest-proxy-vertex map would send a whole neighbourhood onto
+/// one point and turn the triangles between such neighbourhoods over).
+std::vector<int> dense_map(const TriangleMesh& source, const TriangleMesh& target,
+                           const SpectralShape& src, const SpectralShape& tgt,
+                           const std::vector<int>& proxy_map, bool smooth = true) {
+  const std::size_t n = source.positions.size();
+  if (!smooth || src.proxy.mesh.num_vertices() == source.num_vertices()) {
+    std::vector<int> out(n);
+    for (std::size_t v = 0; v < n; ++v) out[v] = tgt.proxy.full_of[proxy_map[src.proxy.of_full[v]]];
+    return out;
+  }
+  constexpr int k = 4;
+  const std::vector<int> near = nearest_points(src.proxy.mesh.positions, source.positions, k);
+  std::vector<Vec3> images(n);
+  for (std::size_t v = 0; v < n; ++v) {
+    Vec3 sum = Vec3::Zero();
+    double weights = 0.0;
+    for (int j = 0; j < k; ++j) {
+      const int p = near[v * k + j];
+      const double w =
+          1.0 / std::max(1e-12, (src.proxy.mesh.positions[p] - source.positions[v]).norm());
+      sum += w * tgt.proxy.mesh.positions[proxy_map[p]];
+      weights += w;
+    }
+    images[v] = sum / weights;
+  }
+  return nearest_points(target.positions, images);
+}
+
+/// Tip assignments: unary = how unlike the two tips' prominence (average geodesic distance,
+/// diameter units) is, plus how far the prior map puts one from the other (weighted by the
+/// prior's own confidence: a poor map should not decide).
+std::vector<TipAssignment> tip_assignments(const SpectralShape& src, const SpectralShape& tgt,
+                                           const std::vector<int>& prior, double prior_weight,
+                                           const TipMatchingOptions& options) {
+  const Extremities& se = src.extremities;
+  const Extremities& te = tgt.extremities;
+  std::vector<std::vector<double>> unary, source_between, target_between;
+  for (std::size_t i = 0; i < se.tips.size(); ++i) {
+    const std::vector<double> d = geodesic_distances(tgt.graph, prior[se.tips[i]]);
+    std::vector<double> row, between;
+    for (int t : te.tips)
+      row.push_back(std::abs(se.average[se.tips[i]] - te.average[t]) +
+                    prior_weight * d[t] / te.diameter);
+    for (int s : se.tips) between.push_back(se.from_tip[i][s]);
+    unary.push_back(row);
+    source_between.push_back(between);
+  }
+  for (std::size_t j = 0; j < te.tips.size(); ++j) {
+    std::vector<double> between;
+    for (int t : te.tips) between.push_back(te.from_tip[j][t]);
+    target_between.push_back(between);
+  }
+  return match_tips(unary, source_between, target_between, options);
+}
+
+std::vector<std::array<int, 2>> tip_seeds(const SpectralShape& src, const SpectralShape& tgt,
+                                          const TipAssignment& a) {
+  std::vector<std::array<int, 2>> out;
+  for (std::size_t i = 0; i < a.target_of.size(); ++i)
+    if (a.target_of[i] >= 0)
+      out.push_back({src.extremities.tips[i], tgt.extremities.tips[a.target_of[i]]});
+  return out;
+}
+
+/// The matched tips as features, except those next to a user seed (the seed is that feature).
+void add_tip_features(const SpectralShape& src, const SpectralShape& tgt, const TipAssignment& a,
+                      const std::vector<std::array<int, 2>>& seeds, double radius,
+                      const TipMatchingOptions& options, std::vector<FeatureMatch>& features) {
+  for (std::size_t i = 0; i < a.target_of.size(); ++i) {
+    if (a.target_of[i] < 0) continue;
+    const int s = src.extremities.tips[i];
+    bool near_seed = false;
+    for (const auto& seed : seeds)
+      near_seed = near_seed || geodesic_distances(src.graph, seed[0])[s] < radius;
+    if (near_seed) continue;
+    features.push_back({src.proxy.full_of[s],
+                        tgt.proxy.full_of[tgt.extremities.tips[a.target_of[i]]],
+                        std::clamp(1.0 - a.cost_of[i] / (2.0 * options.unmatched_cost), 0.0, 1.0),
+                        "extremity " + std::to_string(i + 1)});
+  }
+}
+
+/// The source tips no assignment matched, sent by the dense map: features that agree with
+/// the map, used after the matched ones (a layout needs at least four), unless their image is
+/// within a tip radius of a feature already there.
+void add_dense_tip_features(const SpectralShape& src, const SpectralShape& tgt,
+                            const std::vector<int>& map, double radius,
+                            std::vector<FeatureMatch>& features) {
+  for (std::size_t i = 0; i < src.extremities.tips.size(); ++i) {
+    const int s = src.extremities.tips[i];
+    const int image = map[s];
+    const std::vector<double> ds = geodesic_distances(src.graph, s, radius);
+    const std::vector<double> dt = geodesic_distances(tgt.graph, image, radius);
+    const bool taken = std::any_of(features.begin(), features.end(), [&](const FeatureMatch& f) {
+      return ds[src.proxy.of_full[f.source]] < radius || dt[tgt.proxy.of_full[f.target]] < radius;
+    });
+    if (taken) continue;
+    features.push_back({src.proxy.full_of[s], tgt.proxy.full_of[image], 0.5,
+                        "extremity " + std::to_string(i + 1) + " (dense map)"});
+  }
+}
+
+/// The candidates: from the descriptors alone, from the best rigid starts, and seeded by the
+/// best tip assignments (`assignment_of`: per candidate its assignment, or -1).
+std::vector<Candidate> all_candidates(const MapContext& ctx, const std::vector<ExtrinsicFit>& fits,
+                                      const CorrespondenceOptions& options,
+                                      std::vector<TipAssignment>& assignments,
+                                      std::vector<int>& assignment_of) {
+  std::vector<Candidate> candidates;
+  candidates.push_back(
+      seeded_candidate(ctx, {}, 1.0, "functional map (orientation-preserving) + ZoomOut"));
+  // The best few rigid starts, refined intrinsically: the geodesic distortion, not the
+  // extrinsic fit, chooses among them (a head's face and back fit a sphere alike).
+  for (std::size_t f = 0; f < fits.size(); ++f)
+    candidates.push_back(
+        extrinsic_candidate(ctx, fits[f], "extrinsic fit " + std::to_string(f + 1) + " + ZoomOut"));
+  const std::vector<const Candidate*> prior_ranked = rank(candidates);
+  const Candidate& prior = prior_ranked.empty() ? candidates[0] : *prior_ranked[0];
+  // Candidates seeded by the best tip assignments: the mirrored assignment seeds a map that
+  // turns triangles over and is never chosen.
+  assignments = tip_assignments(ctx.src, ctx.tgt, prior.map, 1.0, options.tips);
+  assignment_of.assign(candidates.size(), -1);
+  for (std::size_t a = 0; a < assignments.size(); ++a) {
+    candidates.push_back(
+        seeded_candidate(ctx, tip_seeds(ctx.src, ctx.tgt, assignments[a]), 1.0,
+                         "extremities " + std::to_string(a + 1) + " + functional map + ZoomOut"));
+    assignment_of.push_back(static_cast<int>(a));
+  }
+  return candidates;
+}
+
+/// The features (the user's seeds, the best map's tips, the other tips through the map, at
+/// least four) and the dense-map samples away from them.
+void add_features(const SpectralShape& src, const SpectralShape& tgt,
+                  const std::vector<int>& best_map, const TipAssignment* seeding,
+                  const std::vector<std::array<int, 2>>& seeds,
+                  const CorrespondenceOptions& options, Correspondence& out) {
+  for (std::size_t i = 0; i < options.seeds.size(); ++i)
+    out.features.push_back({options.seeds[i].source, options.seeds[i].target, 1.0,
+                            "your pair " + std::to_string(i + 1)});
+  // The best map's own tips: those of the assignment that seeded it, else the tips matched
+  // near its images.
+  const double radius = options.shape.extremities.tip_radius * src.extremities.diameter;
+  if (seeding) {
+    add_tip_features(src, tgt, *seeding, seeds, radius, options.tips, out.features);
+  } else {
+    const auto own = tip_assignments(src, tgt, best_map, 1.0, options.tips);
+    if (!own.empty()) add_tip_features(src, tgt, own[0], seeds, radius, options.tips, out.features);
+  }
+  add_dense_tip_features(src, tgt, best_map, radius, out.features);
+  for (std::size_t i = 0; i < src.extremities.samples.size(); ++i) {
+    const int s = src.extremities.samples[i];
+    const std::vector<double> ds = geodesic_distances(src.graph, s, radius);
+    const bool near_feature = std::any_of(
+        out.features.begin(), out.features.end(),
+        [&](const FeatureMatch& f) { return ds[src.proxy.of_full[f.source]] < radius; });
+    if (!near_feature)
+      out.samples.push_back({src.proxy.full_of[s], tgt.proxy.full_of[best_map[s]], out.confidence,
+                             "dense map sample " + std::to_string(i + 1)});
+  }
+  // A layout needs four features: a round shape with few tips takes dense-map samples.
+  while (out.features.size() < 4 && !out.samples.empty()) {
+    out.features.push_back(out.samples.front());
+    out.samples.erase(out.samples.begin());
+  }
+}
+
+}  // namespace
+
+Correspondence find_correspondence(const TriangleMesh& source, const TriangleMesh& target,
+                                   const CorrespondenceOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  SpectralShape shapes[2];
+  parallel_for(2, options.threads, [&](std::size_t i) {
+    shapes[i] = make_spectral_shape(i == 0 ? source : target, options.shape);
+  });
+  add_wave_kernels(shapes[0], shapes[1], options.shape.wave_kernel);
+  const SpectralShape& src = shapes[0];
+  const SpectralShape& tgt = shapes[1];
+  std::vector<std::array<int, 2>> seeds;
+  for (const VertexPair& p : options.seeds)
+    seeds.push_back({src.proxy.of_full[p.source], tgt.proxy.of_full[p.target]});
+  check_seed_distances(src, tgt, seeds, options);
+  const std::vector<ExtrinsicFit> fits =
+      extrinsic_fits(src.proxy.mesh, tgt.proxy.mesh, options.extrinsic_starts);
+  const ExtrinsicFit& fit = fits.front();
+  const MapContext ctx = map_context(src, tgt, fit, seeds, options);
+
+  std::vector<TipAssignment> assignments;
+  std::vector<int> assignment_of;
+  const std::vector<Candidate> candidates =
+      all_candidates(ctx, fits, options, assignments, assignment_of);
+  const std::vector<const Candidate*> ranked = rank(candidates);
+  if (!seeds.empty() && (ranked.empty() || ranked[0]->seed_error >= 0.1)) {
+    std::string names;
+    for (std::size_t i = 0; i < options.seeds.size(); ++i)
+      names += (i ? ", " : "") + describe_pair(int(i), options.seeds[i]);
+    throw InputError(options.seeds_file,
+                     names + " ask for a mirrored (orientation-reversing) map or for one the " +
+                         "shapes do not support; check left and right");
+  }
+  Correspondence out;
+  // With every candidate a reflection (nothing orientation-preserving fits), the least turned
+  // one, flagged unsure below.
+  const Candidate* best = ranked.empty()
+                              ? &*std::min_element(candidates.begin(), candidates.end(),
+                                                   [](const Candidate& a, const Candidate& b) {
+                                                     return a.flipped < b.flipped;
+                                                   })
+                              : ranked[0];
+  // The runner-up at the samples' resolution (it is shown, not used).
+  auto full_map = [&](const Candidate& c) {
+    return dense_map(source, target, src, tgt, c.map, false);
+  };
+  const std::vector<int> best_map =
+      pointwise_map(src.spectrum.vectors, tgt.spectrum.vectors, best->fmap);
+  out.method = best->method;
+  out.dense = dense_map(source, target, src, tgt, best_map);
+  // The runner-up is the best candidate that is a different map (a tenth of the diagonal
+  // apart on average: the mirror, the head turned round), not one that converged alike.
+  const Candidate* runner = nullptr;
+  for (const Candidate* c : ranked)
+    if (!runner && c != best &&
+        map_difference(tgt, best->map, c->map, src.extremities.samples) > 0.1)
+      runner = c;
+  if (!runner)  // else the best reflected one, for `metamorph pick` to offer
+    for (const Candidate& c : candidates)
+      if (!runner && &c != best && c.flipped >= 0.5) runner = &c;
+  if (runner) {
+    out.runner_up_method = runner->method;
+    out.runner_up = full_map(*runner);
+    out.runner_up_confidence = map_confidence(*runner);
+  }
+  // Confidence: the map's own quality, halved when a different, valid map scores as well.
+  const double margin =
+      runner && runner->flipped < 0.5
+          ? std::clamp((runner->distortion - best->distortion) / (0.2 * best->distortion), 0.0, 1.0)
+          : 1.0;
+  out.confidence = map_confidence(*best) * (0.5 + 0.5 * margin);
+  const int index = static_cast<int>(best - candidates.data());
+  add_features(src, tgt, best_map,
+               assignment_of[index] >= 0 ? &assignments[assignment_of[index]] : nullptr, seeds,
+               options, out);
+  if (ranked.empty()) {
+    out.unsure = true;
+    out.reason = "every candidate map turns the surface over (a reflection)";
+  } else if (margin < 0.5) {
+    out.unsure = true;
+    out.reason = "two different candidate maps score alike";
+  } else if (out.confidence < 0.1) {
+    out.unsure = true;
+    out.reason = "the geodesic distances disagree (shapes far from isometric)";
+  }
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+std::vector<VertexPair> feature_pairs(const Correspondence& correspondence) {
+  std::vector<VertexPair> out;
+  for (const FeatureMatch& f : correspondence.features) {
+    const bool used = std::any_of(out.begin(), out.end(), [&](const VertexPair& p) {
+      return p.source == f.source || p.target == f.target;
+    });
+    if (!used) out.push_back({f.source, f.target});
+  }
+  return out;
+}
+
+}  // namespace metamorph
