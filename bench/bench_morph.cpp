@@ -77,7 +77,9 @@ Row run(const std::string& name, const InputMesh& source, const InputMesh& targe
     times.push_back(i == frame_count ? 1.0 : static_cast<double>(i) / frame_count);
   r.min_v = 1 << 30;
   r.max_v = 0;
-  const int m = source.mesh.num_vertices(), n = target.mesh.num_vertices(),
+  // The problem's meshes are the inputs with dividing edges split (Steiner vertices); its
+  // frames at 0 and 1 are those, the morph job's are the inputs (SurfaceMorph::source_mesh).
+  const int m = pair.source_mesh.num_vertices(), n = pair.target_mesh.num_vertices(),
             k = problem.matched_vertices;
   std::mutex mutex;
   bool exact_ends = true;
@@ -86,8 +88,8 @@ Row run(const std::string& name, const InputMesh& source, const InputMesh& targe
     r.eso_second += f.second_pass_swaps;
     r.min_v = std::min(r.min_v, f.mesh.num_vertices());
     r.max_v = std::max(r.max_v, f.mesh.num_vertices());
-    if ((i == 0 && !same_mesh(f.mesh, source.mesh)) ||
-        (i + 1 == times.size() && !same_mesh(f.mesh, target.mesh)))
+    if ((i == 0 && !same_mesh(f.mesh, pair.source_mesh)) ||
+        (i + 1 == times.size() && !same_mesh(f.mesh, pair.target_mesh)))
       exact_ends = false;
   });
   if (!exact_ends) {

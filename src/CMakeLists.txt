@@ -9,6 +9,8 @@ add_library(metamorph_lib
   mesh/generate.cpp
   embedding/boundary_layout.cpp
   embedding/disk_corners.cpp
+  embedding/dividing_edges.cpp
+  embedding/disk_refinement.cpp
   embedding/disk_domain.cpp
   embedding/embedding.cpp
   embedding/feature_warp.cpp

@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_library(metamorph_test_support STATIC support.cpp)
+add_library(metamorph_test_support STATIC support.cpp open_meshes.cpp)
 target_link_libraries(metamorph_test_support PUBLIC metamorph_lib GTest::gtest PRIVATE metamorph_warnings)
 target_compile_definitions(metamorph_test_support PUBLIC
   METAMORPH_SHARED_MODELS="${CMAKE_SOURCE_DIR}/../shared/models"
@@ -28,6 +28,7 @@ set(test_sources
   test_hostile_inputs.cpp
   test_soak.cpp
   test_gltf.cpp
+  test_open_meshes.cpp
 )
 foreach(src ${test_sources})
   get_filename_component(name ${src} NAME_WE)

@@ -21,29 +21,35 @@ PipelineRun run_pipeline(InputMesh source, InputMesh target,
                          const std::optional<std::vector<VertexPair>>& pairs,
                          const PriorityControl& control, CheckLevel check,
                          Interpolation interpolation) {
-  PipelineRun run{std::move(source), std::move(target), {{}, DiskDomain(3), {}, {}}, {}, {}, {}};
+  PipelineRun run{std::move(source), std::move(target), {{}, {}, 0, 0, 0, {}, DiskDomain(3), {}, {}}, {}, {}, {}};
   run.pair = embed_disk_pair(run.source, run.target, pairs);
-  EXPECT_EQ(first_folded_face(run.source.mesh.faces, run.pair.source_embedding.positions), -1);
-  EXPECT_EQ(first_folded_face(run.target.mesh.faces, run.pair.target_embedding.positions), -1);
+  EXPECT_EQ(first_folded_face(run.pair.source_mesh.faces, run.pair.source_embedding.positions), -1);
+  EXPECT_EQ(first_folded_face(run.pair.target_mesh.faces, run.pair.target_embedding.positions), -1);
   run.matching = match_disk_pair(run.source, run.target, run.pair);
-  EXPECT_EQ(first_folded_face(run.source.mesh.faces, run.matching.snapped_source), -1);
+  EXPECT_EQ(first_folded_face(run.pair.source_mesh.faces, run.matching.snapped_source), -1);
   run.problem =
       make_morph_problem(run.source, run.target, run.pair, run.matching, control, interpolation);
   // 3D positions consistent: every morph vertex carries its input positions exactly, and a vertex
   // present in one mesh only gets a point of the other surface inside its bounding box.
-  const Vec3 lo_s = run.source.mesh.positions[0], lo_t = run.target.mesh.positions[0];
-  Eigen::AlignedBox3d box_s(lo_s), box_t(lo_t);
-  for (const Vec3& p : run.source.mesh.positions) box_s.extend(p);
-  for (const Vec3& p : run.target.mesh.positions) box_t.extend(p);
+  const TriangleMesh &sm = run.pair.source_mesh, &tm = run.pair.target_mesh;  // refined
+  Eigen::AlignedBox3d box_s(sm.positions[0]), box_t(tm.positions[0]);
+  for (const Vec3& p : sm.positions) box_s.extend(p);
+  for (const Vec3& p : tm.positions) box_t.extend(p);
+  // Rounding: a point interpolated on a flat boundary face may lie a few ulps outside.
+  for (Eigen::AlignedBox3d* box : {&box_s, &box_t}) {
+    const Vec3 slack = Vec3::Constant(1e-12 * box->diagonal().norm());
+    box->extend(box->min() - slack);
+    box->extend(box->max() + slack);
+  }
   for (const MorphVertex& v : run.problem.vertices) {
     if (v.source_index >= 0)
-      EXPECT_EQ(v.source, run.source.mesh.positions[v.source_index]);
+      EXPECT_EQ(v.source, sm.positions[v.source_index]);
     else
       EXPECT_TRUE(box_s.contains(v.source));
     if (v.target_index >= 0)
-      EXPECT_EQ(v.target, run.target.mesh.positions[v.target_index]);
+      EXPECT_EQ(v.target, tm.positions[v.target_index]);
     else
-      EXPECT_TRUE(box_t.contains(v.target));
+      EXPECT_TRUE(box_t.contains(v.target)) << v.target.transpose() << " not in " << box_t.min().transpose() << " .. " << box_t.max().transpose();
   }
   run.transformation = build_transformation(run.problem, {check});
   return run;
@@ -87,12 +93,23 @@ void expect_frame_sequence(const std::function<Frame(double)>& coarse,
 }  // namespace
 
 void expect_morph_invariants(const PipelineRun& run, int frames, const Geomorph* geomorph) {
-  const int m = run.source.mesh.num_vertices(), n = run.target.mesh.num_vertices();
-  FrameBuilder coarse(run.problem, run.transformation.log, {}, geomorph);
-  FrameBuilder fine(run.problem, run.transformation.log, {}, geomorph);
+  // As the morph job runs a disk: one patch whose end frames are the input files, while the
+  // problem holds the refined meshes (Steiner vertices at dividing edges). The upper bound
+  // counts the Steiner vertices, the lower bound is the inputs' min(m, n).
+  const int m = run.pair.source_mesh.num_vertices(), n = run.pair.target_mesh.num_vertices();
+  SurfaceMorph morph = single_patch_morph(run.problem);
+  morph.patches[0].transformation = run.transformation;
+  morph.source_mesh = run.source.mesh;
+  morph.target_mesh = run.target.mesh;
+  SurfaceGeomorph glides;
+  if (geomorph) glides.patches.push_back(*geomorph);
+  const FrameOptions options{.geomorph = geomorph ? &glides : nullptr};
+  SurfaceFrameBuilder coarse(morph, options), fine(morph, options);
   expect_frame_sequence([&](double t) { return coarse.frame_at(t); },
                         [&](double t) { return fine.frame_at(t); }, frames, run.source.mesh,
-                        run.target.mesh, std::min(m, n), m + n - run.problem.matched_vertices, 1);
+                        run.target.mesh,
+                        std::min(run.source.mesh.num_vertices(), run.target.mesh.num_vertices()),
+                        m + n - run.problem.matched_vertices, 1);
 }
 
 InputMesh closed(int n, std::uint64_t seed, ClosedShape shape, const std::string& name) {

@@ -22,8 +22,9 @@ TEST(Embedding, RandomDisksAreFoldOverFreeWithBoundaryOnTheSides) {
       const BoundaryLayout& layout =
           side == &s ? pair.corners.source_layout : pair.corners.target_layout;
       const Embedding& e = side == &s ? pair.source_embedding : pair.target_embedding;
-      EXPECT_EQ(first_folded_face(side->mesh.faces, e.positions), -1) << "seed " << seed;
-      EXPECT_FALSE(find_dividing_edge(side->mesh, layout).has_value());
+      const TriangleMesh& mesh = side == &s ? pair.source_mesh : pair.target_mesh;
+      EXPECT_EQ(first_folded_face(mesh.faces, e.positions), -1) << "seed " << seed;
+      EXPECT_FALSE(find_dividing_edge(mesh, layout).has_value());
       const int k = layout.corner_count();
       for (int v : layout.loop) {
         const int sd = layout.side_of[v];
@@ -35,7 +36,7 @@ TEST(Embedding, RandomDisksAreFoldOverFreeWithBoundaryOnTheSides) {
   }
 }
 
-TEST(Embedding, DividingEdgesGetExtraCorners) {
+TEST(Embedding, DividingEdgesAreSplitBySteinerVertices) {
   // A fan: every interior edge of a triangle strip along the boundary joins boundary vertices.
   TriangleMesh m;
   m.positions = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}, {3, 1, 0}, {0, 1, 0}};
@@ -51,8 +52,11 @@ TEST(Embedding, DividingEdgesGetExtraCorners) {
     pairs.push_back({c, tl[pos * tl.size() / sl.size()]});
   }
   const DiskPatchPair pair = embed_disk_pair(s, t, pairs);
-  EXPECT_GT(pair.corners.added_corners, 0);
-  EXPECT_EQ(first_folded_face(s.mesh.faces, pair.source_embedding.positions), -1);
+  EXPECT_EQ(pair.corners.corners.size(), 3u);  // no corner is added
+  EXPECT_GT(pair.source_steiner_vertices, 0);
+  EXPECT_EQ(pair.source_mesh.num_vertices(), s.mesh.num_vertices() + pair.source_steiner_vertices);
+  EXPECT_FALSE(find_dividing_edge(pair.source_mesh, pair.corners.source_layout).has_value());
+  EXPECT_EQ(first_folded_face(pair.source_mesh.faces, pair.source_embedding.positions), -1);
 }
 
 /// An annulus whose inner ring continues into a closed horn of `rings` rings: a long protrusion.

@@ -81,7 +81,7 @@ TEST(EmbeddingOverlay, OfTwoDisksIsBothSurfacesRefined) {
                             make_input_mesh(make_random_disk(300, 42), "t"), std::nullopt,
                             priority_control_preset("ease"), CheckLevel::none);
   const SurfaceMorph morph = single_patch_morph(run.problem);
-  expect_overlay_of(morph, run.source.mesh, run.target.mesh, 1);
+  expect_overlay_of(morph, run.pair.source_mesh, run.pair.target_mesh, 1);
 }
 
 TEST(EmbeddingOverlay, OfClosedMeshesGluesThePatches) {

@@ -53,7 +53,7 @@ TEST(RealModels, AutomaticCornersIgnoreRotationScaleAndPlacement) {
                    priority_control_preset("linear"), CheckLevel::none);
   // The same corners on both: identical embeddings, every vertex matched, nothing to do.
   for (const VertexPair& c : run.pair.corners.corners) EXPECT_EQ(c.source, c.target);
-  EXPECT_EQ(run.problem.matched_vertices, run.source.mesh.num_vertices());
+  EXPECT_EQ(run.problem.matched_vertices, run.pair.source_mesh.num_vertices());
   EXPECT_EQ(run.transformation.stats.vro + run.transformation.stats.vso, 0);
 }
 

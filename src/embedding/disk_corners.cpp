@@ -83,13 +83,6 @@ std::vector<int> quarter_corners(const TriangleMesh& mesh, const std::vector<int
   return corners;
 }
 
-/// Loop index of every vertex of `layout.loop`.
-std::vector<int> loop_positions(const BoundaryLayout& layout, int vertex_count) {
-  std::vector<int> pos(vertex_count, -1);
-  for (int i = 0; i < static_cast<int>(layout.loop.size()); ++i) pos[layout.loop[i]] = i;
-  return pos;
-}
-
 }  // namespace
 
 std::vector<VertexPair> choose_disk_corners(const TriangleMesh& source,
@@ -149,54 +142,12 @@ DiskCorners prepare_disk_corners(const DiskCornerInput& source, const DiskCorner
                      "the pairs are not in the same cyclic order along the two boundary loops");
 
   DiskCorners result;
-  for (int round = 0;; ++round) {
-    std::vector<int> sc, tc;
-    for (const VertexPair& p : corners) sc.push_back(p.source), tc.push_back(p.target);
-    result.source_layout = make_boundary_layout(*source.mesh, sloop, sc);
-    result.target_layout = make_boundary_layout(*target.mesh, tloop, tc);
-    result.corners = corners;
-    if (round > 256)
-      throw InputError(source.file, "cannot place corners that avoid dividing edges");
-    bool changed = false;
-    for (int which = 0; which < 2 && !changed; ++which) {
-      const DiskCornerInput& x = which == 0 ? source : target;
-      const BoundaryLayout& xl = which == 0 ? result.source_layout : result.target_layout;
-      const BoundaryLayout& yl = which == 0 ? result.target_layout : result.source_layout;
-      const auto dividing = find_dividing_edge(*x.mesh, xl);
-      if (!dividing) continue;
-      // The side both ends share, and the loop vertices of x strictly between them on it.
-      int side = -1;
-      for (int s = 0; s < xl.corner_count() && side < 0; ++s)
-        if (xl.on_closed_side((*dividing)[0], s) && xl.on_closed_side((*dividing)[1], s)) side = s;
-      const std::vector<int> xpos = loop_positions(xl, x.mesh->num_vertices());
-      const int n = static_cast<int>(xl.loop.size());
-      auto index_on_side = [&](int v) {  // steps along the loop from the side's first corner
-        return (xpos[v] - xpos[xl.corner_vertices[side]] + n) % n;
-      };
-      const int ia = index_on_side((*dividing)[0]), ib = index_on_side((*dividing)[1]);
-      const int lo = std::min(ia, ib), hi = std::max(ia, ib);
-      const int mid = xl.loop[(xpos[xl.corner_vertices[side]] + (lo + hi) / 2) % n];
-      const double param = xl.param_of[mid];
-      // Its partner: the vertex of y strictly inside the same side with the closest parameter.
-      int partner = -1;
-      double best = 2.0;
-      for (int v : yl.loop)
-        if (yl.side_of[v] == side && yl.corner_index_of[v] < 0 &&
-            std::abs(yl.param_of[v] - param) < best)
-          best = std::abs(yl.param_of[v] - param), partner = v;
-      if (partner < 0)
-        throw InputError(x.file,
-                         "edge (" + std::to_string((*dividing)[0]) + ", " +
-                             std::to_string((*dividing)[1]) +
-                             ") joins two vertices of one domain side and the other mesh has no "
-                             "boundary vertex on that side to add a corner; give more --pairs");
-      const VertexPair added = which == 0 ? VertexPair{mid, partner} : VertexPair{partner, mid};
-      corners.insert(corners.begin() + side + 1, added);
-      ++result.added_corners;
-      changed = true;
-    }
-    if (!changed) return result;
-  }
+  std::vector<int> sc, tc;
+  for (const VertexPair& p : corners) sc.push_back(p.source), tc.push_back(p.target);
+  result.source_layout = make_boundary_layout(*source.mesh, sloop, sc);
+  result.target_layout = make_boundary_layout(*target.mesh, tloop, tc);
+  result.corners = std::move(corners);
+  return result;
 }
 
 }  // namespace metamorph

@@ -1,7 +1,8 @@
 #pragma once
 // The corners of a disk patch pair (paper section 3.1 for one patch): corresponding boundary
 // vertices, from the user's --pairs file or chosen automatically, ordered along the boundary
-// loops and made safe for a straight-sided domain (no dividing edge on either mesh).
+// loops, with the boundary layout they give each mesh (dividing edges are split afterwards:
+// embedding/dividing_edges.h).
 
 #include <filesystem>
 #include <optional>
@@ -40,7 +41,6 @@ struct DiskCorners {
   std::vector<VertexPair> corners;  ///< in the loops' cyclic order
   BoundaryLayout source_layout;
   BoundaryLayout target_layout;
-  int added_corners = 0;  ///< corners added to break dividing edges
 };
 
 struct DiskCornerInput {
@@ -49,11 +49,10 @@ struct DiskCornerInput {
   std::filesystem::path file;
 };
 
-/// Orders and checks the pairs (or chooses corners when `pairs` is empty), then adds corner
-/// pairs until neither mesh has an interior edge joining two vertices of one side.
+/// Orders and checks the pairs (or chooses corners when `pairs` is empty) and lays out both
+/// boundaries. The layouts may still have dividing edges (split_dividing_edges removes them).
 /// \throw InputError (naming `pairs_file`) when a pair is not on the boundary, fewer than 3
-///        pairs are given, or the cyclic orders differ; InputError when dividing edges cannot
-///        be broken.
+///        pairs are given, or the cyclic orders differ.
 DiskCorners prepare_disk_corners(const DiskCornerInput& source, const DiskCornerInput& target,
                                  const std::optional<std::vector<VertexPair>>& pairs,
                                  const std::filesystem::path& pairs_file);

@@ -146,7 +146,9 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
     nlohmann::json corners = nlohmann::json::array();
     for (const VertexPair& c : pair.corners.corners) corners.push_back({c.source, c.target});
     layout_stats["corners"] = corners;
-    layout_stats["corners_added"] = pair.corners.added_corners;
+    layout_stats["corners_added"] = pair.added_corners;
+    layout_stats["steiner_vertices"] = {{"source", pair.source_steiner_vertices},
+                                        {"target", pair.target_steiner_vertices}};
     layout_stats["corners_automatic"] = !job.pairs.has_value();
     layout_stats["embedding_weights"] = {
         pair.source_embedding.weights_used == EmbeddingWeights::mean_value ? "mean_value"

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/errors.h"
+#include "embedding/disk_refinement.h"
 #include "embedding/surface_map.h"
 #include "mesh/mesh_io.h"
 #include "priority/operation_stamps.h"
@@ -101,27 +102,38 @@ DiskPatchPair embed_disk_pair(const InputMesh& source, const InputMesh& target,
                               const std::filesystem::path& pairs_file) {
   require_disk(source);
   require_disk(target);
-  DiskCorners corners =
-      prepare_disk_corners({&source.mesh, &source.topology, source.file},
-                           {&target.mesh, &target.topology, target.file}, pairs, pairs_file);
-  DiskDomain domain(corners.source_layout.corner_count());
-  Embedding se = embed_disk(source.mesh, corners.source_layout, domain, source.file);
-  Embedding te = embed_disk(target.mesh, corners.target_layout, domain, target.file);
-  return {std::move(corners), std::move(domain), std::move(se), std::move(te)};
+  const DiskCornerInput si{&source.mesh, &source.topology, source.file};
+  const DiskCornerInput ti{&target.mesh, &target.topology, target.file};
+  RefinedDiskPair refined =
+      refine_disk_pair(si, ti, prepare_disk_corners(si, ti, pairs, pairs_file));
+  DiskPatchPair out{std::move(refined.source_mesh),
+                    std::move(refined.target_mesh),
+                    refined.source_steiner_vertices,
+                    refined.target_steiner_vertices,
+                    refined.added_corners,
+                    std::move(refined.corners),
+                    DiskDomain(3),
+                    {},
+                    {}};
+  out.domain = DiskDomain(out.corners.source_layout.corner_count());
+  out.source_embedding =
+      embed_disk(out.source_mesh, out.corners.source_layout, out.domain, source.file);
+  out.target_embedding =
+      embed_disk(out.target_mesh, out.corners.target_layout, out.domain, target.file);
+  return out;
 }
 
-VertexMatching match_disk_pair(const InputMesh& source, const InputMesh& target,
-                               const DiskPatchPair& pair) {
+VertexMatching match_disk_pair(const InputMesh&, const InputMesh&, const DiskPatchPair& pair) {
   return match_vertices(
-      {&source.mesh, &pair.corners.source_layout, pair.source_embedding.positions},
-      {&target.mesh, &pair.corners.target_layout, pair.target_embedding.positions});
+      {&pair.source_mesh, &pair.corners.source_layout, pair.source_embedding.positions},
+      {&pair.target_mesh, &pair.corners.target_layout, pair.target_embedding.positions});
 }
 
-MorphProblem make_morph_problem(const InputMesh& source, const InputMesh& target,
-                                const DiskPatchPair& pair, const VertexMatching& matching,
-                                const PriorityControl& control, Interpolation interpolation) {
-  const TriangleMesh& sm = source.mesh;
-  const TriangleMesh& tm = target.mesh;
+MorphProblem make_morph_problem(const InputMesh&, const InputMesh&, const DiskPatchPair& pair,
+                                const VertexMatching& matching, const PriorityControl& control,
+                                Interpolation interpolation) {
+  const TriangleMesh& sm = pair.source_mesh;
+  const TriangleMesh& tm = pair.target_mesh;
   const int m = sm.num_vertices(), n = tm.num_vertices();
   const SurfaceMap source_map(sm, matching.snapped_source);
   const SurfaceMap target_map(tm, pair.target_embedding.positions);

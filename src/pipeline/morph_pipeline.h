@@ -39,25 +39,35 @@ InputMesh make_input_mesh(TriangleMesh mesh, const std::filesystem::path& name);
 
 /// A disk patch pair embedded in its common domain.
 struct DiskPatchPair {
+  /// The meshes that are embedded and morphed: the inputs with every dividing edge split at its
+  /// midpoint and pockets given corners (Steiner vertices appended after the input's vertices;
+  /// embedding/disk_refinement.h).
+  /// The frames at t = 0 and t = 1 are the inputs themselves (SurfaceMorph::source_mesh).
+  TriangleMesh source_mesh;
+  TriangleMesh target_mesh;
+  int source_steiner_vertices = 0;
+  int target_steiner_vertices = 0;
+  int added_corners = 0;  ///< corner pairs added in pockets (flattened onto one side)
   DiskCorners corners;
   DiskDomain domain;
   Embedding source_embedding;
   Embedding target_embedding;
 };
 
-/// Embedding step for two disks.
+/// Embedding step for two disks: corners, dividing edges split, both meshes embedded.
 /// \throw InputError for meshes that are not disks (closed meshes go through
 ///        closed_pipeline.h), bad pairs, or a degenerate embedding.
 DiskPatchPair embed_disk_pair(const InputMesh& source, const InputMesh& target,
                               const std::optional<std::vector<VertexPair>>& pairs,
                               const std::filesystem::path& pairs_file = {});
 
-/// Vertex matching on an embedded pair.
+/// Vertex matching on an embedded pair (on its refined meshes).
 VertexMatching match_disk_pair(const InputMesh& source, const InputMesh& target,
                                const DiskPatchPair& pair);
 
 /// Priority calculation and priority control: builds the morph vertices (with reference-map
-/// positions for vertices present in one mesh only) and stamps every operation.
+/// positions for vertices present in one mesh only) and stamps every operation, on the pair's
+/// refined meshes (so a Steiner vertex is a source or target vertex like any other).
 MorphProblem make_morph_problem(const InputMesh& source, const InputMesh& target,
                                 const DiskPatchPair& pair, const VertexMatching& matching,
                                 const PriorityControl& control,

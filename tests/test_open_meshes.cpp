@@ -1,0 +1,72 @@
+// Open meshes as they come (issue 16): disks with ears, chords and long straight boundary runs
+// morph with no flags (dividing edges split by Steiner vertices, exact end frames), checked in
+// memory and, through the CLI, by the independent ../shared/tools/verify_morph.py.
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <string>
+
+#include "mesh/generate.h"
+#include "mesh/mesh_io.h"
+#include "open_meshes.h"
+#include "support.h"
+
+namespace metamorph::testing {
+namespace {
+
+/// The pair morphs with automatic corners, checked after every operation, with exact ends.
+/// Returns the Steiner vertices both meshes needed.
+int expect_disk_pair_morphs(const TriangleMesh& source, const TriangleMesh& target) {
+  const PipelineRun run =
+      run_pipeline(make_input_mesh(source, "source"), make_input_mesh(target, "target"),
+                   std::nullopt, priority_control_preset("ease"), CheckLevel::local);
+  EXPECT_FALSE(find_dividing_edge(run.pair.source_mesh, run.pair.corners.source_layout));
+  EXPECT_FALSE(find_dividing_edge(run.pair.target_mesh, run.pair.corners.target_layout));
+  expect_morph_invariants(run, 4);
+  return run.pair.source_steiner_vertices + run.pair.target_steiner_vertices;
+}
+
+TEST(OpenMeshes, DisksWithEarsMorphWithSteinerVertices) {
+  const TriangleMesh eared = with_boundary_ears(make_random_disk(400, 3), 12);
+  EXPECT_GT(expect_disk_pair_morphs(eared, make_random_disk(300, 4)), 0);
+  EXPECT_GT(expect_disk_pair_morphs(make_random_disk(250, 5), eared), 0);
+}
+
+TEST(OpenMeshes, AStripOfChordsMorphs) {
+  const TriangleMesh strip = triangle_strip(40);
+  EXPECT_GT(expect_disk_pair_morphs(strip, make_random_disk(300, 6)), 0);
+  EXPECT_GT(expect_disk_pair_morphs(with_boundary_ears(make_random_disk(200, 7), 5), strip), 0);
+}
+
+TEST(OpenMeshes, AGridWithStraightRunsMorphs) {
+  EXPECT_GT(expect_disk_pair_morphs(grid_disk(16), triangle_strip(25)), 0);
+  expect_disk_pair_morphs(make_random_disk(500, 8), grid_disk(12));
+}
+
+TEST(OpenMeshes, TheCliMorphsThemAndTheSharedCheckerAgrees) {
+  const std::string checker = std::string(METAMORPH_SHARED_MODELS) + "/../tools/verify_morph.py";
+  if (!std::filesystem::exists(checker) || std::system("/usr/bin/python3 -c 'import numpy'") != 0)
+    GTEST_SKIP() << "no ../shared/tools or numpy";
+  const ScratchFolder scratch("open_meshes");
+  const auto dir = scratch.path();
+  write_mesh(dir / "eared.off", with_boundary_ears(make_random_disk(600, 11), 20));
+  write_mesh(dir / "strip.off", triangle_strip(60));
+  write_mesh(dir / "grid.off", grid_disk(20));
+  for (const auto& [s, t] : {std::pair{"eared", "strip"}, {"grid", "eared"}}) {
+    const auto source = dir / (std::string(s) + ".off"), target = dir / (std::string(t) + ".off");
+    const auto out = dir / (std::string(s) + "_" + t);
+    std::string output;
+    ASSERT_EQ(run_cli("morph " + source.string() + " " + target.string() + " -o " +
+                          out.string() + " --frames 8 -q",
+                      output),
+              0)
+        << output;
+    const std::string verify = "/usr/bin/python3 " + checker + " " + source.string() + " " +
+                               target.string() + " " + out.string() + " > /dev/null";
+    EXPECT_EQ(std::system(verify.c_str()), 0) << s << " -> " << t;
+  }
+}
+
+}  // namespace
+}  // namespace metamorph::testing
