@@ -47,6 +47,12 @@ add_test(NAME VerifyMorph.RealPairsWithSharedTools
                  ${CMAKE_SOURCE_DIR}/../shared)
 set_tests_properties(VerifyMorph.RealPairsWithSharedTools PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 
+# Real open heads (Debian's libcgal-demo data) with ears and chords on their boundaries.
+add_test(NAME VerifyMorph.RealOpenHeadsWithNoFlags
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/verify_open_meshes.sh $<TARGET_FILE:metamorph>
+                 ${CMAKE_SOURCE_DIR}/../shared)
+set_tests_properties(VerifyMorph.RealOpenHeadsWithNoFlags PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 add_test(NAME Blender.ImportsFramesWithTheReportedCounts
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/blender_import.sh $<TARGET_FILE:metamorph>)
 set_tests_properties(Blender.ImportsFramesWithTheReportedCounts PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
