@@ -1,6 +1,7 @@
 // Stress and soak: many random pairs, closed and open, 50 to METAMORPH_SOAK_MAX_VERTICES vertices
 // (log-uniform), some stretched up to 1000:1 along one axis, some with near-degenerate (but
-// valid) triangles, some with long thin spikes. Each must morph with automatic features, be
+// valid) triangles, some with long thin spikes; a fifth of the disks have ears glued on their
+// boundary and a fifth are triangle strips (every vertex on the boundary, chords only). Each must morph with automatic features, be
 // checked fold-over free (exact) after every operation, have exact end frames, and keep every
 // frame a clean manifold within the vertex bounds.
 //
@@ -21,6 +22,7 @@
 #include <string>
 
 #include "mesh/generate.h"
+#include "open_meshes.h"
 #include "support.h"
 
 namespace metamorph::testing {
@@ -86,8 +88,18 @@ SoakMesh random_soak_mesh(std::mt19937_64& rng, bool closed, int max_vertices) {
     out.mesh = make_random_closed(vertices, seed, shapes[s]);
     description << names[s];
   } else {
-    out.mesh = make_random_disk(vertices, seed);
-    description << "disk";
+    // Boundaries a straight-sided domain cannot take as they are (issue 16), chosen from the
+    // seed so that the random sequence of earlier soaks stays the same.
+    if (seed % 5 == 0) {
+      out.mesh = with_boundary_ears(make_random_disk(vertices, seed), 2 + vertices / 100);
+      description << "eared disk";
+    } else if (seed % 5 == 1) {
+      out.mesh = triangle_strip(std::max(4, vertices / 2));
+      description << "strip";
+    } else {
+      out.mesh = make_random_disk(vertices, seed);
+      description << "disk";
+    }
   }
   description << ' ' << out.mesh.num_vertices() << "v seed " << seed;
   if (unit(rng) < 0.3) {  // an extreme aspect ratio
