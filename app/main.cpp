@@ -21,6 +21,7 @@
 #include "frames/morph_glb.h"
 #include "mesh/generate.h"
 #include "mesh/mesh_io.h"
+#include "mesh/punch_holes.h"
 #include "pipeline/morph_job.h"
 #include "pipeline/morph_pipeline.h"
 #include "render.h"
@@ -266,6 +267,12 @@ int run(int argc, char** argv) {
                    "disk (open), or a closed genus-0 sphere, ellipsoid, blobby or spiky shape")
       ->check(CLI::IsMember({"disk", "sphere", "ellipsoid", "blobby", "spiky"}))
       ->default_val("disk");
+  int gen_holes = 0;
+  generate
+      ->add_option("--holes", gen_holes,
+                   "Punch this many holes at random places into a closed shape (open, genus 0, "
+                   "that many boundary loops)")
+      ->check(CLI::Range(0, 20));
 
   std::string near_mesh;
   std::vector<double> near_points;
@@ -368,15 +375,18 @@ int run(int argc, char** argv) {
     return 0;
   }
   if (*generate) {
+    if (gen_holes > 0 && gen_shape == "disk")
+      throw UsageError("--holes is for the closed shapes (sphere, ellipsoid, blobby, spiky)");
     check_output_path(gen_output, OutputKind::file, force);
-    write_mesh_atomically(
-        gen_output, gen_shape == "disk"
-                        ? make_random_disk(gen_vertices, gen_seed)
-                        : make_random_closed(gen_vertices, gen_seed,
-                                             gen_shape == "sphere"      ? ClosedShape::sphere
-                                             : gen_shape == "ellipsoid" ? ClosedShape::ellipsoid
-                                             : gen_shape == "spiky"     ? ClosedShape::spiky
-                                                                        : ClosedShape::blobby));
+    TriangleMesh mesh = gen_shape == "disk"
+                            ? make_random_disk(gen_vertices, gen_seed)
+                            : make_random_closed(gen_vertices, gen_seed,
+                                                 gen_shape == "sphere"      ? ClosedShape::sphere
+                                                 : gen_shape == "ellipsoid" ? ClosedShape::ellipsoid
+                                                 : gen_shape == "spiky"     ? ClosedShape::spiky
+                                                                            : ClosedShape::blobby);
+    if (gen_holes > 0) mesh = punch_holes(mesh, gen_holes, gen_seed);
+    write_mesh_atomically(gen_output, mesh);
     return 0;
   }
 

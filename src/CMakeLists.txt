@@ -7,6 +7,7 @@ add_library(metamorph_lib
   mesh/polygon_triangulation.cpp
   mesh/mesh_topology.cpp
   mesh/generate.cpp
+  mesh/punch_holes.cpp
   embedding/boundary_layout.cpp
   embedding/disk_corners.cpp
   embedding/dividing_edges.cpp

@@ -35,7 +35,7 @@ TriangleMesh triangle_strip(int length) {
   for (int i = 0; i <= length; ++i) {
     const double angle = std::numbers::pi * i / length;
     const Vec3 p(radius * std::cos(angle), radius * std::sin(angle), 0.0);
-    m.positions.push_back(p);                      // bottom: 2i
+    m.positions.push_back(p);                    // bottom: 2i
     m.positions.push_back(p + Vec3(0, 0, 1.0));  // top: 2i + 1
   }
   for (int i = 0; i < length; ++i) {

@@ -21,7 +21,12 @@ PipelineRun run_pipeline(InputMesh source, InputMesh target,
                          const std::optional<std::vector<VertexPair>>& pairs,
                          const PriorityControl& control, CheckLevel check,
                          Interpolation interpolation) {
-  PipelineRun run{std::move(source), std::move(target), {{}, {}, 0, 0, 0, {}, DiskDomain(3), {}, {}}, {}, {}, {}};
+  PipelineRun run{std::move(source),
+                  std::move(target),
+                  {{}, {}, 0, 0, 0, {}, DiskDomain(3), {}, {}},
+                  {},
+                  {},
+                  {}};
   run.pair = embed_disk_pair(run.source, run.target, pairs);
   EXPECT_EQ(first_folded_face(run.pair.source_mesh.faces, run.pair.source_embedding.positions), -1);
   EXPECT_EQ(first_folded_face(run.pair.target_mesh.faces, run.pair.target_embedding.positions), -1);
@@ -49,7 +54,9 @@ PipelineRun run_pipeline(InputMesh source, InputMesh target,
     if (v.target_index >= 0)
       EXPECT_EQ(v.target, tm.positions[v.target_index]);
     else
-      EXPECT_TRUE(box_t.contains(v.target)) << v.target.transpose() << " not in " << box_t.min().transpose() << " .. " << box_t.max().transpose();
+      EXPECT_TRUE(box_t.contains(v.target))
+          << v.target.transpose() << " not in " << box_t.min().transpose() << " .. "
+          << box_t.max().transpose();
   }
   run.transformation = build_transformation(run.problem, {check});
   return run;

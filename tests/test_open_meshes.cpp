@@ -4,11 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <string>
 
 #include "mesh/generate.h"
 #include "mesh/mesh_io.h"
+#include "mesh/punch_holes.h"
 #include "open_meshes.h"
 #include "support.h"
 
@@ -57,8 +59,8 @@ TEST(OpenMeshes, TheCliMorphsThemAndTheSharedCheckerAgrees) {
     const auto source = dir / (std::string(s) + ".off"), target = dir / (std::string(t) + ".off");
     const auto out = dir / (std::string(s) + "_" + t);
     std::string output;
-    ASSERT_EQ(run_cli("morph " + source.string() + " " + target.string() + " -o " +
-                          out.string() + " --frames 8 -q",
+    ASSERT_EQ(run_cli("morph " + source.string() + " " + target.string() + " -o " + out.string() +
+                          " --frames 8 -q",
                       output),
               0)
         << output;
@@ -66,6 +68,44 @@ TEST(OpenMeshes, TheCliMorphsThemAndTheSharedCheckerAgrees) {
                                target.string() + " " + out.string() + " > /dev/null";
     EXPECT_EQ(std::system(verify.c_str()), 0) << s << " -> " << t;
   }
+}
+
+}  // namespace
+}  // namespace metamorph::testing
+
+namespace metamorph::testing {
+namespace {
+
+TEST(OpenMeshes, PunchedSpheresHaveTheirHolesAsLoops) {
+  for (int holes : {2, 3, 5})
+    for (std::uint64_t seed : {1u, 2u}) {
+      const TriangleMesh m =
+          punch_holes(make_random_closed(1500, seed, ClosedShape::sphere), holes, seed);
+      const MeshTopology t = validate_mesh(m, "punched");
+      EXPECT_EQ(t.boundary_loops.size(), static_cast<std::size_t>(holes));
+      EXPECT_EQ(t.genus, 0);
+    }
+}
+
+TEST(OpenMeshes, SeveralLoopsAreRefusedWithOneLine) {
+  // Not supported yet (docs/open-meshes.md): one line naming the file and the loop counts.
+  const ScratchFolder scratch("open_meshes_loops");
+  const auto dir = scratch.path();
+  write_mesh(dir / "three.off", punch_holes(make_random_closed(800, 3, ClosedShape::sphere), 3, 3));
+  write_mesh(dir / "two.off", punch_holes(make_random_closed(800, 4, ClosedShape::sphere), 2, 4));
+  std::string output;
+  EXPECT_EQ(run_cli("morph " + (dir / "three.off").string() + " " + (dir / "three.off").string() +
+                        " -o " + (dir / "out").string(),
+                    output),
+            1);
+  EXPECT_NE(output.find("3 boundary loop(s)"), std::string::npos) << output;
+  EXPECT_EQ(std::count(output.begin(), output.end(), '\n'), 1) << output;
+  EXPECT_EQ(run_cli("morph " + (dir / "two.off").string() + " " + (dir / "three.off").string() +
+                        " -o " + (dir / "out").string(),
+                    output),
+            1);
+  EXPECT_NE(output.find("both must be of the same kind"), std::string::npos) << output;
+  EXPECT_FALSE(std::filesystem::exists(dir / "out"));
 }
 
 }  // namespace

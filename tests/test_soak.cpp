@@ -1,9 +1,9 @@
 // Stress and soak: many random pairs, closed and open, 50 to METAMORPH_SOAK_MAX_VERTICES vertices
 // (log-uniform), some stretched up to 1000:1 along one axis, some with near-degenerate (but
 // valid) triangles, some with long thin spikes; a fifth of the disks have ears glued on their
-// boundary and a fifth are triangle strips (every vertex on the boundary, chords only). Each must morph with automatic features, be
-// checked fold-over free (exact) after every operation, have exact end frames, and keep every
-// frame a clean manifold within the vertex bounds.
+// boundary and a fifth are triangle strips (every vertex on the boundary, chords only). Each must
+// morph with automatic features, be checked fold-over free (exact) after every operation, have
+// exact end frames, and keep every frame a clean manifold within the vertex bounds.
 //
 // The suite runs METAMORPH_SOAK_PAIRS pairs (default 100, up to 3,000 vertices); a soak is the
 // same test with more, e.g.

@@ -39,7 +39,8 @@ int partner_on_side(WorkingDisk& y, const BoundaryLayout& yl, int side, double p
   int partner = -1;
   double best = 2.0;
   for (int v : yl.loop)
-    if (yl.side_of[v] == side && yl.corner_index_of[v] < 0 && std::abs(yl.param_of[v] - param) < best)
+    if (yl.side_of[v] == side && yl.corner_index_of[v] < 0 &&
+        std::abs(yl.param_of[v] - param) < best)
       best = std::abs(yl.param_of[v] - param), partner = v;
   if (partner >= 0) return partner;
   const int start = yl.corner_vertices[side];
@@ -55,7 +56,8 @@ RefinedDiskPair refine_disk_pair(const DiskCornerInput& source, const DiskCorner
                           {*target.mesh, target.topology->boundary_loops.at(0)}};
   RefinedDiskPair out;
   for (int round = 0;; ++round) {
-    if (round > 256) throw InputError(source.file, "cannot lay out the boundary on a convex domain");
+    if (round > 256)
+      throw InputError(source.file, "cannot lay out the boundary on a convex domain");
     std::vector<int> sc, tc;
     for (const VertexPair& p : corners.corners) sc.push_back(p.source), tc.push_back(p.target);
     corners.source_layout = make_boundary_layout(disks[0].mesh, disks[0].loop, sc);

@@ -30,8 +30,7 @@ int split_dividing_edges(TriangleMesh& mesh, BoundaryLayout& layout) {
   auto register_face = [&](int f) {
     for (int k = 0; k < 3; ++k) {
       const int a = mesh.faces[f][k], b = mesh.faces[f][(k + 1) % 3];
-      if (position[a] >= 0 && position[b] >= 0)
-        face_of[directed_edge_key(a, b)] = f;
+      if (position[a] >= 0 && position[b] >= 0) face_of[directed_edge_key(a, b)] = f;
     }
   };
   for (int f = 0; f < mesh.num_faces(); ++f) {
