@@ -15,3 +15,6 @@ endforeach()
 metamorph_fuzzer(fuzz_index_files fuzz_index_files.cpp)
 metamorph_fuzzer(fuzz_morph_file fuzz_morph_file.cpp)
 metamorph_fuzzer(fuzz_pipeline fuzz_pipeline.cpp)
+# The open test shapes of the suite (ears, strips: tests/open_meshes.h).
+target_sources(fuzz_pipeline PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../open_meshes.cpp)
+target_include_directories(fuzz_pipeline PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
