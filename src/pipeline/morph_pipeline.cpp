@@ -25,6 +25,18 @@ void require_disk(const InputMesh& m) {
                                  " (metamorph needs one loop, genus 0)");
 }
 
+/// Steiner vertices (dividing edges) are not the inputs' vertices, so they must not raise the
+/// vertex count above m + n - k of the inputs: an unmatched source one is removed first, before
+/// any insertion (it lies on the surface, so the removal hardly moves it). An unmatched target
+/// one keeps its stamp: inserting it last fails, as the target's triangulation near a split
+/// dividing edge has no valid form without it (docs/open-meshes.md, weak).
+void keep_steiner_vertices_out_of_the_peak(MorphProblem& p, const DiskPatchPair& pair,
+                                           const VertexMatching& matching) {
+  const int m = pair.source_mesh.num_vertices();
+  for (int v = m - pair.source_steiner_vertices; v < m; ++v)
+    if (matching.source_to_target[v] < 0) p.vertices[v].removal = kEarliestStamp;
+}
+
 }  // namespace
 
 Eigen::Quaterniond best_rotation(const TriangleMesh& sm, const TriangleMesh& tm,
@@ -182,6 +194,7 @@ MorphProblem make_morph_problem(const InputMesh&, const InputMesh&, const DiskPa
   for (int j = 0; j < n; ++j)
     if (matching.target_to_source[j] < 0)
       p.vertices[morph_of_target[j]].insertion = stamps.insertion[j];
+  keep_steiner_vertices_out_of_the_peak(p, pair, matching);
   p.source_edge_dissolve = stamps.source_dissolve;  // source ids are morph ids
   for (const auto& [a, b] : stamps.target_edges) {
     const int ma = morph_of_target[a], mb = morph_of_target[b];
