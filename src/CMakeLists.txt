@@ -8,8 +8,11 @@ add_library(metamorph_lib
   mesh/mesh_topology.cpp
   mesh/mesh_repair.cpp
   mesh/generate.cpp
+  mesh/punch_holes.cpp
   embedding/boundary_layout.cpp
   embedding/disk_corners.cpp
+  embedding/dividing_edges.cpp
+  embedding/disk_refinement.cpp
   embedding/disk_domain.cpp
   embedding/embedding.cpp
   embedding/feature_warp.cpp

@@ -1,7 +1,7 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-add_library(metamorph_test_support STATIC support.cpp)
+add_library(metamorph_test_support STATIC support.cpp open_meshes.cpp)
 target_link_libraries(metamorph_test_support PUBLIC metamorph_lib GTest::gtest PRIVATE metamorph_warnings)
 target_compile_definitions(metamorph_test_support PUBLIC
   METAMORPH_SHARED_MODELS="${CMAKE_SOURCE_DIR}/../shared/models"
@@ -30,6 +30,7 @@ set(test_sources
   test_soak.cpp
   test_gltf.cpp
   test_correspondence.cpp
+  test_open_meshes.cpp
 )
 foreach(src ${test_sources})
   get_filename_component(name ${src} NAME_WE)
@@ -47,6 +48,12 @@ add_test(NAME VerifyMorph.RealPairsWithSharedTools
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/verify_with_shared_tools.sh $<TARGET_FILE:metamorph>
                  ${CMAKE_SOURCE_DIR}/../shared)
 set_tests_properties(VerifyMorph.RealPairsWithSharedTools PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+
+# Real open heads (Debian's libcgal-demo data) with ears and chords on their boundaries.
+add_test(NAME VerifyMorph.RealOpenHeadsWithNoFlags
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/verify_open_meshes.sh $<TARGET_FILE:metamorph>
+                 ${CMAKE_SOURCE_DIR}/../shared)
+set_tests_properties(VerifyMorph.RealOpenHeadsWithNoFlags PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 add_test(NAME Blender.ImportsFramesWithTheReportedCounts
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/blender_import.sh $<TARGET_FILE:metamorph>)

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/errors.h"
+#include "embedding/disk_refinement.h"
 #include "embedding/surface_map.h"
 #include "mesh/mesh_io.h"
 #include "priority/operation_stamps.h"
@@ -22,6 +23,18 @@ void require_disk(const InputMesh& m) {
     throw InputError(m.file, "is not a disk: " + std::to_string(loops) + " boundary loops, genus " +
                                  std::to_string(m.topology.genus) +
                                  " (metamorph needs one loop, genus 0)");
+}
+
+/// Steiner vertices (dividing edges) are not the inputs' vertices, so they must not raise the
+/// vertex count above m + n - k of the inputs: an unmatched source one is removed first, before
+/// any insertion (it lies on the surface, so the removal hardly moves it). An unmatched target
+/// one keeps its stamp: inserting it last fails, as the target's triangulation near a split
+/// dividing edge has no valid form without it (docs/open-meshes.md, weak).
+void keep_steiner_vertices_out_of_the_peak(MorphProblem& p, const DiskPatchPair& pair,
+                                           const VertexMatching& matching) {
+  const int m = pair.source_mesh.num_vertices();
+  for (int v = m - pair.source_steiner_vertices; v < m; ++v)
+    if (matching.source_to_target[v] < 0) p.vertices[v].removal = kEarliestStamp;
 }
 
 }  // namespace
@@ -157,27 +170,38 @@ DiskPatchPair embed_disk_pair(const InputMesh& source, const InputMesh& target,
                               const std::filesystem::path& pairs_file) {
   require_disk(source);
   require_disk(target);
-  DiskCorners corners =
-      prepare_disk_corners({&source.mesh, &source.topology, source.file},
-                           {&target.mesh, &target.topology, target.file}, pairs, pairs_file);
-  DiskDomain domain(corners.source_layout.corner_count());
-  Embedding se = embed_disk(source.mesh, corners.source_layout, domain, source.file);
-  Embedding te = embed_disk(target.mesh, corners.target_layout, domain, target.file);
-  return {std::move(corners), std::move(domain), std::move(se), std::move(te)};
+  const DiskCornerInput si{&source.mesh, &source.topology, source.file};
+  const DiskCornerInput ti{&target.mesh, &target.topology, target.file};
+  RefinedDiskPair refined =
+      refine_disk_pair(si, ti, prepare_disk_corners(si, ti, pairs, pairs_file));
+  DiskPatchPair out{std::move(refined.source_mesh),
+                    std::move(refined.target_mesh),
+                    refined.source_steiner_vertices,
+                    refined.target_steiner_vertices,
+                    refined.added_corners,
+                    std::move(refined.corners),
+                    DiskDomain(3),
+                    {},
+                    {}};
+  out.domain = DiskDomain(out.corners.source_layout.corner_count());
+  out.source_embedding =
+      embed_disk(out.source_mesh, out.corners.source_layout, out.domain, source.file);
+  out.target_embedding =
+      embed_disk(out.target_mesh, out.corners.target_layout, out.domain, target.file);
+  return out;
 }
 
-VertexMatching match_disk_pair(const InputMesh& source, const InputMesh& target,
-                               const DiskPatchPair& pair) {
+VertexMatching match_disk_pair(const InputMesh&, const InputMesh&, const DiskPatchPair& pair) {
   return match_vertices(
-      {&source.mesh, &pair.corners.source_layout, pair.source_embedding.positions},
-      {&target.mesh, &pair.corners.target_layout, pair.target_embedding.positions});
+      {&pair.source_mesh, &pair.corners.source_layout, pair.source_embedding.positions},
+      {&pair.target_mesh, &pair.corners.target_layout, pair.target_embedding.positions});
 }
 
-MorphProblem make_morph_problem(const InputMesh& source, const InputMesh& target,
-                                const DiskPatchPair& pair, const VertexMatching& matching,
-                                const PriorityControl& control, Interpolation interpolation) {
-  const TriangleMesh& sm = source.mesh;
-  const TriangleMesh& tm = target.mesh;
+MorphProblem make_morph_problem(const InputMesh&, const InputMesh&, const DiskPatchPair& pair,
+                                const VertexMatching& matching, const PriorityControl& control,
+                                Interpolation interpolation) {
+  const TriangleMesh& sm = pair.source_mesh;
+  const TriangleMesh& tm = pair.target_mesh;
   const int m = sm.num_vertices(), n = tm.num_vertices();
   const SurfaceMap source_map(sm, matching.snapped_source);
   const SurfaceMap target_map(tm, pair.target_embedding.positions);
@@ -226,6 +250,7 @@ MorphProblem make_morph_problem(const InputMesh& source, const InputMesh& target
   for (int j = 0; j < n; ++j)
     if (matching.target_to_source[j] < 0)
       p.vertices[morph_of_target[j]].insertion = stamps.insertion[j];
+  keep_steiner_vertices_out_of_the_peak(p, pair, matching);
   p.source_edge_dissolve = stamps.source_dissolve;  // source ids are morph ids
   for (const auto& [a, b] : stamps.target_edges) {
     const int ma = morph_of_target[a], mb = morph_of_target[b];
