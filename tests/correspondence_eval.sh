@@ -64,8 +64,10 @@ SH
   /usr/bin/python3 "$eval" --metamorph "$work/metamorph-with-match" --case "$work/blobby1/bend" \
     --case "$work/blobby1/similarity" --assert > "$work/match.txt" || { cat "$work/match.txt"; exit 1; }
   grep -q '^correspondence from: metamorph match$' "$work/match.txt" || { cat "$work/match.txt"; exit 1; }
-  /usr/bin/python3 "$eval" --metamorph "$metamorph" --case "$work/blobby1/bend" > "$work/morph.txt"
+  # The morph file's end positions are a map too (the runner for binaries without `match`).
+  /usr/bin/python3 "$eval" --metamorph "$metamorph" --runner morph --case "$work/blobby1/bend" > "$work/morph.txt"
   grep -q '^correspondence from: metamorph morph$' "$work/morph.txt" || { cat "$work/morph.txt"; exit 1; }
+  grep -q '^| blobby1/bend | 1500 ' "$work/morph.txt" || { cat "$work/morph.txt"; exit 1; }
   echo "correspondence_eval checks itself: ok"
   exit 0
 fi

@@ -83,18 +83,20 @@ TEST(PatchLayout, IsTheSameTriangulationOnBothMeshesWithDisjointPaths) {
   }
 }
 
-TEST(PatchLayout, NeedsAtLeastFourPairs) {
+// One to three pairs are not a layout: they seed the automatic correspondence, which keeps them
+// as features and adds the rest (four or more pairs are the corners as given).
+TEST(PatchLayout, FewerThanFourPairsSeedTheAutomaticCorrespondence) {
   const InputMesh s = closed(300, 1, ClosedShape::sphere, "s");
   const InputMesh t = closed(300, 2, ClosedShape::sphere, "t");
-  try {
-    layout_closed_pair(
-        s, t,
-        {.pairs = std::vector<VertexPair>{{0, 0}, {10, 10}, {20, 20}}, .pairs_file = "pairs.txt"});
-    FAIL() << "three pairs accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("pairs.txt"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("at least 4"), std::string::npos) << e.what();
-  }
+  const std::vector<VertexPair> seeds{{0, 0}};
+  const ClosedPair pair =
+      layout_closed_pair(s, t, {.pairs = seeds, .pairs_file = "pairs.txt"});
+  ASSERT_TRUE(pair.correspondence.has_value());
+  EXPECT_TRUE(pair.features_automatic);
+  const auto& features = pair.correspondence->features;
+  EXPECT_TRUE(std::any_of(features.begin(), features.end(), [](const FeatureMatch& f) {
+    return f.source == 0 && f.target == 0;
+  })) << "the seed pair is not among the features";
 }
 
 TEST(PatchLayout, RejectsMeshesOfOppositeOrientation) {

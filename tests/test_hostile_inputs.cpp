@@ -561,10 +561,13 @@ TEST_P(RepairableInput, MorphsWithRepairAndEveryFrameIsClean) {
   ASSERT_GE(repairs, 1u) << stats["repairs"].dump();
   std::istringstream lines(log);
   std::size_t line_count = 0;
-  for (std::string line; std::getline(lines, line); ++line_count)
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("metamorph: warning: the automatic correspondence", 0) == 0) continue;
+    ++line_count;
     EXPECT_TRUE(line.rfind("metamorph: repaired " + source.string() + ": ", 0) == 0 ||
                 line.rfind("metamorph: repaired " + target.string() + ": ", 0) == 0)
         << line;
+  }
   EXPECT_EQ(line_count, repairs) << "one line per repair: " << log;
 
   // The library's repair of the pair: each file, then the holes the other mesh has not.

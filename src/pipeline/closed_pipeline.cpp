@@ -270,7 +270,10 @@ ClosedPair layout_closed_pair(const InputMesh& source, const InputMesh& target,
     if (options.pairs) c.seeds = *options.pairs, c.seeds_file = options.pairs_file;
     c.threads = options.threads;
     correspondence = find_correspondence(source.mesh, target.mesh, c);
-    features = feature_pairs(*correspondence);
+    // An unsure map (two different maps score alike: near-round heads and busts) is no better
+    // a guide than the whole-shape rigid fit, which places such shapes face onto face; without
+    // the user's seeds the corners then come from that fit (below), and the map is only reported.
+    if (!correspondence->unsure || options.pairs) features = feature_pairs(*correspondence);
   }
   if (!given && features.size() < 4) {
     // Too few features agree (or the intrinsic stage is off): the extrinsic choice tops up.

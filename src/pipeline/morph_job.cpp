@@ -210,9 +210,13 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
                                  {"confidence", c->confidence},
                                  {"unsure", c->unsure},
                                  {"reason", c->reason},
-                                 {"runner_up", c->runner_up_method}};
+                                 {"runner_up", c->runner_up_method},
+                                 {"corners", c->unsure && !options.pairs
+                                                 ? "extrinsic fit (the map is unsure)"
+                                                 : "correspondence"}};
       if (c->unsure && job.warning)
         job.warning("the automatic correspondence is unsure (" + c->reason +
+                    (options.pairs ? "" : "; the corners come from a rigid fit instead") +
                     "); check it with `metamorph match`, fix it with `metamorph pick` or a few "
                     "--pairs");
     }
