@@ -85,7 +85,10 @@ std::vector<TipAssignment> match_tips(const std::vector<std::vector<double>>& un
   search.used.assign(nt, 0);
   search.run(0, 0.0);
   std::vector<TipAssignment> out;
-  for (const auto& [cost, target_of] : search.leaves) {
+  for (const auto& leaf : search.leaves) {
+    // (Named copies, not a structured binding: clang 14 cannot capture one in the lambda.)
+    const auto& cost = std::get<0>(leaf);
+    const auto& target_of = std::get<1>(leaf);
     if (static_cast<int>(out.size()) >= options.assignments) break;
     const bool distinct = std::all_of(out.begin(), out.end(), [&](const TipAssignment& a) {
       return differing(a.target_of, target_of) >= 2;
