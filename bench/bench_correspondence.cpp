@@ -3,8 +3,11 @@
 // of 5k, 50k and 500k vertices. Prints a Markdown table; every time is the best of `--runs`.
 //
 //   bench_correspondence [--models DIR] [--runs N] [--no-large] [--candidates] [--symmetry]
+//                        [--no-refine]
 //
 // --symmetry: the stage with CorrespondenceOptions::symmetry on (the mirror planes).
+// --no-refine: the stage without the non-rigid refinement of the chosen map
+// (CorrespondenceOptions::refine off: the map as ZoomOut leaves it).
 // --candidates: after each row, every candidate map's scores and landmark error, and the
 // symmetry planes' residuals (what the stage chose from).
 
@@ -41,6 +44,7 @@ double diagonal(const TriangleMesh& m) {
 
 bool report_candidates = false;
 bool use_symmetry = false;
+bool refine = true;
 
 std::string landmark_error(const Row& row, const std::vector<int>& dense) {
   if (row.landmarks.empty()) return "-";
@@ -75,6 +79,7 @@ void run(const Row& row, int runs) {
   CorrespondenceOptions options;
   options.report_candidates = report_candidates;
   options.symmetry = use_symmetry;
+  options.refine = refine;
   for (int r = 0; r < runs; ++r) {
     const auto start = std::chrono::steady_clock::now();
     Correspondence c = find_correspondence(row.source, row.target, options);
@@ -116,10 +121,12 @@ int main(int argc, char** argv) {
       report_candidates = true;
     else if (!std::strcmp(argv[i], "--symmetry"))
       use_symmetry = true;
+    else if (!std::strcmp(argv[i], "--no-refine"))
+      refine = false;
     else {
       std::fprintf(stderr,
                    "usage: bench_correspondence [--models DIR] [--runs N] [--no-large] "
-                   "[--candidates] [--symmetry]\n");
+                   "[--candidates] [--symmetry] [--no-refine]\n");
       return 2;
     }
   }

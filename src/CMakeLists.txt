@@ -74,6 +74,7 @@ add_library(metamorph_lib
   correspondence/orientation_operator.cpp
   correspondence/functional_map.cpp
   correspondence/zoomout.cpp
+  correspondence/nonrigid_refinement.cpp
   correspondence/geodesic_extremities.cpp
   correspondence/map_orientation.cpp
   correspondence/tip_matching.cpp

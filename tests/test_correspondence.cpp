@@ -18,6 +18,7 @@
 #include "correspondence/laplace_beltrami.h"
 #include "correspondence/map_orientation.h"
 #include "correspondence/mesh_proxy.h"
+#include "correspondence/nonrigid_refinement.h"
 #include "io/pairs_file.h"
 #include "mesh/generate.h"
 #include "io/mesh_io.h"
@@ -119,6 +120,33 @@ TEST(Correspondence, RemeshedNearlySymmetricShapeIsNotMatchedToItsTwin) {
   const TriangleMesh target = make_proxy(source, {.vertices = 750}).mesh;
   const Correspondence c = find_correspondence(source, target);
   EXPECT_LT(median_error(target, c.dense, source.positions), 0.03);
+}
+
+// A copy bent and stretched by a smooth field (same vertices: the truth is the identity), and a
+// map that is right part for part but slid by a smooth field of 5 % of the diagonal, as a
+// spectral map of two shapes in different proportions is: the deformation pulls it back
+// (nonrigid_refinement.h), and keeps the orientation.
+TEST(NonrigidRefinement, PullsASlidMapBackOntoADeformedCopy) {
+  const TriangleMesh source = make_random_closed(1500, 3, ClosedShape::blobby);
+  const double d = diagonal(source);
+  TriangleMesh target = source;
+  for (Vec3& p : target.positions)
+    p = Vec3(p.x() + 0.8 * p.x() * p.x() / d, 1.3 * p.y() + 0.5 * p.x() * p.x() / d, p.z());
+  const double dt = diagonal(target);
+  std::vector<Vec3> slid;
+  for (const Vec3& p : target.positions)
+    slid.push_back(p + 0.05 * dt * Vec3(std::sin(6.0 * p.y() / dt), std::cos(6.0 * p.z() / dt), 0));
+  const std::vector<int> map = nearest_points(target.positions, slid);
+  const SpectralShape src = make_spectral_shape(source);
+  const SpectralShape tgt = make_spectral_shape(target);
+  ASSERT_EQ(src.proxy.mesh.num_vertices(), source.num_vertices());  // its own proxy
+  const double before = median_error(target, map, target.positions);
+  const std::vector<int> refined = refine_nonrigid(src, tgt, map);
+  const double after = median_error(target, refined, target.positions);
+  EXPECT_GT(before, 0.03);
+  // (0.042 -> 0.014 measured; a nearest-vertex map cannot do much better than half an edge)
+  EXPECT_LT(after, std::min(0.02, before / 2)) << "before " << before;
+  EXPECT_LT(flipped_fraction(source, target, refined), 0.2);
 }
 
 Candidate scored(std::string method, double flipped, double distortion, double descriptors,

@@ -292,9 +292,18 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   auto full_map = [&](const Candidate& c) {
     return dense_map(source, target, src, tgt, c.map, false);
   };
-  const std::vector<int> best_map = pointwise_map(src.spectrum.vectors, tgt.spectrum.vectors,
-                                                  best->fmap, ctx.source_extra, ctx.target_extra);
+  std::vector<int> best_map = pointwise_map(src.spectrum.vectors, tgt.spectrum.vectors,
+                                            best->fmap, ctx.source_extra, ctx.target_extra);
   out.method = best->method;
+  // The deformation keeps the orientation by construction (a rotation, then a smooth field);
+  // a refined map that turns the surface over all the same is not taken.
+  if (options.refine && !ranked.empty()) {
+    std::vector<int> refined = refine_nonrigid(src, tgt, best_map, options.nonrigid);
+    if (flipped_fraction(src.proxy.mesh, tgt.proxy.mesh, refined) < 0.5) {
+      best_map = std::move(refined);
+      out.method += " + non-rigid ICP";
+    }
+  }
   out.dense = dense_map(source, target, src, tgt, best_map);
   // The runner-up is the best candidate that is a different map (a tenth of the diagonal
   // apart on average: the mirror, the head turned round), not one that converged alike.

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "correspondence/nonrigid_refinement.h"
 #include "correspondence/spectral_shape.h"
 #include "correspondence/symmetric_alignment.h"
 #include "correspondence/tip_matching.h"
@@ -46,6 +47,10 @@ struct CorrespondenceOptions {
   /// nearest-neighbour searches, weighing like this many eigenfunctions (0: not used).
   double symmetry_weight = 4.0;
   ZoomOutOptions zoomout;
+  /// Deform the source onto the target from the chosen map and take where it lands
+  /// (nonrigid_refinement.h): the map then follows differences in proportion inside each part.
+  bool refine = true;
+  NonrigidOptions nonrigid;
   TipMatchingOptions tips;
   std::vector<VertexPair> seeds;     ///< 1-3 user pairs (full mesh vertices)
   std::filesystem::path seeds_file;  ///< named in the error when the seeds contradict

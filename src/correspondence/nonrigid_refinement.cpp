@@ -1,0 +1,148 @@
+#include "correspondence/nonrigid_refinement.h"
+
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+#include "correspondence/mesh_proxy.h"
+#include "correspondence/zoomout.h"
+
+namespace metamorph {
+namespace {
+
+std::vector<Vec3> unit_normals(const std::vector<Vec3>& positions, const std::vector<Face>& faces) {
+  std::vector<Vec3> normal(positions.size(), Vec3::Zero());
+  for (const Face& f : faces) {
+    const Vec3 n = (positions[f[1]] - positions[f[0]]).cross(positions[f[2]] - positions[f[0]]);
+    for (int v : f) normal[v] += n;
+  }
+  for (Vec3& n : normal) n.normalize();
+  return normal;
+}
+
+/// Per query, the nearest of `points` whose normal faces the query's way (cosine above
+/// `facing`) among its `k` nearest, or -1 when none does.
+std::vector<int> facing_nearest(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
+                                const std::vector<Vec3>& queries,
+                                const std::vector<Vec3>& query_normals, int k, double facing) {
+  const std::vector<int> near = nearest_points(points, queries, k);
+  std::vector<int> out(queries.size(), -1);
+  for (std::size_t q = 0; q < queries.size(); ++q)
+    for (int j = 0; j < k && out[q] < 0; ++j) {
+      const int p = near[q * k + j];
+      if (normals[p].dot(query_normals[q]) > facing) out[q] = p;
+    }
+  return out;
+}
+
+/// The source proxy moved by the orientation-preserving similarity that best takes it onto its
+/// images under `map` (Umeyama; Eigen's keeps the determinant positive).
+std::vector<Vec3> similarity_start(const TriangleMesh& source, const TriangleMesh& target,
+                                   const std::vector<int>& map) {
+  const Eigen::Index n = static_cast<Eigen::Index>(map.size());
+  Eigen::Matrix3Xd from(3, n), to(3, n);
+  for (Eigen::Index v = 0; v < n; ++v) {
+    from.col(v) = source.positions[v];
+    to.col(v) = target.positions[map[v]];
+  }
+  const Eigen::Matrix4d t = Eigen::umeyama(from, to, true);
+  std::vector<Vec3> moved(n);
+  for (Eigen::Index v = 0; v < n; ++v)
+    moved[v] = t.topLeftCorner<3, 3>() * from.col(v) + t.topRightCorner<3, 1>();
+  return moved;
+}
+
+/// One least-squares solve of the displacement coefficients (K x 3) for the current pairs:
+/// per source vertex the summed weight of the pairs it is in and the summed weighted offsets
+/// from its start position, so the normal equations are Phi^T diag(weight) Phi + stiffness
+/// (built from the pulled rows only, as a symmetric rank update).
+Eigen::MatrixXd solve_displacement(const Eigen::MatrixXd& basis, const Eigen::VectorXd& values,
+                                   const Eigen::VectorXd& weight, const Eigen::MatrixX3d& offset,
+                                   double stiffness) {
+  const Eigen::Index k = basis.cols();
+  std::vector<Eigen::Index> rows;
+  for (Eigen::Index v = 0; v < weight.size(); ++v)
+    if (weight[v] > 0.0) rows.push_back(v);
+  Eigen::MatrixXd scaled(k, static_cast<Eigen::Index>(rows.size()));
+  Eigen::MatrixX3d rhs = Eigen::MatrixX3d::Zero(k, 3);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Eigen::Index v = rows[i];
+    scaled.col(static_cast<Eigen::Index>(i)) = std::sqrt(weight[v]) * basis.row(v).transpose();
+    rhs += basis.row(v).transpose() * offset.row(v);
+  }
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(k, k);
+  a.selfadjointView<Eigen::Lower>().rankUpdate(scaled);
+  const double top = std::max(1e-12, values[k - 1]);
+  for (Eigen::Index i = 0; i < k; ++i) a(i, i) += stiffness * std::max(0.0, values[i]) / top;
+  return a.selfadjointView<Eigen::Lower>().ldlt().solve(rhs);
+}
+
+}  // namespace
+
+std::vector<int> refine_nonrigid(const SpectralShape& source, const SpectralShape& target,
+                                 const std::vector<int>& map, const NonrigidOptions& options) {
+  const TriangleMesh& s = source.proxy.mesh;
+  const TriangleMesh& t = target.proxy.mesh;
+  const std::size_t n = s.positions.size();
+  const std::vector<Vec3> start = similarity_start(s, t, map);
+  const std::vector<Vec3> target_normals = unit_normals(t.positions, t.faces);
+  // The drawn vertices, their masses scaled so each direction's data term weighs about 1.
+  const std::vector<int> source_rows = sample_rows(static_cast<Eigen::Index>(n), options.samples);
+  const std::vector<int> target_rows =
+      sample_rows(static_cast<Eigen::Index>(t.positions.size()), options.samples);
+  std::vector<Vec3> target_points, target_point_normals;
+  double source_drawn = 0.0, target_drawn = 0.0;
+  for (int v : source_rows) source_drawn += source.mass[v];
+  for (int j : target_rows) {
+    target_points.push_back(t.positions[j]);
+    target_point_normals.push_back(target_normals[j]);
+    target_drawn += target.mass[j];
+  }
+  const int available = static_cast<int>(source.spectrum.vectors.cols());
+  std::vector<Vec3> moved = start;
+  for (int level : options.levels) {
+    const int k = std::min(level, available);
+    const Eigen::MatrixXd basis = source.spectrum.vectors.leftCols(k);
+    const Eigen::VectorXd values = source.spectrum.values.head(k);
+    for (int round = 0; round < options.rounds; ++round) {
+      const std::vector<Vec3> normals = unit_normals(moved, s.faces);
+      std::vector<Vec3> queries, query_normals;
+      for (int v : source_rows) {
+        queries.push_back(moved[v]);
+        query_normals.push_back(normals[v]);
+      }
+      const std::vector<int> forward = facing_nearest(t.positions, target_normals, queries,
+                                                      query_normals, options.neighbours,
+                                                      options.facing);
+      const std::vector<int> backward = facing_nearest(
+          moved, normals, target_points, target_point_normals, options.neighbours, options.facing);
+      Eigen::VectorXd weight = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+      Eigen::MatrixX3d offset = Eigen::MatrixX3d::Zero(static_cast<Eigen::Index>(n), 3);
+      auto pull = [&](int v, const Vec3& to, double w) {
+        weight[v] += w;
+        offset.row(v) += w * (to - start[v]).transpose();
+      };
+      for (std::size_t i = 0; i < source_rows.size(); ++i)
+        if (forward[i] >= 0)
+          pull(source_rows[i], t.positions[forward[i]],
+               source.mass[source_rows[i]] / source_drawn);
+      for (std::size_t i = 0; i < target_rows.size(); ++i)
+        if (backward[i] >= 0)
+          pull(backward[i], target_points[i], target.mass[target_rows[i]] / target_drawn);
+      const Eigen::MatrixX3d displacement =
+          basis * solve_displacement(basis, values, weight, offset, options.stiffness);
+      for (std::size_t v = 0; v < n; ++v)
+        moved[v] = start[v] + displacement.row(static_cast<Eigen::Index>(v)).transpose();
+    }
+  }
+  const std::vector<Vec3> normals = unit_normals(moved, s.faces);
+  std::vector<int> out = facing_nearest(t.positions, target_normals, moved, normals,
+                                        options.neighbours, options.facing);
+  const std::vector<int> plain = nearest_points(t.positions, moved);
+  for (std::size_t v = 0; v < n; ++v)
+    if (out[v] < 0) out[v] = plain[v];
+  return out;
+}
+
+}  // namespace metamorph
