@@ -201,7 +201,7 @@ TEST_F(Cli, OutputsAreByteIdenticalAcrossRunsAndThreadCounts) {
         << out;
   }
   const auto one = digest("one");
-  EXPECT_EQ(one.size(), 13u + 1u);  // 13 frames and morph.morph
+  EXPECT_EQ(one.size(), 13u + 2u);  // 13 frames, morph.morph and source_to_target.txt
   EXPECT_EQ(one, digest("two")) << "the thread count changed an output";
   EXPECT_EQ(one, digest("again")) << "a second run changed an output";
 }

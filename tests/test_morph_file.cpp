@@ -296,7 +296,8 @@ std::vector<Vec3> read_point_lines(const fs::path& file) {
   return points;
 }
 
-// `extract --source-to-target`: the map the shared correspondence checker reads. Every given pair
+// `extract --source-to-target` and the folder's source_to_target.txt: the map the shared
+// correspondence checker reads. Every given pair
 // lands exactly on its partner, and every source vertex of the input (no Steiner vertex) on the
 // target surface, for a closed pair with pairs and an automatic disk pair.
 TEST_F(MorphFile, SourceToTargetMapSendsPairsOntoTheirPartnersAndEveryVertexOntoTheTarget) {
@@ -330,6 +331,12 @@ TEST_F(MorphFile, SourceToTargetMapSendsPairsOntoTheirPartnersAndEveryVertexOnto
                                out),
               0)
         << out;
+    // `morph` writes the same map into its folder (for scripts and the shared checker).
+    auto bytes_of = [](const fs::path& file) {
+      std::ifstream in(file, std::ios::binary);
+      return std::string((std::istreambuf_iterator<char>(in)), {});
+    };
+    EXPECT_EQ(bytes_of(c.folder / "source_to_target.txt"), bytes_of(map)) << c.folder;
     const TriangleMesh source = read_mesh(c.source), target = read_mesh(c.target);
     const std::vector<Vec3> images = read_point_lines(map);
     ASSERT_EQ(images.size(), static_cast<std::size_t>(source.num_vertices())) << c.folder;

@@ -30,7 +30,8 @@ examples=$(dirname "$0")/../examples
 # Where the morph sends each source vertex, read by the independent landmark checker: with the
 # hand-picked pairs given, every landmark must land exactly on its partner.
 "$cli" extract "$out/pig/morph.morph" --source-to-target -o "$out/pig-map.txt"
-/usr/bin/python3 "$tools/correspondence_error.py" "$out/pig-map.txt" "$models/triceratops.off" \
+cmp "$out/pig-map.txt" "$out/pig/source_to_target.txt"
+/usr/bin/python3 "$tools/correspondence_error.py" "$out/pig/source_to_target.txt" "$models/triceratops.off" \
   "$examples/pig-triceratops.pairs" | tee "$out/pig-errors.txt" | tail -1
 grep -q '^median 0.000 max 0.000 ' "$out/pig-errors.txt"
 "$cli" morph "$models/max-planck.obj" "$models/venus.off" -o "$out/venus" --frames 4 -q \

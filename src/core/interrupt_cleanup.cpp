@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdio>
 #include <cstring>
 
 namespace metamorph {
@@ -15,6 +16,7 @@ constexpr std::size_t kPathBytes = 4096;
 
 // Plain static storage the handler can read without allocating or locking.
 char g_paths[kSlots][kPathBytes];
+char g_moved_paths[kSlots][kPathBytes + 16];  // where the handler moves the path before removing it
 std::atomic<bool> g_claimed[kSlots];  // a RemoveOnInterrupt owns the slot
 std::atomic<bool> g_used[kSlots];     // its path is complete: the handler may use it
 std::atomic<bool> g_installed{false};
@@ -22,9 +24,13 @@ std::atomic<bool> g_installed{false};
 void on_interrupt(int sig) {
   for (int i = 0; i < kSlots; ++i) {
     if (!g_used[i].load()) continue;
+    // Other threads may still be writing files into the folder by its path: moved away first,
+    // it gets no new entries while rm empties it (rm would otherwise fail on "Directory not
+    // empty" and leave it behind).
+    const char* doomed = rename(g_paths[i], g_moved_paths[i]) == 0 ? g_moved_paths[i] : g_paths[i];
     const pid_t child = fork();
     if (child == 0) {
-      execl("/bin/rm", "rm", "-rf", "--", g_paths[i], static_cast<char*>(nullptr));
+      execl("/bin/rm", "rm", "-rf", "--", doomed, static_cast<char*>(nullptr));
       _exit(127);
     }
     if (child > 0) {
@@ -63,6 +69,8 @@ RemoveOnInterrupt::RemoveOnInterrupt(const std::filesystem::path& path) {
     // Claim a free slot, then write the path, then publish it to the handler.
     if (!g_claimed[i].compare_exchange_strong(expected, true)) continue;
     std::memcpy(g_paths[i], text.c_str(), text.size() + 1);
+    std::memcpy(g_moved_paths[i], text.c_str(), text.size());
+    std::memcpy(g_moved_paths[i] + text.size(), ".interrupted", sizeof ".interrupted");
     g_used[i].store(true);
     slot_ = i;
     return;

@@ -22,9 +22,11 @@
 #include "frames/popping.h"
 #include "frames/triangle_quality.h"
 #include "io/layout_files.h"
+#include "io/point_map_file.h"
 #include "io/pairs_file.h"
 #include "overlay/embedding_overlay.h"
 #include "pipeline/patch_pipeline.h"
+#include "transform/multi_patch_transformation.h"
 #include "pipeline/morph_preparation.h"
 #include "pipeline/morph_report.h"
 
@@ -251,7 +253,10 @@ nlohmann::json output_sizes(const MorphJob& job, const std::vector<double>& time
     frame_bytes += fs::file_size(folder / frame_file_name(job, static_cast<int>(k), times[k]));
   if (job.frame_files) sizes["frames"] = frame_bytes;
   if (job.glb) sizes["glb"] = fs::file_size(folder / "morph.glb");
-  if (!overlay) sizes["morph_file"] = fs::file_size(folder / "morph.morph");
+  if (!overlay) {
+    sizes["morph_file"] = fs::file_size(folder / "morph.morph");
+    sizes["source_to_target"] = fs::file_size(folder / "source_to_target.txt");
+  }
   return sizes;
 }
 
@@ -353,6 +358,11 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
                                               .geomorph_window = job.geomorph_window};
           write_morph_file(staging.path() / "morph.morph", prepared.morph, file_options,
                            job.geomorph ? &*prepared.glides : nullptr);
+          // Where the morph sends each source vertex, as text: what a user's script (and the
+          // independent checker ../shared/tools/correspondence_error.py, which reads only
+          // morph files of version 1) reads without parsing the morph file.
+          write_bytes(staging.path() / "source_to_target.txt",
+                      format_point_map(source_vertex_images(prepared.morph)));
           return seconds_since(start_writing);
         });
   t0 = Clock::now();
