@@ -138,10 +138,16 @@ TEST_F(Cli, GeomorphsAreOnByDefaultAndKeepTheEndFrames) {
     EXPECT_EQ(a.positions, b.positions) << f;
     EXPECT_EQ(a.faces, b.faces) << f;
   }
+  // In between the positions differ; inside an overlay glide's window (frames/overlay_glide.h)
+  // the glide's triangles are its overlay, so the connectivity may differ too, with the extra
+  // vertices kept under the bound m + n - k.
   const TriangleMesh a = read_mesh(dir_ / "glide" / "frame_0005.ply");
   const TriangleMesh b = read_mesh(dir_ / "plain" / "frame_0005.ply");
-  EXPECT_EQ(a.faces, b.faces);
   EXPECT_NE(a.positions, b.positions);
+  EXPECT_LE(a.num_vertices(), glide["source"]["vertices"].get<int>() +
+                                  glide["target"]["vertices"].get<int>() -
+                                  glide["matched_vertices"].get<int>());
+  EXPECT_GT(glide["popping"]["overlay_glides"]["glides"].get<int>(), 0);
 }
 
 TEST_F(Cli, OverlayMethodWritesOneCommonMesh) {
@@ -195,7 +201,7 @@ TEST_F(Cli, OutputsAreByteIdenticalAcrossRunsAndThreadCounts) {
         << out;
   }
   const auto one = digest("one");
-  EXPECT_EQ(one.size(), 13u + 1u);  // 13 frames and morph.morph
+  EXPECT_EQ(one.size(), 13u + 2u);  // 13 frames, morph.morph and source_to_target.txt
   EXPECT_EQ(one, digest("two")) << "the thread count changed an output";
   EXPECT_EQ(one, digest("again")) << "a second run changed an output";
 }

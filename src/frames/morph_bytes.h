@@ -118,6 +118,9 @@ class Reader {
     return mesh;
   }
   bool at_end() const { return pos_ == end_; }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw InputError(file_, "corrupt morph file (" + what + ")");
+  }
 
  private:
   const std::filesystem::path& file_;

@@ -1,3 +1,5 @@
+// Over 500 lines: one format's writer and its checked reader, field by field in file order, so
+// that docs/morph-file.md reads side by side with them (the byte level is frames/morph_bytes.h).
 #include "frames/morph_file.h"
 
 #include <unistd.h>
@@ -8,6 +10,7 @@
 #include <cstring>
 #include <fstream>
 #include <future>
+#include <optional>
 #include <memory>
 #include <string>
 #include <system_error>
@@ -93,19 +96,60 @@ Frame LoadedMorph::frame_at(double t) const {
 
 namespace {
 
-/// The image of a morph (what versions 2 and 3 compress): version 1, or 3 with the second-pass
-/// criterion in flags bit 2.
-std::vector<char> morph_image(const SurfaceMorph& morph, const MorphFileOptions& options) {
+/// Image version 4's last section: per patch its overlay glides (docs/morph-file.md).
+void write_overlays(Writer& w, const std::vector<OverlayGlides>& patches, std::size_t count) {
+  for (std::size_t i = 0; i < count; ++i) {
+    static const OverlayGlides none;
+    const OverlayGlides& o = i < patches.size() ? patches[i] : none;
+    w.put_count(o.glides.size());
+    for (const OverlayGlide& g : o.glides) {
+      w.put(g.begin);
+      w.put(g.end);
+      w.put_count(g.old_count);
+      for (int tri : o.old_of(g)) w.put(static_cast<std::int32_t>(tri));
+      w.put_count(g.point_count);
+      for (const OverlayPoint& p : o.points_of(g)) {
+        w.put(static_cast<std::int32_t>(p.vertex));
+        w.put(p.old_terms);
+        w.put(p.new_terms);
+        for (const auto terms : {o.old_terms(p), o.new_terms(p)})
+          for (const OverlayTerm& t : terms) {
+            w.put(static_cast<std::int32_t>(t.vertex));
+            w.put(t.weight);
+          }
+      }
+      w.put_faces({o.faces_of(g).begin(), o.faces_of(g).end()});
+    }
+  }
+}
+
+/// The version of the image written for `options.version` (docs/morph-file.md, Versions): 1 for
+/// versions 1 and 2; 3; 4 (version 3 with flags bit 3 for the overlay glides' section, and the
+/// interpolation field may say arap). An arap morph asked for as version 3 is written as 4, so a
+/// metamorph that cannot make its frames refuses the file by its version.
+std::uint32_t image_version(const SurfaceMorph& morph, const MorphFileOptions& options) {
+  const bool arap = morph.motion->interpolation == Interpolation::arap;
+  if (options.version >= 4 || arap) return 4;
+  return options.version >= 3 ? 3 : 1;
+}
+
+/// The image of a morph (what versions 2 to 4 compress): version 1, 3 with the second-pass
+/// criterion in flags bit 2, or 4 with the overlay glides (flags bit 3, a last section).
+std::vector<char> morph_image(const SurfaceMorph& morph, const MorphFileOptions& options,
+                              const SurfaceGeomorph* glides) {
   Writer w;
   for (char c : kMagic) w.put(c);
-  // Image version 4 is version 3 that may hold Interpolation::arap: an arap morph is written as
-  // version 4, so a metamorph that cannot make its frames refuses the file by its version.
-  const bool arap = morph.motion->interpolation == Interpolation::arap;
-  const std::uint32_t version = arap ? 4 : options.version >= 3 ? 3 : 1;
+  const std::uint32_t version = image_version(morph, options);
   w.put(version);
   const bool by_angle = options.second_pass_criterion == SecondPassCriterion::smallest_angle;
+  // Flags bit 3: the overlay glides' section (none for a morph made without them: its anchors
+  // are the vertex glides' own, as in version 3).
+  std::optional<SurfaceGeomorph> computed;
+  if (version >= 4 && options.geomorph && !glides)
+    glides = &computed.emplace(compute_geomorphs(morph, {.window = options.geomorph_window}));
+  const bool overlays = version >= 4 && options.geomorph && !glides->overlays.empty();
   w.put(static_cast<std::uint32_t>((options.second_pass ? 1u : 0u) | (options.geomorph ? 2u : 0u) |
-                                   (by_angle ? 4u : 0u)));
+                                   (by_angle ? 4u : 0u) | (overlays ? 8u : 0u)));
   w.put(options.geomorph_window);
   const MotionPlan& motion = *morph.motion;
   w.put(static_cast<std::uint32_t>(motion.interpolation));
@@ -135,6 +179,7 @@ std::vector<char> morph_image(const SurfaceMorph& morph, const MorphFileOptions&
   }
   w.put_count(morph.patches.size());
   for (const PatchMorph& patch : morph.patches) write_problem(w, patch);
+  if (overlays) write_overlays(w, glides->overlays, morph.patches.size());
   std::vector<char>& bytes = w.bytes();
   const std::uint64_t sum = checksum(bytes.data(), bytes.size());
   const auto* p = reinterpret_cast<const char*>(&sum);
@@ -168,7 +213,7 @@ std::vector<char> compress_image(const std::vector<char>& image, std::uint32_t v
 }  // namespace
 
 void write_morph_file(const fs::path& file, const SurfaceMorph& morph,
-                      const MorphFileOptions& options) {
+                      const MorphFileOptions& options, const SurfaceGeomorph* glides) {
   if (options.version < 3 && options.second_pass_criterion == SecondPassCriterion::smallest_angle)
     throw UsageError("morph file version " + std::to_string(options.version) +
                      " holds only the aspect-ratio second pass");
@@ -176,8 +221,10 @@ void write_morph_file(const fs::path& file, const SurfaceMorph& morph,
   if (arap && options.version < 3)
     throw UsageError("morph file version " + std::to_string(options.version) +
                      " cannot hold arap trajectories (version 4 does)");
-  std::vector<char> bytes = morph_image(morph, options);
-  if (options.version >= 2) bytes = compress_image(bytes, arap ? 4 : options.version);
+  std::vector<char> bytes = morph_image(morph, options, glides);
+  // The file's version: 2 compresses a version-1 image, 3 and 4 one of their own version.
+  if (options.version >= 2)
+    bytes = compress_image(bytes, std::max(options.version, image_version(morph, options)));
   // Atomic: a temporary sibling, renamed over the file only when completely written.
   write_file_atomically(file, std::string_view(bytes.data(), bytes.size()));
 }
@@ -253,8 +300,10 @@ namespace {
 /// The flags and the motion plan that follow the version.
 /// \throw InputError naming `file` for an unknown interpolation or a truncated file
 std::shared_ptr<const MotionPlan> read_options(Reader& r, const fs::path& file,
-                                               std::uint32_t version, MorphFileOptions& options) {
+                                               std::uint32_t version, MorphFileOptions& options,
+                                               bool& overlays) {
   const auto flags = r.get<std::uint32_t>();
+  overlays = version >= 4 && (flags & 8u);
   options.second_pass = flags & 1u;
   options.geomorph = flags & 2u;
   options.second_pass_criterion = version >= 3 && (flags & 4u)
@@ -380,6 +429,61 @@ std::size_t read_log(Reader& r, const fs::path& file, PatchMorph& patch) {
   return triangles_made;
 }
 
+/// Image version 4's overlay section, checked: indices in range, windows inside [0, 1] and in
+/// stamp order, crossing labels naming crossing points.
+std::vector<OverlayGlides> read_overlays(Reader& r, const SurfaceMorph& morph,
+                                         const std::vector<std::size_t>& triangle_bounds) {
+  std::vector<OverlayGlides> out(morph.patches.size());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    OverlayGlides& o = out[i];
+    const int nv = static_cast<int>(morph.patches[i].problem.vertices.size());
+    const int tris = static_cast<int>(std::min<std::size_t>(triangle_bounds[i], 1u << 30));
+    o.glides.resize(r.get_count(16 + 12));
+    double last_end = 0.0;
+    for (OverlayGlide& g : o.glides) {
+      g.begin = r.get<double>();
+      g.end = r.get<double>();
+      if (!(0.0 <= g.begin && g.begin < g.end && g.end <= 1.0 && g.end >= last_end))
+        r.fail("an overlay glide's window is out of order");
+      last_end = g.end;
+      g.first_old = static_cast<std::uint32_t>(o.old_triangles.size());
+      g.old_count = static_cast<std::uint32_t>(r.get_count(4));
+      for (std::uint32_t k = 0; k < g.old_count; ++k)
+        o.old_triangles.push_back(r.get_index(tris, "overlay triangle"));
+      g.first_point = static_cast<std::uint32_t>(o.points.size());
+      g.point_count = static_cast<std::uint32_t>(r.get_count(12));
+      for (std::uint32_t k = 0; k < g.point_count; ++k) {
+        OverlayPoint p;
+        p.vertex = r.get_index(nv, "overlay vertex", true);
+        p.old_terms = r.get<std::uint32_t>();
+        p.new_terms = r.get<std::uint32_t>();
+        if (p.old_terms > 64 || p.new_terms > 64) r.fail("an overlay point has too many terms");
+        p.first_term = static_cast<std::uint32_t>(o.terms.size());
+        for (std::uint32_t t = 0; t < p.old_terms + p.new_terms; ++t) {
+          const int v = r.get_index(nv, "overlay term vertex");
+          o.terms.push_back({v, r.get<double>()});
+        }
+        o.points.push_back(p);
+      }
+      g.first_face = static_cast<std::uint32_t>(o.faces.size());
+      const std::size_t faces = r.get_count(12);
+      g.face_count = static_cast<std::uint32_t>(faces);
+      for (std::size_t k = 0; k < faces; ++k) {
+        Face f;
+        for (int& label : f) {
+          label = r.get<std::int32_t>();
+          const bool crossing = label < 0 && ~label < static_cast<int>(g.point_count) &&
+                                o.points[g.first_point + ~label].vertex < 0;
+          if (label >= nv || (label < 0 && !crossing)) r.fail("an overlay face label is out of range");
+        }
+        o.faces.push_back(f);
+      }
+    }
+  }
+  return out;
+}
+
+
 /// An image (version 1, 3 or 4): header, fields, checksum (docs/morph-file.md).
 LoadedMorph parse_image(const fs::path& file, const std::vector<char>& bytes,
                         bool verify_checksum) {
@@ -394,7 +498,8 @@ LoadedMorph parse_image(const fs::path& file, const std::vector<char>& bytes,
 
   LoadedMorph out;
   SurfaceMorph& morph = out.morph;
-  morph.motion = read_options(r, file, version, out.options);
+  bool has_overlays = false;
+  morph.motion = read_options(r, file, version, out.options, has_overlays);
   read_vertices(r, morph);
   morph.patches.resize(r.get_count(4));
   if (morph.patches.empty()) throw InputError(file, "corrupt morph file (no patches)");
@@ -406,19 +511,26 @@ LoadedMorph parse_image(const fs::path& file, const std::vector<char>& bytes,
   const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
   std::vector<std::future<void>> replays;
   replays.reserve(morph.patches.size());
+  std::vector<std::size_t> triangle_bounds;  // per patch: more than any triangle id it uses
   for (PatchMorph& patch : morph.patches) {
     read_problem(r, file, morph, patch);
-    read_log(r, file, patch);
+    triangle_bounds.push_back(read_log(r, file, patch));
     if (replays.size() >= cores) replays[replays.size() - cores].wait();
     replays.push_back(
         std::async(std::launch::async, [&file, &patch] { replay_checked(file, patch); }));
   }
+  std::vector<OverlayGlides> overlays;
+  if (has_overlays) overlays = read_overlays(r, morph, triangle_bounds);
   if (!r.at_end()) throw InputError(file, "corrupt morph file (extra bytes after the patches)");
   for (std::future<void>& replay : replays) replay.get();
   try {
-    // Replaying every log once validates the triangle ids it refers to (and builds the glides).
+    // Replaying every log once validates the triangle ids it refers to (and builds the glides;
+    // files before version 4 have no overlay glides, so they keep their frames).
     out.glides = compute_geomorphs(
-        morph, {.window = out.options.geomorph ? out.options.geomorph_window : 0.0});
+        morph,
+        {.window = out.options.geomorph ? out.options.geomorph_window : 0.0,
+         .overlays = has_overlays},
+        std::move(overlays));
   } catch (const std::exception& e) {
     throw InputError(file, std::string("corrupt morph file (its operation log does not replay: ") +
                                e.what() + ")");

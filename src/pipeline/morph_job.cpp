@@ -22,9 +22,11 @@
 #include "frames/popping.h"
 #include "frames/triangle_quality.h"
 #include "io/layout_files.h"
+#include "io/point_map_file.h"
 #include "io/pairs_file.h"
 #include "overlay/embedding_overlay.h"
 #include "pipeline/patch_pipeline.h"
+#include "transform/multi_patch_transformation.h"
 #include "pipeline/morph_preparation.h"
 #include "pipeline/morph_report.h"
 
@@ -181,6 +183,7 @@ PreparationOptions preparation_options(const MorphJob& job, const LoadedInputs& 
           .check_level = job.check_level,
           .geomorph = job.geomorph,
           .geomorph_window = job.geomorph_window,
+          .overlay_glides = job.overlay_glides,
           .threads = job.threads,
           .stage = job.stage,
           .warning = job.warning};
@@ -250,7 +253,10 @@ nlohmann::json output_sizes(const MorphJob& job, const std::vector<double>& time
     frame_bytes += fs::file_size(folder / frame_file_name(job, static_cast<int>(k), times[k]));
   if (job.frame_files) sizes["frames"] = frame_bytes;
   if (job.glb) sizes["glb"] = fs::file_size(folder / "morph.glb");
-  if (!overlay) sizes["morph_file"] = fs::file_size(folder / "morph.morph");
+  if (!overlay) {
+    sizes["morph_file"] = fs::file_size(folder / "morph.morph");
+    sizes["source_to_target"] = fs::file_size(folder / "source_to_target.txt");
+  }
   return sizes;
 }
 
@@ -350,7 +356,13 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
           const MorphFileOptions file_options{.second_pass = job.second_pass,
                                               .geomorph = job.geomorph,
                                               .geomorph_window = job.geomorph_window};
-          write_morph_file(staging.path() / "morph.morph", prepared.morph, file_options);
+          write_morph_file(staging.path() / "morph.morph", prepared.morph, file_options,
+                           job.geomorph ? &*prepared.glides : nullptr);
+          // Where the morph sends each source vertex, as text: what a user's script (and the
+          // independent checker ../shared/tools/correspondence_error.py, which reads only
+          // morph files of version 1) reads without parsing the morph file.
+          write_bytes(staging.path() / "source_to_target.txt",
+                      format_point_map(source_vertex_images(prepared.morph)));
           return seconds_since(start_writing);
         });
   t0 = Clock::now();
@@ -379,7 +391,22 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
     seconds["popping"] = seconds_since(t0);
   }
   nlohmann::json stats = job_stats(job, in, prepared, frames);
-  if (popping) stats["popping"] = popping_json(*popping);
+  if (popping) {
+    stats["popping"] = popping_json(*popping);
+    const SurfaceGeomorph& g = *prepared.glides;
+    stats["popping"]["glided"] = popping->glided;
+    const auto& above = popping->above_half_percent;
+    stats["popping"]["above_half_percent"] = {
+        {"vro", above[0]}, {"vso", above[1]}, {"eso_refine", above[2]},
+        {"eso_vro", above[3]}, {"eso_first_pass", above[4]}};
+    stats["popping"]["overlay_glides"] = {
+        {"groups", g.overlay_stats.groups},
+        {"glides", g.overlay_stats.glides},
+        {"patch_side_groups", g.overlay_stats.side_groups},
+        {"empty_window", g.overlay_stats.empty_window},
+        {"inconsistent", g.overlay_stats.failed},
+        {"dropped_for_vertex_bound", g.overlays_dropped}};
+  }
   stats["bytes"] = output_sizes(job, times, staging.path(), overlay);
   seconds["total"] = seconds_since(start);
   stats["seconds"] = seconds;
