@@ -22,17 +22,32 @@ std::vector<Vec3> unit_normals(const std::vector<Vec3>& positions, const std::ve
 }
 
 /// Per query, the nearest of `points` whose normal faces the query's way (cosine above
-/// `facing`) among its `k` nearest, or -1 when none does.
+/// `facing`) among its `k` nearest; when none does, the nearest (`nearest_when_none`) or -1.
+/// The nearest point is tried first and the k nearest searched only where it faces away (once
+/// the shapes lie on each other, most do not): the same result for a fraction of the search.
 std::vector<int> facing_nearest(const std::vector<Vec3>& points, const std::vector<Vec3>& normals,
                                 const std::vector<Vec3>& queries,
-                                const std::vector<Vec3>& query_normals, int k, double facing) {
-  const std::vector<int> near = nearest_points(points, queries, k);
-  std::vector<int> out(queries.size(), -1);
+                                const std::vector<Vec3>& query_normals, int k, double facing,
+                                bool nearest_when_none) {
+  std::vector<int> out = nearest_points(points, queries);
+  std::vector<int> away;
+  std::vector<Vec3> away_queries;
   for (std::size_t q = 0; q < queries.size(); ++q)
-    for (int j = 0; j < k && out[q] < 0; ++j) {
-      const int p = near[q * k + j];
-      if (normals[p].dot(query_normals[q]) > facing) out[q] = p;
+    if (normals[out[q]].dot(query_normals[q]) <= facing) {
+      away.push_back(static_cast<int>(q));
+      away_queries.push_back(queries[q]);
     }
+  if (away.empty()) return out;
+  const std::vector<int> near = nearest_points(points, away_queries, k);
+  for (std::size_t i = 0; i < away.size(); ++i) {
+    const int q = away[i];
+    if (!nearest_when_none) out[q] = -1;
+    for (int j = 1; j < k; ++j)
+      if (const int p = near[i * k + j]; normals[p].dot(query_normals[q]) > facing) {
+        out[q] = p;
+        break;
+      }
+  }
   return out;
 }
 
@@ -114,9 +129,10 @@ std::vector<int> refine_nonrigid(const SpectralShape& source, const SpectralShap
       }
       const std::vector<int> forward = facing_nearest(t.positions, target_normals, queries,
                                                       query_normals, options.neighbours,
-                                                      options.facing);
-      const std::vector<int> backward = facing_nearest(
-          moved, normals, target_points, target_point_normals, options.neighbours, options.facing);
+                                                      options.facing, false);
+      const std::vector<int> backward =
+          facing_nearest(moved, normals, target_points, target_point_normals, options.neighbours,
+                         options.facing, false);
       Eigen::VectorXd weight = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
       Eigen::MatrixX3d offset = Eigen::MatrixX3d::Zero(static_cast<Eigen::Index>(n), 3);
       auto pull = [&](int v, const Vec3& to, double w) {
@@ -137,12 +153,8 @@ std::vector<int> refine_nonrigid(const SpectralShape& source, const SpectralShap
     }
   }
   const std::vector<Vec3> normals = unit_normals(moved, s.faces);
-  std::vector<int> out = facing_nearest(t.positions, target_normals, moved, normals,
-                                        options.neighbours, options.facing);
-  const std::vector<int> plain = nearest_points(t.positions, moved);
-  for (std::size_t v = 0; v < n; ++v)
-    if (out[v] < 0) out[v] = plain[v];
-  return out;
+  return facing_nearest(t.positions, target_normals, moved, normals, options.neighbours,
+                        options.facing, true);
 }
 
 }  // namespace metamorph
