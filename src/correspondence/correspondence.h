@@ -11,8 +11,9 @@
 //   3. the candidates that turn triangles over are reflections and never chosen
 //      (map_orientation.h); of the others the one whose geodesic distances agree best wins,
 //      the extrinsic fit breaking near-ties; the runner-up (a different map) is kept;
-//   4. the winner's tips become the feature pairs, its dense map is carried to the full
-//      meshes, and its farthest-point samples are offered as inside features.
+//   4. the winner's map is refined by deforming the source onto the target
+//      (nonrigid_refinement.h); its tips become the feature pairs, its dense map is carried to
+//      the full meshes, and its farthest-point samples are offered as inside features.
 // 1-3 seed pairs (--pairs) become landmark descriptors and fixed features.
 
 #include <filesystem>
