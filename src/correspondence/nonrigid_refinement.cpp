@@ -90,7 +90,12 @@ Eigen::MatrixXd solve_displacement(const Eigen::MatrixXd& basis, const Eigen::Ve
   a.selfadjointView<Eigen::Lower>().rankUpdate(scaled);
   const double top = std::max(1e-12, values[k - 1]);
   for (Eigen::Index i = 0; i < k; ++i) a(i, i) += stiffness * std::max(0.0, values[i]) / top;
-  return a.selfadjointView<Eigen::Lower>().ldlt().solve(rhs);
+  // No pulls (nothing faces the same way: a degenerate proxy) leave the constant function
+  // unpinned: no displacement then, rather than a singular solve.
+  if (rows.empty()) return Eigen::MatrixX3d::Zero(k, 3);
+  Eigen::MatrixXd c = a.selfadjointView<Eigen::Lower>().ldlt().solve(rhs);
+  if (!c.allFinite()) c.setZero();
+  return c;
 }
 
 }  // namespace
