@@ -26,6 +26,7 @@ add_library(metamorph_lib
   embedding/disk_domain.cpp
   embedding/embedding.cpp
   embedding/feature_warp.cpp
+  embedding/map_relaxation.cpp
   embedding/principal_frame.cpp
   embedding/surface_map.cpp
   embedding/patch_extraction.cpp

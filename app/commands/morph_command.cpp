@@ -58,7 +58,7 @@ struct MorphArgs {
   std::vector<std::string> pcf_vs, pcf_es, pcf_vt, pcf_et;
   std::vector<std::string> formats = {"ply"};
   std::string interpolation = "auto", method = "progressive", morph_file;
-  bool quiet = false, check = false, no_second_pass = false, force = false, no_geomorph = false, no_overlay_glides = false,
+  bool quiet = false, check = false, no_second_pass = false, force = false, no_geomorph = false, no_overlay_glides = false, relax_map = false,
        repair = false;
 };
 
@@ -162,6 +162,10 @@ void add_other_options(CLI::App* morph, MorphArgs& a) {
   morph->add_flag("--no-geomorph", a.no_geomorph,
                   "Plain trajectories: inserted and removed vertices do not glide to and from the "
                   "surface (the paper's behaviour; the surface pops at VSOs and VROs)");
+  morph->add_flag("--relax-map", a.relax_map,
+                  "Experimental: relax the target's patch embeddings so that the map between "
+                  "the surfaces stretches the triangles less (boundaries kept, fold-over free; "
+                  "docs/trajectories.md)");
   morph->add_flag("--no-overlay-glides", a.no_overlay_glides,
                   "Geomorph the inserted and removed vertices only, not the edge swaps: the "
                   "frames keep their connectivity's triangles (no overlay triangles in a glide's "
@@ -204,6 +208,7 @@ void apply_schedule(const MorphArgs& a, MorphJob& job) {
   job.second_pass = !a.no_second_pass;
   job.geomorph = !a.no_geomorph;
   job.overlay_glides = !a.no_overlay_glides;
+  job.relax_map = a.relax_map;
   job.method = a.method == "overlay" ? MorphMethod::overlay : MorphMethod::progressive;
 }
 

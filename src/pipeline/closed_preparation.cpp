@@ -33,6 +33,7 @@ Outcome<SurfacePair> attempt_closed_pair(const InputMesh& source, const InputMes
     pair.correspondence = std::move(decided);
     pair.inside_features = aligned.inside_features;
   }
+  relax_patch_maps(pair, options.relax_map, options.threads);
   match_patches(pair, options.threads);
   pair.embed_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -185,6 +185,7 @@ PreparationOptions preparation_options(const MorphJob& job, const LoadedInputs& 
           .geomorph_window = job.geomorph_window,
           .overlay_glides = job.overlay_glides,
           .threads = job.threads,
+          .relax_map = {.enabled = job.relax_map},
           .stage = job.stage,
           .warning = job.warning};
 }

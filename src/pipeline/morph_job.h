@@ -53,6 +53,8 @@ struct MorphJob {
   double geomorph_window = 0.1;  ///< length of each glide in morph time
   /// Geomorphs for the edge swaps too (frames/overlay_glide.h); false: vertex glides only.
   bool overlay_glides = true;
+  /// The target's patch embeddings relaxed against the source's (embedding/map_relaxation.h).
+  bool relax_map = false;
   int threads = 0;  ///< frame threads; 0: one per core (the frames do not depend on it)
   /// Called after each frame is written with (frames done, frames total).
   std::function<void(int, int)> progress;

@@ -29,6 +29,7 @@ SurfacePair prepare_disk(const InputMesh& source, const InputMesh& target,
 
   if (options.stage) options.stage("matching vertices");
   t0 = Clock::now();
+  relax_patch_maps(pair, options.relax_map, options.threads);
   match_patches(pair, options.threads);
   seconds.emplace_back("match", seconds_since(t0));
   return pair;
@@ -115,6 +116,7 @@ SurfacePair prepare_closed(const InputMesh& source, const InputMesh& target,
   layout_options.pairs_file = options.pairs_file;
   layout_options.layout_file = options.layout_file;
   layout_options.threads = options.threads;
+  layout_options.relax_map = options.relax_map;
   layout_options.inside_features = options.features;
   layout_options.features_file = options.features_file;
   const bool genus = out.kind == SurfaceKind::closed_genus;

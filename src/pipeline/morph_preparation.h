@@ -45,6 +45,7 @@ struct PreparationOptions {
   double geomorph_window = 0.1;
   bool overlay_glides = true;  ///< frames/overlay_glide.h (with geomorph)
   int threads = 0;
+  MapRelaxationOptions relax_map;  ///< --relax-map (embedding/map_relaxation.h)
   /// Called when a step starts ("embedding", ...), and with a line for the user to know
   /// (an unsure correspondence).
   std::function<void(const std::string&)> stage;

@@ -18,6 +18,7 @@
 #include "embedding/disk_corners.h"
 #include "embedding/disk_domain.h"
 #include "embedding/embedding.h"
+#include "embedding/map_relaxation.h"
 #include "correspondence/correspondence.h"
 #include "layout/feature_selection.h"
 #include "layout/patch_layout.h"
@@ -55,6 +56,7 @@ struct ClosedLayoutOptions {
   bool genus_patches = false;
   /// Layout edges fixed in advance (PatchLayoutOptions::seed_paths), indices into `pairs`.
   std::vector<PatchLayoutOptions::SeedPath> seed_paths;
+  MapRelaxationOptions relax_map;  ///< --relax-map: relax_patch_maps before the matching
 };
 
 /// Side parameter of every vertex of a layout path (or loop), by normalized arc length from its
@@ -131,6 +133,11 @@ Status embed_patches(SurfacePair& pair, int threads = 0, const std::vector<int>&
 /// a patch without shared sides (a disk) matches its side vertices itself.
 /// \pre embed_patches (and align_inside_features, if any) ran
 void match_patches(SurfacePair& pair, int threads = 0);
+
+/// With `options.enabled`, every patch's target embedding relaxed against its source
+/// (embedding/map_relaxation.h; the boundary and the inside features stay); a no-op otherwise.
+/// \pre embed_patches (and align_inside_features, if any) ran, match_patches did not
+void relax_patch_maps(SurfacePair& pair, const MapRelaxationOptions& options, int threads = 0);
 
 /// Priority calculation and control on the whole meshes, the motion plan (once), then one disk
 /// problem per patch. Without shared sides (a disk) the core keeps the vertex-count bound itself
