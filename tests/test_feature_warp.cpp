@@ -7,6 +7,7 @@
 
 #include "core/errors.h"
 #include "embedding/feature_warp.h"
+#include "embedding/map_relaxation.h"
 #include "mesh/generate.h"
 #include "support.h"
 
@@ -100,6 +101,47 @@ TEST(FeatureWarp, BoundaryVerticesCannotBeFeatures) {
   EXPECT_THROW(warp_to_features(d.mesh.mesh, layout, d.pair.patches[0].source_embedding.positions,
                                 {{layout.loop[3], {0.0, 0.0}}}),
                UsageError);
+}
+
+// The map relaxation (embedding/map_relaxation.h) on a known answer: a mesh against itself,
+// one copy's embedding warped smoothly away from the other's. The identity map is the
+// distortion's global minimum, so relaxing must bring the warped copy's triangles, laid on the
+// other copy, back towards their own shapes, with the boundary and the fixed vertex untouched
+// and no fold-over.
+TEST(MapRelaxation, AWarpedCopyRelaxesBackTowardsTheIdentity) {
+  const EmbeddedDisk d = embedded(1500, 3);
+  const TriangleMesh& mesh = d.mesh.mesh;
+  const BoundaryLayout& layout = d.pair.patches[0].source_layout;
+  const std::vector<Point2>& reference = d.pair.patches[0].source_embedding.positions;
+  const std::vector<int> inner = interior_vertices(layout, mesh.num_vertices());
+  std::vector<WarpFeature> pulls;
+  for (int i : {50, 400, 900}) {
+    const Point2 p = reference[inner[i]];
+    pulls.push_back({inner[i], {p.x * 0.5 + 0.12, p.y * 0.5 - 0.1}});
+  }
+  const FeatureWarp warp = warp_to_features(mesh, layout, reference, pulls);
+  ASSERT_EQ(warp.first_folded_face, -1);
+  std::vector<Point2> moving = warp.positions;
+  const int fixed = inner[700];
+  MapStretch before, after;
+  add_map_stretch(mesh, moving, mesh, reference, before);
+  const int moves = relax_embedding(mesh, reference, mesh, layout, {fixed}, moving,
+                                    {.enabled = true, .sweeps = 20});
+  add_map_stretch(mesh, moving, mesh, reference, after);
+  EXPECT_GT(moves, 0);
+  EXPECT_EQ(first_folded_face(mesh.faces, moving), -1);
+  for (int v : layout.loop) {
+    EXPECT_EQ(moving[v].x, reference[v].x);
+    EXPECT_EQ(moving[v].y, reference[v].y);
+  }
+  EXPECT_EQ(moving[fixed].x, warp.positions[fixed].x);
+  EXPECT_EQ(moving[fixed].y, warp.positions[fixed].y);
+  const double own = median_of(after.own_aspects);
+  const double warped = median_of(before.aspects), relaxed = median_of(after.aspects);
+  EXPECT_GT(warped, own * 1.1) << "the warp should distort the map";
+  // Local sweeps are slow on a smooth, domain-wide warp (measured: 3.34 -> 3.14 against the
+  // identity's 2.44 in 20 sweeps, 2.92 in 300; docs/trajectories.md): ask for a fifth of the way.
+  EXPECT_LT(relaxed - own, 0.8 * (warped - own)) << own << " " << warped << " " << relaxed;
 }
 
 }  // namespace

@@ -2,12 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <optional>
-
-#include <Eigen/Sparse>
-#include <Eigen/SparseCholesky>
 
 #include "core/uniform_grid.h"
 
@@ -88,10 +83,13 @@ bool flatten_on(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& n, doub
   return true;
 }
 
-/// Symmetric Dirichlet energy, continued below a small determinant by a steep linear wall so
-/// that a triangle facing against the surface (or degenerate) is pushed out, not stuck at an
-/// infinite plateau.
-double triangle_energy(const TriangleFrame& frame, const Vec3 (&images)[3], const Vec3 (&normals)[3]) {
+/// The conformal (MIPS) distortion |A|² / det A of the linear map A from the moving mesh's
+/// triangle to its image (2 for a similarity, whatever the size), times the triangle's area;
+/// below a small determinant it goes on as a steep linear wall, so that an image triangle
+/// facing against the surface (or degenerate) is pushed out instead of sitting on an infinite
+/// plateau.
+double triangle_energy(const TriangleFrame& frame, const Vec3 (&images)[3],
+                       const Vec3 (&normals)[3]) {
   if (frame.area <= 0) return 0;
   const Vec3 sum = normals[0] + normals[1] + normals[2];
   const double sn = sum.norm();
@@ -102,18 +100,9 @@ double triangle_energy(const TriangleFrame& frame, const Vec3 (&images)[3], cons
   const double m10 = y[2] * x[0] + y[3] * x[2], m11 = y[2] * x[1] + y[3] * x[3];
   const double det = m00 * m11 - m01 * m10;
   const double frob = m00 * m00 + m01 * m01 + m10 * m10 + m11 * m11;
-  constexpr double kFloor = 1e-2;
-  static const int kind = std::getenv("METAMORPH_RELAX_MIPS") ? std::atoi(std::getenv("METAMORPH_RELAX_MIPS")) : 0;
-  if (kind == 1) {
-    if (det >= kFloor) return frame.area * frob / det;
-    return frame.area * (frob / kFloor + 1e6 * (kFloor - det));
-  }
-  if (kind == 2) {
-    if (det >= kFloor) return frame.area * (frob / det + 0.1 * (det + 1.0 / det));
-    return frame.area * (frob / kFloor + 0.1 / kFloor + 1e6 * (kFloor - det));
-  }
-  if (det >= kFloor) return frame.area * frob * (1.0 + 1.0 / (det * det));
-  return frame.area * (frob * (1.0 + 1.0 / (kFloor * kFloor)) + 1e6 * (kFloor - det));
+  constexpr double kFloor = 1e-2;  // of the area ratio, both patches scaled to one area
+  if (det >= kFloor) return frame.area * frob / det;
+  return frame.area * (frob / kFloor + 1e6 * (kFloor - det));
 }
 
 double mesh_area(const TriangleMesh& mesh) {
@@ -154,17 +143,6 @@ class Relaxer {
         images_[v] = scale_ * hit->point;
         normals_[v] = normal_of(hit->face);
       }
-  }
-
-  double total() const {
-    double e = 0;
-    for (int f = 0; f < target_.num_faces(); ++f) {
-      const Face& face = target_.faces[f];
-      Vec3 images[3], normals[3];
-      for (int i = 0; i < 3; ++i) images[i] = images_[face[i]], normals[i] = normals_[face[i]];
-      e += triangle_energy(frames_[f], images, normals);
-    }
-    return e;
   }
 
   /// One Gauss-Seidel step at v: a backtracking line search down the energy's gradient (by
@@ -260,121 +238,6 @@ double aspect(const Vec3& a, const Vec3& b, const Vec3& c) {
 }
 
 
-/// The source surface's metric at domain point q (the first fundamental form JᵀJ of the
-/// source's piecewise linear map from the domain, J its 3×2 Jacobian on the face at q), or
-/// nothing outside the embedding.
-std::optional<Eigen::Matrix2d> source_metric(const PatchLocator& locator, const TriangleMesh& source,
-                                             const std::vector<Point2>& source_domain,
-                                             const Point2& q) {
-  const auto hit = locator.locate(q);
-  if (!hit) return std::nullopt;
-  const Face& g = source.faces[hit->face];
-  Eigen::Matrix2d d;
-  const Point2 &a = source_domain[g[0]], &b = source_domain[g[1]], &c = source_domain[g[2]];
-  d << b.x - a.x, c.x - a.x, b.y - a.y, c.y - a.y;
-  Eigen::Matrix<double, 3, 2> e;
-  e.col(0) = source.positions[g[1]] - source.positions[g[0]];
-  e.col(1) = source.positions[g[2]] - source.positions[g[0]];
-  const Eigen::Matrix<double, 3, 2> j = e * d.inverse();
-  const Eigen::Matrix2d metric = j.transpose() * j;
-  if (!metric.allFinite()) return std::nullopt;
-  return metric;
-}
-
-/// One global step: the target embedding that minimizes the Dirichlet energy of the composite
-/// map target surface -> source surface, Σ area · |J_S J|², with each target triangle's source
-/// metric J_Sᵀ J_S frozen at its current centroid; boundary and `frozen` vertices fixed.
-/// Returns the new positions (the old ones where the solve failed).
-std::vector<Point2> harmonic_step(const TriangleMesh& source, const std::vector<Point2>& source_domain,
-                                  const PatchLocator& locator, const TriangleMesh& target,
-                                  const std::vector<char>& frozen,
-                                  const std::vector<Point2>& domain) {
-  const int n = target.num_vertices();
-  std::vector<int> unknown(n, -1);
-  int count = 0;
-  for (int v = 0; v < n; ++v)
-    if (!frozen[v]) unknown[v] = count++;
-  if (count == 0) return domain;
-  std::vector<Eigen::Triplet<double>> entries;
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(2 * count);
-  for (const Face& f : target.faces) {
-    double x[4];
-    if (!flatten(target.positions[f[0]], target.positions[f[1]], target.positions[f[2]], x))
-      continue;
-    const double det = x[0] * x[3] - x[1] * x[2];
-    const double area = 0.5 * det;
-    // Gradients of the three barycentric basis functions in the triangle's own plane.
-    Eigen::Vector2d grad[3];
-    grad[1] = Eigen::Vector2d(x[3], -x[1]) / det;
-    grad[2] = Eigen::Vector2d(-x[2], x[0]) / det;
-    grad[0] = -grad[1] - grad[2];
-    const Point2 centre{(domain[f[0]].x + domain[f[1]].x + domain[f[2]].x) / 3,
-                        (domain[f[0]].y + domain[f[1]].y + domain[f[2]].y) / 3};
-    const auto metric = source_metric(locator, source, source_domain, centre);
-    if (!metric) continue;
-    const Eigen::Matrix2d g = *metric / std::max(metric->trace(), 1e-300);  // scale-free per triangle? no
-    (void)g;
-    for (int i = 0; i < 3; ++i) {
-      const int ui = unknown[f[i]];
-      if (ui < 0) continue;
-      for (int j = 0; j < 3; ++j) {
-        const Eigen::Matrix2d block = area * grad[i].dot(grad[j]) * *metric;
-        const int uj = unknown[f[j]];
-        if (uj >= 0) {
-          for (int r = 0; r < 2; ++r)
-            for (int c = 0; c < 2; ++c) entries.emplace_back(2 * ui + r, 2 * uj + c, block(r, c));
-        } else {
-          const Eigen::Vector2d w(domain[f[j]].x, domain[f[j]].y);
-          rhs.segment<2>(2 * ui) -= block * w;
-        }
-      }
-    }
-  }
-  Eigen::SparseMatrix<double> matrix(2 * count, 2 * count);
-  matrix.setFromTriplets(entries.begin(), entries.end());
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(matrix);
-  if (solver.info() != Eigen::Success) return domain;
-  const Eigen::VectorXd w = solver.solve(rhs);
-  if (solver.info() != Eigen::Success || !w.allFinite()) return domain;
-  std::vector<Point2> out = domain;
-  for (int v = 0; v < n; ++v)
-    if (unknown[v] >= 0) out[v] = {w[2 * unknown[v]], w[2 * unknown[v] + 1]};
-  return out;
-}
-
-bool fold_free(const TriangleMesh& mesh, const std::vector<Point2>& domain) {
-  for (const Face& f : mesh.faces)
-    if (orient2d(domain[f[0]], domain[f[1]], domain[f[2]]) <= 0) return false;
-  return true;
-}
-
-/// The global steps: each solve blended in as far as the embedding stays fold-over free
-/// (halving the step; none when even a small one folds).
-void relax_globally(const TriangleMesh& source, const std::vector<Point2>& source_domain,
-                    const TriangleMesh& target, const std::vector<char>& frozen,
-                    std::vector<Point2>& domain, int iterations) {
-  const PatchLocator locator(source, source_domain);
-  for (int it = 0; it < iterations; ++it) {
-    const std::vector<Point2> solved =
-        harmonic_step(source, source_domain, locator, target, frozen, domain);
-    std::vector<Point2> trial(domain.size());
-    bool moved = false;
-    for (double alpha = 1.0; alpha > 1.0 / 64; alpha *= 0.5) {
-      for (std::size_t v = 0; v < domain.size(); ++v)
-        trial[v] = frozen[v] ? domain[v]
-                             : Point2{domain[v].x + alpha * (solved[v].x - domain[v].x),
-                                      domain[v].y + alpha * (solved[v].y - domain[v].y)};
-      if (fold_free(target, trial)) {
-        if (std::getenv("METAMORPH_MAP_STRETCH")) std::fprintf(stderr, "global %d alpha %g\n", it, alpha);
-        domain = trial;
-        moved = true;
-        break;
-      }
-    }
-    if (!moved) return;
-  }
-}
-
 }  // namespace
 
 double median_of(std::vector<double> values) {
@@ -384,34 +247,21 @@ double median_of(std::vector<double> values) {
   return *mid;
 }
 
-int relax_target_embedding(const TriangleMesh& source, const std::vector<Point2>& source_domain,
-                           const TriangleMesh& target, const BoundaryLayout& target_layout,
-                           const std::vector<int>& fixed, std::vector<Point2>& target_domain,
-                           const MapRelaxationOptions& options) {
-  MapStretch before;
-  add_map_stretch(target, target_domain, source, source_domain, before);
+int relax_embedding(const TriangleMesh& source, const std::vector<Point2>& source_domain,
+                    const TriangleMesh& target, const BoundaryLayout& target_layout,
+                    const std::vector<int>& fixed, std::vector<Point2>& target_domain,
+                    const MapRelaxationOptions& options) {
   std::vector<char> frozen(target.num_vertices(), 0);
   for (int v : fixed) frozen[v] = 1;
   for (int v = 0; v < target.num_vertices(); ++v)
     if (target_layout.is_boundary(v)) frozen[v] = 1;
-  relax_globally(source, source_domain, target, frozen, target_domain, options.global_iterations);
   Relaxer relaxer(source, source_domain, target, target_domain);
   std::vector<double> steps(target.num_vertices(), 0.0);
   int moves = 0;
-  const double e_before = relaxer.total();
 
   for (int sweep = 0; sweep < options.sweeps; ++sweep)
     for (int v = 0; v < target.num_vertices(); ++v)
       if (!frozen[v]) moves += relaxer.relax_vertex(v, steps[v], options.halvings);
-  if (std::getenv("METAMORPH_MAP_STRETCH"))
-  {
-    MapStretch after;
-    add_map_stretch(target, target_domain, source, source_domain, after);
-    double area = 0;
-    for (int f = 0; f < target.num_faces(); ++f) area += 0.5 * (target.positions[target.faces[f][1]] - target.positions[target.faces[f][0]]).cross(target.positions[target.faces[f][2]] - target.positions[target.faces[f][0]]).norm();
-    std::fprintf(stderr, "area %.4g  own %.2f\n", area, median_of(after.own_aspects));
-    std::fprintf(stderr, "patch %d vertices: energy %.4g -> %.4g, %d moves, against %d -> %d, aspect %.2f -> %.2f\n", target.num_vertices(), e_before, relaxer.total(), moves, before.against, after.against, median_of(before.aspects), median_of(after.aspects));
-  }
   return moves;
 }
 

@@ -1,19 +1,19 @@
 #pragma once
-// The composite map between the two surfaces (target embedding, then the source embedding
-// inverted) made less stretched inside one patch: the target's interior vertices are moved in
-// the common domain so that each target triangle, laid on the source surface through the
-// source's embedding, keeps its shape (after Kraevoy & Sheffer 2004 and Schreiner et al. 2004,
-// who relax one mesh in the common domain against a symmetric stretch energy). The patch's
-// boundary (exact sides shared with the neighbouring patches) never moves, and a move is kept
-// only when every triangle around the vertex stays strictly counter-clockwise (exact
-// orientation test), so the relaxed embedding is fold-over free like the one it started from.
+// The composite map between the two surfaces (one patch's embedding, then the other's
+// inverted) made less stretched inside a patch: one mesh's interior vertices are moved in the
+// common domain so that each of its triangles, laid on the other surface through that
+// surface's embedding, keeps its shape (after Kraevoy & Sheffer 2004 and Schreiner et al.
+// 2004, who relax one mesh in the common domain against a stretch energy). The patch boundary
+// (exact sides shared with the neighbouring patches) and the given vertices (aligned features)
+// never move, and a move is kept only when every triangle around the vertex stays strictly
+// counter-clockwise (exact orientation test), so the result is fold-over free like the start.
 //
-// Why the target: the source embedding carries the feature warp (section 3.2) and every later
-// step reads both; relaxing one side is enough to change the map. Energy per target triangle:
-// area × (|A|² + |A⁻¹|²) (the symmetric Dirichlet energy) of the linear map A from the triangle
-// (in 3D, its own plane) to the triangle of its three image points on the source surface,
-// scaled so that both patches have the same area. It is infinite on a degenerate image and
-// minimal on an isometry, so it penalizes the slivers and the size changes alike.
+// Energy per triangle of the moving mesh: area × |A|² / det A (the conformal, or MIPS,
+// distortion) of the linear map A from the triangle (in its own plane) to the triangle of its
+// three image points, flattened in the plane of the other surface's normal there (so a triangle
+// facing against that surface has det A < 0 and meets a steep wall). Minimized vertex by vertex
+// (Gauss-Seidel, a backtracking line search down the central-difference gradient).
+// docs/trajectories.md has what it does to the map and the frames (an experiment, off by default).
 
 #include <vector>
 
@@ -23,11 +23,15 @@
 
 namespace metamorph {
 
+/// Which embedding of each patch moves. The source one measured best on the shared pairs
+/// (docs/trajectories.md): the frames' folds come mostly from the source mesh laid on the target.
+enum class RelaxedSide { source, target, both };
+
 struct MapRelaxationOptions {
   bool enabled = false;  ///< --relax-map
-  int global_iterations = 3;  ///< global solves, each with the source metric re-located
-  int sweeps = 10;       ///< Gauss-Seidel sweeps over the interior vertices
-  int halvings = 5;      ///< backtracking steps of one vertex's line search
+  RelaxedSide side = RelaxedSide::source;
+  int sweeps = 10;    ///< Gauss-Seidel sweeps over the interior vertices
+  int halvings = 5;   ///< backtracking steps of one vertex's line search
 };
 
 /// How stretched a mesh is when laid on the other surface (every vertex at its image, its own
@@ -38,6 +42,18 @@ struct MapStretch {
   /// Aspect ratios (longest edge² / 2·area) of the image triangles and of the mesh's own.
   std::vector<double> aspects, own_aspects;
 };
+
+/// The median of `values` (0 when empty).
+double median_of(std::vector<double> values);
+
+/// Moves the interior vertices of `moving_domain` (not `fixed`, not on `layout`'s boundary) to
+/// lower the conformal distortion of the map from the `moving` patch onto the `other` patch
+/// (embedded at `other_domain`). Returns the number of vertex moves kept.
+/// \pre both domains are fold-over free embeddings of their meshes onto the same convex domain
+int relax_embedding(const TriangleMesh& other, const std::vector<Point2>& other_domain,
+                    const TriangleMesh& moving, const BoundaryLayout& layout,
+                    const std::vector<int>& fixed, std::vector<Point2>& moving_domain,
+                    const MapRelaxationOptions& options);
 
 /// The median of `values` (0 when empty).
 double median_of(std::vector<double> values);

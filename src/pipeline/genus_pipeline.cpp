@@ -299,6 +299,7 @@ void several_patches(SurfacePair& out, const InputMesh& source, const InputMesh&
   out.unrefined_target = target.mesh;
   const auto embed_start = std::chrono::steady_clock::now();
   if (Status failed = embed_patches(out, options.threads)) failed->raise();
+  relax_patch_maps(out, options.relax_map, options.threads);
   match_patches(out, options.threads);
   out.embed_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - embed_start).count();

@@ -1,8 +1,6 @@
 #include "pipeline/patch_pipeline.h"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <numeric>
 #include <string>
@@ -229,44 +227,29 @@ Status embed_patches(SurfacePair& pair, int threads, const std::vector<int>& cha
 }
 
 void relax_patch_maps(SurfacePair& pair, const MapRelaxationOptions& options, int threads) {
-  const bool report = std::getenv("METAMORPH_MAP_STRETCH") != nullptr;  // measurement aid
-  auto stretch = [&](const char* when) {
-    MapStretch on_target, on_source;
-    for (const PatchPair& p : pair.patches) {
-      add_map_stretch(p.source_mesh, p.source_embedding.positions, p.target_mesh,
-                      p.target_embedding.positions, on_target);
-      add_map_stretch(p.target_mesh, p.target_embedding.positions, p.source_mesh,
-                      p.source_embedding.positions, on_source);
-    }
-    std::fprintf(stderr,
-                 "map stretch %s: source on target %d of %d against, aspect %.2f -> %.2f; "
-                 "target on source %d of %d against, aspect %.2f -> %.2f\n",
-                 when, on_target.against, on_target.triangles, median_of(on_target.own_aspects),
-                 median_of(on_target.aspects), on_source.against, on_source.triangles,
-                 median_of(on_source.own_aspects), median_of(on_source.aspects));
-  };
-  if (report) stretch("before");
   if (!options.enabled) return;
-  MapRelaxationOptions opt = options;
-  if (const char* e = std::getenv("METAMORPH_RELAX_SWEEPS")) opt.sweeps = std::atoi(e);  // WIP
-  if (const char* e = std::getenv("METAMORPH_RELAX_GLOBAL")) opt.global_iterations = std::atoi(e);  // WIP
   std::vector<double> sizes;
-  for (const PatchPair& p : pair.patches) sizes.push_back(p.target_mesh.num_vertices());
-  static const int side = std::getenv("METAMORPH_RELAX_SIDE") ? std::atoi(std::getenv("METAMORPH_RELAX_SIDE")) : 1;  // WIP: 1 target, 2 source, 3 both
+  for (const PatchPair& p : pair.patches)
+    sizes.push_back(p.source_mesh.num_vertices() + p.target_mesh.num_vertices());
+  const bool source = options.side != RelaxedSide::target;
+  const bool target = options.side != RelaxedSide::source;
   parallel_for_largest_first(sizes, threads, [&](std::size_t index) {
     PatchPair& patch = pair.patches[index];
-    std::vector<int> fixed_source, fixed_target;
-    for (const auto& f : patch.inside_features) fixed_source.push_back(f[0]), fixed_target.push_back(f[1]);
-    if (side & 2)
-      relax_target_embedding(patch.target_mesh, patch.target_embedding.positions,
-                             patch.source_mesh, patch.source_layout, fixed_source,
-                             patch.source_embedding.positions, opt);
-    if (side & 1)
-      relax_target_embedding(patch.source_mesh, patch.source_embedding.positions,
-                             patch.target_mesh, patch.target_layout, fixed_target,
-                             patch.target_embedding.positions, opt);
+    // The aligned features stay: the source's sits exactly on its partner's domain point.
+    std::vector<int> source_features, target_features;
+    for (const auto& f : patch.inside_features) {
+      source_features.push_back(f[0]);
+      target_features.push_back(f[1]);
+    }
+    if (source)
+      relax_embedding(patch.target_mesh, patch.target_embedding.positions, patch.source_mesh,
+                      patch.source_layout, source_features, patch.source_embedding.positions,
+                      options);
+    if (target)
+      relax_embedding(patch.source_mesh, patch.source_embedding.positions, patch.target_mesh,
+                      patch.target_layout, target_features, patch.target_embedding.positions,
+                      options);
   });
-  if (report) stretch("after");
 }
 
 void match_patches(SurfacePair& pair, int threads) {

@@ -134,8 +134,9 @@ Status embed_patches(SurfacePair& pair, int threads = 0, const std::vector<int>&
 /// \pre embed_patches (and align_inside_features, if any) ran
 void match_patches(SurfacePair& pair, int threads = 0);
 
-/// With `options.enabled`, every patch's target embedding relaxed against its source
-/// (embedding/map_relaxation.h; the boundary and the inside features stay); a no-op otherwise.
+/// With `options.enabled`, every patch's source (or target, or both) embedding relaxed against
+/// the other (embedding/map_relaxation.h; the boundary and the inside features stay); a no-op
+/// otherwise.
 /// \pre embed_patches (and align_inside_features, if any) ran, match_patches did not
 void relax_patch_maps(SurfacePair& pair, const MapRelaxationOptions& options, int threads = 0);
 
