@@ -4,6 +4,8 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <queue>
 #include <numeric>
@@ -39,6 +41,64 @@ Eigen::Matrix3d edge_frame(const Vec3& a, const Vec3& b, const Vec3& c, const Ve
   return m;
 }
 
+/// Per global morph vertex: the target surface's normal at its target point (unit, or zero
+/// where the surface has no area). The target connectivity is the patch's log replayed to its
+/// end (a morph read from a file keeps no target faces, and one path serves both). A vertex of
+/// the end connectivity takes its faces' area-weighted normals (the end points are the target
+/// surface's vertices); a vertex removed on the way takes the barycentric blend of the normals of
+/// the end triangle that holds its domain position.
+std::vector<Vec3> target_normals(const SurfaceMorph& morph) {
+  std::vector<Vec3> normal(morph.vertices.size(), Vec3::Zero());
+  std::vector<char> placed(morph.vertices.size(), 0);
+  std::vector<Triangulation> ends;
+  for (const PatchMorph& patch : morph.patches) {
+    std::vector<Point2> domain;
+    domain.reserve(patch.problem.vertices.size());
+    for (const MorphVertex& v : patch.problem.vertices) domain.push_back(v.domain);
+    Triangulation& end = ends.emplace_back(std::move(domain), patch.problem.source_faces);
+    const OperationLog& log = patch.transformation.log;
+    for (std::size_t i = 0; i < log.size(); ++i) log.apply(i, end);
+    for (int t = 0; t < end.triangle_capacity(); ++t) {
+      if (!end.is_alive(t)) continue;
+      const Face& f = end.triangle(t).v;
+      const Vec3& a = morph.vertices[patch.global_ids[f[0]]].target;
+      const Vec3 n = (morph.vertices[patch.global_ids[f[1]]].target - a)
+                         .cross(morph.vertices[patch.global_ids[f[2]]].target - a);
+      for (int k = 0; k < 3; ++k) {
+        normal[patch.global_ids[f[k]]] += n;
+        placed[patch.global_ids[f[k]]] = 1;
+      }
+    }
+  }
+  for (Vec3& n : normal)
+    if (n.norm() > 0.0) n.normalize();
+  std::vector<Vec3> out = normal;
+  for (std::size_t p = 0; p < morph.patches.size(); ++p) {
+    const PatchMorph& patch = morph.patches[p];
+    const Triangulation& end = ends[p];
+    int walk_from = -1;
+    for (int v = 0; v < end.vertex_capacity() && walk_from < 0; ++v)
+      if (end.has_vertex(v)) walk_from = v;
+    for (int v = 0; v < patch.problem.morph_vertex_count() && walk_from >= 0; ++v) {
+      const int g = patch.global_ids[v];
+      if (placed[g]) continue;
+      const Triangulation::Location at = end.locate(end.position(v), walk_from);
+      const int tri = at.kind == Triangulation::Location::Kind::on_vertex
+                          ? end.vertex_triangle(at.vertex)
+                          : at.tri;
+      const Face& corners = end.triangle(tri).v;
+      walk_from = corners[0];
+      const std::array<double, 3> w =
+          barycentric_weights(end.position(corners[0]), end.position(corners[1]),
+                              end.position(corners[2]), end.position(v));
+      out[g] = Vec3::Zero();
+      for (int k = 0; k < 3; ++k) out[g] += w[k] * normal[patch.global_ids[corners[k]]];
+      placed[g] = 1;
+    }
+  }
+  return out;
+}
+
 int find_root(std::vector<int>& parent, int v) {
   while (parent[v] != v) v = parent[v] = parent[parent[v]];
   return v;
@@ -72,13 +132,27 @@ ShapeTrajectories::ShapeTrajectories(const SurfaceMorph& morph) {
 
   // Per triangle: weights and the polar parts of its end map.
   const Eigen::Matrix3d back = global_rotation_.conjugate().toRotationMatrix();
+  const bool use_normals = std::getenv("ARAP_NORMALS") != nullptr;
+  const double flipw = std::getenv("ARAP_FLIPW") ? std::atof(std::getenv("ARAP_FLIPW")) : 1.0;
+  std::vector<Vec3> surface;
+  if (use_normals) {
+    const std::vector<Vec3> all = target_normals(morph);
+    for (int g : carrier_vertex_) surface.push_back(all[g]);
+  }
+  int flipped_count = 0;
   for (CarrierFace& f : faces_) {
     const Vec3 &a = source_[f.v[0]], &b = source_[f.v[1]], &c = source_[f.v[2]];
     f.weight = {edge_weight(b - a, c - a), edge_weight(c - b, a - b), edge_weight(a - c, b - c)};
     const Eigen::Matrix3d from = edge_frame(a, b, c, Vec3::UnitZ());
-    const Eigen::Matrix3d to =
+    Eigen::Matrix3d to =
         edge_frame(target_[f.v[0]], target_[f.v[1]], target_[f.v[2]],
                    global_rotation_.toRotationMatrix() * from.col(2));
+    if (use_normals &&
+        to.col(2).dot(surface[f.v[0]] + surface[f.v[1]] + surface[f.v[2]]) < 0.0) {
+      to.col(2) = -to.col(2);
+      ++flipped_count;
+      for (double& w : f.weight) w *= flipw;
+    }
     const Eigen::FullPivLU<Eigen::Matrix3d> lu(from);
     if (!lu.isInvertible()) continue;  // a degenerate source triangle: it wants the identity
     const Eigen::JacobiSVD<Eigen::Matrix3d> svd(to * lu.inverse(),
@@ -87,7 +161,7 @@ ShapeTrajectories::ShapeTrajectories(const SurfaceMorph& morph) {
     Vec3 sigma = svd.singularValues();
     if (u.determinant() * svd.matrixV().determinant() < 0.0) {  // a flipped image
       u.col(2) = -u.col(2);
-      sigma(2) = -sigma(2);
+      sigma(2) = std::getenv("ARAP_ABS") ? sigma(2) : -sigma(2);
     }
     // A flipped or degenerate image is clamped to a thin but positive stretch: the log-scale
     // blend needs positive sizes, and the blended-in end residual makes t = 1 exact anyway.
@@ -98,6 +172,7 @@ ShapeTrajectories::ShapeTrajectories(const SurfaceMorph& morph) {
     f.turn = rest.angle() * rest.axis();
   }
 
+  if (std::getenv("ARAP_DEBUG")) std::fprintf(stderr, "arap: %d of %zu carrier faces flipped on the target\n", flipped_count, faces_.size());
   make_turns_consistent();
 
   // Connected components (each gets its own fixed vertex and its own centroid line).
