@@ -62,6 +62,7 @@ add_library(metamorph_lib
   frames/overlay_glide.cpp
   frames/overlay_glide_limit.cpp
   frames/shape_trajectories.cpp
+  frames/arap_carrier.cpp
   frames/morph_file.cpp
   frames/morph_replay_check.cpp
   frames/popping.cpp

@@ -1,7 +1,7 @@
 // Shape-aware trajectories (--interpolation arap, frames/shape_trajectories.h): a limb that
 // swings keeps its size where the straight line shrinks it, the frames keep every invariant of
 // the other interpolations (exact ends, t alone, thread count), and the morph file stores them
-// as version 4, which the older readers refuse by its version.
+// as version 5, which the older readers refuse by its version.
 
 #include <gtest/gtest.h>
 
@@ -13,7 +13,9 @@
 #include "frames/frame_sequence.h"
 #include "frames/morph_file.h"
 #include "frames/shape_trajectories.h"
+#include "evaluation/self_intersections.h"
 #include "io/mesh_io.h"
+#include "io/pairs_file.h"
 #include "metamorph/morph.h"
 #include "pipeline/morph_preparation.h"
 #include "support.h"
@@ -110,11 +112,42 @@ TEST(ShapeTrajectories, ClosedFramesKeepEveryInvariant) {
   testing::expect_closed_morph_invariants(run, 10, {.geomorph = &glides});
   // Every morph vertex is on the carrier or placed in one of its triangles.
   const ShapeTrajectories trajectories(run.morph);
-  EXPECT_EQ(trajectories.carrier_face_count(), static_cast<int>(run.pair.source.mesh.faces.size()));
+  EXPECT_EQ(trajectories.carrier().face_count(), static_cast<int>(run.pair.source.mesh.faces.size()));
   for (const Vec3& p : trajectories.positions_at(0.5)) EXPECT_TRUE(p.allFinite());
 }
 
-TEST(ShapeTrajectories, TheMorphFileIsVersionFourAndExtractsTheSameFrames) {
+// A source triangle laid on the target as a chord across a thin part points against the
+// target surface (12 % of the bunny's on the horse); oriented by its own normal it turned over
+// mid-morph and crumpled its neighbours. Oriented by the surface (morph files of version 5), the
+// frame halfway has far fewer triangles passing through each other (measured: 1015 -> 479 pairs,
+// no glides).
+TEST(ShapeTrajectories, ChordsOrientedByTheTargetSurfaceCrumpleLessThanByTheirOwnNormals) {
+  const fs::path s = testing::shared_model("bunny.off"), t = testing::shared_model("horse.off");
+  if (s.empty() || t.empty()) GTEST_SKIP() << "../shared/models not present";
+  InputMesh source = load_input_mesh(s), target = load_input_mesh(t);
+  const std::vector<VertexPair> pairs =
+      read_vertex_pairs(fs::path(METAMORPH_EXAMPLES) / "bunny-horse.pairs",
+                        source.mesh.num_vertices(), target.mesh.num_vertices());
+  const testing::ClosedRun run =
+      testing::run_closed_pipeline(std::move(source), std::move(target), pairs,
+                                   priority_control_preset("ease"), CheckLevel::none,
+                                   Interpolation::arap);
+  const ShapeTrajectories by_surface(run.morph);
+  const ShapeTrajectories by_chord(run.morph, {.orient_by_target_surface = false});
+  EXPECT_GT(by_surface.carrier().reoriented_face_count(), by_surface.carrier().face_count() / 20);
+  EXPECT_EQ(by_chord.carrier().reoriented_face_count(), 0);
+  long long pairs_at_half[2];
+  for (int k = 0; k < 2; ++k) {
+    SurfaceFrameBuilder builder(run.morph, {.trajectories = k == 0 ? &by_surface : &by_chord});
+    pairs_at_half[k] = find_self_intersections(builder.frame_at(0.5).mesh, "frame").pairs;
+  }
+  RecordProperty("pairs_by_surface", std::to_string(pairs_at_half[0]));
+  RecordProperty("pairs_by_chord", std::to_string(pairs_at_half[1]));
+  EXPECT_LT(pairs_at_half[0], pairs_at_half[1] * 3 / 4)
+      << pairs_at_half[0] << " against " << pairs_at_half[1];
+}
+
+TEST(ShapeTrajectories, TheMorphFileIsVersionFiveAndExtractsTheSameFrames) {
   const testing::ClosedRun run = testing::run_closed_pipeline(
       testing::closed(500, 53, ClosedShape::blobby, "s"),
       testing::closed(400, 54, ClosedShape::ellipsoid, "t"), std::nullopt,
@@ -128,7 +161,7 @@ TEST(ShapeTrajectories, TheMorphFileIsVersionFourAndExtractsTheSameFrames) {
     in.read(head, sizeof head);
     std::uint32_t version = 0;
     std::memcpy(&version, head + 8, 4);
-    EXPECT_EQ(version, 4u);
+    EXPECT_EQ(version, 5u);
   }
   const LoadedMorph loaded = read_morph_file(file);
   EXPECT_EQ(loaded.morph.motion->interpolation, Interpolation::arap);

@@ -125,11 +125,13 @@ void write_overlays(Writer& w, const std::vector<OverlayGlides>& patches, std::s
 
 /// The version of the image written for `options.version` (docs/morph-file.md, Versions): 1 for
 /// versions 1 and 2; 3; 4 (version 3 with flags bit 3 for the overlay glides' section, and the
-/// interpolation field may say arap). An arap morph asked for as version 3 is written as 4, so a
-/// metamorph that cannot make its frames refuses the file by its version.
+/// interpolation field may say arap); 5 (version 4's layout) for every arap morph, whose carrier
+/// orients chords by the target surface since then. An arap morph is always written as 5, so a
+/// metamorph that would make other frames from it refuses the file by its version.
 std::uint32_t image_version(const SurfaceMorph& morph, const MorphFileOptions& options) {
   const bool arap = morph.motion->interpolation == Interpolation::arap;
-  if (options.version >= 4 || arap) return 4;
+  if (arap || options.version >= 5) return 5;
+  if (options.version >= 4) return 4;
   return options.version >= 3 ? 3 : 1;
 }
 
@@ -220,7 +222,7 @@ void write_morph_file(const fs::path& file, const SurfaceMorph& morph,
   const bool arap = morph.motion->interpolation == Interpolation::arap;
   if (arap && options.version < 3)
     throw UsageError("morph file version " + std::to_string(options.version) +
-                     " cannot hold arap trajectories (version 4 does)");
+                     " cannot hold arap trajectories (version 5 does)");
   std::vector<char> bytes = morph_image(morph, options, glides);
   // The file's version: 2 compresses a version-1 image, 3 and 4 one of their own version.
   if (options.version >= 2)
@@ -275,8 +277,8 @@ LoadedMorph parse_morph_file(const fs::path& file, const std::vector<char>& byte
     throw InputError(file, "not a metamorph morph file (no METAMORF header)");
   std::uint32_t version = 0;
   std::memcpy(&version, bytes.data() + sizeof kMagic, sizeof version);
-  if (version >= 2 && version <= 4) {
-    // Version 2 compresses a version-1 image, versions 3 and 4 one of their own version.
+  if (version >= 2 && version <= 5) {
+    // Version 2 compresses a version-1 image, versions 3 to 5 one of their own version.
     const char inner = version == 2 ? 1 : static_cast<char>(version);
     const std::vector<char> image = decompress_image(file, bytes);
     if (image.size() < sizeof kMagic + 4 + 8 || std::memcmp(image.data(), kMagic, 8) != 0 ||
@@ -289,7 +291,7 @@ LoadedMorph parse_morph_file(const fs::path& file, const std::vector<char>& byte
   }
   if (version != 1)
     throw InputError(file, "morph file version " + std::to_string(version) +
-                               " (this metamorph reads versions 1 to 4)");
+                               " (this metamorph reads versions 1 to 5)");
   LoadedMorph out = parse_image(file, bytes, verify_checksum);
   out.options.version = 1;
   return out;
@@ -484,13 +486,13 @@ std::vector<OverlayGlides> read_overlays(Reader& r, const SurfaceMorph& morph,
 }
 
 
-/// An image (version 1, 3 or 4): header, fields, checksum (docs/morph-file.md).
+/// An image (version 1, 3, 4 or 5): header, fields, checksum (docs/morph-file.md).
 LoadedMorph parse_image(const fs::path& file, const std::vector<char>& bytes,
                         bool verify_checksum) {
   const std::size_t end = bytes.size() - 8;
   Reader r(file, bytes, end);
   for (std::size_t i = 0; i < sizeof kMagic; ++i) r.get<char>();
-  const auto version = r.get<std::uint32_t>();  // 1, 3 or 4 (checked by the caller)
+  const auto version = r.get<std::uint32_t>();  // 1, 3, 4 or 5 (checked by the caller)
   std::uint64_t stored;
   std::memcpy(&stored, bytes.data() + end, sizeof stored);
   if (verify_checksum && checksum(bytes.data(), end) != stored)
@@ -535,8 +537,10 @@ LoadedMorph parse_image(const fs::path& file, const std::vector<char>& bytes,
     throw InputError(file, std::string("corrupt morph file (its operation log does not replay: ") +
                                e.what() + ")");
   }
+  // Arap morphs of version 4 were made with every chord oriented by its own normal.
   if (morph.motion->interpolation == Interpolation::arap)
-    out.trajectories = std::make_shared<const ShapeTrajectories>(morph);
+    out.trajectories = std::make_shared<const ShapeTrajectories>(
+        morph, ShapeTrajectoryOptions{.orient_by_target_surface = version >= 5});
   return out;
 }
 

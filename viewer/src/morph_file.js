@@ -60,6 +60,8 @@ export function morphImage(buffer) {
   const view = new DataView(buffer);
   const version = view.getUint32(8, true);
   if (version === 1) return buffer;
+  // Version 5 (the layout of 4) holds only arap morphs, which the player cannot compute (below).
+  if (version === 5) throw new Error('this morph moves on arap trajectories, which the player cannot compute yet (see them with metamorph render, or morph with --interpolation rigid to play it)');
   if (version < 2 || version > 4) throw new Error(`morph file version ${version} (this player reads 1 to 4)`);
   const size = Number(view.getBigUint64(12, true));
   let image;
