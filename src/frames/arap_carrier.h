@@ -37,7 +37,7 @@
 
 namespace metamorph {
 
-/// Per global morph vertex: the unit normal of the target surface at its target point.
+/// Per global morph vertex: the direction of the target surface's normal at its target point.
 /// `connectivity` (one per patch, local ids) is the target's: each patch's log replayed to its
 /// end. A vertex of it takes its faces' area-weighted normals; any other vertex (removed on the
 /// way) the barycentric blend of the normals of the triangle that holds its domain position.

@@ -224,7 +224,7 @@ void write_morph_file(const fs::path& file, const SurfaceMorph& morph,
     throw UsageError("morph file version " + std::to_string(options.version) +
                      " cannot hold arap trajectories (version 5 does)");
   std::vector<char> bytes = morph_image(morph, options, glides);
-  // The file's version: 2 compresses a version-1 image, 3 and 4 one of their own version.
+  // The file's version: 2 compresses a version-1 image, 3 to 5 one of their own version.
   if (options.version >= 2)
     bytes = compress_image(bytes, std::max(options.version, image_version(morph, options)));
   // Atomic: a temporary sibling, renamed over the file only when completely written.
