@@ -114,7 +114,8 @@ double mesh_area(const TriangleMesh& mesh) {
   return area;
 }
 
-/// The relaxation state of one patch: images of the target vertices on the (scaled) source.
+/// The relaxation state of one patch: images of the moving mesh's vertices ("target" here) on
+/// the other surface ("source" here, scaled to the moving patch's area).
 class Relaxer {
  public:
   Relaxer(const TriangleMesh& source, const std::vector<Point2>& source_domain,
@@ -151,7 +152,8 @@ class Relaxer {
     const Point2 p = domain_[v];
     double ring = 0;
     for (int f : incident_[v])
-      for (int w : target_.faces[f]) ring = std::max(ring, std::hypot(domain_[w].x - p.x, domain_[w].y - p.y));
+      for (int w : target_.faces[f])
+        ring = std::max(ring, std::hypot(domain_[w].x - p.x, domain_[w].y - p.y));
     if (!(ring > 0)) return false;
     if (step <= 0) step = 0.2 * ring;
     const double h = 1e-4 * ring;
@@ -237,7 +239,6 @@ double aspect(const Vec3& a, const Vec3& b, const Vec3& c) {
   return area2 > 0 ? l / area2 : kHuge;
 }
 
-
 }  // namespace
 
 double median_of(std::vector<double> values) {
@@ -247,20 +248,19 @@ double median_of(std::vector<double> values) {
   return *mid;
 }
 
-int relax_embedding(const TriangleMesh& source, const std::vector<Point2>& source_domain,
-                    const TriangleMesh& target, const BoundaryLayout& target_layout,
-                    const std::vector<int>& fixed, std::vector<Point2>& target_domain,
+int relax_embedding(const TriangleMesh& other, const std::vector<Point2>& other_domain,
+                    const TriangleMesh& moving, const BoundaryLayout& layout,
+                    const std::vector<int>& fixed, std::vector<Point2>& moving_domain,
                     const MapRelaxationOptions& options) {
-  std::vector<char> frozen(target.num_vertices(), 0);
+  std::vector<char> frozen(moving.num_vertices(), 0);
   for (int v : fixed) frozen[v] = 1;
-  for (int v = 0; v < target.num_vertices(); ++v)
-    if (target_layout.is_boundary(v)) frozen[v] = 1;
-  Relaxer relaxer(source, source_domain, target, target_domain);
-  std::vector<double> steps(target.num_vertices(), 0.0);
+  for (int v = 0; v < moving.num_vertices(); ++v)
+    if (layout.is_boundary(v)) frozen[v] = 1;
+  Relaxer relaxer(other, other_domain, moving, moving_domain);
+  std::vector<double> steps(moving.num_vertices(), 0.0);
   int moves = 0;
-
   for (int sweep = 0; sweep < options.sweeps; ++sweep)
-    for (int v = 0; v < target.num_vertices(); ++v)
+    for (int v = 0; v < moving.num_vertices(); ++v)
       if (!frozen[v]) moves += relaxer.relax_vertex(v, steps[v], options.halvings);
   return moves;
 }
