@@ -73,11 +73,13 @@ std::vector<VertexPair> corner_pairs(const InputMesh& source, const InputMesh& t
   // orientation-preserving fits) gives way to the rigid fit.
   if (correspondence && (!correspondence->reflected || options.pairs))
     features = feature_pairs(*correspondence);
-  if (features.size() >= 4) return features;
-  // Too few features agree (or the intrinsic stage is off): the extrinsic choice tops up.
+  // A very large pair needs more corners than the map may give (one per 80k vertices: patches
+  // of ~60k unknowns instead of ~125k, half the embedding time at 500k).
   FeatureSelectionOptions f = options.features;
   f.min_features = std::max(f.min_features, min_features_for_size(std::max(
                                                 source.mesh.num_vertices(), target.mesh.num_vertices())));
+  if (features.size() >= static_cast<std::size_t>(f.min_features)) return features;
+  // Too few features agree (or the intrinsic stage is off): the extrinsic choice tops up.
   const std::vector<VertexPair> extrinsic =
       fit ? choose_features(source.mesh, target.mesh, *fit, f)
           : choose_features(source.mesh, target.mesh, f);
