@@ -45,6 +45,7 @@ add_library(metamorph_lib
   layout/cut_mesh.cpp
   layout/system_of_loops.cpp
   layout/genus_layout.cpp
+  layout/hole_arcs.cpp
   transform/triangulation.cpp
   transform/operation_log.cpp
   transform/transform_context.cpp
@@ -91,6 +92,7 @@ add_library(metamorph_lib
   pipeline/closed_preparation.cpp
   pipeline/open_surface.cpp
   pipeline/loop_correspondence.cpp
+  pipeline/genus_disk.cpp
   pipeline/genus_pipeline.cpp
   pipeline/feature_alignment.cpp
   pipeline/morph_preparation.cpp

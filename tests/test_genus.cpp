@@ -134,7 +134,7 @@ TEST(SystemOfLoops, CutsGeneratedShapesIntoDisks) {
        {std::pair{1, 1}, {1, 2}, {1, 3}, {2, 1}, {2, 2}, {2, 3}, {3, 1}, {3, 2}, {3, 3}, {5, 1}}) {
     SCOPED_TRACE("genus " + std::to_string(genus) + " seed " + std::to_string(seed));
     TriangleMesh mesh = make_random_genus({.genus = genus, .vertices = 1200}, seed);
-    const LoopSystem system = find_system_of_loops(mesh, genus, 0, {}, "generated");
+    const LoopSystem system = find_system_of_loops(mesh, genus, 0, {}, "generated").take();
     expect_valid_system(mesh, genus, system);
   }
 }
@@ -144,14 +144,14 @@ TEST(SystemOfLoops, TheSecondMeshFollowsTheFirstsWord) {
     SCOPED_TRACE("genus " + std::to_string(genus));
     TriangleMesh a = make_random_genus({.genus = genus, .vertices = 900}, 5);
     TriangleMesh b = make_random_genus({.genus = genus, .vertices = 1400}, 5);
-    const LoopSystem first = find_system_of_loops(a, genus, 0, {}, "a");
+    const LoopSystem first = find_system_of_loops(a, genus, 0, {}, "a").take();
     const std::vector<int> map = nearest_vertices(a, b);
     LoopSystemOptions follow{.follow = &first};
     for (const auto& loop : first.loops) {
       follow.images.emplace_back();
       for (int v : loop) follow.images.back().push_back(map[v]);
     }
-    const LoopSystem second = find_system_of_loops(b, genus, map[0], follow, "b");
+    const LoopSystem second = find_system_of_loops(b, genus, map[0], follow, "b").take();
     expect_valid_system(b, genus, second);
     EXPECT_EQ(second.word, first.word);
     // Each loop runs near its image: most of its vertices within a few edges of it.
@@ -173,7 +173,7 @@ TEST(SystemOfLoops, CutsTheSharedModels) {
     if (file.empty() || !std::filesystem::exists(file)) GTEST_SKIP() << "no ../shared/models";
     TriangleMesh mesh = read_mesh(file);
     ASSERT_EQ(validate_mesh(mesh, file).genus, genus);
-    const LoopSystem system = find_system_of_loops(mesh, genus, 0, {}, file);
+    const LoopSystem system = find_system_of_loops(mesh, genus, 0, {}, file).take();
     expect_valid_system(mesh, genus, system);
     std::cout << name << ": " << system.steiner_vertices << " Steiner vertices, loops of";
     for (const auto& loop : system.loops) std::cout << " " << loop.size() - 1;

@@ -31,18 +31,17 @@ ClosedShape closed_shape(const std::string& name) {
 
 int run_generate(const GenerateArgs& a) {
   if (a.holes > 0 && a.shape == "disk")
-    throw UsageError("--holes is for the closed shapes (sphere, ellipsoid, blobby, spiky)");
+    throw UsageError("--holes is for the closed shapes (sphere, ellipsoid, blobby, spiky, torus, double-torus, genus)");
   const bool handles = a.shape == "torus" || a.shape == "double-torus" || a.shape == "genus";
   if (a.shape == "genus" && a.genus == 0) throw UsageError("--shape genus needs --genus G");
   if (a.genus > 0 && a.shape != "genus")
     throw UsageError("--genus is for --shape genus (torus is genus 1, double-torus genus 2)");
-  if (a.holes > 0 && handles)
-    throw UsageError("--holes is for the genus-0 closed shapes (sphere, ellipsoid, blobby, spiky)");
   check_output_path(a.output, OutputKind::file, a.force);
   if (handles) {
     const int genus = a.shape == "torus" ? 1 : a.shape == "double-torus" ? 2 : a.genus;
-    write_mesh_atomically(a.output,
-                          make_random_genus({.genus = genus, .vertices = a.vertices}, a.seed));
+    TriangleMesh mesh = make_random_genus({.genus = genus, .vertices = a.vertices}, a.seed);
+    if (a.holes > 0) mesh = punch_holes(mesh, a.holes, a.seed);
+    write_mesh_atomically(a.output, mesh);
     return 0;
   }
   TriangleMesh mesh = a.shape == "disk"
@@ -74,8 +73,8 @@ Subcommand add_generate_command(CLI::App& app) {
       ->default_val("disk");
   generate
       ->add_option("--holes", a->holes,
-                   "Punch this many holes at random places into a closed shape (open, genus 0, "
-                   "that many boundary loops)")
+                   "Punch this many holes at random places into a closed shape (open, of the "
+                   "shape's genus, that many boundary loops)")
       ->check(CLI::Range(0, 20));
   generate->add_option("--genus", a->genus, "Holes of --shape genus (closed, genus G)")
       ->check(CLI::Range(1, 32));

@@ -112,8 +112,8 @@ std::vector<std::array<int, 2>> path_edges(const std::vector<int>& path) {
   return edges;
 }
 
-/// Per vertex: the cost factor of an edge end at graph distance d from the image of the
-/// followed loop: 0 on it, growing linearly to a cap four rings away.
+}  // namespace
+
 std::vector<double> guide_factor(const TriangleMesh& mesh, const std::vector<int>& image) {
   const auto adj = neighbours(mesh);
   double mean = 0.0;
@@ -129,6 +129,8 @@ std::vector<double> guide_factor(const TriangleMesh& mesh, const std::vector<int
     factor[v] = 8.0 * std::min(1.0, f.dist[v] / (4.0 * mean));
   return factor;
 }
+
+namespace {
 
 /// Walks `loop` the way `image` (where the followed loop maps, in its order) goes: the vertex
 /// nearest the image a quarter along must come before the one nearest three quarters along.
@@ -523,7 +525,7 @@ std::vector<std::array<int, 2>> ring_edges(const TriangleMesh& mesh, int base,
 
 }  // namespace
 
-LoopSystem find_system_of_loops(TriangleMesh& mesh, int genus, int base,
+Outcome<LoopSystem> find_system_of_loops(TriangleMesh& mesh, int genus, int base,
                                 const LoopSystemOptions& options,
                                 const std::filesystem::path& file) {
   LoopSystem system;
@@ -541,7 +543,12 @@ LoopSystem find_system_of_loops(TriangleMesh& mesh, int genus, int base,
   auto cost_for = [&](int loop, const std::vector<int>& original, const TriangleMesh& m) -> EdgeCost {
     const std::vector<double>* factor =
         loop >= 0 && loop < static_cast<int>(factors.size()) ? &factors[loop] : nullptr;
-    return [&m, &original, factor](int a, int b) {
+    const std::vector<char>& blocked = options.blocked;
+    return [&m, &original, factor, &blocked](int a, int b) {
+      auto is_blocked = [&](int v) {
+        return original[v] < static_cast<int>(blocked.size()) && blocked[original[v]];
+      };
+      if (is_blocked(a) || is_blocked(b)) return kUnreached;
       const double length = (m.positions[a] - m.positions[b]).norm();
       if (!factor) return length;
       return length * (1.0 + 0.5 * ((*factor)[original[a]] + (*factor)[original[b]]));
@@ -559,9 +566,9 @@ LoopSystem find_system_of_loops(TriangleMesh& mesh, int genus, int base,
       break;
     }
     if (round == 2)
-      throw InputError(file, "no simple non-separating loop through vertex " +
+      return Failure{file, "no simple non-separating loop through vertex " +
                                  std::to_string(base) + " (every shortest one leaves it and "
-                                 "comes back through the same neighbour)");
+                                 "comes back through the same neighbour)"};
     // More neighbours give the loops more ways to leave the base: split its ring edges.
     system.steiner_vertices += split_edges(mesh, ring_edges(mesh, base, {}, first_steiner));
     refresh_factors();
@@ -583,13 +590,13 @@ LoopSystem find_system_of_loops(TriangleMesh& mesh, int genus, int base,
       }
       if (thin.empty() || round >= 2) thin = chords(cut);
       if (round >= options.refinement_rounds || thin.empty())
-        throw InputError(file, "no loop " + std::to_string(k + 1) + " through vertex " +
-                                   std::to_string(base) + " keeps the cut surface connected");
+        return Failure{file, "no loop " + std::to_string(k + 1) + " through vertex " +
+                                   std::to_string(base) + " keeps the cut surface connected"};
       system.steiner_vertices += split_edges(mesh, thin);
       if (system.steiner_vertices > steiner_limit)
-        throw InputError(file, "the loops through vertex " + std::to_string(base) + " need more than " +
+        return Failure{file, "the loops through vertex " + std::to_string(base) + " need more than " +
                                    std::to_string(steiner_limit) + " Steiner vertices (at loop " +
-                                   std::to_string(k + 1) + ")");
+                                   std::to_string(k + 1) + ")"};
       refresh_factors();
     }
   // Dividing edges of the disk: one round of splits removes them all (a midpoint is inside).

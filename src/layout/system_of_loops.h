@@ -26,6 +26,7 @@
 #include <filesystem>
 #include <vector>
 
+#include "core/outcome.h"
 #include "layout/cut_mesh.h"
 #include "mesh/triangle_mesh.h"
 
@@ -63,6 +64,9 @@ struct LoopSystemOptions {
   /// Giving up once the splits add more Steiner vertices than this (0: twice the mesh's vertices):
   /// a base that needs that many gives a crowded, badly spread disk, and another base is better.
   int max_steiner_vertices = 0;
+  /// Per vertex of the mesh: no loop passes through it (an open mesh's caps: their cones and
+  /// the boundary loops they close). Steiner vertices, appended later, are never blocked.
+  std::vector<char> blocked;
 };
 
 /// Where the surface is too coarse (every shortest loop leaves the base and comes back through
@@ -70,11 +74,15 @@ struct LoopSystemOptions {
 /// edge joining two boundary vertices, which a convex-combination map would lay along a side),
 /// edges are split at their midpoints: `mesh` is refined in place, the loops found so far kept.
 /// \pre mesh is a valid closed manifold of genus `genus` >= 1, base one of its vertices
-/// \throw InputError naming `file` when no simple loop system through `base` exists after a
+/// \return the Failure naming `file` when no simple loop system through `base` exists after a
 ///        few refinements, or it needs more than options.max_steiner_vertices.
-LoopSystem find_system_of_loops(TriangleMesh& mesh, int genus, int base,
+Outcome<LoopSystem> find_system_of_loops(TriangleMesh& mesh, int genus, int base,
                                 const LoopSystemOptions& options,
                                 const std::filesystem::path& file);
+
+/// Per vertex: the cost factor of a path step beside `image` (vertices where a followed path
+/// maps): 0 on it, growing linearly to 8 four mean edge lengths away.
+std::vector<double> guide_factor(const TriangleMesh& mesh, const std::vector<int>& image);
 
 /// The copies of `base` in a cut mesh with the loop end each sector starts with (see
 /// LoopSystem::arcs), or -1 for a copy whose sector has no loop end.

@@ -54,7 +54,9 @@ TriangleMesh drop_unused_vertices(const TriangleMesh& mesh) {
 
 }  // namespace
 
-TriangleMesh punch_holes(const TriangleMesh& closed, int holes, std::uint64_t seed) {
+namespace {
+
+TriangleMesh punched(const TriangleMesh& closed, int holes, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   Vec3 centre = Vec3::Zero();
   for (const Vec3& p : closed.positions) centre += p;
@@ -79,13 +81,29 @@ TriangleMesh punch_holes(const TriangleMesh& closed, int holes, std::uint64_t se
     std::erase_if(mesh.faces,
                   [&](const Face& f) { return drop[f[0]] || drop[f[1]] || drop[f[2]]; });
   }
-  mesh = drop_unused_vertices(mesh);
-  const MeshTopology topology = validate_mesh(mesh, "punched mesh");
-  if (static_cast<int>(topology.boundary_loops.size()) != holes)
-    throw InputError("punched mesh", "has " + std::to_string(topology.boundary_loops.size()) +
-                                         " boundary loops, not " + std::to_string(holes) +
-                                         " (too few vertices for the holes?)");
-  return mesh;
+  return drop_unused_vertices(mesh);
+}
+
+}  // namespace
+
+TriangleMesh punch_holes(const TriangleMesh& closed, int holes, std::uint64_t seed) {
+  const int genus = validate_mesh(closed, "closed mesh").genus;
+  // On a shape with handles a hole can cut through a handle's thin wall (and change the genus)
+  // or two holes can merge: further draws of the centres, from the same seed.
+  constexpr int kDraws = 16;
+  MeshTopology topology;
+  for (int draw = 0; draw < kDraws; ++draw) {
+    TriangleMesh mesh = punched(closed, holes, seed + 1000003ull * draw);
+    if (mesh_problem(mesh)) continue;
+    topology = analyze_topology(mesh);
+    if (topology.genus == genus &&
+        static_cast<int>(topology.boundary_loops.size()) == holes)
+      return mesh;
+  }
+  throw InputError("punched mesh", "has " + std::to_string(topology.boundary_loops.size()) +
+                                       " boundary loops and genus " + std::to_string(topology.genus) +
+                                       ", not " + std::to_string(holes) + " and " +
+                                       std::to_string(genus) + " (too few vertices for the holes?)");
 }
 
 }  // namespace metamorph

@@ -9,123 +9,17 @@
 #include "core/errors.h"
 #include "core/parallel.h"
 #include "layout/genus_layout.h"
+#include "layout/hole_arcs.h"
 #include "layout/system_of_loops.h"
 #include "mesh/edge_rings.h"
 #include "mesh/mesh_topology.h"
+#include "pipeline/genus_disk.h"
+#include "pipeline/loop_correspondence.h"
+#include "pipeline/open_surface.h"
 
 namespace metamorph {
 namespace {
 
-
-/// One mesh cut open: its loops, their side parameters, the disk's boundary layout.
-struct CutSurface {
-  LoopSystem system;
-  std::vector<std::vector<double>> params;  ///< per loop, per vertex of it
-  BoundaryLayout layout;
-};
-
-/// Corners at the copies of the base; every side vertex gets its loop's parameter, walked the
-/// way the side walks the loop, so the two copies of a loop vertex have s and exactly 1 - s.
-BoundaryLayout disk_boundary(const LoopSystem& system,
-                             const std::vector<std::vector<double>>& params,
-                             const std::filesystem::path& file) {
-  const TriangleMesh& disk = system.disk.mesh;
-  const MeshTopology topology = analyze_topology(disk);
-  BoundaryLayout layout = make_boundary_layout(disk, topology.boundary_loops[0], system.corners);
-  std::vector<std::unordered_map<int, int>> index(system.loops.size());
-  for (std::size_t j = 0; j < system.loops.size(); ++j)
-    for (std::size_t i = 1; i + 1 < system.loops[j].size(); ++i)
-      index[j][system.loops[j][i]] = static_cast<int>(i);
-  for (int v : layout.loop) {
-    if (layout.corner_index_of[v] >= 0) continue;
-    const auto [j, direction] = system.word[layout.side_of[v]];
-    const auto it = index[j].find(system.disk.original[v]);
-    if (it == index[j].end()) throw InternalError("a disk side does not follow its loop");
-    layout.param_of[v] = direction > 0 ? params[j][it->second] : 1.0 - params[j][it->second];
-  }
-  if (find_dividing_edge(disk, layout))
-    throw InputError(file, "the cut disk has an interior edge joining two vertices of one side");
-  return layout;
-}
-
-CutSurface cut_of(const TriangleMesh& mesh, const LoopSystem& system,
-                  const std::filesystem::path& file) {
-  CutSurface cut;
-  cut.system = system;
-  for (const auto& loop : cut.system.loops) cut.params.push_back(path_params(mesh, loop, file).take());
-  cut.layout = disk_boundary(cut.system, cut.params, file);
-  return cut;
-}
-
-/// The two copies of every loop vertex in the disk: [loop][vertex index in the loop] ->
-/// {copy on the forward side, copy on the backward side}.
-std::vector<std::vector<std::array<int, 2>>> loop_copies(const CutSurface& cut) {
-  const LoopSystem& system = cut.system;
-  std::vector<std::vector<std::array<int, 2>>> copies(system.loops.size());
-  std::vector<std::unordered_map<int, int>> index(system.loops.size());
-  for (std::size_t j = 0; j < system.loops.size(); ++j) {
-    copies[j].assign(system.loops[j].size(), {-1, -1});
-    for (std::size_t i = 1; i + 1 < system.loops[j].size(); ++i)
-      index[j][system.loops[j][i]] = static_cast<int>(i);
-  }
-  for (int v : cut.layout.loop) {
-    if (cut.layout.corner_index_of[v] >= 0) continue;
-    const auto [j, direction] = system.word[cut.layout.side_of[v]];
-    copies[j][index[j].at(system.disk.original[v])][direction > 0 ? 0 : 1] = v;
-  }
-  return copies;
-}
-
-/// VertexMatching() along the loops, once per loop for both of its sides: a source and a target
-/// loop vertex are matched when they are mutual nearest neighbours by loop parameter and moving
-/// both copies of the source vertex keeps the source embedding fold-over free (exact).
-void match_loop_vertices(PatchPair& patch, const CutSurface& source, const CutSurface& target) {
-  const auto source_copies = loop_copies(source), target_copies = loop_copies(target);
-  const VertexFaces around = vertex_faces(patch.source_mesh);
-  std::vector<Point2>& pos = patch.matching.snapped_source;
-  auto folds_around = [&](int v) {
-    for (int f = around.offsets[v]; f < around.offsets[v + 1]; ++f) {
-      const Face& face = patch.source_mesh.faces[around.faces[f]];
-      if (orient2d(pos[face[0]], pos[face[1]], pos[face[2]]) <= 0) return true;
-    }
-    return false;
-  };
-  for (std::size_t j = 0; j < source.params.size(); ++j) {
-    const auto& ss = source.params[j];
-    const auto& ts = target.params[j];
-    auto nearest = [](const std::vector<double>& params, double x) {
-      const auto it = std::lower_bound(params.begin() + 1, params.end() - 1, x);
-      int best = -1;
-      for (auto c : {it - 1, it}) {
-        const int i = static_cast<int>(c - params.begin());
-        if (i < 1 || i > static_cast<int>(params.size()) - 2) continue;
-        if (best < 0 || std::abs(params[i] - x) < std::abs(params[best] - x)) best = i;
-      }
-      return best;
-    };
-    std::vector<std::array<double, 3>> candidates;  // distance, source index, target index
-    for (int i = 1; i + 1 < static_cast<int>(ss.size()); ++i) {
-      const int k = nearest(ts, ss[i]);
-      if (k >= 0 && nearest(ss, ts[k]) == i) candidates.push_back({std::abs(ss[i] - ts[k]), 1.0 * i, 1.0 * k});
-    }
-    std::sort(candidates.begin(), candidates.end());
-    for (const auto& c : candidates) {
-      const auto ls = source_copies[j][static_cast<int>(c[1])];
-      const auto lt = target_copies[j][static_cast<int>(c[2])];
-      const std::array<Point2, 2> old{pos[ls[0]], pos[ls[1]]};
-      for (int side = 0; side < 2; ++side) pos[ls[side]] = patch.target_embedding.positions[lt[side]];
-      if (folds_around(ls[0]) || folds_around(ls[1])) {
-        pos[ls[0]] = old[0], pos[ls[1]] = old[1];
-        continue;
-      }
-      for (int side = 0; side < 2; ++side) {
-        patch.matching.source_to_target[ls[side]] = lt[side];
-        patch.matching.target_to_source[lt[side]] = ls[side];
-        ++patch.matching.matched;
-      }
-    }
-  }
-}
 
 /// The correspondence's features at least 3 rings away from the loops on both meshes: layout
 /// corners inside the disks (a corner beside a loop leaves the paths no room).
@@ -171,30 +65,24 @@ Correspondence genus_correspondence(const InputMesh& source, const InputMesh& ta
   return correspondence;
 }
 
-InputMesh refined(const InputMesh& input, TriangleMesh mesh) {
-  InputMesh copy;
-  copy.file = input.file;
-  copy.topology = analyze_topology(mesh);
-  copy.mesh = std::move(mesh);
-  return copy;
-}
 
 /// The loops of `mesh` following `lead` (the other mesh's), guided by where `map` sends the
 /// leader's loop vertices (the same word, so the same polygon).
-/// \throw InputError naming `file` as find_system_of_loops does, or when the words differ
-LoopSystem follow_loops(TriangleMesh& mesh, const LoopSystem& lead, const std::vector<int>& map,
-                        int base, int rounds, const std::filesystem::path& file) {
-  LoopSystemOptions follow{.follow = &lead, .refinement_rounds = rounds};
+/// \return the Failure naming `file` as find_system_of_loops does, or when the words differ
+Outcome<LoopSystem> follow_loops(TriangleMesh& mesh, const LoopSystem& lead,
+                                 const std::vector<int>& map, int base, int rounds,
+                                 const std::vector<char>& blocked, const std::filesystem::path& file) {
+  LoopSystemOptions follow{.follow = &lead, .refinement_rounds = rounds, .blocked = blocked};
   for (const auto& loop : lead.loops) {
     std::vector<int>& image = follow.images.emplace_back(1, base);
     for (int v : loop)
       if (v < static_cast<int>(map.size())) image.push_back(map[v]);
     image.push_back(base);
   }
-  LoopSystem system = find_system_of_loops(mesh, lead.loops.size() / 2, base, follow, file);
-  if (system.word != lead.word)
-    throw InputError(file, "its handles cannot be matched to the other mesh's (the loops cut "
-                           "it into a different polygon)");
+  Outcome<LoopSystem> system = find_system_of_loops(mesh, lead.loops.size() / 2, base, follow, file);
+  if (system.ok() && system->word != lead.word)
+    return Failure{file, "its handles cannot be matched to the other mesh's (the loops cut it "
+                         "into a different polygon)"};
   return system;
 }
 
@@ -215,64 +103,14 @@ std::vector<int> inverse_map(const std::vector<int>& dense, const TriangleMesh& 
   return inverse;
 }
 
-/// The two disks as one patch pair in a 4g-gon domain (every loop two of its sides).
-/// \throw InputError as embed_disk does (a long-armed disk at genus 3 and more)
-void one_disk(SurfacePair& out, const InputMesh& source, const InputMesh& target,
-              TriangleMesh sm, TriangleMesh tm, const CutSurface& s, const CutSurface& t,
-              VertexPair base, const ClosedLayoutOptions& options) {
-  const int genus = source.topology.genus;
-  out.source = refined(source, std::move(sm));
-  out.target = refined(target, std::move(tm));
-  out.unrefined_source = source.mesh;
-  out.unrefined_target = target.mesh;
-  PatchLayout& layout = out.layout;
-  layout.features = {base};
-  for (std::size_t j = 0; j < s.system.loops.size(); ++j) {
-    layout.edges.push_back({0, 0});
-    layout.source_paths.push_back(s.system.loops[j]);
-    layout.target_paths.push_back(t.system.loops[j]);
-  }
-  layout.patches = {{0, 0, 0}};
-  layout.source_face_patch.assign(out.source.mesh.num_faces(), 0);
-  layout.target_face_patch.assign(out.target.mesh.num_faces(), 0);
-  layout.source_steiner_vertices = s.system.steiner_vertices;
-  layout.target_steiner_vertices = t.system.steiner_vertices;
-  out.source_side_params = s.params;
-  out.target_side_params = t.params;
-
-  const auto embed_start = std::chrono::steady_clock::now();
-  out.domain = DiskDomain(4 * genus);
-  PatchPair& patch = out.patches.emplace_back();
-  patch.source_mesh = s.system.disk.mesh;
-  patch.target_mesh = t.system.disk.mesh;
-  patch.source_vertex = s.system.disk.original;
-  patch.target_vertex = t.system.disk.original;
-  patch.source_layout = s.layout;
-  patch.target_layout = t.layout;
-  parallel_for(2, options.threads, [&](std::size_t side) {
-    if (side == 0)
-      patch.source_embedding =
-          embed_disk(patch.source_mesh, patch.source_layout, out.domain, source.file).take();
-    else
-      patch.target_embedding =
-          embed_disk(patch.target_mesh, patch.target_layout, out.domain, target.file).take();
-  });
-  patch.matching = match_vertices(
-      {&patch.source_mesh, &patch.source_layout, patch.source_embedding.positions},
-      {&patch.target_mesh, &patch.target_layout, patch.target_embedding.positions},
-      {.match_sides = false, .forced = {}});
-  match_loop_vertices(patch, s, t);
-  out.embed_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - embed_start).count();
-}
 
 
 /// The disks split into triangular patches (layout/genus_layout.h), embedded and matched as
 /// the closed genus-0 pipeline does, glued crack-free along the shared sides.
-/// \throw InputError as build_genus_layout and embed_patches do
-void several_patches(SurfacePair& out, const InputMesh& source, const InputMesh& target,
-                     TriangleMesh sm, TriangleMesh tm, const LoopSystem& s, const LoopSystem& t,
-                     const ClosedLayoutOptions& options) {
+/// \return the Failure of build_genus_layout or embed_patches
+Status several_patches(SurfacePair& out, const InputMesh& source, const InputMesh& target,
+                       TriangleMesh sm, TriangleMesh tm, const LoopSystem& s, const LoopSystem& t,
+                       const ClosedLayoutOptions& options) {
   out.patches.clear();
   out.domain = DiskDomain(3);
   // Where no consistent layout joins the inside corners with the loops', they are given up,
@@ -286,7 +124,7 @@ void several_patches(SurfacePair& out, const InputMesh& source, const InputMesh&
       out.layout = std::move(*layout);
       break;
     }
-    if (inside.empty() && !sectors) layout.failure().raise();
+    if (inside.empty() && !sectors) return layout.failure();
     if (inside.empty()) sectors = false;
     out.features_dropped += static_cast<int>(inside.size());
     inside.clear();
@@ -298,10 +136,11 @@ void several_patches(SurfacePair& out, const InputMesh& source, const InputMesh&
   out.unrefined_source = source.mesh;
   out.unrefined_target = target.mesh;
   const auto embed_start = std::chrono::steady_clock::now();
-  if (Status failed = embed_patches(out, options.threads)) failed->raise();
+  if (Status failed = embed_patches(out, options.threads)) return failed;
   match_patches(out, options.threads);
   out.embed_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - embed_start).count();
+  return std::nullopt;
 }
 
 /// Both meshes refined by and cut along corresponding systems of loops.
@@ -316,44 +155,46 @@ struct LoopPair {
 /// roles swap, the source then following the inverse map. Both orders are tried with two rounds
 /// of splits per arc for the follower first (enough for a thin sector; more seldom mend a
 /// follower that went around another handle, and a 20k genus-2 pair spent a third of its time
-/// on them), then with the full rounds; each leader's system is found once.
-/// \throw InputError as find_system_of_loops and follow_loops do (the last failure)
-LoopPair find_loops(const InputMesh& source, const InputMesh& target, VertexPair base,
-                    const Correspondence& correspondence) {
+/// on them), then with the full rounds; each leader's system is found once. No loop passes a
+/// `blocked` vertex (per mesh: an open mesh's caps).
+/// \return the last Failure of find_system_of_loops or follow_loops
+Outcome<LoopPair> find_loops(const InputMesh& source, const InputMesh& target, VertexPair base,
+                             const Correspondence& correspondence,
+                             const std::array<std::vector<char>, 2>& blocked) {
   const int genus = source.topology.genus;
   const std::array<const InputMesh*, 2> lead_of{&source, &target}, follower_of{&target, &source};
   const std::array<int, 2> lead_base{base.source, base.target}, follow_base{base.target, base.source};
   std::array<std::optional<std::pair<TriangleMesh, LoopSystem>>, 2> leader;
   std::array<bool, 2> leader_failed{false, false};
   std::optional<std::vector<int>> inverse;
-  std::optional<InputError> error;
+  Failure last;
   for (int rounds : {2, LoopSystemOptions{}.refinement_rounds})
     for (int role = 0; role < 2; ++role) {  // 0: the source leads
       if (leader_failed[role]) continue;
-      try {
-        if (!leader[role]) {
-          TriangleMesh mesh = lead_of[role]->mesh;
-          LoopSystem system = find_system_of_loops(mesh, genus, lead_base[role], {}, lead_of[role]->file);
-          leader[role].emplace(std::move(mesh), std::move(system));
+      if (!leader[role]) {
+        TriangleMesh mesh = lead_of[role]->mesh;
+        Outcome<LoopSystem> system = find_system_of_loops(
+            mesh, genus, lead_base[role], {.blocked = blocked[role]}, lead_of[role]->file);
+        if (!system.ok()) {
+          leader_failed[role] = true;
+          last = system.failure();
+          continue;
         }
-      } catch (const InputError& e) {
-        leader_failed[role] = true;
-        error = e;
-        continue;
+        leader[role].emplace(std::move(mesh), std::move(*system));
       }
       if (role == 1 && !inverse) inverse = inverse_map(correspondence.dense, source.mesh, target.mesh);
       TriangleMesh mesh = follower_of[role]->mesh;
-      try {
-        LoopSystem followed = follow_loops(mesh, leader[role]->second,
-                                           role == 0 ? correspondence.dense : *inverse,
-                                           follow_base[role], rounds, follower_of[role]->file);
-        if (role == 0) return {leader[0]->first, std::move(mesh), leader[0]->second, std::move(followed)};
-        return {std::move(mesh), leader[1]->first, std::move(followed), leader[1]->second};
-      } catch (const InputError& e) {
-        error = e;
+      Outcome<LoopSystem> followed = follow_loops(
+          mesh, leader[role]->second, role == 0 ? correspondence.dense : *inverse,
+          follow_base[role], rounds, blocked[1 - role], follower_of[role]->file);
+      if (!followed.ok()) {
+        last = followed.failure();
+        continue;
       }
+      if (role == 0) return LoopPair{leader[0]->first, std::move(mesh), leader[0]->second, std::move(*followed)};
+      return LoopPair{std::move(mesh), leader[1]->first, std::move(*followed), leader[1]->second};
     }
-  throw *error;
+  return last;
 }
 
 /// Up to `count` base pairs: `first`, the correspondence's other features in order of
@@ -379,11 +220,82 @@ std::vector<VertexPair> automatic_bases(const TriangleMesh& source, const Corres
   return bases;
 }
 
+
+/// An open mesh's caps (pipeline/open_surface.h: a cone per boundary loop) for the loops: the
+/// capped mesh and the vertices no loop may pass (cones and rims). A closed mesh as it is.
+struct Capped {
+  InputMesh mesh;
+  std::vector<char> blocked;
+};
+Capped capped(const InputMesh& in) {
+  const auto& rims = in.topology.boundary_loops;
+  if (rims.empty()) return {in, {}};
+  return {make_input_mesh(capped_mesh(in.mesh, rims), in.file),
+          cap_vertices(in.mesh.num_vertices(), static_cast<int>(rims.size()), rims)};
+}
+
+/// Bases at least two rings from every boundary loop on both meshes (the loops may not touch
+/// a rim, and the base's ring edges would be rim edges).
+void keep_off_rims(std::vector<VertexPair>& bases, const InputMesh& source, const InputMesh& target) {
+  if (source.topology.boundary_loops.empty()) return;
+  constexpr int kRings = 2;
+  const std::vector<int> ds = edge_rings_from(source.mesh, source.topology.boundary_loops, kRings),
+                         dt = edge_rings_from(target.mesh, target.topology.boundary_loops, kRings);
+  std::erase_if(bases, [&](const VertexPair& b) {
+    return b.source >= source.mesh.num_vertices() || b.target >= target.mesh.num_vertices() ||
+           ds[b.source] < kRings || dt[b.target] < kRings;
+  });
+}
+
+/// Open meshes: the loops found on the capped meshes, the caps dropped again, and per hole an
+/// arc from the base to it, the target's following the source's (layout/hole_arcs.h); then the
+/// one disk pair.
+Status open_disk(SurfacePair& out, const InputMesh& source, const InputMesh& target,
+                 LoopPair loops, VertexPair base, const ClosedLayoutOptions& options) {
+  const auto &srims = source.topology.boundary_loops, &trims = target.topology.boundary_loops;
+  const int holes = static_cast<int>(srims.size());
+  TriangleMesh sm = uncap(loops.sm, source.mesh.num_vertices(), holes, loops.s);
+  TriangleMesh tm = uncap(loops.tm, target.mesh.num_vertices(), holes, loops.t);
+  Outcome<DiskCut> sd = cut_holes(sm, loops.s, srims, {}, source.file);
+  if (!sd.ok()) return sd.failure();
+  HoleArcOptions follow{.follow = &*sd, .images = {}, .hole_of = {}};
+  const LoopCorrespondence fit = match_boundary_loops(capped_mesh(source.mesh, srims), srims,
+                                                      capped_mesh(target.mesh, trims), trims,
+                                                      std::vector<int>(holes, -1));
+  follow.hole_of = fit.target_loop_of;
+  const std::vector<int>& dense = out.correspondence->dense;
+  const int loop_paths = static_cast<int>(sd->paths.size()) - 2 * holes;
+  for (int l = 0; l < holes; ++l) {
+    std::vector<int>& image = follow.images.emplace_back();
+    for (int v : sd->paths[loop_paths + l])
+      if (v < static_cast<int>(dense.size()) && dense[v] >= 0) image.push_back(dense[v]);
+  }
+  Outcome<DiskCut> td = cut_holes(tm, loops.t, trims, follow, target.file);
+  if (!td.ok()) return td.failure();
+  Outcome<CutSurface> s = cut_of(sm, std::move(*sd), source.file);
+  if (!s.ok()) return s.failure();
+  Outcome<CutSurface> t = cut_of(tm, std::move(*td), target.file);
+  if (!t.ok()) return t.failure();
+  return one_disk(out, source, target, std::move(sm), std::move(tm), *s, *t, base, options);
+}
+
+/// The closed meshes' one disk pair, from their loops alone.
+Status closed_disk(SurfacePair& out, const InputMesh& source, const InputMesh& target,
+                   const LoopPair& loops, VertexPair base, const ClosedLayoutOptions& options) {
+  Outcome<CutSurface> s = cut_of(loops.sm, loop_disk(loops.s), source.file);
+  if (!s.ok()) return s.failure();
+  Outcome<CutSurface> t = cut_of(loops.tm, loop_disk(loops.t), target.file);
+  if (!t.ok()) return t.failure();
+  return one_disk(out, source, target, loops.sm, loops.tm, *s, *t, base, options);
+}
+
 }  // namespace
 
 SurfacePair prepare_genus_pair(const InputMesh& source, const InputMesh& target,
                               const ClosedLayoutOptions& options) {
-  if ((signed_volume(source.mesh) > 0) != (signed_volume(target.mesh) > 0))
+  const Capped cs = capped(source), ct = capped(target);
+  const bool open = !source.topology.boundary_loops.empty();
+  if ((signed_volume(cs.mesh.mesh) > 0) != (signed_volume(ct.mesh.mesh) > 0))
     throw InputError(target.file, "is oriented inside out relative to the source " +
                                       source.file.string() +
                                       " (the faces of one mesh face inwards)");
@@ -398,51 +310,49 @@ SurfacePair prepare_genus_pair(const InputMesh& source, const InputMesh& target,
   // that embeds (the loops, and how evenly the disk spreads, depend much on the base; the seeds
   // steer the dense map that the follower's loops follow, whichever the base). Only then the first
   // bases whose disks folded are split into triangular patches (slower, and it seldom lays out
-  // where one disk folds). Every step is bounded, so a pair that fails fails in bounded time.
+  // where one disk folds; closed meshes only). Every step is bounded, so a pair that fails fails
+  // in bounded time, with the last failure.
   constexpr std::size_t kBases = 8, kPatchBases = 2;
   std::vector<VertexPair> bases;
   if (options.pairs) bases = *options.pairs;  // the seeds first, the first one the base
-  for (const VertexPair& b : automatic_bases(source.mesh, *out.correspondence, base, kBases))
-    if (bases.size() < kBases && std::none_of(bases.begin(), bases.end(), [&](const VertexPair& c) {
+  for (const VertexPair& b : automatic_bases(source.mesh, *out.correspondence, base, 2 * kBases))
+    if (std::none_of(bases.begin(), bases.end(), [&](const VertexPair& c) {
           return c.source == b.source;
         }))
       bases.push_back(b);
+  keep_off_rims(bases, source, target);
+  if (bases.size() > kBases) bases.resize(kBases);
   std::vector<LoopPair> folded;
-  std::optional<InputError> error;
-  auto failed = [&](const InputError& e) {
-    error = e;
+  Failure last{source.file, "has no vertex two rings away from its boundary loops to cut from"};
+  auto failed = [&](const Failure& f) {
+    last = f;
     out.patches.clear();
     out.layout = PatchLayout{};
     ++out.embedding_retries;
   };
   for (const VertexPair& b : bases) {
-    try {
-      LoopPair loops = find_loops(source, target, b, *out.correspondence);
-      if (!options.genus_patches) {
-        try {
-          one_disk(out, source, target, loops.sm, loops.tm, cut_of(loops.sm, loops.s, source.file),
-                   cut_of(loops.tm, loops.t, target.file), b, options);
-          return out;
-        } catch (const InputError& e) {
-          failed(e);
-        }
-      }
-      if (folded.size() < kPatchBases) folded.push_back(std::move(loops));
-    } catch (const InputError& e) {
-      failed(e);
+    Outcome<LoopPair> loops = find_loops(cs.mesh, ct.mesh, b, *out.correspondence,
+                                         {cs.blocked, ct.blocked});
+    if (!loops.ok()) {
+      failed(loops.failure());
+      continue;
     }
+    if (!options.genus_patches || open) {
+      const Status status = open ? open_disk(out, source, target, *loops, b, options)
+                                 : closed_disk(out, source, target, *loops, b, options);
+      if (!status) return out;
+      failed(*status);
+    }
+    if (!open && folded.size() < kPatchBases) folded.push_back(std::move(*loops));
     if (options.genus_patches && folded.size() == kPatchBases) break;
   }
   for (LoopPair& loops : folded) {
-    try {
-      several_patches(out, source, target, std::move(loops.sm), std::move(loops.tm), loops.s,
-                      loops.t, options);
-      return out;
-    } catch (const InputError& e) {
-      failed(e);
-    }
+    const Status status = several_patches(out, source, target, std::move(loops.sm),
+                                          std::move(loops.tm), loops.s, loops.t, options);
+    if (!status) return out;
+    failed(*status);
   }
-  throw *error;
+  last.raise();
 }
 
 }  // namespace metamorph

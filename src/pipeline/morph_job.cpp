@@ -134,11 +134,13 @@ void check_kind_options(const MorphJob& job, SurfaceKind kind) {
                          : "--features is for closed genus-0 meshes (not yet for genus g)");
   if (job.morph_file && job.method == MorphMethod::overlay)
     throw UsageError("--morph-file stores an operation log; --method overlay has none");
-  if (job.save_layout && kind != SurfaceKind::closed_sphere && kind != SurfaceKind::closed_genus)
+  if (job.save_layout && kind != SurfaceKind::closed_sphere && kind != SurfaceKind::closed_genus &&
+      kind != SurfaceKind::open_genus)
     throw UsageError(kind == SurfaceKind::holed
                          ? "--save-layout is for closed meshes, not several boundary loops"
                          : "--save-layout is for closed meshes; a disk pair has one patch");
-  if (job.method == MorphMethod::overlay && kind == SurfaceKind::closed_genus)
+  if (job.method == MorphMethod::overlay &&
+      (kind == SurfaceKind::closed_genus || kind == SurfaceKind::open_genus))
     throw UsageError("--method overlay is for disks and genus-0 meshes");
 }
 

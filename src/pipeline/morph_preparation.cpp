@@ -117,7 +117,7 @@ SurfacePair prepare_closed(const InputMesh& source, const InputMesh& target,
   layout_options.threads = options.threads;
   layout_options.inside_features = options.features;
   layout_options.features_file = options.features_file;
-  const bool genus = out.kind == SurfaceKind::closed_genus;
+  const bool genus = out.kind == SurfaceKind::closed_genus || out.kind == SurfaceKind::open_genus;
   SurfacePair pair;
   if (out.kind == SurfaceKind::holed) {
     OpenPair open = prepare_open_pair(source, target, options.pairs, layout_options);
@@ -164,7 +164,7 @@ void make_morph(const SurfacePair& pair, const std::optional<CappedPair>& caps,
   // Genus g: the cut loops and the patches inside the disks can need many Steiner vertices;
   // as for holed meshes (open_surface.h), k counts the matches less them, so that m + n - k
   // of the input files bounds every frame (the core keeps that bound for the refined meshes).
-  if (out.kind == SurfaceKind::closed_genus)
+  if (out.kind == SurfaceKind::closed_genus || out.kind == SurfaceKind::open_genus)
     out.morph.matched_vertices -=
         pair.layout.source_steiner_vertices + pair.layout.target_steiner_vertices;
   if (caps) {
@@ -204,6 +204,7 @@ PreparedMorph prepare_surface_morph(const InputMesh& source, const InputMesh& ta
       out.kind == SurfaceKind::disk           ? "disk"
       : out.kind == SurfaceKind::holed        ? "open"
       : out.kind == SurfaceKind::closed_genus ? "closed genus " + std::to_string(source.topology.genus)
+      : out.kind == SurfaceKind::open_genus   ? "open genus " + std::to_string(source.topology.genus)
                                               : "closed";
   out.stats.boundary_loops = static_cast<int>(source.topology.boundary_loops.size());
   out.stats.source = mesh_counts(source.topology);

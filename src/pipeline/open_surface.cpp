@@ -26,22 +26,6 @@ std::vector<int> loop_index(int vertices, const Loops& loops) {
   return of;
 }
 
-/// The mesh with every loop closed by a fan around a cone at the loop's centroid. A loop runs
-/// along its faces' directed edges (mesh_topology.cpp), so the cap face of loop edge a -> b is
-/// (b, a, cone): the capped mesh is oriented as the input.
-TriangleMesh capped_mesh(const TriangleMesh& in, const Loops& loops) {
-  TriangleMesh mesh = in;
-  for (const std::vector<int>& loop : loops) {
-    Vec3 centroid = Vec3::Zero();
-    for (int v : loop) centroid += in.positions[v];
-    const int cone = mesh.num_vertices();
-    mesh.positions.push_back(centroid / static_cast<double>(loop.size()));
-    for (std::size_t i = 0; i < loop.size(); ++i)
-      mesh.faces.push_back({loop[(i + 1) % loop.size()], loop[i], cone});
-  }
-  return mesh;
-}
-
 /// The pairs that lie on loops, tying them: per source loop the target loop (-1: untied) and
 /// the pairs on it. \throw InputError as cap_open_pair documents.
 std::vector<int> tie_loops(const std::vector<int>& sl, const std::vector<int>& tl, int loops,
@@ -246,6 +230,22 @@ std::vector<VertexPair> away_from_loops(const std::vector<VertexPair>& pairs,
 }
 
 }  // namespace
+
+/// The mesh with every loop closed by a fan around a cone at the loop's centroid. A loop runs
+/// along its faces' directed edges (mesh_topology.cpp), so the cap face of loop edge a -> b is
+/// (b, a, cone): the capped mesh is oriented as the input.
+TriangleMesh capped_mesh(const TriangleMesh& in, const std::vector<std::vector<int>>& loops) {
+  TriangleMesh mesh = in;
+  for (const std::vector<int>& loop : loops) {
+    Vec3 centroid = Vec3::Zero();
+    for (int v : loop) centroid += in.positions[v];
+    const int cone = mesh.num_vertices();
+    mesh.positions.push_back(centroid / static_cast<double>(loop.size()));
+    for (std::size_t i = 0; i < loop.size(); ++i)
+      mesh.faces.push_back({loop[(i + 1) % loop.size()], loop[i], cone});
+  }
+  return mesh;
+}
 
 CappedPair cap_open_pair(const InputMesh& source, const InputMesh& target,
                          const std::optional<std::vector<VertexPair>>& pairs,

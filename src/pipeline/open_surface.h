@@ -18,6 +18,10 @@
 
 namespace metamorph {
 
+/// The mesh with every loop closed by a fan around a cone at the loop's centroid (the cones
+/// appended after the mesh's vertices, in loop order), oriented as the input.
+TriangleMesh capped_mesh(const TriangleMesh& in, const std::vector<std::vector<int>>& loops);
+
 struct CappedPair {
   InputMesh source;  ///< capped: closed, one cone per loop appended after the input's vertices
   InputMesh target;

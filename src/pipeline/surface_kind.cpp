@@ -17,7 +17,7 @@ std::string describe(const MeshTopology& t) {
 
 SurfaceKind surface_kind(const MeshTopology& topology) {
   if (topology.genus != 0)
-    return topology.boundary_loops.empty() ? SurfaceKind::closed_genus : SurfaceKind::other;
+    return topology.boundary_loops.empty() ? SurfaceKind::closed_genus : SurfaceKind::open_genus;
   if (topology.boundary_loops.empty()) return SurfaceKind::closed_sphere;
   if (topology.boundary_loops.size() == 1) return SurfaceKind::disk;
   return SurfaceKind::holed;
