@@ -164,7 +164,8 @@ void expect_closed_morph_invariants(const ClosedRun& run, int frames, const Fram
                         [&](double t) { return fine.frame_at(t); }, frames, run.source.mesh,
                         run.target.mesh,
                         std::min(run.source.mesh.num_vertices(), run.target.mesh.num_vertices()),
-                        m + n - run.morph.matched_vertices, 0, run.source.topology.genus);
+                        m + n - run.morph.matched_vertices,
+                        run.source.topology.boundary_loops.size(), run.source.topology.genus);
 }
 
 void expect_closed_after_every_operation(const ClosedRun& run, std::size_t limit) {
@@ -193,8 +194,10 @@ void expect_closed_after_every_operation(const ClosedRun& run, std::size_t limit
     const Frame f = frames.frame_at(t);
     try {
       const MeshTopology topo = validate_mesh(f.mesh, "frame");
-      if (!topo.boundary_loops.empty() ||
-          topo.euler_characteristic != 2 - 2 * run.source.topology.genus)
+      const std::size_t loops = run.source.topology.boundary_loops.size();
+      if (topo.boundary_loops.size() != loops ||
+          topo.euler_characteristic !=
+              2 - 2 * run.source.topology.genus - static_cast<int>(loops))
         ++failures;
     } catch (const InputError& e) {
       if (++failures < 4) ADD_FAILURE() << "after the operations at t=" << t << ": " << e.what();

@@ -62,15 +62,16 @@ ClosedRun run_closed_pipeline(InputMesh source, InputMesh target,
                               CheckLevel check,
                               Interpolation interpolation = Interpolation::linear);
 
-/// Frame 0 == source and frame 1 == target exactly; every frame of an N-frame run a closed
-/// 2-manifold of the source's genus g (Euler characteristic 2 - 2g, no crack) with vertex count in
+/// Frame 0 == source and frame 1 == target exactly; every frame of an N-frame run a 2-manifold
+/// of the source's genus g and b boundary loops (Euler characteristic 2 - 2g - b; closed: no
+/// crack) with vertex count in
 /// [min(m, n), m + n - k] (m, n with Steiner vertices); frame i of N == frame 2i of 2N.
 void expect_closed_morph_invariants(const ClosedRun& run, int frames,
                                     const FrameOptions& options = {});
 
 /// Every distinct operation stamp of every patch (or `limit` of them, evenly spread): the glued
-/// surface right after it is a closed 2-manifold of the source's genus (the patches agree on
-/// their shared sides).
+/// surface right after it is a 2-manifold of the source's genus and boundary loops (closed: the
+/// patches agree on their shared sides).
 void expect_closed_after_every_operation(const ClosedRun& run, std::size_t limit = 0);
 
 /// Same positions (bit for bit, same order) and the same faces up to rotation and order

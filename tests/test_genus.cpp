@@ -20,6 +20,7 @@
 #include "pipeline/genus_pipeline.h"
 #include "pipeline/morph_job.h"
 #include "mesh/mesh_topology.h"
+#include "mesh/punch_holes.h"
 #include "support.h"
 
 namespace metamorph::testing {
@@ -214,7 +215,8 @@ ClosedRun expect_genus_pair_morphs(const TriangleMesh& source, const TriangleMes
   const int genus = run.source.topology.genus;
   if (run.pair.patches.size() == 1) {
     EXPECT_FALSE(patches);
-    EXPECT_EQ(run.pair.domain.corner_count(), 4 * genus);
+    EXPECT_EQ(run.pair.domain.corner_count(),
+              4 * genus + 3 * static_cast<int>(run.source.topology.boundary_loops.size()));
   } else {
     EXPECT_EQ(run.pair.domain.corner_count(), 3);
     expect_simplicial_layout(run.pair.layout, genus);
@@ -282,6 +284,50 @@ TEST(GenusMorph, HandlesFarApartKeepTheirIdentity) {
     for (int v : loop)
       worst = std::max(worst, (morph.vertices[v].target - morph.vertices[v].source).norm());
   EXPECT_LT(worst, 0.4) << "a loop vertex ends " << worst << " from where it started";
+}
+
+/// A generated genus-g shape with `holes` holes punched (mesh/punch_holes.h).
+TriangleMesh holed_genus(int genus, int holes, int vertices, std::uint64_t seed,
+                         double spacing = 0.0) {
+  return punch_holes(
+      make_random_genus({.genus = genus, .vertices = vertices, .hole_spacing = spacing}, seed),
+      holes, seed);
+}
+
+TEST(OpenGenusMorph, GeneratedHoledToriAndDoubleToriMorph) {
+  // Every frame (and a sample of operation times) a manifold of genus g with the inputs'
+  // boundary loops, V - E + F = 2 - 2g - b, exact ends; the one disk's corners are the 4g
+  // copies of the base and two per hole (its arc's end on the rim, twice), its sides the loops
+  // and arcs twice and every rim once.
+  for (const auto& [genus, holes, m, n, a, b] :
+       {std::tuple{1, 2, 900, 1300, 16, 116}, {2, 1, 1300, 900, 8, 108}}) {
+    SCOPED_TRACE("genus " + std::to_string(genus) + ", " + std::to_string(holes) + " holes");
+    const TriangleMesh source = holed_genus(genus, holes, m, a), target = holed_genus(genus, holes, n, b);
+    ASSERT_EQ(validate_mesh(source, "source").boundary_loops.size(), static_cast<std::size_t>(holes));
+    ASSERT_EQ(euler_characteristic_open(source), 2 - 2 * genus - holes);
+    const ClosedRun run = expect_genus_pair_morphs(source, target, 60);
+    EXPECT_EQ(run.pair.domain.corner_count(), 4 * genus + 3 * holes);
+  }
+}
+
+TEST(OpenGenusMorph, HolesAndHandlesKeepTheirPlaces) {
+  // One holed shape meshed twice (same seed, rims within about 1.6 of each other, shape 3 across):
+  // every vertex of the source's loops and arcs must end near where it started (a loop round
+  // the same handle, an arc to the same hole); a rim vertex ends on the corresponding rim, slid
+  // along it by the difference of the two rims' arc-length parameters (0.18 and 0.31 here).
+  const TriangleMesh a = holed_genus(1, 2, 900, 21), b = holed_genus(1, 2, 1600, 21);
+  const InputMesh source = make_input_mesh(a, "a"), target = make_input_mesh(b, "b");
+  const SurfacePair pair = prepare_genus_pair(source, target, {});
+  const SurfaceMorph morph = make_surface_morph(pair, priority_control_preset("ease"));
+  const std::size_t rims = source.topology.boundary_loops.size();
+  ASSERT_EQ(rims, 2u);
+  for (std::size_t j = 0; j < pair.layout.source_paths.size(); ++j) {
+    const bool rim = j + rims >= pair.layout.source_paths.size();
+    double worst = 0.0;
+    for (int v : pair.layout.source_paths[j])
+      worst = std::max(worst, (morph.vertices[v].target - morph.vertices[v].source).norm());
+    EXPECT_LT(worst, rim ? 0.4 : 0.15) << "path " << j << ": a vertex ends " << worst << " away";
+  }
 }
 
 long long env_or(const char* name, long long fallback) {

@@ -24,18 +24,30 @@ std::vector<std::vector<int>> neighbours(const TriangleMesh& m) {
   return adj;
 }
 
+/// Interior edges of the cut surface with both ends on its boundary, as edges of the mesh.
+std::vector<std::array<int, 2>> chords(const CutMesh& cut) {
+  const HalfEdges he = half_edges(cut.mesh);
+  const std::vector<char> boundary = boundary_vertices(cut.mesh, he);
+  std::vector<std::array<int, 2>> out;
+  for (const auto& [a, b] : unique_edges(cut.mesh))
+    if (boundary[a] && boundary[b] && he.contains(a, b) && he.contains(b, a))
+      out.push_back({cut.original[a], cut.original[b]});
+  return out;
+}
+
 /// The arc of one hole on the cut surface: from a copy of the base with a label in `labels`
 /// through interior vertices to a vertex of `rim` (never one edge straight from the copy: the
-/// arc needs an inner vertex). Vertices of the mesh, base first; empty when there is none.
+/// arc needs an inner vertex; with `end` >= 0, to that vertex of the rim). Vertices of the mesh,
+/// base first; empty when there is none.
 std::vector<int> hole_arc(const CutMesh& cut, const LoopSystem& system,
-                          const std::vector<int>& labels, const std::vector<int>& rim,
+                          const std::vector<int>& labels, const std::vector<int>& rim, int end,
                           const std::vector<double>* factor, int& label) {
   const TriangleMesh& m = cut.mesh;
   const HalfEdges he = half_edges(m);
   const std::vector<char> boundary = boundary_vertices(m, he);
   std::vector<char> on_rim(m.num_vertices(), 0), start(m.num_vertices(), 0);
   std::vector<char> goal(*std::max_element(cut.original.begin(), cut.original.end()) + 1, 0);
-  for (int v : rim) goal[v] = 1;
+  for (int v : rim) goal[v] = end < 0 || v == end;
   for (int v = 0; v < m.num_vertices(); ++v) on_rim[v] = goal[cut.original[v]];
   std::vector<int> label_of(m.num_vertices(), -2);
   EdgePathSearch search(m.num_vertices());
@@ -43,7 +55,7 @@ std::vector<int> hole_arc(const CutMesh& cut, const LoopSystem& system,
     if (std::find(labels.begin(), labels.end(), l) != labels.end())
       search.start(copy), start[copy] = 1, label_of[copy] = l;
   const auto adj = neighbours(m);
-  const int end = search.run(
+  const int reached = search.run(
       [&](int u) -> const std::vector<int>& { return adj[u]; },
       [&](int u, int v, double d) {
         if (on_rim[u] || (boundary[v] && !on_rim[v]) || (start[u] && on_rim[v]))
@@ -53,8 +65,8 @@ std::vector<int> hole_arc(const CutMesh& cut, const LoopSystem& system,
         return d + cost;
       },
       kNoBound, [&](double, int v) { return on_rim[v] != 0; });
-  if (end < 0) return {};
-  std::vector<int> arc = search.path_to(end);
+  if (reached < 0) return {};
+  std::vector<int> arc = search.path_to(reached);
   label = label_of[arc.front()];
   for (int& v : arc) v = cut.original[v];
   return arc;
@@ -127,10 +139,21 @@ Outcome<DiskCut> cut_holes(TriangleMesh& mesh, const LoopSystem& system,
     std::vector<double> factor;
     if (options.follow && l < static_cast<int>(options.images.size()) && !options.images[l].empty())
       factor = guide_factor(mesh, options.images[l]);
+    const int end = options.follow && l < static_cast<int>(options.ends.size()) ? options.ends[l] : -1;
     const std::vector<int> labels =
         options.follow ? std::vector<int>{options.follow->arc_labels[l]} : all_labels;
-    const std::vector<int> arc =
-        hole_arc(cut, system, labels, rims[hole], factor.empty() ? nullptr : &factor, label);
+    std::vector<int> arc =
+        hole_arc(cut, system, labels, rims[hole], end, factor.empty() ? nullptr : &factor, label);
+    if (arc.size() < 3 && end >= 0)  // that rim vertex has no room: any of the rim
+      arc = hole_arc(cut, system, labels, rims[hole], -1, factor.empty() ? nullptr : &factor, label);
+    // A strip without inner vertices between two cuts (or a cut and a rim) in the way: split
+    // the edges across such strips, a few rounds.
+    for (int round = 0; arc.size() < 3 && round < 3; ++round) {
+      if (split_edges(mesh, chords(cut_along(mesh, out.paths))) == 0) break;
+      if (!factor.empty()) factor = guide_factor(mesh, options.images[l]);
+      arc = hole_arc(cut_along(mesh, out.paths), system, labels, rims[hole],
+                     -1, factor.empty() ? nullptr : &factor, label);
+    }
     if (arc.size() < 3)
       return Failure{file, "no arc from vertex " + std::to_string(system.base) +
                                " reaches its boundary loop " + std::to_string(hole + 1) +
@@ -167,13 +190,19 @@ Outcome<DiskCut> cut_holes(TriangleMesh& mesh, const LoopSystem& system,
 
 namespace metamorph {
 
-std::vector<char> cap_vertices(int open_vertices, int cones,
-                               const std::vector<std::vector<int>>& rims) {
-  std::vector<char> blocked(open_vertices + cones, 0);
-  for (int c = open_vertices; c < open_vertices + cones; ++c) blocked[c] = 1;
+std::vector<char> cap_vertices(const TriangleMesh& open, int cones,
+                               const std::vector<std::vector<int>>& rims, bool rings) {
+  const int n = open.num_vertices();
+  std::vector<char> blocked(n + cones, 0);
+  for (int c = n; c < n + cones; ++c) blocked[c] = 1;
   for (const auto& rim : rims)
     for (int v : rim) blocked[v] = 1;
-  return blocked;
+  // And the rims' neighbours: a loop beside a rim leaves no vertex between them for the arcs.
+  if (!rings) return blocked;
+  std::vector<char> ring = blocked;
+  for (const auto& [a, b] : unique_edges(open))
+    if (blocked[a] || blocked[b]) ring[a] = ring[b] = 1;
+  return ring;
 }
 
 TriangleMesh uncap(const TriangleMesh& capped, int open_vertices, int cones, LoopSystem& system) {

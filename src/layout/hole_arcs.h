@@ -49,6 +49,9 @@ struct HoleArcOptions {
   std::vector<std::vector<int>> images;
   /// Per hole of the followed mesh (in its order), the index of this mesh's hole; empty: the same.
   std::vector<int> hole_of;
+  /// With `follow`: per hole, the rim vertex its arc must end at (where the followed arc's end
+  /// maps), or -1 for any.
+  std::vector<int> ends;
 };
 
 /// Cuts `mesh` (open, of genus g, refined in place where an interior edge joins two vertices of
@@ -64,10 +67,12 @@ Outcome<DiskCut> cut_holes(TriangleMesh& mesh, const LoopSystem& system,
 
 namespace metamorph {
 
-/// The capped mesh's vertices that no loop may pass through: the cones (ids `open_vertices` on)
-/// and the rims they close.
-std::vector<char> cap_vertices(int open_vertices, int cones,
-                               const std::vector<std::vector<int>>& rims);
+/// The capped mesh's vertices that no loop may pass through: the cones (ids from the open
+/// mesh's vertex count on), the rims they close and, with `rings`, the rims' neighbours (then an
+/// arc always finds room between a loop and a rim; a handle that a hole nearly cuts through
+/// may leave the loops no way round it).
+std::vector<char> cap_vertices(const TriangleMesh& open, int cones,
+                               const std::vector<std::vector<int>>& rims, bool rings);
 
 /// `capped` (the open mesh's vertices, `cones` cones, then Steiner vertices) without its caps:
 /// the cones' faces and the cones dropped, the Steiner vertices moved down after the open

@@ -225,17 +225,18 @@ std::vector<VertexPair> automatic_bases(const TriangleMesh& source, const Corres
 /// capped mesh and the vertices no loop may pass (cones and rims). A closed mesh as it is.
 struct Capped {
   InputMesh mesh;
-  std::vector<char> blocked;
+  std::array<std::vector<char>, 2> blocked;  ///< with the rims' neighbours, without
 };
 Capped capped(const InputMesh& in) {
   const auto& rims = in.topology.boundary_loops;
   if (rims.empty()) return {in, {}};
+  const int cones = static_cast<int>(rims.size());
   return {make_input_mesh(capped_mesh(in.mesh, rims), in.file),
-          cap_vertices(in.mesh.num_vertices(), static_cast<int>(rims.size()), rims)};
+          {cap_vertices(in.mesh, cones, rims, true), cap_vertices(in.mesh, cones, rims, false)}};
 }
 
-/// Bases at least two rings from every boundary loop on both meshes (the loops may not touch
-/// a rim, and the base's ring edges would be rim edges).
+/// Bases at least two rings from every boundary loop on both meshes (no loop may pass a rim or
+/// its neighbours, layout/hole_arcs.h cap_vertices).
 void keep_off_rims(std::vector<VertexPair>& bases, const InputMesh& source, const InputMesh& target) {
   if (source.topology.boundary_loops.empty()) return;
   constexpr int kRings = 2;
@@ -258,7 +259,7 @@ Status open_disk(SurfacePair& out, const InputMesh& source, const InputMesh& tar
   TriangleMesh tm = uncap(loops.tm, target.mesh.num_vertices(), holes, loops.t);
   Outcome<DiskCut> sd = cut_holes(sm, loops.s, srims, {}, source.file);
   if (!sd.ok()) return sd.failure();
-  HoleArcOptions follow{.follow = &*sd, .images = {}, .hole_of = {}};
+  HoleArcOptions follow{.follow = &*sd, .images = {}, .hole_of = {}, .ends = {}};
   const LoopCorrespondence fit = match_boundary_loops(capped_mesh(source.mesh, srims), srims,
                                                       capped_mesh(target.mesh, trims), trims,
                                                       std::vector<int>(holes, -1));
@@ -269,6 +270,15 @@ Status open_disk(SurfacePair& out, const InputMesh& source, const InputMesh& tar
     std::vector<int>& image = follow.images.emplace_back();
     for (int v : sd->paths[loop_paths + l])
       if (v < static_cast<int>(dense.size()) && dense[v] >= 0) image.push_back(dense[v]);
+  }
+  for (int l = 0; l < holes; ++l) {
+    // The target's arc ends at the rim vertex nearest where the source's arc end maps.
+    const int h = sd->paths[loop_paths + l].back();
+    const Vec3 image = target.mesh.positions[h < static_cast<int>(dense.size()) ? dense[h] : 0];
+    const std::vector<int>& rim = trims[follow.hole_of[l]];
+    follow.ends.push_back(*std::min_element(rim.begin(), rim.end(), [&](int x, int y) {
+      return (tm.positions[x] - image).squaredNorm() < (tm.positions[y] - image).squaredNorm();
+    }));
   }
   Outcome<DiskCut> td = cut_holes(tm, loops.t, trims, follow, target.file);
   if (!td.ok()) return td.failure();
@@ -332,7 +342,10 @@ SurfacePair prepare_genus_pair(const InputMesh& source, const InputMesh& target,
   };
   for (const VertexPair& b : bases) {
     Outcome<LoopPair> loops = find_loops(cs.mesh, ct.mesh, b, *out.correspondence,
-                                         {cs.blocked, ct.blocked});
+                                         {cs.blocked[0], ct.blocked[0]});
+    // Holes beside a handle: loops beside the rims then (the arcs split their way past).
+    if (!loops.ok() && open)
+      loops = find_loops(cs.mesh, ct.mesh, b, *out.correspondence, {cs.blocked[1], ct.blocked[1]});
     if (!loops.ok()) {
       failed(loops.failure());
       continue;
