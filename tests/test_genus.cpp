@@ -265,13 +265,13 @@ TEST(GenusMorph, TheSharedTorusAndEightMorphWithGeneratedShapes) {
   }
 }
 
-TEST(GenusMorph, HandlesFarApartKeepTheirIdentity) {
-  // One shape meshed twice (same seed), handles 5 radii apart; three seed pairs at true
-  // correspondents break its near symmetry. Every source loop must end where it started: on the
-  // corresponding handle of the target, not on a neighbouring one (1.5 away).
-  const GenusShapeOptions far{.genus = 2, .vertices = 1000, .hole_spacing = 5.0};
-  const TriangleMesh a = make_random_genus(far, 9);
-  const TriangleMesh b = make_random_genus({.genus = 2, .vertices = 1500, .hole_spacing = 5.0}, 9);
+/// One shape meshed twice (same seed), handles 5 radii apart; three seed pairs at true
+/// correspondents break its near symmetry. Every source loop must end where it started: on the
+/// corresponding handle of the target, not on a neighbouring one (1.5 away).
+void expect_handles_keep_identity(int genus, int m, int n) {
+  SCOPED_TRACE("genus " + std::to_string(genus) + ", " + std::to_string(m) + " -> " + std::to_string(n));
+  const TriangleMesh a = make_random_genus({.genus = genus, .vertices = m, .hole_spacing = 5.0}, 9);
+  const TriangleMesh b = make_random_genus({.genus = genus, .vertices = n, .hole_spacing = 5.0}, 9);
   const std::vector<int> map = nearest_vertices(a, b);
   ClosedLayoutOptions options;
   options.pairs = std::vector<VertexPair>{};
@@ -284,6 +284,13 @@ TEST(GenusMorph, HandlesFarApartKeepTheirIdentity) {
     for (int v : loop)
       worst = std::max(worst, (morph.vertices[v].target - morph.vertices[v].source).norm());
   EXPECT_LT(worst, 0.4) << "a loop vertex ends " << worst << " from where it started";
+}
+
+TEST(GenusMorph, HandlesFarApartKeepTheirIdentity) {
+  expect_handles_keep_identity(2, 1000, 1500);
+  // The source's lead strays from the map here (a target loop round a neighbouring handle,
+  // 1.45 away): the target leads instead.
+  expect_handles_keep_identity(3, 1000, 1500);
 }
 
 /// A generated genus-g shape with `holes` holes punched (mesh/punch_holes.h).
@@ -328,6 +335,35 @@ TEST(OpenGenusMorph, HolesAndHandlesKeepTheirPlaces) {
       worst = std::max(worst, (morph.vertices[v].target - morph.vertices[v].source).norm());
     EXPECT_LT(worst, rim ? 0.4 : 0.15) << "path " << j << ": a vertex ends " << worst << " away";
   }
+}
+
+TEST(OpenGenusMorph, TheCliMorphsGeneratedHoledToriAndTheSharedCheckerAgrees) {
+  // `metamorph generate --holes` on a torus, the morph with --save-layout, and the shared
+  // checker: exact ends, every frame a clean manifold with the inputs' Euler characteristic
+  // (-2 for a torus with two holes) and boundary loops, vertex counts within the bound.
+  const auto checker = shared_tool("verify_morph.py");
+  if (checker.empty()) GTEST_SKIP() << "no ../shared/tools or python3";
+  const ScratchFolder scratch("open_genus");
+  const auto dir = scratch.path();
+  const std::string cli = std::string(METAMORPH_CLI);
+  for (const auto& [name, vertices, seed] : {std::tuple{"a.obj", 800, 16}, {"b.obj", 1200, 116}}) {
+    const std::string generate = cli + " generate --shape torus --holes 2 --vertices " +
+                                 std::to_string(vertices) + " --seed " + std::to_string(seed) +
+                                 " " + (dir / name).string();
+    ASSERT_EQ(std::system(generate.c_str()), 0) << generate;
+  }
+  const std::string morph = cli + " morph -q " + (dir / "a.obj").string() + " " +
+                            (dir / "b.obj").string() + " -o " + (dir / "out").string() +
+                            " --frames 6 --save-layout " + (dir / "layout").string();
+  ASSERT_EQ(std::system(morph.c_str()), 0) << morph;
+  const std::string verify = "/usr/bin/python3 " + checker.string() + " " + (dir / "a.obj").string() +
+                             " " + (dir / "b.obj").string() + " " + (dir / "out").string() +
+                             " > " + (dir / "verify.json").string();
+  EXPECT_EQ(std::system(verify.c_str()), 0) << verify;
+  std::ifstream paths(dir / "layout" / "source_paths.obj");
+  int polylines = 0;
+  for (std::string line; std::getline(paths, line);) polylines += line.rfind("l ", 0) == 0;
+  EXPECT_EQ(polylines, 6) << "two loops, an arc to each hole and the two rims";
 }
 
 long long env_or(const char* name, long long fallback) {

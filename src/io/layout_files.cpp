@@ -1,5 +1,7 @@
 #include "io/layout_files.h"
 
+#include <algorithm>
+
 #include <cmath>
 #include <fstream>
 #include <string>
@@ -131,9 +133,19 @@ void write_layout_files(const fs::path& folder, const PatchLayout& layout,
     std::ofstream out(file);
     // A genus-g pair cut into one 4g-gon disk has one patch whose corners are all the base.
     const bool one_disk = layout.patches.size() == 1 && layout.patches[0][0] == layout.patches[0][1];
-    if (one_disk)
-      out << "# one 4g-gon disk patch: the surface cut along the " << layout.edges.size()
+    // Its loops join pair 0 to itself; with boundary loops, an arc joins pair 0 to each hole's
+    // pair and the hole's rim joins that pair to itself.
+    const auto loops = std::count_if(layout.edges.begin(), layout.edges.end(),
+                                     [](const auto& e) { return e[0] == 0 && e[1] == 0; });
+    const auto holes = static_cast<std::ptrdiff_t>(layout.features.size()) - 1;
+    if (one_disk && holes == 0)
+      out << "# one 4g-gon disk patch: the surface cut along the " << loops
           << " loops through pair 0 (source_paths.obj); --layout is for genus-0 meshes\n";
+    else if (one_disk)
+      out << "# one disk patch (a 4g-gon with 3 sides per hole): the surface cut along the "
+          << loops << " loops through pair 0 and " << holes
+          << " arcs from it to pairs 1.. on the boundary loops (source_paths.obj: loops, arcs, "
+             "then the boundary loops); --layout is for genus-0 meshes\n";
     else
       out << "# patch triangles as pair indices (counter-clockwise seen from outside); "
              "metamorph morph --layout accepts this file (genus-0 meshes)\n";

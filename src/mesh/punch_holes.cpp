@@ -56,12 +56,12 @@ TriangleMesh drop_unused_vertices(const TriangleMesh& mesh) {
 
 namespace {
 
-TriangleMesh punched(const TriangleMesh& closed, int holes, std::uint64_t seed) {
+TriangleMesh punched(const TriangleMesh& closed, int holes, std::uint64_t seed, double shrink) {
   std::mt19937_64 rng(seed);
   Vec3 centre = Vec3::Zero();
   for (const Vec3& p : closed.positions) centre += p;
   centre /= closed.num_vertices();
-  const double radius = 0.45 / std::sqrt(std::max(1, holes));  // radians; 5 holes: ~11 degrees
+  const double radius = shrink * 0.45 / std::sqrt(std::max(1, holes));  // radians; 5 holes: ~11 degrees
   const std::vector<Vec3> centres = hole_centres(holes, 3.0 * radius, rng);
   TriangleMesh mesh;
   mesh.positions = closed.positions;
@@ -89,11 +89,12 @@ TriangleMesh punched(const TriangleMesh& closed, int holes, std::uint64_t seed) 
 TriangleMesh punch_holes(const TriangleMesh& closed, int holes, std::uint64_t seed) {
   const int genus = validate_mesh(closed, "closed mesh").genus;
   // On a shape with handles a hole can cut through a handle's thin wall (and change the genus)
-  // or two holes can merge: further draws of the centres, from the same seed.
+  // or two holes can merge: further draws of the centres, from the same seed, each with holes
+  // a little smaller (a slab of many handles has little wall between them).
   constexpr int kDraws = 16;
   MeshTopology topology;
   for (int draw = 0; draw < kDraws; ++draw) {
-    TriangleMesh mesh = punched(closed, holes, seed + 1000003ull * draw);
+    TriangleMesh mesh = punched(closed, holes, seed + 1000003ull * draw, std::pow(0.85, draw));
     if (mesh_problem(mesh)) continue;
     topology = analyze_topology(mesh);
     if (topology.genus == genus &&

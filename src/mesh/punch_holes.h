@@ -13,7 +13,7 @@ namespace metamorph {
 /// until the surface is a clean manifold again, and unused vertices are dropped (the others
 /// keep their order). Deterministic for a given seed.
 /// Where a draw of the centres changes the genus (a hole through a handle's wall) or merges
-/// holes, the centres are drawn again (up to 16 times).
+/// holes, the centres are drawn again (up to 16 times, the holes smaller each time).
 /// \pre `closed` is a closed mesh (of any genus), roughly star-shaped around its vertex
 ///      centroid, with enough vertices for the holes (a few hundred for 5)
 /// \throw InputError when no draw gives exactly `holes` loops and the closed mesh's genus.

@@ -147,6 +147,7 @@ Status several_patches(SurfacePair& out, const InputMesh& source, const InputMes
 struct LoopPair {
   TriangleMesh sm, tm;
   LoopSystem s, t;
+  int leader = 0;  ///< 0: the source led, 1: the target
 };
 
 /// The loops from `base`: one mesh leads, the other follows where the dense map sends the
@@ -155,12 +156,13 @@ struct LoopPair {
 /// roles swap, the source then following the inverse map. Both orders are tried with two rounds
 /// of splits per arc for the follower first (enough for a thin sector; more seldom mend a
 /// follower that went around another handle, and a 20k genus-2 pair spent a third of its time
-/// on them), then with the full rounds; each leader's system is found once. No loop passes a
+/// on them), then with the full rounds; each leader's system is found once. `first_leader` 1:
+/// only the target leads (where the source's lead strayed from the map). No loop passes a
 /// `blocked` vertex (per mesh: an open mesh's caps).
 /// \return the last Failure of find_system_of_loops or follow_loops
 Outcome<LoopPair> find_loops(const InputMesh& source, const InputMesh& target, VertexPair base,
                              const Correspondence& correspondence,
-                             const std::array<std::vector<char>, 2>& blocked) {
+                             const std::array<std::vector<char>, 2>& blocked, int first_leader) {
   const int genus = source.topology.genus;
   const std::array<const InputMesh*, 2> lead_of{&source, &target}, follower_of{&target, &source};
   const std::array<int, 2> lead_base{base.source, base.target}, follow_base{base.target, base.source};
@@ -169,7 +171,8 @@ Outcome<LoopPair> find_loops(const InputMesh& source, const InputMesh& target, V
   std::optional<std::vector<int>> inverse;
   Failure last;
   for (int rounds : {2, LoopSystemOptions{}.refinement_rounds})
-    for (int role = 0; role < 2; ++role) {  // 0: the source leads
+    for (int r = 0; r < (first_leader == 0 ? 2 : 1); ++r) {
+      const int role = (first_leader + r) % 2;  // 0: the source leads
       if (leader_failed[role]) continue;
       if (!leader[role]) {
         TriangleMesh mesh = lead_of[role]->mesh;
@@ -191,8 +194,9 @@ Outcome<LoopPair> find_loops(const InputMesh& source, const InputMesh& target, V
         last = followed.failure();
         continue;
       }
-      if (role == 0) return LoopPair{leader[0]->first, std::move(mesh), leader[0]->second, std::move(*followed)};
-      return LoopPair{std::move(mesh), leader[1]->first, std::move(*followed), leader[1]->second};
+      if (role == 0)
+        return LoopPair{leader[0]->first, std::move(mesh), leader[0]->second, std::move(*followed), 0};
+      return LoopPair{std::move(mesh), leader[1]->first, std::move(*followed), leader[1]->second, 1};
     }
   return last;
 }
@@ -289,6 +293,33 @@ Status open_disk(SurfacePair& out, const InputMesh& source, const InputMesh& tar
   return one_disk(out, source, target, std::move(sm), std::move(tm), *s, *t, base, options);
 }
 
+/// How far the one disk's gluing strays from the correspondence: the largest distance, over the
+/// source's loop and arc vertices, between where the disk sends one (the target path's point at
+/// its side parameter) and where the dense map sends it, relative to the target's bounding-box
+/// diagonal. A follower whose loop went round another handle than its image (it could not
+/// follow: a sector or an earlier loop in the way) strays by a handle's distance.
+double handle_stray(const SurfacePair& pair, const std::vector<int>& dense) {
+  const TriangleMesh& tm = pair.target.mesh;
+  Vec3 lo = tm.positions[0], hi = lo;
+  for (const Vec3& p : tm.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  const int loops = static_cast<int>(pair.layout.edges.size());
+  double worst = 0.0;
+  for (int j = 0; j < loops; ++j) {
+    if (pair.layout.edges[j][0] != 0) continue;  // a rim (the loops and arcs leave the base)
+    const auto &sp = pair.layout.source_paths[j], &tp = pair.layout.target_paths[j];
+    const auto &ss = pair.source_side_params[j], &ts = pair.target_side_params[j];
+    for (std::size_t i = 1; i + 1 < sp.size(); ++i) {
+      if (sp[i] >= static_cast<int>(dense.size()) || dense[sp[i]] < 0) continue;
+      const std::size_t k = std::clamp<std::size_t>(
+          std::upper_bound(ts.begin(), ts.end(), ss[i]) - ts.begin(), 1, ts.size() - 1);
+      const double f = std::clamp((ss[i] - ts[k - 1]) / (ts[k] - ts[k - 1]), 0.0, 1.0);
+      const Vec3 at = (1.0 - f) * tm.positions[tp[k - 1]] + f * tm.positions[tp[k]];
+      worst = std::max(worst, (at - tm.positions[dense[sp[i]]]).norm());
+    }
+  }
+  return worst / std::max((hi - lo).norm(), 1e-300);
+}
+
 /// The closed meshes' one disk pair, from their loops alone.
 Status closed_disk(SurfacePair& out, const InputMesh& source, const InputMesh& target,
                    const LoopPair& loops, VertexPair base, const ClosedLayoutOptions& options) {
@@ -340,25 +371,51 @@ SurfacePair prepare_genus_pair(const InputMesh& source, const InputMesh& target,
     out.layout = PatchLayout{};
     ++out.embedding_retries;
   };
+  // A disk whose gluing strays from the correspondence by a handle's distance (a follower that
+  // went round another handle) is kept only as the best so far: the other leader, then other
+  // bases, are tried, at most kStrayTries such disks in all (generated pairs of different shapes
+  // stray by 0.05-0.08 of the diagonal, a loop round a neighbouring handle by 0.25-0.8).
+  constexpr double kStray = 0.1;
+  constexpr int kStrayTries = 4;
+  std::optional<SurfacePair> best;
+  double best_stray = std::numeric_limits<double>::infinity();
+  int strays = 0;
   for (const VertexPair& b : bases) {
-    Outcome<LoopPair> loops = find_loops(cs.mesh, ct.mesh, b, *out.correspondence,
-                                         {cs.blocked[0], ct.blocked[0]});
-    // Holes beside a handle: loops beside the rims then (the arcs split their way past).
-    if (!loops.ok() && open)
-      loops = find_loops(cs.mesh, ct.mesh, b, *out.correspondence, {cs.blocked[1], ct.blocked[1]});
-    if (!loops.ok()) {
-      failed(loops.failure());
-      continue;
-    }
-    if (!options.genus_patches || open) {
+    for (int first_leader = 0; first_leader < 2 && strays < kStrayTries; ++first_leader) {
+      Outcome<LoopPair> loops = find_loops(cs.mesh, ct.mesh, b, *out.correspondence,
+                                           {cs.blocked[0], ct.blocked[0]}, first_leader);
+      // Holes beside a handle: loops beside the rims then (the arcs split their way past).
+      if (!loops.ok() && open)
+        loops = find_loops(cs.mesh, ct.mesh, b, *out.correspondence,
+                           {cs.blocked[1], ct.blocked[1]}, first_leader);
+      if (!loops.ok()) {
+        failed(loops.failure());
+        break;
+      }
+      if (options.genus_patches && !open) {
+        if (folded.size() < kPatchBases) folded.push_back(std::move(*loops));
+        break;
+      }
       const Status status = open ? open_disk(out, source, target, *loops, b, options)
                                  : closed_disk(out, source, target, *loops, b, options);
-      if (!status) return out;
-      failed(*status);
+      if (status) {
+        failed(*status);
+        if (!open && first_leader == 0 && folded.size() < kPatchBases)
+          folded.push_back(std::move(*loops));
+        break;
+      }
+      const double stray = handle_stray(out, out.correspondence->dense);
+      if (stray <= kStray && !best) return out;
+      if (stray < best_stray) best_stray = stray, best = out;
+      if (stray <= kStray) break;
+      ++strays;
+      failed(Failure{target.file, "its loops stray from the correspondence"});
+      if (loops->leader == 1) break;  // the target led already
     }
-    if (!open && folded.size() < kPatchBases) folded.push_back(std::move(*loops));
-    if (options.genus_patches && folded.size() == kPatchBases) break;
+    if (best && best_stray <= kStray) return std::move(*best);
+    if (strays >= kStrayTries || (options.genus_patches && folded.size() == kPatchBases)) break;
   }
+  if (best) return std::move(*best);
   for (LoopPair& loops : folded) {
     const Status status = several_patches(out, source, target, std::move(loops.sm),
                                           std::move(loops.tm), loops.s, loops.t, options);
