@@ -294,11 +294,9 @@ TEST(GenusMorph, HandlesFarApartKeepTheirIdentity) {
 }
 
 /// A generated genus-g shape with `holes` holes punched (mesh/punch_holes.h).
-TriangleMesh holed_genus(int genus, int holes, int vertices, std::uint64_t seed,
-                         double spacing = 0.0) {
-  return punch_holes(
-      make_random_genus({.genus = genus, .vertices = vertices, .hole_spacing = spacing}, seed),
-      holes, seed);
+TriangleMesh holed_genus(int genus, int holes, int vertices, std::uint64_t seed) {
+  const TriangleMesh closed = make_random_genus({.genus = genus, .vertices = vertices}, seed);
+  return holes > 0 ? punch_holes(closed, holes, seed) : closed;
 }
 
 TEST(OpenGenusMorph, GeneratedHoledToriAndDoubleToriMorph) {
@@ -372,7 +370,7 @@ long long env_or(const char* name, long long fallback) {
 }
 
 // Random generated pairs of genus 1 to METAMORPH_SOAK_MAX_GENUS (default 3; METAMORPH_SOAK_GENUS_PAIRS
-// of them, default 6) of 300 to METAMORPH_SOAK_MAX_VERTICES vertices (default 2500), checked like
+// of them, default 6; a third with one or two holes) of 300 to METAMORPH_SOAK_MAX_VERTICES vertices (default 2500), checked like
 // the fixed pairs on a sample of operation times (docs/architecture.md has the rates).
 TEST(GenusSoak, RandomPairsMorphWithExactEnds) {
   const int pairs = static_cast<int>(env_or("METAMORPH_SOAK_GENUS_PAIRS", 6));
@@ -384,11 +382,12 @@ TEST(GenusSoak, RandomPairsMorphWithExactEnds) {
     const int m = 300 + static_cast<int>(rng() % (max_vertices - 299));
     const int n = 300 + static_cast<int>(rng() % (max_vertices - 299));
     const std::uint64_t a = rng(), b = rng();
+    // A third of the pairs open: one or two holes punched into both (the same number).
+    const int holes = a % 3 == 0 ? 1 + static_cast<int>(b % 2) : 0;
     SCOPED_TRACE("pair " + std::to_string(i) + ": genus " + std::to_string(genus) + ", " +
-                 std::to_string(m) + " (seed " + std::to_string(a) + ") -> " + std::to_string(n) +
-                 " (seed " + std::to_string(b) + ")");
-    expect_genus_pair_morphs(make_random_genus({.genus = genus, .vertices = m}, a),
-                             make_random_genus({.genus = genus, .vertices = n}, b), 40);
+                 std::to_string(holes) + " holes, " + std::to_string(m) + " (seed " +
+                 std::to_string(a) + ") -> " + std::to_string(n) + " (seed " + std::to_string(b) + ")");
+    expect_genus_pair_morphs(holed_genus(genus, holes, m, a), holed_genus(genus, holes, n, b), 40);
   }
 }
 

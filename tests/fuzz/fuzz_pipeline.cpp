@@ -1,5 +1,5 @@
 // The whole `metamorph morph` job on small generated meshes (disks, some with ears or strips,
-// spheres with holes, or closed of genus 0 to 3, 30 to 400 vertices, stretched up to 1000:1) with random pairs, random priority curves and random
+// spheres with holes, or closed of genus 0 to 3, some of genus 1 to 3 with holes, 30 to 400 vertices, stretched up to 1000:1) with random pairs, random priority curves and random
 // options, validating after every operation. Bad pairs and curves must be refused with one line;
 // every morph that runs must start exactly at the source and end exactly at the target.
 
@@ -47,7 +47,7 @@ TriangleMesh random_open(FuzzedDataProvider& in, int vertices, std::uint32_t see
   }
 }
 
-TriangleMesh random_mesh(FuzzedDataProvider& in, bool closed, int genus) {
+TriangleMesh random_mesh(FuzzedDataProvider& in, bool closed, int genus, int holes) {
   const int vertices = in.ConsumeIntegralInRange(30, 400);
   const auto seed = in.ConsumeIntegral<std::uint32_t>();
   TriangleMesh mesh =
@@ -57,6 +57,11 @@ TriangleMesh random_mesh(FuzzedDataProvider& in, bool closed, int genus) {
                                                           ClosedShape::ellipsoid,
                                                           ClosedShape::blobby}))
                 : random_open(in, vertices, seed);
+  // Handles with holes (open genus g); where the holes cannot be punched, closed.
+  if (genus > 0 && holes > 0) try {
+      mesh = punch_holes(mesh, holes, seed);
+    } catch (const InputError&) {
+    }
   // Extreme aspect ratios: one axis scaled by 10^k, k in [-3, 3].
   const double stretch = std::pow(10.0, in.ConsumeIntegralInRange(-3, 3));
   const int axis = in.ConsumeIntegralInRange(0, 2);
@@ -84,10 +89,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   FuzzedDataProvider in(data, size);
   const std::filesystem::path folder = fuzz::scratch_folder();
   const bool closed = in.ConsumeBool();
-  // A quarter of the closed pairs have handles: genus 1 to 3 (issue 17).
+  // A quarter of the closed pairs have handles: genus 1 to 3 (issue 17), a third of those with
+  // one or two holes in both meshes.
   const int genus = closed && in.ConsumeIntegralInRange(0, 3) == 0 ? in.ConsumeIntegralInRange(1, 3) : 0;
-  const TriangleMesh source = random_mesh(in, closed, genus),
-                     target = random_mesh(in, closed, genus);
+  const int holes = genus > 0 && in.ConsumeIntegralInRange(0, 2) == 0 ? in.ConsumeIntegralInRange(1, 2) : 0;
+  const TriangleMesh source = random_mesh(in, closed, genus, holes),
+                     target = random_mesh(in, closed, genus, holes);
   write_mesh(folder / "source.ply", source);
   write_mesh(folder / "target.ply", target);
 
