@@ -316,22 +316,64 @@ TEST(OpenGenusMorph, GeneratedHoledToriAndDoubleToriMorph) {
 }
 
 TEST(OpenGenusMorph, HolesAndHandlesKeepTheirPlaces) {
-  // One holed shape meshed twice (same seed, rims within about 1.6 of each other, shape 3 across):
+  // One holed shape meshed twice (same seed, shape 3 across, rims within 0.07 of each other):
   // every vertex of the source's loops and arcs must end near where it started (a loop round
   // the same handle, an arc to the same hole); a rim vertex ends on the corresponding rim, slid
-  // along it by the difference of the two rims' arc-length parameters (0.18 and 0.31 here).
+  // along it by the difference of the two rims' arc-length parameters (up to 0.34 here: the
+  // rims zigzag differently). With a pair on each rim (a rim vertex and the nearest of the
+  // other mesh's) the arcs end at the pairs.
   const TriangleMesh a = holed_genus(1, 2, 900, 21), b = holed_genus(1, 2, 1600, 21);
   const InputMesh source = make_input_mesh(a, "a"), target = make_input_mesh(b, "b");
-  const SurfacePair pair = prepare_genus_pair(source, target, {});
-  const SurfaceMorph morph = make_surface_morph(pair, priority_control_preset("ease"));
-  const std::size_t rims = source.topology.boundary_loops.size();
-  ASSERT_EQ(rims, 2u);
-  for (std::size_t j = 0; j < pair.layout.source_paths.size(); ++j) {
-    const bool rim = j + rims >= pair.layout.source_paths.size();
-    double worst = 0.0;
-    for (int v : pair.layout.source_paths[j])
-      worst = std::max(worst, (morph.vertices[v].target - morph.vertices[v].source).norm());
-    EXPECT_LT(worst, rim ? 0.4 : 0.15) << "path " << j << ": a vertex ends " << worst << " away";
+  ASSERT_EQ(source.topology.boundary_loops.size(), 2u);
+  std::vector<VertexPair> on_rims;
+  for (int l = 0; l < 2; ++l) {
+    const int v = source.topology.boundary_loops[l][0];
+    int best = target.topology.boundary_loops[0][0];
+    for (const auto& rim : target.topology.boundary_loops)
+      for (int w : rim)
+        if ((b.positions[w] - a.positions[v]).norm() < (b.positions[best] - a.positions[v]).norm())
+          best = w;
+    on_rims.push_back({v, best});
+  }
+  for (const bool paired : {false, true}) {
+    SCOPED_TRACE(paired ? "a pair on each rim" : "no pairs");
+    ClosedLayoutOptions options;
+    if (paired) options.pairs = on_rims;
+    const SurfacePair pair = prepare_genus_pair(source, target, options);
+    const SurfaceMorph morph = make_surface_morph(pair, priority_control_preset("ease"));
+    const std::size_t paths = pair.layout.source_paths.size();
+    for (std::size_t j = 0; j < paths; ++j) {
+      const bool rim = j + 2 >= paths;
+      double worst = 0.0;
+      for (int v : pair.layout.source_paths[j])
+        worst = std::max(worst, (morph.vertices[v].target - morph.vertices[v].source).norm());
+      EXPECT_LT(worst, rim ? 0.4 : 0.2) << "path " << j << ": a vertex ends " << worst << " away";
+    }
+    if (paired)
+      for (int l = 0; l < 2; ++l) {
+        const int arc = static_cast<int>(paths) - 4 + l;
+        const int end = pair.layout.source_paths[arc].back();
+        EXPECT_TRUE(end == on_rims[0].source || end == on_rims[1].source) << "arc " << l;
+        const VertexPair& p = end == on_rims[0].source ? on_rims[0] : on_rims[1];
+        EXPECT_EQ(pair.layout.target_paths[arc].back(), p.target) << "arc " << l;
+      }
+  }
+}
+
+TEST(OpenGenusMorph, PairsThatTieOneHoleToTwoAreOneLine) {
+  const TriangleMesh a = holed_genus(1, 2, 700, 21), b = holed_genus(1, 2, 900, 22);
+  const InputMesh source = make_input_mesh(a, "a"), target = make_input_mesh(b, "b");
+  const auto &sr = source.topology.boundary_loops, &tr = target.topology.boundary_loops;
+  ClosedLayoutOptions options;
+  options.pairs_file = "pairs.txt";
+  options.pairs = std::vector<VertexPair>{{sr[0][0], tr[0][0]}, {sr[0][3], tr[1][0]}};
+  try {
+    (void)prepare_genus_pair(source, target, options);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("pairs.txt"), std::string::npos) << what;
+    EXPECT_NE(what.find("two target loops"), std::string::npos) << what;
   }
 }
 

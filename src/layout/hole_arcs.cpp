@@ -139,7 +139,7 @@ Outcome<DiskCut> cut_holes(TriangleMesh& mesh, const LoopSystem& system,
     std::vector<double> factor;
     if (options.follow && l < static_cast<int>(options.images.size()) && !options.images[l].empty())
       factor = guide_factor(mesh, options.images[l]);
-    const int end = options.follow && l < static_cast<int>(options.ends.size()) ? options.ends[l] : -1;
+    const int end = l < static_cast<int>(options.ends.size()) ? options.ends[l] : -1;
     const std::vector<int> labels =
         options.follow ? std::vector<int>{options.follow->arc_labels[l]} : all_labels;
     std::vector<int> arc =

@@ -49,8 +49,8 @@ struct HoleArcOptions {
   std::vector<std::vector<int>> images;
   /// Per hole of the followed mesh (in its order), the index of this mesh's hole; empty: the same.
   std::vector<int> hole_of;
-  /// With `follow`: per hole, the rim vertex its arc must end at (where the followed arc's end
-  /// maps), or -1 for any.
+  /// Per hole (of the followed mesh's order), the rim vertex its arc must end at (a --pairs
+  /// vertex on it; following: where the followed arc's end maps), or -1 for any.
   std::vector<int> ends;
 };
 

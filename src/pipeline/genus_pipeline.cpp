@@ -261,12 +261,20 @@ Status open_disk(SurfacePair& out, const InputMesh& source, const InputMesh& tar
   const int holes = static_cast<int>(srims.size());
   TriangleMesh sm = uncap(loops.sm, source.mesh.num_vertices(), holes, loops.s);
   TriangleMesh tm = uncap(loops.tm, target.mesh.num_vertices(), holes, loops.t);
-  Outcome<DiskCut> sd = cut_holes(sm, loops.s, srims, {}, source.file);
+  // --pairs on boundary vertices tie their loops (the others by the loops' fit) and are where
+  // the arcs end, so the two rims' parameters start at corresponding vertices.
+  std::vector<int> tied(holes, -1);
+  std::vector<std::vector<int>> on_loop(holes);
+  if (options.pairs)
+    tied = loops_tied_by_pairs(source, target, *options.pairs, options.pairs_file, on_loop);
+  HoleArcOptions lead;
+  for (int l = 0; l < holes; ++l)
+    lead.ends.push_back(on_loop[l].empty() ? -1 : (*options.pairs)[on_loop[l][0]].source);
+  Outcome<DiskCut> sd = cut_holes(sm, loops.s, srims, lead, source.file);
   if (!sd.ok()) return sd.failure();
   HoleArcOptions follow{.follow = &*sd, .images = {}, .hole_of = {}, .ends = {}};
   const LoopCorrespondence fit = match_boundary_loops(capped_mesh(source.mesh, srims), srims,
-                                                      capped_mesh(target.mesh, trims), trims,
-                                                      std::vector<int>(holes, -1));
+                                                      capped_mesh(target.mesh, trims), trims, tied);
   follow.hole_of = fit.target_loop_of;
   const std::vector<int>& dense = out.correspondence->dense;
   const int loop_paths = static_cast<int>(sd->paths.size()) - 2 * holes;
@@ -280,9 +288,12 @@ Status open_disk(SurfacePair& out, const InputMesh& source, const InputMesh& tar
     const int h = sd->paths[loop_paths + l].back();
     const Vec3 image = target.mesh.positions[h < static_cast<int>(dense.size()) ? dense[h] : 0];
     const std::vector<int>& rim = trims[follow.hole_of[l]];
-    follow.ends.push_back(*std::min_element(rim.begin(), rim.end(), [&](int x, int y) {
-      return (tm.positions[x] - image).squaredNorm() < (tm.positions[y] - image).squaredNorm();
-    }));
+    const bool paired = !on_loop[l].empty() && (*options.pairs)[on_loop[l][0]].source == h;
+    follow.ends.push_back(paired ? (*options.pairs)[on_loop[l][0]].target
+                                 : *std::min_element(rim.begin(), rim.end(), [&](int x, int y) {
+                                     return (tm.positions[x] - image).squaredNorm() <
+                                            (tm.positions[y] - image).squaredNorm();
+                                   }));
   }
   Outcome<DiskCut> td = cut_holes(tm, loops.t, trims, follow, target.file);
   if (!td.ok()) return td.failure();

@@ -247,6 +247,16 @@ TriangleMesh capped_mesh(const TriangleMesh& in, const std::vector<std::vector<i
   return mesh;
 }
 
+std::vector<int> loops_tied_by_pairs(const InputMesh& source, const InputMesh& target,
+                                     const std::vector<VertexPair>& pairs,
+                                     const fs::path& pairs_file,
+                                     std::vector<std::vector<int>>& on_loop) {
+  const Loops& sloops = source.topology.boundary_loops;
+  return tie_loops(loop_index(source.mesh.num_vertices(), sloops),
+                   loop_index(target.mesh.num_vertices(), target.topology.boundary_loops),
+                   static_cast<int>(sloops.size()), pairs, pairs_file, on_loop);
+}
+
 CappedPair cap_open_pair(const InputMesh& source, const InputMesh& target,
                          const std::optional<std::vector<VertexPair>>& pairs,
                          const fs::path& pairs_file) {

@@ -22,6 +22,15 @@ namespace metamorph {
 /// appended after the mesh's vertices, in loop order), oriented as the input.
 TriangleMesh capped_mesh(const TriangleMesh& in, const std::vector<std::vector<int>>& loops);
 
+/// Per source boundary loop, the target loop that pairs on boundary vertices tie it to (-1:
+/// none); `on_loop` gets per source loop the indices of the pairs on it.
+/// \throw InputError naming `pairs_file` as cap_open_pair does (one loop tied to two, a boundary
+///        vertex to an interior one).
+std::vector<int> loops_tied_by_pairs(const InputMesh& source, const InputMesh& target,
+                                     const std::vector<VertexPair>& pairs,
+                                     const std::filesystem::path& pairs_file,
+                                     std::vector<std::vector<int>>& on_loop);
+
 struct CappedPair {
   InputMesh source;  ///< capped: closed, one cone per loop appended after the input's vertices
   InputMesh target;
