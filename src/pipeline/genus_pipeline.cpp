@@ -385,9 +385,10 @@ SurfacePair prepare_genus_pair(const InputMesh& source, const InputMesh& target,
   // A disk whose gluing strays from the correspondence by a handle's distance (a follower that
   // went round another handle) is kept only as the best so far: the other leader, then other
   // bases, are tried, at most kStrayTries such disks in all (generated pairs of different shapes
-  // stray by 0.05-0.08 of the diagonal, a loop round a neighbouring handle by 0.25-0.8).
+  // stray by 0.05-0.08 of the diagonal, a loop round a neighbouring handle by 0.25-0.8; four
+  // tries left a far-apart genus-3 pair on another handle).
   constexpr double kStray = 0.1;
-  constexpr int kStrayTries = 4;
+  constexpr int kStrayTries = 8;
   std::optional<SurfacePair> best;
   double best_stray = std::numeric_limits<double>::infinity();
   int strays = 0;
