@@ -20,6 +20,7 @@
 #include "pipeline/genus_pipeline.h"
 #include "pipeline/morph_job.h"
 #include "mesh/mesh_topology.h"
+#include "mesh/punch_holes.h"
 #include "support.h"
 
 namespace metamorph::testing {
@@ -134,7 +135,7 @@ TEST(SystemOfLoops, CutsGeneratedShapesIntoDisks) {
        {std::pair{1, 1}, {1, 2}, {1, 3}, {2, 1}, {2, 2}, {2, 3}, {3, 1}, {3, 2}, {3, 3}, {5, 1}}) {
     SCOPED_TRACE("genus " + std::to_string(genus) + " seed " + std::to_string(seed));
     TriangleMesh mesh = make_random_genus({.genus = genus, .vertices = 1200}, seed);
-    const LoopSystem system = find_system_of_loops(mesh, genus, 0, {}, "generated");
+    const LoopSystem system = find_system_of_loops(mesh, genus, 0, {}, "generated").take();
     expect_valid_system(mesh, genus, system);
   }
 }
@@ -144,14 +145,14 @@ TEST(SystemOfLoops, TheSecondMeshFollowsTheFirstsWord) {
     SCOPED_TRACE("genus " + std::to_string(genus));
     TriangleMesh a = make_random_genus({.genus = genus, .vertices = 900}, 5);
     TriangleMesh b = make_random_genus({.genus = genus, .vertices = 1400}, 5);
-    const LoopSystem first = find_system_of_loops(a, genus, 0, {}, "a");
+    const LoopSystem first = find_system_of_loops(a, genus, 0, {}, "a").take();
     const std::vector<int> map = nearest_vertices(a, b);
     LoopSystemOptions follow{.follow = &first};
     for (const auto& loop : first.loops) {
       follow.images.emplace_back();
       for (int v : loop) follow.images.back().push_back(map[v]);
     }
-    const LoopSystem second = find_system_of_loops(b, genus, map[0], follow, "b");
+    const LoopSystem second = find_system_of_loops(b, genus, map[0], follow, "b").take();
     expect_valid_system(b, genus, second);
     EXPECT_EQ(second.word, first.word);
     // Each loop runs near its image: most of its vertices within a few edges of it.
@@ -173,7 +174,7 @@ TEST(SystemOfLoops, CutsTheSharedModels) {
     if (file.empty() || !std::filesystem::exists(file)) GTEST_SKIP() << "no ../shared/models";
     TriangleMesh mesh = read_mesh(file);
     ASSERT_EQ(validate_mesh(mesh, file).genus, genus);
-    const LoopSystem system = find_system_of_loops(mesh, genus, 0, {}, file);
+    const LoopSystem system = find_system_of_loops(mesh, genus, 0, {}, file).take();
     expect_valid_system(mesh, genus, system);
     std::cout << name << ": " << system.steiner_vertices << " Steiner vertices, loops of";
     for (const auto& loop : system.loops) std::cout << " " << loop.size() - 1;
@@ -214,7 +215,8 @@ ClosedRun expect_genus_pair_morphs(const TriangleMesh& source, const TriangleMes
   const int genus = run.source.topology.genus;
   if (run.pair.patches.size() == 1) {
     EXPECT_FALSE(patches);
-    EXPECT_EQ(run.pair.domain.corner_count(), 4 * genus);
+    EXPECT_EQ(run.pair.domain.corner_count(),
+              4 * genus + 3 * static_cast<int>(run.source.topology.boundary_loops.size()));
   } else {
     EXPECT_EQ(run.pair.domain.corner_count(), 3);
     expect_simplicial_layout(run.pair.layout, genus);
@@ -263,13 +265,13 @@ TEST(GenusMorph, TheSharedTorusAndEightMorphWithGeneratedShapes) {
   }
 }
 
-TEST(GenusMorph, HandlesFarApartKeepTheirIdentity) {
-  // One shape meshed twice (same seed), handles 5 radii apart; three seed pairs at true
-  // correspondents break its near symmetry. Every source loop must end where it started: on the
-  // corresponding handle of the target, not on a neighbouring one (1.5 away).
-  const GenusShapeOptions far{.genus = 2, .vertices = 1000, .hole_spacing = 5.0};
-  const TriangleMesh a = make_random_genus(far, 9);
-  const TriangleMesh b = make_random_genus({.genus = 2, .vertices = 1500, .hole_spacing = 5.0}, 9);
+/// One shape meshed twice (same seed), handles 5 radii apart; three seed pairs at true
+/// correspondents break its near symmetry. Every source loop must end where it started: on the
+/// corresponding handle of the target, not on a neighbouring one (1.5 away).
+void expect_handles_keep_identity(int genus, int m, int n) {
+  SCOPED_TRACE("genus " + std::to_string(genus) + ", " + std::to_string(m) + " -> " + std::to_string(n));
+  const TriangleMesh a = make_random_genus({.genus = genus, .vertices = m, .hole_spacing = 5.0}, 9);
+  const TriangleMesh b = make_random_genus({.genus = genus, .vertices = n, .hole_spacing = 5.0}, 9);
   const std::vector<int> map = nearest_vertices(a, b);
   ClosedLayoutOptions options;
   options.pairs = std::vector<VertexPair>{};
@@ -284,13 +286,133 @@ TEST(GenusMorph, HandlesFarApartKeepTheirIdentity) {
   EXPECT_LT(worst, 0.4) << "a loop vertex ends " << worst << " from where it started";
 }
 
+TEST(GenusMorph, HandlesFarApartKeepTheirIdentity) {
+  expect_handles_keep_identity(2, 1000, 1500);
+  // The source's lead strays from the map here (a target loop round a neighbouring handle,
+  // 1.45 away): the target leads instead.
+  expect_handles_keep_identity(3, 1000, 1500);
+}
+
+/// A generated genus-g shape with `holes` holes punched (mesh/punch_holes.h).
+TriangleMesh holed_genus(int genus, int holes, int vertices, std::uint64_t seed) {
+  const TriangleMesh closed = make_random_genus({.genus = genus, .vertices = vertices}, seed);
+  return holes > 0 ? punch_holes(closed, holes, seed) : closed;
+}
+
+TEST(OpenGenusMorph, GeneratedHoledToriAndDoubleToriMorph) {
+  // Every frame (and a sample of operation times) a manifold of genus g with the inputs'
+  // boundary loops, V - E + F = 2 - 2g - b, exact ends; the one disk's corners are the 4g
+  // copies of the base and two per hole (its arc's end on the rim, twice), its sides the loops
+  // and arcs twice and every rim once.
+  for (const auto& [genus, holes, m, n, a, b] :
+       {std::tuple{1, 2, 900, 1300, 16, 116}, {2, 1, 1300, 900, 8, 108}}) {
+    SCOPED_TRACE("genus " + std::to_string(genus) + ", " + std::to_string(holes) + " holes");
+    const TriangleMesh source = holed_genus(genus, holes, m, a), target = holed_genus(genus, holes, n, b);
+    ASSERT_EQ(validate_mesh(source, "source").boundary_loops.size(), static_cast<std::size_t>(holes));
+    ASSERT_EQ(euler_characteristic_open(source), 2 - 2 * genus - holes);
+    const ClosedRun run = expect_genus_pair_morphs(source, target, 60);
+    EXPECT_EQ(run.pair.domain.corner_count(), 4 * genus + 3 * holes);
+  }
+}
+
+TEST(OpenGenusMorph, HolesAndHandlesKeepTheirPlaces) {
+  // One holed shape meshed twice (same seed, shape 3 across, rims within 0.07 of each other):
+  // every vertex of the source's loops and arcs must end near where it started (a loop round
+  // the same handle, an arc to the same hole); a rim vertex ends on the corresponding rim, slid
+  // along it by the difference of the two rims' arc-length parameters (up to 0.34 here: the
+  // rims zigzag differently). With a pair on each rim (a rim vertex and the nearest of the
+  // other mesh's) the arcs end at the pairs.
+  const TriangleMesh a = holed_genus(1, 2, 900, 21), b = holed_genus(1, 2, 1600, 21);
+  const InputMesh source = make_input_mesh(a, "a"), target = make_input_mesh(b, "b");
+  ASSERT_EQ(source.topology.boundary_loops.size(), 2u);
+  std::vector<VertexPair> on_rims;
+  for (int l = 0; l < 2; ++l) {
+    const int v = source.topology.boundary_loops[l][0];
+    int best = target.topology.boundary_loops[0][0];
+    for (const auto& rim : target.topology.boundary_loops)
+      for (int w : rim)
+        if ((b.positions[w] - a.positions[v]).norm() < (b.positions[best] - a.positions[v]).norm())
+          best = w;
+    on_rims.push_back({v, best});
+  }
+  for (const bool paired : {false, true}) {
+    SCOPED_TRACE(paired ? "a pair on each rim" : "no pairs");
+    ClosedLayoutOptions options;
+    if (paired) options.pairs = on_rims;
+    const SurfacePair pair = prepare_genus_pair(source, target, options);
+    const SurfaceMorph morph = make_surface_morph(pair, priority_control_preset("ease"));
+    const std::size_t paths = pair.layout.source_paths.size();
+    for (std::size_t j = 0; j < paths; ++j) {
+      const bool rim = j + 2 >= paths;
+      double worst = 0.0;
+      for (int v : pair.layout.source_paths[j])
+        worst = std::max(worst, (morph.vertices[v].target - morph.vertices[v].source).norm());
+      EXPECT_LT(worst, rim ? 0.4 : 0.2) << "path " << j << ": a vertex ends " << worst << " away";
+    }
+    if (paired)
+      for (int l = 0; l < 2; ++l) {
+        const int arc = static_cast<int>(paths) - 4 + l;
+        const int end = pair.layout.source_paths[arc].back();
+        EXPECT_TRUE(end == on_rims[0].source || end == on_rims[1].source) << "arc " << l;
+        const VertexPair& p = end == on_rims[0].source ? on_rims[0] : on_rims[1];
+        EXPECT_EQ(pair.layout.target_paths[arc].back(), p.target) << "arc " << l;
+      }
+  }
+}
+
+TEST(OpenGenusMorph, PairsThatTieOneHoleToTwoAreOneLine) {
+  const TriangleMesh a = holed_genus(1, 2, 700, 21), b = holed_genus(1, 2, 900, 22);
+  const InputMesh source = make_input_mesh(a, "a"), target = make_input_mesh(b, "b");
+  const auto &sr = source.topology.boundary_loops, &tr = target.topology.boundary_loops;
+  ClosedLayoutOptions options;
+  options.pairs_file = "pairs.txt";
+  options.pairs = std::vector<VertexPair>{{sr[0][0], tr[0][0]}, {sr[0][3], tr[1][0]}};
+  try {
+    (void)prepare_genus_pair(source, target, options);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("pairs.txt"), std::string::npos) << what;
+    EXPECT_NE(what.find("two target loops"), std::string::npos) << what;
+  }
+}
+
+TEST(OpenGenusMorph, TheCliMorphsGeneratedHoledToriAndTheSharedCheckerAgrees) {
+  // `metamorph generate --holes` on a torus, the morph with --save-layout, and the shared
+  // checker: exact ends, every frame a clean manifold with the inputs' Euler characteristic
+  // (-2 for a torus with two holes) and boundary loops, vertex counts within the bound.
+  const auto checker = shared_tool("verify_morph.py");
+  if (checker.empty()) GTEST_SKIP() << "no ../shared/tools or python3";
+  const ScratchFolder scratch("open_genus");
+  const auto dir = scratch.path();
+  const std::string cli = std::string(METAMORPH_CLI);
+  for (const auto& [name, vertices, seed] : {std::tuple{"a.obj", 800, 16}, {"b.obj", 1200, 116}}) {
+    const std::string generate = cli + " generate --shape torus --holes 2 --vertices " +
+                                 std::to_string(vertices) + " --seed " + std::to_string(seed) +
+                                 " " + (dir / name).string();
+    ASSERT_EQ(std::system(generate.c_str()), 0) << generate;
+  }
+  const std::string morph = cli + " morph -q " + (dir / "a.obj").string() + " " +
+                            (dir / "b.obj").string() + " -o " + (dir / "out").string() +
+                            " --frames 6 --save-layout " + (dir / "layout").string();
+  ASSERT_EQ(std::system(morph.c_str()), 0) << morph;
+  const std::string verify = "/usr/bin/python3 " + checker.string() + " " + (dir / "a.obj").string() +
+                             " " + (dir / "b.obj").string() + " " + (dir / "out").string() +
+                             " > " + (dir / "verify.json").string();
+  EXPECT_EQ(std::system(verify.c_str()), 0) << verify;
+  std::ifstream paths(dir / "layout" / "source_paths.obj");
+  int polylines = 0;
+  for (std::string line; std::getline(paths, line);) polylines += line.rfind("l ", 0) == 0;
+  EXPECT_EQ(polylines, 6) << "two loops, an arc to each hole and the two rims";
+}
+
 long long env_or(const char* name, long long fallback) {
   const char* value = std::getenv(name);
   return value && *value ? std::atoll(value) : fallback;
 }
 
 // Random generated pairs of genus 1 to METAMORPH_SOAK_MAX_GENUS (default 3; METAMORPH_SOAK_GENUS_PAIRS
-// of them, default 6) of 300 to METAMORPH_SOAK_MAX_VERTICES vertices (default 2500), checked like
+// of them, default 6; a third with one or two holes) of 300 to METAMORPH_SOAK_MAX_VERTICES vertices (default 2500), checked like
 // the fixed pairs on a sample of operation times (docs/architecture.md has the rates).
 TEST(GenusSoak, RandomPairsMorphWithExactEnds) {
   const int pairs = static_cast<int>(env_or("METAMORPH_SOAK_GENUS_PAIRS", 6));
@@ -302,11 +424,12 @@ TEST(GenusSoak, RandomPairsMorphWithExactEnds) {
     const int m = 300 + static_cast<int>(rng() % (max_vertices - 299));
     const int n = 300 + static_cast<int>(rng() % (max_vertices - 299));
     const std::uint64_t a = rng(), b = rng();
+    // A third of the pairs open: one or two holes punched into both (the same number).
+    const int holes = a % 3 == 0 ? 1 + static_cast<int>(b % 2) : 0;
     SCOPED_TRACE("pair " + std::to_string(i) + ": genus " + std::to_string(genus) + ", " +
-                 std::to_string(m) + " (seed " + std::to_string(a) + ") -> " + std::to_string(n) +
-                 " (seed " + std::to_string(b) + ")");
-    expect_genus_pair_morphs(make_random_genus({.genus = genus, .vertices = m}, a),
-                             make_random_genus({.genus = genus, .vertices = n}, b), 40);
+                 std::to_string(holes) + " holes, " + std::to_string(m) + " (seed " +
+                 std::to_string(a) + ") -> " + std::to_string(n) + " (seed " + std::to_string(b) + ")");
+    expect_genus_pair_morphs(holed_genus(genus, holes, m, a), holed_genus(genus, holes, n, b), 40);
   }
 }
 
