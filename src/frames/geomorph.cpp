@@ -154,13 +154,16 @@ SurfaceGeomorph compute_geomorphs(const SurfaceMorph& morph, GeomorphOptions opt
   std::vector<OverlayGlideStats> stats(morph.patches.size());
   if (options.overlays && options.window > 0.0) {
     overlays.resize(morph.patches.size());
+    const double least = overlay_jump_floor(morph, options.overlay_min_jump);
     parallel_for_largest_first(patch_sizes(morph), threads, [&](std::size_t i) {
       const PatchMorph& p = morph.patches[i];
+      // Each group's jump with the vertex glides it would otherwise have; the groups that
+      // limit_overlay_glides would drop for it are skipped before their overlay is built.
+      const Geomorph anchors(p.problem, p.transformation.log, options);
+      const OverlayJumpFilter filter{&anchors, least};
       overlays[i] = compute_overlay_glides(p.problem, p.transformation.log, options.window,
-                                           &stats[i]);
-      // Each group's jump with the vertex glides it would otherwise have.
-      measure_overlay_jumps(p.problem, Geomorph(p.problem, p.transformation.log, options),
-                            overlays[i]);
+                                           &stats[i], &filter);
+      measure_overlay_jumps(p.problem, anchors, overlays[i]);
     });
   }
   const long long dropped = overlays.empty() ? 0 : limit_overlay_glides(morph, overlays, options.overlay_min_jump);

@@ -9,6 +9,7 @@
 #include <map>
 #include <limits>
 #include <numeric>
+#include <optional>
 
 #include "core/predicates.h"
 #include "frames/geomorph.h"
@@ -150,6 +151,18 @@ std::vector<std::array<int, 2>> boundary_of(std::span<const Face> faces) {
   return out;
 }
 
+/// The jump a moving point makes at its glide's stamp without the glide, from its exact terms:
+/// just before the stamp a vertex the group removes (`vertex`) has completed its own glide.
+double point_jump(MotionAt& motion, int vertex, std::span<const OverlayTerm> old_terms,
+                  std::span<const OverlayTerm> new_terms) {
+  Vec3 a = Vec3::Zero(), b = Vec3::Zero();
+  for (const OverlayTerm& t : old_terms)
+    a += t.weight * (t.vertex == vertex ? motion.position_before_removal(t.vertex)
+                                         : motion.position(t.vertex));
+  for (const OverlayTerm& t : new_terms) b += t.weight * motion.position(t.vertex);
+  return (a - b).norm();
+}
+
 /// The operations of one group, gathered while the log is replayed.
 struct Group {
   double time = 0.0;
@@ -162,14 +175,23 @@ struct Group {
 class GlideBuilder {
  public:
   GlideBuilder(const MorphProblem& problem, const std::vector<Point2>& domain, double window,
-               OverlayGlides& out, OverlayGlideStats& stats)
-      : problem_(problem), domain_(domain), window_(window), out_(out), stats_(stats) {}
+               OverlayGlides& out, OverlayGlideStats& stats, const OverlayJumpFilter* filter)
+      : problem_(problem), domain_(domain), window_(window), out_(out), stats_(stats) {
+    if (filter && filter->anchors) {
+      least_ = filter->least;
+      motion_.emplace(problem, filter->anchors, 0.0);
+    }
+  }
 
   void build(Group& g);
 
  private:
   bool overlay(std::span<const Face> old_faces, std::span<const Face> new_faces,
                Crossings& crossings, std::vector<Face>& faces);
+  void find_crossings(std::span<const Face> old_faces, std::span<const Face> new_faces,
+                      Crossings& crossings) const;
+  bool jumps_below_floor(const Group& g, const std::vector<int>& old_vertices,
+                         const std::vector<int>& new_vertices, Crossings& crossings);
   void add_point(int vertex, std::span<const OverlayTerm> old_terms,
                  std::span<const OverlayTerm> new_terms);
   std::vector<OverlayTerm> barycentric(std::span<const Face> faces, int v) const;
@@ -182,7 +204,51 @@ class GlideBuilder {
   double window_;
   OverlayGlides& out_;
   OverlayGlideStats& stats_;
+  std::optional<MotionAt> motion_;  ///< with a filter: the anchors' motion
+  double least_ = 0.0;
 };
+
+/// Every proper crossing of an old and a new edge, found in the order overlay() meets them (so
+/// the crossings' numbering is the same whether or not this ran first).
+void GlideBuilder::find_crossings(std::span<const Face> old_faces,
+                                  std::span<const Face> new_faces, Crossings& crossings) const {
+  for (const Face& o : old_faces)
+    for (const Face& n : new_faces) {
+      if (!boxes_overlap(domain_, o, n)) continue;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) {
+          const int a = o[i], b = o[(i + 1) % 3], c = n[j], d = n[(j + 1) % 3];
+          if (segments_cross_properly(domain_[a], domain_[b], domain_[c], domain_[d]))
+            crossings.get(a, b, c, d);
+        }
+    }
+}
+
+/// Whether the group's glide would remove a jump below the filter's floor: its points' exact
+/// terms, queried in the order measure_overlay_jumps queries them (the same values).
+bool GlideBuilder::jumps_below_floor(const Group& g, const std::vector<int>& old_vertices,
+                                     const std::vector<int>& new_vertices, Crossings& crossings) {
+  MotionAt& motion = *motion_;
+  motion.reset(g.time);
+  double jump = 0.0;
+  for (int v : old_vertices)
+    if (!std::binary_search(new_vertices.begin(), new_vertices.end(), v)) {
+      const OverlayTerm self{v, 1.0};
+      jump = std::max(jump, point_jump(motion, v, {&self, 1}, barycentric(g.new_faces, v)));
+    }
+  for (int v : new_vertices)
+    if (!std::binary_search(old_vertices.begin(), old_vertices.end(), v)) {
+      const OverlayTerm self{v, 1.0};
+      jump = std::max(jump, point_jump(motion, v, barycentric(g.old_faces, v), {&self, 1}));
+    }
+  find_crossings(g.old_faces, g.new_faces, crossings);
+  for (const Crossings::Entry& c : crossings.list()) {
+    const OverlayTerm old_terms[2] = {{c.edges[0], 1.0 - c.u}, {c.edges[1], c.u}};
+    const OverlayTerm new_terms[2] = {{c.edges[2], 1.0 - c.w}, {c.edges[3], c.w}};
+    jump = std::max(jump, point_jump(motion, -1, old_terms, new_terms));
+  }
+  return !(jump >= least_);  // as limit_overlay_glides keeps them
+}
 
 std::vector<OverlayTerm> GlideBuilder::barycentric(std::span<const Face> faces, int v) const {
   std::vector<OverlayTerm> terms;
@@ -379,18 +445,21 @@ void GlideBuilder::build(Group& g) {
     ++stats_.empty_window;
     return;
   }
-  Crossings crossings(domain_);
-  std::vector<Face> faces;
-  if (!overlay(g.old_faces, new_faces, crossings, faces)) {
-    ++stats_.failed;
-    return;
-  }
   std::vector<int> old_vertices, new_vertices;
   for (const Face& f : g.old_faces) old_vertices.insert(old_vertices.end(), f.begin(), f.end());
   for (const Face& f : new_faces) new_vertices.insert(new_vertices.end(), f.begin(), f.end());
   for (auto* list : {&old_vertices, &new_vertices}) {
     std::sort(list->begin(), list->end());
     list->erase(std::unique(list->begin(), list->end()), list->end());
+  }
+  Crossings crossings(domain_);
+  // (A side glide takes its twin's jump, limit_overlay_glides: it is always built.)
+  if (motion_ && side[0] < 0 && jumps_below_floor(g, old_vertices, new_vertices, crossings))
+    return;
+  std::vector<Face> faces;
+  if (!overlay(g.old_faces, new_faces, crossings, faces)) {
+    ++stats_.failed;
+    return;
   }
   OverlayGlide glide;
   glide.begin = begin;
@@ -454,17 +523,10 @@ void measure_overlay_jumps(const MorphProblem& problem, const Geomorph& anchors,
     motion.reset(g.end);
     double jump = 0.0;
     for (const OverlayPoint& p : glides.points_of(g)) {
-      // Just before the stamp: a vertex the group removes has completed its own glide.
-      auto at = [&](int v) {
-        return v == p.vertex ? motion.position_before_removal(v) : motion.position(v);
-      };
-      Vec3 a = Vec3::Zero(), b = Vec3::Zero();
       const bool have_exact = glides.exact_terms.size() == glides.terms.size();
       const OverlayTerm* exact = (have_exact ? glides.exact_terms : glides.terms).data() + p.first_term;
-      for (std::uint32_t k = 0; k < p.old_terms; ++k) a += exact[k].weight * at(exact[k].vertex);
-      for (std::uint32_t k = p.old_terms; k < p.old_terms + p.new_terms; ++k)
-        b += exact[k].weight * motion.position(exact[k].vertex);
-      jump = std::max(jump, (a - b).norm());
+      jump = std::max(jump, point_jump(motion, p.vertex, {exact, p.old_terms},
+                                       {exact + p.old_terms, p.new_terms}));
     }
     glides.jumps[i] = jump;
   }
@@ -477,7 +539,8 @@ double overlay_weight(const OverlayGlide& glide, double t) {
 }
 
 OverlayGlides compute_overlay_glides(const MorphProblem& problem, const OperationLog& log,
-                                     double window, OverlayGlideStats* stats_out) {
+                                     double window, OverlayGlideStats* stats_out,
+                                     const OverlayJumpFilter* filter) {
   OverlayGlides out;
   OverlayGlideStats stats;
   std::vector<Point2> domain;
@@ -487,7 +550,7 @@ OverlayGlides compute_overlay_glides(const MorphProblem& problem, const Operatio
   std::vector<double> created(static_cast<std::size_t>(replay.triangle_capacity()), -1.0);
   // Per triangle id made at the current stamp: the op (index in the stamp's block) and entry.
   std::vector<std::array<int, 2>> made(created.size(), {-1, -1});
-  GlideBuilder builder(problem, domain, std::max(0.0, window), out, stats);
+  GlideBuilder builder(problem, domain, std::max(0.0, window), out, stats, filter);
   std::vector<int> parent, new_ids;  // union-find over the ops of one stamp
   auto root = [&](int i) {
     while (parent[i] != i) i = parent[i] = parent[parent[i]];

@@ -103,9 +103,20 @@ struct OverlayGlideStats {
   long long empty_window = 0;   ///< a replaced triangle was created at the same stamp: no glide
 };
 
+/// Skips, before their overlay is built, the groups whose glide limit_overlay_glides would drop
+/// for its jump: groups inside the patch (not on a side: a side glide takes its twin's jump)
+/// whose jump (measure_overlay_jumps, the same values) is below `least`. Most groups jump far
+/// less than the threshold, and the overlay is the costly part. OverlayGlideStats::failed then
+/// counts only the groups whose overlay was built.
+struct OverlayJumpFilter {
+  const Geomorph* anchors = nullptr;  ///< as for measure_overlay_jumps
+  double least = 0.0;                 ///< absolute (overlay_jump_floor)
+};
+
 /// The overlay glides of one patch problem, windows `window` long (clamped as described above).
 OverlayGlides compute_overlay_glides(const MorphProblem& problem, const OperationLog& log,
-                                     double window, OverlayGlideStats* stats = nullptr);
+                                     double window, OverlayGlideStats* stats = nullptr,
+                                     const OverlayJumpFilter* filter = nullptr);
 
 /// Fills glides.jumps: the jump each group makes at its stamp without its glide, with the
 /// vertex glides of `anchors` (a Geomorph computed without overlays).
@@ -120,6 +131,10 @@ void measure_overlay_jumps(const MorphProblem& problem, const Geomorph& anchors,
 /// \return the number of glides dropped for the vertex bound
 long long limit_overlay_glides(const SurfaceMorph& morph, std::vector<OverlayGlides>& patches,
                                double min_jump);
+
+/// The absolute jump limit_overlay_glides keeps glides from: min_jump times the larger
+/// bounding-box diagonal of source and target.
+double overlay_jump_floor(const SurfaceMorph& morph, double min_jump);
 
 /// Smoothstep blend weight of a glide at t (0 at begin, 1 at end).
 double overlay_weight(const OverlayGlide& glide, double t);

@@ -52,7 +52,7 @@ class MaxTree {
 
 }  // namespace
 
-static double bounding_diagonal(const SurfaceMorph& morph) {
+double overlay_jump_floor(const SurfaceMorph& morph, double min_jump) {
   Vec3 lo[2], hi[2];
   for (int side = 0; side < 2; ++side) {
     lo[side] = Vec3::Constant(INFINITY);
@@ -62,7 +62,7 @@ static double bounding_diagonal(const SurfaceMorph& morph) {
     if (v.source_index >= 0) lo[0] = lo[0].cwiseMin(v.source), hi[0] = hi[0].cwiseMax(v.source);
     if (v.target_index >= 0) lo[1] = lo[1].cwiseMin(v.target), hi[1] = hi[1].cwiseMax(v.target);
   }
-  return std::max((hi[0] - lo[0]).norm(), (hi[1] - lo[1]).norm());
+  return min_jump * std::max((hi[0] - lo[0]).norm(), (hi[1] - lo[1]).norm());
 }
 
 /// The glides' twins: a glide of a group that changes a patch side and the glide of the same
@@ -111,7 +111,7 @@ void pair_side_glides(const SurfaceMorph& morph, std::vector<OverlayGlides>& pat
 
 long long limit_overlay_glides(const SurfaceMorph& morph, std::vector<OverlayGlides>& patches,
                                double min_jump) {
-  const double least = min_jump * bounding_diagonal(morph);
+  const double least = overlay_jump_floor(morph, min_jump);
   pair_side_glides(morph, patches);
   for (OverlayGlides& p : patches) {
     std::vector<char> keep(p.glides.size(), 1);
