@@ -44,14 +44,19 @@ class Crossings {
     if (a > b) std::swap(a, b);
     if (c > d) std::swap(c, d);
     const auto key = std::array<int, 4>{a, b, c, d};
-    auto [it, inserted] = index_.try_emplace(key, static_cast<int>(list_.size()));
-    if (inserted) {
-      const auto [u, w] = segment_crossing(domain_[a], domain_[b], domain_[c], domain_[d]);
-      const Point2& pa = domain_[a];
-      const Point2& pb = domain_[b];
-      list_.push_back({key, u, w, {pa.x + u * (pb.x - pa.x), pa.y + u * (pb.y - pa.y)}});
+    const int k = find(key);
+    if (k >= 0) return {~k, list_[k].at};
+    const auto [u, w] = segment_crossing(domain_[a], domain_[b], domain_[c], domain_[d]);
+    const Point2& pa = domain_[a];
+    const Point2& pb = domain_[b];
+    list_.push_back({key, u, w, {pa.x + u * (pb.x - pa.x), pa.y + u * (pb.y - pa.y)}});
+    const int added = static_cast<int>(list_.size()) - 1;
+    if (list_.size() > kScanned) {
+      if (index_.empty())
+        for (int i = 0; i < added; ++i) index_.emplace(list_[i].edges, i);
+      index_.emplace(key, added);
     }
-    return {~it->second, list_[it->second].at};
+    return {~added, list_[added].at};
   }
   struct Entry {
     std::array<int, 4> edges;
@@ -61,25 +66,55 @@ class Crossings {
   const std::vector<Entry>& list() const { return list_; }
 
  private:
+  /// Most groups have a few crossings: a scan of the list beats a map up to about this many.
+  static constexpr std::size_t kScanned = 16;
+  int find(const std::array<int, 4>& key) const {
+    if (list_.size() <= kScanned) {
+      for (std::size_t i = 0; i < list_.size(); ++i)
+        if (list_[i].edges == key) return static_cast<int>(i);
+      return -1;
+    }
+    const auto it = index_.find(key);
+    return it == index_.end() ? -1 : it->second;
+  }
+
   const std::vector<Point2>& domain_;
-  std::map<std::array<int, 4>, int> index_;
+  std::map<std::array<int, 4>, int> index_;  ///< filled once the list is longer than kScanned
   std::vector<Entry> list_;
 };
 
-bool boxes_overlap(const std::vector<Point2>& d, const Face& a, const Face& b) {
-  auto lo_hi = [&](const Face& f, int axis, bool hi) {
-    double r = axis == 0 ? d[f[0]].x : d[f[0]].y;
-    for (int k = 1; k < 3; ++k) {
-      const double x = axis == 0 ? d[f[k]].x : d[f[k]].y;
-      r = hi ? std::max(r, x) : std::min(r, x);
+/// A face's bounding box in the domain.
+struct Box {
+  double lo[2], hi[2];
+};
+
+Box box_of(const std::vector<Point2>& d, const Face& f) {
+  Box b{{d[f[0]].x, d[f[0]].y}, {d[f[0]].x, d[f[0]].y}};
+  for (int k = 1; k < 3; ++k) {
+    const double x[2] = {d[f[k]].x, d[f[k]].y};
+    for (int axis = 0; axis < 2; ++axis) {
+      b.lo[axis] = std::min(b.lo[axis], x[axis]);
+      b.hi[axis] = std::max(b.hi[axis], x[axis]);
     }
-    return r;
-  };
+  }
+  return b;
+}
+
+bool boxes_overlap(const Box& a, const Box& b) {
   for (int axis = 0; axis < 2; ++axis)
-    if (lo_hi(a, axis, true) < lo_hi(b, axis, false) || lo_hi(b, axis, true) < lo_hi(a, axis, false))
-      return false;
+    if (a.hi[axis] < b.lo[axis] || b.hi[axis] < a.lo[axis]) return false;
   return true;
 }
+
+/// The boxes of `faces`, into `out`.
+void boxes_of(const std::vector<Point2>& d, std::span<const Face> faces, std::vector<Box>& out) {
+  out.clear();
+  for (const Face& f : faces) out.push_back(box_of(d, f));
+}
+
+/// Edges with a common vertex never cross properly (an orientation through it is exactly 0):
+/// most old and new edges of a group share one, and this skips their four orientation tests.
+bool share_endpoint(int a, int b, int c, int d) { return a == c || a == d || b == c || b == d; }
 
 /// 1 - cos of the smallest angle of a 2D triangle (ordered like the angle).
 double domain_angle_quality(const Point2& a, const Point2& b, const Point2& c) {
@@ -138,17 +173,18 @@ double signed_area(const Point2& a, const Point2& b, const Point2& c) {
   return 0.5 * ((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x));
 }
 
-/// Directed edges of `faces` without their reverse: the region's boundary, sorted.
-std::vector<std::array<int, 2>> boundary_of(std::span<const Face> faces) {
-  std::vector<std::array<int, 2>> edges;
+/// Directed edges of `faces` without their reverse: the region's boundary, sorted, into `out`
+/// (`edges`: scratch; both reused from group to group).
+void boundary_of(std::span<const Face> faces, std::vector<std::array<int, 2>>& edges,
+                 std::vector<std::array<int, 2>>& out) {
+  edges.clear();
   for (const Face& f : faces)
     for (int k = 0; k < 3; ++k) edges.push_back({f[k], f[(k + 1) % 3]});
   std::sort(edges.begin(), edges.end());
-  std::vector<std::array<int, 2>> out;
+  out.clear();
   for (const auto& e : edges)
     if (!std::binary_search(edges.begin(), edges.end(), std::array<int, 2>{e[1], e[0]}))
       out.push_back(e);
-  return out;
 }
 
 /// The jump a moving point makes at its glide's stamp without the glide, from its exact terms:
@@ -189,7 +225,7 @@ class GlideBuilder {
   bool overlay(std::span<const Face> old_faces, std::span<const Face> new_faces,
                Crossings& crossings, std::vector<Face>& faces);
   void find_crossings(std::span<const Face> old_faces, std::span<const Face> new_faces,
-                      Crossings& crossings) const;
+                      Crossings& crossings);
   bool jumps_below_floor(const Group& g, const std::vector<int>& old_vertices,
                          const std::vector<int>& new_vertices, Crossings& crossings);
   void add_point(int vertex, std::span<const OverlayTerm> old_terms,
@@ -206,22 +242,30 @@ class GlideBuilder {
   OverlayGlideStats& stats_;
   std::optional<MotionAt> motion_;  ///< with a filter: the anchors' motion
   double least_ = 0.0;
+  // Scratch reused from group to group.
+  std::vector<Box> new_boxes_;
+  std::vector<std::array<int, 2>> edges_, old_boundary_, new_boundary_;
 };
 
 /// Every proper crossing of an old and a new edge, found in the order overlay() meets them (so
 /// the crossings' numbering is the same whether or not this ran first).
 void GlideBuilder::find_crossings(std::span<const Face> old_faces,
-                                  std::span<const Face> new_faces, Crossings& crossings) const {
-  for (const Face& o : old_faces)
-    for (const Face& n : new_faces) {
-      if (!boxes_overlap(domain_, o, n)) continue;
+                                  std::span<const Face> new_faces, Crossings& crossings) {
+  boxes_of(domain_, new_faces, new_boxes_);
+  for (const Face& o : old_faces) {
+    const Box old_box = box_of(domain_, o);
+    for (std::size_t ni = 0; ni < new_faces.size(); ++ni) {
+      if (!boxes_overlap(old_box, new_boxes_[ni])) continue;
+      const Face& n = new_faces[ni];
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
           const int a = o[i], b = o[(i + 1) % 3], c = n[j], d = n[(j + 1) % 3];
-          if (segments_cross_properly(domain_[a], domain_[b], domain_[c], domain_[d]))
+          if (!share_endpoint(a, b, c, d) &&
+              segments_cross_properly(domain_[a], domain_[b], domain_[c], domain_[d]))
             crossings.get(a, b, c, d);
         }
     }
+  }
 }
 
 /// Whether the group's glide would remove a jump below the filter's floor: its points' exact
@@ -277,9 +321,12 @@ bool GlideBuilder::overlay(std::span<const Face> old_faces, std::span<const Face
   std::vector<Labelled> poly;
   double old_area = 0.0, overlay_area = 0.0;
   for (const Face& o : old_faces) old_area += signed_area(domain_[o[0]], domain_[o[1]], domain_[o[2]]);
-  for (const Face& o : old_faces)
-    for (const Face& n : new_faces) {
-      if (!boxes_overlap(domain_, o, n)) continue;
+  boxes_of(domain_, new_faces, new_boxes_);
+  for (const Face& o : old_faces) {
+    const Box old_box = box_of(domain_, o);
+    for (std::size_t ni = 0; ni < new_faces.size(); ++ni) {
+      const Face& n = new_faces[ni];
+      if (!boxes_overlap(old_box, new_boxes_[ni])) continue;
       poly.clear();
       auto add = [&](const Labelled& l) {
         for (const Labelled& p : poly)
@@ -296,7 +343,8 @@ bool GlideBuilder::overlay(std::span<const Face> old_faces, std::span<const Face
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
           const int a = o[i], b = o[(i + 1) % 3], c = n[j], d = n[(j + 1) % 3];
-          if (segments_cross_properly(domain_[a], domain_[b], domain_[c], domain_[d]))
+          if (!share_endpoint(a, b, c, d) &&
+              segments_cross_properly(domain_[a], domain_[b], domain_[c], domain_[d]))
             add(crossings.get(a, b, c, d));
         }
       const std::size_t before = faces.size();
@@ -308,6 +356,7 @@ bool GlideBuilder::overlay(std::span<const Face> old_faces, std::span<const Face
         overlay_area += signed_area(at(faces[k][0]), at(faces[k][1]), at(faces[k][2]));
       }
     }
+  }
   // Every overlay face lies in one old triangle: their areas add up to the region's.
   return std::abs(overlay_area - old_area) <= 1e-9 * std::abs(old_area);
 }
@@ -422,8 +471,10 @@ std::array<int, 3> side_split(const std::vector<std::array<int, 2>>& old_boundar
 void GlideBuilder::build(Group& g) {
   ++stats_.groups;
   const std::vector<Face>& new_faces = g.new_faces;
-  const std::vector<std::array<int, 2>> old_boundary = boundary_of(g.old_faces);
-  const std::vector<std::array<int, 2>> new_boundary = boundary_of(new_faces);
+  boundary_of(g.old_faces, edges_, old_boundary_);
+  boundary_of(new_faces, edges_, new_boundary_);
+  const std::vector<std::array<int, 2>>& old_boundary = old_boundary_;
+  const std::vector<std::array<int, 2>>& new_boundary = new_boundary_;
   std::array<int, 3> side{-1, -1, -1};
   if (old_boundary != new_boundary) {
     side = side_split(old_boundary, new_boundary, domain_);
