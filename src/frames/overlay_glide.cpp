@@ -10,6 +10,7 @@
 #include <limits>
 #include <numeric>
 #include <optional>
+#include <tuple>
 
 #include "core/predicates.h"
 #include "frames/geomorph.h"
@@ -245,27 +246,61 @@ class GlideBuilder {
   // Scratch reused from group to group.
   std::vector<Box> new_boxes_;
   std::vector<std::array<int, 2>> edges_, old_boundary_, new_boundary_;
+  struct FaceEdge {
+    int a, b;     ///< a < b
+    int face, i;  ///< the first face holding it, edge (face[i], face[i + 1])
+  };
+  std::vector<FaceEdge> old_edges_, new_edges_, old_only_, new_only_;
 };
 
-/// Every proper crossing of an old and a new edge, found in the order overlay() meets them (so
-/// the crossings' numbering is the same whether or not this ran first).
+/// Every proper crossing of an old and a new edge, in the order overlay() meets them (so the
+/// crossings' numbering is the same whether or not this ran first). An edge of both
+/// triangulations crosses none of either, so only old-only edges meet new-only ones; overlay()
+/// meets a crossing first at the first old face holding its old edge, then the first new face
+/// holding its new edge (their boxes overlap: both hold the crossing), edge positions i, j.
 void GlideBuilder::find_crossings(std::span<const Face> old_faces,
                                   std::span<const Face> new_faces, Crossings& crossings) {
-  boxes_of(domain_, new_faces, new_boxes_);
-  for (const Face& o : old_faces) {
-    const Box old_box = box_of(domain_, o);
-    for (std::size_t ni = 0; ni < new_faces.size(); ++ni) {
-      if (!boxes_overlap(old_box, new_boxes_[ni])) continue;
-      const Face& n = new_faces[ni];
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) {
-          const int a = o[i], b = o[(i + 1) % 3], c = n[j], d = n[(j + 1) % 3];
-          if (!share_endpoint(a, b, c, d) &&
-              segments_cross_properly(domain_[a], domain_[b], domain_[c], domain_[d]))
-            crossings.get(a, b, c, d);
-        }
+  auto edges_of = [](std::span<const Face> faces, std::vector<FaceEdge>& out) {
+    out.clear();
+    for (int f = 0; f < static_cast<int>(faces.size()); ++f)
+      for (int i = 0; i < 3; ++i) {
+        const int a = faces[f][i], b = faces[f][(i + 1) % 3];
+        out.push_back({std::min(a, b), std::max(a, b), f, i});
+      }
+    // One entry per edge, its first face (and position) kept.
+    std::sort(out.begin(), out.end(), [](const FaceEdge& x, const FaceEdge& y) {
+      return std::tie(x.a, x.b, x.face, x.i) < std::tie(y.a, y.b, y.face, y.i);
+    });
+    out.erase(std::unique(out.begin(), out.end(),
+                          [](const FaceEdge& x, const FaceEdge& y) { return x.a == y.a && x.b == y.b; }),
+              out.end());
+  };
+  edges_of(old_faces, old_edges_);
+  edges_of(new_faces, new_edges_);
+  auto by_ends = [](const FaceEdge& x, const FaceEdge& y) {
+    return std::tie(x.a, x.b) < std::tie(y.a, y.b);
+  };
+  struct Found {
+    int old_face, new_face, i, j, a, b, c, d;
+  };
+  // The edges of only one of the two (both lists sorted, so a merge finds the common ones).
+  old_only_.clear();
+  new_only_.clear();
+  std::set_difference(old_edges_.begin(), old_edges_.end(), new_edges_.begin(), new_edges_.end(),
+                      std::back_inserter(old_only_), by_ends);
+  std::set_difference(new_edges_.begin(), new_edges_.end(), old_edges_.begin(), old_edges_.end(),
+                      std::back_inserter(new_only_), by_ends);
+  std::vector<Found> found;
+  for (const FaceEdge& o : old_only_)
+    for (const FaceEdge& n : new_only_) {
+      if (share_endpoint(o.a, o.b, n.a, n.b)) continue;
+      if (segments_cross_properly(domain_[o.a], domain_[o.b], domain_[n.a], domain_[n.b]))
+        found.push_back({o.face, n.face, o.i, n.i, o.a, o.b, n.a, n.b});
     }
-  }
+  std::sort(found.begin(), found.end(), [](const Found& x, const Found& y) {
+    return std::tie(x.old_face, x.new_face, x.i, x.j) < std::tie(y.old_face, y.new_face, y.i, y.j);
+  });
+  for (const Found& f : found) crossings.get(f.a, f.b, f.c, f.d);
 }
 
 /// Whether the group's glide would remove a jump below the filter's floor: its points' exact
