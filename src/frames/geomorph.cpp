@@ -225,14 +225,14 @@ MotionAt::Memo& MotionAt::memo(int v) {
 }
 
 Vec3 MotionAt::position(int v) {
-  if (!geomorph_) return plain(v);
+  if (!geomorph_) return problem_.position_at(v, motion_);
   Memo& m = memo(v);
   if (m.state == 2) return m.value;
   if (m.state == 1 || depth_ >= kMaxGlideDepth) {
     // A cycle (v glides onto a surface through a vertex that glides onto one through v), or a
     // chain too deep for the stack: use the last guess and solve by repeated passes below.
     cycle_ = true;
-    return m.has_value ? m.value : plain(v);
+    return m.has_value ? m.value : problem_.position_at(v, motion_);
   }
   if (depth_ > 0) return resolve(v);
   // The glides are linear in each other with weights below 1, so passes that start from the
@@ -260,21 +260,6 @@ Vec3 MotionAt::resolve(int v) {
   return value;
 }
 
-Vec3 MotionAt::plain(int v) {
-  const MotionFrame& f = motion_;
-  if (!(f.t > 0.0 && f.t < 1.0) || f.shaped || f.interpolation == Interpolation::linear)
-    return problem_.position_at(v, f);
-  if (shapes_.empty()) {
-    shapes_.resize(problem_.vertices.size());
-    has_shapes_.assign(problem_.vertices.size(), 0);
-  }
-  if (!has_shapes_[v]) {
-    shapes_[v] = f.shapes(problem_.vertices[v].source, problem_.vertices[v].target);
-    has_shapes_[v] = 1;
-  }
-  return f.blend(shapes_[v]);
-}
-
 Vec3 MotionAt::position_before_removal(int v) { return evaluate(v, true); }
 
 Vec3 MotionAt::anchor_point(const Geomorph& anchors, const SurfaceAnchor& anchor) {
@@ -284,7 +269,7 @@ Vec3 MotionAt::anchor_point(const Geomorph& anchors, const SurfaceAnchor& anchor
 }
 
 Vec3 MotionAt::evaluate(int v, bool removal_complete) {
-  Vec3 p = plain(v);
+  Vec3 p = problem_.position_at(v, motion_);
   if (!geomorph_) return p;
   // Outside its lifetime a vertex is taken to sit on the surface it will split or has left:
   // a glide toward a surface that holds a vertex not inserted yet (or removed already) is then

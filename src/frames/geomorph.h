@@ -157,8 +157,6 @@ class MotionAt {
  private:
   Vec3 evaluate(int v, bool removal_complete);
   Vec3 resolve(int v);
-  /// problem_.position_at(v, motion_), with the vertex's shapes kept across resets.
-  Vec3 plain(int v);
 
   const MorphProblem& problem_;
   const Geomorph* geomorph_;
@@ -177,11 +175,6 @@ class MotionAt {
   bool cycle_ = false;
   std::vector<int> touched_;  ///< vertices resolved in the current top-level pass
   std::vector<Memo> memo_;
-  /// Per vertex (normalized and rigid trajectories): its MotionFrame::shapes, which do not
-  /// depend on t, once computed (`has_shapes_`); the divisions and the back rotation are most of
-  /// a position's cost.
-  std::vector<MotionFrame::Shapes> shapes_;
-  std::vector<char> has_shapes_;
 };
 
 }  // namespace metamorph

@@ -35,20 +35,12 @@ Vec3 MotionFrame::position(const Vec3& source, const Vec3& target) const {
   if (t <= 0.0) return source;
   if (t >= 1.0) return target;
   if (interpolation == Interpolation::linear) return (1.0 - t) * source + t * target;
-  return blend(shapes(source, target));
-}
-
-MotionFrame::Shapes MotionFrame::shapes(const Vec3& source, const Vec3& target) const {
   const Placement &ps = source_placement, &pt = target_placement;
   // Shapes blend in the source's orientation; the blend turns by the interpolated rotation.
-  // At t = 1 this is c_t + s_t * R * R^-1 * (g - c_t) / s_t = g (exactly, by position()'s branch).
+  // At t = 1 this is c_t + s_t * R * R^-1 * (g - c_t) / s_t = g (exactly, by the branch above).
   const Vec3 source_shape = (source - ps.center) / ps.size;
   const Vec3 target_shape = back * ((target - pt.center) / pt.size);
-  return {source_shape, target_shape};
-}
-
-Vec3 MotionFrame::blend(const Shapes& s) const {
-  const Vec3 shape = (1.0 - t) * s.source + t * s.target;
+  const Vec3 shape = (1.0 - t) * source_shape + t * target_shape;
   return center + size * (turn * shape);
 }
 

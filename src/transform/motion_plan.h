@@ -42,17 +42,6 @@ struct MotionFrame {
   /// The point at t of a vertex moving from `source` to `target`: exactly `source` at t <= 0
   /// and `target` at t >= 1.
   Vec3 position(const Vec3& source, const Vec3& target) const;
-
-  /// The two normalized shapes position() blends when 0 < t < 1 and the interpolation is not
-  /// linear. They do not depend on t (only on the placements and the rotation), so a caller
-  /// that evaluates a vertex at many times may keep them: blend(shapes(s, g)) is position(s, g)
-  /// bit for bit there.
-  struct Shapes {
-    Vec3 source, target;
-  };
-  Shapes shapes(const Vec3& source, const Vec3& target) const;
-  /// \pre 0 < t < 1, interpolation not linear
-  Vec3 blend(const Shapes& shapes) const;
 };
 
 /// The interpolation as resolved (never Interpolation::automatic), the placements and the
