@@ -164,6 +164,8 @@ struct SeriesRow {
   int n = 0;
   nlohmann::json stats;
   long peak_kib = 0;
+  double cpu = 0.0;  ///< the child's user + system seconds (all threads)
+  std::string load;  ///< load averages when it ended
 };
 
 /// A generated closed pair of n vertices each (blobby and ellipsoid, fixed seeds) morphed end
@@ -202,6 +204,9 @@ SeriesRow series_row(int n, int frames, int threads) {
   SeriesRow row;
   row.n = n;
   row.peak_kib = usage.ru_maxrss;
+  row.cpu = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+            1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+  row.load = load_average();
   {
     std::ifstream in(dir / "out" / "stats.json");
     row.stats = nlohmann::json::parse(in);
@@ -478,18 +483,20 @@ int main(int argc, char** argv) {
         "n), relative to the smallest size: flat means n log n growth.\n\n",
         frames);
     std::printf(
-        "| n | total s | c | peak MiB | load s | layout s | embed s | schedule s | frames s | "
-        "popping s |\n|---|---|---|---|---|---|---|---|---|---|\n");
+        "| n | total s | c | CPU s | peak MiB | load s | layout s | embed s | schedule s | "
+        "geomorph s | frames s | popping s | load average |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     const double base_c = rows_n.front().stats["seconds"]["total"].get<double>() /
                           (rows_n.front().n * std::log2(rows_n.front().n));
     for (const SeriesRow& r : rows_n) {
       const auto& sec = r.stats["seconds"];
       const double total = sec["total"].get<double>();
-      std::printf("| %d | %.3f | %.2f | %.0f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f |\n", r.n,
-                  total, total / (r.n * std::log2(r.n)) / base_c, r.peak_kib / 1024.0,
-                  sec["load"].get<double>(), sec["layout"].get<double>(),
-                  sec["embed"].get<double>(), sec["schedule"].get<double>(),
-                  sec["frames"].get<double>(), sec["popping"].get<double>());
+      std::printf(
+          "| %d | %.3f | %.2f | %.2f | %.0f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %s |\n",
+          r.n, total, total / (r.n * std::log2(r.n)) / base_c, r.cpu, r.peak_kib / 1024.0,
+          sec["load"].get<double>(), sec["layout"].get<double>(), sec["embed"].get<double>(),
+          sec["schedule"].get<double>(), sec.value("geomorph", 0.0), sec["frames"].get<double>(),
+          sec["popping"].get<double>(), r.load.c_str());
     }
   }
   return 0;

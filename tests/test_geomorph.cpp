@@ -8,6 +8,7 @@
 
 #include "frames/frame_sequence.h"
 #include "frames/geomorph.h"
+#include "frames/overlay_glide.h"
 #include "frames/popping.h"
 #include "frames/triangle_quality.h"
 #include "mesh/generate.h"
@@ -115,6 +116,45 @@ TEST(Geomorph, FramesAreTheSameForAnyThreadCount) {
   // And geomorphs do change the in-between frames (they are not a no-op).
   SurfaceFrameBuilder plain(run.morph);
   EXPECT_NE(plain.frame_at(times[4]).mesh.positions, a[4].positions);
+}
+
+// The overlay glides skip, before building their overlay, the groups whose jump is below the
+// keep threshold (OverlayJumpFilter): the kept glides must be those of building every group,
+// measuring every jump and limiting afterwards.
+TEST(Geomorph, OverlayJumpFilterKeepsTheSameGlides) {
+  const ClosedRun run = generated_closed_run();
+  GeomorphOptions options;
+  options.overlay_min_jump = 0.0005;  // (a low threshold: glides kept and skipped)
+  const SurfaceGeomorph filtered = compute_geomorphs(run.morph, options, 1);
+  std::vector<OverlayGlides> every(run.morph.patches.size());
+  long long built = 0;
+  for (std::size_t i = 0; i < every.size(); ++i) {
+    const PatchMorph& p = run.morph.patches[i];
+    every[i] = compute_overlay_glides(p.problem, p.transformation.log, options.window);
+    measure_overlay_jumps(p.problem, Geomorph(p.problem, p.transformation.log, options), every[i]);
+    built += static_cast<long long>(every[i].glides.size());
+  }
+  limit_overlay_glides(run.morph, every, options.overlay_min_jump);
+  long long kept = 0;
+  ASSERT_EQ(filtered.overlays.size(), every.size());
+  for (std::size_t i = 0; i < every.size(); ++i) {
+    const OverlayGlides &a = filtered.overlays[i], &b = every[i];
+    kept += static_cast<long long>(b.glides.size());
+    ASSERT_EQ(a.glides.size(), b.glides.size()) << "patch " << i;
+    for (std::size_t g = 0; g < a.glides.size(); ++g) {
+      EXPECT_EQ(a.glides[g].begin, b.glides[g].begin);
+      EXPECT_EQ(a.glides[g].end, b.glides[g].end);
+    }
+    EXPECT_EQ(a.old_triangles, b.old_triangles);
+    EXPECT_EQ(a.faces, b.faces);
+    ASSERT_EQ(a.terms.size(), b.terms.size());
+    for (std::size_t k = 0; k < a.terms.size(); ++k) {
+      EXPECT_EQ(a.terms[k].vertex, b.terms[k].vertex);
+      EXPECT_EQ(a.terms[k].weight, b.terms[k].weight);
+    }
+  }
+  EXPECT_GT(kept, 0);
+  EXPECT_LT(kept, built);  // the threshold dropped some: the filter had groups to skip
 }
 
 TEST(TriangleQuality, MeasuresAnglesAndAspectRatios) {
