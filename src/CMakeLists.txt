@@ -62,6 +62,7 @@ add_library(metamorph_lib
   frames/overlay_glide.cpp
   frames/overlay_glide_limit.cpp
   frames/shape_trajectories.cpp
+  frames/arap_carrier.cpp
   frames/morph_file.cpp
   frames/morph_replay_check.cpp
   frames/popping.cpp
@@ -76,6 +77,7 @@ add_library(metamorph_lib
   correspondence/orientation_operator.cpp
   correspondence/functional_map.cpp
   correspondence/zoomout.cpp
+  correspondence/nonrigid_refinement.cpp
   correspondence/geodesic_extremities.cpp
   correspondence/map_orientation.cpp
   correspondence/tip_matching.cpp

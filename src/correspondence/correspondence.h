@@ -11,14 +11,16 @@
 //   3. the candidates that turn triangles over are reflections and never chosen
 //      (map_orientation.h); of the others the one whose geodesic distances agree best wins,
 //      the extrinsic fit breaking near-ties; the runner-up (a different map) is kept;
-//   4. the winner's tips become the feature pairs, its dense map is carried to the full
-//      meshes, and its farthest-point samples are offered as inside features.
+//   4. the winner's map is refined by deforming the source onto the target
+//      (nonrigid_refinement.h); its tips become the feature pairs, its dense map is carried to
+//      the full meshes, and its farthest-point samples are offered as inside features.
 // 1-3 seed pairs (--pairs) become landmark descriptors and fixed features.
 
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "correspondence/nonrigid_refinement.h"
 #include "correspondence/spectral_shape.h"
 #include "correspondence/symmetric_alignment.h"
 #include "correspondence/tip_matching.h"
@@ -46,6 +48,10 @@ struct CorrespondenceOptions {
   /// nearest-neighbour searches, weighing like this many eigenfunctions (0: not used).
   double symmetry_weight = 4.0;
   ZoomOutOptions zoomout;
+  /// Deform the source onto the target from the chosen map and take where it lands
+  /// (nonrigid_refinement.h): the map then follows differences in proportion inside each part.
+  bool refine = true;
+  NonrigidOptions nonrigid;
   TipMatchingOptions tips;
   std::vector<VertexPair> seeds;     ///< 1-3 user pairs (full mesh vertices)
   std::filesystem::path seeds_file;  ///< named in the error when the seeds contradict
