@@ -1,5 +1,6 @@
-// Over 500 lines: grouping the log, clipping the old against the new triangles (the exact
-// overlay) and placing its moving points share one GlideBuilder state; which glides a morph
+// Over 500 lines: grouping the log, the jump pre-pass that skips groups below the keep
+// threshold, clipping the old against the new triangles (the exact overlay) and placing its
+// moving points share one GlideBuilder state; which glides a morph
 // keeps is frames/overlay_glide_limit.cpp.
 #include "frames/overlay_glide.h"
 
