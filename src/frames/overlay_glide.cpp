@@ -1,5 +1,6 @@
-// Over 500 lines: grouping the log, clipping the old against the new triangles (the exact
-// overlay) and placing its moving points share one GlideBuilder state; which glides a morph
+// Over 500 lines: grouping the log, the jump pre-pass that skips groups below the keep
+// threshold, clipping the old against the new triangles (the exact overlay) and placing its
+// moving points share one GlideBuilder state; which glides a morph
 // keeps is frames/overlay_glide_limit.cpp.
 #include "frames/overlay_glide.h"
 
@@ -9,6 +10,8 @@
 #include <map>
 #include <limits>
 #include <numeric>
+#include <optional>
+#include <tuple>
 
 #include "core/predicates.h"
 #include "frames/geomorph.h"
@@ -43,14 +46,19 @@ class Crossings {
     if (a > b) std::swap(a, b);
     if (c > d) std::swap(c, d);
     const auto key = std::array<int, 4>{a, b, c, d};
-    auto [it, inserted] = index_.try_emplace(key, static_cast<int>(list_.size()));
-    if (inserted) {
-      const auto [u, w] = segment_crossing(domain_[a], domain_[b], domain_[c], domain_[d]);
-      const Point2& pa = domain_[a];
-      const Point2& pb = domain_[b];
-      list_.push_back({key, u, w, {pa.x + u * (pb.x - pa.x), pa.y + u * (pb.y - pa.y)}});
+    const int k = find(key);
+    if (k >= 0) return {~k, list_[k].at};
+    const auto [u, w] = segment_crossing(domain_[a], domain_[b], domain_[c], domain_[d]);
+    const Point2& pa = domain_[a];
+    const Point2& pb = domain_[b];
+    list_.push_back({key, u, w, {pa.x + u * (pb.x - pa.x), pa.y + u * (pb.y - pa.y)}});
+    const int added = static_cast<int>(list_.size()) - 1;
+    if (list_.size() > kScanned) {
+      if (index_.empty())
+        for (int i = 0; i < added; ++i) index_.emplace(list_[i].edges, i);
+      index_.emplace(key, added);
     }
-    return {~it->second, list_[it->second].at};
+    return {~added, list_[added].at};
   }
   struct Entry {
     std::array<int, 4> edges;
@@ -60,25 +68,55 @@ class Crossings {
   const std::vector<Entry>& list() const { return list_; }
 
  private:
+  /// Most groups have a few crossings: a scan of the list beats a map up to about this many.
+  static constexpr std::size_t kScanned = 16;
+  int find(const std::array<int, 4>& key) const {
+    if (list_.size() <= kScanned) {
+      for (std::size_t i = 0; i < list_.size(); ++i)
+        if (list_[i].edges == key) return static_cast<int>(i);
+      return -1;
+    }
+    const auto it = index_.find(key);
+    return it == index_.end() ? -1 : it->second;
+  }
+
   const std::vector<Point2>& domain_;
-  std::map<std::array<int, 4>, int> index_;
+  std::map<std::array<int, 4>, int> index_;  ///< filled once the list is longer than kScanned
   std::vector<Entry> list_;
 };
 
-bool boxes_overlap(const std::vector<Point2>& d, const Face& a, const Face& b) {
-  auto lo_hi = [&](const Face& f, int axis, bool hi) {
-    double r = axis == 0 ? d[f[0]].x : d[f[0]].y;
-    for (int k = 1; k < 3; ++k) {
-      const double x = axis == 0 ? d[f[k]].x : d[f[k]].y;
-      r = hi ? std::max(r, x) : std::min(r, x);
+/// A face's bounding box in the domain.
+struct Box {
+  double lo[2], hi[2];
+};
+
+Box box_of(const std::vector<Point2>& d, const Face& f) {
+  Box b{{d[f[0]].x, d[f[0]].y}, {d[f[0]].x, d[f[0]].y}};
+  for (int k = 1; k < 3; ++k) {
+    const double x[2] = {d[f[k]].x, d[f[k]].y};
+    for (int axis = 0; axis < 2; ++axis) {
+      b.lo[axis] = std::min(b.lo[axis], x[axis]);
+      b.hi[axis] = std::max(b.hi[axis], x[axis]);
     }
-    return r;
-  };
+  }
+  return b;
+}
+
+bool boxes_overlap(const Box& a, const Box& b) {
   for (int axis = 0; axis < 2; ++axis)
-    if (lo_hi(a, axis, true) < lo_hi(b, axis, false) || lo_hi(b, axis, true) < lo_hi(a, axis, false))
-      return false;
+    if (a.hi[axis] < b.lo[axis] || b.hi[axis] < a.lo[axis]) return false;
   return true;
 }
+
+/// The boxes of `faces`, into `out`.
+void boxes_of(const std::vector<Point2>& d, std::span<const Face> faces, std::vector<Box>& out) {
+  out.clear();
+  for (const Face& f : faces) out.push_back(box_of(d, f));
+}
+
+/// Edges with a common vertex never cross properly (an orientation through it is exactly 0):
+/// most old and new edges of a group share one, and this skips their four orientation tests.
+bool share_endpoint(int a, int b, int c, int d) { return a == c || a == d || b == c || b == d; }
 
 /// 1 - cos of the smallest angle of a 2D triangle (ordered like the angle).
 double domain_angle_quality(const Point2& a, const Point2& b, const Point2& c) {
@@ -137,17 +175,30 @@ double signed_area(const Point2& a, const Point2& b, const Point2& c) {
   return 0.5 * ((b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x));
 }
 
-/// Directed edges of `faces` without their reverse: the region's boundary, sorted.
-std::vector<std::array<int, 2>> boundary_of(std::span<const Face> faces) {
-  std::vector<std::array<int, 2>> edges;
+/// Directed edges of `faces` without their reverse: the region's boundary, sorted, into `out`
+/// (`edges`: scratch; both reused from group to group).
+void boundary_of(std::span<const Face> faces, std::vector<std::array<int, 2>>& edges,
+                 std::vector<std::array<int, 2>>& out) {
+  edges.clear();
   for (const Face& f : faces)
     for (int k = 0; k < 3; ++k) edges.push_back({f[k], f[(k + 1) % 3]});
   std::sort(edges.begin(), edges.end());
-  std::vector<std::array<int, 2>> out;
+  out.clear();
   for (const auto& e : edges)
     if (!std::binary_search(edges.begin(), edges.end(), std::array<int, 2>{e[1], e[0]}))
       out.push_back(e);
-  return out;
+}
+
+/// The jump a moving point makes at its glide's stamp without the glide, from its exact terms:
+/// just before the stamp a vertex the group removes (`vertex`) has completed its own glide.
+double point_jump(MotionAt& motion, int vertex, std::span<const OverlayTerm> old_terms,
+                  std::span<const OverlayTerm> new_terms) {
+  Vec3 a = Vec3::Zero(), b = Vec3::Zero();
+  for (const OverlayTerm& t : old_terms)
+    a += t.weight * (t.vertex == vertex ? motion.position_before_removal(t.vertex)
+                                         : motion.position(t.vertex));
+  for (const OverlayTerm& t : new_terms) b += t.weight * motion.position(t.vertex);
+  return (a - b).norm();
 }
 
 /// The operations of one group, gathered while the log is replayed.
@@ -162,14 +213,23 @@ struct Group {
 class GlideBuilder {
  public:
   GlideBuilder(const MorphProblem& problem, const std::vector<Point2>& domain, double window,
-               OverlayGlides& out, OverlayGlideStats& stats)
-      : problem_(problem), domain_(domain), window_(window), out_(out), stats_(stats) {}
+               OverlayGlides& out, OverlayGlideStats& stats, const OverlayJumpFilter* filter)
+      : problem_(problem), domain_(domain), window_(window), out_(out), stats_(stats) {
+    if (filter && filter->anchors) {
+      least_ = filter->least;
+      motion_.emplace(problem, filter->anchors, 0.0);
+    }
+  }
 
   void build(Group& g);
 
  private:
   bool overlay(std::span<const Face> old_faces, std::span<const Face> new_faces,
                Crossings& crossings, std::vector<Face>& faces);
+  void find_crossings(std::span<const Face> old_faces, std::span<const Face> new_faces,
+                      Crossings& crossings);
+  bool jumps_below_floor(const Group& g, const std::vector<int>& old_vertices,
+                         const std::vector<int>& new_vertices, Crossings& crossings);
   void add_point(int vertex, std::span<const OverlayTerm> old_terms,
                  std::span<const OverlayTerm> new_terms);
   std::vector<OverlayTerm> barycentric(std::span<const Face> faces, int v) const;
@@ -182,7 +242,93 @@ class GlideBuilder {
   double window_;
   OverlayGlides& out_;
   OverlayGlideStats& stats_;
+  std::optional<MotionAt> motion_;  ///< with a filter: the anchors' motion
+  double least_ = 0.0;
+  // Scratch reused from group to group.
+  std::vector<Box> new_boxes_;
+  std::vector<std::array<int, 2>> edges_, old_boundary_, new_boundary_;
+  struct FaceEdge {
+    int a, b;     ///< a < b
+    int face, i;  ///< the first face holding it, edge (face[i], face[i + 1])
+  };
+  std::vector<FaceEdge> old_edges_, new_edges_, old_only_, new_only_;
 };
+
+/// Every proper crossing of an old and a new edge, in the order overlay() meets them (so the
+/// crossings' numbering is the same whether or not this ran first). An edge of both
+/// triangulations crosses none of either, so only old-only edges meet new-only ones; overlay()
+/// meets a crossing first at the first old face holding its old edge, then the first new face
+/// holding its new edge (their boxes overlap: both hold the crossing), edge positions i, j.
+void GlideBuilder::find_crossings(std::span<const Face> old_faces,
+                                  std::span<const Face> new_faces, Crossings& crossings) {
+  auto edges_of = [](std::span<const Face> faces, std::vector<FaceEdge>& out) {
+    out.clear();
+    for (int f = 0; f < static_cast<int>(faces.size()); ++f)
+      for (int i = 0; i < 3; ++i) {
+        const int a = faces[f][i], b = faces[f][(i + 1) % 3];
+        out.push_back({std::min(a, b), std::max(a, b), f, i});
+      }
+    // One entry per edge, its first face (and position) kept.
+    std::sort(out.begin(), out.end(), [](const FaceEdge& x, const FaceEdge& y) {
+      return std::tie(x.a, x.b, x.face, x.i) < std::tie(y.a, y.b, y.face, y.i);
+    });
+    out.erase(std::unique(out.begin(), out.end(),
+                          [](const FaceEdge& x, const FaceEdge& y) { return x.a == y.a && x.b == y.b; }),
+              out.end());
+  };
+  edges_of(old_faces, old_edges_);
+  edges_of(new_faces, new_edges_);
+  auto by_ends = [](const FaceEdge& x, const FaceEdge& y) {
+    return std::tie(x.a, x.b) < std::tie(y.a, y.b);
+  };
+  struct Found {
+    int old_face, new_face, i, j, a, b, c, d;
+  };
+  // The edges of only one of the two (both lists sorted, so a merge finds the common ones).
+  old_only_.clear();
+  new_only_.clear();
+  std::set_difference(old_edges_.begin(), old_edges_.end(), new_edges_.begin(), new_edges_.end(),
+                      std::back_inserter(old_only_), by_ends);
+  std::set_difference(new_edges_.begin(), new_edges_.end(), old_edges_.begin(), old_edges_.end(),
+                      std::back_inserter(new_only_), by_ends);
+  std::vector<Found> found;
+  for (const FaceEdge& o : old_only_)
+    for (const FaceEdge& n : new_only_) {
+      if (share_endpoint(o.a, o.b, n.a, n.b)) continue;
+      if (segments_cross_properly(domain_[o.a], domain_[o.b], domain_[n.a], domain_[n.b]))
+        found.push_back({o.face, n.face, o.i, n.i, o.a, o.b, n.a, n.b});
+    }
+  std::sort(found.begin(), found.end(), [](const Found& x, const Found& y) {
+    return std::tie(x.old_face, x.new_face, x.i, x.j) < std::tie(y.old_face, y.new_face, y.i, y.j);
+  });
+  for (const Found& f : found) crossings.get(f.a, f.b, f.c, f.d);
+}
+
+/// Whether the group's glide would remove a jump below the filter's floor: its points' exact
+/// terms, queried in the order measure_overlay_jumps queries them (the same values).
+bool GlideBuilder::jumps_below_floor(const Group& g, const std::vector<int>& old_vertices,
+                                     const std::vector<int>& new_vertices, Crossings& crossings) {
+  MotionAt& motion = *motion_;
+  motion.reset(g.time);
+  double jump = 0.0;
+  for (int v : old_vertices)
+    if (!std::binary_search(new_vertices.begin(), new_vertices.end(), v)) {
+      const OverlayTerm self{v, 1.0};
+      jump = std::max(jump, point_jump(motion, v, {&self, 1}, barycentric(g.new_faces, v)));
+    }
+  for (int v : new_vertices)
+    if (!std::binary_search(old_vertices.begin(), old_vertices.end(), v)) {
+      const OverlayTerm self{v, 1.0};
+      jump = std::max(jump, point_jump(motion, v, barycentric(g.old_faces, v), {&self, 1}));
+    }
+  find_crossings(g.old_faces, g.new_faces, crossings);
+  for (const Crossings::Entry& c : crossings.list()) {
+    const OverlayTerm old_terms[2] = {{c.edges[0], 1.0 - c.u}, {c.edges[1], c.u}};
+    const OverlayTerm new_terms[2] = {{c.edges[2], 1.0 - c.w}, {c.edges[3], c.w}};
+    jump = std::max(jump, point_jump(motion, -1, old_terms, new_terms));
+  }
+  return !(jump >= least_);  // as limit_overlay_glides keeps them
+}
 
 std::vector<OverlayTerm> GlideBuilder::barycentric(std::span<const Face> faces, int v) const {
   std::vector<OverlayTerm> terms;
@@ -211,9 +357,12 @@ bool GlideBuilder::overlay(std::span<const Face> old_faces, std::span<const Face
   std::vector<Labelled> poly;
   double old_area = 0.0, overlay_area = 0.0;
   for (const Face& o : old_faces) old_area += signed_area(domain_[o[0]], domain_[o[1]], domain_[o[2]]);
-  for (const Face& o : old_faces)
-    for (const Face& n : new_faces) {
-      if (!boxes_overlap(domain_, o, n)) continue;
+  boxes_of(domain_, new_faces, new_boxes_);
+  for (const Face& o : old_faces) {
+    const Box old_box = box_of(domain_, o);
+    for (std::size_t ni = 0; ni < new_faces.size(); ++ni) {
+      const Face& n = new_faces[ni];
+      if (!boxes_overlap(old_box, new_boxes_[ni])) continue;
       poly.clear();
       auto add = [&](const Labelled& l) {
         for (const Labelled& p : poly)
@@ -230,7 +379,8 @@ bool GlideBuilder::overlay(std::span<const Face> old_faces, std::span<const Face
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j) {
           const int a = o[i], b = o[(i + 1) % 3], c = n[j], d = n[(j + 1) % 3];
-          if (segments_cross_properly(domain_[a], domain_[b], domain_[c], domain_[d]))
+          if (!share_endpoint(a, b, c, d) &&
+              segments_cross_properly(domain_[a], domain_[b], domain_[c], domain_[d]))
             add(crossings.get(a, b, c, d));
         }
       const std::size_t before = faces.size();
@@ -242,6 +392,7 @@ bool GlideBuilder::overlay(std::span<const Face> old_faces, std::span<const Face
         overlay_area += signed_area(at(faces[k][0]), at(faces[k][1]), at(faces[k][2]));
       }
     }
+  }
   // Every overlay face lies in one old triangle: their areas add up to the region's.
   return std::abs(overlay_area - old_area) <= 1e-9 * std::abs(old_area);
 }
@@ -356,8 +507,10 @@ std::array<int, 3> side_split(const std::vector<std::array<int, 2>>& old_boundar
 void GlideBuilder::build(Group& g) {
   ++stats_.groups;
   const std::vector<Face>& new_faces = g.new_faces;
-  const std::vector<std::array<int, 2>> old_boundary = boundary_of(g.old_faces);
-  const std::vector<std::array<int, 2>> new_boundary = boundary_of(new_faces);
+  boundary_of(g.old_faces, edges_, old_boundary_);
+  boundary_of(new_faces, edges_, new_boundary_);
+  const std::vector<std::array<int, 2>>& old_boundary = old_boundary_;
+  const std::vector<std::array<int, 2>>& new_boundary = new_boundary_;
   std::array<int, 3> side{-1, -1, -1};
   if (old_boundary != new_boundary) {
     side = side_split(old_boundary, new_boundary, domain_);
@@ -379,18 +532,21 @@ void GlideBuilder::build(Group& g) {
     ++stats_.empty_window;
     return;
   }
-  Crossings crossings(domain_);
-  std::vector<Face> faces;
-  if (!overlay(g.old_faces, new_faces, crossings, faces)) {
-    ++stats_.failed;
-    return;
-  }
   std::vector<int> old_vertices, new_vertices;
   for (const Face& f : g.old_faces) old_vertices.insert(old_vertices.end(), f.begin(), f.end());
   for (const Face& f : new_faces) new_vertices.insert(new_vertices.end(), f.begin(), f.end());
   for (auto* list : {&old_vertices, &new_vertices}) {
     std::sort(list->begin(), list->end());
     list->erase(std::unique(list->begin(), list->end()), list->end());
+  }
+  Crossings crossings(domain_);
+  // (A side glide takes its twin's jump, limit_overlay_glides: it is always built.)
+  if (motion_ && side[0] < 0 && jumps_below_floor(g, old_vertices, new_vertices, crossings))
+    return;
+  std::vector<Face> faces;
+  if (!overlay(g.old_faces, new_faces, crossings, faces)) {
+    ++stats_.failed;
+    return;
   }
   OverlayGlide glide;
   glide.begin = begin;
@@ -454,17 +610,10 @@ void measure_overlay_jumps(const MorphProblem& problem, const Geomorph& anchors,
     motion.reset(g.end);
     double jump = 0.0;
     for (const OverlayPoint& p : glides.points_of(g)) {
-      // Just before the stamp: a vertex the group removes has completed its own glide.
-      auto at = [&](int v) {
-        return v == p.vertex ? motion.position_before_removal(v) : motion.position(v);
-      };
-      Vec3 a = Vec3::Zero(), b = Vec3::Zero();
       const bool have_exact = glides.exact_terms.size() == glides.terms.size();
       const OverlayTerm* exact = (have_exact ? glides.exact_terms : glides.terms).data() + p.first_term;
-      for (std::uint32_t k = 0; k < p.old_terms; ++k) a += exact[k].weight * at(exact[k].vertex);
-      for (std::uint32_t k = p.old_terms; k < p.old_terms + p.new_terms; ++k)
-        b += exact[k].weight * motion.position(exact[k].vertex);
-      jump = std::max(jump, (a - b).norm());
+      jump = std::max(jump, point_jump(motion, p.vertex, {exact, p.old_terms},
+                                       {exact + p.old_terms, p.new_terms}));
     }
     glides.jumps[i] = jump;
   }
@@ -477,7 +626,8 @@ double overlay_weight(const OverlayGlide& glide, double t) {
 }
 
 OverlayGlides compute_overlay_glides(const MorphProblem& problem, const OperationLog& log,
-                                     double window, OverlayGlideStats* stats_out) {
+                                     double window, OverlayGlideStats* stats_out,
+                                     const OverlayJumpFilter* filter) {
   OverlayGlides out;
   OverlayGlideStats stats;
   std::vector<Point2> domain;
@@ -487,7 +637,7 @@ OverlayGlides compute_overlay_glides(const MorphProblem& problem, const Operatio
   std::vector<double> created(static_cast<std::size_t>(replay.triangle_capacity()), -1.0);
   // Per triangle id made at the current stamp: the op (index in the stamp's block) and entry.
   std::vector<std::array<int, 2>> made(created.size(), {-1, -1});
-  GlideBuilder builder(problem, domain, std::max(0.0, window), out, stats);
+  GlideBuilder builder(problem, domain, std::max(0.0, window), out, stats, filter);
   std::vector<int> parent, new_ids;  // union-find over the ops of one stamp
   auto root = [&](int i) {
     while (parent[i] != i) i = parent[i] = parent[parent[i]];
