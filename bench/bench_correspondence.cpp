@@ -3,15 +3,18 @@
 // of 5k, 50k and 500k vertices. Prints a Markdown table; every time is the best of `--runs`.
 //
 //   bench_correspondence [--models DIR] [--runs N] [--no-large] [--candidates] [--symmetry]
-//                        [--no-refine]
+//                        [--no-refine] [--pair SOURCE TARGET PAIRS]...
 //
 // --symmetry: the stage with CorrespondenceOptions::symmetry on (the mirror planes).
 // --no-refine: the stage without the non-rigid refinement of the chosen map
 // (CorrespondenceOptions::refine off: the map as ZoomOut leaves it).
+// --pair SOURCE TARGET PAIRS (repeatable): these pairs only (e.g. bench/cross_pairs.py's
+// landmarks.pairs), instead of the shared pairs and the generated ones.
 // --candidates: after each row, every candidate map's scores and landmark error, and the
 // symmetry planes' residuals (what the stage chose from).
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -45,6 +48,9 @@ double diagonal(const TriangleMesh& m) {
 bool report_candidates = false;
 bool use_symmetry = false;
 bool refine = true;
+int seed_count = 0;
+int starts = 0;
+int intrinsic = -1;  // --intrinsic N: CorrespondenceOptions::intrinsic_starts (-1: the default)  // --starts N: CorrespondenceOptions::extrinsic_starts (0: the default)  // --seeds N: the first N landmarks seed the stage
 
 std::string landmark_error(const Row& row, const std::vector<int>& dense) {
   if (row.landmarks.empty()) return "-";
@@ -80,6 +86,10 @@ void run(const Row& row, int runs) {
   options.report_candidates = report_candidates;
   options.symmetry = use_symmetry;
   options.refine = refine;
+  if (starts > 0) options.extrinsic_starts = starts;
+  if (intrinsic >= 0) options.intrinsic_starts = intrinsic;
+  for (int i = 0; i < seed_count && i < static_cast<int>(row.landmarks.size()); ++i)
+    options.seeds.push_back(row.landmarks[i]);
   for (int r = 0; r < runs; ++r) {
     const auto start = std::chrono::steady_clock::now();
     Correspondence c = find_correspondence(row.source, row.target, options);
@@ -110,6 +120,7 @@ int main(int argc, char** argv) {
   if (!fs::exists(models)) models = "/work/shared/models";
   int runs = 3;
   bool large = true;
+  std::vector<std::array<std::string, 3>> pairs;  // --pair S T PAIRS: instead of the shared pairs
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--models") && i + 1 < argc)
       models = argv[++i];
@@ -123,10 +134,18 @@ int main(int argc, char** argv) {
       use_symmetry = true;
     else if (!std::strcmp(argv[i], "--no-refine"))
       refine = false;
+    else if (!std::strcmp(argv[i], "--intrinsic") && i + 1 < argc)
+      intrinsic = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--starts") && i + 1 < argc)
+      starts = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--seeds") && i + 1 < argc)
+      seed_count = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--pair") && i + 3 < argc)
+      pairs.push_back({argv[i + 1], argv[i + 2], argv[i + 3]}), i += 3;
     else {
       std::fprintf(stderr,
                    "usage: bench_correspondence [--models DIR] [--runs N] [--no-large] "
-                   "[--candidates] [--symmetry] [--no-refine]\n");
+                   "[--candidates] [--symmetry] [--no-refine] [--pair SOURCE TARGET PAIRS]... [--seeds N] [--starts N] [--intrinsic N]\n");
       return 2;
     }
   }
@@ -137,6 +156,14 @@ int main(int argc, char** argv) {
                              {"pig.off", "triceratops.off", "pig-triceratops.pairs"},
                              {"bunny.off", "horse.off", "bunny-horse.pairs"},
                              {"max-planck.obj", "venus.off", "max-planck-venus.pairs"}};
+  for (const auto& [s, t, p] : pairs) {
+    Row row{fs::path(s).stem().string() + " -> " + fs::path(t).stem().string(),
+            load_input_mesh(s).mesh, load_input_mesh(t).mesh, {}};
+    row.landmarks =
+        read_vertex_pairs(p, row.source.num_vertices(), row.target.num_vertices());
+    run(row, runs);
+  }
+  if (!pairs.empty()) return 0;
   for (const auto& [s, t, p] : shared) {
     if (!fs::exists(models / s) || !fs::exists(models / t)) continue;
     Row row{std::string(s) + " -> " + t,

@@ -225,6 +225,22 @@ Candidate extrinsic_candidate(const MapContext& ctx, const ExtrinsicFit& start,
                            std::move(method));
 }
 
+std::vector<int> screened_starts(const SpectralShape& src, const SpectralShape& tgt,
+                                 const std::vector<RigidStart>& starts, int count) {
+  std::vector<std::pair<double, int>> scored;
+  for (std::size_t f = 0; f < starts.size(); ++f) {
+    const ExtrinsicFit start = fit_applied_to(starts[f].frames, src.proxy.mesh, tgt.proxy.mesh);
+    scored.push_back(
+        {geodesic_distortion(src, tgt, nearest_points(start.target, start.source)), int(f)});
+  }
+  std::stable_sort(scored.begin(), scored.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<int> out;
+  for (int i = 0; i < count && i < static_cast<int>(scored.size()); ++i)
+    out.push_back(scored[i].second);
+  return out;
+}
+
 /// Valid candidates, best first: the seeds kept, then the distortion's noise (see the header),
 /// then the descriptor error among the alike, else the distortion.
 std::vector<const Candidate*> rank(const std::vector<Candidate>& candidates) {
@@ -251,6 +267,9 @@ std::vector<const Candidate*> rank(const std::vector<Candidate>& candidates) {
     if (keeps_seeds(a) != keeps_seeds(b)) return keeps_seeds(a);
     const bool la = a->distortion <= alike, lb = b->distortion <= alike;
     if (la != lb) return la;
+    // A start only the screen chose wins by a distortion below the others' noise band, not by
+    // a tie-breaker: among the alike the fit's own starts come first.
+    if (la && a->screened != b->screened) return !a->screened;
     if (la && by_descriptors) return a->descriptor_error < b->descriptor_error;
     if (la) return a->rigid_residual < b->rigid_residual;
     return a->distortion < b->distortion;

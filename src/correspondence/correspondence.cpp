@@ -165,9 +165,12 @@ std::vector<Candidate> all_candidates(const MapContext& ctx, const std::vector<E
       seeded_candidate(ctx, {}, 1.0, "functional map (orientation-preserving) + ZoomOut"));
   // The best few rigid starts, refined intrinsically: the geodesic distortion, not the
   // extrinsic fit, chooses among them (a head's face and back fit a sphere alike).
-  for (std::size_t f = 0; f < fits.size(); ++f)
+  // The first `extrinsic_starts` are the fit's best, the rest the screen's (find_correspondence).
+  for (std::size_t f = 0; f < fits.size(); ++f) {
     candidates.push_back(
         extrinsic_candidate(ctx, fits[f], "extrinsic fit " + std::to_string(f + 1) + " + ZoomOut"));
+    candidates.back().screened = static_cast<int>(f) >= options.extrinsic_starts;
+  }
   for (std::size_t f = 0; f < symmetric.size(); ++f)
     candidates.push_back(extrinsic_candidate(
         ctx, symmetric[f], "symmetry-plane fit " + std::to_string(f + 1) + " + ZoomOut"));
@@ -243,7 +246,16 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   // The rigid starts are fitted on the full meshes (their vertices spread with the area, the
   // proxies' gather where the shape has detail and would pull the fit there) and read on the
   // proxies.
-  std::vector<ExtrinsicFit> full_fits = extrinsic_fits(source, target, options.extrinsic_starts);
+  // All 24 starts, best extrinsic residual first: the first `extrinsic_starts` are candidates,
+  // and the `intrinsic_starts` of least geodesic distortion (screened before their affine ICP).
+  const std::vector<RigidStart> starts = rigid_starts(source, target);
+  std::vector<int> chosen;
+  for (int f = 0; f < options.extrinsic_starts && f < int(starts.size()); ++f) chosen.push_back(f);
+  if (options.intrinsic_starts > 0)
+    for (int f : screened_starts(src, tgt, starts, options.intrinsic_starts))
+      if (std::find(chosen.begin(), chosen.end(), f) == chosen.end()) chosen.push_back(f);
+  std::vector<ExtrinsicFit> full_fits;
+  for (int f : chosen) full_fits.push_back(refined_fit(source, target, starts[f]));
   std::vector<ExtrinsicFit> fits;
   for (const ExtrinsicFit& f : full_fits)
     fits.push_back(fit_applied_to(f, src.proxy.mesh, tgt.proxy.mesh));

@@ -151,8 +151,7 @@ int extreme_vertex(const std::vector<Vec3>& points, const Vec3& direction) {
 
 }  // namespace
 
-std::vector<ExtrinsicFit> extrinsic_fits(const TriangleMesh& source, const TriangleMesh& target,
-                                         int count) {
+std::vector<RigidStart> rigid_starts(const TriangleMesh& source, const TriangleMesh& target) {
   // Alignment: each of the 24 rotations that map principal axes onto principal axes (any
   // order, any signs, right-handed) starts a similarity ICP of the target onto the source (equal
   // RMS size); the best final fit wins. Axis order matters (a horse's height and length are
@@ -164,7 +163,9 @@ std::vector<ExtrinsicFit> extrinsic_fits(const TriangleMesh& source, const Trian
   const AlignedMesh t_unturned = aligned(target, target_frame, Eigen::Matrix3d::Identity(), false);
   const std::vector<Vec3> s_sample = subsample(s.points, 200);
   const std::vector<Vec3> t_base = subsample(t_unturned.points, 200);
-  std::vector<std::pair<double, Eigen::Matrix3d>> fits;  // (fit, rotation), in rotation order
+  const Eigen::Affine3d source_points =
+      aligned(source, source_frame, Eigen::Matrix3d::Identity(), true).frame;
+  std::vector<RigidStart> starts;  // in rotation order
   const int permutations[6][3] = {{0, 1, 2}, {1, 2, 0}, {2, 0, 1}, {0, 2, 1}, {2, 1, 0}, {1, 0, 2}};
   for (const auto& perm : permutations)
     for (int signs = 0; signs < 8; ++signs) {
@@ -173,23 +174,38 @@ std::vector<ExtrinsicFit> extrinsic_fits(const TriangleMesh& source, const Trian
       if (r.determinant() < 0) continue;
       std::vector<Vec3> t_sample = t_base;
       for (Vec3& p : t_sample) p = r * p;
-      fits.push_back({fit_similarity(s_sample, t_sample, 6), r});
+      RigidStart start{r, fit_similarity(s_sample, t_sample, 6), {}};
+      start.frames.source_frame = source_points;
+      start.frames.target_frame = aligned(target, target_frame, r, true).frame;
+      starts.push_back(std::move(start));
     }
-  // Best first; a tie keeps the earlier rotation.
-  std::stable_sort(fits.begin(), fits.end(),
-                   [](const auto& a, const auto& b) { return a.first < b.first; });
-  std::vector<ExtrinsicFit> out;
+  std::stable_sort(starts.begin(), starts.end(), [](const RigidStart& a, const RigidStart& b) {
+    return a.residual < b.residual;
+  });
+  return starts;
+}
+
+ExtrinsicFit refined_fit(const TriangleMesh& source, const TriangleMesh& target,
+                         const RigidStart& start) {
+  const PrincipalFrame source_frame = principal_frame(source);
+  const PrincipalFrame target_frame = principal_frame(target);
   const AlignedMesh source_points =
       aligned(source, source_frame, Eigen::Matrix3d::Identity(), true);
-  for (int i = 0; i < count && i < static_cast<int>(fits.size()); ++i) {
-    ExtrinsicFit fit;
-    fit.source = source_points.points;
-    fit.source_frame = source_points.frame;
-    AlignedMesh t = aligned(target, target_frame, fits[i].second, true);
-    fit.target = std::move(t.points);
-    fit.target_frame = refine_alignment(fit.source, fit.target) * t.frame;
-    out.push_back(std::move(fit));
-  }
+  ExtrinsicFit fit;
+  fit.source = source_points.points;
+  fit.source_frame = source_points.frame;
+  AlignedMesh t = aligned(target, target_frame, start.rotation, true);
+  fit.target = std::move(t.points);
+  fit.target_frame = refine_alignment(fit.source, fit.target) * t.frame;
+  return fit;
+}
+
+std::vector<ExtrinsicFit> extrinsic_fits(const TriangleMesh& source, const TriangleMesh& target,
+                                         int count) {
+  const std::vector<RigidStart> starts = rigid_starts(source, target);
+  std::vector<ExtrinsicFit> out;
+  for (int i = 0; i < count && i < static_cast<int>(starts.size()); ++i)
+    out.push_back(refined_fit(source, target, starts[i]));
   return out;
 }
 

@@ -49,6 +49,22 @@ ExtrinsicFit fit_extrinsically(const TriangleMesh& source, const TriangleMesh& t
 ExtrinsicFit fit_applied_to(const ExtrinsicFit& fit, const TriangleMesh& source,
                             const TriangleMesh& target);
 
+/// One of the 24 axis-to-axis starts before its affine ICP: its frames (principal frames, each
+/// axis at unit RMS extent, the target's axes turned by `rotation`) and its similarity-ICP
+/// residual on 200 samples.
+struct RigidStart {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  double residual = 0.0;
+  ExtrinsicFit frames;  ///< source_frame and target_frame only (no points)
+};
+
+/// All 24 starts, best residual first (a tie keeps the earlier rotation).
+std::vector<RigidStart> rigid_starts(const TriangleMesh& source, const TriangleMesh& target);
+
+/// A start with its affine ICP, on these meshes (the ones rigid_starts saw).
+ExtrinsicFit refined_fit(const TriangleMesh& source, const TriangleMesh& target,
+                         const RigidStart& start);
+
 /// The `count` best of the 24 starts, best first, each with its affine ICP.
 std::vector<ExtrinsicFit> extrinsic_fits(const TriangleMesh& source, const TriangleMesh& target,
                                          int count);
