@@ -251,9 +251,15 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   const std::vector<RigidStart> starts = rigid_starts(source, target);
   std::vector<int> chosen;
   for (int f = 0; f < options.extrinsic_starts && f < int(starts.size()); ++f) chosen.push_back(f);
-  if (options.intrinsic_starts > 0)
-    for (int f : screened_starts(src, tgt, starts, options.intrinsic_starts))
-      if (std::find(chosen.begin(), chosen.end(), f) == chosen.end()) chosen.push_back(f);
+  // Only starts the screen rates above all of the fit's own are added: where the extrinsic
+  // residual and the distortion agree nothing more is refined.
+  if (options.intrinsic_starts > 0) {
+    const std::vector<int> order = screened_starts(src, tgt, starts, int(starts.size()));
+    for (std::size_t i = 0; i < order.size() && order[i] >= options.extrinsic_starts &&
+                            int(chosen.size()) < options.extrinsic_starts + options.intrinsic_starts;
+         ++i)
+      chosen.push_back(order[i]);
+  }
   std::vector<ExtrinsicFit> full_fits;
   for (int f : chosen) full_fits.push_back(refined_fit(source, target, starts[f]));
   std::vector<ExtrinsicFit> fits;
