@@ -53,16 +53,7 @@ class MaxTree {
 }  // namespace
 
 double overlay_jump_floor(const SurfaceMorph& morph, double min_jump) {
-  Vec3 lo[2], hi[2];
-  for (int side = 0; side < 2; ++side) {
-    lo[side] = Vec3::Constant(INFINITY);
-    hi[side] = Vec3::Constant(-INFINITY);
-  }
-  for (const MorphVertex& v : morph.vertices) {
-    if (v.source_index >= 0) lo[0] = lo[0].cwiseMin(v.source), hi[0] = hi[0].cwiseMax(v.source);
-    if (v.target_index >= 0) lo[1] = lo[1].cwiseMin(v.target), hi[1] = hi[1].cwiseMax(v.target);
-  }
-  return min_jump * std::max((hi[0] - lo[0]).norm(), (hi[1] - lo[1]).norm());
+  return min_jump * end_shapes_diagonal(morph);
 }
 
 /// The glides' twins: a glide of a group that changes a patch side and the glide of the same

@@ -124,16 +124,7 @@ PoppingReport measure_popping(const SurfaceMorph& morph, const SurfaceGeomorph& 
                               bool use_geomorph, const std::vector<double>& times, int threads) {
   PoppingReport report;
   report.geomorph = use_geomorph;
-  Vec3 lo[2], hi[2];
-  for (int side = 0; side < 2; ++side) {
-    lo[side] = Vec3::Constant(INFINITY);
-    hi[side] = Vec3::Constant(-INFINITY);
-  }
-  for (const MorphVertex& v : morph.vertices) {
-    if (v.source_index >= 0) lo[0] = lo[0].cwiseMin(v.source), hi[0] = hi[0].cwiseMax(v.source);
-    if (v.target_index >= 0) lo[1] = lo[1].cwiseMin(v.target), hi[1] = hi[1].cwiseMax(v.target);
-  }
-  report.diagonal = std::max((hi[0] - lo[0]).norm(), (hi[1] - lo[1]).norm());
+  report.diagonal = end_shapes_diagonal(morph);
   const double scale = report.diagonal > 0.0 ? 1.0 / report.diagonal : 1.0;
 
   std::vector<std::vector<Pop>> per_patch(morph.patches.size());

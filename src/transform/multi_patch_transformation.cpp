@@ -1,6 +1,7 @@
 #include "transform/multi_patch_transformation.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/parallel.h"
 
@@ -41,6 +42,19 @@ std::vector<double> patch_sizes(const SurfaceMorph& morph) {
   std::vector<double> sizes;
   for (const PatchMorph& p : morph.patches) sizes.push_back(p.problem.morph_vertex_count());
   return sizes;
+}
+
+double end_shapes_diagonal(const SurfaceMorph& morph) {
+  Vec3 lo[2], hi[2];
+  for (int side = 0; side < 2; ++side) {
+    lo[side] = Vec3::Constant(INFINITY);
+    hi[side] = Vec3::Constant(-INFINITY);
+  }
+  for (const MorphVertex& v : morph.vertices) {
+    if (v.source_index >= 0) lo[0] = lo[0].cwiseMin(v.source), hi[0] = hi[0].cwiseMax(v.source);
+    if (v.target_index >= 0) lo[1] = lo[1].cwiseMin(v.target), hi[1] = hi[1].cwiseMax(v.target);
+  }
+  return std::max((hi[0] - lo[0]).norm(), (hi[1] - lo[1]).norm());
 }
 
 std::vector<Vec3> source_vertex_images(const SurfaceMorph& morph) {

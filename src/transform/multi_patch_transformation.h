@@ -61,6 +61,11 @@ bool is_single_disk(const SurfaceMorph& morph);
 /// read (`source_mesh`; without it, per source vertex of the morph, Steiner vertices included).
 std::vector<Vec3> source_vertex_images(const SurfaceMorph& morph);
 
+/// The larger of the two ends' bounding-box diagonals (the source's vertices at their source
+/// positions, the target's at their target positions): the length popping and glides are
+/// measured against.
+double end_shapes_diagonal(const SurfaceMorph& morph);
+
 /// Morph vertices per patch: the cost of per-patch work, for parallel_for_largest_first.
 std::vector<double> patch_sizes(const SurfaceMorph& morph);
 
