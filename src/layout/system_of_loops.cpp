@@ -163,7 +163,7 @@ std::optional<std::vector<int>> first_loop(const TriangleMesh& mesh, int base, c
   const ArcHomology homology(mesh);
   std::vector<std::uint64_t> path_mask(mesh.num_vertices(), 0);
   for (int v : order)
-    if (v != base) {
+    if (v != base && tree.parent[v] >= 0) {  // unreached (blocked) vertices have no branch
       branch[v] = tree.parent[v] == base ? v : branch[tree.parent[v]];
       path_mask[v] = path_mask[tree.parent[v]] ^ homology.edge_mask(tree.parent[v], v);
     }
