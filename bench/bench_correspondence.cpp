@@ -1,6 +1,8 @@
 // bench_correspondence: the cost and the landmark error of the automatic correspondence stage
 // (src/correspondence/) on the shared pairs (against examples/*.pairs) and on generated pairs
-// of 5k, 50k and 500k vertices. Prints a Markdown table; every time is the best of `--runs`.
+// of 5k, 50k and 500k vertices. Prints a Markdown table; every time is the best of `--runs`
+// (wall seconds, and the process's CPU seconds of the stage: both threads, what the budget means
+// on a busy machine).
 //
 //   bench_correspondence [--models DIR] [--runs N] [--no-large] [--candidates] [--symmetry]
 //                        [--no-refine] [--pair SOURCE TARGET PAIRS]...
@@ -16,6 +18,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -74,14 +77,14 @@ std::string landmark_error(const Row& row, const std::vector<int>& dense) {
 }
 
 void print_candidates(const Correspondence& c) {
-  std::printf("|   symmetry residual source %.4f%s, target %.4f%s | | | | | | | |\n",
+  std::printf("|   symmetry residual source %.4f%s, target %.4f%s | | | | | | | | |\n",
               c.source_symmetry_residual, c.source_symmetric ? " (symmetric)" : "",
               c.target_symmetry_residual, c.target_symmetric ? " (symmetric)" : "");
 }
 
 void run(const Row& row, int runs) {
   Correspondence best;
-  double seconds = 1e300;
+  double seconds = 1e300, cpu = 1e300;
   CorrespondenceOptions options;
   options.report_candidates = report_candidates;
   options.symmetry = use_symmetry;
@@ -92,21 +95,24 @@ void run(const Row& row, int runs) {
     options.seeds.push_back(row.landmarks[i]);
   for (int r = 0; r < runs; ++r) {
     const auto start = std::chrono::steady_clock::now();
+    const std::clock_t cpu_start = std::clock();
     Correspondence c = find_correspondence(row.source, row.target, options);
     const double s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    cpu = std::min(cpu, double(std::clock() - cpu_start) / CLOCKS_PER_SEC);
     if (s < seconds) seconds = s, best = std::move(c);
   }
   const std::string landmarks = landmark_error(row, best.dense);
-  std::printf("| %s | %d | %d | %.3f | %zu | %.2f%s | %s | %s |\n", row.name.c_str(),
-              row.source.num_vertices(), row.target.num_vertices(), seconds, best.features.size(),
+  std::printf("| %s | %d | %d | %.3f | %.3f | %zu | %.2f%s | %s | %s |\n", row.name.c_str(),
+              row.source.num_vertices(), row.target.num_vertices(), seconds, cpu,
+              best.features.size(),
               best.confidence, best.unsure ? " (unsure)" : "", landmarks.c_str(),
               best.method.c_str());
   if (report_candidates) {
     print_candidates(best);
     for (const auto& k : best.candidates)
       std::printf(
-          "|   flipped %.2f distortion %.3f descriptors %.3f rigid %.3f | | | | | | %s | %s |\n",
+          "|   flipped %.2f distortion %.3f descriptors %.3f rigid %.3f | | | | | | | %s | %s |\n",
           k.flipped, k.distortion, k.descriptor_error, k.rigid_residual,
           landmark_error(row, k.dense).c_str(), k.method.c_str());
   }
@@ -150,8 +156,8 @@ int main(int argc, char** argv) {
     }
   }
   std::printf(
-      "| pair | source vertices | target vertices | seconds | features | confidence | "
-      "landmarks median / max | method |\n|---|---|---|---|---|---|---|---|\n");
+      "| pair | source vertices | target vertices | seconds | CPU seconds | features | "
+      "confidence | landmarks median / max | method |\n|---|---|---|---|---|---|---|---|---|\n");
   const char* shared[][3] = {{"cow.off", "horse.off", "cow-horse.pairs"},
                              {"pig.off", "triceratops.off", "pig-triceratops.pairs"},
                              {"bunny.off", "horse.off", "bunny-horse.pairs"},

@@ -74,6 +74,9 @@ add_library(metamorph_lib
   frames/morph_glb.cpp
   overlay/embedding_overlay.cpp
   correspondence/mesh_proxy.cpp
+  correspondence/point_index.cpp
+  correspondence/map_distortion.cpp
+  correspondence/start_screen.cpp
   correspondence/laplace_beltrami.cpp
   correspondence/spectral_descriptors.cpp
   correspondence/orientation_operator.cpp

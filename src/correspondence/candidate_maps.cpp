@@ -7,9 +7,11 @@
 #include <limits>
 
 #include "correspondence/functional_map.h"
+#include "correspondence/map_distortion.h"
 #include "correspondence/map_orientation.h"
 #include "correspondence/mesh_proxy.h"
 #include "correspondence/orientation_operator.h"
+#include "correspondence/point_index.h"
 #include "correspondence/spectral_descriptors.h"
 
 namespace metamorph {
@@ -61,25 +63,6 @@ FunctionalMapTerms map_terms(const MapContext& ctx, const std::vector<std::array
   return terms;
 }
 
-/// Mean |d_s(a, b) - d_t(T a, T b)| over the farthest-point samples of the source.
-double geodesic_distortion(const SpectralShape& src, const SpectralShape& tgt,
-                           const std::vector<int>& map) {
-  const std::vector<int>& samples = src.extremities.samples;
-  std::vector<std::vector<double>> image_distances;
-  for (int s : samples) {
-    std::vector<double> d = geodesic_distances(tgt.graph, map[s]);
-    for (double& x : d) x /= tgt.extremities.diameter;
-    image_distances.push_back(std::move(d));
-  }
-  double sum = 0.0;
-  int count = 0;
-  for (std::size_t i = 0; i < samples.size(); ++i)
-    for (std::size_t j = i + 1; j < samples.size(); ++j, ++count)
-      sum += std::abs(src.extremities.from_sample[i][samples[j]] -
-                      image_distances[i][map[samples[j]]]);
-  return count ? sum / count : 0.0;
-}
-
 /// Mass-weighted RMS of the wave kernel signature differences between each source vertex and
 /// its image, relative to the RMS of the source's signatures.
 double descriptor_error(const SpectralShape& src, const SpectralShape& tgt,
@@ -119,11 +102,12 @@ double rigid_residual(const TriangleMesh& source, const TriangleMesh& target,
   const double radius = std::sqrt((to.colwise() - centre).squaredNorm() / double(n));
   std::vector<int> near = map;
   std::vector<Vec3> moved(n);
+  const PointIndex index(target.positions);
   for (int round = 0; round < 6; ++round) {
     const Eigen::Matrix4d t = Eigen::umeyama(from, to, true);
     for (Eigen::Index v = 0; v < n; ++v)
       moved[v] = t.topLeftCorner<3, 3>() * from.col(v) + t.topRightCorner<3, 1>();
-    near = nearest_points(target.positions, moved);
+    near = index.nearest(moved);
     for (Eigen::Index v = 0; v < n; ++v) to.col(v) = target.positions[near[v]];
   }
   double sum = 0.0;
@@ -223,22 +207,6 @@ Candidate extrinsic_candidate(const MapContext& ctx, const ExtrinsicFit& start,
                            functional_map_of(nearest, ctx.src.spectrum.vectors, ctx.src.mass,
                                              ctx.tgt.spectrum.vectors, ctx.k),
                            std::move(method));
-}
-
-std::vector<int> screened_starts(const SpectralShape& src, const SpectralShape& tgt,
-                                 const std::vector<RigidStart>& starts, int count) {
-  std::vector<std::pair<double, int>> scored;
-  for (std::size_t f = 0; f < starts.size(); ++f) {
-    const ExtrinsicFit start = fit_applied_to(starts[f].frames, src.proxy.mesh, tgt.proxy.mesh);
-    scored.push_back(
-        {geodesic_distortion(src, tgt, nearest_points(start.target, start.source)), int(f)});
-  }
-  std::stable_sort(scored.begin(), scored.end(),
-                   [](const auto& a, const auto& b) { return a.first < b.first; });
-  std::vector<int> out;
-  for (int i = 0; i < count && i < static_cast<int>(scored.size()); ++i)
-    out.push_back(scored[i].second);
-  return out;
 }
 
 /// Valid candidates, best first: the seeds kept, then the distortion's noise (see the header),

@@ -29,7 +29,7 @@ struct Candidate {
   /// over the target's RMS radius): decides among the alike when the descriptors cannot.
   double rigid_residual = 1.0;
   double seed_error = 0.0;  ///< mean distance of the seeds' images to their partners
-  /// A rigid start that only the intrinsic screen chose (screened_starts): it must beat the
+  /// A rigid start that only the intrinsic screen chose (start_screen.h): it must beat the
   /// others by more than the distortion's noise, a tie goes to them (rank).
   bool screened = false;
 };
@@ -59,13 +59,6 @@ Candidate seeded_candidate(const MapContext& ctx, const std::vector<std::array<i
 
 /// A rigid start: nearest aligned target vertex, its functional map, refined.
 Candidate extrinsic_candidate(const MapContext& ctx, const ExtrinsicFit& start, std::string method);
-
-/// The indices of the `count` rigid starts (of the full meshes, before their affine ICP) whose
-/// nearest-point maps on the proxies have the lowest geodesic distortion, best first (a tie
-/// keeps the earlier start). A cheap screen before ZoomOut: one nearest search and the
-/// distortion's 16 geodesic fields per start.
-std::vector<int> screened_starts(const SpectralShape& src, const SpectralShape& tgt,
-                                 const std::vector<RigidStart>& starts, int count);
 
 /// Valid candidates (not reflections), best first: by geodesic distortion; within 10 % of each
 /// other the extrinsic fit decides. Seeds, when given, are a hard preference: the candidates

@@ -7,9 +7,11 @@
 #include "core/errors.h"
 #include "core/parallel.h"
 #include "correspondence/candidate_maps.h"
+#include "correspondence/map_distortion.h"
 #include "correspondence/map_orientation.h"
 #include "correspondence/mesh_proxy.h"
 #include "correspondence/orientation_operator.h"
+#include "correspondence/start_screen.h"
 #include "layout/feature_selection.h"
 
 namespace metamorph {
@@ -253,8 +255,9 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   for (int f = 0; f < options.extrinsic_starts && f < int(starts.size()); ++f) chosen.push_back(f);
   // Only starts the screen rates above all of the fit's own are added: where the extrinsic
   // residual and the distortion agree nothing more is refined.
+  const MapContext ctx = map_context(src, tgt, seeds, options);
   if (options.intrinsic_starts > 0) {
-    const std::vector<int> order = screened_starts(src, tgt, starts, int(starts.size()));
+    const std::vector<int> order = zoomout_screened_starts(ctx, starts);
     for (std::size_t i = 0; i < order.size() && order[i] >= options.extrinsic_starts &&
                             int(chosen.size()) < options.extrinsic_starts + options.intrinsic_starts;
          ++i)
@@ -272,7 +275,6 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
          symmetric_fits(src.surface, src.symmetry, tgt.surface, tgt.symmetry,
                         options.symmetric_starts, options.symmetric))
       symmetric.push_back(fit_applied_to(f, src.proxy.mesh, tgt.proxy.mesh));
-  const MapContext ctx = map_context(src, tgt, seeds, options);
 
   std::vector<TipAssignment> assignments;
   std::vector<int> assignment_of;
@@ -343,7 +345,16 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
       runner && runner->flipped < 0.5
           ? std::clamp((runner->distortion - best->distortion) / (0.2 * best->distortion), 0.0, 1.0)
           : 1.0;
-  out.confidence = map_confidence(*best) * (0.5 + 0.5 * margin);
+  // The map's own quality is read on the map returned, after the refinement: the spectral map
+  // of a thin-legged pair turns many triangles over that the deformation puts right (camel ->
+  // bull: 0.48 of them before, 0.13 after), and a confidence of the map not returned said
+  // "unsure" of a right one.
+  Candidate returned = *best;
+  if (!ranked.empty()) {
+    returned.flipped = flipped_fraction(src.proxy.mesh, tgt.proxy.mesh, best_map);
+    returned.distortion = geodesic_distortion(src, tgt, best_map);
+  }
+  out.confidence = map_confidence(returned) * (0.5 + 0.5 * margin);
   const int index = static_cast<int>(best - candidates.data());
   add_features(src, tgt, best_map,
                assignment_of[index] >= 0 ? &assignments[assignment_of[index]] : nullptr, seeds,

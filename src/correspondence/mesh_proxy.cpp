@@ -2,61 +2,19 @@
 
 #include <algorithm>
 
-#include <CGAL/Orthogonal_k_neighbor_search.h>
-#include <CGAL/Search_traits_3.h>
-#include <CGAL/Search_traits_adapter.h>
-#include <CGAL/Simple_cartesian.h>
 #include <meshoptimizer.h>
 
-#include <boost/iterator/counting_iterator.hpp>
+#include "correspondence/point_index.h"
 
 namespace metamorph {
-namespace {
-
-using Kernel = CGAL::Simple_cartesian<double>;
-using Point = Kernel::Point_3;
-
-struct PointOf {
-  using value_type = Point;
-  using reference = const Point&;
-  using key_type = int;
-  using category = boost::readable_property_map_tag;
-  const std::vector<Point>* points;
-  friend reference get(const PointOf& map, int i) { return (*map.points)[i]; }
-};
-
-using Traits = CGAL::Search_traits_adapter<int, PointOf, CGAL::Search_traits_3<Kernel>>;
-using Search = CGAL::Orthogonal_k_neighbor_search<Traits>;
-using Tree = Search::Tree;
-using Distance = Search::Distance;
-
-}  // namespace
 
 std::vector<int> nearest_points(const std::vector<Vec3>& points, const std::vector<Vec3>& queries,
                                 int k) {
-  std::vector<Point> cgal_points;
-  cgal_points.reserve(points.size());
-  for (const Vec3& p : points) cgal_points.emplace_back(p.x(), p.y(), p.z());
-  const PointOf map{&cgal_points};
-  Tree tree(boost::counting_iterator<int>(0),
-            boost::counting_iterator<int>(static_cast<int>(points.size())), Tree::Splitter(),
-            Traits(map));
-  tree.build();
-  const Distance distance(map);
-  std::vector<int> out(queries.size() * k, -1);
-  for (std::size_t i = 0; i < queries.size(); ++i) {
-    const Search search(tree, Point(queries[i].x(), queries[i].y(), queries[i].z()), k, 0, true,
-                        distance);
-    int j = 0;
-    for (auto it = search.begin(); it != search.end() && j < k; ++it, ++j)
-      out[i * k + j] = it->first;
-    for (; j < k; ++j) out[i * k + j] = j > 0 ? out[i * k + j - 1] : 0;
-  }
-  return out;
+  return PointIndex(points).nearest(queries, k);
 }
 
 std::vector<int> nearest_points(const std::vector<Vec3>& points, const std::vector<Vec3>& queries) {
-  return nearest_points(points, queries, 1);
+  return PointIndex(points).nearest(queries);
 }
 
 MeshProxy make_proxy(const TriangleMesh& mesh, const ProxyOptions& options) {

@@ -27,7 +27,7 @@ struct MeshProxy {
 /// \pre mesh valid (closed or a disk)
 MeshProxy make_proxy(const TriangleMesh& mesh, const ProxyOptions& options = {});
 
-/// Nearest of `points` to each of `queries` (a kd-tree; ties by index).
+/// Nearest of `points` to each of `queries` (a kd-tree, point_index.h, built for this call).
 std::vector<int> nearest_points(const std::vector<Vec3>& points, const std::vector<Vec3>& queries);
 
 /// The `k` nearest of `points` to each query, nearest first: k entries per query, flattened

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "correspondence/mesh_proxy.h"
+#include "correspondence/point_index.h"
 #include "correspondence/zoomout.h"
 
 namespace metamorph {
@@ -29,7 +30,8 @@ std::vector<int> facing_nearest(const std::vector<Vec3>& points, const std::vect
                                 const std::vector<Vec3>& queries,
                                 const std::vector<Vec3>& query_normals, int k, double facing,
                                 bool nearest_when_none) {
-  std::vector<int> out = nearest_points(points, queries);
+  const PointIndex index(points);
+  std::vector<int> out = index.nearest(queries);
   std::vector<int> away;
   std::vector<Vec3> away_queries;
   for (std::size_t q = 0; q < queries.size(); ++q)
@@ -38,7 +40,7 @@ std::vector<int> facing_nearest(const std::vector<Vec3>& points, const std::vect
       away_queries.push_back(queries[q]);
     }
   if (away.empty()) return out;
-  const std::vector<int> near = nearest_points(points, away_queries, k);
+  const std::vector<int> near = index.nearest(away_queries, k);
   for (std::size_t i = 0; i < away.size(); ++i) {
     const int q = away[i];
     if (!nearest_when_none) out[q] = -1;

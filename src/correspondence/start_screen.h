@@ -1,0 +1,34 @@
+#pragma once
+// Which of the 24 rigid starts (layout/feature_selection.h) become candidates: each start's
+// nearest-point map on the proxies is seen through ZoomOut's first steps (Melzi et al. 2019) on a
+// few hundred samples, and the starts whose maps then distort the geodesic distances least are
+// refined in full (candidate_maps.h). A raw nearest-point map of two shapes in other proportions
+// is right by parts, not by points (a camel's long legs overlap a bull's body), so its distortion
+// ranks the starts by noise; projected onto the 20-30 lowest eigenfunctions the map becomes a
+// map of parts, which is what the distortion can compare (docs/correspondence.md, "Screening
+// the rigid starts through ZoomOut's first steps").
+
+#include <vector>
+
+#include "correspondence/candidate_maps.h"
+
+namespace metamorph {
+
+struct StartScreenOptions {
+  /// ZoomOut steps after the first functional map (ctx.k eigenfunctions), ctx.zoom.step each:
+  /// 2 takes the default 20 to 28, the scale of legs, head and tail.
+  int steps = 4;
+  /// Samples of the screen's ZoomOut (source, target): a 28-function map is pinned by a few
+  /// hundred points (ten or more per coefficient column), at a tenth of the full ZoomOut's cost.
+  int source_samples = 250;
+  int target_samples = 500;
+};
+
+/// The indices of all `starts`, least distortion first (a tie keeps the earlier start), each
+/// scored by the geodesic distortion (map_distortion.h) of its nearest-point map after
+/// `options.steps` ZoomOut steps, read at the distortion's samples.
+std::vector<int> zoomout_screened_starts(const MapContext& ctx,
+                                         const std::vector<RigidStart>& starts,
+                                         const StartScreenOptions& options = {});
+
+}  // namespace metamorph
