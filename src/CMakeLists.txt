@@ -77,6 +77,7 @@ add_library(metamorph_lib
   correspondence/point_index.cpp
   correspondence/map_distortion.cpp
   correspondence/start_screen.cpp
+  correspondence/spectral_nearest.cpp
   correspondence/laplace_beltrami.cpp
   correspondence/spectral_descriptors.cpp
   correspondence/orientation_operator.cpp

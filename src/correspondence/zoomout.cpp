@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <random>
 
+#include "correspondence/spectral_nearest.h"
+
 namespace metamorph {
 
 namespace {
@@ -51,19 +53,8 @@ std::vector<int> pointwise_map(const Eigen::MatrixXd& source_basis,
     source.rightCols(ke) = rows_of(source_extra, source_rows, ke);
     target.rightCols(ke) = rows_of(target_extra, target_rows, ke);
   }
-  const Eigen::VectorXf target_norms = target.rowwise().squaredNorm();
-  std::vector<int> out(source.rows(), 0);
-  // ||s - t||^2 = |s|^2 + |t|^2 - 2 s.t, in blocks of source rows (one matrix product each).
-  constexpr Eigen::Index kBlock = 256;
-  for (Eigen::Index start = 0; start < source.rows(); start += kBlock) {
-    const Eigen::Index rows = std::min(kBlock, source.rows() - start);
-    const Eigen::MatrixXf dots = target * source.middleRows(start, rows).transpose();
-    for (Eigen::Index r = 0; r < rows; ++r) {
-      Eigen::Index best = 0;
-      (target_norms - 2.0f * dots.col(r)).minCoeff(&best);
-      out[start + r] = target_rows[best];
-    }
-  }
+  std::vector<int> out = nearest_rows(source, target);
+  for (int& j : out) j = target_rows[j];
   return out;
 }
 
