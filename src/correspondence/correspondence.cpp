@@ -257,11 +257,9 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   // residual and the distortion agree nothing more is refined.
   const MapContext ctx = map_context(src, tgt, seeds, options);
   if (options.intrinsic_starts > 0) {
-    const std::vector<int> order = zoomout_screened_starts(ctx, starts);
-    for (std::size_t i = 0; i < order.size() && order[i] >= options.extrinsic_starts &&
-                            int(chosen.size()) < options.extrinsic_starts + options.intrinsic_starts;
-         ++i)
-      chosen.push_back(order[i]);
+    const std::vector<int> better = zoomout_screened_starts(ctx, starts, options.extrinsic_starts);
+    for (std::size_t i = 0; i < better.size() && i < std::size_t(options.intrinsic_starts); ++i)
+      chosen.push_back(better[i]);
   }
   std::vector<ExtrinsicFit> full_fits;
   for (int f : chosen) full_fits.push_back(refined_fit(source, target, starts[f]));

@@ -36,8 +36,9 @@ std::vector<double> geodesic_distances_to(const EdgeGraph& graph, int from,
 }
 
 double geodesic_distortion(const SpectralShape& src, const SpectralShape& tgt,
-                           const std::vector<int>& map) {
+                           const std::vector<int>& map, double stop_above) {
   const std::vector<int>& samples = src.extremities.samples;
+  const double pairs = 0.5 * double(samples.size()) * (double(samples.size()) - 1.0);
   double sum = 0.0;
   int count = 0;
   // Sample i's image needs the distances to the images of the samples after it only (the
@@ -49,6 +50,7 @@ double geodesic_distortion(const SpectralShape& src, const SpectralShape& tgt,
     for (std::size_t j = i + 1; j < samples.size(); ++j, ++count)
       sum += std::abs(src.extremities.from_sample[i][samples[j]] -
                       d[j - i - 1] / tgt.extremities.diameter);
+    if (sum > stop_above * pairs) return sum / pairs;
   }
   return count ? sum / count : 0.0;
 }

@@ -1,6 +1,7 @@
 #include "correspondence/start_screen.h"
 
 #include <algorithm>
+#include <limits>
 
 #include "correspondence/map_distortion.h"
 #include "correspondence/mesh_proxy.h"
@@ -9,7 +10,7 @@
 namespace metamorph {
 
 std::vector<int> zoomout_screened_starts(const MapContext& ctx,
-                                         const std::vector<RigidStart>& starts,
+                                         const std::vector<RigidStart>& starts, int reference,
                                          const StartScreenOptions& options) {
   const SpectralShape& src = ctx.src;
   const SpectralShape& tgt = ctx.tgt;
@@ -21,6 +22,7 @@ std::vector<int> zoomout_screened_starts(const MapContext& ctx,
   std::vector<int> target_rows(tgt.spectrum.vectors.rows());
   for (std::size_t v = 0; v < target_rows.size(); ++v) target_rows[v] = static_cast<int>(v);
   std::vector<std::pair<double, int>> scored;
+  double bound = std::numeric_limits<double>::infinity();  // the reference starts' best
   for (std::size_t f = 0; f < starts.size(); ++f) {
     // The first functional map from the start's nearest points on the whole proxies (both
     // moved into the start's frames).
@@ -37,12 +39,17 @@ std::vector<int> zoomout_screened_starts(const MapContext& ctx,
                                                   tgt.spectrum.vectors, target_rows, c,
                                                   ctx.source_extra, ctx.target_extra);
     for (std::size_t i = 0; i < samples.size(); ++i) map[samples[i]] = images[i];
-    scored.push_back({geodesic_distortion(src, tgt, map), static_cast<int>(f)});
+    const double distortion = geodesic_distortion(src, tgt, map, bound);
+    if (static_cast<int>(f) < reference)
+      bound = std::min(bound, distortion);
+    else if (distortion < bound)
+      scored.push_back({distortion, static_cast<int>(f)});
   }
   std::stable_sort(scored.begin(), scored.end(),
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<int> out;
-  for (const auto& [score, f] : scored) out.push_back(f);
+  for (const auto& [score, f] : scored)
+    if (score < bound) out.push_back(f);
   return out;
 }
 

@@ -24,11 +24,13 @@ struct StartScreenOptions {
   int target_samples = 500;
 };
 
-/// The indices of all `starts`, least distortion first (a tie keeps the earlier start), each
-/// scored by the geodesic distortion (map_distortion.h) of its nearest-point map after
-/// `options.steps` ZoomOut steps, read at the distortion's samples.
+/// The starts after the first `reference` ones (the extrinsic fit's own candidates) that score
+/// below every one of those, least distortion first (a tie keeps the earlier start); each start
+/// is scored by the geodesic distortion (map_distortion.h) of its nearest-point map after
+/// `options.steps` ZoomOut steps, read at the distortion's samples. A start's distortion stops
+/// being computed once it cannot score below the reference.
 std::vector<int> zoomout_screened_starts(const MapContext& ctx,
-                                         const std::vector<RigidStart>& starts,
+                                         const std::vector<RigidStart>& starts, int reference,
                                          const StartScreenOptions& options = {});
 
 }  // namespace metamorph
