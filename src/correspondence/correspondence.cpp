@@ -357,6 +357,7 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   add_features(src, tgt, best_map,
                assignment_of[index] >= 0 ? &assignments[assignment_of[index]] : nullptr, seeds,
                options, out);
+  const double radius_of_tips = options.shape.extremities.tip_radius;
   if (ranked.empty()) {
     out.unsure = out.reflected = true;
     out.reason = "every candidate map turns the surface over (a reflection)";
@@ -366,6 +367,12 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   } else if (out.confidence < 0.1) {
     out.unsure = true;
     out.reason = "the geodesic distances disagree (shapes far from isometric)";
+  } else if (const double kept = tips_kept(src, tgt, best_map, radius_of_tips); kept < 1.0 / 3.0) {
+    // Fewer than a third: measured 0.17 on bunny -> horse (wrong), 0.40-0.86 on nine right
+    // or nearly right quadruped pairs (docs/correspondence.md, "Honest about parts").
+    out.unsure = true;
+    out.reason = "the map sends " + std::to_string(int(std::lround(100.0 * (1.0 - kept)))) +
+                 " % of the extremities (feet, head, tail, ears) onto no extremity";
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -1,5 +1,6 @@
 #include "correspondence/map_distortion.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <queue>
@@ -33,6 +34,18 @@ std::vector<double> geodesic_distances_to(const EdgeGraph& graph, int from,
   out.reserve(to.size());
   for (int v : to) out.push_back(d[v]);
   return out;
+}
+
+double tips_kept(const SpectralShape& src, const SpectralShape& tgt, const std::vector<int>& map,
+                 double radius) {
+  const std::vector<int>& tips = src.extremities.tips;
+  if (tips.empty() || tgt.extremities.tips.empty()) return 1.0;
+  int kept = 0;
+  for (int tip : tips) {
+    const std::vector<double> d = geodesic_distances_to(tgt.graph, map[tip], tgt.extremities.tips);
+    kept += *std::min_element(d.begin(), d.end()) < radius * tgt.extremities.diameter;
+  }
+  return double(kept) / double(tips.size());
 }
 
 double geodesic_distortion(const SpectralShape& src, const SpectralShape& tgt,

@@ -19,6 +19,15 @@ double geodesic_distortion(const SpectralShape& src, const SpectralShape& tgt,
                            const std::vector<int>& map,
                            double stop_above = std::numeric_limits<double>::infinity());
 
+/// The fraction of the source's geodesic extremities (tips: feet, head, tail, ears) that the
+/// map sends within `radius` (a fraction of the target's geodesic diameter) of a target tip.
+/// Between two shapes of one kind the extremities are parts that correspond (legs to legs), so
+/// a map that sends most tips onto the body or a flank matches no parts, however well it keeps
+/// the distances (bunny -> horse: the ears onto the horse's back).
+/// \pre map has one target proxy vertex per source proxy vertex
+double tips_kept(const SpectralShape& src, const SpectralShape& tgt, const std::vector<int>& map,
+                 double radius);
+
 /// Edge-graph distances from `from` to each of `to` (infinity where unreachable): Dijkstra
 /// stopped once every vertex of `to` is settled, so a few nearby targets cost a fraction of a
 /// whole field.
