@@ -36,6 +36,7 @@ set(test_sources
   test_soak.cpp
   test_gltf.cpp
   test_correspondence.cpp
+  test_correspondence_search.cpp
   test_symmetry.cpp
   test_open_meshes.cpp
   test_open_loops.cpp

@@ -1,0 +1,83 @@
+// The correspondence stage's search primitives against brute force: the spectral nearest-
+// neighbour kernel (both of its compiled versions give the argmin of the exact distances), the
+// kd-tree (point_index.h) and the early-exit Dijkstra (map_distortion.h).
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "correspondence/geodesic_extremities.h"
+#include "correspondence/map_distortion.h"
+#include "correspondence/point_index.h"
+#include "correspondence/spectral_nearest.h"
+#include "mesh/generate.h"
+
+namespace metamorph {
+namespace {
+
+/// Sizes that are not multiples of the kernel's blocks (4 source rows, 16 target rows).
+TEST(SpectralNearest, AgreesWithBruteForceOnOddSizes) {
+  std::mt19937 random(5);
+  std::normal_distribution<float> normal;
+  for (const auto [ns, nt, k] : {std::array<int, 3>{1, 1, 3}, {7, 17, 20}, {250, 499, 37}}) {
+    Eigen::MatrixXf source(ns, k), target(nt, k);
+    for (int i = 0; i < ns; ++i)
+      for (int c = 0; c < k; ++c) source(i, c) = normal(random);
+    for (int j = 0; j < nt; ++j)
+      for (int c = 0; c < k; ++c) target(j, c) = normal(random);
+    const std::vector<int> found = nearest_rows(source, target);
+    ASSERT_EQ(found.size(), static_cast<std::size_t>(ns));
+    for (int i = 0; i < ns; ++i) {
+      // Exact in double; the kernel's float argmin may differ only on a near-tie.
+      int best = 0;
+      for (int j = 1; j < nt; ++j)
+        if ((target.row(j) - source.row(i)).cast<double>().squaredNorm() <
+            (target.row(best) - source.row(i)).cast<double>().squaredNorm())
+          best = j;
+      const double d_found = (target.row(found[i]) - source.row(i)).cast<double>().squaredNorm();
+      const double d_best = (target.row(best) - source.row(i)).cast<double>().squaredNorm();
+      EXPECT_LE(d_found, d_best * (1.0 + 1e-4) + 1e-6) << "row " << i << " of " << ns;
+    }
+  }
+}
+
+TEST(SpectralNearest, ExactTiesGoToTheLowerIndex) {
+  Eigen::MatrixXf source = Eigen::MatrixXf::Zero(3, 2), target(20, 2);
+  for (int j = 0; j < 20; ++j) target.row(j) << (j % 2 ? 1.0f : -1.0f), 0.0f;  // all at 1
+  EXPECT_EQ(nearest_rows(source, target), (std::vector<int>{0, 0, 0}));
+}
+
+TEST(PointIndex, NearestAndKNearestAgreeWithBruteForce) {
+  std::mt19937 random(9);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Vec3> points(500), queries(60);
+  for (Vec3& p : points) p = Vec3(u(random), u(random), u(random));
+  for (Vec3& q : queries) q = Vec3(u(random), u(random), u(random));
+  const PointIndex index(points);
+  const std::vector<int> nearest = index.nearest(queries);
+  const std::vector<int> k_nearest = index.nearest(queries, 5);
+  for (std::size_t q = 0; q < queries.size(); ++q) {
+    std::vector<std::pair<double, int>> all;
+    for (std::size_t p = 0; p < points.size(); ++p)
+      all.push_back({(points[p] - queries[q]).squaredNorm(), static_cast<int>(p)});
+    std::sort(all.begin(), all.end());
+    EXPECT_EQ(nearest[q], all[0].second);
+    for (int j = 0; j < 5; ++j) EXPECT_EQ(k_nearest[q * 5 + j], all[j].second);
+  }
+  // Fewer points than k: the missing entries repeat the last found.
+  const std::vector<Vec3> two{Vec3(0, 0, 0), Vec3(1, 0, 0)};
+  EXPECT_EQ(PointIndex(two).nearest({Vec3(0.1, 0, 0)}, 4), (std::vector<int>{0, 1, 1, 1}));
+}
+
+TEST(GeodesicDistancesTo, StopsEarlyWithTheWholeFieldsValues) {
+  const TriangleMesh mesh = make_random_closed(1500, 4, ClosedShape::blobby);
+  const EdgeGraph graph = edge_graph(mesh);
+  const std::vector<double> field = geodesic_distances(graph, 17);
+  const std::vector<int> to{17, 3, 1499, 800, 3};
+  const std::vector<double> some = geodesic_distances_to(graph, 17, to);
+  ASSERT_EQ(some.size(), to.size());
+  for (std::size_t i = 0; i < to.size(); ++i) EXPECT_NEAR(some[i], field[to[i]], 1e-12);
+}
+
+}  // namespace
+}  // namespace metamorph
