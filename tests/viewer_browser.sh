@@ -19,7 +19,8 @@ trap cleanup EXIT
 
 # The frames the player must show exactly: small morphs served beside the main one (files under
 # the served folder), each frame extracted at a few t. Disks and closed meshes, with and without
-# pairs, geomorphs on and off, every interpolation, the second pass on and off.
+# pairs, geomorphs on and off, every interpolation, the second pass on and off, open meshes with
+# several boundary loops and of genus 1.
 cases=$out/morph/cases refs=$out/refs
 mkdir -p "$cases" "$refs"
 "$cli" generate "$out/d1.off" --vertices 300 --seed 5 --shape disk
@@ -41,6 +42,14 @@ morph_case closed-pairs-rigid "$out/c1.off" "$out/c2.off" --interpolation rigid 
 "$cli" generate "$out/g1.off" --vertices 400 --seed 9 --shape torus
 "$cli" generate "$out/g2.off" --vertices 500 --seed 10 --shape torus
 morph_case genus-linear "$out/g1.off" "$out/g2.off" --interpolation linear
+# Open meshes with several boundary loops, of genus 0 and of genus 1 (one patch with the rims and
+# the holes' arcs cut open; the player draws the same triangles as for any other layout).
+"$cli" generate "$out/h1.off" --vertices 500 --seed 13 --shape blobby --holes 2
+"$cli" generate "$out/h2.off" --vertices 600 --seed 14 --shape sphere --holes 2
+morph_case holed-sphere "$out/h1.off" "$out/h2.off"
+"$cli" generate "$out/og1.off" --vertices 500 --seed 11 --shape torus --holes 1
+"$cli" generate "$out/og2.off" --vertices 600 --seed 12 --shape torus --holes 1
+morph_case open-genus-linear "$out/og1.off" "$out/og2.off" --interpolation linear
 cp "$out/morph/morph.morph" "$cases/main.morph"  # blobby -> ellipsoid, automatic (rigid), geomorphs
 # The same morph with vertex glides only (no overlay glides' section: flags bit 3 clear) as an old
 # (version 1, uncompressed) file: the image that version 4 compresses after its 20-byte header
@@ -62,7 +71,7 @@ sys.stdout.buffer.write(bytes(b) + struct.pack("<Q", h))' > "$cases/main-v1.morp
 {
   echo '{"screenshot": "closed-pairs-rigid", "cases": ['
   sep=
-  for m in main.morph main-v1.morph disk-linear disk-rigid-plain closed-linear-plain closed-pairs-normalized closed-pairs-rigid genus-linear; do
+  for m in main.morph main-v1.morph disk-linear disk-rigid-plain closed-linear-plain closed-pairs-normalized closed-pairs-rigid genus-linear holed-sphere open-genus-linear; do
     file=$cases/$m; url=../cases/$m
     [ -d "$file" ] && file=$file/morph.morph url=$url/morph.morph
     exact=false  # linear interpolation has no transcendental function: bit for bit
