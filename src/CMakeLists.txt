@@ -28,6 +28,7 @@ add_library(metamorph_lib
   embedding/feature_warp.cpp
   embedding/map_relaxation.cpp
   embedding/principal_frame.cpp
+  embedding/side_parameterization.cpp
   embedding/surface_map.cpp
   embedding/patch_extraction.cpp
   matching/point_grid.cpp

@@ -3,11 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
 #include <random>
 
 #include "core/errors.h"
 #include "embedding/feature_warp.h"
 #include "embedding/map_relaxation.h"
+#include "embedding/side_parameterization.h"
 #include "mesh/generate.h"
 #include "support.h"
 
@@ -142,6 +145,81 @@ TEST(MapRelaxation, AWarpedCopyRelaxesBackTowardsTheIdentity) {
   // Local sweeps are slow on a smooth, domain-wide warp (measured: 3.34 -> 3.14 against the
   // identity's 2.44 in 20 sweeps, 2.92 in 300; docs/trajectories.md): ask for a fifth of the way.
   EXPECT_LT(relaxed - own, 0.8 * (warped - own)) << own << " " << warped << " " << relaxed;
+}
+
+/// The triangle a, b, c split into n² triangles by the barycentric lattice (flat, z = 0),
+/// with its corner vertices.
+struct LatticeTriangle {
+  TriangleMesh mesh;
+  std::array<int, 3> corners{};
+};
+
+LatticeTriangle lattice_triangle(const Point2& a, const Point2& b, const Point2& c, int n) {
+  LatticeTriangle out;
+  std::vector<std::vector<int>> id(n + 1);
+  for (int i = 0; i <= n; ++i)
+    for (int j = 0; i + j <= n; ++j) {  // the point a + (i (b - a) + j (c - a)) / n
+      id[i].push_back(out.mesh.num_vertices());
+      out.mesh.positions.push_back({a.x + (i * (b.x - a.x) + j * (c.x - a.x)) / n,
+                                    a.y + (i * (b.y - a.y) + j * (c.y - a.y)) / n, 0.0});
+    }
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; i + j < n; ++j) {
+      out.mesh.faces.push_back({id[i][j], id[i + 1][j], id[i][j + 1]});
+      if (i + j + 1 < n) out.mesh.faces.push_back({id[i + 1][j], id[i + 1][j + 1], id[i][j + 1]});
+    }
+  out.corners = {id[0][0], id[n][0], id[0][n]};
+  return out;
+}
+
+/// Each side's (arc-length parameter, conformal parameter) in loop order.
+std::vector<std::vector<std::array<double, 2>>> side_params_of(const LatticeTriangle& t,
+                                                               const DiskDomain& domain) {
+  const BoundaryLayout layout =
+      make_boundary_layout(t.mesh, analyze_topology(t.mesh).boundary_loops[0],
+                           {t.corners.begin(), t.corners.end()});
+  const std::vector<double> u = conformal_side_params(t.mesh, layout, domain);
+  std::vector<std::vector<std::array<double, 2>>> sides(3);
+  if (u.empty()) return sides;
+  for (int v : layout.loop)
+    if (layout.corner_index_of[v] < 0) sides[layout.side_of[v]].push_back({layout.param_of[v], u[v]});
+  return sides;
+}
+
+TEST(ConformalSideParams, AMeshOfTheDomainItselfKeepsItsSidePoints) {
+  // The identity is conformal, so the side points stay where they are (the cotangent weights
+  // of an acute mesh are exact: no clamping).
+  const DiskDomain domain(3);
+  const LatticeTriangle t = lattice_triangle(domain.corner(0), domain.corner(1), domain.corner(2), 12);
+  const auto sides = side_params_of(t, domain);
+  for (const auto& side : sides) {
+    ASSERT_EQ(side.size(), 11u);
+    for (const auto& [arc, conformal] : side) EXPECT_NEAR(conformal, arc, 1e-9);
+  }
+}
+
+TEST(ConformalSideParams, PointsCrowdTowardsASharpCorner) {
+  // A corner of 20° opened to the domain's 60° by a conformal map goes like z^3 near it, so
+  // the points on its two sides crowd towards it; the side opposite it keeps its midpoint by
+  // the mirror symmetry. Arc length would keep every point where it is.
+  const DiskDomain domain(3);
+  const double half = 10.0 * std::numbers::pi / 180.0;
+  const LatticeTriangle t = lattice_triangle({0.0, 0.0}, {std::cos(half), -std::sin(half)},
+                                             {std::cos(half), std::sin(half)}, 24);
+  const auto sides = side_params_of(t, domain);
+  ASSERT_EQ(sides[0].size(), 23u);
+  ASSERT_EQ(sides[2].size(), 23u);
+  // Side 0 leaves the sharp corner, side 2 ends at it; the middle point of each.
+  EXPECT_NEAR(sides[0][11][0], 0.5, 1e-9);
+  EXPECT_LT(sides[0][11][1], 0.4);
+  // Near the corner the cube law itself: the point at an eighth of the side (0.00184 measured).
+  EXPECT_NEAR(sides[0][2][0], 0.125, 1e-9);
+  EXPECT_NEAR(sides[0][2][1], std::pow(0.125, 3.0), 0.15 * std::pow(0.125, 3.0));
+  EXPECT_GT(sides[2][11][1], 0.6);
+  EXPECT_NEAR(sides[0][11][1], 1.0 - sides[2][11][1], 1e-3);
+  EXPECT_NEAR(sides[1][11][1], 0.5, 2e-3);
+  for (const auto& side : sides)
+    for (std::size_t i = 1; i < side.size(); ++i) EXPECT_GE(side[i][1], side[i - 1][1]);
 }
 
 }  // namespace

@@ -4,8 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "core/errors.h"
 #include "embedding/disk_corners.h"
+#include "embedding/map_relaxation.h"
 #include "io/pairs_file.h"
 #include "support.h"
 
@@ -61,6 +64,53 @@ INSTANTIATE_TEST_SUITE_P(
         if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
       return name;
     });
+
+/// Median aspect ratio of the source mesh laid on the target through the morph's embeddings.
+double source_on_target_aspect(const SurfacePair& pair) {
+  MapStretch stretch;
+  for (const PatchPair& p : pair.patches)
+    add_map_stretch(p.source_mesh, p.matching.snapped_source, p.target_mesh,
+                    p.target_embedding.positions, stretch);
+  return median_of(stretch.aspects);
+}
+
+TEST(RealClosed, ConformalSideParametersStretchTheMapLessAndKeepTheInvariants) {
+  // pig -> triceratops with its example pairs: the pig laid on the triceratops has median aspect
+  // 7.9 with the arc-length sides and 4.05 with the conformal ones (docs/trajectories.md).
+  const auto s = shared_model("pig.off"), t = shared_model("triceratops.off");
+  if (s.empty() || t.empty()) GTEST_SKIP() << "../shared/models not present";
+  double aspect[2] = {0.0, 0.0};
+  for (SideParameterization sides :
+       {SideParameterization::arc_length, SideParameterization::conformal}) {
+    InputMesh source = load_input_mesh(s), target = load_input_mesh(t);
+    const std::vector<VertexPair> pairs =
+        read_vertex_pairs(std::filesystem::path(METAMORPH_EXAMPLES) / "pig-triceratops.pairs",
+                          source.mesh.num_vertices(), target.mesh.num_vertices());
+    const ClosedRun run = run_closed_pipeline(
+        std::move(source), std::move(target), {.pairs = pairs, .side_parameterization = sides},
+        priority_control_preset("ease"), CheckLevel::none, Interpolation::automatic);
+    // Each shared side has one parameterization for both of its patches.
+    int checked = 0;
+    for (std::size_t e = 0; e < run.pair.layout.edges.size(); ++e)
+      for (const PatchPair& p : run.pair.patches)
+        for (int l : p.source_layout.loop)
+          if (const auto it = std::find(run.pair.layout.source_paths[e].begin() + 1,
+                                        run.pair.layout.source_paths[e].end() - 1,
+                                        p.source_vertex[l]);
+              it != run.pair.layout.source_paths[e].end() - 1) {
+            const double s_e =
+                run.pair.source_side_params[e][it - run.pair.layout.source_paths[e].begin()];
+            const double local = p.source_layout.param_of[l];
+            EXPECT_TRUE(local == s_e || local == 1.0 - s_e);
+            ++checked;
+          }
+    EXPECT_GT(checked, 100);
+    expect_closed_morph_invariants(run, 4);
+    aspect[sides == SideParameterization::conformal] = source_on_target_aspect(run.pair);
+  }
+  EXPECT_GT(aspect[0], 7.0);
+  EXPECT_LT(aspect[1], 0.6 * aspect[0]);
+}
 
 TEST(RealClosed, CowToHorseIsAClosedManifoldAfterOperations) {
   const auto s = shared_model("cow.off"), t = shared_model("horse.off");

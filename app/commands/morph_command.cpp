@@ -57,7 +57,7 @@ struct MorphArgs {
   std::string source, target, output, pairs, layout, save_layout, features, pcf = "ease";
   std::vector<std::string> pcf_vs, pcf_es, pcf_vt, pcf_et;
   std::vector<std::string> formats = {"ply"};
-  std::string interpolation = "auto", method = "progressive", morph_file;
+  std::string interpolation = "auto", method = "progressive", morph_file, side_params = "arc-length";
   bool quiet = false, check = false, no_second_pass = false, force = false, no_geomorph = false, no_overlay_glides = false, relax_map = false,
        repair = false;
 };
@@ -166,6 +166,13 @@ void add_other_options(CLI::App* morph, MorphArgs& a) {
                   "Experimental: relax the target's patch embeddings so that the map between "
                   "the surfaces stretches the triangles less (boundaries kept, fold-over free; "
                   "docs/trajectories.md)");
+  morph
+      ->add_option("--side-params", a.side_params,
+                   "How the points of a side shared by two patches correspond: arc-length (each "
+                   "mesh's normalized arc length, the paper's) or conformal (by the two "
+                   "patches' conformal maps onto the domain triangle, so the map between the "
+                   "surfaces stretches less; docs/trajectories.md)")
+      ->check(CLI::IsMember({"arc-length", "conformal"}));
   morph->add_flag("--no-overlay-glides", a.no_overlay_glides,
                   "Geomorph the inserted and removed vertices only, not the edge swaps: the "
                   "frames keep their connectivity's triangles (no overlay triangles in a glide's "
@@ -209,6 +216,8 @@ void apply_schedule(const MorphArgs& a, MorphJob& job) {
   job.geomorph = !a.no_geomorph;
   job.overlay_glides = !a.no_overlay_glides;
   job.relax_map = a.relax_map;
+  job.side_params = a.side_params == "conformal" ? SideParameterization::conformal
+                                                 : SideParameterization::arc_length;
   job.method = a.method == "overlay" ? MorphMethod::overlay : MorphMethod::progressive;
 }
 

@@ -94,6 +94,11 @@ struct LayoutResult {
   /// patch; disks: source and target, true when uniform).
   int embeddings_with_uniform_weights = 0;
   bool source_uniform_weights = false, target_uniform_weights = false;
+  /// Closed: each mesh laid on the other through the embeddings (every vertex at its image, its
+  /// own connectivity): triangles facing against that surface, and the median aspect ratio
+  /// (longest edge² / 2·area) of the image triangles (docs/trajectories.md).
+  int source_on_target_against = 0, target_on_source_against = 0;
+  double source_on_target_aspect = 0.0, target_on_source_aspect = 0.0;
   // Several boundary loops: per source loop its target loop, and whether no pair tied them.
   std::vector<std::array<int, 2>> loop_correspondence;
   bool loops_automatic = true;

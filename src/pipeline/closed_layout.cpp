@@ -183,6 +183,7 @@ Outcome<SurfacePair> layout_closed_pair(const InputMesh& source, const InputMesh
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() +
       (correspondence ? correspondence->seconds : 0.0);
   out.features_automatic = !given;
+  out.side_parameterization = options.side_parameterization;
   out.correspondence = std::move(correspondence);
   out.inside_features = std::move(inside);
   out.unrefined_source = source.mesh;

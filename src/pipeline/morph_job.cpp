@@ -188,6 +188,7 @@ PreparationOptions preparation_options(const MorphJob& job, const LoadedInputs& 
           .overlay_glides = job.overlay_glides,
           .threads = job.threads,
           .relax_map = {.enabled = job.relax_map},
+          .side_params = job.side_params,
           .stage = job.stage,
           .warning = job.warning};
 }

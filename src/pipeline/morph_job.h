@@ -55,6 +55,9 @@ struct MorphJob {
   bool overlay_glides = true;
   /// The target's patch embeddings relaxed against the source's (embedding/map_relaxation.h).
   bool relax_map = false;
+  /// How the patch sides shared by two patches are parameterized
+  /// (embedding/side_parameterization.h).
+  SideParameterization side_params = SideParameterization::arc_length;
   int threads = 0;  ///< frame threads; 0: one per core (the frames do not depend on it)
   /// Called after each frame is written with (frames done, frames total).
   std::function<void(int, int)> progress;

@@ -96,6 +96,17 @@ void record_closed_layout(const SurfacePair& closed, int input_vertices, LayoutR
   layout.target_face_patch = patches.target_face_patch;
   layout.source_steiner_vertices = patches.source_steiner_vertices;
   layout.target_steiner_vertices = patches.target_steiner_vertices;
+  MapStretch source_on_target, target_on_source;
+  for (const PatchPair& p : closed.patches) {
+    add_map_stretch(p.source_mesh, p.matching.snapped_source, p.target_mesh,
+                    p.target_embedding.positions, source_on_target);
+    add_map_stretch(p.target_mesh, p.target_embedding.positions, p.source_mesh,
+                    p.matching.snapped_source, target_on_source);
+  }
+  layout.source_on_target_against = source_on_target.against;
+  layout.target_on_source_against = target_on_source.against;
+  layout.source_on_target_aspect = median_of(source_on_target.aspects);
+  layout.target_on_source_aspect = median_of(target_on_source.aspects);
   for (const PatchPair& p : closed.patches)
     layout.embeddings_with_uniform_weights +=
         (p.source_embedding.weights_used == EmbeddingWeights::uniform) +
@@ -117,6 +128,7 @@ SurfacePair prepare_closed(const InputMesh& source, const InputMesh& target,
   layout_options.layout_file = options.layout_file;
   layout_options.threads = options.threads;
   layout_options.relax_map = options.relax_map;
+  layout_options.side_parameterization = options.side_params;
   layout_options.inside_features = options.features;
   layout_options.features_file = options.features_file;
   const bool genus = out.kind == SurfaceKind::closed_genus || out.kind == SurfaceKind::open_genus;

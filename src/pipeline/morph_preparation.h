@@ -46,6 +46,8 @@ struct PreparationOptions {
   bool overlay_glides = true;  ///< frames/overlay_glide.h (with geomorph)
   int threads = 0;
   MapRelaxationOptions relax_map;  ///< --relax-map (embedding/map_relaxation.h)
+  /// --side-params (embedding/side_parameterization.h)
+  SideParameterization side_params = SideParameterization::arc_length;
   /// Called when a step starts ("embedding", ...), and with a line for the user to know
   /// (an unsure correspondence).
   std::function<void(const std::string&)> stage;

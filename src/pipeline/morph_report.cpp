@@ -50,6 +50,10 @@ void add_layout(const std::string& surface, const LayoutResult& layout, nlohmann
   out["patches"] = layout.patches.size();
   out["layout_edges"] = layout.edges.size();
   out["embeddings_with_uniform_weights"] = layout.embeddings_with_uniform_weights;
+  out["map_stretch"] = {{"source_on_target_against", layout.source_on_target_against},
+                        {"source_on_target_median_aspect", layout.source_on_target_aspect},
+                        {"target_on_source_against", layout.target_on_source_against},
+                        {"target_on_source_median_aspect", layout.target_on_source_aspect}};
   if (surface == "open") {
     nlohmann::json loops = nlohmann::json::array();
     for (const auto& l : layout.loop_correspondence) loops.push_back({l[0], l[1]});

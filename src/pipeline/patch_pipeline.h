@@ -19,6 +19,7 @@
 #include "embedding/disk_domain.h"
 #include "embedding/embedding.h"
 #include "embedding/map_relaxation.h"
+#include "embedding/side_parameterization.h"
 #include "correspondence/correspondence.h"
 #include "layout/feature_selection.h"
 #include "layout/patch_layout.h"
@@ -57,6 +58,8 @@ struct ClosedLayoutOptions {
   /// Layout edges fixed in advance (PatchLayoutOptions::seed_paths), indices into `pairs`.
   std::vector<PatchLayoutOptions::SeedPath> seed_paths;
   MapRelaxationOptions relax_map;  ///< --relax-map: relax_patch_maps before the matching
+  /// --side-params: how embed_patches parameterizes the shared sides.
+  SideParameterization side_parameterization = SideParameterization::arc_length;
 };
 
 /// Side parameter of every vertex of a layout path (or loop), by normalized arc length from its
@@ -116,6 +119,8 @@ struct SurfacePair {
   FeatureAlignmentStats alignment;
   int corners_added = 0;  ///< a disk: corner pairs added in pockets (embedding/disk_refinement.h)
   DiskDomain domain{3};
+  /// How embed_patches parameterizes the shared sides (from ClosedLayoutOptions).
+  SideParameterization side_parameterization = SideParameterization::arc_length;
   std::vector<PatchPair> patches;
   /// Per layout edge: the side parameter of each path vertex (source and target).
   std::vector<std::vector<double>> source_side_params, target_side_params;
@@ -127,6 +132,9 @@ struct SurfacePair {
 /// some patches, the faces and sides of the others are as they were.
 /// The Failure naming the mesh when a patch has no fold-over free embedding (or a side too
 /// short to parameterize, or an interior edge across one side): the caller may lay out again.
+/// With `pair.side_parameterization` conformal, a side's parameters are the average of its two
+/// patches' conformal ones (embedding/side_parameterization.h), blended with a tenth of the arc
+/// length; with `changed`, a side held by a patch that is kept keeps that patch's parameters.
 Status embed_patches(SurfacePair& pair, int threads = 0, const std::vector<int>& changed = {});
 
 /// VertexMatching() in every patch (the inside features first), then along the shared sides;
