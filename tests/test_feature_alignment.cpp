@@ -191,6 +191,29 @@ TEST(FeatureAlignment, AFoldingWarpIsRepartitionedAndDenseFeaturesTerminate) {
   }
 }
 
+TEST(FeatureAlignment, ARepartitionKeepsTheConformalSidesOfThePatchesItKeeps) {
+  // With --side-params conformal a partial re-embedding keeps a kept patch's side parameters on
+  // every side it holds (patch_pipeline.cpp), so both patches of a side still see one
+  // parameterization: the glued frames are closed manifolds.
+  Case c = make_case(41);
+  int largest = 0;
+  for (int p = 0; p < static_cast<int>(c.base.patches.size()); ++p)
+    if (c.base.patches[p].source_mesh.num_vertices() >
+        c.base.patches[largest].source_mesh.num_vertices())
+      largest = p;
+  const std::vector<VertexPair> features =
+      features_in_patch(c.base.patches[largest], 12, 0.08, 41);
+  const ClosedRun run = run_closed_pipeline(
+      c.source, c.target,
+      {.intrinsic = false, .inside_features = features, .features_file = "features.txt",
+       .side_parameterization = SideParameterization::conformal},
+      priority_control_preset("ease"), CheckLevel::local);
+  EXPECT_GE(run.pair.alignment.repartitions, 1);
+  for (const PatchPair& p : run.pair.patches)
+    EXPECT_EQ(first_folded_face(p.source_mesh.faces, p.source_embedding.positions), -1);
+  testing::expect_closed_morph_invariants(run, 4);
+}
+
 TEST(FeatureAlignment, FeaturesInDifferentPatchesAreRefusedWithPairsAndCornersOtherwise) {
   Case c = make_case(51);
   ASSERT_GE(c.base.patches.size(), 2u);
