@@ -171,7 +171,8 @@ void add_other_options(CLI::App* morph, MorphArgs& a) {
                    "How the points of a side shared by two patches correspond: arc-length (each "
                    "mesh's normalized arc length, the paper's) or conformal (by the two "
                    "patches' conformal maps onto the domain triangle, so the map between the "
-                   "surfaces stretches less; docs/trajectories.md)")
+                   "surfaces stretches less; closed genus-0 meshes and meshes with several "
+                   "boundary loops; genus g and disks keep arc length; docs/trajectories.md)")
       ->check(CLI::IsMember({"arc-length", "conformal"}));
   morph->add_flag("--no-overlay-glides", a.no_overlay_glides,
                   "Geomorph the inserted and removed vertices only, not the edge swaps: the "
