@@ -92,6 +92,7 @@ add_library(metamorph_lib
   correspondence/correspondence_files.cpp
   pipeline/input_mesh.cpp
   pipeline/patch_pipeline.cpp
+  pipeline/conformal_sides.cpp
   pipeline/closed_layout.cpp
   pipeline/disk_pair.cpp
   pipeline/surface_kind.cpp

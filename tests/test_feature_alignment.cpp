@@ -193,7 +193,7 @@ TEST(FeatureAlignment, AFoldingWarpIsRepartitionedAndDenseFeaturesTerminate) {
 
 TEST(FeatureAlignment, ARepartitionKeepsTheConformalSidesOfThePatchesItKeeps) {
   // With --side-params conformal a partial re-embedding keeps a kept patch's side parameters on
-  // every side it holds (patch_pipeline.cpp), so both patches of a side still see one
+  // every side it holds (pipeline/conformal_sides.cpp), so both patches of a side still see one
   // parameterization: the glued frames are closed manifolds.
   Case c = make_case(41);
   int largest = 0;
