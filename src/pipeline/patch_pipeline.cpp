@@ -11,6 +11,7 @@
 #include "embedding/patch_extraction.h"
 #include "embedding/surface_map.h"
 #include "matching/side_matching.h"
+#include "pipeline/conformal_sides.h"
 #include "mesh/mesh_topology.h"
 #include "priority/operation_stamps.h"
 
@@ -188,6 +189,8 @@ Status embed_patches(SurfacePair& pair, int threads, const std::vector<int>& cha
   const PatchLayout& layout = pair.layout;
   std::vector<std::vector<double>> source_params, target_params;
   if (Status failed = side_params(pair, source_params, target_params)) return failed;
+  const bool conformal = pair.side_parameterization == SideParameterization::conformal &&
+                         !layout.edges.empty();
   std::vector<int> todo = changed;
   if (changed.empty()) {
     pair.patches.clear();
@@ -204,6 +207,16 @@ Status embed_patches(SurfacePair& pair, int threads, const std::vector<int>& cha
   });
   for (Status& failed : extracted)
     if (failed) return failed;
+  if (conformal) {
+    // The sides' parameters from the patches just cut out, then the patches cut out again
+    // with them (the cut does not depend on the parameters; only their sides' layouts do).
+    make_sides_conformal(pair, todo, threads, source_params, target_params);
+    parallel_for(todo.size(), threads, [&](std::size_t index) {
+      extracted[index] = extract_patch_pair(pair, todo[index], source_params, target_params);
+    });
+    for (Status& failed : extracted)
+      if (failed) return failed;
+  }
   std::vector<double> sizes;  // job 2k: source of patch todo[k], 2k + 1: its target
   for (int p : todo) {
     sizes.push_back(pair.patches[p].source_mesh.num_vertices());
