@@ -142,3 +142,8 @@ target_link_libraries(metamorph_lib
   PRIVATE CGAL::CGAL TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer zstd::libzstd_shared
           metamorph_warnings)
 target_compile_features(metamorph_lib PUBLIC cxx_std_20)
+
+# The two processor clones of the spectral nearest-neighbour kernel must compute the same bits
+# (correspondence/spectral_nearest.cpp): no fused multiply-adds in the AVX2 clone.
+set_source_files_properties(correspondence/spectral_nearest.cpp PROPERTIES COMPILE_OPTIONS
+                            -ffp-contract=off)

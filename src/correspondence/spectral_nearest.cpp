@@ -15,8 +15,16 @@ typedef float Float8 __attribute__((vector_size(32)));
 
 /// The kernel on padded column-major blocks: `s` is ns x k (ns a multiple of kRows), `t` is
 /// nt x k (nt a multiple of kLanes), `t_norm` the squared row norms of t (kFar on padding).
-/// Not static: target_clones makes an ifunc of it.
-__attribute__((target_clones("arch=x86-64-v3", "default"))) void nearest_rows_kernel(
+/// Not static: target_clones makes an ifunc of it. The clones must give the same bits on every
+/// processor (the argmins decide the map, and the morph must not depend on the machine), so
+/// this file is compiled with -ffp-contract=off (src/CMakeLists.txt): no FMA in the AVX2 clone,
+/// one rounding per product and per sum as in the baseline; the summation order is the same.
+#if defined(__x86_64__) && defined(__GNUC__)
+#define METAMORPH_SIMD_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define METAMORPH_SIMD_CLONES
+#endif
+METAMORPH_SIMD_CLONES void nearest_rows_kernel(
     const float* s, long ns, const float* t, long nt, const float* t_norm, int k, int* out) {
   for (long i = 0; i < ns; i += kRows) {
     float best[kRows] = {kFar, kFar, kFar, kFar};
