@@ -5,6 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <span>
+#include <vector>
 
 #include "frames/frame_sequence.h"
 #include "frames/geomorph.h"
@@ -13,6 +16,7 @@
 #include "frames/triangle_quality.h"
 #include "mesh/generate.h"
 #include "support.h"
+#include "transform/operation_log.h"
 
 namespace metamorph {
 namespace {
@@ -155,6 +159,67 @@ TEST(Geomorph, OverlayJumpFilterKeepsTheSameGlides) {
   }
   EXPECT_GT(kept, 0);
   EXPECT_LT(kept, built);  // the threshold dropped some: the filter had groups to skip
+}
+
+/// The directed edges of `faces` that no other face holds reversed, sorted; `manifold` false
+/// when a directed edge is held twice.
+std::vector<std::array<int, 2>> open_edges(std::span<const Face> faces, bool& manifold) {
+  std::vector<std::array<int, 2>> edges, open;
+  for (const Face& f : faces)
+    for (int k = 0; k < 3; ++k) edges.push_back({f[k], f[(k + 1) % 3]});
+  std::sort(edges.begin(), edges.end());
+  manifold = std::adjacent_find(edges.begin(), edges.end()) == edges.end();
+  for (const auto& e : edges)
+    if (!std::binary_search(edges.begin(), edges.end(), std::array<int, 2>{e[1], e[0]}))
+      open.push_back(e);
+  return open;
+}
+
+/// A group whose old edges (a, b1) and (a, b2) are one side-grid step apart at their far end,
+/// both crossed by the new edge (d, e) at `offset` from a: pentagon a, d, b1, b2, e triangulated
+/// as the fan from a (old) and the fan from d (new), swapped at t = 0.5.
+OverlayGlides crowded_group_glides(double offset, OverlayGlideStats& stats) {
+  const double h = 1.0 / 274877906944.0;  // 2^-38, one step of the side grid
+  const std::vector<Point2> domain = {{0.5, 0.5},            {0.5 + offset, -0.5},
+                                      {1.5, 0.5},            {1.5, 0.5 + h},
+                                      {0.5 + offset, 1.5}};  // a, d, b1, b2, e
+  MorphProblem problem;
+  for (const Point2& p : domain) {
+    MorphVertex v;
+    v.domain = p;
+    v.source = v.target = Vec3(p.x, p.y, 0.0);
+    problem.vertices.push_back(v);
+  }
+  problem.source_vertex_count = problem.target_vertex_count = problem.matched_vertices = 5;
+  problem.source_faces = {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}};
+  problem.target_faces = {{1, 2, 3}, {1, 3, 4}, {1, 4, 0}};
+  OperationLog log;
+  const std::vector<int> removed = {0, 1, 2};
+  log.append(0.5, OperationKind::eso_first_pass, -1, removed, problem.target_faces);
+  return compute_overlay_glides(problem, log, 0.1, &stats);
+}
+
+// Crossings of distinct edges can round to one double point when the edges are nearly parallel
+// (crowded patch sides); an overlay triangulated on the rounded points then has holes (cracks
+// in the frames). A group whose overlay is not a clean disk with the region's boundary gets no
+// glide.
+TEST(Geomorph, OverlayGlidesAreCleanDisksOrNone) {
+  for (const double offset : {1.0 / 1024.0, 1.0 / 1048576.0}) {
+    SCOPED_TRACE(offset);
+    OverlayGlideStats stats;
+    const OverlayGlides glides = crowded_group_glides(offset, stats);
+    EXPECT_EQ(stats.groups, 1);
+    EXPECT_EQ(stats.glides + stats.failed, 1);
+    if (offset > 1e-4) {
+      EXPECT_EQ(stats.glides, 1) << "distinct crossings: a glide";
+    }
+    if (glides.empty()) continue;
+    bool manifold = false;
+    const auto open = open_edges(glides.faces_of(glides.glides[0]), manifold);
+    EXPECT_TRUE(manifold);
+    const std::vector<std::array<int, 2>> pentagon = {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {4, 0}};
+    EXPECT_EQ(open, pentagon) << "the overlay's boundary is the region's";
+  }
 }
 
 TEST(TriangleQuality, MeasuresAnglesAndAspectRatios) {

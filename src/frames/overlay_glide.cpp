@@ -189,6 +189,48 @@ void boundary_of(std::span<const Face> faces, std::vector<std::array<int, 2>>& e
       out.push_back(e);
 }
 
+/// V - E + F of a set of faces (`edges`: scratch).
+std::ptrdiff_t euler_characteristic(std::span<const Face> faces,
+                                    std::vector<std::array<int, 2>>& edges) {
+  std::vector<int> vertices;
+  vertices.reserve(3 * faces.size());
+  edges.clear();
+  for (const Face& f : faces)
+    for (int k = 0; k < 3; ++k) {
+      vertices.push_back(f[k]);
+      edges.push_back({std::min(f[k], f[(k + 1) % 3]), std::max(f[k], f[(k + 1) % 3])});
+    }
+  std::sort(vertices.begin(), vertices.end());
+  std::sort(edges.begin(), edges.end());
+  const auto v = std::unique(vertices.begin(), vertices.end()) - vertices.begin();
+  const auto e = std::unique(edges.begin(), edges.end()) - edges.begin();
+  return v - e + static_cast<std::ptrdiff_t>(faces.size());
+}
+
+/// Whether the overlay `faces` cover the group's region like `old_faces` do, topologically: no
+/// directed edge held twice, the edges without their reverse exactly `boundary` (sorted), the
+/// same Euler characteristic (a group's region is a disk or, around untouched triangles, has
+/// holes). `edges`, `open`: scratch. The overlay's pieces are triangulated on rounded crossing
+/// points, and crossings of distinct, nearly parallel edges can round to one double point
+/// (crowded patch sides, docs/frame-quality.md): a piece then has no area in floating point and
+/// is left out, or its triangles disagree with its neighbours', while the areas still add up.
+bool covers_region(std::span<const Face> faces, std::span<const Face> old_faces,
+                   const std::vector<std::array<int, 2>>& boundary,
+                   std::vector<std::array<int, 2>>& edges, std::vector<std::array<int, 2>>& open) {
+  edges.clear();
+  for (const Face& f : faces)
+    for (int k = 0; k < 3; ++k) edges.push_back({f[k], f[(k + 1) % 3]});
+  std::sort(edges.begin(), edges.end());
+  if (std::adjacent_find(edges.begin(), edges.end()) != edges.end()) return false;
+  open.clear();
+  for (const auto& e : edges)
+    if (!std::binary_search(edges.begin(), edges.end(), std::array<int, 2>{e[1], e[0]}))
+      open.push_back(e);
+  if (open != boundary) return false;
+  const std::ptrdiff_t overlay = euler_characteristic(faces, edges);
+  return overlay == euler_characteristic(old_faces, edges);
+}
+
 /// The jump a moving point makes at its glide's stamp without the glide, from its exact terms:
 /// just before the stamp a vertex the group removes (`vertex`) has completed its own glide.
 double point_jump(MotionAt& motion, int vertex, std::span<const OverlayTerm> old_terms,
@@ -246,7 +288,7 @@ class GlideBuilder {
   double least_ = 0.0;
   // Scratch reused from group to group.
   std::vector<Box> new_boxes_;
-  std::vector<std::array<int, 2>> edges_, old_boundary_, new_boundary_;
+  std::vector<std::array<int, 2>> edges_, old_boundary_, new_boundary_, overlay_open_;
   struct FaceEdge {
     int a, b;     ///< a < b
     int face, i;  ///< the first face holding it, edge (face[i], face[i + 1])
@@ -544,7 +586,10 @@ void GlideBuilder::build(Group& g) {
   if (motion_ && side[0] < 0 && jumps_below_floor(g, old_vertices, new_vertices, crossings))
     return;
   std::vector<Face> faces;
-  if (!overlay(g.old_faces, new_faces, crossings, faces)) {
+  // The overlay's boundary: the region's, with a side vertex the group inserts or removes.
+  const auto& region = new_boundary.size() > old_boundary.size() ? new_boundary : old_boundary;
+  if (!overlay(g.old_faces, new_faces, crossings, faces) ||
+      !covers_region(faces, g.old_faces, region, edges_, overlay_open_)) {
     ++stats_.failed;
     return;
   }

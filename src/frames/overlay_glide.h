@@ -99,7 +99,7 @@ struct OverlayGlideStats {
   long long groups = 0;         ///< groups of operations with one stamp and connected triangles
   long long glides = 0;         ///< groups given a glide
   long long side_groups = 0;    ///< groups that change a patch side (a VSO/VRO on it): no glide
-  long long failed = 0;         ///< overlay not consistent in floating point: no glide
+  long long failed = 0;         ///< overlay not a clean disk in floating point: no glide
   long long empty_window = 0;   ///< a replaced triangle was created at the same stamp: no glide
 };
 
