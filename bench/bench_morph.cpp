@@ -483,17 +483,19 @@ int main(int argc, char** argv) {
         "n), relative to the smallest size: flat means n log n growth.\n\n",
         frames);
     std::printf(
-        "| n | total s | c | CPU s | peak MiB | load s | layout s | embed s | schedule s | "
-        "geomorph s | frames s | popping s | load average |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+        "| n | total s | c | CPU s | peak MiB | corners | patches | load s | layout s | embed s | "
+        "schedule s | geomorph s | frames s | popping s | load average |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     const double base_c = rows_n.front().stats["seconds"]["total"].get<double>() /
                           (rows_n.front().n * std::log2(rows_n.front().n));
     for (const SeriesRow& r : rows_n) {
       const auto& sec = r.stats["seconds"];
       const double total = sec["total"].get<double>();
       std::printf(
-          "| %d | %.3f | %.2f | %.2f | %.0f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %s |\n",
+          "| %d | %.3f | %.2f | %.2f | %.0f | %zu | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | "
+          "%.3f | %s |\n",
           r.n, total, total / (r.n * std::log2(r.n)) / base_c, r.cpu, r.peak_kib / 1024.0,
+          r.stats["corners"].size(), r.stats["patches"].get<int>(),
           sec["load"].get<double>(), sec["layout"].get<double>(), sec["embed"].get<double>(),
           sec["schedule"].get<double>(), sec.value("geomorph", 0.0), sec["frames"].get<double>(),
           sec["popping"].get<double>(), r.load.c_str());

@@ -57,6 +57,21 @@ Outcome<SurfacePair> layout_closed_pair(const InputMesh& source, const InputMesh
 
 namespace {
 
+/// Up to `count` of the map's samples (most spread first) as corners: those sharing no vertex
+/// with a corner.
+void add_spread_samples(const Correspondence& correspondence, int count,
+                        std::vector<VertexPair>& corners) {
+  for (const FeatureMatch& s : correspondence.samples) {
+    if (count == 0) return;
+    if (std::any_of(corners.begin(), corners.end(), [&](const VertexPair& c) {
+          return c.source == s.source || c.target == s.target;
+        }))
+      continue;
+    corners.push_back({s.source, s.target});
+    --count;
+  }
+}
+
 /// The layout corners: four or more given pairs; else the map's features (unless it is
 /// reflected and no seeds were given), topped up by the extrinsic choice.
 std::vector<VertexPair> corner_pairs(const InputMesh& source, const InputMesh& target,
@@ -71,13 +86,23 @@ std::vector<VertexPair> corner_pairs(const InputMesh& source, const InputMesh& t
   // the remeshed near-symmetric blobby 0.42 -> 0.02, pig -> triceratops 0.147 -> 0.120). An
   // unsure map is only not followed inside the patches (below). A reflected one (nothing
   // orientation-preserving fits) gives way to the rigid fit.
-  if (correspondence && (!correspondence->reflected || options.pairs))
-    features = feature_pairs(*correspondence);
   // A very large pair needs more corners than the map may give (one per 80k vertices: patches
   // of ~60k unknowns instead of ~125k, half the embedding time at 500k).
   FeatureSelectionOptions f = options.features;
-  f.min_features = std::max(f.min_features, min_features_for_size(std::max(
-                                                source.mesh.num_vertices(), target.mesh.num_vertices())));
+  const int size_rule = min_features_for_size(
+      std::max(source.mesh.num_vertices(), target.mesh.num_vertices()));
+  f.min_features = std::max(f.min_features, size_rule);
+  if (correspondence && (!correspondence->reflected || options.pairs)) {
+    features = feature_pairs(*correspondence);
+    // The tips cluster at the shape's extremities: on the generated 500k pair 7 tips left
+    // patches of 267k and 190k unknowns, whose solves (growing faster than their size) and
+    // re-solves after the feature alignment's rebuilds took 109 s of CPU. On a pair that large
+    // (size rule above 4) a map the stage is sure of also gives the size rule's count of its
+    // evenly spread samples (geodesic farthest points away from the tips) as corners: largest
+    // patch 117k, 59 s (docs/benchmarks.md, "500k").
+    if (size_rule > 4 && !correspondence->unsure)
+      add_spread_samples(*correspondence, size_rule, features);
+  }
   if (features.size() >= static_cast<std::size_t>(f.min_features)) return features;
   // Too few features agree (or the intrinsic stage is off): the extrinsic choice tops up.
   const std::vector<VertexPair> extrinsic =
