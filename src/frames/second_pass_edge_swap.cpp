@@ -78,11 +78,20 @@ int second_pass_edge_swap(Triangulation& frame, const MorphProblem& problem, dou
       return;
     // (A flip keeps the ids of a frozen triangle's neighbours alive, so `frozen` stays valid.)
     if (frozen && ((*frozen)[k.tri] || (*frozen)[k.other])) return;
-    const bool free = problem.is_free_edge(k.p, k.q, t);
-    if ((!free && !by_angle) || !frame.is_flip_ok(e)) return;
-    if (!flip_improves(k.x, k.p, k.y, k.q, quality)) return;
-    if (!free && !is_flat_swap(positions[k.x], positions[k.p], positions[k.y], positions[k.q],
-                               kProtectedFlatness))
+    // (The tests have no side effects, so their order changes no decision: the edge tables'
+    // lookups, random reads, come after the tests that reject most attempts.)
+    if (!by_angle && !problem.is_free_edge(k.p, k.q, t)) return;  // protected edges stay
+    if (!frame.is_flip_ok(e)) return;
+    // A smallest-angle quality does not depend on the corner the triangle starts at (the same
+    // three cosines), so the two current triangles' are the stored ones.
+    const bool improves =
+        by_angle ? flip_improves(std::min(triangle_quality_of[k.tri], triangle_quality_of[k.other]),
+                                 k.x, k.p, k.y, k.q, quality)
+                 : flip_improves(k.x, k.p, k.y, k.q, quality);
+    if (!improves) return;
+    if (by_angle && !problem.is_free_edge(k.p, k.q, t) &&
+        !is_flat_swap(positions[k.x], positions[k.p], positions[k.y], positions[k.q],
+                      kProtectedFlatness))
       return;
     frame.flip(e, &new_ids);
     for (int id : new_ids) update_quality(id);

@@ -80,13 +80,18 @@ struct TransformContext {
 /// 3D aspect ratio area / perimeter^2, scaled so that an equilateral triangle scores 1.
 double triangle_quality(const Vec3& a, const Vec3& b, const Vec3& c);
 
-/// The improving-flip test shared by the transformation and SecondPassEdgeSwap: would swapping
-/// the diagonal (p, q) of quadrilateral (x, p, y, q) raise min quality, given `quality`?
+/// The improving-flip test shared by the transformation and SecondPassEdgeSwap, when the
+/// smaller quality of the two current triangles is known (`before`): would swapping the
+/// diagonal (p, q) of quadrilateral (x, p, y, q) raise min quality, given `quality`?
 template <class Quality>
-bool flip_improves(int x, int p, int y, int q, const Quality& quality) {
-  const double before = std::min(quality(x, p, q), quality(q, p, y));
+bool flip_improves(double before, int x, int p, int y, int q, const Quality& quality) {
   const double after = std::min(quality(x, p, y), quality(x, y, q));
   return after > before * (1.0 + 1e-9) + 1e-15;
+}
+/// The same, computing `before`.
+template <class Quality>
+bool flip_improves(int x, int p, int y, int q, const Quality& quality) {
+  return flip_improves(std::min(quality(x, p, q), quality(q, p, y)), x, p, y, q, quality);
 }
 
 }  // namespace metamorph
