@@ -28,6 +28,7 @@ add_library(metamorph_lib
   embedding/feature_warp.cpp
   embedding/map_relaxation.cpp
   embedding/principal_frame.cpp
+  embedding/side_parameterization.cpp
   embedding/surface_map.cpp
   embedding/patch_extraction.cpp
   matching/point_grid.cpp
@@ -91,6 +92,7 @@ add_library(metamorph_lib
   correspondence/correspondence_files.cpp
   pipeline/input_mesh.cpp
   pipeline/patch_pipeline.cpp
+  pipeline/conformal_sides.cpp
   pipeline/closed_layout.cpp
   pipeline/disk_pair.cpp
   pipeline/surface_kind.cpp
