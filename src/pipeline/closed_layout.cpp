@@ -89,8 +89,8 @@ std::vector<VertexPair> corner_pairs(const InputMesh& source, const InputMesh& t
   // A very large pair needs more corners than the map may give (one per 80k vertices: patches
   // of ~60k unknowns instead of ~125k, half the embedding time at 500k).
   FeatureSelectionOptions f = options.features;
-  const int size_rule = min_features_for_size(
-      std::max(source.mesh.num_vertices(), target.mesh.num_vertices()));
+  const int size_rule =
+      min_features_for_size(std::max(source.mesh.num_vertices(), target.mesh.num_vertices()));
   f.min_features = std::max(f.min_features, size_rule);
   if (correspondence && (!correspondence->reflected || options.pairs)) {
     features = feature_pairs(*correspondence);
