@@ -48,6 +48,7 @@ double diagonal(const TriangleMesh& m) {
 bool report_candidates = false;
 bool use_symmetry = false;
 bool refine = true;
+bool cues = true;  // --no-cues: CorrespondenceOptions::bilateral off
 int seed_count = 0;
 int starts = 0;
 int intrinsic = -1;  // --intrinsic N: CorrespondenceOptions::intrinsic_starts (-1: the default)  // --starts N: CorrespondenceOptions::extrinsic_starts (0: the default)  // --seeds N: the first N landmarks seed the stage
@@ -77,6 +78,9 @@ void print_candidates(const Correspondence& c) {
   std::printf("|   symmetry residual source %.4f%s, target %.4f%s | | | | | | | |\n",
               c.source_symmetry_residual, c.source_symmetric ? " (symmetric)" : "",
               c.target_symmetry_residual, c.target_symmetric ? " (symmetric)" : "");
+  for (const BilateralCues* k : {&c.source_cues, &c.target_cues})
+    std::printf("|   bilateral cues %s: flatness %.4f, next pair %.4f | | | | | | | |\n",
+                k->found ? "found" : "none", k->flatness, k->next_flatness);
 }
 
 void run(const Row& row, int runs) {
@@ -86,6 +90,7 @@ void run(const Row& row, int runs) {
   options.report_candidates = report_candidates;
   options.symmetry = use_symmetry;
   options.refine = refine;
+  options.bilateral = cues;
   if (starts > 0) options.extrinsic_starts = starts;
   if (intrinsic >= 0) options.intrinsic_starts = intrinsic;
   for (int i = 0; i < seed_count && i < static_cast<int>(row.landmarks.size()); ++i)
@@ -106,8 +111,8 @@ void run(const Row& row, int runs) {
     print_candidates(best);
     for (const auto& k : best.candidates)
       std::printf(
-          "|   flipped %.2f distortion %.3f descriptors %.3f rigid %.3f | | | | | | %s | %s |\n",
-          k.flipped, k.distortion, k.descriptor_error, k.rigid_residual,
+          "|   flipped %.2f distortion %.3f descriptors %.3f rigid %.3f cues %.3f | | | | | | %s | %s |\n",
+          k.flipped, k.distortion, k.descriptor_error, k.rigid_residual, k.cue_error,
           landmark_error(row, k.dense).c_str(), k.method.c_str());
   }
   std::fflush(stdout);
@@ -134,6 +139,8 @@ int main(int argc, char** argv) {
       use_symmetry = true;
     else if (!std::strcmp(argv[i], "--no-refine"))
       refine = false;
+    else if (!std::strcmp(argv[i], "--no-cues"))
+      cues = false;
     else if (!std::strcmp(argv[i], "--intrinsic") && i + 1 < argc)
       intrinsic = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--starts") && i + 1 < argc)
@@ -145,7 +152,7 @@ int main(int argc, char** argv) {
     else {
       std::fprintf(stderr,
                    "usage: bench_correspondence [--models DIR] [--runs N] [--no-large] "
-                   "[--candidates] [--symmetry] [--no-refine] [--pair SOURCE TARGET PAIRS]... [--seeds N] [--starts N] [--intrinsic N]\n");
+                   "[--candidates] [--symmetry] [--no-refine] [--no-cues] [--pair SOURCE TARGET PAIRS]... [--seeds N] [--starts N] [--intrinsic N]\n");
       return 2;
     }
   }

@@ -86,6 +86,7 @@ add_library(metamorph_lib
   correspondence/spectral_shape.cpp
   correspondence/symmetry_plane.cpp
   correspondence/symmetric_alignment.cpp
+  correspondence/bilateral_cues.cpp
   correspondence/candidate_maps.cpp
   correspondence/correspondence.cpp
   correspondence/correspondence_files.cpp

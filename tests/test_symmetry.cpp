@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "correspondence/bilateral_cues.h"
 #include "correspondence/correspondence.h"
 #include "correspondence/symmetric_alignment.h"
 #include "correspondence/symmetry_plane.h"
@@ -125,6 +126,93 @@ TEST(Correspondence, WithSymmetryOnAMirrorSymmetricCopyIsMatchedAndNotReflected)
   std::nth_element(e.begin(), e.begin() + e.size() / 2, e.end());
   EXPECT_LT(e[e.size() / 2], 0.02);
   EXPECT_FALSE(c.reflected);
+}
+
+/// A head-like shape, mirror symmetric about z = 0: a sphere whose front (+x) reaches farther up
+/// (+y, the forehead) than down, with two flat cheeks cut at the front sides (the caps beyond
+/// the planes dot(p, c) = cos 30 deg around c = (0.6, -0.1, +-0.7)), then turned by kTurn
+/// and moved by kShift. `cheek_of` gets per vertex the cheek it lies on (0, 1; -1: none).
+TriangleMesh head_like_shape(std::vector<int>* cheek_of = nullptr) {
+  TriangleMesh mesh = make_random_closed(2500, 11, ClosedShape::sphere);
+  const std::array<Vec3, 2> c = {Vec3(0.6, -0.1, 0.7).normalized(), Vec3(0.6, -0.1, -0.7).normalized()};
+  const double cut = std::cos(30.0 * std::acos(-1.0) / 180.0);
+  auto shaped = [](Vec3 q) {
+    if (q.x() > 0.0) q.y() *= q.y() > 0.0 ? 1.0 + 0.8 * q.x() : 1.0 - 0.5 * q.x();  // forehead, chin
+    q.z() *= 0.75;  // narrower than deep and tall: one plane of symmetry, z = 0
+    return Vec3(kTurn * q + kShift);
+  };
+  if (cheek_of) cheek_of->assign(mesh.positions.size(), -1);
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+    Vec3 q = mesh.positions[v].normalized();
+    for (int i = 0; i < 2; ++i)
+      if (q.dot(c[i]) > cut) {
+        q -= (q.dot(c[i]) - cut) * c[i];  // onto the cheek's plane
+        if (cheek_of) (*cheek_of)[v] = i;
+      }
+    mesh.positions[v] = shaped(q);
+  }
+  return mesh;
+}
+
+/// Lumped vertex areas (a third of each face's), the proxy's mass in the stage.
+Eigen::VectorXd lumped_mass(const TriangleMesh& m) {
+  Eigen::VectorXd mass = Eigen::VectorXd::Zero(m.num_vertices());
+  for (const Face& f : m.faces) {
+    const double a = 0.5 * (m.positions[f[1]] - m.positions[f[0]])
+                               .cross(m.positions[f[2]] - m.positions[f[0]])
+                               .norm();
+    for (int v : f) mass[v] += a / 3.0;
+  }
+  return mass;
+}
+
+BilateralCues cues_of(const TriangleMesh& mesh) {
+  const SurfaceSamples s = sample_surface(mesh, 600);
+  return bilateral_cues(mesh, lumped_mass(mesh), find_symmetry_plane(s), s);
+}
+
+TEST(BilateralCues, FindTheFlatCheeksAndWhichWayIsUp) {
+  std::vector<int> cheek_of;
+  const TriangleMesh mesh = head_like_shape(&cheek_of);
+  const BilateralCues cues = cues_of(mesh);
+  ASSERT_TRUE(cues.found);
+  // One patch on each flat cheek.
+  EXPECT_GE(cheek_of[cues.patches[0]], 0);
+  EXPECT_GE(cheek_of[cues.patches[1]], 0);
+  EXPECT_NE(cheek_of[cues.patches[0]], cheek_of[cues.patches[1]]);
+  // The front points to the cheeks' side (+x, a little down), the frame's third axis down.
+  EXPECT_GT(cues.front.dot(kTurn * Vec3::UnitX()), 0.7);
+  EXPECT_LT(cues.front.cross(cues.normal).dot(kTurn * Vec3::UnitY()), -0.7);
+}
+
+TEST(BilateralCues, FitOfATurnedOrMirroredCopyIsATurnNeverAReflection) {
+  const TriangleMesh source = head_like_shape();
+  const BilateralCues s = cues_of(source);
+  ASSERT_TRUE(s.found);
+  const Eigen::Matrix3d turn =
+      Eigen::AngleAxisd(2.2, Vec3(0.4, 0.5, -0.7).normalized()).toRotationMatrix();
+  for (bool mirrored : {false, true}) {
+    // The mirrored copy: x -> -x in the shape's own frame (its plane is z = 0 there, so the
+    // mirror image is the shape again, turned), faces flipped to keep the normals outward.
+    TriangleMesh target = source;
+    for (Vec3& p : target.positions) {
+      Vec3 q = kTurn.transpose() * (p - kShift);
+      if (mirrored) q.z() = -q.z();
+      p = 2.0 * turn * kTurn * q + Vec3(1.0, 2.0, 3.0);
+    }
+    if (mirrored)
+      for (Face& f : target.faces) std::swap(f[1], f[2]);
+    const BilateralCues t = cues_of(target);
+    ASSERT_TRUE(t.found) << "mirrored " << mirrored;
+    const ExtrinsicFit fit = bilateral_fit(s, t);
+    const Eigen::Matrix3d rotation = fit.target_frame.linear().inverse() * fit.source_frame.linear();
+    EXPECT_GT(rotation.determinant(), 0.0) << "mirrored " << mirrored;
+    // The copy is the shape turned by `turn` (mirrored: its mirror image is itself): the fit's
+    // rotation is that turn within a few degrees.
+    const Eigen::Matrix3d unit = rotation / std::cbrt(rotation.determinant());
+    const double angle = Eigen::AngleAxisd(Eigen::Matrix3d(unit * turn.transpose())).angle();
+    EXPECT_LT(angle, 0.2) << "mirrored " << mirrored;
+  }
 }
 
 }  // namespace

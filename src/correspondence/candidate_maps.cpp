@@ -225,6 +225,30 @@ Candidate extrinsic_candidate(const MapContext& ctx, const ExtrinsicFit& start,
                            std::move(method));
 }
 
+Candidate anchored_candidate(const MapContext& ctx, const ExtrinsicFit& start, double weight,
+                             std::string method) {
+  auto coordinates = [](const Eigen::MatrixXd& extra, const std::vector<Vec3>& p) {
+    Eigen::MatrixXd out(p.size(), extra.cols() + 3);
+    if (extra.cols() > 0) out.leftCols(extra.cols()) = extra;
+    for (std::size_t v = 0; v < p.size(); ++v) out.row(v).tail<3>() = p[v].transpose();
+    return out;
+  };
+  MapContext anchored = ctx;
+  anchored.source_extra = coordinates(ctx.source_extra, start.source);
+  anchored.target_extra = coordinates(ctx.target_extra, start.target);
+  // One factor for both: the source's mass-weighted RMS of the aligned coordinates weighs like
+  // `weight` eigenfunctions (each has unit mass-weighted RMS on the unit-area proxy).
+  const double rms =
+      std::sqrt(anchored.source_extra.rightCols(3).rowwise().squaredNorm().dot(ctx.src.mass));
+  const double factor = std::sqrt(weight) / std::max(1e-12, rms);
+  anchored.source_extra.rightCols(3) *= factor;
+  anchored.target_extra.rightCols(3) *= factor;
+  Candidate out = extrinsic_candidate(anchored, start, std::move(method));
+  out.source_extra = std::move(anchored.source_extra);
+  out.target_extra = std::move(anchored.target_extra);
+  return out;
+}
+
 std::vector<int> screened_starts(const SpectralShape& src, const SpectralShape& tgt,
                                  const std::vector<RigidStart>& starts, int count) {
   std::vector<std::pair<double, int>> scored;
@@ -269,6 +293,10 @@ std::vector<const Candidate*> rank(const std::vector<Candidate>& candidates) {
     if (la != lb) return la;
     // A start only the screen chose wins by a distortion below the others' noise band, not by
     // a tie-breaker: among the alike the fit's own starts come first.
+    // Part information first: the map that keeps the paired patches (a head's cheeks) on each
+    // other, where every whole-shape score is within its noise.
+    if (la && a->cue_error >= 0.0 && b->cue_error >= 0.0 && a->cue_error != b->cue_error)
+      return a->cue_error < b->cue_error;
     if (la && a->screened != b->screened) return !a->screened;
     if (la && by_descriptors) return a->descriptor_error < b->descriptor_error;
     if (la) return a->rigid_residual < b->rigid_residual;

@@ -32,6 +32,13 @@ struct Candidate {
   /// A rigid start that only the intrinsic screen chose (screened_starts): it must beat the
   /// others by more than the distortion's noise, a tie goes to them (rank).
   bool screened = false;
+  /// When both shapes have bilateral cues (bilateral_cues.h): how far the map sends the source's
+  /// patches from the target's (mean, in target RMS radii); decides first among the maps whose
+  /// distortion is alike (rank). Negative: no cues.
+  double cue_error = -1.0;
+  /// Coordinates of its own added to the spectral embedding of its nearest-neighbour searches
+  /// (empty: the context's), e.g. the bilateral cue frame that keeps the map near its start.
+  Eigen::MatrixXd source_extra, target_extra;
 };
 
 /// What every candidate map shares: the two shapes, the fit, the basis sizes, the samples and
@@ -60,6 +67,12 @@ Candidate seeded_candidate(const MapContext& ctx, const std::vector<std::array<i
 /// A rigid start: nearest aligned target vertex, its functional map, refined.
 Candidate extrinsic_candidate(const MapContext& ctx, const ExtrinsicFit& start, std::string method);
 
+/// A rigid start whose aligned coordinates stay in the embedding of every nearest-neighbour
+/// search, weighing like `weight` eigenfunctions: ZoomOut refines the map without leaving the
+/// start's pose (the bilateral cues' start, which every whole-shape score would turn away).
+Candidate anchored_candidate(const MapContext& ctx, const ExtrinsicFit& start, double weight,
+                             std::string method);
+
 /// The indices of the `count` rigid starts (of the full meshes, before their affine ICP) whose
 /// nearest-point maps on the proxies have the lowest geodesic distortion, best first (a tie
 /// keeps the earlier start). A cheap screen before ZoomOut: one nearest search and the
@@ -68,7 +81,7 @@ std::vector<int> screened_starts(const SpectralShape& src, const SpectralShape& 
                                  const std::vector<RigidStart>& starts, int count);
 
 /// Valid candidates (not reflections), best first: by geodesic distortion; within 10 % of each
-/// other the extrinsic fit decides. Seeds, when given, are a hard preference: the candidates
+/// other the bilateral cues decide when there are any, else the descriptors or the rigid fit. Seeds, when given, are a hard preference: the candidates
 /// that keep them (image within a tenth of the diameter) come first.
 std::vector<const Candidate*> rank(const std::vector<Candidate>& candidates);
 

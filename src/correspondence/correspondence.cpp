@@ -155,14 +155,20 @@ void add_dense_tip_features(const SpectralShape& src, const SpectralShape& tgt,
 
 /// The candidates: from the descriptors alone, from the best rigid starts, and seeded by the
 /// best tip assignments (`assignment_of`: per candidate its assignment, or -1).
+/// With bilateral cues on both shapes (`cues`, else null) their rigid start is one more candidate
+/// and every candidate gets its cue error (how far it sends the patches from the patches).
 std::vector<Candidate> all_candidates(const MapContext& ctx, const std::vector<ExtrinsicFit>& fits,
                                       const std::vector<ExtrinsicFit>& symmetric,
+                                      const BilateralCues* cues,
                                       const CorrespondenceOptions& options,
                                       std::vector<TipAssignment>& assignments,
                                       std::vector<int>& assignment_of) {
   std::vector<Candidate> candidates;
-  candidates.push_back(
-      seeded_candidate(ctx, {}, 1.0, "functional map (orientation-preserving) + ZoomOut"));
+  if (cues)
+    candidates.push_back(anchored_candidate(
+        ctx,
+        fit_applied_to(bilateral_fit(cues[0], cues[1]), ctx.src.proxy.mesh, ctx.tgt.proxy.mesh),
+        options.cue_weight, "bilateral cues (cheeks) + ZoomOut"));
   // The best few rigid starts, refined intrinsically: the geodesic distortion, not the
   // extrinsic fit, chooses among them (a head's face and back fit a sphere alike).
   // The first `extrinsic_starts` are the fit's best, the rest the screen's (find_correspondence).
@@ -174,6 +180,13 @@ std::vector<Candidate> all_candidates(const MapContext& ctx, const std::vector<E
   for (std::size_t f = 0; f < symmetric.size(); ++f)
     candidates.push_back(extrinsic_candidate(
         ctx, symmetric[f], "symmetry-plane fit " + std::to_string(f + 1) + " + ZoomOut"));
+  auto mark = [&](std::size_t from) {
+    for (std::size_t c = from; cues && c < candidates.size(); ++c)
+      candidates[c].cue_error =
+          bilateral_cue_error(candidates[c].map, ctx.tgt.proxy.mesh, cues[0], cues[1]);
+  };
+  mark(0);
+  const std::size_t before_tips = candidates.size();
   const std::vector<const Candidate*> prior_ranked = rank(candidates);
   const Candidate& prior = prior_ranked.empty() ? candidates[0] : *prior_ranked[0];
   // Candidates seeded by the best tip assignments: the mirrored assignment seeds a map that
@@ -186,6 +199,7 @@ std::vector<Candidate> all_candidates(const MapContext& ctx, const std::vector<E
                          "extremities " + std::to_string(a + 1) + " + functional map + ZoomOut"));
     assignment_of.push_back(static_cast<int>(a));
   }
+  mark(before_tips);
   return candidates;
 }
 
@@ -232,10 +246,17 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   const auto start = std::chrono::steady_clock::now();
   SpectralShape shapes[2];
   SpectralShapeOptions shape_options = options.shape;
-  shape_options.mirror_plane = options.symmetry;
+  // The bilateral cues need the mirror planes; the user's seeds, when given, decide instead.
+  const bool use_cues = options.bilateral && options.seeds.empty();
+  shape_options.mirror_plane = options.symmetry || use_cues;
+  BilateralCues cues[2];
   parallel_for(2, options.threads, [&](std::size_t i) {
     shapes[i] = make_spectral_shape(i == 0 ? source : target, shape_options);
+    if (use_cues)
+      cues[i] = bilateral_cues(shapes[i].proxy.mesh, shapes[i].mass, shapes[i].symmetry,
+                               shapes[i].surface, options.cues);
   });
+  const bool both_cues = cues[0].found && cues[1].found;
   add_wave_kernels(shapes[0], shapes[1], options.shape.wave_kernel);
   const SpectralShape& src = shapes[0];
   const SpectralShape& tgt = shapes[1];
@@ -277,7 +298,8 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   std::vector<TipAssignment> assignments;
   std::vector<int> assignment_of;
   const std::vector<Candidate> candidates =
-      all_candidates(ctx, fits, symmetric, options, assignments, assignment_of);
+      all_candidates(ctx, fits, symmetric, both_cues ? cues : nullptr, options, assignments,
+                     assignment_of);
   const std::vector<const Candidate*> ranked = rank(candidates);
   if (!seeds.empty() && (ranked.empty() || ranked[0]->seed_error >= 0.1)) {
     std::string names;
@@ -292,10 +314,13 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   out.target_symmetric = tgt.symmetry.symmetric;
   out.source_symmetry_residual = src.symmetry.residual;
   out.target_symmetry_residual = tgt.symmetry.residual;
+  out.cues = both_cues;
+  out.source_cues = cues[0];
+  out.target_cues = cues[1];
   if (options.report_candidates)
     for (const Candidate& c : candidates)
       out.candidates.push_back({c.method, c.flipped, c.distortion, c.descriptor_error,
-                                c.rigid_residual,
+                                c.rigid_residual, c.cue_error,
                                 dense_map(source, target, src, tgt, c.map, false)});
   out.extrinsic_fit = std::move(full_fits.front());
   // With every candidate a reflection (nothing orientation-preserving fits), the least turned
@@ -310,8 +335,11 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   auto full_map = [&](const Candidate& c) {
     return dense_map(source, target, src, tgt, c.map, false);
   };
-  std::vector<int> best_map = pointwise_map(src.spectrum.vectors, tgt.spectrum.vectors,
-                                            best->fmap, ctx.source_extra, ctx.target_extra);
+  const bool own_extra = best->source_extra.size() > 0;
+  std::vector<int> best_map =
+      pointwise_map(src.spectrum.vectors, tgt.spectrum.vectors, best->fmap,
+                    own_extra ? best->source_extra : ctx.source_extra,
+                    own_extra ? best->target_extra : ctx.target_extra);
   out.method = best->method;
   // The deformation keeps the orientation by construction (a rotation, then a smooth field);
   // a refined map that turns the surface over all the same is not taken.

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "correspondence/bilateral_cues.h"
 #include "correspondence/nonrigid_refinement.h"
 #include "correspondence/spectral_shape.h"
 #include "correspondence/symmetric_alignment.h"
@@ -52,6 +53,15 @@ struct CorrespondenceOptions {
   /// (profile onto profile, flank onto flank): it is added to the spectral embedding of the
   /// nearest-neighbour searches, weighing like this many eigenfunctions (0: not used).
   double symmetry_weight = 4.0;
+  /// Paired parts of two mirror-symmetric shapes (bilateral_cues.h: the flattest mirror pair
+  /// of patches, a head's cheeks, and which way the face reaches farther): a rigid start that
+  /// puts them on each other, and among maps of alike distortion the one that keeps the
+  /// patches on the patches first (docs/correspondence.md, "Bilateral cues").
+  bool bilateral = true;
+  BilateralCueOptions cues;
+  /// The cue start's aligned coordinates weigh like this many eigenfunctions in its ZoomOut
+  /// (anchored_candidate): without them ZoomOut turns it back into the elongations' pose.
+  double cue_weight = 4.0;
   ZoomOutOptions zoomout;
   /// Deform the source onto the target from the chosen map and take where it lands
   /// (nonrigid_refinement.h): the map then follows differences in proportion inside each part.
@@ -93,11 +103,14 @@ struct Correspondence {
   struct CandidateReport {
     std::string method;
     double flipped = 0, distortion = 0, descriptor_error = 0, rigid_residual = 0;
+    double cue_error = -1;
     std::vector<int> dense;  ///< per full source vertex (nearest proxy vertex's image)
   };
   std::vector<CandidateReport> candidates;
   bool source_symmetric = false, target_symmetric = false;
   double source_symmetry_residual = 1.0, target_symmetry_residual = 1.0;
+  bool cues = false;  ///< both shapes had bilateral cues (they constrained the choice)
+  BilateralCues source_cues, target_cues;
 };
 
 /// \pre both meshes valid, connected, of the same kind, at least 100 vertices
