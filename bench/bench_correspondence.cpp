@@ -48,7 +48,7 @@ double diagonal(const TriangleMesh& m) {
 bool report_candidates = false;
 bool use_symmetry = false;
 bool refine = true;
-bool cues = true;  // --no-cues: CorrespondenceOptions::bilateral off
+bool cues = false;  // --cues: CorrespondenceOptions::bilateral on
 int seed_count = 0;
 int starts = 0;
 int intrinsic = -1;  // --intrinsic N: CorrespondenceOptions::intrinsic_starts (-1: the default)  // --starts N: CorrespondenceOptions::extrinsic_starts (0: the default)  // --seeds N: the first N landmarks seed the stage
@@ -139,8 +139,8 @@ int main(int argc, char** argv) {
       use_symmetry = true;
     else if (!std::strcmp(argv[i], "--no-refine"))
       refine = false;
-    else if (!std::strcmp(argv[i], "--no-cues"))
-      cues = false;
+    else if (!std::strcmp(argv[i], "--cues"))
+      cues = true;
     else if (!std::strcmp(argv[i], "--intrinsic") && i + 1 < argc)
       intrinsic = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--starts") && i + 1 < argc)
@@ -152,7 +152,7 @@ int main(int argc, char** argv) {
     else {
       std::fprintf(stderr,
                    "usage: bench_correspondence [--models DIR] [--runs N] [--no-large] "
-                   "[--candidates] [--symmetry] [--no-refine] [--no-cues] [--pair SOURCE TARGET PAIRS]... [--seeds N] [--starts N] [--intrinsic N]\n");
+                   "[--candidates] [--symmetry] [--no-refine] [--cues] [--pair SOURCE TARGET PAIRS]... [--seeds N] [--starts N] [--intrinsic N]\n");
       return 2;
     }
   }

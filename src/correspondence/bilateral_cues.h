@@ -1,12 +1,11 @@
 #pragma once
 // Paired parts of a mirror-symmetric shape (symmetry_plane.h), found on its proxy: the flattest
-// pair of mirror-image patches a third of the RMS radius across (a head's cheeks or the sides of
-// its jaw, an animal's flanks), and which way is up: on the patches' side the surface reaches
-// farther one way along the plane (a face: forehead and crown above the cheeks, the chin below).
-// They are part information that whole-shape measures lack: on two heads of other proportions
-// (a bust with a long neck, a head with a hair bun) every geodesic, rigid and spectral score
-// prefers the head turned inside its symmetry plane so that the two elongations agree, while the
-// cheeks stay on the face side of both (docs/correspondence.md, "Bilateral cues"). They give
+// pair of mirror-image patches a third of the RMS radius across, and which way is up: on the
+// patches' side the surface reaches farther one way along the plane. Meant as part information
+// for two heads (cheeks on cheeks); measured, the flattest patches are not the same part on two
+// heads (the temples of the Max Planck bust, the back of the Venus' skull), so the option that
+// uses them is off (CorrespondenceOptions::bilateral; docs/correspondence.md, "Bilateral cues").
+// They give
 //   - a rigid start: the planes on each other, the patches' direction from the centroid (the
 //     front) on the other's, up on up;
 //   - a measure of any map: how far it sends the source's patches from the target's.

@@ -265,8 +265,9 @@ std::vector<int> screened_starts(const SpectralShape& src, const SpectralShape& 
   return out;
 }
 
-/// Valid candidates, best first: the seeds kept, then the distortion's noise (see the header),
-/// then the descriptor error among the alike, else the distortion.
+/// Valid candidates, best first: the seeds kept, then the cue error among the maps of distortion
+/// within 20 % (with cues), then the distortion's noise (see the header), then the descriptor
+/// error among the alike, else the distortion.
 std::vector<const Candidate*> rank(const std::vector<Candidate>& candidates) {
   std::vector<const Candidate*> valid;
   for (const Candidate& c : candidates)
@@ -287,16 +288,21 @@ std::vector<const Candidate*> rank(const std::vector<Candidate>& candidates) {
     if (c->distortion <= alike && (keeps_seeds(c) || !any_keeps))
       best_descriptors = std::min(best_descriptors, c->descriptor_error);
   const bool by_descriptors = best_descriptors < 0.5;
+  // With bilateral cues, the maps not clearly worse in distortion (within the 20 % from which
+  // the confidence counts a runner-up as clearly worse) are judged by the cues first: part
+  // information decides where the whole-shape scores are near each other.
+  const double cue_band = lowest + std::max(0.2 * lowest, 0.01);
+  auto by_cues = [&](const Candidate* c) {
+    return c->cue_error >= 0.0 && c->distortion <= cue_band && (keeps_seeds(c) || !any_keeps);
+  };
   std::stable_sort(valid.begin(), valid.end(), [&](const Candidate* a, const Candidate* b) {
     if (keeps_seeds(a) != keeps_seeds(b)) return keeps_seeds(a);
+    if (by_cues(a) != by_cues(b)) return by_cues(a);
+    if (by_cues(a) && a->cue_error != b->cue_error) return a->cue_error < b->cue_error;
     const bool la = a->distortion <= alike, lb = b->distortion <= alike;
     if (la != lb) return la;
     // A start only the screen chose wins by a distortion below the others' noise band, not by
     // a tie-breaker: among the alike the fit's own starts come first.
-    // Part information first: the map that keeps the paired patches (a head's cheeks) on each
-    // other, where every whole-shape score is within its noise.
-    if (la && a->cue_error >= 0.0 && b->cue_error >= 0.0 && a->cue_error != b->cue_error)
-      return a->cue_error < b->cue_error;
     if (la && a->screened != b->screened) return !a->screened;
     if (la && by_descriptors) return a->descriptor_error < b->descriptor_error;
     if (la) return a->rigid_residual < b->rigid_residual;

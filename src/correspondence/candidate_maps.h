@@ -34,7 +34,7 @@ struct Candidate {
   bool screened = false;
   /// When both shapes have bilateral cues (bilateral_cues.h): how far the map sends the source's
   /// patches from the target's (mean, in target RMS radii); decides first among the maps whose
-  /// distortion is alike (rank). Negative: no cues.
+  /// distortion is within 20 % of the lowest (rank). Negative: no cues.
   double cue_error = -1.0;
   /// Coordinates of its own added to the spectral embedding of its nearest-neighbour searches
   /// (empty: the context's), e.g. the bilateral cue frame that keeps the map near its start.
@@ -81,7 +81,8 @@ std::vector<int> screened_starts(const SpectralShape& src, const SpectralShape& 
                                  const std::vector<RigidStart>& starts, int count);
 
 /// Valid candidates (not reflections), best first: by geodesic distortion; within 10 % of each
-/// other the bilateral cues decide when there are any, else the descriptors or the rigid fit. Seeds, when given, are a hard preference: the candidates
+/// other the descriptors or the rigid fit decide; with bilateral cues, the cue error decides
+/// first among the maps within 20 % of the lowest distortion. Seeds, when given, are a hard preference: the candidates
 /// that keep them (image within a tenth of the diameter) come first.
 std::vector<const Candidate*> rank(const std::vector<Candidate>& candidates);
 

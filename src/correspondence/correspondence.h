@@ -53,11 +53,13 @@ struct CorrespondenceOptions {
   /// (profile onto profile, flank onto flank): it is added to the spectral embedding of the
   /// nearest-neighbour searches, weighing like this many eigenfunctions (0: not used).
   double symmetry_weight = 4.0;
-  /// Paired parts of two mirror-symmetric shapes (bilateral_cues.h: the flattest mirror pair
-  /// of patches, a head's cheeks, and which way the face reaches farther): a rigid start that
-  /// puts them on each other, and among maps of alike distortion the one that keeps the
-  /// patches on the patches first (docs/correspondence.md, "Bilateral cues").
-  bool bilateral = true;
+  /// Paired parts of two mirror-symmetric shapes (bilateral_cues.h: the flattest distinct mirror
+  /// pair of patches, and which way the surface in front of them reaches farther): a rigid start
+  /// that puts them on each other, and among maps within 20 % of the lowest distortion the one
+  /// that keeps the patches on the patches first. Off by default: measured against a corrected
+  /// max-planck -> venus reference it makes the map worse (docs/correspondence.md, "Bilateral
+  /// cues"): the flattest patches are not the same part on two heads.
+  bool bilateral = false;
   BilateralCueOptions cues;
   /// The cue start's aligned coordinates weigh like this many eigenfunctions in its ZoomOut
   /// (anchored_candidate): without them ZoomOut turns it back into the elongations' pose.
