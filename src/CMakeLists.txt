@@ -75,6 +75,10 @@ add_library(metamorph_lib
   frames/morph_glb.cpp
   overlay/embedding_overlay.cpp
   correspondence/mesh_proxy.cpp
+  correspondence/point_index.cpp
+  correspondence/map_distortion.cpp
+  correspondence/start_screen.cpp
+  correspondence/spectral_nearest.cpp
   correspondence/laplace_beltrami.cpp
   correspondence/spectral_descriptors.cpp
   correspondence/orientation_operator.cpp
@@ -139,3 +143,8 @@ target_link_libraries(metamorph_lib
   PRIVATE CGAL::CGAL TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer zstd::libzstd_shared
           metamorph_warnings)
 target_compile_features(metamorph_lib PUBLIC cxx_std_20)
+
+# The two processor clones of the spectral nearest-neighbour kernel must compute the same bits
+# (correspondence/spectral_nearest.cpp): no fused multiply-adds in the AVX2 clone.
+set_source_files_properties(correspondence/spectral_nearest.cpp PROPERTIES COMPILE_OPTIONS
+                            -ffp-contract=off)

@@ -29,7 +29,7 @@ struct Candidate {
   /// over the target's RMS radius): decides among the alike when the descriptors cannot.
   double rigid_residual = 1.0;
   double seed_error = 0.0;  ///< mean distance of the seeds' images to their partners
-  /// A rigid start that only the intrinsic screen chose (screened_starts): it must beat the
+  /// A rigid start that only the intrinsic screen chose (start_screen.h): it must beat the
   /// others by more than the distortion's noise, a tie goes to them (rank).
   bool screened = false;
   /// When both shapes have bilateral cues (bilateral_cues.h): how far the map sends the source's
@@ -72,13 +72,6 @@ Candidate extrinsic_candidate(const MapContext& ctx, const ExtrinsicFit& start, 
 /// start's pose (the bilateral cues' start, which every whole-shape score would turn away).
 Candidate anchored_candidate(const MapContext& ctx, const ExtrinsicFit& start, double weight,
                              std::string method);
-
-/// The indices of the `count` rigid starts (of the full meshes, before their affine ICP) whose
-/// nearest-point maps on the proxies have the lowest geodesic distortion, best first (a tie
-/// keeps the earlier start). A cheap screen before ZoomOut: one nearest search and the
-/// distortion's 16 geodesic fields per start.
-std::vector<int> screened_starts(const SpectralShape& src, const SpectralShape& tgt,
-                                 const std::vector<RigidStart>& starts, int count);
 
 /// Valid candidates (not reflections), best first: by geodesic distortion; within 10 % of each
 /// other the descriptors or the rigid fit decide; with bilateral cues, the cue error decides
