@@ -209,8 +209,33 @@ Candidate extrinsic_candidate(const MapContext& ctx, const ExtrinsicFit& start,
                            std::move(method));
 }
 
-/// Valid candidates, best first: the seeds kept, then the distortion's noise (see the header),
-/// then the descriptor error among the alike, else the distortion.
+Candidate anchored_candidate(const MapContext& ctx, const ExtrinsicFit& start, double weight,
+                             std::string method) {
+  auto coordinates = [](const Eigen::MatrixXd& extra, const std::vector<Vec3>& p) {
+    Eigen::MatrixXd out(p.size(), extra.cols() + 3);
+    if (extra.cols() > 0) out.leftCols(extra.cols()) = extra;
+    for (std::size_t v = 0; v < p.size(); ++v) out.row(v).tail<3>() = p[v].transpose();
+    return out;
+  };
+  MapContext anchored = ctx;
+  anchored.source_extra = coordinates(ctx.source_extra, start.source);
+  anchored.target_extra = coordinates(ctx.target_extra, start.target);
+  // One factor for both: the source's mass-weighted RMS of the aligned coordinates weighs like
+  // `weight` eigenfunctions (each has unit mass-weighted RMS on the unit-area proxy).
+  const double rms =
+      std::sqrt(anchored.source_extra.rightCols(3).rowwise().squaredNorm().dot(ctx.src.mass));
+  const double factor = std::sqrt(weight) / std::max(1e-12, rms);
+  anchored.source_extra.rightCols(3) *= factor;
+  anchored.target_extra.rightCols(3) *= factor;
+  Candidate out = extrinsic_candidate(anchored, start, std::move(method));
+  out.source_extra = std::move(anchored.source_extra);
+  out.target_extra = std::move(anchored.target_extra);
+  return out;
+}
+
+/// Valid candidates, best first: the seeds kept, then the cue error among the maps of distortion
+/// within 20 % (with cues), then the distortion's noise (see the header), then the descriptor
+/// error among the alike, else the distortion.
 std::vector<const Candidate*> rank(const std::vector<Candidate>& candidates) {
   std::vector<const Candidate*> valid;
   for (const Candidate& c : candidates)
@@ -231,8 +256,17 @@ std::vector<const Candidate*> rank(const std::vector<Candidate>& candidates) {
     if (c->distortion <= alike && (keeps_seeds(c) || !any_keeps))
       best_descriptors = std::min(best_descriptors, c->descriptor_error);
   const bool by_descriptors = best_descriptors < 0.5;
+  // With bilateral cues, the maps not clearly worse in distortion (within the 20 % from which
+  // the confidence counts a runner-up as clearly worse) are judged by the cues first: part
+  // information decides where the whole-shape scores are near each other.
+  const double cue_band = lowest + std::max(0.2 * lowest, 0.01);
+  auto by_cues = [&](const Candidate* c) {
+    return c->cue_error >= 0.0 && c->distortion <= cue_band && (keeps_seeds(c) || !any_keeps);
+  };
   std::stable_sort(valid.begin(), valid.end(), [&](const Candidate* a, const Candidate* b) {
     if (keeps_seeds(a) != keeps_seeds(b)) return keeps_seeds(a);
+    if (by_cues(a) != by_cues(b)) return by_cues(a);
+    if (by_cues(a) && a->cue_error != b->cue_error) return a->cue_error < b->cue_error;
     const bool la = a->distortion <= alike, lb = b->distortion <= alike;
     if (la != lb) return la;
     // A start only the screen chose wins by a distortion below the others' noise band, not by
