@@ -112,6 +112,16 @@ Case make_case(std::uint64_t seed) {
   return c;
 }
 
+/// The patch with the most source vertices (where crossing warps are most likely).
+int largest_patch(const SurfacePair& pair) {
+  int largest = 0;
+  for (int p = 0; p < static_cast<int>(pair.patches.size()); ++p)
+    if (pair.patches[p].source_mesh.num_vertices() >
+        pair.patches[largest].source_mesh.num_vertices())
+      largest = p;
+  return largest;
+}
+
 TEST(FeatureAlignment, ScatteredFeaturesMeetTheirPartnersOnStraightLines) {
   Case c = make_case(31);
   std::vector<VertexPair> features;
@@ -149,11 +159,7 @@ TEST(FeatureAlignment, AFoldingWarpIsRepartitionedAndDenseFeaturesTerminate) {
     Case c = make_case(seed);
     // The largest patch gets 12 features whose partners are scattered a few edges away: their
     // warps cross each other.
-    int largest = 0;
-    for (int p = 0; p < static_cast<int>(c.base.patches.size()); ++p)
-      if (c.base.patches[p].source_mesh.num_vertices() >
-          c.base.patches[largest].source_mesh.num_vertices())
-        largest = p;
+    const int largest = largest_patch(c.base);
     const std::vector<VertexPair> features =
         features_in_patch(c.base.patches[largest], 12, jitter, seed);
     ASSERT_EQ(features.size(), 12u);
@@ -196,11 +202,7 @@ TEST(FeatureAlignment, ARepartitionKeepsTheConformalSidesOfThePatchesItKeeps) {
   // every side it holds (pipeline/conformal_sides.cpp), so both patches of a side still see one
   // parameterization: the glued frames are closed manifolds.
   Case c = make_case(41);
-  int largest = 0;
-  for (int p = 0; p < static_cast<int>(c.base.patches.size()); ++p)
-    if (c.base.patches[p].source_mesh.num_vertices() >
-        c.base.patches[largest].source_mesh.num_vertices())
-      largest = p;
+  const int largest = largest_patch(c.base);
   const std::vector<VertexPair> features =
       features_in_patch(c.base.patches[largest], 12, 0.08, 41);
   const ClosedRun run = run_closed_pipeline(
