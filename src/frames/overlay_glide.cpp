@@ -256,7 +256,7 @@ class GlideBuilder {
  public:
   GlideBuilder(const MorphProblem& problem, const std::vector<Point2>& domain, double window,
                OverlayGlides& out, OverlayGlideStats& stats, const OverlayJumpFilter* filter)
-      : problem_(problem), domain_(domain), window_(window), out_(out), stats_(stats) {
+      : domain_(domain), window_(window), out_(out), stats_(stats) {
     if (filter && filter->anchors) {
       least_ = filter->least;
       motion_.emplace(problem, filter->anchors, 0.0);
@@ -279,7 +279,6 @@ class GlideBuilder {
                                                    const std::vector<Face>& faces,
                                                    std::uint32_t first_point);
 
-  const MorphProblem& problem_;
   const std::vector<Point2>& domain_;
   double window_;
   OverlayGlides& out_;
