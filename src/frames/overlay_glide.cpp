@@ -217,15 +217,8 @@ std::ptrdiff_t euler_characteristic(std::span<const Face> faces,
 bool covers_region(std::span<const Face> faces, std::span<const Face> old_faces,
                    const std::vector<std::array<int, 2>>& boundary,
                    std::vector<std::array<int, 2>>& edges, std::vector<std::array<int, 2>>& open) {
-  edges.clear();
-  for (const Face& f : faces)
-    for (int k = 0; k < 3; ++k) edges.push_back({f[k], f[(k + 1) % 3]});
-  std::sort(edges.begin(), edges.end());
+  boundary_of(faces, edges, open);  // leaves every directed edge in `edges`, sorted
   if (std::adjacent_find(edges.begin(), edges.end()) != edges.end()) return false;
-  open.clear();
-  for (const auto& e : edges)
-    if (!std::binary_search(edges.begin(), edges.end(), std::array<int, 2>{e[1], e[0]}))
-      open.push_back(e);
   if (open != boundary) return false;
   const std::ptrdiff_t overlay = euler_characteristic(faces, edges);
   return overlay == euler_characteristic(old_faces, edges);
