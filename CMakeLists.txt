@@ -16,6 +16,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# Linker choice and precompiled headers: CI's build time (the file says why).
+include(cmake/build_speed.cmake)
 
 # Warnings and language level are set per target through this interface library, never globally.
 add_library(metamorph_warnings INTERFACE)

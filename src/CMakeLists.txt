@@ -143,6 +143,7 @@ target_link_libraries(metamorph_lib
   PRIVATE CGAL::CGAL TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer zstd::libzstd_shared
           metamorph_warnings)
 target_compile_features(metamorph_lib PUBLIC cxx_std_20)
+metamorph_pch(metamorph_lib ${METAMORPH_PCH_HEADERS})  # cmake/build_speed.cmake
 
 # The two processor clones of the spectral nearest-neighbour kernel must compute the same bits
 # (correspondence/spectral_nearest.cpp): no fused multiply-adds in the AVX2 clone.

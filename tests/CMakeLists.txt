@@ -8,6 +8,8 @@ target_link_libraries(metamorph_test_support PUBLIC metamorph_lib GTest::gtest P
 # -O1 takes about a fifth off the 30 test files' CPU, which CI's 20 minutes need.
 set(test_optimization -O1)
 target_compile_options(metamorph_test_support PRIVATE ${test_optimization})
+# One precompiled header for the support library and every test program (cmake/build_speed.cmake).
+metamorph_pch(metamorph_test_support ${METAMORPH_TEST_PCH_HEADERS})
 target_compile_definitions(metamorph_test_support PUBLIC
   METAMORPH_SHARED_MODELS="${CMAKE_SOURCE_DIR}/../shared/models"
   METAMORPH_CLI="$<TARGET_FILE:metamorph>"
@@ -59,6 +61,7 @@ foreach(src ${test_sources})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE metamorph_test_support GTest::gtest_main metamorph_warnings)
   target_compile_options(${name} PRIVATE ${test_optimization})
+  metamorph_reuse_pch(${name} metamorph_test_support)
   add_dependencies(${name} metamorph)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()

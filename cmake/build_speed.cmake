@@ -1,0 +1,56 @@
+# Build-time levers: CI (scripts/test: the Release build, the suite, the sanitized fuzz build)
+# has 20 minutes on 2 cores and most of them were compile and link time (docs/reliability.md,
+# "CI budget", has the measurements). None of these changes what the code computes: the golden
+# hashes (ctest -R Golden) pin the outputs byte for byte.
+#
+# 1. The linker: mold (Debian's `mold`, scripts/setup installs it), else lld, else the default
+#    GNU ld. The ~40 executables (31 test programs, the app, the benchmarks, the fuzzers) each
+#    link the whole static library; GNU ld takes seconds per link, mold a fraction of one.
+#    Directory-scoped link options, not metamorph_warnings' interface: that target is installed,
+#    and a program built against the installed package must not need mold.
+# 2. Precompiled headers (target_precompile_headers): Eigen, GoogleTest, nlohmann-json and the
+#    standard headers nearly every file includes. Parsing them was ~30 % of a test file's
+#    compile time and the larger part of a small library file's. The library, the test programs
+#    and the app each get one; the 31 test programs share the test support library's
+#    (REUSE_FROM: one header compiled once instead of 31 times). The sources still include what
+#    they use (the headers are force-included first, a missing #include still shows with
+#    -DMETAMORPH_PCH=OFF).
+option(METAMORPH_FAST_LINKER "Link with mold or lld when the compiler can (faster links)" ON)
+option(METAMORPH_PCH "Precompiled headers for the library, the app and the tests (faster builds)" ON)
+
+if(METAMORPH_FAST_LINKER)
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX -fuse-ld=mold METAMORPH_HAVE_MOLD)
+  if(METAMORPH_HAVE_MOLD)
+    add_link_options(-fuse-ld=mold)
+  else()
+    check_linker_flag(CXX -fuse-ld=lld METAMORPH_HAVE_LLD)
+    if(METAMORPH_HAVE_LLD)
+      add_link_options(-fuse-ld=lld)
+    endif()
+  endif()
+endif()
+
+# The headers of the library's and the app's precompiled header: those most of their files
+# include (counted over src/), and Eigen's Core, which metamorph/triangle_mesh.h brings into
+# nearly every file.
+set(METAMORPH_PCH_HEADERS
+    <algorithm> <array> <cmath> <cstdint> <filesystem> <functional> <limits> <map> <memory>
+    <numeric> <optional> <string> <unordered_map> <vector> <Eigen/Core> <Eigen/Geometry>)
+# The tests' own: the same plus GoogleTest and what the test files include most.
+set(METAMORPH_TEST_PCH_HEADERS ${METAMORPH_PCH_HEADERS}
+    <fstream> <random> <set> <sstream> <nlohmann/json.hpp> <gtest/gtest.h>)
+
+# metamorph_pch(TARGET HEADERS...): TARGET's precompiled header (nothing with METAMORPH_PCH off).
+function(metamorph_pch target)
+  if(METAMORPH_PCH)
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+  endif()
+endfunction()
+
+# metamorph_reuse_pch(TARGET FROM): TARGET compiles with FROM's precompiled header (same flags).
+function(metamorph_reuse_pch target from)
+  if(METAMORPH_PCH)
+    target_precompile_headers(${target} REUSE_FROM ${from})
+  endif()
+endfunction()
