@@ -54,3 +54,47 @@ function(metamorph_reuse_pch target from)
     target_precompile_headers(${target} REUSE_FROM ${from})
   endif()
 endfunction()
+
+# 3. The fuzz build (METAMORPH_FUZZ; scripts/fuzz builds only the 7 harnesses): the library's
+#    files that no harness links (the evaluation, the public API, the glb file, the
+#    correspondence files: read off the harnesses' link maps) make a second library there, and
+#    the harnesses link only the first, metamorph_fuzz_core, so scripts/fuzz does not compile
+#    the rest under clang and the sanitizers (the evaluation's CGAL files alone took ~50 s of
+#    CPU there). metamorph_lib links metamorph_fuzz_core, so everything else (scripts/sanitize's
+#    tests) still links the whole library. A harness that comes to need one of these files
+#    fails to link, which shows at once.
+set(METAMORPH_FUZZ_UNLINKED_SOURCES
+    "^(evaluation/.*|api/morph|frames/morph_glb|correspondence/correspondence_files)\\.cpp$")
+
+# metamorph_split_fuzz_core(): called in src/ after metamorph_lib is complete (the source file
+# properties set there apply only to targets made in that folder).
+function(metamorph_split_fuzz_core)
+  if(NOT METAMORPH_FUZZ)
+    return()
+  endif()
+  get_target_property(sources metamorph_lib SOURCES)
+  set(core ${sources})
+  list(FILTER core EXCLUDE REGEX "${METAMORPH_FUZZ_UNLINKED_SOURCES}")
+  set(rest ${sources})
+  list(FILTER rest INCLUDE REGEX "${METAMORPH_FUZZ_UNLINKED_SOURCES}")
+  add_library(metamorph_fuzz_core STATIC ${core})
+  # The same compile settings and dependencies as metamorph_lib, whatever they are.
+  foreach(property INCLUDE_DIRECTORIES COMPILE_DEFINITIONS COMPILE_OPTIONS COMPILE_FEATURES
+                   LINK_LIBRARIES POSITION_INDEPENDENT_CODE PRECOMPILE_HEADERS
+                   INTERFACE_INCLUDE_DIRECTORIES INTERFACE_COMPILE_DEFINITIONS
+                   INTERFACE_COMPILE_OPTIONS INTERFACE_COMPILE_FEATURES INTERFACE_LINK_LIBRARIES)
+    get_target_property(value metamorph_lib ${property})
+    if(value)
+      set_property(TARGET metamorph_fuzz_core PROPERTY ${property} "${value}")
+    endif()
+  endforeach()
+  set_property(TARGET metamorph_lib PROPERTY SOURCES ${rest})
+  target_link_libraries(metamorph_lib PUBLIC metamorph_fuzz_core)
+  get_target_property(pch metamorph_lib PRECOMPILE_HEADERS)
+  if(pch)
+    set_property(TARGET metamorph_lib PROPERTY PRECOMPILE_HEADERS)
+    target_precompile_headers(metamorph_lib REUSE_FROM metamorph_fuzz_core)
+  endif()
+  install(TARGETS metamorph_fuzz_core EXPORT metamorphTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endfunction()

@@ -149,3 +149,5 @@ metamorph_pch(metamorph_lib ${METAMORPH_PCH_HEADERS})  # cmake/build_speed.cmake
 # (correspondence/spectral_nearest.cpp): no fused multiply-adds in the AVX2 clone.
 set_source_files_properties(correspondence/spectral_nearest.cpp PROPERTIES COMPILE_OPTIONS
                             -ffp-contract=off)
+# The fuzz build compiles only what its harnesses link (cmake/build_speed.cmake).
+metamorph_split_fuzz_core()

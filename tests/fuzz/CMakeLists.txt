@@ -3,7 +3,8 @@
 # corpus/<harness>/ (seeds in the repository, findings in build-sanitize/fuzz-findings/).
 function(metamorph_fuzzer name source)
   add_executable(${name} ${source})
-  target_link_libraries(${name} PRIVATE metamorph_lib metamorph_warnings)
+  # metamorph_fuzz_core: the library without the files no harness links (cmake/build_speed.cmake).
+  target_link_libraries(${name} PRIVATE metamorph_fuzz_core metamorph_warnings)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   target_compile_definitions(${name} PRIVATE ${ARGN})
