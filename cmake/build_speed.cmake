@@ -16,7 +16,8 @@
 #    they use (the headers are force-included first, a missing #include still shows with
 #    -DMETAMORPH_PCH=OFF).
 option(METAMORPH_FAST_LINKER "Link with mold or lld when the compiler can (faster links)" ON)
-option(METAMORPH_PCH "Precompiled headers for the library, the app and the tests (faster builds)" ON)
+option(METAMORPH_PCH "Precompiled headers for the library and the tests (faster builds)" ON)
+option(METAMORPH_UNITY_TESTS "Compile the test files as a unity build (faster from scratch)" ON)
 
 if(METAMORPH_FAST_LINKER)
   include(CheckLinkerFlag)
@@ -97,4 +98,16 @@ function(metamorph_split_fuzz_core)
   endif()
   install(TARGETS metamorph_fuzz_core EXPORT metamorphTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endfunction()
+
+# 4. The tests: one program (tests/metamorph_tests) compiled as a unity build, the test files
+#    included 16 to a translation unit. Separately, each of the 31 files spent most of its
+#    compile time instantiating and emitting the same GoogleTest, Eigen and metamorph inline code
+#    and was then linked with the whole library; 31 files in one unit took 48 s of CPU, in two
+#    units of 16 and 15 files 55 s (both cores busy), against ~200 s as 31 programs. Working on
+#    one test file: -DMETAMORPH_UNITY_TESTS=OFF compiles each file alone (same program).
+function(metamorph_unity_build target)
+  if(METAMORPH_UNITY_TESTS)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 16)
+  endif()
 endfunction()

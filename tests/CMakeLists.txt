@@ -56,19 +56,18 @@ if(METAMORPH_SANITIZE)
   list(REMOVE_ITEM test_sources test_cli.cpp test_real_models.cpp test_real_closed.cpp
        test_gltf.cpp test_evaluation.cpp)
 endif()
-foreach(src ${test_sources})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE metamorph_test_support GTest::gtest_main metamorph_warnings)
-  target_compile_options(${name} PRIVATE ${test_optimization})
-  metamorph_reuse_pch(${name} metamorph_test_support)
-  add_dependencies(${name} metamorph)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
-endforeach()
-# test_gltf reads the files back with tinygltf's parser and meshoptimizer's decoder.
-if(TARGET test_gltf)
-  target_link_libraries(test_gltf PRIVATE TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer)
-endif()
+# One test program for all of them, compiled as a unity build (cmake/build_speed.cmake: the
+# files share most of what they instantiate, and one link instead of 31). Names at file scope
+# (helpers in anonymous namespaces, file-level structs) must therefore differ between the files.
+add_executable(metamorph_tests ${test_sources})
+target_link_libraries(metamorph_tests PRIVATE metamorph_test_support GTest::gtest_main metamorph_warnings)
+target_compile_options(metamorph_tests PRIVATE ${test_optimization})
+metamorph_reuse_pch(metamorph_tests metamorph_test_support)
+metamorph_unity_build(metamorph_tests)
+add_dependencies(metamorph_tests metamorph)
+gtest_discover_tests(metamorph_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+# test_gltf.cpp reads the files back with tinygltf's parser and meshoptimizer's decoder.
+target_link_libraries(metamorph_tests PRIVATE TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer)
 
 # The independent checker from ../shared/tools on a real CLI run (exit 77 = skipped when the
 # shared models or numpy are missing).

@@ -262,4 +262,9 @@ int run_command(const std::string& command, std::string& output) {
 
 }  // namespace
 
+long long env_or(const char* name, long long fallback) {
+  const char* value = std::getenv(name);
+  return value && *value ? std::atoll(value) : fallback;
+}
+
 }  // namespace metamorph::testing

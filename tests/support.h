@@ -101,6 +101,10 @@ class ScratchFolder {
 /// Runs the CLI; returns the exit code, stdout+stderr in `output`.
 int run_cli(const std::string& arguments, std::string& output);
 
+/// The integer in environment variable `name`, or `fallback` when it is unset or empty (the
+/// soaks' sizes and seeds).
+long long env_or(const char* name, long long fallback);
+
 /// Runs /usr/bin/python3 SCRIPT ARGS...; returns the exit code, stdout+stderr in `output`.
 int run_python(const std::filesystem::path& script, const std::vector<std::filesystem::path>& args,
                std::string& output);

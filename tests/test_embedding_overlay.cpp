@@ -13,7 +13,7 @@
 namespace metamorph {
 namespace {
 
-double area(const TriangleMesh& m) {
+double surface_area(const TriangleMesh& m) {
   double sum = 0.0;
   for (const Face& f : m.faces)
     sum +=
@@ -45,8 +45,10 @@ void expect_overlay_of(const SurfaceMorph& morph, const TriangleMesh& source,
   }
   // The overlay at the ends is the input surface, refined: the same area (each part of the
   // surface covered exactly once) ...
-  EXPECT_NEAR(area(overlay.mesh_at(0.0)), area(source), 1e-9 * area(source));
-  EXPECT_NEAR(area(overlay.mesh_at(1.0)), area(target), 1e-9 * area(target));
+  EXPECT_NEAR(surface_area(overlay.mesh_at(0.0)), surface_area(source),
+              1e-9 * surface_area(source));
+  EXPECT_NEAR(surface_area(overlay.mesh_at(1.0)), surface_area(target),
+              1e-9 * surface_area(target));
   // ... and the input vertices where they were.
   const TriangleMesh start = overlay.mesh_at(0.0), end = overlay.mesh_at(1.0);
   for (int v = 0; v < static_cast<int>(morph.vertices.size()); ++v) {

@@ -406,11 +406,6 @@ TEST(OpenGenusMorph, TheCliMorphsGeneratedHoledToriAndTheSharedCheckerAgrees) {
   EXPECT_EQ(polylines, 6) << "two loops, an arc to each hole and the two rims";
 }
 
-long long env_or(const char* name, long long fallback) {
-  const char* value = std::getenv(name);
-  return value && *value ? std::atoll(value) : fallback;
-}
-
 // Random generated pairs of genus 1 to METAMORPH_SOAK_MAX_GENUS (default 3; METAMORPH_SOAK_GENUS_PAIRS
 // of them, default 6; a third with one or two holes) of 300 to METAMORPH_SOAK_MAX_VERTICES vertices (default 2500), checked like
 // the fixed pairs on a sample of operation times (docs/architecture.md has the rates).

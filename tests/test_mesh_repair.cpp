@@ -18,7 +18,7 @@
 namespace metamorph::testing {
 namespace {
 
-TriangleMesh disk() { return make_random_disk(200, 11); }
+TriangleMesh repair_disk() { return make_random_disk(200, 11); }
 
 /// The repairs made, as "kind count" strings in order.
 std::vector<std::string> kinds(const RepairReport& report) {
@@ -50,7 +50,7 @@ struct Fault {
 };
 
 TEST(MeshRepair, EachFaultIsRepairedAndCountedAndTheResultIsTheMesh) {
-  const TriangleMesh clean = disk();
+  const TriangleMesh clean = repair_disk();
   const std::vector<Fault> faults = {
       {"duplicate face",
        [](TriangleMesh& m) { m.faces.push_back(m.faces[3]); },
@@ -103,22 +103,22 @@ TEST(MeshRepair, EachFaultIsRepairedAndCountedAndTheResultIsTheMesh) {
 }
 
 TEST(MeshRepair, KeepsTheVertexOrderOfTheFile) {
-  TriangleMesh m = disk();
+  TriangleMesh m = repair_disk();
   m.faces.push_back(m.faces[0]);
   repair_mesh(m);
-  EXPECT_TRUE(identical(m, disk())) << "a repair that only removes a face renumbers nothing";
+  EXPECT_TRUE(identical(m, repair_disk())) << "a repair that only removes a face renumbers nothing";
 }
 
 TEST(MeshRepair, DropsOnlySmallExtraComponents) {
-  TriangleMesh m = disk();
+  TriangleMesh m = repair_disk();
   const int base = m.num_vertices();
   m.positions.insert(m.positions.end(), {{5, 5, 5}, {6, 5, 5}, {5, 6, 5}});
   m.faces.push_back({base, base + 1, base + 2});
   TriangleMesh speck = m;
   EXPECT_EQ(kinds(repair_mesh(speck)), std::vector<std::string>{"small_components 1"});
-  EXPECT_TRUE(identical(speck, disk()));
+  EXPECT_TRUE(identical(speck, repair_disk()));
   // A second disk as large as the first is another object, not a speck: left alone.
-  TriangleMesh twin = disk();
+  TriangleMesh twin = repair_disk();
   const TriangleMesh other = make_random_disk(200, 12);
   const int offset = twin.num_vertices();
   for (const Vec3& p : other.positions) twin.positions.push_back(p + Vec3(5, 0, 0));
@@ -144,19 +144,19 @@ TEST(MeshRepair, FillsOnlySmallHoles) {
   EXPECT_EQ(m.num_vertices(), vertices) << "no new vertex";
   EXPECT_TRUE(validate_mesh(m, "filled").boundary_loops.empty());
   // A disk's rim is no small hole.
-  const TriangleMesh d = disk();
+  const TriangleMesh d = repair_disk();
   EXPECT_TRUE(small_holes_to_fill(d, validate_mesh(d, "disk").boundary_loops, 0).empty());
 }
 
 TEST(MeshRepair, LeavesMeshesItCannotReadAsTheyAre) {
-  TriangleMesh nan = disk();
+  TriangleMesh nan = repair_disk();
   nan.positions[3].x() = std::nan("");
   nan.faces.push_back(nan.faces[0]);
   EXPECT_TRUE(repair_mesh(nan).repairs.empty());
-  TriangleMesh range = disk();
+  TriangleMesh range = repair_disk();
   range.faces.push_back({0, 1, 99999});
   EXPECT_TRUE(repair_mesh(range).repairs.empty());
-  EXPECT_EQ(range.num_faces(), disk().num_faces() + 1);
+  EXPECT_EQ(range.num_faces(), repair_disk().num_faces() + 1);
 }
 
 // Damaged disks and random soups (few points, random triangles, coincident and coplanar

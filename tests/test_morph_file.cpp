@@ -320,11 +320,12 @@ TEST_F(MorphFile, SourceToTargetMapSendsPairsOntoTheirPartnersAndEveryVertexOnto
                              out),
             0)
       << out;
-  struct Case {
+  struct MapCase {
     fs::path folder, source, target;
   };
-  for (const Case& c : {Case{dir() / "closed", dir() / "closed_a.off", dir() / "closed_b.ply"},
-                        Case{disks_out, dir() / "disk_a.obj", dir() / "disk_b.off"}}) {
+  for (const MapCase& c :
+       {MapCase{dir() / "closed", dir() / "closed_a.off", dir() / "closed_b.ply"},
+        MapCase{disks_out, dir() / "disk_a.obj", dir() / "disk_b.off"}}) {
     const fs::path map = c.folder / "map.txt";
     ASSERT_EQ(testing::run_cli("extract " + (c.folder / "morph.morph").string() +
                                    " --source-to-target -o " + map.string(),

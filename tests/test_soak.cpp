@@ -31,11 +31,6 @@
 namespace metamorph::testing {
 namespace {
 
-long long env_or(const char* name, long long fallback) {
-  const char* value = std::getenv(name);
-  return value && *value ? std::atoll(value) : fallback;
-}
-
 Vec3 face_normal(const TriangleMesh& m, const Face& f) {
   return (m.positions[f[1]] - m.positions[f[0]]).cross(m.positions[f[2]] - m.positions[f[0]]);
 }
