@@ -3,34 +3,17 @@
 # "CI budget", has the measurements). None of these changes what the code computes: the golden
 # hashes (ctest -R Golden) pin the outputs byte for byte.
 #
-# 1. The linker: mold (Debian's `mold`, scripts/setup installs it), else lld, else the default
-#    GNU ld. The ~40 executables (31 test programs, the app, the benchmarks, the fuzzers) each
-#    link the whole static library; GNU ld takes seconds per link, mold a fraction of one.
-#    Directory-scoped link options, not metamorph_warnings' interface: that target is installed,
-#    and a program built against the installed package must not need mold.
-# 2. Precompiled headers (target_precompile_headers): Eigen, GoogleTest, nlohmann-json and the
-#    standard headers nearly every file includes. Parsing them was ~30 % of a test file's
-#    compile time and the larger part of a small library file's. The library, the test programs
-#    and the app each get one; the 31 test programs share the test support library's
-#    (REUSE_FROM: one header compiled once instead of 31 times). The sources still include what
-#    they use (the headers are force-included first, a missing #include still shows with
-#    -DMETAMORPH_PCH=OFF).
-option(METAMORPH_FAST_LINKER "Link with mold or lld when the compiler can (faster links)" ON)
+# 1. Precompiled headers (target_precompile_headers): Eigen and the standard headers nearly
+#    every file includes, for the tests also GoogleTest and nlohmann-json. Parsing them was about
+#    a third of a small library file's compile time (-O3) and a fifth of a test file's. The
+#    library has one; the test support library has one, which the test program reuses
+#    (REUSE_FROM: same flags). The sources still include what they use: the headers are only
+#    force-included first, and -DMETAMORPH_PCH=OFF builds without them.
+#    Not taken: a faster linker (mold, lld). Links took 0.1-0.2 s of CPU each with GNU ld
+#    (the static library's members are pulled in as needed; the Python module's LTO link, 8 s,
+#    is pybind11's own), about 8 s in all of CI.
 option(METAMORPH_PCH "Precompiled headers for the library and the tests (faster builds)" ON)
 option(METAMORPH_UNITY_TESTS "Compile the test files as a unity build (faster from scratch)" ON)
-
-if(METAMORPH_FAST_LINKER)
-  include(CheckLinkerFlag)
-  check_linker_flag(CXX -fuse-ld=mold METAMORPH_HAVE_MOLD)
-  if(METAMORPH_HAVE_MOLD)
-    add_link_options(-fuse-ld=mold)
-  else()
-    check_linker_flag(CXX -fuse-ld=lld METAMORPH_HAVE_LLD)
-    if(METAMORPH_HAVE_LLD)
-      add_link_options(-fuse-ld=lld)
-    endif()
-  endif()
-endif()
 
 # The headers of the library's and the app's precompiled header: those most of their files
 # include (counted over src/), and Eigen's Core, which metamorph/triangle_mesh.h brings into
@@ -56,7 +39,7 @@ function(metamorph_reuse_pch target from)
   endif()
 endfunction()
 
-# 3. The fuzz build (METAMORPH_FUZZ; scripts/fuzz builds only the 7 harnesses): the library's
+# 2. The fuzz build (METAMORPH_FUZZ; scripts/fuzz builds only the 7 harnesses): the library's
 #    files that no harness links (the evaluation, the public API, the glb file, the
 #    correspondence files: read off the harnesses' link maps) make a second library there, and
 #    the harnesses link only the first, metamorph_fuzz_core, so scripts/fuzz does not compile
@@ -100,7 +83,7 @@ function(metamorph_split_fuzz_core)
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 
-# 4. The tests: one program (tests/metamorph_tests) compiled as a unity build, the test files
+# 3. The tests: one program (tests/metamorph_tests) compiled as a unity build, the test files
 #    included 16 to a translation unit. Separately, each of the 31 files spent most of its
 #    compile time instantiating and emitting the same GoogleTest, Eigen and metamorph inline code
 #    and was then linked with the whole library; 31 files in one unit took 48 s of CPU, in two
