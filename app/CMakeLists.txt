@@ -19,6 +19,9 @@ target_link_libraries(metamorph PRIVATE metamorph_lib CLI11::CLI11 metamorph_war
 # The app's files at -O1: they parse options (CLI11's templates, most of their compile time) and
 # call the library, which keeps -O3; -O1 takes about a third off their CPU in the build.
 target_compile_options(metamorph PRIVATE -O1)
+# One unity translation unit for the app's files (cmake/build_speed.cmake: 94 s of CPU as 15
+# files, 17 s as one).
+metamorph_unity_build(metamorph)
 target_compile_definitions(metamorph PRIVATE METAMORPH_VERSION="${PROJECT_VERSION}"
                                             METAMORPH_SOURCE_TOOLS="${CMAKE_SOURCE_DIR}/tools")
 

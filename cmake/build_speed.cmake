@@ -13,7 +13,7 @@
 #    (the static library's members are pulled in as needed; the Python module's LTO link, 8 s,
 #    is pybind11's own), about 8 s in all of CI.
 option(METAMORPH_PCH "Precompiled headers for the library and the tests (faster builds)" ON)
-option(METAMORPH_UNITY_TESTS "Compile the test files as a unity build (faster from scratch)" ON)
+option(METAMORPH_UNITY_BUILD "The tests and the app as unity builds (faster from scratch)" ON)
 
 # The headers of the library's and the app's precompiled header: those most of their files
 # include (counted over src/), and Eigen's Core, which metamorph/triangle_mesh.h brings into
@@ -88,9 +88,10 @@ endfunction()
 #    compile time instantiating and emitting the same GoogleTest, Eigen and metamorph inline code
 #    and was then linked with the whole library; 31 files in one unit took 48 s of CPU, in two
 #    units of 16 and 15 files 55 s (both cores busy), against ~200 s as 31 programs. Working on
-#    one test file: -DMETAMORPH_UNITY_TESTS=OFF compiles each file alone (same program).
+#    one test file: -DMETAMORPH_UNITY_BUILD=OFF compiles each file alone (same program).
+#    The app's 15 files likewise (-O1 like the tests; 94 s of CPU apart, 17 s as one unit).
 function(metamorph_unity_build target)
-  if(METAMORPH_UNITY_TESTS)
+  if(METAMORPH_UNITY_BUILD)
     set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 16)
   endif()
 endfunction()

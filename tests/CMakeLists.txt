@@ -60,7 +60,8 @@ endif()
 # files share most of what they instantiate, and one link instead of 31). Names at file scope
 # (helpers in anonymous namespaces, file-level structs) must therefore differ between the files.
 add_executable(metamorph_tests ${test_sources})
-target_link_libraries(metamorph_tests PRIVATE metamorph_test_support GTest::gtest_main metamorph_warnings)
+target_link_libraries(metamorph_tests PRIVATE metamorph_test_support GTest::gtest_main
+                                      metamorph_warnings)
 target_compile_options(metamorph_tests PRIVATE ${test_optimization})
 metamorph_reuse_pch(metamorph_tests metamorph_test_support)
 metamorph_unity_build(metamorph_tests)
