@@ -3,39 +3,28 @@
 # "CI budget", has the measurements). None of these changes what the code computes: the golden
 # hashes (ctest -R Golden) pin the outputs byte for byte.
 #
-# 1. Precompiled headers (target_precompile_headers): Eigen and the standard headers nearly
-#    every file includes, for the tests also GoogleTest and nlohmann-json. Parsing them was about
-#    a third of a small library file's compile time (-O3) and a fifth of a test file's. The
-#    library has one; the test support library has one, which the test program reuses
-#    (REUSE_FROM: same flags). The sources still include what they use: the headers are only
-#    force-included first, and -DMETAMORPH_PCH=OFF builds without them.
+# 1. A precompiled header for the library (target_precompile_headers): Eigen and the standard
+#    headers nearly every file includes. Parsing them was about a third of a small library
+#    file's compile time (-O3). The sources still include what they use: the headers are only
+#    force-included first, and -DMETAMORPH_PCH=OFF builds without them. Not for the tests and
+#    the app: as unity builds (3. below) they parse the headers a few times only, and the header
+#    (GoogleTest, Eigen, nlohmann-json: 10 s of CPU to compile) saved less than it cost.
 #    Not taken: a faster linker (mold, lld). Links took 0.1-0.2 s of CPU each with GNU ld
 #    (the static library's members are pulled in as needed; the Python module's LTO link, 8 s,
 #    is pybind11's own), about 8 s in all of CI.
-option(METAMORPH_PCH "Precompiled headers for the library and the tests (faster builds)" ON)
+option(METAMORPH_PCH "A precompiled header for the library (faster builds)" ON)
 option(METAMORPH_UNITY_BUILD "The tests and the app as unity builds (faster from scratch)" ON)
 
-# The headers of the library's and the app's precompiled header: those most of their files
-# include (counted over src/), and Eigen's Core, which metamorph/triangle_mesh.h brings into
-# nearly every file.
+# The headers of the library's precompiled header: those most of its files include (counted
+# over src/), and Eigen's Core, which metamorph/triangle_mesh.h brings into nearly every file.
 set(METAMORPH_PCH_HEADERS
     <algorithm> <array> <cmath> <cstdint> <filesystem> <functional> <limits> <map> <memory>
     <numeric> <optional> <string> <unordered_map> <vector> <Eigen/Core> <Eigen/Geometry>)
-# The tests' own: the same plus GoogleTest and what the test files include most.
-set(METAMORPH_TEST_PCH_HEADERS ${METAMORPH_PCH_HEADERS}
-    <fstream> <random> <set> <sstream> <nlohmann/json.hpp> <gtest/gtest.h>)
 
 # metamorph_pch(TARGET HEADERS...): TARGET's precompiled header (nothing with METAMORPH_PCH off).
 function(metamorph_pch target)
   if(METAMORPH_PCH)
     target_precompile_headers(${target} PRIVATE ${ARGN})
-  endif()
-endfunction()
-
-# metamorph_reuse_pch(TARGET FROM): TARGET compiles with FROM's precompiled header (same flags).
-function(metamorph_reuse_pch target from)
-  if(METAMORPH_PCH)
-    target_precompile_headers(${target} REUSE_FROM ${from})
   endif()
 endfunction()
 

@@ -8,8 +8,6 @@ target_link_libraries(metamorph_test_support PUBLIC metamorph_lib GTest::gtest P
 # -O1 takes about a fifth off the 30 test files' CPU, which CI's 20 minutes need.
 set(test_optimization -O1)
 target_compile_options(metamorph_test_support PRIVATE ${test_optimization})
-# One precompiled header for the support library and every test program (cmake/build_speed.cmake).
-metamorph_pch(metamorph_test_support ${METAMORPH_TEST_PCH_HEADERS})
 target_compile_definitions(metamorph_test_support PUBLIC
   METAMORPH_SHARED_MODELS="${CMAKE_SOURCE_DIR}/../shared/models"
   METAMORPH_CLI="$<TARGET_FILE:metamorph>"
@@ -63,7 +61,6 @@ add_executable(metamorph_tests ${test_sources})
 target_link_libraries(metamorph_tests PRIVATE metamorph_test_support GTest::gtest_main
                                       metamorph_warnings)
 target_compile_options(metamorph_tests PRIVATE ${test_optimization})
-metamorph_reuse_pch(metamorph_tests metamorph_test_support)
 metamorph_unity_build(metamorph_tests)
 add_dependencies(metamorph_tests metamorph)
 gtest_discover_tests(metamorph_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
