@@ -34,10 +34,22 @@ std::vector<int> sheet_frame_indices(int frames, int cells) {
   return indices;
 }
 
-std::string sheet_label(double t) {
-  char text[32];
-  std::snprintf(text, sizeof text, "t = %.2f", t);
-  return text;
+std::vector<std::string> sheet_labels(const std::vector<double>& times,
+                                      const std::vector<double>& diagonals) {
+  constexpr double size_change = 1.5;  // below it the pictures show the sizes well enough
+  const auto [smallest, largest] = std::minmax_element(diagonals.begin(), diagonals.end());
+  const bool say_size = !diagonals.empty() && *largest > size_change * *smallest;
+  std::vector<std::string> labels;
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    char text[64];
+    if (say_size)
+      std::snprintf(text, sizeof text, "t = %.2f  size \u00d7%.3g", times[i],
+                    diagonals[i] / diagonals.front());
+    else
+      std::snprintf(text, sizeof text, "t = %.2f", times[i]);
+    labels.push_back(text);
+  }
+  return labels;
 }
 
 std::string sheet_filter_graph(const SheetLayout& layout, int image_width, int image_height,

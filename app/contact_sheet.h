@@ -33,8 +33,12 @@ std::vector<SheetCell> sheet_cells(const SheetLayout& layout, int cell_width, in
 /// \pre 2 <= cells <= frames
 std::vector<int> sheet_frame_indices(int frames, int cells);
 
-/// The label of a cell, e.g. "t = 0.40".
-std::string sheet_label(double t);
+/// The labels of the cells, e.g. "t = 0.40". Every cell is framed on its own frame, so when
+/// the frames' sizes (bounding-box diagonals) on the sheet differ by more than 1.5 times, each
+/// label also gives its frame's size against the first cell's: "t = 0.40  size ×0.213".
+/// \pre times.size() == diagonals.size(), diagonals > 0
+std::vector<std::string> sheet_labels(const std::vector<double>& times,
+                                      const std::vector<double>& diagonals);
 
 /// An ffmpeg -filter_complex graph: inputs 0..cells-1 are the (transparent-background) images,
 /// the output [sheet] is them stacked on `background` (RRGGBB hex), each cell an image with its

@@ -13,6 +13,7 @@
 #include "core/errors.h"
 #include "core/interrupt_cleanup.h"
 #include "core/output_files.h"
+#include "io/mesh_io.h"
 
 namespace metamorph {
 namespace fs = std::filesystem;
@@ -56,14 +57,28 @@ std::vector<double> frame_times(const fs::path& folder, int frames) {
   return times;
 }
 
-int count_frames(const fs::path& folder) {
-  int frames = 0;
+/// The frame files in order (frame_NNNN.ply / .obj / .off).
+std::vector<fs::path> frame_files(const fs::path& folder) {
+  std::vector<fs::path> files;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(folder, ec))
-    frames += e.path().filename().string().rfind("frame_", 0) == 0;
-  if (ec || frames == 0)
+    if (e.path().filename().string().rfind("frame_", 0) == 0) files.push_back(e.path());
+  if (ec || files.empty())
     throw InputError(folder, "no frame_NNNN files here (an output folder of 'metamorph morph')");
-  return frames;
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+/// The bounding-box diagonal of a frame file (what Blender frames its camera on).
+double frame_diagonal(const fs::path& file) {
+  const TriangleMesh mesh = read_mesh(file);
+  if (mesh.positions.empty()) return 1.0;
+  Vec3 lo = mesh.positions.front(), hi = lo;
+  for (const Vec3& p : mesh.positions) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  return std::max((hi - lo).norm(), 1e-300);
 }
 
 struct ImageSize {
@@ -80,12 +95,17 @@ ImageSize parse_size(const std::string& size) {
 }
 
 /// The ffmpeg command that stacks the sheet's images (img_0000.png ...) into `output`.
-std::string sheet_command(const fs::path& work, int sheet, int frames, const fs::path& folder,
-                          ImageSize size, const fs::path& output) {
+std::string sheet_command(const fs::path& work, int sheet, const std::vector<fs::path>& files,
+                          const fs::path& folder, ImageSize size, const fs::path& output) {
+  const int frames = static_cast<int>(files.size());
   const SheetLayout layout = sheet_layout(sheet);
-  const std::vector<double> times = frame_times(folder, frames);
-  std::vector<std::string> labels;
-  for (int index : sheet_frame_indices(frames, sheet)) labels.push_back(sheet_label(times[index]));
+  const std::vector<double> all_times = frame_times(folder, frames);
+  std::vector<double> times, diagonals;
+  for (int index : sheet_frame_indices(frames, sheet)) {
+    times.push_back(all_times[index]);
+    diagonals.push_back(frame_diagonal(files[index]));
+  }
+  const std::vector<std::string> labels = sheet_labels(times, diagonals);
   write_bytes(work / "sheet.txt",
               sheet_filter_graph(layout, size.width, size.height, labels, background));
   std::string command = "ffmpeg -loglevel error -y";
@@ -106,7 +126,8 @@ void render_folder_to(const fs::path& folder, const fs::path& output, int sheet,
   if (ext != ".mp4" && ext != ".gif" && ext != ".png")
     throw UsageError("render writes .mp4, .gif or .png (a contact sheet), not '" + ext + "'");
   const ImageSize image = parse_size(size);
-  const int frames = count_frames(folder);
+  const std::vector<fs::path> files = frame_files(folder);
+  const int frames = static_cast<int>(files.size());
   for (const char* program : {"blender", "ffmpeg"})
     if (std::system((std::string("command -v ") + program + " > /dev/null 2>&1").c_str()) != 0)
       throw InputError({}, std::string("render needs ") + program + " on the PATH");
@@ -145,7 +166,7 @@ void render_folder_to(const fs::path& folder, const fs::path& output, int sheet,
   const std::string command =
       ext == ".mp4"   ? encode + " -c:v libx264 -pix_fmt yuv420p -movflags +faststart "
       : ext == ".gif" ? encode + " -vf 'split[a][b];[a]palettegen[p];[b][p]paletteuse' "
-                      : sheet_command(work, sheet, frames, folder, image, temporary);
+                      : sheet_command(work, sheet, files, folder, image, temporary);
   std::error_code ec;
   if (!run_command(ext == ".png" ? command : command + quoted(temporary), work / "ffmpeg.log")) {
     fs::remove(temporary, ec);

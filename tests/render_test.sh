@@ -18,8 +18,8 @@ frames=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream
 # Contact sheets of K = 4 (one row), 7 (4 + 3, the last row centred) and 5 of 7 frames: columns x
 # rows cells of 200 x (150 + a 28-pixel label band), every cell shows a mesh (not the bare
 # background) and a light label, and no pixel of the sheet is black (no empty cell).
-check_sheet() {  # K columns rows
-  "$cli" render "$out/m" -o "$out/sheet$1.png" --sheet "$1" --size 200x150 > /dev/null
+check_sheet() {  # K columns rows [folder]
+  "$cli" render "${4:-$out/m}" -o "$out/sheet$1.png" --sheet "$1" --size 200x150 > /dev/null
   local size
   size=$(ffprobe -v error -show_entries stream=width,height -of csv=p=0 "$out/sheet$1.png")
   [ "$size" = "$((200 * $2)),$((178 * $3))" ] ||
@@ -47,10 +47,24 @@ PY
 }
 check_sheet 4 4 1
 check_sheet 7 4 2
-check_sheet 5 5 1
+# Inputs of very different size and place (the target 40 times larger, far up the Y axis, like
+# max-planck -> venus): every cell is framed on its own frame, so each still shows a mesh.
+"$cli" generate "$out/big.off" --vertices 800 --seed 6 --shape ellipsoid
+/usr/bin/python3 - "$out/big.off" <<'PY'
+import sys
+lines = open(sys.argv[1]).read().split('\n')
+count = int(lines[1].split()[0])
+for i in range(2, 2 + count):
+    x, y, z = map(float, lines[i].split())
+    lines[i] = f'{40 * x} {40 * y + 300} {40 * z}'
+open(sys.argv[1], 'w').write('\n'.join(lines))
+PY
+"$cli" morph "$out/s.off" "$out/big.off" -o "$out/big" --frames 6 -q
+check_sheet 5 5 1 "$out/big"
 if "$cli" render "$out/m" -o "$out/m.avi" 2> "$out/err"; then echo "accepted .avi"; exit 1; fi
 mkdir "$out/empty"
 if "$cli" render "$out/empty" -o "$out/e.mp4" 2> "$out/err"; then echo "rendered an empty folder"; exit 1; fi
 [ "$(wc -l < "$out/err")" = 1 ] || { cat "$out/err"; exit 1; }
 [ ! -e "$out/e.mp4" ] || { echo "left an output behind"; exit 1; }
+[ -z "${KEEP_SHEET:-}" ] || cp "$out/sheet5.png" "$KEEP_SHEET"
 echo "render ok"

@@ -5,8 +5,9 @@
         [--transparent]
 
 Imports the sequence as one animated object (import_morph.py), turns it Y-up to Blender's Z-up
-(most mesh files are Y-up; --up z keeps it), frames the camera on each frame's bounding box (the
-inputs may differ in size: the view follows the shape smoothly), and writes
+(most mesh files are Y-up; --up z keeps it), frames the camera on each frame's own bounding box
+(the inputs may differ in size, even a hundredfold: every frame fills its image, and `metamorph
+render` says the size in a contact sheet's labels when it changes), and writes
 IMAGEDIR/img_NNNN.png for every frame (or the listed 0-based frame indices). `metamorph render`
 calls this and encodes the images with ffmpeg. The background is exactly the sRGB colour given
 (Standard view transform, no dither), so a contact sheet can fill around its cells with it.
@@ -33,11 +34,19 @@ def make_camera(scene):
     return camera
 
 
+def world_matrix(obj):
+    """The object's placement under its parent, computed here: Blender does not update the
+    matrix_world of an object hidden at the last depsgraph update (every frame but the first), so
+    it would still be the file's Y-up placement, and the camera would look past the shape."""
+    local = obj.matrix_parent_inverse @ obj.matrix_basis
+    return world_matrix(obj.parent) @ local if obj.parent else obj.matrix_basis
+
+
 def frame_camera(camera, obj, margin=1.08):
     """A three-quarter view from the front right, above, at the nearest distance at which all eight
     corners of the object's bounding box lie inside the view (a fixed multiple of the diagonal
     crops tall or wide frames: a box's projection can be as long as its diagonal)."""
-    corners = [obj.matrix_world @ Vector(c) for c in obj.bound_box]
+    corners = [world_matrix(obj) @ Vector(c) for c in obj.bound_box]
     lo = Vector(map(min, *corners))
     hi = Vector(map(max, *corners))
     center, size = (lo + hi) / 2, max((hi - lo).length, 1e-12)
