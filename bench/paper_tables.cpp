@@ -166,6 +166,14 @@ std::string slug(const PaperPair& p) {
   return fs::path(p.source).stem().string() + "-" + fs::path(p.target).stem().string();
 }
 
+/// A Markdown image of a written figure, relative to the folder above DIR (the page printed
+/// to stdout lives there: `--out docs/figures` for docs/paper-tables.md).
+std::string image_link(const fs::path& out_dir, const fs::path& figure) {
+  const std::string name = figure.filename().string();
+  const fs::path dir = out_dir.has_filename() ? out_dir : out_dir.parent_path();  // "figures/"
+  return "![" + name + "](" + (dir.filename() / name).string() + ")";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -365,12 +373,14 @@ int main(int argc, char** argv) {
     const fs::path pop = out_dir / ("popping_" + slug(*r.pair) + ".svg");
     write_svg(pop, std::string(r.pair->figure) + " " + slug(*r.pair) + ": largest jump per frame",
               "t", "jump / bbox diagonal", {without, with});
-    std::printf("- %s: `%s`, `%s`\n", r.pair->figure, fig8.c_str(), pop.c_str());
+    std::printf("- %s: %s, %s\n", r.pair->figure, image_link(out_dir, fig8).c_str(),
+                image_link(out_dir, pop).c_str());
   }
   for (const auto& [name, runs] : shapes) {
     std::printf("- %s (shape quality):", name.c_str());
     for (const char* curve : {"volume", "distortion", "self_intersections", "angles"})
-      std::printf(" `%s`", (out_dir / ("shape_" + name + "_" + curve + ".svg")).c_str());
+      std::printf("%s %s", curve[0] == 'v' ? "" : ",",
+                  image_link(out_dir, out_dir / ("shape_" + name + "_" + curve + ".svg")).c_str());
     std::printf("\n");
   }
   return 0;
