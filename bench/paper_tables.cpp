@@ -166,6 +166,16 @@ std::string slug(const PaperPair& p) {
   return fs::path(p.source).stem().string() + "-" + fs::path(p.target).stem().string();
 }
 
+/// The 1, 5 and 15 minute load averages, "a b c" (the seconds columns are wall time, which a
+/// busy machine inflates; the page says how busy it was).
+std::string load_average() {
+  double load[3] = {0, 0, 0};
+  if (getloadavg(load, 3) != 3) return "unknown";
+  char text[64];
+  std::snprintf(text, sizeof text, "%.2f %.2f %.2f", load[0], load[1], load[2]);
+  return text;
+}
+
 /// A Markdown image of a written figure, relative to the folder above DIR (the page printed
 /// to stdout lives there: `--out docs/figures` for docs/paper-tables.md).
 std::string image_link(const fs::path& out_dir, const fs::path& figure) {
@@ -177,6 +187,7 @@ std::string image_link(const fs::path& out_dir, const fs::path& figure) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const std::string load_before = load_average();
   int frames = 50;
   fs::path out_dir = "paper_tables";
   fs::path models = METAMORPH_SHARED_MODELS;
@@ -383,5 +394,9 @@ int main(int argc, char** argv) {
                   image_link(out_dir, out_dir / ("shape_" + name + "_" + curve + ".svg")).c_str());
     std::printf("\n");
   }
+  std::printf(
+      "\nLoad average (1/5/15 min) before the runs %s, after them %s: every seconds column is "
+      "wall time at that load.\n",
+      load_before.c_str(), load_average().c_str());
   return 0;
 }
