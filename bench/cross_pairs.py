@@ -16,13 +16,15 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 CGAL_DATA = '/usr/share/doc/libcgal-dev/data.tar.gz'
-CGAL_MESHES = ['camel', 'bull', 'cow', 'diplodocus']
+CGAL_MESHES = ['camel', 'bull', 'cow', 'diplodocus', 'homer', 'armadillo', 'man']
 SHARED_MESHES = ['horse']
 # Every ordered pair is not needed: each mesh appears as source and as target, the two shared
 # quadrupeds (cow, horse) against the CGAL ones, and the lead's camel -> bull first.
 PAIRS = ['camel:bull', 'bull:camel', 'camel:cow', 'cow:camel', 'bull:cow', 'cow:bull',
          'camel:horse', 'horse:camel', 'bull:horse', 'horse:bull', 'diplodocus:camel',
-         'cow:diplodocus']
+         'cow:diplodocus',
+         # humanoids (landmarks nose, hands, feet): a cartoon, a monster and a man
+         'homer:armadillo', 'armadillo:homer', 'man:homer', 'armadillo:man']
 
 
 def read_off(path):
@@ -93,6 +95,13 @@ def run_pair(args, paths, s, t):
     if os.path.exists(sp):
         stats = json.load(open(sp)).get('correspondence', {})
     unsure = 'unsure' in (p.stdout + p.stderr)
+    pp = os.path.join(out, 'pairs.txt')
+    if not stats and os.path.exists(pp):  # match writes no stats.json: its pairs.txt header
+        for line in open(pp):
+            if line.startswith('# overall confidence'):
+                stats['confidence'] = float(line.split()[3])
+            elif line.startswith('# metamorph match:'):
+                stats['method'] = line.split(':', 1)[1].strip()
     return {'pair': '%s -> %s' % (s, t), 'median': float(np.median(list(err.values()))),
             'max': max(err.values()), 'errors': err, 'wall': wall, 'unsure': unsure,
             'confidence': stats.get('confidence'), 'method': stats.get('method')}
@@ -109,9 +118,8 @@ def main():
     args = ap.parse_args()
     paths = mesh_paths(args.work, args.shared)
     rows = []
-    print('| pair | landmark median | landmark max | %s | unsure | confidence |'
-          % ' | '.join(['nose', 'tail', 'FL', 'FR', 'HL', 'HR']))
-    print('|---|---|---|---|---|---|---|---|---|---|---|')
+    print('| pair | landmark median | landmark max | per landmark | unsure | confidence |')
+    print('|---|---|---|---|---|---|')
     for pr in args.pairs.split(','):
         s, t = pr.split(':')
         if s not in paths or t not in paths:
@@ -123,11 +131,10 @@ def main():
             print('| %s | FAILED: %s |' % (r['pair'], r['failed']))
             continue
         e = r['errors']
-        cells = ['%.3f' % e[n] for n in ['nose', 'tail', 'front-left-foot', 'front-right-foot',
-                                         'hind-left-foot', 'hind-right-foot']]
+        cells = ' '.join('%s %.3f' % (n, e[n]) for n in e)
         conf = r['confidence']
         print('| %s | %.3f | %.3f | %s | %s | %s |' % (
-            r['pair'], r['median'], r['max'], ' | '.join(cells), 'yes' if r['unsure'] else '',
+            r['pair'], r['median'], r['max'], cells, 'yes' if r['unsure'] else '',
             '%.2f' % conf if isinstance(conf, (int, float)) else '—'), flush=True)
     ok = [r for r in rows if 'failed' not in r]
     if ok:
