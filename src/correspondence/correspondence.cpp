@@ -193,7 +193,11 @@ std::vector<Candidate> all_candidates(const MapContext& ctx, const std::vector<E
   const Candidate& prior = prior_ranked.empty() ? candidates[0] : *prior_ranked[0];
   // Candidates seeded by the best tip assignments: the mirrored assignment seeds a map that
   // turns triangles over and is never chosen.
-  assignments = tip_assignments(ctx.src, ctx.tgt, prior.map, 1.0, options.tips);
+  // The prior weighs by its own confidence (what tip_assignments says and, until 2026-12-16,
+  // did not do): a rigid start that is wrong on the hind legs (bull -> cow, confidence 0.2)
+  // otherwise steers the tips onto its own mistake, and the pair taken the other way round,
+  // whose prior is right, is matched differently (docs/correspondence.md, "Round 4").
+  assignments = tip_assignments(ctx.src, ctx.tgt, prior.map, map_confidence(prior), options.tips);
   assignment_of.assign(candidates.size(), -1);
   for (std::size_t a = 0; a < assignments.size(); ++a) {
     candidates.push_back(
