@@ -117,13 +117,22 @@ std::vector<std::array<int, 2>> tip_seeds(const SpectralShape& src, const Spectr
   return out;
 }
 
-/// The matched tips as features, except those next to a user seed (the seed is that feature).
+/// The matched tips as features, except those next to a user seed (the seed is that feature)
+/// and those the returned map `map` does not send within a tip radius of their partner: the
+/// map that an assignment seeded can put a swapped pair of hooves right (ZoomOut, the
+/// refinement), and then the assignment's pair would make the morph's corners contradict the
+/// map (bull -> cow: hind hooves swapped as corners, right in the map); such tips are left to
+/// add_dense_tip_features.
 void add_tip_features(const SpectralShape& src, const SpectralShape& tgt, const TipAssignment& a,
-                      const std::vector<std::array<int, 2>>& seeds, double radius,
-                      const TipMatchingOptions& options, std::vector<FeatureMatch>& features) {
+                      const std::vector<int>& map, const std::vector<std::array<int, 2>>& seeds,
+                      double radius, const TipMatchingOptions& options,
+                      std::vector<FeatureMatch>& features) {
+  const double target_radius = radius / src.extremities.diameter * tgt.extremities.diameter;
   for (std::size_t i = 0; i < a.target_of.size(); ++i) {
     if (a.target_of[i] < 0) continue;
     const int s = src.extremities.tips[i];
+    const int partner = tgt.extremities.tips[a.target_of[i]];
+    if (geodesic_distances_to(tgt.graph, map[s], {partner})[0] > target_radius) continue;
     bool near_seed = false;
     for (const auto& seed : seeds)
       near_seed = near_seed || geodesic_distances(src.graph, seed[0])[s] < radius;
@@ -222,10 +231,11 @@ void add_features(const SpectralShape& src, const SpectralShape& tgt,
   // near its images.
   const double radius = options.shape.extremities.tip_radius * src.extremities.diameter;
   if (seeding) {
-    add_tip_features(src, tgt, *seeding, seeds, radius, options.tips, out.features);
+    add_tip_features(src, tgt, *seeding, best_map, seeds, radius, options.tips, out.features);
   } else {
     const auto own = tip_assignments(src, tgt, best_map, 1.0, options.tips);
-    if (!own.empty()) add_tip_features(src, tgt, own[0], seeds, radius, options.tips, out.features);
+    if (!own.empty())
+      add_tip_features(src, tgt, own[0], best_map, seeds, radius, options.tips, out.features);
   }
   add_dense_tip_features(src, tgt, best_map, radius, out.features);
   for (std::size_t i = 0; i < src.extremities.samples.size(); ++i) {
