@@ -118,11 +118,13 @@ std::vector<std::array<int, 2>> tip_seeds(const SpectralShape& src, const Spectr
 }
 
 /// The matched tips as features, except those next to a user seed (the seed is that feature)
-/// and those the returned map `map` does not send within a tip radius of their partner: the
-/// map that an assignment seeded can put a swapped pair of hooves right (ZoomOut, the
-/// refinement), and then the assignment's pair would make the morph's corners contradict the
-/// map (bull -> cow: hind hooves swapped as corners, right in the map); such tips are left to
-/// add_dense_tip_features.
+/// and those the returned map `map` sends onto *another* target tip (not within a tip radius of
+/// their partner, within one of another tip): the map that an assignment seeded can put a
+/// swapped pair of hooves right (ZoomOut, the refinement), and the assignment's pair would then
+/// make the morph's corners contradict the map (bull -> cow: hind hooves swapped as corners,
+/// right in the map); such tips are left to add_dense_tip_features. A tip the map sends onto no
+/// tip keeps its partner: tips are parts that correspond (tips_kept), and a map that puts a
+/// tail on a rump is wrong there, not the assignment (bull -> cow's tail).
 void add_tip_features(const SpectralShape& src, const SpectralShape& tgt, const TipAssignment& a,
                       const std::vector<int>& map, const std::vector<std::array<int, 2>>& seeds,
                       double radius, const TipMatchingOptions& options,
@@ -132,7 +134,13 @@ void add_tip_features(const SpectralShape& src, const SpectralShape& tgt, const 
     if (a.target_of[i] < 0) continue;
     const int s = src.extremities.tips[i];
     const int partner = tgt.extremities.tips[a.target_of[i]];
-    if (geodesic_distances_to(tgt.graph, map[s], {partner})[0] > target_radius) continue;
+    std::vector<int> others = {partner};
+    for (int t : tgt.extremities.tips)
+      if (t != partner) others.push_back(t);
+    const std::vector<double> d = geodesic_distances_to(tgt.graph, map[s], others);
+    const bool onto_another = d[0] > target_radius &&
+                              *std::min_element(d.begin() + 1, d.end()) < target_radius;
+    if (onto_another) continue;
     bool near_seed = false;
     for (const auto& seed : seeds)
       near_seed = near_seed || geodesic_distances(src.graph, seed[0])[s] < radius;
