@@ -138,8 +138,9 @@ void add_tip_features(const SpectralShape& src, const SpectralShape& tgt, const 
     for (int t : tgt.extremities.tips)
       if (t != partner) others.push_back(t);
     const std::vector<double> d = geodesic_distances_to(tgt.graph, map[s], others);
-    const bool onto_another = d[0] > target_radius &&
-                              *std::min_element(d.begin() + 1, d.end()) < target_radius;
+    const bool onto_another =
+        d[0] > target_radius && std::any_of(d.begin() + 1, d.end(),
+                                            [&](double x) { return x < target_radius; });
     if (onto_another) continue;
     bool near_seed = false;
     for (const auto& seed : seeds)
