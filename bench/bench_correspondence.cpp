@@ -117,8 +117,8 @@ void run(const Row& row, int runs) {
     print_candidates(best);
     for (const auto& k : best.candidates)
       std::printf(
-          "|   flipped %.2f distortion %.3f descriptors %.3f rigid %.3f cues %.3f | | | | | | | %s | %s |\n",
-          k.flipped, k.distortion, k.descriptor_error, k.rigid_residual, k.cue_error,
+          "|   flipped %.2f distortion %.3f descriptors %.3f rigid %.3f affine %.4f cues %.3f | | | | | | | %s | %s |\n",
+          k.flipped, k.distortion, k.descriptor_error, k.rigid_residual, k.affine_residual, k.cue_error,
           landmark_error(row, k.dense).c_str(), k.method.c_str());
   }
   std::fflush(stdout);

@@ -51,6 +51,9 @@ CGAL_DATA = '/usr/share/doc/libcgal-dev/data.tar.gz'
 
 DENSE_MEDIAN = 0.03
 ORIENTATION = 0.9
+# A dense median above this is a wrong map, not an imprecise one: parts land a tenth of the
+# diagonal from where they belong. Such a map must come with the "unsure" warning.
+WRONG = 0.1
 SHARED = [  # source, target, pairs file, landmark median, landmark max
     ('cow.off', 'horse.off', 'cow-horse.pairs', 0.03, 0.10),
     ('pig.off', 'triceratops.off', 'pig-triceratops.pairs', 0.03, 0.10),
@@ -89,7 +92,8 @@ def run_cli(metamorph, runner, source, target, ns, work):
         images = read_points(os.path.join(out, 'source_to_target.txt'), ns)
     else:
         images = morph_file_images(os.path.join(out, 'morph.morph'), ns)
-    return images, seconds, stage_seconds(os.path.join(out, 'stats.json'))
+    unsure = 'unsure' in r.stdout + r.stderr  # the stage's one warning line
+    return images, seconds, stage_seconds(os.path.join(out, 'stats.json')), unsure
 
 
 def stage_seconds(stats):
@@ -315,7 +319,7 @@ def fmt(row, key):
 
 
 HEADER = ('| case | S → T vertices | dense median | dense max | landmark median | landmark max '
-          '| orientation | triangles kept | time s (stage) | verdict |\n|---|---|---|---|---|---|---|---|---|---|')
+          '| orientation | triangles kept | time s (stage) | unsure | verdict |\n|---|---|---|---|---|---|---|---|---|---|---|')
 
 
 def fmt_time(row):
@@ -326,15 +330,33 @@ def fmt_time(row):
     return '%.2f%s' % (row['seconds'], stage)
 
 
+def honesty(row):
+    """'confidently wrong' (parts misplaced: dense median > WRONG, no warning), 'needlessly unsure'
+    (dense median <= DENSE_MEDIAN with the warning), else ''."""
+    if 'unsure' not in row or 'dense_median' not in row:
+        return ''
+    if row['dense_median'] > WRONG and not row['unsure']:
+        return 'confidently wrong'
+    if row['dense_median'] <= DENSE_MEDIAN and row['unsure']:
+        return 'needlessly unsure'
+    return ''
+
+
+def fmt_unsure(row):
+    if 'unsure' not in row:
+        return '—'
+    return ('yes' if row['unsure'] else 'no') + (' (%s)' % honesty(row) if honesty(row) else '')
+
+
 def print_row(row):
     if 'error' in row:
-        print('| %s | — | — | — | — | — | — | — | — | FAILED: %s |' % (row['name'], row['error']), flush=True)
+        print('| %s | — | — | — | — | — | — | — | — | — | FAILED: %s |' % (row['name'], row['error']), flush=True)
         return
     misses = verdict(row)
-    print('| %s | %d → %d | %s | %s | %s | %s | %.3f | %.3f | %s | %s |' % (
+    print('| %s | %d → %d | %s | %s | %s | %s | %.3f | %.3f | %s | %s | %s |' % (
         row['name'], row['source_vertices'], row['target_vertices'], fmt(row, 'dense_median'),
         fmt(row, 'dense_max'), fmt(row, 'landmark_median'), fmt(row, 'landmark_max'),
-        row['orientation'], row['triangles_preserved'], fmt_time(row),
+        row['orientation'], row['triangles_preserved'], fmt_time(row), fmt_unsure(row),
         'ok' if not misses else 'FAIL: ' + '; '.join(misses)), flush=True)
 
 
@@ -361,9 +383,9 @@ def evaluate(case, args, runner, work):
         path = os.path.join(case['folder'], args.use_map)
         if not os.path.isfile(path):
             return None  # no such map in this case (reflected_map.txt: only the mirror cases)
-        M, seconds, stage = read_points(path, len(case['S'])), None, None
+        M, seconds, stage, unsure = read_points(path, len(case['S'])), None, None, None
     else:
-        M, seconds, stage = run_cli(args.metamorph, runner, case['source'], case['target'],
+        M, seconds, stage, unsure = run_cli(args.metamorph, runner, case['source'], case['target'],
                                     len(case['S']), work)
     row = measure(case['S'], case['SF'], case['T'], case['TF'], M, case['truth'], case['pairs'])
     row['name'] = case['name']
@@ -372,6 +394,8 @@ def evaluate(case, args, runner, work):
         row['seconds'] = seconds
     if stage is not None:
         row['stage_seconds'] = stage
+    if unsure is not None:
+        row['unsure'] = unsure
     return row
 
 
@@ -442,6 +466,12 @@ def run(args, work):
         failed += 'error' in row or bool(verdict(row))
         rows.append(row)
     print('%d of %d cases pass the thresholds' % (len(rows) - failed, len(rows)))
+    judged = [r for r in rows if 'unsure' in r and 'dense_median' in r]
+    if judged:
+        print('honesty: %d confidently wrong (dense median > %g, no warning), %d needlessly unsure '
+              '(<= %g with the warning), of %d' % (
+                  sum(honesty(r) == 'confidently wrong' for r in judged), WRONG,
+                  sum(honesty(r) == 'needlessly unsure' for r in judged), DENSE_MEDIAN, len(judged)))
     print_summary(rows)
     if args.json:
         json.dump({'runner': runner, 'rows': rows}, open(args.json, 'w'), indent=1)

@@ -122,7 +122,7 @@ int main(int argc, char** argv) {
   app.add_option("source", args.source, "Closed genus-0 source mesh")->required();
   app.add_option("-o,--output", args.output, "Output folder, one sub-folder per case")->required();
   app.add_option("--cases", args.cases, "Cases (default all): remesh-half, remesh-double, "
-                 "similarity, mirror, mirror-symmetric, bend, joint")->delimiter(',');
+                 "similarity, mirror, mirror-symmetric, bend, joint, stretch")->delimiter(',');
   app.add_option("--landmarks", args.landmarks, "A --pairs file whose one side are landmarks of "
                  "this mesh (default: farthest points)");
   app.add_option("--landmark-side", args.landmark_side, "Which column of --landmarks is this mesh")
@@ -134,6 +134,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 60.0));
   app.add_option("--joint-degrees", args.options.joint_degrees, "Lean beyond the joint")
       ->check(CLI::Range(0.0, 45.0));
+  app.add_option("--stretch", args.options.stretch_factors,
+                 "Scale of the stretch case along the principal axes, longest first")
+      ->delimiter(',')->check(CLI::Range(0.2, 5.0));
   app.add_flag("--force", args.force, "Replace the output folder");
   try {
     app.parse(argc, argv);

@@ -92,6 +92,7 @@ add_library(metamorph_lib
   correspondence/symmetry_plane.cpp
   correspondence/symmetric_alignment.cpp
   correspondence/bilateral_cues.cpp
+  correspondence/affine_alignment.cpp
   correspondence/candidate_maps.cpp
   correspondence/correspondence.cpp
   correspondence/correspondence_files.cpp

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "core/errors.h"
+#include "correspondence/affine_alignment.h"
 #include "correspondence/candidate_maps.h"
 #include "correspondence/correspondence.h"
 #include "correspondence/correspondence_files.h"
@@ -181,6 +182,64 @@ TEST(CandidateRanking, FarFromIsometricPairsAreDecidedByTheRigidResidual) {
   const std::vector<Candidate> candidates = {scored("fit 2", 0.1, 0.125, 0.74, 0.071),
                                              scored("fit 1", 0.1, 0.118, 0.76, 0.066)};
   EXPECT_EQ(ranked_methods(candidates), (std::vector<std::string>{"fit 1", "fit 2"}));
+}
+
+TEST(CandidateRanking, AStretchedCopyIsDecidedByHowAffineTheMapsAre) {
+  // The values of venus against a copy stretched 1.25 x 1 x 0.85 (docs/correspondence.md,
+  // "Stretched copies"): the turned map has the lower distortion and descriptor error, the
+  // right one is affine to within the snap to the target's vertices (floor 0.021).
+  std::vector<Candidate> candidates = {scored("turned", 0.05, 0.033, 0.175, 0.070),
+                                       scored("right", 0.03, 0.036, 0.189, 0.072)};
+  candidates[0].affine_residual = 0.067;
+  candidates[1].affine_residual = 0.015;
+  EXPECT_EQ(ranked_methods(candidates), (std::vector<std::string>{"turned", "right"}));
+  std::vector<std::string> by_affinity;
+  for (const Candidate* c : rank(candidates, 0.021)) by_affinity.push_back(c->method);
+  EXPECT_EQ(by_affinity, (std::vector<std::string>{"right", "turned"}));
+}
+
+/// x -> rotation (stretch along x) x: an orientation-preserving affine map.
+Eigen::Matrix3d stretch_and_turn(double stretch, double angle) {
+  return Eigen::AngleAxisd(angle, Vec3(1, 2, 3).normalized()).toRotationMatrix() *
+         Vec3(stretch, 1.0, 1.0).asDiagonal();
+}
+
+TEST(AffineIcp, BringsAStretchedCopyStartedTurnedOntoItself) {
+  const TriangleMesh source = make_random_closed(1500, 3, ClosedShape::blobby);
+  TriangleMesh target = source;
+  const Eigen::Matrix3d a = stretch_and_turn(1.5, 0.4);
+  for (Vec3& p : target.positions) p = a * p;
+  // The start: the source put in by the stretch but turned by 20 degrees about the target's z.
+  const Eigen::Matrix3d off = Eigen::AngleAxisd(0.35, Vec3::UnitZ()).toRotationMatrix() * a;
+  std::vector<Vec3> start;
+  for (const Vec3& p : source.positions) start.push_back(off * p);
+  std::vector<Vec3> normals(target.positions.size(), Vec3::Zero());
+  for (const Face& f : target.faces)
+    for (int v : f)
+      normals[v] += (target.positions[f[1]] - target.positions[f[0]])
+                        .cross(target.positions[f[2]] - target.positions[f[0]]);
+  for (Vec3& n : normals) n.normalize();
+  const std::vector<Vec3> moved = affine_icp(start, target.positions, normals);
+  std::vector<double> before, after;
+  for (std::size_t v = 0; v < moved.size(); ++v) {
+    before.push_back((start[v] - target.positions[v]).norm() / diagonal(target));
+    after.push_back((moved[v] - target.positions[v]).norm() / diagonal(target));
+  }
+  std::sort(before.begin(), before.end());
+  std::sort(after.begin(), after.end());
+  EXPECT_GT(before[before.size() / 2], 0.05);
+  EXPECT_LT(after[after.size() / 2], 0.005) << "before " << before[before.size() / 2];
+}
+
+TEST(Correspondence, StretchedTurnedCopyIsMatchedAlmostExactly) {
+  const TriangleMesh source = make_random_closed(2000, 11, ClosedShape::blobby);
+  TriangleMesh target = source;
+  const Eigen::Matrix3d a = stretch_and_turn(1.5, 0.9);
+  std::vector<Vec3> truth;
+  for (Vec3& p : target.positions) p = a * p + Vec3(3, 0, -1), truth.push_back(p);
+  const Correspondence c = find_correspondence(source, target);
+  EXPECT_LT(median_error(target, c.dense, truth), 0.02);
+  EXPECT_FALSE(c.unsure) << c.reason;
 }
 
 TEST(Correspondence, MirroredCopyIsNeverMatchedReflected) {

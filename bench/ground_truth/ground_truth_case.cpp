@@ -18,7 +18,7 @@
 namespace metamorph::ground_truth {
 namespace {
 
-constexpr std::array<std::pair<CaseKind, std::string_view>, 7> kNames{{
+constexpr std::array<std::pair<CaseKind, std::string_view>, 8> kNames{{
     {CaseKind::remesh_half, "remesh-half"},
     {CaseKind::remesh_double, "remesh-double"},
     {CaseKind::similarity, "similarity"},
@@ -26,6 +26,7 @@ constexpr std::array<std::pair<CaseKind, std::string_view>, 7> kNames{{
     {CaseKind::mirror_symmetric, "mirror-symmetric"},
     {CaseKind::bend, "bend"},
     {CaseKind::joint, "joint"},
+    {CaseKind::stretch, "stretch"},
 }};
 
 double radians(double degrees) { return degrees * std::numbers::pi / 180.0; }
@@ -201,6 +202,17 @@ GroundTruthCase make_case(const TriangleMesh& source, CaseKind kind,
       out.parameters["joint_degrees"] = options.joint_degrees;
       out.parameters["up"] = vec(map.up);
       out.parameters["lean"] = vec(map.lean);
+      break;
+    }
+    case CaseKind::stretch: {
+      const Vec3 factors(options.stretch_factors[0], options.stretch_factors[1],
+                         options.stretch_factors[2]);
+      const Stretch map = principal_stretch(source, factors, options.seed);
+      deformed(map, false);
+      out.parameters["stretch_factors"] = vec(factors);
+      out.parameters["axes"] = nlohmann::json::array();
+      for (int r = 0; r < 3; ++r) out.parameters["axes"].push_back(vec(map.axes.row(r)));
+      out.parameters["seed"] = options.seed;
       break;
     }
   }

@@ -4,6 +4,7 @@
 // on the target, and landmark pairs carried through that true map, written as a folder that
 // bench/correspondence_eval.py reads.
 
+#include <array>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -24,9 +25,11 @@ enum class CaseKind {
   mirror_symmetric,  ///< the source made mirror-symmetric, target its remeshed mirror image
   bend,              ///< remeshed, then a smooth bend field along the longest axis
   joint,             ///< remeshed, then the limbs tilted at a joint
+  stretch,           ///< remeshed, then 1.5x along one principal axis and a random similarity
 };
 
-/// "remesh-half", "remesh-double", "similarity", "mirror", "mirror-symmetric", "bend", "joint".
+/// "remesh-half", "remesh-double", "similarity", "mirror", "mirror-symmetric", "bend", "joint",
+/// "stretch".
 std::string_view case_name(CaseKind kind);
 /// The kind of a name from case_name.
 /// \throw UsageError for an unknown name.
@@ -38,6 +41,8 @@ struct CaseOptions {
   std::uint64_t seed = 1;             ///< the similarity's randomness
   double bend_degrees = 35.0;         ///< angle at each end of the bend field
   double joint_degrees = 35.0;        ///< lean of the limbs beyond the joint
+  /// The stretch case's scale along the principal axes, longest first.
+  std::array<double, 3> stretch_factors{1.5, 1.0, 1.0};
   double remesh_factor = 1.0;         ///< vertex count of the remeshed copy in the deformed cases
   int fallback_landmarks = 8;         ///< farthest-point landmarks when none are given
 };

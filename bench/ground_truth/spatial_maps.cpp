@@ -60,6 +60,16 @@ Similarity random_similarity(const TriangleMesh& mesh, std::uint64_t seed) {
   return out;
 }
 
+Stretch principal_stretch(const TriangleMesh& mesh, const Vec3& factors, std::uint64_t seed) {
+  const PrincipalFrame frame = principal_frame(mesh);
+  Stretch out;
+  out.center = frame.center;
+  for (int r = 0; r < 3; ++r) out.axes.row(r) = frame.axes.row(r).normalized();
+  out.factors = factors;
+  out.then = random_similarity(mesh, seed);
+  return out;
+}
+
 Vec3 Bend::apply(const Vec3& p) const {
   const double s = std::clamp((p - center).dot(axis) / half_length, -1.0, 1.0);
   return center + Eigen::AngleAxisd(max_angle * s, hinge) * (p - center);

@@ -30,6 +30,24 @@ struct Reflection {
   Vec3 apply(const Vec3& p) const { return p - 2.0 * (p - point).dot(normal) * normal; }
 };
 
+/// An anisotropic scale: stretched by `factors` along the three unit `axes` (rows) about
+/// `center`, then moved by `then` (a random similarity), so the stretch is not along a
+/// coordinate axis of the target.
+struct Stretch {
+  Vec3 center = Vec3::Zero();
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  ///< orthonormal rows
+  Vec3 factors = Vec3(1.5, 1.0, 1.0);
+  Similarity then;
+  Vec3 apply(const Vec3& p) const {
+    return then.apply(center + axes.transpose() * factors.cwiseProduct(axes * (p - center)));
+  }
+};
+
+/// Stretch by `factors` along the principal axes (longest first), then the random similarity of
+/// `seed`.
+/// \pre `mesh` has faces of non-zero total area; every factor > 0.
+Stretch principal_stretch(const TriangleMesh& mesh, const Vec3& factors, std::uint64_t seed);
+
 /// A smooth bend field: every point turns about the line through `center` along `hinge` by an
 /// angle that grows linearly along `axis`, from -max_angle at one end of the shape to +max_angle
 /// at the other (both ends curl the same way, like a banana).

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "correspondence/affine_alignment.h"
 #include "correspondence/functional_map.h"
 #include "correspondence/map_distortion.h"
 #include "correspondence/map_orientation.h"
@@ -93,7 +94,8 @@ std::vector<Vec3> unit_vertex_normals(const TriangleMesh& mesh) {
 /// RMS radius. Point to plane, because the vertex spacing would hide how well the surfaces lie
 /// on each other; a remeshed or moved copy scores ~0, its symmetric twin the shape's asymmetry.
 double rigid_residual(const TriangleMesh& source, const TriangleMesh& target,
-                      const std::vector<Vec3>& target_normals, const std::vector<int>& map) {
+                      const std::vector<Vec3>& target_normals, const PointIndex& index,
+                      const std::vector<int>& map) {
   const Eigen::Index n = static_cast<Eigen::Index>(map.size());
   Eigen::Matrix3Xd from(3, n), to(3, n);
   for (Eigen::Index v = 0; v < n; ++v) from.col(v) = source.positions[v];
@@ -102,7 +104,6 @@ double rigid_residual(const TriangleMesh& source, const TriangleMesh& target,
   const double radius = std::sqrt((to.colwise() - centre).squaredNorm() / double(n));
   std::vector<int> near = map;
   std::vector<Vec3> moved(n);
-  const PointIndex index(target.positions);
   for (int round = 0; round < 6; ++round) {
     const Eigen::Matrix4d t = Eigen::umeyama(from, to, true);
     for (Eigen::Index v = 0; v < n; ++v)
@@ -116,13 +117,34 @@ double rigid_residual(const TriangleMesh& source, const TriangleMesh& target,
   return sum / double(n) / std::max(1e-300, radius);
 }
 
+/// How far the map is from an affine map: the mean distance of each image from where the
+/// least-squares orientation-preserving affine map (affine_fit) of the whole map puts its source
+/// vertex, over the target's RMS radius. No ICP: it judges the map, not the alignment that
+/// ICP would find from it. The true map of a copy stretched along any axes scores the snap to
+/// the target's vertices; a turned or partly wrong map scores the parts it moves.
+double affine_residual(const TriangleMesh& source, const TriangleMesh& target,
+                       const std::vector<int>& map) {
+  const Eigen::Index n = static_cast<Eigen::Index>(map.size());
+  Eigen::Matrix3Xd from(3, n), to(3, n);
+  for (Eigen::Index v = 0; v < n; ++v) from.col(v) = source.positions[v];
+  for (Eigen::Index v = 0; v < n; ++v) to.col(v) = target.positions[map[v]];
+  const Vec3 centre = to.rowwise().mean();
+  const double radius = std::sqrt((to.colwise() - centre).squaredNorm() / double(n));
+  const Eigen::Matrix4d t = affine_fit(from, to);
+  const Eigen::Matrix3Xd moved =
+      (t.topLeftCorner<3, 3>() * from).colwise() + Vec3(t.topRightCorner<3, 1>());
+  return (moved - to).colwise().norm().mean() / std::max(1e-300, radius);
+}
+
 void evaluate(Candidate& c, const SpectralShape& src, const SpectralShape& tgt,
               const std::vector<std::array<int, 2>>& seeds) {
   c.flipped = flipped_fraction(src.proxy.mesh, tgt.proxy.mesh, c.map);
   c.distortion = geodesic_distortion(src, tgt, c.map);
   c.descriptor_error = descriptor_error(src, tgt, c.map);
-  c.rigid_residual =
-      rigid_residual(src.proxy.mesh, tgt.proxy.mesh, unit_vertex_normals(tgt.proxy.mesh), c.map);
+  const std::vector<Vec3> normals = unit_vertex_normals(tgt.proxy.mesh);
+  const PointIndex index(tgt.proxy.mesh.positions);
+  c.rigid_residual = rigid_residual(src.proxy.mesh, tgt.proxy.mesh, normals, index, c.map);
+  c.affine_residual = affine_residual(src.proxy.mesh, tgt.proxy.mesh, c.map);
   c.seed_error = 0.0;
   for (const auto& [s, t] : seeds)
     c.seed_error += geodesic_distances(tgt.graph, c.map[s])[t] / tgt.extremities.diameter;
@@ -209,6 +231,21 @@ Candidate extrinsic_candidate(const MapContext& ctx, const ExtrinsicFit& start,
                            std::move(method));
 }
 
+Candidate aligned_candidate(const MapContext& ctx, const ExtrinsicFit& start, std::string method) {
+  TriangleMesh aligned_target = ctx.tgt.proxy.mesh;
+  aligned_target.positions = start.target;
+  const std::vector<Vec3> moved =
+      affine_icp(start.source, start.target, unit_vertex_normals(aligned_target));
+  Candidate c;
+  c.method = std::move(method);
+  c.map = nearest_points(start.target, moved);
+  c.fmap = functional_map_of(c.map, ctx.src.spectrum.vectors, ctx.src.mass,
+                             ctx.tgt.spectrum.vectors, ctx.zoom.final_size);
+  c.pointwise = true;
+  evaluate(c, ctx.src, ctx.tgt, ctx.user_seeds);
+  return c;
+}
+
 Candidate anchored_candidate(const MapContext& ctx, const ExtrinsicFit& start, double weight,
                              std::string method) {
   auto coordinates = [](const Eigen::MatrixXd& extra, const std::vector<Vec3>& p) {
@@ -236,7 +273,7 @@ Candidate anchored_candidate(const MapContext& ctx, const ExtrinsicFit& start, d
 /// Valid candidates, best first: the seeds kept, then the cue error among the maps of distortion
 /// within 20 % (with cues), then the distortion's noise (see the header), then the descriptor
 /// error among the alike, else the distortion.
-std::vector<const Candidate*> rank(const std::vector<Candidate>& candidates) {
+std::vector<const Candidate*> rank(const std::vector<Candidate>& candidates, double affine_floor) {
   std::vector<const Candidate*> valid;
   for (const Candidate& c : candidates)
     if (c.flipped < 0.5) valid.push_back(&c);
@@ -247,7 +284,7 @@ std::vector<const Candidate*> rank(const std::vector<Candidate>& candidates) {
   const bool any_keeps = std::any_of(valid.begin(), valid.end(), keeps_seeds);
   for (const Candidate* c : valid)
     if (keeps_seeds(c) || !any_keeps) lowest = std::min(lowest, c->distortion);
-  const double alike = lowest + std::max(0.1 * lowest, 0.01);
+  const double alike = lowest + distortion_noise(lowest);
   // Among the alike, the descriptors decide when they can be compared point by point (the
   // best map's signatures agree to within half their size: a near-isometric pair), else the
   // shapes' rigid overlap (a cow and a horse in the same pose).
@@ -256,6 +293,13 @@ std::vector<const Candidate*> rank(const std::vector<Candidate>& candidates) {
     if (c->distortion <= alike && (keeps_seeds(c) || !any_keeps))
       best_descriptors = std::min(best_descriptors, c->descriptor_error);
   const bool by_descriptors = best_descriptors < 0.5;
+  // An alike map that is affine up to the snap to the target's vertices says the target is the
+  // source stretched (and moved): then how affine each map is decides, before the descriptors,
+  // which a stretch changes (wave kernel signatures are intrinsic, a stretch is not isometric).
+  const bool by_affinity = std::any_of(valid.begin(), valid.end(), [&](const Candidate* c) {
+    return c->distortion <= alike && (keeps_seeds(c) || !any_keeps) &&
+           c->affine_residual <= affine_floor;
+  });
   // With bilateral cues, the maps not clearly worse in distortion (within the 20 % from which
   // the confidence counts a runner-up as clearly worse) are judged by the cues first: part
   // information decides where the whole-shape scores are near each other.
@@ -271,6 +315,8 @@ std::vector<const Candidate*> rank(const std::vector<Candidate>& candidates) {
     if (la != lb) return la;
     // A start only the screen chose wins by a distortion below the others' noise band, not by
     // a tie-breaker: among the alike the fit's own starts come first.
+    if (la && by_affinity && a->affine_residual != b->affine_residual)
+      return a->affine_residual < b->affine_residual;
     if (la && a->screened != b->screened) return !a->screened;
     if (la && by_descriptors) return a->descriptor_error < b->descriptor_error;
     if (la) return a->rigid_residual < b->rigid_residual;
@@ -278,6 +324,29 @@ std::vector<const Candidate*> rank(const std::vector<Candidate>& candidates) {
   });
   return valid;
 }
+
+double affine_floor(const TriangleMesh& target) {
+  // Half the mean distance from a vertex to its nearest neighbour: a point of the surface is
+  // about that far from the nearest vertex it snaps to.
+  std::vector<double> nearest(target.positions.size(), std::numeric_limits<double>::infinity());
+  for (const Face& f : target.faces)
+    for (int i = 0; i < 3; ++i) {
+      const double d = (target.positions[f[i]] - target.positions[f[(i + 1) % 3]]).norm();
+      nearest[f[i]] = std::min(nearest[f[i]], d);
+      nearest[f[(i + 1) % 3]] = std::min(nearest[f[(i + 1) % 3]], d);
+    }
+  double sum = 0.0;
+  for (double d : nearest) sum += std::isfinite(d) ? d : 0.0;
+  Vec3 centre = Vec3::Zero();
+  for (const Vec3& p : target.positions) centre += p;
+  centre /= double(target.positions.size());
+  double rms = 0.0;
+  for (const Vec3& p : target.positions) rms += (p - centre).squaredNorm();
+  rms = std::sqrt(rms / double(target.positions.size()));
+  return 0.5 * sum / double(target.positions.size()) / std::max(1e-300, rms);
+}
+
+double distortion_noise(double distortion) { return std::max(0.1 * distortion, 0.01); }
 
 /// Confidence of one map: 1 at no geodesic distortion, 1/e at a tenth of the diameter, 0 for
 /// a map that turns half of the triangles over.

@@ -28,6 +28,13 @@ struct Candidate {
   /// How far the map is from a similarity (point-to-plane residual after Procrustes and ICP,
   /// over the target's RMS radius): decides among the alike when the descriptors cannot.
   double rigid_residual = 1.0;
+  /// How far the map is from an affine map (no ICP; over the target's RMS radius): about the
+  /// target's vertex spacing when the target is the source stretched along some axes (and
+  /// moved) and the map is that stretch.
+  double affine_residual = 1.0;
+  /// `map` is the map itself on every target vertex (an extrinsic alignment's nearest points),
+  /// not ZoomOut's reading of `fmap` on the target samples.
+  bool pointwise = false;
   double seed_error = 0.0;  ///< mean distance of the seeds' images to their partners
   /// A rigid start that only the intrinsic screen chose (start_screen.h): it must beat the
   /// others by more than the distortion's noise, a tie goes to them (rank).
@@ -67,17 +74,35 @@ Candidate seeded_candidate(const MapContext& ctx, const std::vector<std::array<i
 /// A rigid start: nearest aligned target vertex, its functional map, refined.
 Candidate extrinsic_candidate(const MapContext& ctx, const ExtrinsicFit& start, std::string method);
 
+/// An extrinsic fit's map as it is: per source vertex the nearest aligned target vertex, no
+/// ZoomOut. The Laplace-Beltrami basis is not kept by a stretch (eigenfunctions mix and swap),
+/// an affine fit is: on a stretched copy this map is right where ZoomOut's drifts.
+Candidate aligned_candidate(const MapContext& ctx, const ExtrinsicFit& start, std::string method);
+
 /// A rigid start whose aligned coordinates stay in the embedding of every nearest-neighbour
 /// search, weighing like `weight` eigenfunctions: ZoomOut refines the map without leaving the
 /// start's pose (the bilateral cues' start, which every whole-shape score would turn away).
 Candidate anchored_candidate(const MapContext& ctx, const ExtrinsicFit& start, double weight,
                              std::string method);
 
+/// How much two maps' geodesic distortions may differ by noise alone: a tenth of it, and at
+/// least a hundredth of the diameter (edge-graph geodesics of two different meshes disagree by
+/// that much even for the true map of a remeshed copy). Maps closer than this are *alike*.
+double distortion_noise(double distortion);
+
 /// Valid candidates (not reflections), best first: by geodesic distortion; within 10 % of each
 /// other the descriptors or the rigid fit decide; with bilateral cues, the cue error decides
 /// first among the maps within 20 % of the lowest distortion. Seeds, when given, are a hard preference: the candidates
 /// that keep them (image within a tenth of the diameter) come first.
-std::vector<const Candidate*> rank(const std::vector<Candidate>& candidates);
+/// With `affine_floor` > 0: when an alike map is affine to within it (affine_residual), the
+/// affine residual decides among the alike first (a stretched copy).
+std::vector<const Candidate*> rank(const std::vector<Candidate>& candidates,
+                                   double affine_floor = 0.0);
+
+/// How far a right map's images may lie from an exact affine image by the snap to the vertices
+/// of `target` alone: half the mean distance from a vertex to its nearest neighbour, over the
+/// RMS radius (the units of Candidate::affine_residual).
+double affine_floor(const TriangleMesh& target);
 
 /// 1 at no geodesic distortion, 1/e at a tenth of the diameter, 0 for a map that turns half of
 /// the triangles over.

@@ -179,6 +179,9 @@ std::vector<Candidate> all_candidates(const MapContext& ctx, const std::vector<E
         extrinsic_candidate(ctx, fits[f], "extrinsic fit " + std::to_string(f + 1) + " + ZoomOut"));
     candidates.back().screened = static_cast<int>(f) >= options.extrinsic_starts;
   }
+  for (std::size_t f = 0; f < fits.size() && static_cast<int>(f) < options.extrinsic_starts; ++f)
+    candidates.push_back(
+        aligned_candidate(ctx, fits[f], "extrinsic fit " + std::to_string(f + 1) + " (aligned)"));
   for (std::size_t f = 0; f < symmetric.size(); ++f)
     candidates.push_back(extrinsic_candidate(
         ctx, symmetric[f], "symmetry-plane fit " + std::to_string(f + 1) + " + ZoomOut"));
@@ -189,7 +192,8 @@ std::vector<Candidate> all_candidates(const MapContext& ctx, const std::vector<E
   };
   mark(0);
   const std::size_t before_tips = candidates.size();
-  const std::vector<const Candidate*> prior_ranked = rank(candidates);
+  const double floor = affine_floor(ctx.tgt.proxy.mesh);
+  const std::vector<const Candidate*> prior_ranked = rank(candidates, floor);
   const Candidate& prior = prior_ranked.empty() ? candidates[0] : *prior_ranked[0];
   // Candidates seeded by the best tip assignments: the mirrored assignment seeds a map that
   // turns triangles over and is never chosen.
@@ -300,7 +304,8 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   const std::vector<Candidate> candidates =
       all_candidates(ctx, fits, symmetric, both_cues ? cues : nullptr, options, assignments,
                      assignment_of);
-  const std::vector<const Candidate*> ranked = rank(candidates);
+  const double floor = affine_floor(tgt.proxy.mesh);
+  const std::vector<const Candidate*> ranked = rank(candidates, floor);
   if (!seeds.empty() && (ranked.empty() || ranked[0]->seed_error >= 0.1)) {
     std::string names;
     for (std::size_t i = 0; i < options.seeds.size(); ++i)
@@ -320,7 +325,7 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   if (options.report_candidates)
     for (const Candidate& c : candidates)
       out.candidates.push_back({c.method, c.flipped, c.distortion, c.descriptor_error,
-                                c.rigid_residual, c.cue_error,
+                                c.rigid_residual, c.affine_residual, c.cue_error,
                                 dense_map(source, target, src, tgt, c.map, false)});
   out.extrinsic_fit = std::move(full_fits.front());
   // With every candidate a reflection (nothing orientation-preserving fits), the least turned
@@ -337,9 +342,10 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   };
   const bool own_extra = best->source_extra.size() > 0;
   std::vector<int> best_map =
-      pointwise_map(src.spectrum.vectors, tgt.spectrum.vectors, best->fmap,
-                    own_extra ? best->source_extra : ctx.source_extra,
-                    own_extra ? best->target_extra : ctx.target_extra);
+      best->pointwise ? best->map
+                      : pointwise_map(src.spectrum.vectors, tgt.spectrum.vectors, best->fmap,
+                                      own_extra ? best->source_extra : ctx.source_extra,
+                                      own_extra ? best->target_extra : ctx.target_extra);
   out.method = best->method;
   // The deformation keeps the orientation by construction (a rotation, then a smooth field);
   // a refined map that turns the surface over all the same is not taken.
@@ -366,11 +372,25 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
     out.runner_up = full_map(*runner);
     out.runner_up_confidence = map_confidence(*runner);
   }
-  // Confidence: the map's own quality, halved when a different, valid map scores as well.
-  const double margin =
-      runner && runner->flipped < 0.5
-          ? std::clamp((runner->distortion - best->distortion) / (0.2 * best->distortion), 0.0, 1.0)
-          : 1.0;
+  // Confidence: the map's own quality, halved when a different, valid map scores as well: 0
+  // at the same distortion, 1/2 at the edge of the ranking's noise band (the runner-up still
+  // alike, unsure below), 1 from twice the band. Until 2026-12-16 the band here was 10 % of
+  // the distortion without the ranking's floor of 0.01: a stretched copy's wrong map (0.035)
+  // was called sure against a different map at 0.041, which the ranking itself called alike.
+  // A map that is affine to within the snap (a stretched copy) was chosen by that: then the
+  // runner-up is alike only when it is alike by both measures, as affine (within the floor)
+  // and as distorting (within the noise): either one separates them.
+  const bool affine_copy = !ranked.empty() && best->affine_residual <= floor;
+  double margin = 1.0;
+  if (runner && runner->flipped < 0.5) {
+    margin = std::clamp((runner->distortion - best->distortion) /
+                            (2.0 * distortion_noise(best->distortion)),
+                        0.0, 1.0);
+    if (affine_copy)
+      margin = std::max(margin, std::clamp((runner->affine_residual - best->affine_residual) /
+                                               (2.0 * floor),
+                                           0.0, 1.0));
+  }
   // The map's own quality is read on the map returned, after the refinement: the spectral map
   // of a thin-legged pair turns many triangles over that the deformation puts right (camel ->
   // bull: 0.48 of them before, 0.13 after), and a confidence of the map not returned said
@@ -395,7 +415,10 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   } else if (out.confidence < 0.1) {
     out.unsure = true;
     out.reason = "the geodesic distances disagree (shapes far from isometric)";
-  } else if (const double kept = tips_kept(src, tgt, best_map, radius_of_tips); kept < 1.0 / 3.0) {
+  } else if (const double kept = tips_kept(src, tgt, best_map, radius_of_tips);
+             !affine_copy && kept < 1.0 / 3.0) {
+    // (An affine copy's extremities are the same parts stretched, but a stretch moves the
+    // maxima of the average geodesic distance: the test of parts is not for it.)
     // Fewer than a third: measured 0.17 on bunny -> horse (wrong), 0.40-0.86 on nine right
     // or nearly right quadruped pairs (docs/correspondence.md, "Honest about parts").
     out.unsure = true;

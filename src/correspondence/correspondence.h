@@ -105,6 +105,7 @@ struct Correspondence {
   struct CandidateReport {
     std::string method;
     double flipped = 0, distortion = 0, descriptor_error = 0, rigid_residual = 0;
+    double affine_residual = 0;
     double cue_error = -1;
     std::vector<int> dense;  ///< per full source vertex (nearest proxy vertex's image)
   };
