@@ -181,7 +181,8 @@ Eigen::MatrixXd plane_distances(const SpectralShape& shape) {
 MapContext map_context(const SpectralShape& src, const SpectralShape& tgt,
                        std::vector<std::array<int, 2>> user_seeds,
                        const CorrespondenceOptions& options) {
-  MapContext ctx{src, tgt, std::move(user_seeds), 0, options.zoomout, {}, {}, {}, {}, {}, {}};
+  MapContext ctx{src, tgt, std::move(user_seeds), 0, options.zoomout, {}, {}, {}, {},
+                 affine_floor(tgt.proxy.mesh), {}, {}};
   if (options.symmetry && src.symmetry.symmetric && tgt.symmetry.symmetric &&
       options.symmetry_weight > 0.0) {
     ctx.source_extra = plane_distances(src);

@@ -58,6 +58,8 @@ struct MapContext {
   ZoomOutOptions zoom;
   std::vector<int> source_rows, target_rows;  ///< every source vertex, the target samples
   std::vector<Eigen::MatrixXd> source_operators, target_operators;
+  /// affine_floor(target proxy): how affine a map of a stretched copy is by the snap alone.
+  double affine_floor = 0.0;
   /// Coordinates added to the spectral embedding in every nearest-neighbour search (empty, or
   /// the distance to the symmetry plane when both shapes are mirror symmetric).
   Eigen::MatrixXd source_extra, target_extra;

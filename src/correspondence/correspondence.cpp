@@ -179,9 +179,16 @@ std::vector<Candidate> all_candidates(const MapContext& ctx, const std::vector<E
         extrinsic_candidate(ctx, fits[f], "extrinsic fit " + std::to_string(f + 1) + " + ZoomOut"));
     candidates.back().screened = static_cast<int>(f) >= options.extrinsic_starts;
   }
-  for (std::size_t f = 0; f < fits.size() && static_cast<int>(f) < options.extrinsic_starts; ++f)
-    candidates.push_back(
-        aligned_candidate(ctx, fits[f], "extrinsic fit " + std::to_string(f + 1) + " (aligned)"));
+  // The fit's own starts brought on by affine ICP, kept only when the target is then an affine
+  // image of the source to within the snap (a stretched copy, where ZoomOut drifts: the basis
+  // is not kept by a stretch). Elsewhere ZoomOut's map is what the stage trusts: kept always,
+  // such maps won on distortion where they were wrong (max-planck -> venus 0.097 -> 0.440,
+  // horse -> camel 0.040 -> 0.098; docs/correspondence.md, "Stretched copies").
+  for (std::size_t f = 0; f < fits.size() && static_cast<int>(f) < options.extrinsic_starts; ++f) {
+    Candidate aligned =
+        aligned_candidate(ctx, fits[f], "extrinsic fit " + std::to_string(f + 1) + " (aligned)");
+    if (aligned.affine_residual <= ctx.affine_floor) candidates.push_back(std::move(aligned));
+  }
   for (std::size_t f = 0; f < symmetric.size(); ++f)
     candidates.push_back(extrinsic_candidate(
         ctx, symmetric[f], "symmetry-plane fit " + std::to_string(f + 1) + " + ZoomOut"));
@@ -192,8 +199,7 @@ std::vector<Candidate> all_candidates(const MapContext& ctx, const std::vector<E
   };
   mark(0);
   const std::size_t before_tips = candidates.size();
-  const double floor = affine_floor(ctx.tgt.proxy.mesh);
-  const std::vector<const Candidate*> prior_ranked = rank(candidates, floor);
+  const std::vector<const Candidate*> prior_ranked = rank(candidates, ctx.affine_floor);
   const Candidate& prior = prior_ranked.empty() ? candidates[0] : *prior_ranked[0];
   // Candidates seeded by the best tip assignments: the mirrored assignment seeds a map that
   // turns triangles over and is never chosen.
@@ -304,7 +310,7 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   const std::vector<Candidate> candidates =
       all_candidates(ctx, fits, symmetric, both_cues ? cues : nullptr, options, assignments,
                      assignment_of);
-  const double floor = affine_floor(tgt.proxy.mesh);
+  const double floor = ctx.affine_floor;
   const std::vector<const Candidate*> ranked = rank(candidates, floor);
   if (!seeds.empty() && (ranked.empty() || ranked[0]->seed_error >= 0.1)) {
     std::string names;
