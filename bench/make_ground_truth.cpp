@@ -37,7 +37,7 @@ struct Arguments {
   std::vector<std::string> cases;
   int resize = 0;
   gt::CaseOptions options;
-  bool force = false;
+  bool force = false, same_mesh = false;
 };
 
 /// The comment of each line of a text file (after '#', trimmed), by line number from 1.
@@ -85,6 +85,8 @@ int run(const Arguments& args) {
   if (!args.landmarks.empty())
     marks = read_landmarks(args.landmarks, args.landmark_side == "target", source);
   if (args.resize > 0) source = resized(source, args.resize, marks);
+  gt::CaseOptions options = args.options;
+  if (args.same_mesh) options.remesh_factor = 0.0;
   std::vector<gt::CaseKind> kinds;
   for (const std::string& name : args.cases) kinds.push_back(gt::case_kind(name));
   if (kinds.empty()) kinds = gt::all_case_kinds();
@@ -97,7 +99,7 @@ int run(const Arguments& args) {
     // still made, and the missing one is said on stderr.
     std::optional<gt::GroundTruthCase> made;
     try {
-      made = gt::make_case(source, kind, marks, args.options);
+      made = gt::make_case(source, kind, marks, options);
     } catch (const InputError& e) {
       std::cerr << "make_ground_truth: warning: " << args.source << ": no " << gt::case_name(kind)
                 << " case: " << e.problem() << '\n';
@@ -137,6 +139,9 @@ int main(int argc, char** argv) {
   app.add_option("--stretch", args.options.stretch_factors,
                  "Scale of the stretch case along the principal axes, longest first")
       ->delimiter(',')->check(CLI::Range(0.2, 5.0));
+  app.add_flag("--same-mesh", args.same_mesh,
+               "Deform the source's own mesh instead of a remeshed copy (same connectivity, "
+               "shuffled)");
   app.add_flag("--force", args.force, "Replace the output folder");
   try {
     app.parse(argc, argv);

@@ -219,7 +219,10 @@ TEST(AffineIcp, BringsAStretchedCopyStartedTurnedOntoItself) {
       normals[v] += (target.positions[f[1]] - target.positions[f[0]])
                         .cross(target.positions[f[2]] - target.positions[f[0]]);
   for (Vec3& n : normals) n.normalize();
-  const std::vector<Vec3> moved = affine_icp(start, target.positions, normals);
+  const Eigen::Matrix4d fit = affine_icp(start, target.positions, normals);
+  EXPECT_GT((fit.topLeftCorner<3, 3>().determinant()), 0.0);
+  std::vector<Vec3> moved = start;
+  for (Vec3& p : moved) p = fit.topLeftCorner<3, 3>() * p + fit.topRightCorner<3, 1>();
   std::vector<double> before, after;
   for (std::size_t v = 0; v < moved.size(); ++v) {
     before.push_back((start[v] - target.positions[v]).norm() / diagonal(target));

@@ -109,9 +109,10 @@ void make_mirror_symmetric(const TriangleMesh& mesh, const CaseOptions& options,
   out.source = remesh_to_vertex_count(symmetric, {.target_vertices = mesh.num_vertices()});
   // The target from the cut shape again, at another vertex count: a remeshing of the source would
   // keep most of its triangles.
+  const double factor = 1.2 * (options.remesh_factor > 0.0 ? options.remesh_factor : 1.0);
   const TriangleMesh copy = remesh_to_vertex_count(
-      symmetric, {.target_vertices = static_cast<int>(std::lround(1.2 * options.remesh_factor *
-                                                                   mesh.num_vertices()))});
+      symmetric,
+      {.target_vertices = static_cast<int>(std::lround(factor * mesh.num_vertices()))});
   out.target = mapped_mesh(copy, plane, true);
   out.true_map = projected_images(out.source, out.target, [](const Vec3& p) { return p; });
   out.reflected_map = projected_images(out.source, out.target,
@@ -161,7 +162,8 @@ GroundTruthCase make_case(const TriangleMesh& source, CaseKind kind,
   out.source = source;
   out.parameters["kind"] = std::string(case_name(kind));
   const auto deformed = [&](const auto& map, bool reverses) {
-    const TriangleMesh copy = remeshed(source, options.remesh_factor);
+    const TriangleMesh copy =
+        options.remesh_factor > 0.0 ? remeshed(source, options.remesh_factor) : source;
     out.target = mapped_mesh(copy, map, reverses);
     // Carried through a reflection, the images are the reflected map: wrong by construction.
     (reverses ? out.reflected_map : out.true_map) = true_images(source, copy, out.target);

@@ -43,7 +43,9 @@ struct CaseOptions {
   double joint_degrees = 35.0;        ///< lean of the limbs beyond the joint
   /// The stretch case's scale along the principal axes, longest first.
   std::array<double, 3> stretch_factors{1.5, 1.0, 1.0};
-  double remesh_factor = 1.0;         ///< vertex count of the remeshed copy in the deformed cases
+  /// Vertex count of the remeshed copy in the deformed cases, relative to the source; 0: the
+  /// source's own mesh (vertices and faces shuffled only).
+  double remesh_factor = 1.0;
   int fallback_landmarks = 8;         ///< farthest-point landmarks when none are given
 };
 

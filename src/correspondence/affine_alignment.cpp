@@ -26,11 +26,12 @@ Eigen::Matrix4d affine_fit(const Eigen::Matrix3Xd& from, const Eigen::Matrix3Xd&
   return Eigen::umeyama(from, to, true);
 }
 
-std::vector<Vec3> affine_icp(const std::vector<Vec3>& source, const std::vector<Vec3>& target,
-                             const std::vector<Vec3>& target_normals,
-                             const AffineIcpOptions& options) {
+Eigen::Matrix4d affine_icp(const std::vector<Vec3>& source, const std::vector<Vec3>& target,
+                           const std::vector<Vec3>& target_normals,
+                           const AffineIcpOptions& options) {
   const PointIndex index(target);
   std::vector<Vec3> moved = source;
+  Eigen::Matrix4d applied = Eigen::Matrix4d::Identity();
   // Unknowns: the rows of [A | b], x = (a0, b0, a1, b1, a2, b2); the residual of a pair (p, q, n)
   // is n . (A p + b - q), and sqrt(w) (A p + b - q) for the point term.
   for (int round = 0; round < options.rounds; ++round) {
@@ -57,8 +58,12 @@ std::vector<Vec3> affine_icp(const std::vector<Vec3>& source, const std::vector<
     for (int i = 0; i < 3; ++i) a.row(i) = x.segment<3>(4 * i).transpose(), b[i] = x[4 * i + 3];
     if (!a.allFinite() || !b.allFinite() || a.determinant() <= 0.0) break;
     for (Vec3& p : moved) p = a * p + b;
+    Eigen::Matrix4d step = Eigen::Matrix4d::Identity();
+    step.topLeftCorner<3, 3>() = a;
+    step.topRightCorner<3, 1>() = b;
+    applied = step * applied;
   }
-  return moved;
+  return applied;
 }
 
 }  // namespace metamorph

@@ -20,21 +20,22 @@ namespace metamorph {
 Eigen::Matrix4d affine_fit(const Eigen::Matrix3Xd& from, const Eigen::Matrix3Xd& to);
 
 struct AffineIcpOptions {
-  int rounds = 24;
+  int rounds = 12;
   /// Weight of the point-to-point distances next to the point-to-plane ones: a little keeps
   /// the fit from sliding along flat parts; much slows it down to point-to-point ICP's pace
   /// (20 degrees off on a head: 0.001 of the diagonal after 6 rounds with 0.01, 0.025 with 0.1).
   double point_weight = 0.01;
 };
 
-/// `source` moved by affine ICP onto the surface of `target` (vertices with unit outward
+/// Affine ICP of `source` onto the surface of `target` (vertices with unit outward
 /// `target_normals`): each round every moved source point is paired with its nearest target
 /// vertex and the affine map minimizing the squared point-to-plane distances (plus
 /// options.point_weight times the point-to-point ones) is applied; a round whose map would
-/// turn the surface over (determinant <= 0) ends it.
+/// turn the surface over (determinant <= 0) ends it. Returns the map applied (homogeneous 4x4,
+/// determinant > 0), to be applied to other points of the same surface too.
 /// \pre target_normals.size() == target.size(); neither is empty
-std::vector<Vec3> affine_icp(const std::vector<Vec3>& source, const std::vector<Vec3>& target,
-                             const std::vector<Vec3>& target_normals,
-                             const AffineIcpOptions& options = {});
+Eigen::Matrix4d affine_icp(const std::vector<Vec3>& source, const std::vector<Vec3>& target,
+                           const std::vector<Vec3>& target_normals,
+                           const AffineIcpOptions& options = {});
 
 }  // namespace metamorph

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "correspondence/affine_alignment.h"
 #include "correspondence/functional_map.h"
@@ -232,14 +233,24 @@ Candidate extrinsic_candidate(const MapContext& ctx, const ExtrinsicFit& start,
                            std::move(method));
 }
 
-Candidate aligned_candidate(const MapContext& ctx, const ExtrinsicFit& start, std::string method) {
+std::optional<Candidate> aligned_candidate(const MapContext& ctx, const ExtrinsicFit& start,
+                                           std::string method) {
   TriangleMesh aligned_target = ctx.tgt.proxy.mesh;
   aligned_target.positions = start.target;
-  const std::vector<Vec3> moved =
-      affine_icp(start.source, start.target, unit_vertex_normals(aligned_target));
+  // The 12 parameters are pinned by a sample as well as by the whole proxy, at a third of the
+  // cost.
+  std::vector<Vec3> sample;
+  for (int v : sample_rows(Eigen::Index(start.source.size()), ctx.zoom.target_samples))
+    sample.push_back(start.source[v]);
+  const Eigen::Matrix4d fit =
+      affine_icp(sample, start.target, unit_vertex_normals(aligned_target));
+  std::vector<Vec3> moved = start.source;
+  for (Vec3& p : moved) p = fit.topLeftCorner<3, 3>() * p + fit.topRightCorner<3, 1>();
   Candidate c;
   c.method = std::move(method);
   c.map = nearest_points(start.target, moved);
+  c.affine_residual = affine_residual(ctx.src.proxy.mesh, ctx.tgt.proxy.mesh, c.map);
+  if (c.affine_residual > ctx.affine_floor) return std::nullopt;
   c.fmap = functional_map_of(c.map, ctx.src.spectrum.vectors, ctx.src.mass,
                              ctx.tgt.spectrum.vectors, ctx.zoom.final_size);
   c.pointwise = true;

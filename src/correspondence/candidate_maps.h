@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -76,10 +77,13 @@ Candidate seeded_candidate(const MapContext& ctx, const std::vector<std::array<i
 /// A rigid start: nearest aligned target vertex, its functional map, refined.
 Candidate extrinsic_candidate(const MapContext& ctx, const ExtrinsicFit& start, std::string method);
 
-/// An extrinsic fit's map as it is: per source vertex the nearest aligned target vertex, no
-/// ZoomOut. The Laplace-Beltrami basis is not kept by a stretch (eigenfunctions mix and swap),
-/// an affine fit is: on a stretched copy this map is right where ZoomOut's drifts.
-Candidate aligned_candidate(const MapContext& ctx, const ExtrinsicFit& start, std::string method);
+/// An extrinsic fit brought on by affine ICP (affine_alignment.h), its map the nearest aligned
+/// target vertex, no ZoomOut; only when the target is then an affine image of the source to
+/// within ctx.affine_floor (a stretched copy), else none. The Laplace-Beltrami basis is not
+/// kept by a stretch (eigenfunctions mix and swap), an affine fit is: on a stretched copy this
+/// map is right where ZoomOut's drifts.
+std::optional<Candidate> aligned_candidate(const MapContext& ctx, const ExtrinsicFit& start,
+                                           std::string method);
 
 /// A rigid start whose aligned coordinates stay in the embedding of every nearest-neighbour
 /// search, weighing like `weight` eigenfunctions: ZoomOut refines the map without leaving the

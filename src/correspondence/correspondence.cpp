@@ -185,9 +185,9 @@ std::vector<Candidate> all_candidates(const MapContext& ctx, const std::vector<E
   // such maps won on distortion where they were wrong (max-planck -> venus 0.097 -> 0.440,
   // horse -> camel 0.040 -> 0.098; docs/correspondence.md, "Stretched copies").
   for (std::size_t f = 0; f < fits.size() && static_cast<int>(f) < options.extrinsic_starts; ++f) {
-    Candidate aligned =
+    std::optional<Candidate> aligned =
         aligned_candidate(ctx, fits[f], "extrinsic fit " + std::to_string(f + 1) + " (aligned)");
-    if (aligned.affine_residual <= ctx.affine_floor) candidates.push_back(std::move(aligned));
+    if (aligned) candidates.push_back(std::move(*aligned));
   }
   for (std::size_t f = 0; f < symmetric.size(); ++f)
     candidates.push_back(extrinsic_candidate(
