@@ -179,12 +179,13 @@ std::vector<Candidate> all_candidates(const MapContext& ctx, const std::vector<E
         extrinsic_candidate(ctx, fits[f], "extrinsic fit " + std::to_string(f + 1) + " + ZoomOut"));
     candidates.back().screened = static_cast<int>(f) >= options.extrinsic_starts;
   }
-  // The fit's own starts brought on by affine ICP, kept only when the target is then an affine
-  // image of the source to within the snap (a stretched copy, where ZoomOut drifts: the basis
-  // is not kept by a stretch). Elsewhere ZoomOut's map is what the stage trusts: kept always,
-  // such maps won on distortion where they were wrong (max-planck -> venus 0.097 -> 0.440,
-  // horse -> camel 0.040 -> 0.098; docs/correspondence.md, "Stretched copies").
-  for (std::size_t f = 0; f < fits.size() && static_cast<int>(f) < options.extrinsic_starts; ++f) {
+  // Every start (the fit's own and the screened) brought on by affine ICP, kept only when the
+  // target is then an affine image of the source to within the snap (a stretched copy, where
+  // ZoomOut drifts: the basis is not kept by a stretch). Elsewhere ZoomOut's map is what the
+  // stage trusts: kept always, such maps won on distortion where they were wrong (max-planck ->
+  // venus 0.097 -> 0.440, horse -> camel 0.040 -> 0.098; docs/correspondence.md, "Stretched
+  // copies").
+  for (std::size_t f = 0; f < fits.size(); ++f) {
     std::optional<Candidate> aligned =
         aligned_candidate(ctx, fits[f], "extrinsic fit " + std::to_string(f + 1) + " (aligned)");
     if (aligned) candidates.push_back(std::move(*aligned));
