@@ -285,7 +285,7 @@ Candidate anchored_candidate(const MapContext& ctx, const ExtrinsicFit& start, d
 /// Valid candidates, best first: the seeds kept, then the cue error among the maps of distortion
 /// within 20 % (with cues), then the distortion's noise (see the header), then the descriptor
 /// error among the alike, else the distortion.
-std::vector<const Candidate*> rank(const std::vector<Candidate>& candidates, double affine_floor) {
+std::vector<const Candidate*> rank(const std::vector<Candidate>& candidates, double snap_floor) {
   std::vector<const Candidate*> valid;
   for (const Candidate& c : candidates)
     if (c.flipped < 0.5) valid.push_back(&c);
@@ -310,7 +310,7 @@ std::vector<const Candidate*> rank(const std::vector<Candidate>& candidates, dou
   // which a stretch changes (wave kernel signatures are intrinsic, a stretch is not isometric).
   const bool by_affinity = std::any_of(valid.begin(), valid.end(), [&](const Candidate* c) {
     return c->distortion <= alike && (keeps_seeds(c) || !any_keeps) &&
-           c->affine_residual <= affine_floor;
+           c->affine_residual <= snap_floor;
   });
   // With bilateral cues, the maps not clearly worse in distortion (within the 20 % from which
   // the confidence counts a runner-up as clearly worse) are judged by the cues first: part

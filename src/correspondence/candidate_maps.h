@@ -100,10 +100,10 @@ double distortion_noise(double distortion);
 /// other the descriptors or the rigid fit decide; with bilateral cues, the cue error decides
 /// first among the maps within 20 % of the lowest distortion. Seeds, when given, are a hard preference: the candidates
 /// that keep them (image within a tenth of the diameter) come first.
-/// With `affine_floor` > 0: when an alike map is affine to within it (affine_residual), the
+/// With `snap_floor` > 0 (affine_floor): when an alike map is affine to within it, the
 /// affine residual decides among the alike first (a stretched copy).
 std::vector<const Candidate*> rank(const std::vector<Candidate>& candidates,
-                                   double affine_floor = 0.0);
+                                   double snap_floor = 0.0);
 
 /// How far a right map's images may lie from an exact affine image by the snap to the vertices
 /// of `target` alone: half the mean distance from a vertex to its nearest neighbour, over the

@@ -311,8 +311,8 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   const std::vector<Candidate> candidates =
       all_candidates(ctx, fits, symmetric, both_cues ? cues : nullptr, options, assignments,
                      assignment_of);
-  const double floor = ctx.affine_floor;
-  const std::vector<const Candidate*> ranked = rank(candidates, floor);
+  const double snap_floor = ctx.affine_floor;
+  const std::vector<const Candidate*> ranked = rank(candidates, snap_floor);
   if (!seeds.empty() && (ranked.empty() || ranked[0]->seed_error >= 0.1)) {
     std::string names;
     for (std::size_t i = 0; i < options.seeds.size(); ++i)
@@ -387,7 +387,7 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   // A map that is affine to within the snap (a stretched copy) was chosen by that: then the
   // runner-up is alike only when it is alike by both measures, as affine (within the floor)
   // and as distorting (within the noise): either one separates them.
-  const bool affine_copy = !ranked.empty() && best->affine_residual <= floor;
+  const bool affine_copy = !ranked.empty() && best->affine_residual <= snap_floor;
   double margin = 1.0;
   if (runner && runner->flipped < 0.5) {
     margin = std::clamp((runner->distortion - best->distortion) /
@@ -395,7 +395,7 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
                         0.0, 1.0);
     if (affine_copy)
       margin = std::max(margin, std::clamp((runner->affine_residual - best->affine_residual) /
-                                               (2.0 * floor),
+                                               (2.0 * snap_floor),
                                            0.0, 1.0));
   }
   // The map's own quality is read on the map returned, after the refinement: the spectral map

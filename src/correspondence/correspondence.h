@@ -7,7 +7,9 @@
 //      Laplacian commutativity and orientation preservation (functional_map.h,
 //      orientation_operator.h); the best rigid starts of the extrinsic fit
 //      (layout/feature_selection.h); functional maps seeded by the two best tip assignments
-//      (tip_matching.h); each refined by ZoomOut (zoomout.h) into a point-to-point map;
+//      (tip_matching.h); each refined by ZoomOut (zoomout.h) into a point-to-point map; and
+//      the rigid starts brought on by affine ICP (affine_alignment.h) where the target is then
+//      an affine image of the source (a stretched copy, which ZoomOut does not follow);
 //   3. the candidates that turn triangles over are reflections and never chosen
 //      (map_orientation.h); of the others the one whose geodesic distances agree best wins,
 //      the extrinsic fit breaking near-ties; the runner-up (a different map) is kept;
