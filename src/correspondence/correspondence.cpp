@@ -117,13 +117,31 @@ std::vector<std::array<int, 2>> tip_seeds(const SpectralShape& src, const Spectr
   return out;
 }
 
-/// The matched tips as features, except those next to a user seed (the seed is that feature).
+/// The matched tips as features, except those next to a user seed (the seed is that feature)
+/// and those the returned map `map` sends onto *another* target tip (not within a tip radius of
+/// their partner, within one of another tip): the map that an assignment seeded can put a
+/// swapped pair of hooves right (ZoomOut, the refinement), and the assignment's pair would then
+/// make the morph's corners contradict the map (bull -> cow: hind hooves swapped as corners,
+/// right in the map); such tips are left to add_dense_tip_features. A tip the map sends onto no
+/// tip keeps its partner: tips are parts that correspond (tips_kept), and a map that puts a
+/// tail on a rump is wrong there, not the assignment (bull -> cow's tail).
 void add_tip_features(const SpectralShape& src, const SpectralShape& tgt, const TipAssignment& a,
-                      const std::vector<std::array<int, 2>>& seeds, double radius,
-                      const TipMatchingOptions& options, std::vector<FeatureMatch>& features) {
+                      const std::vector<int>& map, const std::vector<std::array<int, 2>>& seeds,
+                      double radius, const TipMatchingOptions& options,
+                      std::vector<FeatureMatch>& features) {
+  const double target_radius = radius / src.extremities.diameter * tgt.extremities.diameter;
   for (std::size_t i = 0; i < a.target_of.size(); ++i) {
     if (a.target_of[i] < 0) continue;
     const int s = src.extremities.tips[i];
+    const int partner = tgt.extremities.tips[a.target_of[i]];
+    std::vector<int> others = {partner};
+    for (int t : tgt.extremities.tips)
+      if (t != partner) others.push_back(t);
+    const std::vector<double> d = geodesic_distances_to(tgt.graph, map[s], others);
+    const bool onto_another =
+        d[0] > target_radius && std::any_of(d.begin() + 1, d.end(),
+                                            [&](double x) { return x < target_radius; });
+    if (onto_another) continue;
     bool near_seed = false;
     for (const auto& seed : seeds)
       near_seed = near_seed || geodesic_distances(src.graph, seed[0])[s] < radius;
@@ -179,6 +197,17 @@ std::vector<Candidate> all_candidates(const MapContext& ctx, const std::vector<E
         extrinsic_candidate(ctx, fits[f], "extrinsic fit " + std::to_string(f + 1) + " + ZoomOut"));
     candidates.back().screened = static_cast<int>(f) >= options.extrinsic_starts;
   }
+  // Every start (the fit's own and the screened) brought on by affine ICP, kept only when the
+  // target is then an affine image of the source to within the snap (a stretched copy, where
+  // ZoomOut drifts: the basis is not kept by a stretch). Elsewhere ZoomOut's map is what the
+  // stage trusts: kept always, such maps won on distortion where they were wrong (max-planck ->
+  // venus 0.097 -> 0.440, horse -> camel 0.040 -> 0.098; docs/correspondence.md, "Stretched
+  // copies").
+  for (std::size_t f = 0; f < fits.size(); ++f) {
+    std::optional<Candidate> aligned =
+        aligned_candidate(ctx, fits[f], "extrinsic fit " + std::to_string(f + 1) + " (aligned)");
+    if (aligned) candidates.push_back(std::move(*aligned));
+  }
   for (std::size_t f = 0; f < symmetric.size(); ++f)
     candidates.push_back(extrinsic_candidate(
         ctx, symmetric[f], "symmetry-plane fit " + std::to_string(f + 1) + " + ZoomOut"));
@@ -189,11 +218,15 @@ std::vector<Candidate> all_candidates(const MapContext& ctx, const std::vector<E
   };
   mark(0);
   const std::size_t before_tips = candidates.size();
-  const std::vector<const Candidate*> prior_ranked = rank(candidates);
+  const std::vector<const Candidate*> prior_ranked = rank(candidates, ctx.affine_floor);
   const Candidate& prior = prior_ranked.empty() ? candidates[0] : *prior_ranked[0];
   // Candidates seeded by the best tip assignments: the mirrored assignment seeds a map that
   // turns triangles over and is never chosen.
-  assignments = tip_assignments(ctx.src, ctx.tgt, prior.map, 1.0, options.tips);
+  // The prior weighs by its own confidence (what tip_assignments says and, until 2026-12-16,
+  // did not do): a rigid start that is wrong on the hind legs (bull -> cow, confidence 0.2)
+  // otherwise steers the tips onto its own mistake, and the pair taken the other way round,
+  // whose prior is right, is matched differently (docs/correspondence.md, "Round 4").
+  assignments = tip_assignments(ctx.src, ctx.tgt, prior.map, map_confidence(prior), options.tips);
   assignment_of.assign(candidates.size(), -1);
   for (std::size_t a = 0; a < assignments.size(); ++a) {
     candidates.push_back(
@@ -218,10 +251,11 @@ void add_features(const SpectralShape& src, const SpectralShape& tgt,
   // near its images.
   const double radius = options.shape.extremities.tip_radius * src.extremities.diameter;
   if (seeding) {
-    add_tip_features(src, tgt, *seeding, seeds, radius, options.tips, out.features);
+    add_tip_features(src, tgt, *seeding, best_map, seeds, radius, options.tips, out.features);
   } else {
     const auto own = tip_assignments(src, tgt, best_map, 1.0, options.tips);
-    if (!own.empty()) add_tip_features(src, tgt, own[0], seeds, radius, options.tips, out.features);
+    if (!own.empty())
+      add_tip_features(src, tgt, own[0], best_map, seeds, radius, options.tips, out.features);
   }
   add_dense_tip_features(src, tgt, best_map, radius, out.features);
   for (std::size_t i = 0; i < src.extremities.samples.size(); ++i) {
@@ -300,7 +334,8 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   const std::vector<Candidate> candidates =
       all_candidates(ctx, fits, symmetric, both_cues ? cues : nullptr, options, assignments,
                      assignment_of);
-  const std::vector<const Candidate*> ranked = rank(candidates);
+  const double snap_floor = ctx.affine_floor;
+  const std::vector<const Candidate*> ranked = rank(candidates, snap_floor);
   if (!seeds.empty() && (ranked.empty() || ranked[0]->seed_error >= 0.1)) {
     std::string names;
     for (std::size_t i = 0; i < options.seeds.size(); ++i)
@@ -320,7 +355,7 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   if (options.report_candidates)
     for (const Candidate& c : candidates)
       out.candidates.push_back({c.method, c.flipped, c.distortion, c.descriptor_error,
-                                c.rigid_residual, c.cue_error,
+                                c.rigid_residual, c.affine_residual, c.cue_error,
                                 dense_map(source, target, src, tgt, c.map, false)});
   out.extrinsic_fit = std::move(full_fits.front());
   // With every candidate a reflection (nothing orientation-preserving fits), the least turned
@@ -337,9 +372,10 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   };
   const bool own_extra = best->source_extra.size() > 0;
   std::vector<int> best_map =
-      pointwise_map(src.spectrum.vectors, tgt.spectrum.vectors, best->fmap,
-                    own_extra ? best->source_extra : ctx.source_extra,
-                    own_extra ? best->target_extra : ctx.target_extra);
+      best->pointwise ? best->map
+                      : pointwise_map(src.spectrum.vectors, tgt.spectrum.vectors, best->fmap,
+                                      own_extra ? best->source_extra : ctx.source_extra,
+                                      own_extra ? best->target_extra : ctx.target_extra);
   out.method = best->method;
   // The deformation keeps the orientation by construction (a rotation, then a smooth field);
   // a refined map that turns the surface over all the same is not taken.
@@ -366,11 +402,25 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
     out.runner_up = full_map(*runner);
     out.runner_up_confidence = map_confidence(*runner);
   }
-  // Confidence: the map's own quality, halved when a different, valid map scores as well.
-  const double margin =
-      runner && runner->flipped < 0.5
-          ? std::clamp((runner->distortion - best->distortion) / (0.2 * best->distortion), 0.0, 1.0)
-          : 1.0;
+  // Confidence: the map's own quality, halved when a different, valid map scores as well: 0
+  // at the same distortion, 1/2 at the edge of the ranking's noise band (the runner-up still
+  // alike, unsure below), 1 from twice the band. Until 2026-12-16 the band here was 10 % of
+  // the distortion without the ranking's floor of 0.01: a stretched copy's wrong map (0.035)
+  // was called sure against a different map at 0.041, which the ranking itself called alike.
+  // A map that is affine to within the snap (a stretched copy) was chosen by that: then the
+  // runner-up is alike only when it is alike by both measures, as affine (within the floor)
+  // and as distorting (within the noise): either one separates them.
+  const bool affine_copy = !ranked.empty() && best->affine_residual <= snap_floor;
+  double margin = 1.0;
+  if (runner && runner->flipped < 0.5) {
+    margin = std::clamp((runner->distortion - best->distortion) /
+                            (2.0 * distortion_noise(best->distortion)),
+                        0.0, 1.0);
+    if (affine_copy)
+      margin = std::max(margin, std::clamp((runner->affine_residual - best->affine_residual) /
+                                               (2.0 * snap_floor),
+                                           0.0, 1.0));
+  }
   // The map's own quality is read on the map returned, after the refinement: the spectral map
   // of a thin-legged pair turns many triangles over that the deformation puts right (camel ->
   // bull: 0.48 of them before, 0.13 after), and a confidence of the map not returned said
@@ -395,7 +445,10 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   } else if (out.confidence < 0.1) {
     out.unsure = true;
     out.reason = "the geodesic distances disagree (shapes far from isometric)";
-  } else if (const double kept = tips_kept(src, tgt, best_map, radius_of_tips); kept < 1.0 / 3.0) {
+  } else if (const double kept = tips_kept(src, tgt, best_map, radius_of_tips);
+             !affine_copy && kept < 1.0 / 3.0) {
+    // (An affine copy's extremities are the same parts stretched, but a stretch moves the
+    // maxima of the average geodesic distance: the test of parts is not for it.)
     // Fewer than a third: measured 0.17 on bunny -> horse (wrong), 0.40-0.86 on nine right
     // or nearly right quadruped pairs (docs/correspondence.md, "Honest about parts").
     out.unsure = true;
