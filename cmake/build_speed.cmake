@@ -6,7 +6,10 @@
 # 1. A precompiled header for the library (target_precompile_headers): Eigen and the standard
 #    headers nearly every file includes. Parsing them was about a third of a small library
 #    file's compile time (-O3). The sources still include what they use: the headers are only
-#    force-included first, and -DMETAMORPH_PCH=OFF builds without them. Not for the tests and
+#    force-included first, and -DMETAMORPH_PCH=OFF builds without them. Its cost: with the
+#    Makefile generator every library file's flags name the header, so adding or removing a
+#    library file recompiles the whole library (not only the new file); a build folder for
+#    day-to-day work on src/ may want -DMETAMORPH_PCH=OFF. Not for the tests and
 #    the app: as unity builds (3. below) they parse the headers a few times only, and the header
 #    (GoogleTest, Eigen, nlohmann-json: 10 s of CPU to compile) saved less than it cost.
 #    Not taken: a faster linker (mold, lld). Links took 0.1-0.2 s of CPU each with GNU ld
