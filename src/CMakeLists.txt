@@ -59,6 +59,7 @@ add_library(metamorph_lib
   transform/multi_patch_transformation.cpp
   transform/motion_plan.cpp
   frames/second_pass_edge_swap.cpp
+  frames/overlay_swap.cpp
   frames/frame_builder.cpp
   frames/frame_sequence.cpp
   frames/geomorph.cpp

@@ -116,7 +116,7 @@ TEST_F(MorphFile, RefusesDamagedFilesWithOneClearError) {
   refused("", "not a metamorph morph file");
   refused("ply\nformat ascii 1.0\n", "not a metamorph morph file");
   // Version 4 (compressed, as version 2): zstd's own checksum and sizes find the damage.
-  ASSERT_EQ(bytes[8], 4);
+  ASSERT_EQ(bytes[8], 6);
   refused(bytes.substr(0, bytes.size() / 2), "corrupt or truncated morph file");
   refused(bytes.substr(0, 40), "corrupt or truncated morph file");
   std::string flipped = bytes;
@@ -154,7 +154,7 @@ TEST_F(MorphFile, OlderVersionsStillReadToTheSameFrames) {
   job.output = dir() / "out";
   run_morph_job(job);
   const LoadedMorph v3 = read_morph_file(job.output / "morph.morph");
-  EXPECT_EQ(v3.options.version, 4u);
+  EXPECT_EQ(v3.options.version, 6u);
   EXPECT_EQ(v3.options.second_pass_criterion, SecondPassCriterion::smallest_angle);
   const MorphFileOptions aspect{.second_pass_criterion = SecondPassCriterion::aspect_ratio};
   MorphFileOptions as_v1 = aspect, as_v2 = aspect;
@@ -206,7 +206,7 @@ TEST_F(MorphFile, AVersion3FileReadsWithoutOverlayGlides) {
   EXPECT_EQ(v3.options.version, 3u);
   EXPECT_TRUE(v3.glides.overlays.empty() || v3.glides.overlays.front().empty());
   const SurfaceGeomorph plain = compute_geomorphs(v4.morph, {.window = 0.1, .overlays = false});
-  SurfaceFrameBuilder vertex_glides(v4.morph, {.geomorph = &plain});
+  SurfaceFrameBuilder vertex_glides(v4.morph, {.swaps_by_shape = false, .geomorph = &plain});
   for (const double t : {0.0, 0.3, 0.5, 0.9, 1.0})
     EXPECT_TRUE(testing::identical(v3.frame_at(t).mesh, vertex_glides.frame_at(t).mesh)) << t;
   for (const double t : {0.0, 1.0})

@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "frames/frame_builder.h"
+#include "frames/overlay_swap.h"
 #include "frames/morph_file.h"
 #include "pipeline/morph_job.h"
 #include "support.h"
@@ -97,6 +98,38 @@ TEST(SecondPass, RaisesTheAnglesOfTheRealCowToHorseAndKeepsTheEnds) {
     // 0.53, but 0.27 against 0.41 at t = 0.75; docs/frame-quality.md.)
     EXPECT_GT(percentile(a, 0.01), 1.3 * percentile(b, 0.01));
   }
+}
+
+TEST(OverlaySwap, SwapsAFlatSliverPairOnlyWhereTheSurfaceStaysAndTheEdgeIsNew) {
+  // The quadrilateral a (0,0), y (1,-0.05), b (2,0), x (1,0.05) split by its long diagonal
+  // a-b into two slivers; the short one x-y is far better. Lifting x and y off the plane by
+  // 0.02 (twice the bound, 0.1 |x - y|) makes a-b a valley that the swap would fill.
+  auto run = [](double lift, bool elsewhere, std::vector<Face>& faces) {
+    const std::vector<Vec3> points = {{0, 0, 0}, {2, 0, 0}, {1, 0.05, lift}, {1, -0.05, lift}};
+    faces = {{0, 1, 2}, {1, 0, 3}};  // (a, b, x), (b, a, y)
+    return swap_flat_overlay_edges(
+        faces, [&](int label) { return points[label]; },
+        [&](int, int) { return elsewhere; });
+  };
+  std::vector<Face> faces;
+  EXPECT_EQ(run(0.0, false, faces), 1);
+  EXPECT_EQ(faces, (std::vector<Face>{{2, 0, 3}, {2, 3, 1}}));  // (x, a, y), (x, y, b)
+  EXPECT_EQ(run(0.0, true, faces), 0) << "the new edge is already in the frame";
+  EXPECT_EQ(run(0.02, false, faces), 0) << "a ridge: the swap would move the surface";
+  // Crossing labels (< 0) work the same; a boundary edge (one face) is never swapped.
+  const std::vector<Vec3> points = {{0, 0, 0}, {2, 0, 0}, {1, 0.05, 0}};
+  std::vector<Face> one = {{0, 1, ~0}};
+  EXPECT_EQ(swap_flat_overlay_edges(
+                one, [&](int label) { return label >= 0 ? points[label] : points[2]; },
+                [](int, int) { return false; }),
+            0);
+}
+
+TEST(OverlaySwap, ConsistentSwapsKeepTheNormals) {
+  const Vec3 x(1, 1, 0), p(0, 0, 0), y(1, -1, 0), q(2, 0, 0);  // a convex square
+  EXPECT_TRUE(is_consistent_swap(x, p, y, q));
+  // Non-convex at p (p moved past the new diagonal): one new triangle turns over.
+  EXPECT_FALSE(is_consistent_swap(x, Vec3(1.5, 0, 0), y, q));
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/errors.h"
+#include "frames/overlay_swap.h"
 #include "frames/second_pass_edge_swap.h"
 
 namespace metamorph {
@@ -76,7 +77,8 @@ Frame FrameBuilder::frame_at(double t, const Vec3* shaped) {
   if (options_.second_pass)
     out.second_pass_swaps = second_pass_edge_swap(frame, problem_, t, positions,
                                                   options_.second_pass_criterion,
-                                                  glides.empty() ? nullptr : &frozen);
+                                                  glides.empty() ? nullptr : &frozen,
+                                                  options_.swaps_by_shape);
   // The glides' moving points, from the positions before any of them is moved.
   std::vector<Vec3> point_at;
   for (const OverlayGlide* g : glides) {
@@ -120,15 +122,18 @@ Frame FrameBuilder::frame_at(double t, const Vec3* shaped) {
     const auto& v = frame.triangle(tri).v;
     out.mesh.faces.push_back({index_of[v[0]], index_of[v[1]], index_of[v[2]]});
   }
+  // The overlay faces by label (a morph vertex, or ~k: the k-th point of point_at), swapped
+  // where flat at t (frames/overlay_swap.h), then in output indices.
+  std::vector<Face> overlay_faces;
+  std::vector<int> output_of(point_at.size(), -1);  // crossing k -> output index
   k = 0;
-  std::vector<int> point_index;
   for (const OverlayGlide* g : glides) {
     const std::span<const OverlayPoint> points = overlays_->points_of(*g);
-    point_index.assign(points.size(), -1);
     const double l = overlay_weight(*g, t);
+    const int first = static_cast<int>(k);
     for (std::size_t i = 0; i < points.size(); ++i, ++k)
       if (points[i].vertex < 0) {
-        point_index[i] = static_cast<int>(out.mesh.positions.size());
+        output_of[k] = static_cast<int>(out.mesh.positions.size());
         out.mesh.positions.push_back(point_at[k]);
         ids.push_back(-1);
         std::vector<OverlayTerm>& terms = out.crossing_terms.emplace_back();
@@ -139,9 +144,20 @@ Frame FrameBuilder::frame_at(double t, const Vec3* shaped) {
       }
     for (const Face& f : overlays_->faces_of(*g)) {
       Face face;
-      for (int c = 0; c < 3; ++c) face[c] = f[c] >= 0 ? index_of[f[c]] : point_index[~f[c]];
-      out.mesh.faces.push_back(face);
+      for (int c = 0; c < 3; ++c) face[c] = f[c] >= 0 ? f[c] : ~(first + ~f[c]);
+      overlay_faces.push_back(face);
     }
+  }
+  if (options_.second_pass && options_.swaps_by_shape && !overlay_faces.empty() &&
+      options_.second_pass_criterion == SecondPassCriterion::smallest_angle)
+    out.overlay_swaps = swap_flat_overlay_edges(
+        overlay_faces,
+        [&](int label) { return label >= 0 ? positions[label] : point_at[~label]; },
+        [&](int a, int b) { return frame.find_edge(a, b).has_value(); });
+  for (const Face& f : overlay_faces) {
+    Face face;
+    for (int c = 0; c < 3; ++c) face[c] = f[c] >= 0 ? index_of[f[c]] : output_of[~f[c]];
+    out.mesh.faces.push_back(face);
   }
   return out;
 }
@@ -203,6 +219,7 @@ Frame SurfaceFrameBuilder::frame_at(double t) {
     }
     Frame local = patches_[p].frame_at(t, shaped.empty() ? nullptr : local_shaped.data());
     out.second_pass_swaps += local.second_pass_swaps;
+    out.overlay_swaps += local.overlay_swaps;
     std::vector<int> global_of_frame(local.morph_ids.size());
     std::size_t crossing = 0;
     for (std::size_t i = 0; i < local.morph_ids.size(); ++i) {

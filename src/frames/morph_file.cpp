@@ -89,6 +89,7 @@ void write_problem(Writer& w, const PatchMorph& patch) {
 Frame LoadedMorph::frame_at(double t) const {
   SurfaceFrameBuilder builder(morph, {.second_pass = options.second_pass,
                                       .second_pass_criterion = options.second_pass_criterion,
+                                      .swaps_by_shape = options.version >= 6,
                                       .geomorph = options.geomorph ? &glides : nullptr,
                                       .trajectories = trajectories.get()});
   return builder.frame_at(t);
@@ -130,6 +131,7 @@ void write_overlays(Writer& w, const std::vector<OverlayGlides>& patches, std::s
 /// metamorph that would make other frames from it refuses the file by its version.
 std::uint32_t image_version(const SurfaceMorph& morph, const MorphFileOptions& options) {
   const bool arap = morph.motion->interpolation == Interpolation::arap;
+  if (options.version >= 6) return 6;
   if (arap || options.version >= 5) return 5;
   if (options.version >= 4) return 4;
   return options.version >= 3 ? 3 : 1;
@@ -224,7 +226,7 @@ void write_morph_file(const fs::path& file, const SurfaceMorph& morph,
     throw UsageError("morph file version " + std::to_string(options.version) +
                      " cannot hold arap trajectories (version 5 does)");
   std::vector<char> bytes = morph_image(morph, options, glides);
-  // The file's version: 2 compresses a version-1 image, 3 to 5 one of their own version.
+  // The file's version: 2 compresses a version-1 image, 3 to 6 one of their own version.
   if (options.version >= 2)
     bytes = compress_image(bytes, std::max(options.version, image_version(morph, options)));
   // Atomic: a temporary sibling, renamed over the file only when completely written.
@@ -277,8 +279,8 @@ LoadedMorph parse_morph_file(const fs::path& file, const std::vector<char>& byte
     throw InputError(file, "not a metamorph morph file (no METAMORF header)");
   std::uint32_t version = 0;
   std::memcpy(&version, bytes.data() + sizeof kMagic, sizeof version);
-  if (version >= 2 && version <= 5) {
-    // Version 2 compresses a version-1 image, versions 3 to 5 one of their own version.
+  if (version >= 2 && version <= 6) {
+    // Version 2 compresses a version-1 image, versions 3 to 6 one of their own version.
     const char inner = version == 2 ? 1 : static_cast<char>(version);
     const std::vector<char> image = decompress_image(file, bytes);
     if (image.size() < sizeof kMagic + 4 + 8 || std::memcmp(image.data(), kMagic, 8) != 0 ||
@@ -291,7 +293,7 @@ LoadedMorph parse_morph_file(const fs::path& file, const std::vector<char>& byte
   }
   if (version != 1)
     throw InputError(file, "morph file version " + std::to_string(version) +
-                               " (this metamorph reads versions 1 to 5)");
+                               " (this metamorph reads versions 1 to 6)");
   LoadedMorph out = parse_image(file, bytes, verify_checksum);
   out.options.version = 1;
   return out;
@@ -486,13 +488,13 @@ std::vector<OverlayGlides> read_overlays(Reader& r, const SurfaceMorph& morph,
 }
 
 
-/// An image (version 1, 3, 4 or 5): header, fields, checksum (docs/morph-file.md).
+/// An image (version 1, 3, 4, 5 or 6): header, fields, checksum (docs/morph-file.md).
 LoadedMorph parse_image(const fs::path& file, const std::vector<char>& bytes,
                         bool verify_checksum) {
   const std::size_t end = bytes.size() - 8;
   Reader r(file, bytes, end);
   for (std::size_t i = 0; i < sizeof kMagic; ++i) r.get<char>();
-  const auto version = r.get<std::uint32_t>();  // 1, 3, 4 or 5 (checked by the caller)
+  const auto version = r.get<std::uint32_t>();  // 1, 3, 4, 5 or 6 (checked by the caller)
   std::uint64_t stored;
   std::memcpy(&stored, bytes.data() + end, sizeof stored);
   if (verify_checksum && checksum(bytes.data(), end) != stored)

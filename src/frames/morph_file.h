@@ -23,9 +23,9 @@
 
 namespace metamorph {
 
-/// The version written by default; read_morph_file reads it, every older one, and version 5
-/// (the layout of 4, written for every arap morph: docs/morph-file.md).
-inline constexpr std::uint32_t kMorphFileVersion = 4;
+/// The version written by default (6: version 5's layout, frames with the flat overlay swaps,
+/// frames/overlay_swap.h); read_morph_file reads it and every older one (docs/morph-file.md).
+inline constexpr std::uint32_t kMorphFileVersion = 6;
 
 /// How the frames of the stored morph are made, and which version of the file to write.
 struct MorphFileOptions {
@@ -35,7 +35,8 @@ struct MorphFileOptions {
   double geomorph_window = 0.1;
   /// 1: uncompressed, 2: zstd-compressed (both: the aspect-ratio second pass only), 3: as 2,
   /// with the second-pass criterion, 4: as 3, with the overlay glides (frames/overlay_glide.h), 5: as 4, arap
-  /// chords oriented by the target surface (an arap morph is always written as 5)
+  /// chords oriented by the target surface (an arap morph is written as 5 at least), 6: as 5,
+  /// the frames with flat swaps among the overlay faces
   std::uint32_t version = kMorphFileVersion;
 };
 

@@ -8,7 +8,8 @@
 //   geomorph.js       src/frames/geomorph.cpp (the glide anchors, MotionAt)
 //   morph_file.js     src/frames/morph_file.cpp (the reader)
 //   morph.js          src/frames/second_pass_edge_swap.cpp, transform_context.cpp
-//                     (triangle_quality) and frame_builder.cpp (FrameBuilder, SurfaceFrameBuilder)
+//                     (triangle_quality), overlay_swap.cpp and frame_builder.cpp (FrameBuilder,
+//                     SurfaceFrameBuilder)
 // So the frames are bit-identical to the files' but where glibc's sin / acos / pow are not
 // correctly rounded (the rigid slerp, the normalized size): then by an ulp (docs/viewer.md).
 
@@ -21,6 +22,8 @@ export { parseMorph, parseMorphImage, morphImage } from './morph_file.js';
 const NARROW = 0.35;             // second_pass_edge_swap.cpp kNarrowAspect
 const NARROW_ANGLE = 0.015;      // kNarrowAngle
 const PROTECTED_FLATNESS = 0.1;  // second_pass_edge_swap.h kProtectedFlatness
+const OVERLAY_FLATNESS = 0.1;    // overlay_swap.h kOverlayFlatness
+const OVERLAY_SWAPS_PER_FACE = 4; // overlay_swap.cpp kSwapsPerFace
 const QUALITY_SCALE = 36 / Math.sqrt(3);
 
 /// smallest_angle_quality (second_pass_edge_swap.cpp): 1 - cos of the smallest angle.
@@ -48,6 +51,23 @@ function isFlatSwap(P, x, p, y, q, flatness) {
   const dx = P[x] - P[p], dy = P[x + 1] - P[p + 1], dz = P[x + 2] - P[p + 2];
   const height = Math.abs((dx * cx + dy * cy) + dz * cz);
   return height <= flatness * (Math.sqrt((nx * nx + ny * ny) + nz * nz) * Math.sqrt((cx * cx + cy * cy) + cz * cz));
+}
+
+/// is_consistent_swap (overlay_swap.cpp): (x, p, y), (x, y, q) face the way (x, p, q), (q, p, y) do.
+function isConsistentSwap(P, x, p, y, q) {
+  x *= 3; p *= 3; y *= 3; q *= 3;
+  const px = P[p] - P[x], py = P[p + 1] - P[x + 1], pz = P[p + 2] - P[x + 2];
+  const qx = P[q] - P[x], qy = P[q + 1] - P[x + 1], qz = P[q + 2] - P[x + 2];
+  const yx = P[y] - P[x], yy = P[y + 1] - P[x + 1], yz = P[y + 2] - P[x + 2];
+  const ux = P[p] - P[q], uy = P[p + 1] - P[q + 1], uz = P[p + 2] - P[q + 2];
+  const wx = P[y] - P[q], wy = P[y + 1] - P[q + 1], wz = P[y + 2] - P[q + 2];
+  const ax = py * qz - pz * qy, ay = pz * qx - px * qz, az = px * qy - py * qx;
+  const bx = uy * wz - uz * wy, by = uz * wx - ux * wz, bz = ux * wy - uy * wx;
+  const ox = ax + bx, oy = ay + by, oz = az + bz;
+  const n1x = py * yz - pz * yy, n1y = pz * yx - px * yz, n1z = px * yy - py * yx;
+  const n2x = yy * qz - yz * qy, n2y = yz * qx - yx * qz, n2z = yx * qy - yy * qx;
+  return ((n1x * n2x + n1y * n2y) + n1z * n2z) > 0 && ((n1x * ox + n1y * oy) + n1z * oz) > 0 &&
+         ((n2x * ox + n2y * oy) + n2z * oz) > 0;
 }
 
 /// triangle_quality (transform_context.cpp) of the triangle (a, b, c) of flat positions P.
@@ -101,6 +121,14 @@ class PatchFrames {
     this.crossings = new Float64Array(o ? 3 * o.vertex.length : 0);
     this.crossingCount = 0;
     this.maxExtraFaces = o ? o.faces.length / 3 : 0;
+    // The shown overlay faces by label (>= 0 a vertex, ~k point k of the glides), after the
+    // flat swaps (swap_flat_overlay_edges).
+    this.overlayFaces = new Int32Array(3 * this.maxExtraFaces);
+    this.overlayQuality = new Float64Array(this.maxExtraFaces);
+    this.overlayCount = 0;
+    this.overlaySwaps = 0;
+    this.scratch = new Float64Array(12);
+    this.regionVertex = new Uint8Array(n);
     this.maxExtraVertices = o ? o.vertex.length : 0;
   }
 
@@ -192,7 +220,73 @@ class PatchFrames {
     }
     this.swaps = secondPass ? this.secondPass(t) : 0;
     this.crossingCount = 0;
-    if (o && this.active.length > 0) this.placeOverlayPoints(t);
+    this.overlayCount = 0;
+    this.overlaySwaps = 0;
+    if (o && this.active.length > 0) {
+      this.placeOverlayPoints(t);
+      const F = this.overlayFaces;
+      let n = 0;
+      for (const g of this.active)
+        for (let f = o.faceStart[g]; f < o.faceStart[g + 1]; ++f, ++n)
+          for (let j = 0; j < 3; ++j) {
+            const label = o.faces[3 * f + j];
+            F[3 * n + j] = label >= 0 ? label : ~(o.pointStart[g] + ~label);
+          }
+      this.overlayCount = n;
+      if (secondPass && this.morph.secondPassByAngle && this.morph.swapsByShape) this.overlaySwaps = this.overlaySwap();
+    }
+  }
+
+  /// swap_flat_overlay_edges (overlay_swap.cpp) on this.overlayFaces.
+  overlaySwap() {
+    const n = this.overlayCount;
+    if (n < 2) return 0;
+    const F = this.overlayFaces, Q = this.overlayQuality, W = this.scratch;
+    const P = this.positions, V = this.pointValue, fr = this.frame;
+    const shift = this.overlays.vertex.length, span = this.shown.length + shift;
+    const key = (a, b) => (a + shift) * span + (b + shift);
+    const load = (slot, label) => {
+      const S = label >= 0 ? P : V, i = 3 * (label >= 0 ? label : ~label);
+      W[3 * slot] = S[i]; W[3 * slot + 1] = S[i + 1]; W[3 * slot + 2] = S[i + 2];
+    };
+    const faceQuality = (f) => {
+      load(0, F[3 * f]); load(1, F[3 * f + 1]); load(2, F[3 * f + 2]);
+      return smallestAngleQuality(W, 0, 1, 2);
+    };
+    const faceOf = new Map();
+    const index = (f) => { for (let k = 0; k < 3; ++k) faceOf.set(key(F[3 * f + k], F[3 * f + (k + 1) % 3]), f); };
+    const unindex = (f) => { for (let k = 0; k < 3; ++k) faceOf.delete(key(F[3 * f + k], F[3 * f + (k + 1) % 3])); };
+    for (let f = 0; f < n; ++f) { index(f); Q[f] = faceQuality(f); }
+    let swaps = 0;
+    // Edge (a, b) of f = (a, b, x) against g = (b, a, y): to (x, a, y), (x, y, b).
+    const attempt = (f, i) => {
+      const a = F[3 * f + i], b = F[3 * f + (i + 1) % 3], x = F[3 * f + (i + 2) % 3];
+      const g = faceOf.get(key(b, a));
+      if (g === undefined) return false;
+      const before = min(Q[f], Q[g]);
+      if (before >= NARROW_ANGLE) return false;
+      const j = F[3 * g] === b ? 0 : F[3 * g + 1] === b ? 1 : 2;
+      const y = F[3 * g + (j + 2) % 3];
+      if (faceOf.has(key(x, y)) || faceOf.has(key(y, x))) return false;
+      load(0, x); load(1, a); load(2, y); load(3, b);
+      const after = min(smallestAngleQuality(W, 0, 1, 2), smallestAngleQuality(W, 0, 2, 3));
+      if (!(after > before * (1 + 1e-9) + 1e-15)) return false;
+      if (!isConsistentSwap(W, 0, 1, 2, 3) || !isFlatSwap(W, 0, 1, 2, 3, OVERLAY_FLATNESS)) return false;
+      if (x >= 0 && y >= 0 && fr.findEdge(x, y) >= 0) return false;
+      unindex(f); unindex(g);
+      F[3 * f] = x; F[3 * f + 1] = a; F[3 * f + 2] = y;
+      F[3 * g] = x; F[3 * g + 1] = y; F[3 * g + 2] = b;
+      index(f); index(g);
+      Q[f] = faceQuality(f); Q[g] = faceQuality(g);
+      ++swaps;
+      return true;
+    };
+    for (let f = 0; f < n; ++f) {
+      let done = 0;
+      for (let i = 0; i < 3 && done < OVERLAY_SWAPS_PER_FACE; ++i)
+        if (attempt(f, i)) { ++done; i = -1; }
+    }
+    return swaps;
   }
 
   /// second_pass_edge_swap on this.frame at t.
@@ -210,13 +304,24 @@ class PatchFrames {
     const edges = patch.protectedEdges;
     const d = patch.domain;
     const frozen = this.active.length > 0 ? this.frozen : null;
+    const byShape = byAngle && this.morph.swapsByShape;
+    // (second_pass_edge_swap.cpp region_vertex: the vertices of the triangles a glide replaces)
+    const region = byShape && frozen ? this.regionVertex : null;
+    if (region) {
+      region.fill(0);
+      for (let tri = 0; tri < capacity; ++tri)
+        if (frozen[tri] && fr.alive[tri]) { region[V[3 * tri]] = 1; region[V[3 * tri + 1]] = 1; region[V[3 * tri + 2]] = 1; }
+    }
     const attempt = (e) => {
       quad(fr, e, k);
       if (k.other < 0 || min(Q[k.tri], Q[k.other]) >= narrow) return;
       if (frozen && (frozen[k.tri] || frozen[k.other])) return;  // an overlay glide's
       // is_flip_ok, then is_free_edge (C++ asks them the other way round; all the tests are
       // pure, and the table lookup is a cache miss that most candidates need not pay).
-      if (!(orient(d, k.x, k.p, k.y) > 0 && orient(d, k.x, k.y, k.q) > 0)) return;
+      if (byShape) {  // checked_in_3d (morph files of version 6)
+        if (!isConsistentSwap(P, k.x, k.p, k.y, k.q) || (region && region[k.x] && region[k.y]) ||
+            fr.findEdge(k.x, k.y) >= 0) return;
+      } else if (!(orient(d, k.x, k.p, k.y) > 0 && orient(d, k.x, k.y, k.q) > 0)) return;
       const free = edges.get(k.p, k.q) <= t;
       if (!free && !byAngle) return;
       const before = min(quality(P, k.x, k.p, k.q), quality(P, k.q, k.p, k.y));
@@ -365,14 +470,13 @@ export class MorphPlayer {
         for (let j = 0; j < 3; ++j) F[3 * faces + j] = indexOf[single ? V[3 * tri + j] : global[V[3 * tri + j]]];
         ++faces;
       }
-      const o = pf.overlays;
-      for (const g of pf.active)
-        for (let f = o.faceStart[g]; f < o.faceStart[g + 1]; ++f, ++faces)
-          for (let j = 0; j < 3; ++j) {
-            const label = o.faces[3 * f + j];
-            F[3 * faces + j] = label >= 0 ? indexOf[single ? label : global[label]]
-                                          : pf.crossingBase + pf.pointCrossing[o.pointStart[g] + ~label];
-          }
+      const L = pf.overlayFaces;
+      for (let f = 0; f < pf.overlayCount; ++f, ++faces)
+        for (let j = 0; j < 3; ++j) {
+          const label = L[3 * f + j];
+          F[3 * faces + j] = label >= 0 ? indexOf[single ? label : global[label]]
+                                        : pf.crossingBase + pf.pointCrossing[~label];
+        }
     }
     this.faces = faces;
   }

@@ -62,7 +62,7 @@ export function morphImage(buffer) {
   if (version === 1) return buffer;
   // Version 5 (the layout of 4) holds only arap morphs, which the player cannot compute (below).
   if (version === 5) throw new Error('this morph moves on arap trajectories, which the player cannot compute yet (see them with metamorph render, or morph with --interpolation rigid to play it)');
-  if (version < 2 || version > 4) throw new Error(`morph file version ${version} (this player reads 1 to 4)`);
+  if (version < 2 || version > 6) throw new Error(`morph file version ${version} (this player reads 1 to 4 and 6)`);
   const size = Number(view.getBigUint64(12, true));
   let image;
   try {
@@ -73,7 +73,7 @@ export function morphImage(buffer) {
   if (image.length !== size) throw new Error('corrupt or truncated morph file (the compressed data is damaged)');
   const inner = image.byteOffset === 0 && image.byteLength === image.buffer.byteLength
     ? image.buffer : image.slice().buffer;
-  // (version 2 compresses a version-1 image, versions 3 and 4 one of their own version)
+  // (version 2 compresses a version-1 image, versions 3, 4 and 6 one of their own version)
   const innerVersion = version === 2 ? 1 : version;
   if (!isMorphFile(inner) || new DataView(inner).getUint32(8, true) !== innerVersion)
     throw new Error(`corrupt morph file (version ${version} holds no version-${innerVersion} image)`);
@@ -83,14 +83,17 @@ export function morphImage(buffer) {
 function parseChecked(buffer) {
   const c = new Cursor(buffer);
   c.pos = 8;
-  const imageVersion = c.u32();  // 1, 3 or 4
-  if (imageVersion !== 1 && imageVersion !== 3 && imageVersion !== 4) throw new Error(`corrupt morph file (an image of version ${imageVersion})`);
+  const imageVersion = c.u32();  // 1, 3, 4 or 6
+  if (imageVersion !== 1 && imageVersion !== 3 && imageVersion !== 4 && imageVersion !== 6) throw new Error(`corrupt morph file (an image of version ${imageVersion})`);
   const flags = c.u32();
   const morph = {
     secondPass: (flags & 1) !== 0,
     // SecondPassCriterion: smallest_angle in version 3 images with flags bit 2, else aspect_ratio
     secondPassByAngle: imageVersion >= 3 && (flags & 4) !== 0,
     geomorph: (flags & 2) !== 0,
+    // FrameOptions::swaps_by_shape (images of version 6): flat swaps among the overlay faces
+    // (overlay_swap.h), second-pass swaps checked in 3D instead of by domain convexity
+    swapsByShape: imageVersion >= 6,
     window: c.f64(),
     interpolation: c.u32(),
     sourcePlacement: { center: c.vec3(), size: c.f64() },
