@@ -305,12 +305,20 @@ class PatchFrames {
     const d = patch.domain;
     const frozen = this.active.length > 0 ? this.frozen : null;
     const byShape = byAngle && this.morph.swapsByShape;
-    // (second_pass_edge_swap.cpp region_vertex: the vertices of the triangles a glide replaces)
-    const region = byShape && frozen ? this.regionVertex : null;
+    // (second_pass_edge_swap.cpp region_vertex: the vertices of the patch's boundary and of the
+    // triangles a glide replaces)
+    const region = byShape ? this.regionVertex : null;
     if (region) {
       region.fill(0);
-      for (let tri = 0; tri < capacity; ++tri)
-        if (frozen[tri] && fr.alive[tri]) { region[V[3 * tri]] = 1; region[V[3 * tri + 1]] = 1; region[V[3 * tri + 2]] = 1; }
+      for (let tri = 0; tri < capacity; ++tri) {
+        if (!fr.alive[tri]) continue;
+        const replaced = frozen !== null && frozen[tri] !== 0;
+        for (let i = 0; i < 3; ++i)
+          if (replaced || N[3 * tri + i] < 0) {
+            region[V[3 * tri + (i + 1) % 3]] = 1;
+            region[V[3 * tri + (i + 2) % 3]] = 1;
+          }
+      }
     }
     const attempt = (e) => {
       quad(fr, e, k);
@@ -319,7 +327,7 @@ class PatchFrames {
       // is_flip_ok, then is_free_edge (C++ asks them the other way round; all the tests are
       // pure, and the table lookup is a cache miss that most candidates need not pay).
       if (byShape) {  // checked_in_3d (morph files of version 6)
-        if (!isConsistentSwap(P, k.x, k.p, k.y, k.q) || (region && region[k.x] && region[k.y]) ||
+        if (!isConsistentSwap(P, k.x, k.p, k.y, k.q) || (region[k.x] && region[k.y]) ||
             fr.findEdge(k.x, k.y) >= 0) return;
       } else if (!(orient(d, k.x, k.p, k.y) > 0 && orient(d, k.x, k.y, k.q) > 0)) return;
       const free = edges.get(k.p, k.q) <= t;
