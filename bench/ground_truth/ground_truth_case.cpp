@@ -18,7 +18,7 @@
 namespace metamorph::ground_truth {
 namespace {
 
-constexpr std::array<std::pair<CaseKind, std::string_view>, 7> kNames{{
+constexpr std::array<std::pair<CaseKind, std::string_view>, 8> kNames{{
     {CaseKind::remesh_half, "remesh-half"},
     {CaseKind::remesh_double, "remesh-double"},
     {CaseKind::similarity, "similarity"},
@@ -26,6 +26,7 @@ constexpr std::array<std::pair<CaseKind, std::string_view>, 7> kNames{{
     {CaseKind::mirror_symmetric, "mirror-symmetric"},
     {CaseKind::bend, "bend"},
     {CaseKind::joint, "joint"},
+    {CaseKind::stretch, "stretch"},
 }};
 
 double radians(double degrees) { return degrees * std::numbers::pi / 180.0; }
@@ -108,9 +109,10 @@ void make_mirror_symmetric(const TriangleMesh& mesh, const CaseOptions& options,
   out.source = remesh_to_vertex_count(symmetric, {.target_vertices = mesh.num_vertices()});
   // The target from the cut shape again, at another vertex count: a remeshing of the source would
   // keep most of its triangles.
+  const double factor = 1.2 * (options.remesh_factor > 0.0 ? options.remesh_factor : 1.0);
   const TriangleMesh copy = remesh_to_vertex_count(
-      symmetric, {.target_vertices = static_cast<int>(std::lround(1.2 * options.remesh_factor *
-                                                                   mesh.num_vertices()))});
+      symmetric,
+      {.target_vertices = static_cast<int>(std::lround(factor * mesh.num_vertices()))});
   out.target = mapped_mesh(copy, plane, true);
   out.true_map = projected_images(out.source, out.target, [](const Vec3& p) { return p; });
   out.reflected_map = projected_images(out.source, out.target,
@@ -160,7 +162,8 @@ GroundTruthCase make_case(const TriangleMesh& source, CaseKind kind,
   out.source = source;
   out.parameters["kind"] = std::string(case_name(kind));
   const auto deformed = [&](const auto& map, bool reverses) {
-    const TriangleMesh copy = remeshed(source, options.remesh_factor);
+    const TriangleMesh copy =
+        options.remesh_factor > 0.0 ? remeshed(source, options.remesh_factor) : source;
     out.target = mapped_mesh(copy, map, reverses);
     // Carried through a reflection, the images are the reflected map: wrong by construction.
     (reverses ? out.reflected_map : out.true_map) = true_images(source, copy, out.target);
@@ -201,6 +204,17 @@ GroundTruthCase make_case(const TriangleMesh& source, CaseKind kind,
       out.parameters["joint_degrees"] = options.joint_degrees;
       out.parameters["up"] = vec(map.up);
       out.parameters["lean"] = vec(map.lean);
+      break;
+    }
+    case CaseKind::stretch: {
+      const Vec3 factors(options.stretch_factors[0], options.stretch_factors[1],
+                         options.stretch_factors[2]);
+      const Stretch map = principal_stretch(source, factors, options.seed);
+      deformed(map, false);
+      out.parameters["stretch_factors"] = vec(factors);
+      out.parameters["axes"] = nlohmann::json::array();
+      for (int r = 0; r < 3; ++r) out.parameters["axes"].push_back(vec(map.axes.row(r)));
+      out.parameters["seed"] = options.seed;
       break;
     }
   }
