@@ -206,7 +206,7 @@ TEST_F(MorphFile, AVersion3FileReadsWithoutOverlayGlides) {
   EXPECT_EQ(v3.options.version, 3u);
   EXPECT_TRUE(v3.glides.overlays.empty() || v3.glides.overlays.front().empty());
   const SurfaceGeomorph plain = compute_geomorphs(v4.morph, {.window = 0.1, .overlays = false});
-  SurfaceFrameBuilder vertex_glides(v4.morph, {.swaps_by_shape = false, .geomorph = &plain});
+  SurfaceFrameBuilder vertex_glides(v4.morph, {.flat_overlay_swaps = false, .geomorph = &plain});
   for (const double t : {0.0, 0.3, 0.5, 0.9, 1.0})
     EXPECT_TRUE(testing::identical(v3.frame_at(t).mesh, vertex_glides.frame_at(t).mesh)) << t;
   for (const double t : {0.0, 1.0})

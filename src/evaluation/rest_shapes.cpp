@@ -41,7 +41,7 @@ RestShapes from_morph_file(const MorphFolder& folder, const std::vector<Triangle
   rest.crossing_terms.resize(times.size());
   const FrameOptions options{.second_pass = loaded.options.second_pass,
                              .second_pass_criterion = loaded.options.second_pass_criterion,
-                             .swaps_by_shape = loaded.options.version >= 6,
+                             .flat_overlay_swaps = loaded.options.version >= 6,
                              .geomorph = loaded.options.geomorph ? &loaded.glides : nullptr};
   for_each_frame(loaded.morph, times, options, threads, [&](std::size_t k, Frame&& frame) {
     check_same_frame(folder.frames[k], meshes[k], frame);

@@ -77,8 +77,7 @@ Frame FrameBuilder::frame_at(double t, const Vec3* shaped) {
   if (options_.second_pass)
     out.second_pass_swaps = second_pass_edge_swap(frame, problem_, t, positions,
                                                   options_.second_pass_criterion,
-                                                  glides.empty() ? nullptr : &frozen,
-                                                  options_.swaps_by_shape);
+                                                  glides.empty() ? nullptr : &frozen);
   // The glides' moving points, from the positions before any of them is moved.
   std::vector<Vec3> point_at;
   for (const OverlayGlide* g : glides) {
@@ -148,7 +147,7 @@ Frame FrameBuilder::frame_at(double t, const Vec3* shaped) {
       overlay_faces.push_back(face);
     }
   }
-  if (options_.second_pass && options_.swaps_by_shape && !overlay_faces.empty() &&
+  if (options_.second_pass && options_.flat_overlay_swaps && !overlay_faces.empty() &&
       options_.second_pass_criterion == SecondPassCriterion::smallest_angle)
     out.overlay_swaps = swap_flat_overlay_edges(
         overlay_faces,

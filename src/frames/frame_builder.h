@@ -36,11 +36,9 @@ struct FrameOptions {
   bool second_pass = true;
   /// What the second pass aims at (aspect_ratio: the paper's, for morph files of version 1 and 2).
   SecondPassCriterion second_pass_criterion = SecondPassCriterion::smallest_angle;
-  /// Swaps judged by the 3D shape (the angle criterion; morph files of version 6 on;
-  /// docs/frame-quality.md): flat swaps among the overlay glides' faces (frames/overlay_swap.h),
-  /// and second-pass swaps checked in 3D (is_consistent_swap, the new edge new and not between
-  /// two boundary or replaced-region vertices) instead of by convexity in the domain.
-  bool swaps_by_shape = true;
+  /// Flat 3D swaps among the overlay glides' faces (frames/overlay_swap.h; the angle criterion,
+  /// morph files of version 6 on).
+  bool flat_overlay_swaps = true;
   /// Glides for inserted and removed vertices (frames/geomorph.h); null: plain trajectories.
   /// For a SurfaceFrameBuilder, one Geomorph per patch.
   const SurfaceGeomorph* geomorph = nullptr;

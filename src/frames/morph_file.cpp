@@ -89,7 +89,7 @@ void write_problem(Writer& w, const PatchMorph& patch) {
 Frame LoadedMorph::frame_at(double t) const {
   SurfaceFrameBuilder builder(morph, {.second_pass = options.second_pass,
                                       .second_pass_criterion = options.second_pass_criterion,
-                                      .swaps_by_shape = options.version >= 6,
+                                      .flat_overlay_swaps = options.version >= 6,
                                       .geomorph = options.geomorph ? &glides : nullptr,
                                       .trajectories = trajectories.get()});
   return builder.frame_at(t);

@@ -12,7 +12,7 @@ std::string encode_loaded_morph_glb(const LoadedMorph& loaded, const std::vector
   std::vector<GlbFrame> frames(times.size());
   const FrameOptions frame_options{.second_pass = loaded.options.second_pass,
                                    .second_pass_criterion = loaded.options.second_pass_criterion,
-                                   .swaps_by_shape = loaded.options.version >= 6,
+                                   .flat_overlay_swaps = loaded.options.version >= 6,
                                    .geomorph = loaded.options.geomorph ? &loaded.glides : nullptr};
   for_each_frame(loaded.morph, times, frame_options, threads, [&](std::size_t k, Frame&& frame) {
     frames[k] = make_glb_frame(times[k], frame.mesh);

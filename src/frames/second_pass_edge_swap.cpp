@@ -4,7 +4,6 @@
 #include <array>
 #include <cmath>
 
-#include "frames/overlay_swap.h"
 #include "transform/transform_context.h"
 
 namespace metamorph {
@@ -50,7 +49,7 @@ bool is_flat_swap(const Vec3& x, const Vec3& p, const Vec3& y, const Vec3& q, do
 
 int second_pass_edge_swap(Triangulation& frame, const MorphProblem& problem, double t,
                           const std::vector<Vec3>& positions, SecondPassCriterion criterion,
-                          const std::vector<char>* frozen, bool checked_in_3d) {
+                          const std::vector<char>* frozen) {
   const bool by_angle = criterion == SecondPassCriterion::smallest_angle;
   auto quality = [&](int a, int b, int c) {
     return by_angle ? smallest_angle_quality(positions[a], positions[b], positions[c])
@@ -68,25 +67,6 @@ int second_pass_edge_swap(Triangulation& frame, const MorphProblem& problem, dou
   for (int tri = 0; tri < capacity; ++tri)
     if (frame.is_alive(tri)) update_quality(tri);
 
-  // Checked in 3D, the new edge need not lie inside its quadrilateral in the domain, so it could
-  // join two vertices of a region an overlay glide replaces, where the overlay may have it too:
-  // such swaps are not made (a convex swap's diagonal lies outside every such region).
-  // Likewise two vertices of the patch's boundary (a chord between two vertices of one side, or
-  // of two sides, which another patch may hold too).
-  std::vector<char> region_vertex;
-  if (by_angle && checked_in_3d) {
-    region_vertex.assign(frame.vertex_capacity(), 0);
-    for (int tri = 0; tri < capacity; ++tri) {
-      if (!frame.is_alive(tri)) continue;
-      const Triangulation::Triangle& tr = frame.triangle(tri);
-      const bool replaced = frozen && (*frozen)[tri];
-      for (int i = 0; i < 3; ++i)
-        if (replaced || tr.n[i] < 0) {
-          region_vertex[tr.v[(i + 1) % 3]] = 1;
-          region_vertex[tr.v[(i + 2) % 3]] = 1;
-        }
-    }
-  }
   std::vector<std::array<int, 2>> stack;  // edges exposed by a swap, tried again
   std::vector<int> new_ids;
   int swaps = 0;
@@ -101,14 +81,7 @@ int second_pass_edge_swap(Triangulation& frame, const MorphProblem& problem, dou
     // (The tests have no side effects, so their order changes no decision: the edge tables'
     // lookups, random reads, come after the tests that reject most attempts.)
     if (!by_angle && !problem.is_free_edge(k.p, k.q, t)) return;  // protected edges stay
-    if (by_angle && checked_in_3d) {
-      if (!is_consistent_swap(positions[k.x], positions[k.p], positions[k.y], positions[k.q]) ||
-          (!region_vertex.empty() && region_vertex[k.x] && region_vertex[k.y]) ||
-          frame.find_edge(k.x, k.y))
-        return;
-    } else if (!frame.is_flip_ok(e)) {
-      return;
-    }
+    if (!frame.is_flip_ok(e)) return;
     // A smallest-angle quality does not depend on the corner the triangle starts at (the same
     // three cosines), so the two current triangles' are the stored ones.
     const bool improves =

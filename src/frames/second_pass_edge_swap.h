@@ -41,14 +41,10 @@ bool is_flat_swap(const Vec3& x, const Vec3& p, const Vec3& y, const Vec3& q, do
 
 /// `frozen` (may be null, else one entry per triangle id): triangles whose edges are never
 /// swapped (those an overlay glide replaces in this frame, frames/overlay_glide.h).
-/// `checked_in_3d` (the angle criterion only; morph files of version 6 on): a swap is valid when
-/// its two new triangles face the way the old pair does in 3D (is_consistent_swap) and the new
-/// edge is not in the frame yet, instead of when the quadrilateral is strictly convex in the
-/// domain (the frame is a copy: only its topology is output, which this keeps a clean manifold).
 /// \return the number of swaps done.
 int second_pass_edge_swap(Triangulation& frame, const MorphProblem& problem, double t,
                           const std::vector<Vec3>& positions,
                           SecondPassCriterion criterion = SecondPassCriterion::smallest_angle,
-                          const std::vector<char>* frozen = nullptr, bool checked_in_3d = false);
+                          const std::vector<char>* frozen = nullptr);
 
 }  // namespace metamorph

@@ -128,7 +128,6 @@ class PatchFrames {
     this.overlayCount = 0;
     this.overlaySwaps = 0;
     this.scratch = new Float64Array(12);
-    this.regionVertex = new Uint8Array(n);
     this.maxExtraVertices = o ? o.vertex.length : 0;
   }
 
@@ -233,7 +232,7 @@ class PatchFrames {
             F[3 * n + j] = label >= 0 ? label : ~(o.pointStart[g] + ~label);
           }
       this.overlayCount = n;
-      if (secondPass && this.morph.secondPassByAngle && this.morph.swapsByShape) this.overlaySwaps = this.overlaySwap();
+      if (secondPass && this.morph.secondPassByAngle && this.morph.overlaySwaps) this.overlaySwaps = this.overlaySwap();
     }
   }
 
@@ -304,32 +303,13 @@ class PatchFrames {
     const edges = patch.protectedEdges;
     const d = patch.domain;
     const frozen = this.active.length > 0 ? this.frozen : null;
-    const byShape = byAngle && this.morph.swapsByShape;
-    // (second_pass_edge_swap.cpp region_vertex: the vertices of the patch's boundary and of the
-    // triangles a glide replaces)
-    const region = byShape ? this.regionVertex : null;
-    if (region) {
-      region.fill(0);
-      for (let tri = 0; tri < capacity; ++tri) {
-        if (!fr.alive[tri]) continue;
-        const replaced = frozen !== null && frozen[tri] !== 0;
-        for (let i = 0; i < 3; ++i)
-          if (replaced || N[3 * tri + i] < 0) {
-            region[V[3 * tri + (i + 1) % 3]] = 1;
-            region[V[3 * tri + (i + 2) % 3]] = 1;
-          }
-      }
-    }
     const attempt = (e) => {
       quad(fr, e, k);
       if (k.other < 0 || min(Q[k.tri], Q[k.other]) >= narrow) return;
       if (frozen && (frozen[k.tri] || frozen[k.other])) return;  // an overlay glide's
       // is_flip_ok, then is_free_edge (C++ asks them the other way round; all the tests are
       // pure, and the table lookup is a cache miss that most candidates need not pay).
-      if (byShape) {  // checked_in_3d (morph files of version 6)
-        if (!isConsistentSwap(P, k.x, k.p, k.y, k.q) || (region[k.x] && region[k.y]) ||
-            fr.findEdge(k.x, k.y) >= 0) return;
-      } else if (!(orient(d, k.x, k.p, k.y) > 0 && orient(d, k.x, k.y, k.q) > 0)) return;
+      if (!(orient(d, k.x, k.p, k.y) > 0 && orient(d, k.x, k.y, k.q) > 0)) return;
       const free = edges.get(k.p, k.q) <= t;
       if (!free && !byAngle) return;
       const before = min(quality(P, k.x, k.p, k.q), quality(P, k.q, k.p, k.y));

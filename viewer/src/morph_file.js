@@ -91,9 +91,9 @@ function parseChecked(buffer) {
     // SecondPassCriterion: smallest_angle in version 3 images with flags bit 2, else aspect_ratio
     secondPassByAngle: imageVersion >= 3 && (flags & 4) !== 0,
     geomorph: (flags & 2) !== 0,
-    // FrameOptions::swaps_by_shape (images of version 6): flat swaps among the overlay faces
-    // (overlay_swap.h), second-pass swaps checked in 3D instead of by domain convexity
-    swapsByShape: imageVersion >= 6,
+    // FrameOptions::flat_overlay_swaps (images of version 6): flat swaps among the overlay
+    // faces (overlay_swap.h)
+    overlaySwaps: imageVersion >= 6,
     window: c.f64(),
     interpolation: c.u32(),
     sourcePlacement: { center: c.vec3(), size: c.f64() },
