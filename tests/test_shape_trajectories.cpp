@@ -147,7 +147,7 @@ TEST(ShapeTrajectories, ChordsOrientedByTheTargetSurfaceCrumpleLessThanByTheirOw
       << pairs_at_half[0] << " against " << pairs_at_half[1];
 }
 
-TEST(ShapeTrajectories, TheMorphFileIsVersionFiveAndExtractsTheSameFrames) {
+TEST(ShapeTrajectories, TheMorphFileIsTheCurrentVersionAndExtractsTheSameFrames) {
   const testing::ClosedRun run = testing::run_closed_pipeline(
       testing::closed(500, 53, ClosedShape::blobby, "s"),
       testing::closed(400, 54, ClosedShape::ellipsoid, "t"), std::nullopt,
@@ -161,7 +161,7 @@ TEST(ShapeTrajectories, TheMorphFileIsVersionFiveAndExtractsTheSameFrames) {
     in.read(head, sizeof head);
     std::uint32_t version = 0;
     std::memcpy(&version, head + 8, 4);
-    EXPECT_EQ(version, 5u);
+    EXPECT_EQ(version, kMorphFileVersion);  // arap needs version 5 or later
   }
   const LoadedMorph loaded = read_morph_file(file);
   EXPECT_EQ(loaded.morph.motion->interpolation, Interpolation::arap);
