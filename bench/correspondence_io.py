@@ -102,13 +102,13 @@ def morph_file_images(path, count):
     if not os.path.isfile(path):
         raise CaseError('%s: missing' % path)
     b = open(path, 'rb').read()
-    if b[:8] == b'METAMORF' and len(b) > 20 and struct.unpack_from('<I', b, 8)[0] in (2, 3, 4):
-        # Versions 2 to 4: the image (of version 1, 3 or 4, the same layout up to the patches) as one zstd frame
+    if b[:8] == b'METAMORF' and len(b) > 20 and struct.unpack_from('<I', b, 8)[0] in (2, 3, 4, 5, 6):
+        # Versions 2 to 6: the image (of version 1, 3, 4, 5 or 6, the same layout up to the patches) as one zstd frame
         # after a 20-byte header (Python's own zstd module is newer than Debian's Python; the
         # zstd command is Debian's).
         b = subprocess.run(['zstd', '-dc'], input=b[20:], stdout=subprocess.PIPE, check=True).stdout
-    if b[:8] != b'METAMORF' or struct.unpack_from('<I', b, 8)[0] not in (1, 3, 4):
-        raise CaseError('%s: not a morph file of version 1 to 4' % path)
+    if b[:8] != b'METAMORF' or struct.unpack_from('<I', b, 8)[0] not in (1, 3, 4, 5, 6):
+        raise CaseError('%s: not a morph file of version 1 to 6' % path)
     off = 8 + 4 + 4 + 8 + 4 + 32 + 32 + 32 + 12
     (n,) = struct.unpack_from('<I', b, off)
     rec = np.frombuffer(b, dtype=np.dtype([('s', '<f8', 3), ('t', '<f8', 3), ('si', '<i4'),

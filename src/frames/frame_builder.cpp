@@ -14,7 +14,6 @@ FrameBuilder::FrameBuilder(const MorphProblem& problem, const OperationLog& log,
     : problem_(problem),
       log_(log),
       options_(options),
-      geomorph_(geomorph),
       overlays_(overlays && !overlays->empty() ? overlays : nullptr),
       motion_(problem, geomorph, 0.0) {
   if (overlays_)

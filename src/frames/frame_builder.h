@@ -68,7 +68,6 @@ class FrameBuilder {
   const MorphProblem& problem_;
   const OperationLog& log_;
   FrameOptions options_;
-  const Geomorph* geomorph_;
   const OverlayGlides* overlays_;
   double longest_glide_ = 0.0;
   MotionAt motion_;  ///< reused frame to frame (its memo is as large as the problem)
