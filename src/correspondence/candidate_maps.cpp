@@ -89,6 +89,23 @@ std::vector<Vec3> unit_vertex_normals(const TriangleMesh& mesh) {
   return normal;
 }
 
+/// A map as two point sets, each source vertex beside its image, and the images' RMS radius
+/// about their centre (the scale the residuals below are measured in).
+struct MapPoints {
+  Eigen::Matrix3Xd from, to;
+  double radius = 0.0;
+};
+MapPoints map_points(const TriangleMesh& source, const TriangleMesh& target,
+                     const std::vector<int>& map) {
+  const Eigen::Index n = static_cast<Eigen::Index>(map.size());
+  MapPoints p{Eigen::Matrix3Xd(3, n), Eigen::Matrix3Xd(3, n)};
+  for (Eigen::Index v = 0; v < n; ++v) p.from.col(v) = source.positions[v];
+  for (Eigen::Index v = 0; v < n; ++v) p.to.col(v) = target.positions[map[v]];
+  const Vec3 centre = p.to.rowwise().mean();
+  p.radius = std::sqrt((p.to.colwise() - centre).squaredNorm() / double(n));
+  return p;
+}
+
 /// How far the map is from a similarity: the orientation-preserving similarity that best takes
 /// the source proxy onto its images (Procrustes), refined by a few rounds of ICP, then the mean
 /// point-to-plane distance of the moved source to its nearest target vertices over the target's
@@ -98,11 +115,7 @@ double rigid_residual(const TriangleMesh& source, const TriangleMesh& target,
                       const std::vector<Vec3>& target_normals, const PointIndex& index,
                       const std::vector<int>& map) {
   const Eigen::Index n = static_cast<Eigen::Index>(map.size());
-  Eigen::Matrix3Xd from(3, n), to(3, n);
-  for (Eigen::Index v = 0; v < n; ++v) from.col(v) = source.positions[v];
-  for (Eigen::Index v = 0; v < n; ++v) to.col(v) = target.positions[map[v]];
-  const Vec3 centre = to.rowwise().mean();
-  const double radius = std::sqrt((to.colwise() - centre).squaredNorm() / double(n));
+  auto [from, to, radius] = map_points(source, target, map);
   std::vector<int> near = map;
   std::vector<Vec3> moved(n);
   for (int round = 0; round < 6; ++round) {
@@ -125,12 +138,7 @@ double rigid_residual(const TriangleMesh& source, const TriangleMesh& target,
 /// the target's vertices; a turned or partly wrong map scores the parts it moves.
 double affine_residual(const TriangleMesh& source, const TriangleMesh& target,
                        const std::vector<int>& map) {
-  const Eigen::Index n = static_cast<Eigen::Index>(map.size());
-  Eigen::Matrix3Xd from(3, n), to(3, n);
-  for (Eigen::Index v = 0; v < n; ++v) from.col(v) = source.positions[v];
-  for (Eigen::Index v = 0; v < n; ++v) to.col(v) = target.positions[map[v]];
-  const Vec3 centre = to.rowwise().mean();
-  const double radius = std::sqrt((to.colwise() - centre).squaredNorm() / double(n));
+  const auto [from, to, radius] = map_points(source, target, map);
   const Eigen::Matrix4d t = affine_fit(from, to);
   const Eigen::Matrix3Xd moved =
       (t.topLeftCorner<3, 3>() * from).colwise() + Vec3(t.topRightCorner<3, 1>());

@@ -4,23 +4,20 @@
 #include <cstdint>
 #include <unordered_map>
 
+#include "frames/frame_vector_math.h"
 #include "frames/second_pass_edge_swap.h"
 
 namespace metamorph {
 
 namespace {
-// Only pairs with a triangle under 9.9 degrees are tried (the second pass's kNarrowAngle).
-constexpr double kNarrowAngle = 0.015;
 constexpr int kSwapsPerFace = 4;
 
-struct D3 {
-  double x, y, z;
-};
-D3 minus(const Vec3& a, const Vec3& b) { return {a.x() - b.x(), a.y() - b.y(), a.z() - b.z()}; }
-double dot(const D3& a, const D3& b) { return (a.x * b.x + a.y * b.y) + a.z * b.z; }
-D3 cross(const D3& a, const D3& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
+using frame_math::cross;
+using frame_math::D3;
+using frame_math::dot;
+using frame_math::kNarrowAngle;
+using frame_math::minus;
+
 std::uint64_t key(int a, int b) {
   return (std::uint64_t{static_cast<std::uint32_t>(a)} << 32) | static_cast<std::uint32_t>(b);
 }

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 
+#include "frames/frame_vector_math.h"
 #include "transform/transform_context.h"
 
 namespace metamorph {
@@ -11,20 +12,15 @@ namespace metamorph {
 namespace {
 // The pass refines narrow triangles (the paper: interpolation "may result in several narrow
 // triangles"); an edge between two triangles that are both at least this good is left alone,
-// which skips most edges of a frame without looking them up. Aspect ratio 0.35; for the angle
-// criterion 1 - cos(9.9 degrees): measured on max-planck -> venus, refining up to 25.8 degrees
-// made 2.5 times the swaps (the player's frames 2.8 times slower) for the same angles.
+// which skips most edges of a frame without looking them up: aspect ratio 0.35, for the angle
+// criterion frame_math::kNarrowAngle.
 constexpr double kNarrowAspect = 0.35;
-constexpr double kNarrowAngle = 0.015;
 
-struct D3 {
-  double x, y, z;
-};
-D3 minus(const Vec3& a, const Vec3& b) { return {a.x() - b.x(), a.y() - b.y(), a.z() - b.z()}; }
-double dot(const D3& a, const D3& b) { return (a.x * b.x + a.y * b.y) + a.z * b.z; }
-D3 cross(const D3& a, const D3& b) {
-  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
+using frame_math::cross;
+using frame_math::D3;
+using frame_math::dot;
+using frame_math::kNarrowAngle;
+using frame_math::minus;
 }  // namespace
 
 double smallest_angle_quality(const Vec3& a, const Vec3& b, const Vec3& c) {
