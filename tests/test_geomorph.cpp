@@ -238,5 +238,36 @@ TEST(TriangleQuality, MeasuresAnglesAndAspectRatios) {
   EXPECT_NEAR(q.aspect_median, q.aspect_min, 1.0 / 4096);
 }
 
+// compute_geomorphs derives the final glides from the plain ones (Geomorph::with_overlay_removed)
+// instead of replaying every log again: they must be the glides the constructor builds.
+TEST(Geomorph, DerivedGlidesAreBuiltOnes) {
+  const ClosedRun run = generated_closed_run();
+  GeomorphOptions options;
+  options.overlay_min_jump = 0.0005;  // (more overlay glides, so more overlay-removed vertices)
+  const SurfaceGeomorph derived = compute_geomorphs(run.morph, options, 1);
+  const SurfaceGeomorph built = compute_geomorphs(run.morph, options, derived.overlays, 1);
+  ASSERT_EQ(derived.patches.size(), built.patches.size());
+  auto same = [](const Geomorph& a, const Geomorph& b, const SurfaceAnchor* x,
+                 const SurfaceAnchor* y) {
+    if (!x || !y) return !x && !y;
+    if (x->begin != y->begin || x->end != y->end || x->term_count != y->term_count) return false;
+    for (std::uint32_t k = 0; k < x->term_count; ++k)
+      if (a.terms(*x)[k].vertex != b.terms(*y)[k].vertex ||
+          a.terms(*x)[k].weight != b.terms(*y)[k].weight)
+        return false;
+    return true;
+  };
+  int instant = 0;  // removal anchors with an empty window: the overlay-removed vertices
+  for (std::size_t i = 0; i < built.patches.size(); ++i) {
+    const Geomorph &a = derived.patches[i], &b = built.patches[i];
+    for (int v = 0; v < run.morph.patches[i].problem.morph_vertex_count(); ++v) {
+      EXPECT_TRUE(same(a, b, a.insertion_anchor(v), b.insertion_anchor(v))) << i << " " << v;
+      EXPECT_TRUE(same(a, b, a.removal_anchor(v), b.removal_anchor(v))) << i << " " << v;
+      if (const SurfaceAnchor* r = b.removal_anchor(v); r && r->begin == r->end) ++instant;
+    }
+  }
+  EXPECT_GT(instant, 0);
+}
+
 }  // namespace
 }  // namespace metamorph

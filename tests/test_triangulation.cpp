@@ -256,5 +256,48 @@ TEST(Triangulation, RandomMutationsStayConsistentAndReplay) {
   }
 }
 
+TEST(Triangulation, FlipIsReplace) {
+  // flip() writes the state directly; it must be the one replace() of the two triangles by the
+  // flipped pair leaves (triangle ids, adjacency, incidences), or replays would diverge.
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> coordinate(1, 63);
+  std::vector<Point2> extra;
+  for (int i = 0; i < 120; ++i) extra.push_back({coordinate(rng) / 8.0, coordinate(rng) / 8.0});
+  const MorphProblem p = grid_problem(8, extra);
+  TransformContext ctx(p, CheckLevel::full);
+  for (int v = 81; v < 81 + 120; ++v) {  // an irregular mesh with a used free list
+    const auto loc = locate_vertex_split(ctx, v, -1);
+    if (loc.kind != Triangulation::Location::Kind::on_vertex) vertex_split(ctx, v, -1);
+  }
+  Triangulation flipped = ctx.triangulation, replaced = ctx.triangulation;
+  std::vector<int> ids_flipped, ids_replaced;
+  int flips = 0;
+  for (int step = 0; step < 3000; ++step) {
+    const Triangulation::EdgeRef e{static_cast<int>(rng() % flipped.triangle_capacity()),
+                                   static_cast<int>(rng() % 3)};
+    if (!flipped.is_alive(e.tri) || !flipped.is_flip_ok(e)) continue;
+    const Triangulation::Quad k = replaced.quad(e);
+    const int old_ids[2] = {k.tri, k.other};
+    const Face faces[2] = {{k.x, k.p, k.y}, {k.x, k.y, k.q}};
+    replaced.replace(old_ids, faces, &ids_replaced);
+    EXPECT_EQ(flipped.flip(e, &ids_flipped), (std::array<int, 2>{k.x, k.y}));
+    ASSERT_EQ(ids_flipped, ids_replaced);
+    ++flips;
+  }
+  EXPECT_GT(flips, 500);
+  flipped.check_consistency();
+  ASSERT_EQ(flipped.triangle_capacity(), replaced.triangle_capacity());
+  for (int t = 0; t < flipped.triangle_capacity(); ++t) {
+    ASSERT_EQ(flipped.is_alive(t), replaced.is_alive(t));
+    if (!flipped.is_alive(t)) continue;
+    EXPECT_EQ(flipped.triangle(t).v, replaced.triangle(t).v) << t;
+    EXPECT_EQ(flipped.triangle(t).n, replaced.triangle(t).n) << t;
+  }
+  for (int v = 0; v < flipped.vertex_capacity(); ++v)
+    EXPECT_EQ(flipped.vertex_triangle(v), replaced.vertex_triangle(v)) << v;
+  EXPECT_EQ(flipped.present_vertex_count(), replaced.present_vertex_count());
+  EXPECT_EQ(flipped.alive_triangle_count(), replaced.alive_triangle_count());
+}
+
 }  // namespace
 }  // namespace metamorph

@@ -51,15 +51,20 @@ Frame FrameBuilder::frame_at(double t, const Vec3* shaped) {
   if (!(t >= 0.0 && t <= 1.0)) throw UsageError("frame time must lie in [0, 1]");
   if (problem_.motion->interpolation == Interpolation::arap && !shaped && t > 0.0 && t < 1.0)
     throw InternalError("an arap frame needs the carrier's positions");
-  Triangulation frame = connectivity_at(t);
-  std::vector<Vec3> positions(problem_.vertices.size(), Vec3::Zero());
+  // The per-frame buffers are members: assigning keeps their storage from frame to frame.
+  Triangulation& frame = frame_;
+  frame = connectivity_at(t);
+  std::vector<Vec3>& positions = positions_;
+  positions.assign(problem_.vertices.size(), Vec3::Zero());
   motion_.reset(t, shaped);
   for (int v = 0; v < frame.vertex_capacity(); ++v)
     if (frame.has_vertex(v)) positions[v] = motion_.position(v);
   std::vector<const OverlayGlide*> glides;
   active_glides(t, glides);
-  std::vector<char> frozen;
-  std::vector<char> shown(problem_.vertices.size(), 0);  // vertices only a glide shows
+  std::vector<char>& frozen = frozen_;
+  frozen.clear();
+  std::vector<char>& shown = shown_;  // vertices only a glide shows
+  shown.assign(problem_.vertices.size(), 0);
   if (!glides.empty()) {
     frozen.assign(frame.triangle_capacity(), 0);
     for (const OverlayGlide* g : glides) {
@@ -102,7 +107,8 @@ Frame FrameBuilder::frame_at(double t, const Vec3* shaped) {
       return problem_.vertices[a].target_index < problem_.vertices[b].target_index;
     });
   }
-  std::vector<int> index_of(problem_.vertices.size(), -1);
+  std::vector<int>& index_of = index_of_;
+  index_of.assign(problem_.vertices.size(), -1);
   out.mesh.positions.reserve(ids.size());
   std::size_t k = 0;
   for (const OverlayGlide* g : glides)
@@ -202,10 +208,13 @@ Frame SurfaceFrameBuilder::frame_at(double t) {
   if (single_disk_)  // global ids = local ids
     return patches_.front().frame_at(t, shaped.empty() ? nullptr : shaped.data());
   const int nv = static_cast<int>(morph_.vertices.size());
-  std::vector<Vec3> local_shaped;
-  std::vector<Vec3> positions(nv);
-  std::vector<char> present(nv, 0);
-  std::vector<Face> faces;
+  std::vector<Vec3>& local_shaped = local_shaped_;
+  std::vector<Vec3>& positions = positions_;  // (members: their storage is reused)
+  positions.resize(nv);
+  std::vector<char>& present = present_;
+  present.assign(nv, 0);
+  std::vector<Face>& faces = faces_;
+  faces.clear();
   std::vector<Vec3> crossings;  // global id nv + i; patch-interior, so never shared
   Frame out;
   out.t = t;
@@ -218,7 +227,8 @@ Frame SurfaceFrameBuilder::frame_at(double t) {
     Frame local = patches_[p].frame_at(t, shaped.empty() ? nullptr : local_shaped.data());
     out.second_pass_swaps += local.second_pass_swaps;
     out.overlay_swaps += local.overlay_swaps;
-    std::vector<int> global_of_frame(local.morph_ids.size());
+    std::vector<int>& global_of_frame = global_of_frame_;
+    global_of_frame.resize(local.morph_ids.size());
     std::size_t crossing = 0;
     for (std::size_t i = 0; i < local.morph_ids.size(); ++i) {
       if (local.morph_ids[i] < 0) {
@@ -244,7 +254,8 @@ Frame SurfaceFrameBuilder::frame_at(double t) {
     std::sort(ids.begin(), ids.end(), [&](int a, int b) {
       return morph_.vertices[a].target_index < morph_.vertices[b].target_index;
     });
-  std::vector<int> index_of(nv + crossings.size(), -1);
+  std::vector<int>& index_of = index_of_;
+  index_of.assign(nv + crossings.size(), -1);
   out.mesh.positions.reserve(ids.size() + crossings.size());
   for (int i = 0; i < static_cast<int>(ids.size()); ++i) {
     index_of[ids[i]] = i;

@@ -74,6 +74,12 @@ class FrameBuilder {
   Triangulation initial_;
   Triangulation replay_;
   std::size_t applied_ = 0;
+  // frame_at's working buffers, kept so that a frame reuses the previous one's storage.
+  Triangulation frame_;
+  std::vector<Vec3> positions_;
+  std::vector<char> frozen_;
+  std::vector<char> shown_;
+  std::vector<int> index_of_;
 };
 
 /// The frame of a whole patched surface: every patch's FrameBuilder at the same t, glued along
@@ -92,6 +98,13 @@ class SurfaceFrameBuilder {
   std::shared_ptr<const ShapeTrajectories> own_trajectories_;
   const ShapeTrajectories* trajectories_ = nullptr;  ///< for Interpolation::arap
   std::vector<FrameBuilder> patches_;
+  // frame_at's working buffers (by global id), kept from frame to frame.
+  std::vector<Vec3> local_shaped_;
+  std::vector<Vec3> positions_;
+  std::vector<char> present_;
+  std::vector<Face> faces_;
+  std::vector<int> global_of_frame_;
+  std::vector<int> index_of_;
 };
 
 }  // namespace metamorph

@@ -149,25 +149,81 @@ Geomorph::Geomorph(const MorphProblem& problem, const OperationLog& log, Geomorp
   }
 }
 
-SurfaceGeomorph compute_geomorphs(const SurfaceMorph& morph, GeomorphOptions options, int threads) {
-  std::vector<OverlayGlides> overlays;
-  std::vector<OverlayGlideStats> stats(morph.patches.size());
-  if (options.overlays && options.window > 0.0) {
-    overlays.resize(morph.patches.size());
-    const double least = overlay_jump_floor(morph, options.overlay_min_jump);
-    parallel_for_largest_first(patch_sizes(morph), threads, [&](std::size_t i) {
-      const PatchMorph& p = morph.patches[i];
-      // Each group's jump with the vertex glides it would otherwise have; the groups that
-      // limit_overlay_glides would drop for it are skipped before their overlay is built.
-      const Geomorph anchors(p.problem, p.transformation.log, options);
-      const OverlayJumpFilter filter{&anchors, least};
-      overlays[i] = compute_overlay_glides(p.problem, p.transformation.log, options.window,
-                                           &stats[i], &filter);
-      measure_overlay_jumps(p.problem, anchors, overlays[i]);
-    });
+Geomorph Geomorph::with_overlay_removed(const MorphProblem& problem, const OperationLog& log,
+                                        const std::vector<char>& overlay_removed) const {
+  // Only the removal anchors of the overlay-removed vertices differ from this one's, and they
+  // need no replay: the hole triangulation is the log's own. A vertex's anchor is its last VRO
+  // whose hole holds it, as in the constructor.
+  Geomorph out = *this;
+  std::vector<Point2> domain;
+  domain.reserve(problem.vertices.size());
+  for (const MorphVertex& v : problem.vertices) domain.push_back(v.domain);
+  std::vector<std::optional<std::pair<double, Face>>> last(overlay_removed.size());
+  for (std::size_t i = 0; i < log.size(); ++i) {
+    const OperationLog::Entry& e = log.entry(i);
+    if (e.kind != OperationKind::vro || e.vertex < 0 ||
+        e.vertex >= static_cast<int>(overlay_removed.size()) || !overlay_removed[e.vertex])
+      continue;
+    if (const auto face = face_holding(domain, log.added(i), domain[e.vertex]))
+      last[e.vertex] = std::pair{e.time, *face};
   }
-  const long long dropped = overlays.empty() ? 0 : limit_overlay_glides(morph, overlays, options.overlay_min_jump);
-  SurfaceGeomorph out = compute_geomorphs(morph, options, std::move(overlays), threads);
+  for (std::size_t v = 0; v < last.size(); ++v) {
+    if (!last[v] || removal_[v] < 0) continue;
+    const auto& [time, f] = *last[v];
+    SurfaceAnchor& anchor = out.anchors_[removal_[v]];
+    anchor = {static_cast<std::uint32_t>(out.terms_.size()), 0, time, time};
+    const auto b = barycentric_weights(domain[f[0]], domain[f[1]], domain[f[2]], domain[v]);
+    for (int k = 0; k < 3; ++k)
+      if (b[k] != 0.0) {
+        out.terms_.push_back({f[k], b[k]});
+        ++anchor.term_count;
+      }
+  }
+  return out;
+}
+
+namespace {
+
+/// The vertices whose removal an overlay glide smooths (Geomorph's `overlay_removed`).
+std::vector<char> overlay_removed_vertices(const MorphProblem& problem,
+                                           const OverlayGlides& overlays) {
+  std::vector<char> removed(problem.vertices.size(), 0);
+  for (const OverlayPoint& q : overlays.points)
+    if (q.vertex >= 0 && q.old_terms == 1 && overlays.terms[q.first_term].vertex == q.vertex)
+      removed[q.vertex] = 1;
+  return removed;
+}
+
+}  // namespace
+
+SurfaceGeomorph compute_geomorphs(const SurfaceMorph& morph, GeomorphOptions options, int threads) {
+  if (!(options.overlays && options.window > 0.0)) return compute_geomorphs(morph, options, {}, threads);
+  std::vector<OverlayGlides> overlays(morph.patches.size());
+  std::vector<OverlayGlideStats> stats(morph.patches.size());
+  std::vector<Geomorph> plain(morph.patches.size());  // the vertex glides without overlays
+  const double least = overlay_jump_floor(morph, options.overlay_min_jump);
+  parallel_for_largest_first(patch_sizes(morph), threads, [&](std::size_t i) {
+    const PatchMorph& p = morph.patches[i];
+    // Each group's jump with the vertex glides it would otherwise have; the groups that
+    // limit_overlay_glides would drop for it are skipped before their overlay is built.
+    plain[i] = Geomorph(p.problem, p.transformation.log, options);
+    const OverlayJumpFilter filter{&plain[i], least};
+    overlays[i] = compute_overlay_glides(p.problem, p.transformation.log, options.window,
+                                         &stats[i], &filter);
+    measure_overlay_jumps(p.problem, plain[i], overlays[i]);
+  });
+  const long long dropped = limit_overlay_glides(morph, overlays, options.overlay_min_jump);
+  // The final glides from the plain ones (no second replay of the logs; the same glides as
+  // Geomorph(problem, log, options, overlay_removed), test Geomorph.DerivedGlidesAreBuiltOnes).
+  SurfaceGeomorph out;
+  out.options = options;
+  out.overlays = std::move(overlays);
+  out.patches.resize(morph.patches.size());
+  parallel_for_largest_first(patch_sizes(morph), threads, [&](std::size_t i) {
+    const PatchMorph& p = morph.patches[i];
+    out.patches[i] = plain[i].with_overlay_removed(
+        p.problem, p.transformation.log, overlay_removed_vertices(p.problem, out.overlays[i]));
+  });
   for (const OverlayGlides& o : out.overlays)
     out.overlay_stats.glides += static_cast<long long>(o.glides.size());
   for (const OverlayGlideStats& s : stats) {
@@ -189,12 +245,7 @@ SurfaceGeomorph compute_geomorphs(const SurfaceMorph& morph, GeomorphOptions opt
   parallel_for_largest_first(patch_sizes(morph), threads, [&](std::size_t i) {
     const PatchMorph& p = morph.patches[i];
     std::vector<char> overlay_removed;
-    if (i < out.overlays.size()) {
-      overlay_removed.assign(p.problem.vertices.size(), 0);
-      for (const OverlayPoint& q : out.overlays[i].points)
-        if (q.vertex >= 0 && q.old_terms == 1 && out.overlays[i].terms[q.first_term].vertex == q.vertex)
-          overlay_removed[q.vertex] = 1;
-    }
+    if (i < out.overlays.size()) overlay_removed = overlay_removed_vertices(p.problem, out.overlays[i]);
     out.patches[i] = Geomorph(p.problem, p.transformation.log, options, overlay_removed);
   });
   return out;
@@ -204,7 +255,8 @@ MotionAt::MotionAt(const MorphProblem& problem, const Geomorph* geomorph, double
     : problem_(problem),
       geomorph_(geomorph && !geomorph->empty() ? geomorph : nullptr),
       t_(t),
-      motion_(problem.motion_frame(t)) {
+      motion_(problem.motion_frame(t)),
+      shapes_(vertex_shapes(problem)) {
   if (geomorph_) memo_.resize(problem.vertices.size());
 }
 
@@ -225,14 +277,18 @@ MotionAt::Memo& MotionAt::memo(int v) {
 }
 
 Vec3 MotionAt::position(int v) {
-  if (!geomorph_) return problem_.position_at(v, motion_);
+  if (!geomorph_) return problem_.position_at(v, motion_, shapes_);
+  // Most vertices are outside their glides' windows at t: their position is the plain
+  // trajectory, which evaluate() returns without touching another vertex and the memo would
+  // only repeat (below the depth bound, where the memo path returns exactly that value too).
+  if (depth_ < kMaxGlideDepth && on_plain_trajectory(v)) return problem_.position_at(v, motion_, shapes_);
   Memo& m = memo(v);
   if (m.state == 2) return m.value;
   if (m.state == 1 || depth_ >= kMaxGlideDepth) {
     // A cycle (v glides onto a surface through a vertex that glides onto one through v), or a
     // chain too deep for the stack: use the last guess and solve by repeated passes below.
     cycle_ = true;
-    return m.has_value ? m.value : problem_.position_at(v, motion_);
+    return m.has_value ? m.value : problem_.position_at(v, motion_, shapes_);
   }
   if (depth_ > 0) return resolve(v);
   // The glides are linear in each other with weights below 1, so passes that start from the
@@ -245,6 +301,14 @@ Vec3 MotionAt::position(int v) {
     if (!cycle_ || pass + 1 == kCyclePasses) return value;
     for (int u : touched_) memo(u).state = 0;
   }
+}
+
+bool MotionAt::on_plain_trajectory(int v) const {
+  // The cases in which evaluate(v, false) returns problem_.position_at(v, motion_, shapes_) unchanged.
+  const SurfaceAnchor* in = geomorph_->insertion_anchor(v);
+  if (in && t_ < in->end) return false;
+  const SurfaceAnchor* out = geomorph_->removal_anchor(v);
+  return !out || (t_ < out->end && (t_ <= out->begin || out->end <= out->begin));
 }
 
 Vec3 MotionAt::resolve(int v) {
@@ -269,7 +333,7 @@ Vec3 MotionAt::anchor_point(const Geomorph& anchors, const SurfaceAnchor& anchor
 }
 
 Vec3 MotionAt::evaluate(int v, bool removal_complete) {
-  Vec3 p = problem_.position_at(v, motion_);
+  Vec3 p = problem_.position_at(v, motion_, shapes_);
   if (!geomorph_) return p;
   // Outside its lifetime a vertex is taken to sit on the surface it will split or has left:
   // a glide toward a surface that holds a vertex not inserted yet (or removed already) is then

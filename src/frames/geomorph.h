@@ -95,6 +95,11 @@ class Geomorph {
   Geomorph(const MorphProblem& problem, const OperationLog& log, GeomorphOptions options = {},
            const std::vector<char>& overlay_removed = {});
 
+  /// The glides the constructor gives with `overlay_removed` when this one was built without:
+  /// the same, but for those vertices' removal anchors (found from the log, without a replay).
+  Geomorph with_overlay_removed(const MorphProblem& problem, const OperationLog& log,
+                                const std::vector<char>& overlay_removed) const;
+
   bool empty() const { return anchors_.empty(); }
   const SurfaceAnchor* insertion_anchor(int v) const {
     return v < static_cast<int>(insertion_.size()) && insertion_[v] >= 0 ? &anchors_[insertion_[v]]
@@ -157,11 +162,14 @@ class MotionAt {
  private:
   Vec3 evaluate(int v, bool removal_complete);
   Vec3 resolve(int v);
+  /// Whether v sits on its plain trajectory at t_ (no glide of its own is under way).
+  bool on_plain_trajectory(int v) const;
 
   const MorphProblem& problem_;
   const Geomorph* geomorph_;
   double t_;
   MorphProblem::MotionFrame motion_;
+  VertexShapes shapes_;  ///< the vertices' shapes, kept for every t (the same positions)
   struct Memo {
     std::uint32_t epoch = 0;  ///< valid for the current time when equal to epoch_
     char state = 0;           ///< 0 not computed, 1 in progress, 2 done

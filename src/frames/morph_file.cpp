@@ -80,7 +80,7 @@ void write_problem(Writer& w, const PatchMorph& patch) {
     w.put(static_cast<std::int32_t>(e.vertex));
     w.put_count(log.removed(i).size());
     for (int t : log.removed(i)) w.put(static_cast<std::int32_t>(t));
-    w.put_faces({log.added(i).begin(), log.added(i).end()});
+    w.put_faces(log.added(i));
   }
 }
 
@@ -119,7 +119,7 @@ void write_overlays(Writer& w, const std::vector<OverlayGlides>& patches, std::s
             w.put(t.weight);
           }
       }
-      w.put_faces({o.faces_of(g).begin(), o.faces_of(g).end()});
+      w.put_faces(o.faces_of(g));
     }
   }
 }

@@ -30,6 +30,11 @@ struct MorphVertex {
   double removal = kNever;  ///< VRO stamp (kNever for vertices that survive to the target)
 };
 
+/// Per morph vertex, MotionFrame::source_shape and target_shape (see vertex_shapes below).
+struct VertexShapes {
+  std::vector<Vec3> source, target;
+};
+
 struct MorphProblem {
   std::vector<MorphVertex> vertices;  ///< source vertices first (same ids), then inserted ones
   std::vector<Face> source_faces;     ///< in morph ids (equal to source ids)
@@ -62,6 +67,29 @@ struct MorphProblem {
     return f.position(vertices[v].source, vertices[v].target);
   }
   Vec3 position_at(int v, double t) const { return position_at(v, motion_frame(t)); }
+  /// The same from the vertices' shapes kept by `shapes` (VertexShapes; may be empty).
+  Vec3 position_at(int v, const MotionFrame& f, const VertexShapes& shapes) const {
+    if (f.shaped && f.t > 0.0 && f.t < 1.0) return f.shaped[v];
+    if (!shapes.source.empty() && f.blends_shapes())
+      return f.blend_shapes(shapes.source[v], shapes.target[v]);
+    return f.position(vertices[v].source, vertices[v].target);
+  }
 };
+
+/// Every vertex's MotionFrame shapes under the problem's motion (empty for a linear one), which
+/// do not depend on t: a position at t is then one blend (the bits of position_at). For many
+/// positions at many times (the frames, the transformation's swap tests).
+inline VertexShapes vertex_shapes(const MorphProblem& problem) {
+  VertexShapes shapes;
+  const MotionFrame mid = problem.motion_frame(0.5);  // (a frame that blends, so `back` is set)
+  if (!mid.blends_shapes()) return shapes;
+  shapes.source.reserve(problem.vertices.size());
+  shapes.target.reserve(problem.vertices.size());
+  for (const MorphVertex& v : problem.vertices) {
+    shapes.source.push_back(mid.source_shape(v.source));
+    shapes.target.push_back(mid.target_shape(v.target));
+  }
+  return shapes;
+}
 
 }  // namespace metamorph

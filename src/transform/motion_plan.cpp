@@ -35,11 +35,20 @@ Vec3 MotionFrame::position(const Vec3& source, const Vec3& target) const {
   if (t <= 0.0) return source;
   if (t >= 1.0) return target;
   if (interpolation == Interpolation::linear) return (1.0 - t) * source + t * target;
-  const Placement &ps = source_placement, &pt = target_placement;
-  // Shapes blend in the source's orientation; the blend turns by the interpolated rotation.
-  // At t = 1 this is c_t + s_t * R * R^-1 * (g - c_t) / s_t = g (exactly, by the branch above).
-  const Vec3 source_shape = (source - ps.center) / ps.size;
-  const Vec3 target_shape = back * ((target - pt.center) / pt.size);
+  return blend_shapes(source_shape(source), target_shape(target));
+}
+
+// Shapes blend in the source's orientation; the blend turns by the interpolated rotation.
+// At t = 1 this is c_t + s_t * R * R^-1 * (g - c_t) / s_t = g (exactly, by position's branch).
+Vec3 MotionFrame::source_shape(const Vec3& source) const {
+  return (source - source_placement.center) / source_placement.size;
+}
+
+Vec3 MotionFrame::target_shape(const Vec3& target) const {
+  return back * ((target - target_placement.center) / target_placement.size);
+}
+
+Vec3 MotionFrame::blend_shapes(const Vec3& source_shape, const Vec3& target_shape) const {
   const Vec3 shape = (1.0 - t) * source_shape + t * target_shape;
   return center + size * (turn * shape);
 }

@@ -42,6 +42,15 @@ struct MotionFrame {
   /// The point at t of a vertex moving from `source` to `target`: exactly `source` at t <= 0
   /// and `target` at t >= 1.
   Vec3 position(const Vec3& source, const Vec3& target) const;
+
+  /// Whether position() blends the two shapes below (0 < t < 1, not linear).
+  bool blends_shapes() const { return t > 0.0 && t < 1.0 && interpolation != Interpolation::linear; }
+  /// A vertex's shapes, which do not depend on t (so they may be kept for all times; \pre
+  /// target_shape: a frame that blends_shapes(), where `back` is set).
+  Vec3 source_shape(const Vec3& source) const;
+  Vec3 target_shape(const Vec3& target) const;
+  /// position() from the two shapes, the same bits. \pre blends_shapes()
+  Vec3 blend_shapes(const Vec3& source_shape, const Vec3& target_shape) const;
 };
 
 /// The interpolation as resolved (never Interpolation::automatic), the placements and the

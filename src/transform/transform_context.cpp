@@ -14,7 +14,8 @@ TransformContext::TransformContext(const MorphProblem& p, CheckLevel level)
             return positions;
           }(),
           p.source_faces),
-      check_level(level) {
+      check_level(level),
+      shapes_(vertex_shapes(p)) {
   if (check_level == CheckLevel::full) triangulation.check_consistency();
 }
 
@@ -23,9 +24,13 @@ std::span<const int> TransformContext::apply(OperationKind kind, int vertex,
                                              std::span<const Face> new_tris) {
   log.append(now, kind, vertex, old_tris, new_tris);
   triangulation.replace(old_tris, new_tris, &scratch_ids_);
+  check_edit();
+  return scratch_ids_;
+}
+
+void TransformContext::check_edit() const {
   if (check_level == CheckLevel::local) triangulation.check_local(scratch_ids_);
   if (check_level == CheckLevel::full) triangulation.check_consistency();
-  return scratch_ids_;
 }
 
 double triangle_quality(const Vec3& a, const Vec3& b, const Vec3& c) {
@@ -39,15 +44,19 @@ double triangle_quality(const Vec3& a, const Vec3& b, const Vec3& c) {
 double TransformContext::quality(int a, int b, int c) const {
   if (!motion_at_now || motion_at_now->t != now) motion_at_now = problem.motion_frame(now);
   const MorphProblem::MotionFrame& frame = *motion_at_now;
-  return triangle_quality(problem.position_at(a, frame), problem.position_at(b, frame),
-                          problem.position_at(c, frame));
+  return triangle_quality(problem.position_at(a, frame, shapes_),
+                          problem.position_at(b, frame, shapes_),
+                          problem.position_at(c, frame, shapes_));
 }
 
 std::array<int, 2> TransformContext::swap(Triangulation::EdgeRef e, OperationKind kind) {
   const Triangulation::Quad k = triangulation.quad(e);
   const int old_ids[2] = {k.tri, k.other};
   const Face faces[2] = {{k.x, k.p, k.y}, {k.x, k.y, k.q}};
-  apply(kind, -1, old_ids, faces);
+  // apply() with the flip's own fast path (the same state as replace(), see Triangulation::flip).
+  log.append(now, kind, -1, old_ids, faces);
+  triangulation.flip(e, &scratch_ids_);
+  check_edit();
   return {k.x, k.y};
 }
 
@@ -58,8 +67,10 @@ bool TransformContext::try_improving_flip(Triangulation::EdgeRef e, OperationKin
   // once, not once per triangle.
   if (!motion_at_now || motion_at_now->t != now) motion_at_now = problem.motion_frame(now);
   const Vec3 corner[4] = {
-      problem.position_at(k.x, *motion_at_now), problem.position_at(k.p, *motion_at_now),
-      problem.position_at(k.y, *motion_at_now), problem.position_at(k.q, *motion_at_now)};
+      problem.position_at(k.x, *motion_at_now, shapes_),
+      problem.position_at(k.p, *motion_at_now, shapes_),
+      problem.position_at(k.y, *motion_at_now, shapes_),
+      problem.position_at(k.q, *motion_at_now, shapes_)};
   auto at = [&](int v) -> const Vec3& {
     return corner[v == k.x ? 0 : v == k.p ? 1 : v == k.y ? 2 : 3];
   };

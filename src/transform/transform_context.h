@@ -74,7 +74,11 @@ struct TransformContext {
   bool try_improving_flip(Triangulation::EdgeRef e, OperationKind kind);
 
  private:
+  /// The --check validation of the triangles the last edit added (scratch_ids_).
+  void check_edit() const;
+
   std::vector<int> scratch_ids_;
+  VertexShapes shapes_;  ///< the vertices' motion shapes, for the many positions at `now`
 };
 
 /// 3D aspect ratio area / perimeter^2, scaled so that an equilateral triangle scores 1.
