@@ -4,6 +4,7 @@
 // reading error is an InputError naming the file (frames/morph_file.cpp reads and writes with
 // these).
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <cstring>
@@ -36,10 +37,10 @@ class Writer {
   template <typename T>
   void put(const T& value) {
     static_assert(std::is_trivially_copyable_v<T>);
-    // (resize + memcpy inlines to a few stores; a range insert per field was 8 % of writing)
-    const std::size_t at = bytes_.size();
-    bytes_.resize(at + sizeof(T));
-    std::memcpy(bytes_.data() + at, &value, sizeof(T));
+    // (A store into reserved space: an insert or resize per field was ~1/4 of the image's cost.)
+    if (size_ + sizeof(T) > bytes_.size()) bytes_.resize(std::max<std::size_t>(2 * bytes_.size(), 4096));
+    std::memcpy(bytes_.data() + size_, &value, sizeof(T));
+    size_ += sizeof(T);
   }
   void put_vec3(const Vec3& v) {
     put(v.x());
@@ -57,10 +58,15 @@ class Writer {
     for (const Vec3& p : mesh.positions) put_vec3(p);
     put_faces(mesh.faces);
   }
-  std::vector<char>& bytes() { return bytes_; }
+  /// What was put (the writer is done with it: the caller may append to it or move it).
+  std::vector<char>& bytes() {
+    bytes_.resize(size_);
+    return bytes_;
+  }
 
  private:
-  std::vector<char> bytes_;
+  std::vector<char> bytes_;  ///< [0, size_) written, the rest reserved
+  std::size_t size_ = 0;
 };
 
 /// Reads fields from bytes[0, end) in order; running past `end` is a truncated file.
