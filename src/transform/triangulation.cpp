@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cstdint>
 #include <string>
-#include <unordered_map>
 
 #include "core/errors.h"
 
@@ -260,31 +259,26 @@ bool Triangulation::is_flip_ok(EdgeRef e) const {
 }
 
 std::array<int, 2> Triangulation::flip(EdgeRef e, std::vector<int>* new_ids) {
-  // The state replace({tri, other}, {(x, p, y), (x, y, q)}) leaves, written directly (the frames'
-  // second pass flips thousands of edges per frame): replace frees tri, then other, and
-  // allocates (x, p, y) from the free list's back, so it gets other's id and (x, y, q) tri's;
-  // the later triangle of a vertex is its incident one. Test: Triangulation.FlipIsReplace.
+  // replace({tri, other}, {(x, p, y), (x, y, q)})'s state, written directly: replace frees tri,
+  // then other, and allocates from the free list's back, so (x, p, y) gets other's id and
+  // (x, y, q) tri's; a vertex's incident triangle is its last new one. Test: FlipIsReplace.
   const Quad k = quad(e);
   if (k.other < 0) throw InternalError("flip() of a boundary edge");
-  const Triangle& a = triangles_[k.tri];  // (x, p, q) from corner e.i
-  const Triangle& b = triangles_[k.other];
-  const int j = b.v[0] == k.y ? 0 : (b.v[1] == k.y ? 1 : 2);  // (y, q, p) from corner j
-  const int n_qx = a.n[next3(e.i)], n_xp = a.n[prev3(e.i)];
-  const int n_py = b.n[next3(j)], n_yq = b.n[prev3(j)];
+  const Triangle a = triangles_[k.tri], b = triangles_[k.other];  // (x, p, q) from corner e.i
+  const int j = b.v[0] == k.y ? 0 : (b.v[1] == k.y ? 1 : 2);     // (y, q, p) from corner j
+  const int n_qx = a.n[next3(e.i)], n_xp = a.n[prev3(e.i)], n_py = b.n[next3(j)],
+            n_yq = b.n[prev3(j)];
   triangles_[k.other] = {{k.x, k.p, k.y}, {n_py, k.tri, n_xp}};
   triangles_[k.tri] = {{k.x, k.y, k.q}, {n_yq, n_qx, k.other}};
-  // The outside triangles across the sides that changed owner point back at the new one.
+  // Outside triangles across the sides that changed owner point back at the new one:
   auto relink = [&](int outside, int from, int to, int id) {
-    if (outside < 0) return;
-    Triangle& out = triangles_[outside];
-    for (int i = 0; i < 3; ++i)
-      if (out.v[next3(i)] == from && out.v[prev3(i)] == to) out.n[i] = id;
+    for (int i = 0; outside >= 0 && i < 3; ++i)
+      if (triangles_[outside].v[next3(i)] == from && triangles_[outside].v[prev3(i)] == to)
+        triangles_[outside].n[i] = id;
   };
   relink(n_xp, k.p, k.x, k.other);
   relink(n_yq, k.q, k.y, k.tri);
-  vertex_triangle_[k.x] = k.tri;
-  vertex_triangle_[k.y] = k.tri;
-  vertex_triangle_[k.q] = k.tri;
+  vertex_triangle_[k.x] = vertex_triangle_[k.y] = vertex_triangle_[k.q] = k.tri;
   vertex_triangle_[k.p] = k.other;
   if (new_ids) *new_ids = {k.other, k.tri};
   return {k.x, k.y};
