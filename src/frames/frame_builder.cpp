@@ -51,20 +51,15 @@ Frame FrameBuilder::frame_at(double t, const Vec3* shaped) {
   if (!(t >= 0.0 && t <= 1.0)) throw UsageError("frame time must lie in [0, 1]");
   if (problem_.motion->interpolation == Interpolation::arap && !shaped && t > 0.0 && t < 1.0)
     throw InternalError("an arap frame needs the carrier's positions");
-  // The per-frame buffers are members: assigning keeps their storage from frame to frame.
-  Triangulation& frame = frame_;
-  frame = connectivity_at(t);
-  std::vector<Vec3>& positions = positions_;
-  positions.assign(problem_.vertices.size(), Vec3::Zero());
+  Triangulation frame = connectivity_at(t);
+  std::vector<Vec3> positions(problem_.vertices.size(), Vec3::Zero());
   motion_.reset(t, shaped);
   for (int v = 0; v < frame.vertex_capacity(); ++v)
     if (frame.has_vertex(v)) positions[v] = motion_.position(v);
   std::vector<const OverlayGlide*> glides;
   active_glides(t, glides);
-  std::vector<char>& frozen = frozen_;
-  frozen.clear();
-  std::vector<char>& shown = shown_;  // vertices only a glide shows
-  shown.assign(problem_.vertices.size(), 0);
+  std::vector<char> frozen;
+  std::vector<char> shown(problem_.vertices.size(), 0);  // vertices only a glide shows
   if (!glides.empty()) {
     frozen.assign(frame.triangle_capacity(), 0);
     for (const OverlayGlide* g : glides) {
@@ -107,8 +102,7 @@ Frame FrameBuilder::frame_at(double t, const Vec3* shaped) {
       return problem_.vertices[a].target_index < problem_.vertices[b].target_index;
     });
   }
-  std::vector<int>& index_of = index_of_;
-  index_of.assign(problem_.vertices.size(), -1);
+  std::vector<int> index_of(problem_.vertices.size(), -1);
   out.mesh.positions.reserve(ids.size());
   std::size_t k = 0;
   for (const OverlayGlide* g : glides)

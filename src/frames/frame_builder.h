@@ -74,12 +74,6 @@ class FrameBuilder {
   Triangulation initial_;
   Triangulation replay_;
   std::size_t applied_ = 0;
-  // frame_at's working buffers, kept so that a frame reuses the previous one's storage.
-  Triangulation frame_;
-  std::vector<Vec3> positions_;
-  std::vector<char> frozen_;
-  std::vector<char> shown_;
-  std::vector<int> index_of_;
 };
 
 /// The frame of a whole patched surface: every patch's FrameBuilder at the same t, glued along
@@ -98,7 +92,8 @@ class SurfaceFrameBuilder {
   std::shared_ptr<const ShapeTrajectories> own_trajectories_;
   const ShapeTrajectories* trajectories_ = nullptr;  ///< for Interpolation::arap
   std::vector<FrameBuilder> patches_;
-  // frame_at's working buffers (by global id), kept from frame to frame.
+  // frame_at's working buffers (by global id), kept from frame to frame (one set per builder,
+  // as large as one frame; the patch builders keep none, they would add up to a whole mesh each).
   std::vector<Vec3> local_shaped_;
   std::vector<Vec3> positions_;
   std::vector<char> present_;
