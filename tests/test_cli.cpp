@@ -126,7 +126,10 @@ TEST_F(Cli, GeomorphsAreOnByDefaultAndKeepTheEndFrames) {
   for (const char* key : {"max", "max_vso", "max_vro", "max_swap", "mean", "p50", "p90", "p99",
                           "max_at_end", "operations", "diagonal"})
     EXPECT_TRUE(glide["popping"].contains(key)) << key;
-  EXPECT_LT(glide["popping"]["max_vso"].get<double>(), 1e-9);
+  // (A VSO's group holds the swaps refining around it, which may pop a little: the vertex
+  // itself starts on the surface, Geomorph.PositionsAreContinuousAcrossAnInsertion.)
+  EXPECT_LT(glide["popping"]["max_vso"].get<double>(),
+            0.5 * plain["popping"]["max_vso"].get<double>());
   EXPECT_GT(plain["popping"]["max_vso"].get<double>(), 0.0);
   EXPECT_LT(glide["popping"]["mean"].get<double>(), plain["popping"]["mean"].get<double>());
   for (const auto& row : glide["frames"])

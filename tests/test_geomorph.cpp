@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -61,7 +62,10 @@ TEST(Geomorph, InsertedVerticesStartOnTheSurfaceAndPoppingGoesDown) {
   ASSERT_EQ(plain.operations, smooth.operations);
   EXPECT_GT(plain.operations, 1000);
   EXPECT_GT(plain.max_vso, 1e-4) << "the plain trajectories should pop at VSOs";
-  EXPECT_LT(smooth.max_vso, 1e-9) << "a glide starts exactly on the surface it splits";
+  // A VSO's group holds the swaps refining around it, which may pop (below the overlay
+  // glides' threshold); that the vertex itself starts on the surface it splits is
+  // PositionsAreContinuousAcrossAnInsertion.
+  EXPECT_LT(smooth.max_vso, 0.5 * plain.max_vso) << "inserted vertices glide";
   EXPECT_LT(smooth.mean, plain.mean);
   EXPECT_LT(smooth.p90, plain.p90);
   EXPECT_LE(smooth.max_vro, plain.max_vro * 1.1);
@@ -138,7 +142,7 @@ TEST(Geomorph, OverlayJumpFilterKeepsTheSameGlides) {
     measure_overlay_jumps(p.problem, Geomorph(p.problem, p.transformation.log, options), every[i]);
     built += static_cast<long long>(every[i].glides.size());
   }
-  limit_overlay_glides(run.morph, every, options.overlay_min_jump);
+  limit_overlay_glides(run.morph, every, options.overlay_min_jump, options.overlay_min_window);
   long long kept = 0;
   ASSERT_EQ(filtered.overlays.size(), every.size());
   for (std::size_t i = 0; i < every.size(); ++i) {
@@ -220,6 +224,164 @@ TEST(Geomorph, OverlayGlidesAreCleanDisksOrNone) {
     const std::vector<std::array<int, 2>> pentagon = {{0, 1}, {1, 2}, {2, 3}, {3, 4}, {4, 0}};
     EXPECT_EQ(open, pentagon) << "the overlay's boundary is the region's";
   }
+}
+
+/// Distance from p to the closed triangle (a, b, c) (Ericson, Real-Time Collision Detection 5.1.5).
+double distance_to_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return (p - a).norm();
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return (p - b).norm();
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + d1 / (d1 - d3) * ab)).norm();
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return (p - c).norm();
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + d2 / (d2 - d6) * ac)).norm();
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
+    return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).norm();
+  const double denom = 1.0 / (va + vb + vc);
+  return (p - (a + ab * (vb * denom) + ac * (vc * denom))).norm();
+}
+
+/// The triangles of `x` whose three corners (rounded to `grid`) are no triangle of `y`: what
+/// changed between two frames a moment apart.
+std::vector<Face> changed_faces(const TriangleMesh& x, const TriangleMesh& y, double grid) {
+  using Key = std::array<long long, 9>;
+  auto key = [&](const TriangleMesh& m, const Face& f) {
+    std::array<std::array<long long, 3>, 3> c;
+    for (int i = 0; i < 3; ++i)
+      for (int k = 0; k < 3; ++k) c[i][k] = std::llround(m.positions[f[i]][k] / grid);
+    std::sort(c.begin(), c.end());
+    return Key{c[0][0], c[0][1], c[0][2], c[1][0], c[1][1], c[1][2], c[2][0], c[2][1], c[2][2]};
+  };
+  std::vector<Key> in_y;
+  for (const Face& f : y.faces) in_y.push_back(key(y, f));
+  std::sort(in_y.begin(), in_y.end());
+  std::vector<Face> out;
+  for (const Face& f : x.faces)
+    if (!std::binary_search(in_y.begin(), in_y.end(), key(x, f))) out.push_back(f);
+  return out;
+}
+
+/// The largest distance from points spread over the changed triangles of `x` (a barycentric
+/// grid, 66 points each) to the surface of `y`, and back.
+double changed_hausdorff(const TriangleMesh& x, const TriangleMesh& y, double grid) {
+  auto one_sided = [&](const TriangleMesh& from, const TriangleMesh& to) {
+    double worst = 0.0;
+    for (const Face& f : changed_faces(from, to, grid))
+      for (int i = 0; i <= 10; ++i)
+        for (int j = 0; i + j <= 10; ++j) {
+          const Vec3 p = (i * from.positions[f[0]] + j * from.positions[f[1]] +
+                          (10 - i - j) * from.positions[f[2]]) / 10.0;
+          double best = std::numeric_limits<double>::infinity();
+          for (const Face& g : to.faces)
+            best = std::min(best, distance_to_triangle(p, to.positions[g[0]],
+                                                       to.positions[g[1]], to.positions[g[2]]));
+          worst = std::max(worst, best);
+        }
+    return worst;
+  };
+  return std::max(one_sided(x, y), one_sided(y, x));
+}
+
+// The popping measure takes the operations of one stamp that edit connected triangles
+// together (a frame never shows the state between them). Its jump at a stamp bounds how far
+// any vertex of the frame just before is from the frame at the stamp, and back (the frames
+// themselves, no second pass, are the reference: points spread over the triangles that
+// change, their distance to the other frame's surface); the six largest stamps are checked.
+TEST(Geomorph, PoppingBoundsTheJumpBetweenTheFramesAroundAStamp) {
+  const ClosedRun run = generated_closed_run();
+  GeomorphOptions options;
+  options.overlays = false;  // every swap pops: many stamps with a jump to check
+  const SurfaceGeomorph glides = compute_geomorphs(run.morph, options, 1);
+  std::vector<double> stamps;
+  for (const PatchMorph& p : run.morph.patches)
+    for (std::size_t i = 0; i < p.transformation.log.size(); ++i)
+      if (const double t = p.transformation.log.entry(i).time; t > 0.01 && t < 0.99)
+        stamps.push_back(t);
+  std::sort(stamps.begin(), stamps.end());
+  stamps.erase(std::unique(stamps.begin(), stamps.end()), stamps.end());
+  // The jump of each stamp alone: per_frame of the times {s - eps, s}.
+  const double eps = 1e-9;
+  std::vector<double> times;
+  for (double s : stamps) times.push_back(s - eps), times.push_back(s);
+  const PoppingReport report = measure_popping(run.morph, glides, true, times);
+  std::vector<std::size_t> order(stamps.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return report.per_frame[2 * a + 1] > report.per_frame[2 * b + 1];
+  });
+  ASSERT_GT(order.size(), 6u);
+  SurfaceFrameBuilder frames(run.morph, {.second_pass = false, .flat_overlay_swaps = false,
+                                         .geomorph = &glides});
+  double largest_seen = 0.0;
+  for (std::size_t k = 0; k < 6; ++k) {
+    const double s = stamps[order[k]];
+    const double jump = report.per_frame[2 * order[k] + 1] * report.diagonal;
+    const TriangleMesh before = frames.frame_at(s - eps).mesh;
+    const TriangleMesh after = frames.frame_at(s).mesh;
+    const double seen = changed_hausdorff(before, after, 1e-6 * report.diagonal);
+    EXPECT_LE(seen, jump + 1e-6 * report.diagonal) << "t=" << s;
+    largest_seen = std::max(largest_seen, seen / jump);
+  }
+  // (A nearest-point distance is at most the jump at one domain point, and less where the
+  // surface slides along itself; a measure 3 times too large fails here.)
+  EXPECT_GT(largest_seen, 0.3) << "the frames show a jump of the measured size somewhere";
+}
+
+/// A made-up morph for limit_overlay_glides: 10 vertices (m + n - k = 10), four of them
+/// removed at 0.5, and one patch of glides with the given windows and extra vertices.
+SurfaceMorph ten_vertex_morph() {
+  SurfaceMorph morph;
+  morph.vertices.resize(10);
+  for (int v = 0; v < 10; ++v) {
+    MorphVertex& x = morph.vertices[v];
+    x.source_index = v;
+    x.source = x.target = Vec3(v, 0, 0);
+    if (v < 4) x.removal = 0.5; else x.target_index = v - 4;
+  }
+  morph.source_vertex_count = 10;
+  morph.target_vertex_count = 6;
+  morph.matched_vertices = 6;
+  return morph;
+}
+
+OverlayGlides made_up_glides(const std::vector<std::array<double, 2>>& windows, int extra) {
+  OverlayGlides o;
+  for (const auto& [begin, end] : windows) {
+    o.glides.push_back({.begin = begin, .end = end});
+    o.jumps.push_back(1.0);
+    o.extra_vertices.push_back(extra);
+    o.side_vertex.push_back(-1);
+  }
+  return o;
+}
+
+TEST(Geomorph, OverlayGlidesShortenTheirWindowToFitTheVertexBound) {
+  const SurfaceMorph morph = ten_vertex_morph();
+  // All 10 vertices until 0.5, then 6: a glide with 3 extra vertices fits only after 0.5.
+  std::vector<OverlayGlides> patches{
+      made_up_glides({{0.45, 0.505}, {0.45, 0.55}, {0.55, 0.65}}, 3)};
+  const OverlayGlideLimits limits = limit_overlay_glides(morph, patches, 0.0, 0.01);
+  EXPECT_EQ(limits.shortened, 1);
+  EXPECT_EQ(limits.dropped, 1) << "(0.5, 0.505) is shorter than the shortest window";
+  ASSERT_EQ(patches[0].glides.size(), 2u);
+  EXPECT_EQ(patches[0].glides[0].begin, 0.5) << "begins where the count allows it";
+  EXPECT_EQ(patches[0].glides[0].end, 0.55);
+  EXPECT_EQ(patches[0].glides[1].begin, 0.55) << "a window that fits stays whole";
+  // Three glides of 2 extra vertices over (0.5, 0.6), 6 vertices there: two fit, whole.
+  std::vector<OverlayGlides> crowded{
+      made_up_glides({{0.5, 0.6}, {0.5, 0.6}, {0.5, 0.6}}, 2)};
+  const OverlayGlideLimits c = limit_overlay_glides(morph, crowded, 0.0, 0.01);
+  EXPECT_EQ(c.dropped, 1) << "6 + 2 + 2 <= 10 < 6 + 2 + 2 + 2";
+  EXPECT_EQ(c.shortened, 0);
+  ASSERT_EQ(crowded[0].glides.size(), 2u);
+  EXPECT_EQ(crowded[0].glides[1].begin, 0.5);
 }
 
 TEST(TriangleQuality, MeasuresAnglesAndAspectRatios) {

@@ -166,7 +166,10 @@ SurfaceGeomorph compute_geomorphs(const SurfaceMorph& morph, GeomorphOptions opt
       measure_overlay_jumps(p.problem, anchors, overlays[i]);
     });
   }
-  const long long dropped = overlays.empty() ? 0 : limit_overlay_glides(morph, overlays, options.overlay_min_jump);
+  const OverlayGlideLimits limits =
+      overlays.empty() ? OverlayGlideLimits{}
+                       : limit_overlay_glides(morph, overlays, options.overlay_min_jump,
+                                              options.overlay_min_window);
   SurfaceGeomorph out = compute_geomorphs(morph, options, std::move(overlays), threads);
   for (const OverlayGlides& o : out.overlays)
     out.overlay_stats.glides += static_cast<long long>(o.glides.size());
@@ -176,7 +179,8 @@ SurfaceGeomorph compute_geomorphs(const SurfaceMorph& morph, GeomorphOptions opt
     out.overlay_stats.failed += s.failed;
     out.overlay_stats.empty_window += s.empty_window;
   }
-  out.overlays_dropped = dropped;
+  out.overlays_dropped = limits.dropped;
+  out.overlays_shortened = limits.shortened;
   return out;
 }
 

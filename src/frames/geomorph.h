@@ -37,6 +37,9 @@ struct GeomorphOptions {
   /// Overlay glides only for edits that jump by at least this much (relative to the larger
   /// bounding-box diagonal; frames/overlay_glide.h).
   double overlay_min_jump = 0.0025;
+  /// Shortest window an overlay glide may be shortened to where its whole window would break
+  /// the vertex bound (limit_overlay_glides); shorter, it is dropped (and pops).
+  double overlay_min_window = 0.01;
 };
 
 /// One term of an affine combination of morph vertex positions.
@@ -123,6 +126,7 @@ struct SurfaceGeomorph {
   std::vector<OverlayGlides> overlays;
   OverlayGlideStats overlay_stats;  ///< summed over the patches (computation only)
   long long overlays_dropped = 0;   ///< glides dropped for the vertex bound
+  long long overlays_shortened = 0;  ///< glides kept with a shorter window for it
 };
 
 /// Geomorph per patch, `threads` patches at a time (0: one per core); independent of it. With

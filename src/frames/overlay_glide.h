@@ -125,12 +125,18 @@ void measure_overlay_jumps(const MorphProblem& problem, const Geomorph& anchors,
 
 /// Keeps the glides that remove a jump of at least `min_jump` times the larger bounding-box
 /// diagonal of source and target (smaller jumps are not worth the extra, often narrow, overlay
-/// triangles), then drops glides (smallest removed jump first) until every frame time
-/// 0 < t < 1 has at most m + n - k vertices with the extra vertices of the glides shown at t.
+/// triangles), then, largest removed jump first, keeps each glide whose extra vertices fit
+/// under m + n - k at every frame time 0 < t < 1 where it is shown (with the glides kept
+/// before it): with its whole window, else with the longest window ending at its stamp that
+/// fits and is at least `min_window` long (its begin moved later), else not at all.
 /// Deterministic.
-/// \return the number of glides dropped for the vertex bound
-long long limit_overlay_glides(const SurfaceMorph& morph, std::vector<OverlayGlides>& patches,
-                               double min_jump);
+struct OverlayGlideLimits {
+  long long dropped = 0;    ///< glides dropped for the vertex bound
+  long long shortened = 0;  ///< glides kept with a shorter window for it
+};
+OverlayGlideLimits limit_overlay_glides(const SurfaceMorph& morph,
+                                        std::vector<OverlayGlides>& patches, double min_jump,
+                                        double min_window);
 
 /// The absolute jump limit_overlay_glides keeps glides from: min_jump times the larger
 /// bounding-box diagonal of source and target.

@@ -1,8 +1,10 @@
 // limit_overlay_glides (frames/overlay_glide.h): which overlay glides a morph keeps — the ones
 // that remove a jump worth their narrow triangles, side twins together, under the vertex bound.
 #include <algorithm>
+#include <limits>
 #include <array>
 #include <map>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -100,8 +102,122 @@ void pair_side_glides(const SurfaceMorph& morph, std::vector<OverlayGlides>& pat
   for (std::size_t p = 0; p < patches.size(); ++p) patches[p].retain(keep[p]);
 }
 
-long long limit_overlay_glides(const SurfaceMorph& morph, std::vector<OverlayGlides>& patches,
-                               double min_jump) {
+namespace {
+
+/// The frame vertex counts over time, as glides are kept: the times where a count can change
+/// (every stamp, every glide's begin and end, and each glide's shortest begin), element 2j of
+/// the tree the time x[j], element 2j + 1 the open interval (x[j], x[j + 1]).
+class VertexBudget {
+ public:
+  VertexBudget(const SurfaceMorph& morph, const std::vector<OverlayGlides>& patches,
+               double min_window)
+      : x_(times(morph, patches, min_window)), tree_(counts(morph)) {}
+
+  std::size_t index(double t) const {
+    return static_cast<std::size_t>(std::lower_bound(x_.begin(), x_.end(), t) - x_.begin());
+  }
+  double time(std::size_t j) const { return x_[j]; }
+  /// Whether `extra` more vertices shown over (x[b], x[last]) keep every time under `bound`.
+  bool fits(std::size_t b, std::size_t last, long long extra, long long bound) const {
+    return tree_.max(2 * b + 1, 2 * last) + extra <= bound;
+  }
+  void add(std::size_t b, std::size_t last, long long extra) { tree_.add(2 * b + 1, 2 * last, extra); }
+  /// The earliest b in [lo, hi) that fits, else hi: the tree's maximum over (x[b], x[last])
+  /// does not grow with b, so a binary search finds it.
+  std::size_t earliest_fit(std::size_t lo, std::size_t hi, std::size_t last, long long extra,
+                           long long bound) const {
+    while (lo < hi) {
+      const std::size_t mid = lo + (hi - lo) / 2;
+      if (fits(mid, last, extra, bound)) hi = mid; else lo = mid + 1;
+    }
+    return lo;
+  }
+
+ private:
+  static std::vector<double> times(const SurfaceMorph& morph,
+                                   const std::vector<OverlayGlides>& patches, double min_window) {
+    std::vector<double> x{0.0, 1.0};
+    for (const MorphVertex& v : morph.vertices) {
+      if (v.insertion > 0.0 && v.insertion < 1.0) x.push_back(v.insertion);
+      if (v.removal > 0.0 && v.removal < 1.0) x.push_back(v.removal);
+    }
+    for (const OverlayGlides& p : patches)
+      for (const OverlayGlide& g : p.glides) {
+        x.push_back(g.begin), x.push_back(g.end);
+        if (g.end - min_window > g.begin) x.push_back(g.end - min_window);
+      }
+    std::sort(x.begin(), x.end());
+    x.erase(std::unique(x.begin(), x.end()), x.end());
+    return x;
+  }
+  /// Vertices present at x[j] (and on the interval after it): insertion <= t < removal.
+  std::vector<long long> counts(const SurfaceMorph& morph) const {
+    std::vector<long long> delta(x_.size() + 1, 0);
+    for (const MorphVertex& v : morph.vertices) {
+      const std::size_t in = v.insertion > 0.0 ? index(std::min(v.insertion, 1.0)) : 0;
+      const std::size_t out = v.removal < 1.0 ? index(v.removal) : x_.size();
+      if (in < out) ++delta[in], --delta[out];
+    }
+    std::vector<long long> count(2 * x_.size(), 0);
+    long long running = 0;
+    for (std::size_t j = 0; j < x_.size(); ++j) {
+      running += delta[j];
+      count[2 * j] = count[2 * j + 1] = running;
+    }
+    return count;
+  }
+  std::vector<double> x_;
+  MaxTree tree_;
+};
+
+/// m + n - k of the refined meshes, and of the input files where they differ (Steiner vertices
+/// count in m and n but not in the files; stats.json's check uses the files).
+long long vertex_bound(const SurfaceMorph& morph) {
+  long long bound = static_cast<long long>(morph.source_vertex_count) +
+                    morph.target_vertex_count - morph.matched_vertices;
+  if (morph.source_mesh && morph.target_mesh)
+    bound = std::min(bound, static_cast<long long>(morph.source_mesh->positions.size() +
+                                                   morph.target_mesh->positions.size()) -
+                                morph.matched_vertices);
+  return bound;
+}
+
+/// One glide to place: its jump, where it is, its twin's {patch, glide} or {-1, -1}, and the
+/// extra vertices of both.
+struct Candidate {
+  double jump;
+  std::size_t patch, glide;
+  std::array<int, 2> twin;
+  long long extra;
+};
+
+/// The glides, largest jump first, twins once (the first of the two; extra vertices summed).
+std::vector<Candidate> candidates(const SurfaceMorph& morph,
+                                  const std::vector<OverlayGlides>& patches) {
+  const auto twin = glide_twins(morph, patches);
+  auto extra_of = [&](std::size_t p, std::size_t i) -> long long {
+    return patches[p].extra_vertices.empty() ? 0 : patches[p].extra_vertices[i];
+  };
+  std::vector<Candidate> order;
+  for (std::size_t p = 0; p < patches.size(); ++p)
+    for (std::size_t i = 0; i < patches[p].glides.size(); ++i) {
+      const auto [q, j] = twin[p][i];
+      if (q >= 0 && (static_cast<std::size_t>(q) < p ||
+                     (static_cast<std::size_t>(q) == p && static_cast<std::size_t>(j) < i)))
+        continue;
+      const double jump = patches[p].jumps.empty() ? 0.0 : patches[p].jumps[i];
+      order.push_back({jump, p, i, twin[p][i], extra_of(p, i) + (q >= 0 ? extra_of(q, j) : 0)});
+    }
+  std::stable_sort(order.begin(), order.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.jump > b.jump; });
+  return order;
+}
+
+}  // namespace
+
+OverlayGlideLimits limit_overlay_glides(const SurfaceMorph& morph,
+                                        std::vector<OverlayGlides>& patches, double min_jump,
+                                        double min_window) {
   const double least = overlay_jump_floor(morph, min_jump);
   pair_side_glides(morph, patches);
   for (OverlayGlides& p : patches) {
@@ -110,83 +226,52 @@ long long limit_overlay_glides(const SurfaceMorph& morph, std::vector<OverlayGli
       keep[i] = p.jumps[i] >= least;
     p.retain(keep);
   }
-  // m + n - k of the refined meshes, and of the input files where they differ (Steiner
-  // vertices count in m and n but not in the files; stats.json's check uses the files).
-  long long bound = static_cast<long long>(morph.source_vertex_count) +
-                    morph.target_vertex_count - morph.matched_vertices;
-  if (morph.source_mesh && morph.target_mesh)
-    bound = std::min(bound, static_cast<long long>(morph.source_mesh->positions.size() +
-                                                   morph.target_mesh->positions.size()) -
-                                morph.matched_vertices);
-  // Times where the count can change: every stamp and every glide's begin. Element 2j is the
-  // time X[j], element 2j + 1 the open interval (X[j], X[j + 1]).
-  std::vector<double> x{0.0, 1.0};
-  for (const MorphVertex& v : morph.vertices) {
-    if (v.insertion > 0.0 && v.insertion < 1.0) x.push_back(v.insertion);
-    if (v.removal > 0.0 && v.removal < 1.0) x.push_back(v.removal);
-  }
-  for (const OverlayGlides& p : patches)
-    for (const OverlayGlide& g : p.glides) x.push_back(g.begin), x.push_back(g.end);
-  std::sort(x.begin(), x.end());
-  x.erase(std::unique(x.begin(), x.end()), x.end());
-  auto index = [&](double t) {
-    return static_cast<std::size_t>(std::lower_bound(x.begin(), x.end(), t) - x.begin());
-  };
-  // Vertices present at X[j] (and on the interval after it): insertion <= t < removal.
-  std::vector<long long> delta(x.size() + 1, 0);
-  for (const MorphVertex& v : morph.vertices) {
-    const std::size_t in = v.insertion > 0.0 ? index(std::min(v.insertion, 1.0)) : 0;
-    const std::size_t out = v.removal < 1.0 ? index(v.removal) : x.size();
-    if (in < out) ++delta[in], --delta[out];
-  }
-  std::vector<long long> count(2 * x.size(), 0);
-  long long running = 0;
-  for (std::size_t j = 0; j < x.size(); ++j) {
-    running += delta[j];
-    count[2 * j] = count[2 * j + 1] = running;
-  }
-  MaxTree tree(count);
-  struct Candidate {
-    double jump;
-    std::size_t patch, glide;
-  };
-  std::vector<Candidate> order;
-  for (std::size_t p = 0; p < patches.size(); ++p)
-    for (std::size_t i = 0; i < patches[p].glides.size(); ++i)
-      order.push_back({patches[p].jumps.empty() ? 0.0 : patches[p].jumps[i], p, i});
-  std::stable_sort(order.begin(), order.end(),
-                   [](const Candidate& a, const Candidate& b) { return a.jump > b.jump; });
-  std::vector<std::vector<char>> keep(patches.size()), decided(patches.size());
-  for (std::size_t p = 0; p < patches.size(); ++p) {
-    keep[p].assign(patches[p].glides.size(), 0);
-    decided[p].assign(patches[p].glides.size(), 0);
-  }
-  // Twins (one window) are kept or dropped together, their extra vertices added up.
-  const auto twin = glide_twins(morph, patches);
-  auto extra_of = [&](std::size_t p, std::size_t i) -> long long {
-    return patches[p].extra_vertices.empty() ? 0 : patches[p].extra_vertices[i];
-  };
-  long long dropped = 0;
-  for (const Candidate& c : order) {
-    if (decided[c.patch][c.glide]) continue;
-    const OverlayGlide& g = patches[c.patch].glides[c.glide];
-    const auto [q, j] = twin[c.patch][c.glide];
-    long long extra = extra_of(c.patch, c.glide);
-    if (q >= 0) extra += extra_of(q, j), decided[q][j] = 1;
-    // Shown for begin < t < end: elements 2 * index(begin) + 1 .. 2 * index(end) - 1.
-    const std::size_t lo = 2 * index(g.begin) + 1, hi = 2 * index(g.end);
-    if (extra > 0 && lo < hi) {
-      if (tree.max(lo, hi) + extra > bound) {
-        dropped += q >= 0 ? 2 : 1;
-        continue;
-      }
-      tree.add(lo, hi, extra);
+  const long long bound = vertex_bound(morph);
+  VertexBudget budget(morph, patches, min_window);
+  const std::vector<Candidate> order = candidates(morph, patches);
+  // First as many glides as fit, each with its shortest window (its own, or the last
+  // min_window before its stamp), largest jump first; then, in the same order, each window
+  // made as long as what is left allows, up to its own. A glide's old triangles are alive over
+  // any part of its window, so a later begin is always valid.
+  std::vector<std::size_t> shortest(order.size());
+  std::vector<char> kept(order.size(), 0);
+  OverlayGlideLimits out;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const OverlayGlide& g = patches[order[k].patch].glides[order[k].glide];
+    const std::size_t last = budget.index(g.end);
+    shortest[k] = std::max(budget.index(g.begin), budget.index(g.end - min_window));
+    if (order[k].extra <= 0 || shortest[k] >= last) {
+      kept[k] = 1;
+      continue;
     }
-    keep[c.patch][c.glide] = 1;
-    if (q >= 0) keep[q][j] = 1;
+    if (!budget.fits(shortest[k], last, order[k].extra, bound)) {
+      out.dropped += order[k].twin[0] >= 0 ? 2 : 1;
+      continue;
+    }
+    budget.add(shortest[k], last, order[k].extra);
+    kept[k] = 1;
+  }
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    OverlayGlide& g = patches[order[k].patch].glides[order[k].glide];
+    const std::size_t first = budget.index(g.begin), last = budget.index(g.end);
+    if (!kept[k] || order[k].extra <= 0 || shortest[k] >= last || first == shortest[k]) continue;
+    budget.add(shortest[k], last, -order[k].extra);
+    const std::size_t b = budget.earliest_fit(first, shortest[k], last, order[k].extra, bound);
+    budget.add(b, last, order[k].extra);
+    if (b == first) continue;
+    g.begin = budget.time(b);
+    if (const auto [q, j] = order[k].twin; q >= 0) patches[q].glides[j].begin = g.begin;
+    ++out.shortened;
+  }
+  std::vector<std::vector<char>> keep(patches.size());
+  for (std::size_t p = 0; p < patches.size(); ++p) keep[p].assign(patches[p].glides.size(), 0);
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    if (!kept[k]) continue;
+    keep[order[k].patch][order[k].glide] = 1;
+    if (const auto [q, j] = order[k].twin; q >= 0) keep[q][j] = 1;
   }
   for (std::size_t p = 0; p < patches.size(); ++p) patches[p].retain(keep[p]);
-  return dropped;
+  return out;
 }
 
 }  // namespace metamorph

@@ -1,15 +1,19 @@
 #pragma once
 // Popping, measured: how far the surface jumps at each connectivity operation beyond the smooth
 // motion of its vertices. Positions are continuous in t, so any jump comes from the change of
-// connectivity at the operation's stamp; it is measured exactly where the piecewise-linear
-// difference between the surface before and after is largest:
-//   - VSO: at the inserted vertex (the difference is linear on each new triangle and zero at
-//     the host's corners);
-//   - VRO: at the removed vertex and at every crossing of a new hole edge with an old spoke
-//     (the vertices of the overlay of the old star and the new hole triangulation);
-//   - ESO: at the crossing of the two diagonals;
-//   - an operation an overlay glide smooths (frames/overlay_glide.h): no jump (at its stamp the
-//     overlay it replaces is the new surface exactly; the glide itself is continuous motion).
+// connectivity at the operation's stamp. The operations of one stamp that edit connected
+// triangles (one group, as frames/overlay_glide.h groups them: a first pass's chain of swaps, a
+// VRO and the swaps after it, a VSO and its refinement swaps) change the surface together — no
+// frame shows the state between them — so each gets its group's jump: the largest distance
+// between the surface before the stamp (the group's old triangles) and after it (its new
+// ones), exact, at the vertices of their overlay where the piecewise-linear difference is
+// largest (a vertex only one side has, against the other side's triangle holding it; every
+// crossing of an old and a new edge). A lone VSO is measured at the inserted vertex, a lone
+// VRO at the removed vertex and the crossings of its spokes with the hole's edges, a lone swap
+// at the crossing of the two diagonals. The operations of a group an overlay glide smooths
+// make no jump (at its stamp the overlay it replaces is the new surface exactly; the glide
+// itself is continuous motion). The per-kind maxima below are those of the groups holding an
+// operation of that kind.
 // Jumps are relative to the larger bounding-box diagonal of source and target.
 
 #include <array>

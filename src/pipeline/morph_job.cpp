@@ -409,7 +409,8 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
         {"patch_side_groups", g.overlay_stats.side_groups},
         {"empty_window", g.overlay_stats.empty_window},
         {"inconsistent", g.overlay_stats.failed},
-        {"dropped_for_vertex_bound", g.overlays_dropped}};
+        {"dropped_for_vertex_bound", g.overlays_dropped},
+        {"shortened_for_vertex_bound", g.overlays_shortened}};
   }
   stats["bytes"] = output_sizes(job, times, staging.path(), overlay);
   seconds["total"] = seconds_since(start);
