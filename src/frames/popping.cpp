@@ -28,31 +28,43 @@ struct StampGroup {
   bool glided = false;
 };
 
-std::vector<int> vertices_of(const std::vector<Face>& faces) {
-  std::vector<int> out;
+/// Buffers reused from stamp to stamp (the measure visits every stamp of every patch).
+struct StampScratch {
+  std::vector<int> parent, new_ids, made, slot, owner;
+  std::vector<char> glided;
+  std::vector<Face> old_faces;  ///< removed triangles that existed before the stamp, by owner
+  std::vector<StampGroup> groups;
+  std::size_t used = 0;  ///< groups[0, used) are this stamp's
+  std::vector<int> old_v, new_v;
+  std::vector<std::array<int, 2>> edges_a, edges_b, old_e, new_e;
+};
+
+void vertices_of(const std::vector<Face>& faces, std::vector<int>& out) {
+  out.clear();
   for (const Face& f : faces) out.insert(out.end(), f.begin(), f.end());
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
-  return out;
 }
 
-/// The edges of `faces` that are not edges of `other`, each once as (min, max).
-std::vector<std::array<int, 2>> edges_not_in(const std::vector<Face>& faces,
-                                             const std::vector<Face>& other) {
-  auto edges = [](const std::vector<Face>& list) {
-    std::vector<std::array<int, 2>> out;
-    for (const Face& f : list)
-      for (int i = 0; i < 3; ++i)
-        out.push_back({std::min(f[i], f[(i + 1) % 3]), std::max(f[i], f[(i + 1) % 3])});
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
-    return out;
-  };
-  const auto mine = edges(faces), theirs = edges(other);
-  std::vector<std::array<int, 2>> out;
-  std::set_difference(mine.begin(), mine.end(), theirs.begin(), theirs.end(),
-                      std::back_inserter(out));
-  return out;
+void edges_of(const std::vector<Face>& faces, std::vector<std::array<int, 2>>& out) {
+  out.clear();
+  for (const Face& f : faces)
+    for (int i = 0; i < 3; ++i)
+      out.push_back({std::min(f[i], f[(i + 1) % 3]), std::max(f[i], f[(i + 1) % 3])});
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+}
+
+/// The edges of the group's old triangles that are not edges of its new ones, and back.
+void edges_only_on_one_side(const StampGroup& g, StampScratch& s) {
+  edges_of(g.old_faces, s.edges_a);
+  edges_of(g.new_faces, s.edges_b);
+  s.old_e.clear();
+  s.new_e.clear();
+  std::set_difference(s.edges_a.begin(), s.edges_a.end(), s.edges_b.begin(), s.edges_b.end(),
+                      std::back_inserter(s.old_e));
+  std::set_difference(s.edges_b.begin(), s.edges_b.end(), s.edges_a.begin(), s.edges_a.end(),
+                      std::back_inserter(s.new_e));
 }
 
 /// The largest distance between the surface before the group's stamp (its old triangles) and
@@ -60,8 +72,11 @@ std::vector<std::array<int, 2>> edges_not_in(const std::vector<Face>& faces,
 /// largest at an overlay vertex — a vertex only one side has (on the other side: the point of
 /// the triangle holding it), or a crossing of an old-only and a new-only edge. A vertex the
 /// group removes is taken where its glide left it (an instant before the stamp).
-double group_jump(const std::vector<Point2>& domain, MotionAt& motion, const StampGroup& g) {
-  const std::vector<int> old_v = vertices_of(g.old_faces), new_v = vertices_of(g.new_faces);
+double group_jump(const std::vector<Point2>& domain, MotionAt& motion, const StampGroup& g,
+                  StampScratch& s) {
+  vertices_of(g.old_faces, s.old_v);
+  vertices_of(g.new_faces, s.new_v);
+  const std::vector<int>&old_v = s.old_v, &new_v = s.new_v;
   auto removed = [&](int v) { return !std::binary_search(new_v.begin(), new_v.end(), v); };
   auto before = [&](int v) { return removed(v) ? motion.position_before_removal(v) : motion.position(v); };
   auto after = [&](int v) { return motion.position(v); };
@@ -79,10 +94,9 @@ double group_jump(const std::vector<Point2>& domain, MotionAt& motion, const Sta
   for (int v : new_v)
     if (!std::binary_search(old_v.begin(), old_v.end(), v))
       if (const auto q = surface(g.old_faces, domain[v], before)) jump = std::max(jump, (after(v) - *q).norm());
-  const auto old_e = edges_not_in(g.old_faces, g.new_faces);
-  const auto new_e = edges_not_in(g.new_faces, g.old_faces);
-  for (const auto& [p, q] : old_e)
-    for (const auto& [x, y] : new_e) {
+  edges_only_on_one_side(g, s);
+  for (const auto& [p, q] : s.old_e)
+    for (const auto& [x, y] : s.new_e) {
       if (!segments_cross_properly(domain[p], domain[q], domain[x], domain[y])) continue;
       const auto [u, w] = segment_crossing(domain[p], domain[q], domain[x], domain[y]);
       const Vec3 b = (1.0 - u) * before(p) + u * before(q);
@@ -92,54 +106,65 @@ double group_jump(const std::vector<Point2>& domain, MotionAt& motion, const Sta
   return jump;
 }
 
-/// The operations of one stamp, log entries [first, end), applied to `replay` and grouped.
-/// `marked`: triangles an overlay glide ending at the stamp replaces.
-std::vector<StampGroup> apply_stamp(const OperationLog& log, std::size_t first, std::size_t end,
-                                    Triangulation& replay, const std::vector<char>& marked,
-                                    std::vector<int>& made_by) {
-  std::vector<int> parent(end - first), new_ids;
-  for (std::size_t k = 0; k < parent.size(); ++k) parent[k] = static_cast<int>(k);
+/// The operations of one stamp, log entries [first, end), applied to `replay` and grouped into
+/// s.groups[0, s.used). `marked`: triangles an overlay glide ending at the stamp replaces.
+void apply_stamp(const OperationLog& log, std::size_t first, std::size_t end,
+                 Triangulation& replay, const std::vector<char>& marked,
+                 std::vector<int>& made_by, StampScratch& s) {
+  const std::size_t n = end - first;
+  s.parent.resize(n);
+  for (std::size_t k = 0; k < n; ++k) s.parent[k] = static_cast<int>(k);
   auto root = [&](int i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
+    while (s.parent[i] != i) i = s.parent[i] = s.parent[s.parent[i]];
     return i;
   };
-  std::vector<std::vector<Face>> old_faces(parent.size());
-  std::vector<char> glided(parent.size(), 0);
-  std::vector<int> made;  // triangles made at this stamp (some removed again)
+  s.old_faces.clear();
+  s.owner.clear();
+  s.glided.assign(n, 0);
+  s.made.clear();  // triangles made at this stamp (some removed again)
   for (std::size_t i = first; i < end; ++i) {
     const int local = static_cast<int>(i - first);
     for (int tri : log.removed(i)) {
-      if (tri < static_cast<int>(marked.size()) && marked[tri]) glided[local] = 1;
+      if (tri < static_cast<int>(marked.size()) && marked[tri]) s.glided[local] = 1;
       if (tri < static_cast<int>(made_by.size()) && made_by[tri] >= 0) {
-        parent[root(local)] = root(made_by[tri]);
+        s.parent[root(local)] = root(made_by[tri]);
         made_by[tri] = -1;
       } else {
-        old_faces[local].push_back(replay.triangle(tri).v);
+        s.old_faces.push_back(replay.triangle(tri).v);
+        s.owner.push_back(local);
       }
     }
-    replay.replace(log.removed(i), log.added(i), &new_ids);
-    for (int tri : new_ids) {
+    replay.replace(log.removed(i), log.added(i), &s.new_ids);
+    for (int tri : s.new_ids) {
       if (tri >= static_cast<int>(made_by.size())) made_by.resize(tri + 1, -1);
       made_by[tri] = local;
-      made.push_back(tri);
+      s.made.push_back(tri);
     }
   }
-  std::vector<int> slot(parent.size(), -1);
-  std::vector<StampGroup> groups;
-  for (std::size_t k = 0; k < parent.size(); ++k) {
-    const int r = root(static_cast<int>(k));
-    if (slot[r] < 0) slot[r] = static_cast<int>(groups.size()), groups.emplace_back();
-    StampGroup& g = groups[slot[r]];
+  s.slot.assign(n, -1);
+  s.used = 0;
+  auto group_of = [&](int op) -> StampGroup& {
+    const int r = root(op);
+    if (s.slot[r] < 0) {
+      s.slot[r] = static_cast<int>(s.used++);
+      if (s.groups.size() < s.used) s.groups.emplace_back();
+      StampGroup& g = s.groups[s.used - 1];
+      g.old_faces.clear(), g.new_faces.clear(), g.ops.clear(), g.glided = false;
+    }
+    return s.groups[s.slot[r]];
+  };
+  for (std::size_t k = 0; k < n; ++k) {
+    StampGroup& g = group_of(static_cast<int>(k));
     g.ops.push_back(first + k);
-    g.old_faces.insert(g.old_faces.end(), old_faces[k].begin(), old_faces[k].end());
-    g.glided = g.glided || glided[k];
+    g.glided = g.glided || s.glided[k];
   }
-  for (int tri : made)
+  for (std::size_t j = 0; j < s.old_faces.size(); ++j)
+    group_of(s.owner[j]).old_faces.push_back(s.old_faces[j]);
+  for (int tri : s.made)
     if (made_by[tri] >= 0) {
-      groups[slot[root(made_by[tri])]].new_faces.push_back(replay.triangle(tri).v);
+      group_of(made_by[tri]).new_faces.push_back(replay.triangle(tri).v);
       made_by[tri] = -1;
     }
-  return groups;
 }
 
 std::vector<Pop> patch_pops(const MorphProblem& problem, const OperationLog& log,
@@ -157,12 +182,14 @@ std::vector<Pop> patch_pops(const MorphProblem& problem, const OperationLog& log
   const bool glides = use_geomorph && overlays && !overlays->empty();
   std::vector<char> mark;
   std::vector<int> made_by;
+  StampScratch scratch;
+  std::vector<int> marked;
   std::size_t next_glide = 0;
   for (std::size_t first = 0; first < log.size();) {
     const double stamp = log.entry(first).time;
     std::size_t end = first + 1;
     while (end < log.size() && log.entry(end).time == stamp) ++end;
-    std::vector<int> marked;
+    marked.clear();
     if (glides) {
       const std::vector<OverlayGlide>& list = overlays->glides;
       while (next_glide < list.size() && list[next_glide].end < stamp) ++next_glide;
@@ -173,11 +200,12 @@ std::vector<Pop> patch_pops(const MorphProblem& problem, const OperationLog& log
           marked.push_back(tri);
         }
     }
-    const std::vector<StampGroup> groups = apply_stamp(log, first, end, replay, mark, made_by);
+    apply_stamp(log, first, end, replay, mark, made_by, scratch);
     for (int tri : marked) mark[tri] = 0;
     motion.reset(stamp);
-    for (const StampGroup& g : groups) {
-      const double jump = g.glided ? 0.0 : group_jump(domain, motion, g);
+    for (std::size_t k = 0; k < scratch.used; ++k) {
+      const StampGroup& g = scratch.groups[k];
+      const double jump = g.glided ? 0.0 : group_jump(domain, motion, g, scratch);
       for (std::size_t i : g.ops) pops[i] = {stamp, log.entry(i).kind, jump, g.glided};
     }
     first = end;
