@@ -212,7 +212,8 @@ SurfaceGeomorph compute_geomorphs(const SurfaceMorph& morph, GeomorphOptions opt
                                          &stats[i], &filter);
     measure_overlay_jumps(p.problem, plain[i], overlays[i]);
   });
-  const long long dropped = limit_overlay_glides(morph, overlays, options.overlay_min_jump);
+  const OverlayGlideLimits limits = limit_overlay_glides(morph, overlays, options.overlay_min_jump,
+                                                         options.overlay_min_window);
   // The final glides from the plain ones (no second replay of the logs; the same glides as
   // Geomorph(problem, log, options, overlay_removed), test Geomorph.DerivedGlidesAreBuiltOnes).
   SurfaceGeomorph out;
@@ -232,7 +233,8 @@ SurfaceGeomorph compute_geomorphs(const SurfaceMorph& morph, GeomorphOptions opt
     out.overlay_stats.failed += s.failed;
     out.overlay_stats.empty_window += s.empty_window;
   }
-  out.overlays_dropped = dropped;
+  out.overlays_dropped = limits.dropped;
+  out.overlays_shortened = limits.shortened;
   return out;
 }
 
