@@ -8,6 +8,8 @@
 //                        [--no-refine] [--pair SOURCE TARGET PAIRS]...
 //
 // --symmetry: the stage with CorrespondenceOptions::symmetry on (the mirror planes).
+// --landmark-weight W: the refinement's landmark pulls (NonrigidOptions::landmark_weight; 0: off).
+// --landmark-level K: the stage of K eigenfunctions from which they pull (landmark_level).
 // --no-refine: the stage without the non-rigid refinement of the chosen map
 // (CorrespondenceOptions::refine off: the map as ZoomOut leaves it).
 // --pair SOURCE TARGET PAIRS (repeatable): these pairs only (e.g. bench/cross_pairs.py's
@@ -20,6 +22,7 @@
 #include <chrono>
 #include <ctime>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <string>
@@ -52,6 +55,8 @@ bool report_candidates = false;
 bool use_symmetry = false;
 bool refine = true;
 bool cues = false;  // --cues: CorrespondenceOptions::bilateral on
+int landmark_level = -1;  // --landmark-level K: NonrigidOptions::landmark_level (-1: default)
+double landmark_weight = -1.0;  // --landmark-weight W: NonrigidOptions::landmark_weight (-1: default)
 int seed_count = 0;
 int starts = 0;
 int intrinsic = -1;  // --intrinsic N: CorrespondenceOptions::intrinsic_starts (-1: the default)  // --starts N: CorrespondenceOptions::extrinsic_starts (0: the default)  // --seeds N: the first N landmarks seed the stage
@@ -94,6 +99,8 @@ void run(const Row& row, int runs) {
   options.symmetry = use_symmetry;
   options.refine = refine;
   options.bilateral = cues;
+  if (landmark_weight >= 0.0) options.nonrigid.landmark_weight = landmark_weight;
+  if (landmark_level >= 0) options.nonrigid.landmark_level = landmark_level;
   if (starts > 0) options.extrinsic_starts = starts;
   if (intrinsic >= 0) options.intrinsic_starts = intrinsic;
   for (int i = 0; i < seed_count && i < static_cast<int>(row.landmarks.size()); ++i)
@@ -145,6 +152,10 @@ int main(int argc, char** argv) {
       use_symmetry = true;
     else if (!std::strcmp(argv[i], "--no-refine"))
       refine = false;
+    else if (!std::strcmp(argv[i], "--landmark-weight") && i + 1 < argc)
+      landmark_weight = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--landmark-level") && i + 1 < argc)
+      landmark_level = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--cues"))
       cues = true;
     else if (!std::strcmp(argv[i], "--intrinsic") && i + 1 < argc)

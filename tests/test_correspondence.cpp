@@ -142,12 +142,63 @@ TEST(NonrigidRefinement, PullsASlidMapBackOntoADeformedCopy) {
   const SpectralShape tgt = make_spectral_shape(target);
   ASSERT_EQ(src.proxy.mesh.num_vertices(), source.num_vertices());  // its own proxy
   const double before = median_error(target, map, target.positions);
-  const std::vector<int> refined = refine_nonrigid(src, tgt, map);
+  const std::vector<int> refined = refine_nonrigid(src, tgt, map).map;
   const double after = median_error(target, refined, target.positions);
   EXPECT_GT(before, 0.03);
   // (0.042 -> 0.014 measured; a nearest-vertex map cannot do much better than half an edge)
   EXPECT_LT(after, std::min(0.02, before / 2)) << "before " << before;
   EXPECT_LT(flipped_fraction(source, target, refined), 0.2);
+}
+
+// A landmark of the refinement (a matched tip) moves the map where the surfaces alone do not:
+// the source's farthest vertex along x, on a copy of itself, is pulled onto a target vertex 4 %
+// of the diagonal from its true image, and the map follows; a landmark whose source vertex lies
+// nearer a rival target vertex than its own partner does not pull (nonrigid_refinement.h).
+struct LandmarkCase {
+  TriangleMesh mesh;
+  SpectralShape shape;
+  int tip = 0, partner = 0;
+};
+LandmarkCase landmark_case() {
+  LandmarkCase c{make_random_closed(1500, 3, ClosedShape::blobby), {}, 0, 0};
+  c.shape = make_spectral_shape(c.mesh);
+  const std::vector<Vec3>& p = c.mesh.positions;
+  for (std::size_t v = 0; v < p.size(); ++v)
+    if (p[v].x() > p[c.tip].x()) c.tip = static_cast<int>(v);
+  // The partner: the vertex nearest to 4 % of the diagonal from the tip, across the surface.
+  const double want = 0.04 * diagonal(c.mesh);
+  double best = 1e300;
+  for (std::size_t v = 0; v < p.size(); ++v)
+    if (const double miss = std::abs((p[v] - p[c.tip]).norm() - want); miss < best)
+      best = miss, c.partner = static_cast<int>(v);
+  return c;
+}
+
+TEST(NonrigidRefinement, LandmarkPullsItsSourceVertexOntoItsPartner) {
+  const LandmarkCase c = landmark_case();
+  std::vector<int> identity(c.mesh.positions.size());
+  for (std::size_t v = 0; v < identity.size(); ++v) identity[v] = static_cast<int>(v);
+  const double d = diagonal(c.mesh);
+  const std::vector<Vec3>& p = c.mesh.positions;
+  const RefinedMap free = refine_nonrigid(c.shape, c.shape, identity);
+  const RefinedMap pulled = refine_nonrigid(c.shape, c.shape, identity, {{c.tip, c.partner}});
+  EXPECT_LT((p[free.map[c.tip]] - p[c.tip]).norm(), 0.01 * d);
+  EXPECT_LT((p[pulled.map[c.tip]] - p[c.partner]).norm(), 0.015 * d)
+      << "the tip lands " << (p[pulled.map[c.tip]] - p[c.tip]).norm() / d << " from itself";
+  // Before the landmark stages the surfaces alone decide: the tip is still on itself.
+  EXPECT_LT((p[pulled.unpulled[c.tip]] - p[c.tip]).norm(), 0.01 * d);
+}
+
+TEST(NonrigidRefinement, LandmarkNearerARivalDoesNotPull) {
+  const LandmarkCase c = landmark_case();
+  std::vector<int> identity(c.mesh.positions.size());
+  for (std::size_t v = 0; v < identity.size(); ++v) identity[v] = static_cast<int>(v);
+  const std::vector<Vec3>& p = c.mesh.positions;
+  // The tip itself is the rival: the deformed tip lies on it, nearer than to the partner.
+  Landmark l{c.tip, c.partner};
+  l.rivals = {c.tip};
+  const RefinedMap r = refine_nonrigid(c.shape, c.shape, identity, {l});
+  EXPECT_LT((p[r.map[c.tip]] - p[c.tip]).norm(), 0.01 * diagonal(c.mesh));
 }
 
 Candidate scored(std::string method, double flipped, double distortion, double descriptors,

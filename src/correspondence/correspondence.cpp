@@ -117,19 +117,20 @@ std::vector<std::array<int, 2>> tip_seeds(const SpectralShape& src, const Spectr
   return out;
 }
 
-/// The matched tips as features, except those next to a user seed (the seed is that feature)
-/// and those the returned map `map` sends onto *another* target tip (not within a tip radius of
-/// their partner, within one of another tip): the map that an assignment seeded can put a
-/// swapped pair of hooves right (ZoomOut, the refinement), and the assignment's pair would then
-/// make the morph's corners contradict the map (bull -> cow: hind hooves swapped as corners,
-/// right in the map); such tips are left to add_dense_tip_features. A tip the map sends onto no
-/// tip keeps its partner: tips are parts that correspond (tips_kept), and a map that puts a
-/// tail on a rump is wrong there, not the assignment (bull -> cow's tail).
-void add_tip_features(const SpectralShape& src, const SpectralShape& tgt, const TipAssignment& a,
-                      const std::vector<int>& map, const std::vector<std::array<int, 2>>& seeds,
-                      double radius, const TipMatchingOptions& options,
-                      std::vector<FeatureMatch>& features) {
+/// The matched tips of `a` that `map` does not send onto *another* target tip (farther than a
+/// tip radius from their partner, within one of another tip): per such tip its index in the
+/// source's tips and the (source, target) proxy vertices. The map that an assignment seeded can
+/// put a swapped pair of hooves right (ZoomOut, the refinement), and the assignment's pair would
+/// then contradict it (bull -> cow: hind hooves swapped as corners, right in the map). A tip the
+/// map sends onto no tip keeps its partner: tips are parts that correspond (tips_kept), and a
+/// map that puts a tail on a rump is wrong there, not the assignment (bull -> cow's tail).
+std::vector<std::pair<int, std::array<int, 2>>> agreeing_tips(const SpectralShape& src,
+                                                              const SpectralShape& tgt,
+                                                              const TipAssignment& a,
+                                                              const std::vector<int>& map,
+                                                              double radius) {
   const double target_radius = radius / src.extremities.diameter * tgt.extremities.diameter;
+  std::vector<std::pair<int, std::array<int, 2>>> out;
   for (std::size_t i = 0; i < a.target_of.size(); ++i) {
     if (a.target_of[i] < 0) continue;
     const int s = src.extremities.tips[i];
@@ -141,13 +142,36 @@ void add_tip_features(const SpectralShape& src, const SpectralShape& tgt, const 
     const bool onto_another =
         d[0] > target_radius && std::any_of(d.begin() + 1, d.end(),
                                             [&](double x) { return x < target_radius; });
-    if (onto_another) continue;
-    bool near_seed = false;
-    for (const auto& seed : seeds)
-      near_seed = near_seed || geodesic_distances(src.graph, seed[0])[s] < radius;
-    if (near_seed) continue;
-    features.push_back({src.proxy.full_of[s],
-                        tgt.proxy.full_of[tgt.extremities.tips[a.target_of[i]]],
+    if (!onto_another) out.push_back({static_cast<int>(i), {s, partner}});
+  }
+  return out;
+}
+
+/// The target's tips other than `tip`.
+std::vector<int> rivals_of(const SpectralShape& tgt, int tip) {
+  std::vector<int> out;
+  for (int t : tgt.extremities.tips)
+    if (t != tip) out.push_back(t);
+  return out;
+}
+
+/// Whether source proxy vertex `s` is within `radius` of a user seed (the seed is that feature).
+bool near_a_seed(const SpectralShape& src, const std::vector<std::array<int, 2>>& seeds, int s,
+                 double radius) {
+  return std::any_of(seeds.begin(), seeds.end(), [&](const std::array<int, 2>& seed) {
+    return geodesic_distances(src.graph, seed[0], radius)[s] < radius;
+  });
+}
+
+/// The agreeing tips (above) as features, except those next to a user seed (the seed is that
+/// feature); the others are left to add_dense_tip_features.
+void add_tip_features(const SpectralShape& src, const SpectralShape& tgt, const TipAssignment& a,
+                      const std::vector<int>& map, const std::vector<std::array<int, 2>>& seeds,
+                      double radius, const TipMatchingOptions& options,
+                      std::vector<FeatureMatch>& features) {
+  for (const auto& [i, pair] : agreeing_tips(src, tgt, a, map, radius)) {
+    if (near_a_seed(src, seeds, pair[0], radius)) continue;
+    features.push_back({src.proxy.full_of[pair[0]], tgt.proxy.full_of[pair[1]],
                         std::clamp(1.0 - a.cost_of[i] / (2.0 * options.unmatched_cost), 0.0, 1.0),
                         "extremity " + std::to_string(i + 1)});
   }
@@ -379,10 +403,36 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   out.method = best->method;
   // The deformation keeps the orientation by construction (a rotation, then a smooth field);
   // a refined map that turns the surface over all the same is not taken.
+  const int index = static_cast<int>(best - candidates.data());
+  const double radius = options.shape.extremities.tip_radius * src.extremities.diameter;
+  // The map whose parts the extremities test reads: the refinement's landmarks put their tips
+  // onto tips by construction, so the test reads where the surfaces alone put them.
+  std::vector<int> parts_map = best_map;
   if (options.refine && !ranked.empty()) {
-    std::vector<int> refined = refine_nonrigid(src, tgt, best_map, options.nonrigid);
-    if (flipped_fraction(src.proxy.mesh, tgt.proxy.mesh, refined) < 0.5) {
-      best_map = std::move(refined);
+    // The pairs the stage has decided pull the deformation: the user's seeds and the tips that
+    // the map agrees with (those the features will keep), so a part's tip lands on the tip it
+    // was matched to (a tail on the tail, not on the hock next to it).
+    std::vector<Landmark> landmarks;
+    for (const auto& [from, to] : seeds) landmarks.push_back({from, to});
+    std::vector<TipAssignment> own;
+    const TipAssignment* tips = nullptr;
+    // A tip pulls once the deformed source tip is within a tip radius of its partner (in the
+    // target's units; Euclidean, so at most that far along the surface).
+    const double tip_reach = options.shape.extremities.tip_radius * tgt.extremities.diameter;
+    if (assignment_of[index] >= 0) {
+      tips = &assignments[assignment_of[index]];
+    } else {
+      own = tip_assignments(src, tgt, best_map, 1.0, options.tips);
+      if (!own.empty()) tips = &own[0];
+    }
+    if (tips)
+      for (const auto& [i, pair] : agreeing_tips(src, tgt, *tips, best_map, radius))
+        if (!near_a_seed(src, seeds, pair[0], radius))
+          landmarks.push_back({pair[0], pair[1], tip_reach, rivals_of(tgt, pair[1])});
+    RefinedMap refined = refine_nonrigid(src, tgt, best_map, landmarks, options.nonrigid);
+    if (flipped_fraction(src.proxy.mesh, tgt.proxy.mesh, refined.map) < 0.5) {
+      best_map = std::move(refined.map);
+      parts_map = std::move(refined.unpulled);
       out.method += " + non-rigid ICP";
     }
   }
@@ -431,7 +481,6 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
     returned.distortion = geodesic_distortion(src, tgt, best_map);
   }
   out.confidence = map_confidence(returned) * (0.5 + 0.5 * margin);
-  const int index = static_cast<int>(best - candidates.data());
   add_features(src, tgt, best_map,
                assignment_of[index] >= 0 ? &assignments[assignment_of[index]] : nullptr, seeds,
                options, out);
@@ -445,7 +494,7 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   } else if (out.confidence < 0.1) {
     out.unsure = true;
     out.reason = "the geodesic distances disagree (shapes far from isometric)";
-  } else if (const double kept = tips_kept(src, tgt, best_map, radius_of_tips);
+  } else if (const double kept = tips_kept(src, tgt, parts_map, radius_of_tips);
              !affine_copy && kept < 1.0 / 3.0) {
     // (An affine copy's extremities are the same parts stretched, but a stretch moves the
     // maxima of the average geodesic distance: the test of parts is not for it.)

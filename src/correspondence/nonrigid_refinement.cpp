@@ -100,10 +100,20 @@ Eigen::MatrixXd solve_displacement(const Eigen::MatrixXd& basis, const Eigen::Ve
   return c;
 }
 
+/// Whether the deformed source vertex of `l` (at `at`) is where the landmark says: within its
+/// reach of the target vertex and nearer to it than to any rival.
+bool agrees(const Landmark& l, const Vec3& at, const TriangleMesh& target) {
+  const double d = (at - target.positions[l.target]).norm();
+  return d < l.reach && std::none_of(l.rivals.begin(), l.rivals.end(), [&](int r) {
+           return (at - target.positions[r]).norm() < d;
+         });
+}
+
 }  // namespace
 
-std::vector<int> refine_nonrigid(const SpectralShape& source, const SpectralShape& target,
-                                 const std::vector<int>& map, const NonrigidOptions& options) {
+RefinedMap refine_nonrigid(const SpectralShape& source, const SpectralShape& target,
+                           const std::vector<int>& map, const std::vector<Landmark>& landmarks,
+                           const NonrigidOptions& options) {
   const TriangleMesh& s = source.proxy.mesh;
   const TriangleMesh& t = target.proxy.mesh;
   const std::size_t n = s.positions.size();
@@ -123,7 +133,13 @@ std::vector<int> refine_nonrigid(const SpectralShape& source, const SpectralShap
   }
   const int available = static_cast<int>(source.spectrum.vectors.cols());
   std::vector<Vec3> moved = start;
+  RefinedMap out;
+  auto landing = [&] {
+    return facing_nearest(t.positions, target_normals, moved, unit_normals(moved, s.faces),
+                          options.neighbours, options.facing, true);
+  };
   for (int level : options.levels) {
+    if (level >= options.landmark_level && out.unpulled.empty()) out.unpulled = landing();
     const int k = std::min(level, available);
     const Eigen::MatrixXd basis = source.spectrum.vectors.leftCols(k);
     const Eigen::VectorXd values = source.spectrum.values.head(k);
@@ -153,15 +169,19 @@ std::vector<int> refine_nonrigid(const SpectralShape& source, const SpectralShap
       for (std::size_t i = 0; i < target_rows.size(); ++i)
         if (backward[i] >= 0)
           pull(backward[i], target_points[i], target.mass[target_rows[i]] / target_drawn);
+      for (const Landmark& l : landmarks)
+        if (level >= options.landmark_level && agrees(l, moved[l.source], t))
+          pull(l.source, t.positions[l.target],
+               options.landmark_weight / double(landmarks.size()));
       const Eigen::MatrixX3d displacement =
           basis * solve_displacement(basis, values, weight, offset, options.stiffness);
       for (std::size_t v = 0; v < n; ++v)
         moved[v] = start[v] + displacement.row(static_cast<Eigen::Index>(v)).transpose();
     }
   }
-  const std::vector<Vec3> normals = unit_normals(moved, s.faces);
-  return facing_nearest(t.positions, target_normals, moved, normals, options.neighbours,
-                        options.facing, true);
+  out.map = landing();
+  if (out.unpulled.empty()) out.unpulled = out.map;
+  return out;
 }
 
 }  // namespace metamorph
