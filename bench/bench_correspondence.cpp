@@ -8,6 +8,7 @@
 //                        [--no-refine] [--pair SOURCE TARGET PAIRS]...
 //
 // --symmetry: the stage with CorrespondenceOptions::symmetry on (the mirror planes).
+// --tip-landmarks: the winner's matched tips pull the refinement too (tip_landmarks, off).
 // --landmark-weight W: the refinement's landmark pulls (NonrigidOptions::landmark_weight; 0: off).
 // --landmark-level K: the stage of K eigenfunctions from which they pull (landmark_level).
 // --no-refine: the stage without the non-rigid refinement of the chosen map
@@ -55,8 +56,10 @@ bool report_candidates = false;
 bool use_symmetry = false;
 bool refine = true;
 bool cues = false;  // --cues: CorrespondenceOptions::bilateral on
+bool tip_landmarks = false;  // --tip-landmarks: CorrespondenceOptions::tip_landmarks on
 int landmark_level = -1;  // --landmark-level K: NonrigidOptions::landmark_level (-1: default)
-double landmark_weight = -1.0;  // --landmark-weight W: NonrigidOptions::landmark_weight (-1: default)
+double landmark_weight = -1.0;  // --tip-landmarks: the winner's matched tips pull the refinement too (tip_landmarks, off).
+// --landmark-weight W: NonrigidOptions::landmark_weight (-1: default)
 int seed_count = 0;
 int starts = 0;
 int intrinsic = -1;  // --intrinsic N: CorrespondenceOptions::intrinsic_starts (-1: the default)  // --starts N: CorrespondenceOptions::extrinsic_starts (0: the default)  // --seeds N: the first N landmarks seed the stage
@@ -100,6 +103,7 @@ void run(const Row& row, int runs) {
   options.refine = refine;
   options.bilateral = cues;
   if (landmark_weight >= 0.0) options.nonrigid.landmark_weight = landmark_weight;
+  options.tip_landmarks = tip_landmarks;
   if (landmark_level >= 0) options.nonrigid.landmark_level = landmark_level;
   if (starts > 0) options.extrinsic_starts = starts;
   if (intrinsic >= 0) options.intrinsic_starts = intrinsic;
@@ -156,6 +160,8 @@ int main(int argc, char** argv) {
       landmark_weight = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--landmark-level") && i + 1 < argc)
       landmark_level = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--tip-landmarks"))
+      tip_landmarks = true;
     else if (!std::strcmp(argv[i], "--cues"))
       cues = true;
     else if (!std::strcmp(argv[i], "--intrinsic") && i + 1 < argc)

@@ -409,26 +409,28 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   // onto tips by construction, so the test reads where the surfaces alone put them.
   std::vector<int> parts_map = best_map;
   if (options.refine && !ranked.empty()) {
-    // The pairs the stage has decided pull the deformation: the user's seeds and the tips that
-    // the map agrees with (those the features will keep), so a part's tip lands on the tip it
-    // was matched to (a tail on the tail, not on the hock next to it).
+    // The pairs the stage has decided pull the deformation: the user's seeds and, with
+    // tip_landmarks, the tips that the map agrees with (those the features will keep), so a
+    // part's tip lands on the tip it was matched to (a tail on the tail, not on the hock).
     std::vector<Landmark> landmarks;
     for (const auto& [from, to] : seeds) landmarks.push_back({from, to});
-    std::vector<TipAssignment> own;
-    const TipAssignment* tips = nullptr;
-    // A tip pulls once the deformed source tip is within a tip radius of its partner (in the
-    // target's units; Euclidean, so at most that far along the surface).
-    const double tip_reach = options.shape.extremities.tip_radius * tgt.extremities.diameter;
-    if (assignment_of[index] >= 0) {
-      tips = &assignments[assignment_of[index]];
-    } else {
-      own = tip_assignments(src, tgt, best_map, 1.0, options.tips);
-      if (!own.empty()) tips = &own[0];
+    if (options.tip_landmarks) {
+      std::vector<TipAssignment> own;
+      const TipAssignment* tips = nullptr;
+      if (assignment_of[index] >= 0) {
+        tips = &assignments[assignment_of[index]];
+      } else {
+        own = tip_assignments(src, tgt, best_map, 1.0, options.tips);
+        if (!own.empty()) tips = &own[0];
+      }
+      // A tip pulls once the deformed source tip is within a tip radius of its partner (in the
+      // target's units; Euclidean, so at most that far along the surface).
+      const double reach = options.shape.extremities.tip_radius * tgt.extremities.diameter;
+      if (tips)
+        for (const auto& [i, pair] : agreeing_tips(src, tgt, *tips, best_map, radius))
+          if (!near_a_seed(src, seeds, pair[0], radius))
+            landmarks.push_back({pair[0], pair[1], reach, rivals_of(tgt, pair[1])});
     }
-    if (tips)
-      for (const auto& [i, pair] : agreeing_tips(src, tgt, *tips, best_map, radius))
-        if (!near_a_seed(src, seeds, pair[0], radius))
-          landmarks.push_back({pair[0], pair[1], tip_reach, rivals_of(tgt, pair[1])});
     RefinedMap refined = refine_nonrigid(src, tgt, best_map, landmarks, options.nonrigid);
     if (flipped_fraction(src.proxy.mesh, tgt.proxy.mesh, refined.map) < 0.5) {
       best_map = std::move(refined.map);

@@ -71,6 +71,13 @@ struct CorrespondenceOptions {
   /// (nonrigid_refinement.h): the map then follows differences in proportion inside each part.
   bool refine = true;
   NonrigidOptions nonrigid;
+  /// The winner's matched tips pull the refinement too (the user's seeds always do): tips land
+  /// on tips on pairs of different animals (16 cross pairs: 14 -> 15 with landmark median <=
+  /// 0.05), but on copies of one shape the target's tip is only as exact as the extremity
+  /// detection (a maximum of the average geodesic distance, flat on a head) and the pull drags
+  /// the map there (remeshed Venus: dense max 0.036 -> 0.105). Off (docs/correspondence.md,
+  /// "Round 5").
+  bool tip_landmarks = false;
   TipMatchingOptions tips;
   std::vector<VertexPair> seeds;     ///< 1-3 user pairs (full mesh vertices)
   std::filesystem::path seeds_file;  ///< named in the error when the seeds contradict

@@ -139,7 +139,8 @@ RefinedMap refine_nonrigid(const SpectralShape& source, const SpectralShape& tar
                           options.neighbours, options.facing, true);
   };
   for (int level : options.levels) {
-    if (level >= options.landmark_level && out.unpulled.empty()) out.unpulled = landing();
+    if (!landmarks.empty() && level >= options.landmark_level && out.unpulled.empty())
+      out.unpulled = landing();
     const int k = std::min(level, available);
     const Eigen::MatrixXd basis = source.spectrum.vectors.leftCols(k);
     const Eigen::VectorXd values = source.spectrum.values.head(k);
