@@ -345,6 +345,20 @@ TEST(Correspondence, OneSeedIsKeptAsAFeature) {
   EXPECT_LT(median_error(target, c.dense, target.positions), 0.02);
 }
 
+// A seed the surfaces do not agree with (onto a vertex 4 % of the diagonal from the true image,
+// on a copy): the dense map keeps it, because the seeds pull the refinement (round 5; before, the
+// dense map followed the surfaces and missed the user's pair by that much).
+TEST(Correspondence, OneSeedIsKeptByTheDenseMap) {
+  const LandmarkCase c = landmark_case();
+  CorrespondenceOptions options;
+  options.seeds = {{c.tip, c.partner}};
+  const Correspondence result = find_correspondence(c.mesh, c.mesh, options);
+  const std::vector<Vec3>& p = c.mesh.positions;
+  EXPECT_LT((p[result.dense[c.tip]] - p[c.partner]).norm(), 0.015 * diagonal(c.mesh))
+      << "the seed lands " << (p[result.dense[c.tip]] - p[c.tip]).norm() / diagonal(c.mesh)
+      << " from its own position";
+}
+
 TEST(RunnerUp, PairsAreTheSameSourceFeaturesSentByTheRunnerUpMap) {
   Correspondence c;
   c.features = {{0, 5, 1.0, "a"}, {1, 6, 1.0, "b"}, {2, 6, 1.0, "same target as b"}, {3, 7, 1.0, "c"}};
