@@ -359,6 +359,28 @@ TEST(Correspondence, OneSeedIsKeptByTheDenseMap) {
       << " from its own position";
 }
 
+// One seed that no candidate map keeps: pig -> triceratops with only its snout on the nose horn
+// (examples/pig-triceratops.pairs' first pair; every candidate sends the snout 0.10-0.84 of the
+// diameter away). A single point cannot ask for a reflection, so it is not refused as one (it
+// was); the map is flagged unsure, naming the pair, and the refinement pulls the seed onto its
+// partner.
+TEST(Correspondence, OneSeedNoMapKeepsIsPulledAndFlaggedNotRefused) {
+  const auto pig = testing::shared_model("pig.off"), horn = testing::shared_model("triceratops.off");
+  if (pig.empty() || horn.empty()) GTEST_SKIP() << "../shared/models not present";
+  const TriangleMesh source = read_mesh(pig), target = read_mesh(horn);
+  CorrespondenceOptions options;
+  options.seeds = {{716, 409}};
+  options.seeds_file = "snout.pairs";
+  Correspondence result;
+  ASSERT_NO_THROW(result = find_correspondence(source, target, options));
+  EXPECT_TRUE(result.unsure);
+  EXPECT_NE(result.reason.find("pair 0 (716 409)"), std::string::npos) << result.reason;
+  const std::vector<Vec3>& p = target.positions;
+  EXPECT_LT((p[result.dense[716]] - p[409]).norm(), 0.02 * diagonal(target))
+      << "the snout lands " << (p[result.dense[716]] - p[409]).norm() / diagonal(target)
+      << " of the diagonal from the nose horn";
+}
+
 TEST(RunnerUp, PairsAreTheSameSourceFeaturesSentByTheRunnerUpMap) {
   Correspondence c;
   c.features = {{0, 5, 1.0, "a"}, {1, 6, 1.0, "b"}, {2, 6, 1.0, "same target as b"}, {3, 7, 1.0, "c"}};

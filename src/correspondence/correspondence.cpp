@@ -360,7 +360,13 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
                      assignment_of);
   const double snap_floor = ctx.affine_floor;
   const std::vector<const Candidate*> ranked = rank(candidates, snap_floor);
-  if (!seeds.empty() && (ranked.empty() || ranked[0]->seed_error >= 0.1)) {
+  // A single point cannot ask for a reflection (every point is on some mirror plane of its
+  // shape), so one seed no candidate keeps is no reason to refuse: the refinement pulls it onto
+  // its partner (nonrigid_refinement's landmarks) and the map is flagged unsure below. With more
+  // seeds a reflection can be what keeps them, and they are refused as before.
+  const bool seeds_kept = ranked.empty() || ranked[0]->seed_error < 0.1;
+  const bool lone_seed_moved = seeds.size() == 1 && !ranked.empty() && !seeds_kept;
+  if (!seeds.empty() && !lone_seed_moved && (ranked.empty() || !seeds_kept)) {
     std::string names;
     for (std::size_t i = 0; i < options.seeds.size(); ++i)
       names += (i ? ", " : "") + describe_pair(int(i), options.seeds[i]);
@@ -487,7 +493,11 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
                assignment_of[index] >= 0 ? &assignments[assignment_of[index]] : nullptr, seeds,
                options, out);
   const double radius_of_tips = options.shape.extremities.tip_radius;
-  if (ranked.empty()) {
+  if (lone_seed_moved) {
+    out.unsure = true;
+    out.reason = "no candidate map keeps " + describe_pair(0, options.seeds[0]) +
+                 "; the refinement pulls it onto its partner";
+  } else if (ranked.empty()) {
     out.unsure = out.reflected = true;
     out.reason = "every candidate map turns the surface over (a reflection)";
   } else if (margin < 0.5) {
