@@ -36,15 +36,19 @@ MeshSide::MeshSide(const PatchLayoutInput& input, std::vector<int> feature_verti
 void MeshSide::rebuild() {
   rings_ = VertexRings(*mesh_);
   const int n = mesh_->num_vertices();
-  blocked_.assign(n, 0);
-  for (int v : feature_vertex_) blocked_[v] = 1;
-  avoided_.assign(n, 0);
-  for (int v : avoided_vertices_) avoided_[v] = 1;
-  crowded_.assign(n, 0);
+  flags_.assign(n, 0);
+  for (int v : feature_vertex_) flags_[v] |= kBlocked;
+  for (int v : avoided_vertices_) flags_[v] |= kAvoided;
   for (const auto& p : paths_) {
-    for (int v : p) blocked_[v] = 1;
+    for (int v : p) flags_[v] |= kBlocked;
     for (std::size_t i = 1; i + 1 < p.size(); ++i)
-      for (int u : rings_.ring(p[i])) crowded_[u] = 1;
+      for (int u : rings_.ring(p[i])) flags_[u] |= kCrowded;
+  }
+  step_length_.resize(rings_.entries());
+  for (int v = 0; v < n; ++v) {
+    const std::span<const int> r = rings_.ring(v);
+    for (std::size_t i = 0; i < r.size(); ++i)
+      step_length_[rings_.offset(v) + i] = (position(r[i]) - position(v)).norm();
   }
   search_ = EdgePathSearch(n);
   vertex_faces_ = vertex_faces(*mesh_);
@@ -84,7 +88,7 @@ bool MeshSide::keeps_room(int f, int u, const std::vector<int>& edges_at_f, bool
     for (int i = 1; i < n; ++i) {
       const int k = ((q + step * i) % n + n) % n;
       if (bound[k]) return false;
-      if (!blocked_[r[k]]) return true;
+      if (!is_blocked(r[k])) return true;
     }
     return false;
   };
@@ -114,7 +118,7 @@ std::optional<std::vector<int>> MeshSide::trace(int fa, int wa, int fb, int wb,
   auto has_room = [&](int f, int w, int other) {
     if (w == kAnyWedge) return true;
     for (int u : rings_.ring(feature_vertex_[f]))
-      if (((!blocked_[u] && !avoided_[u]) || u == other) && wedge_of(f, u, edges_at[f]) == w)
+      if ((!(flags_[u] & (kBlocked | kAvoided)) || u == other) && wedge_of(f, u, edges_at[f]) == w)
         return true;
     return false;
   };
@@ -128,25 +132,30 @@ std::optional<std::vector<int>> MeshSide::trace(int fa, int wa, int fb, int wb,
   auto neighbours = [&](int v) { return rings_.ring(v); };
   double best = kInf;
   int best_last = -1;
-  search_.expand(a, 0.0, neighbours, [&](int, int u, double d) {
-    const double du = d + step_cost(a, u, b);
+  // step_cost from the stored step lengths (the same products, so the same paths).
+  auto cost = [&](int v, int u, int i) {
+    const double length = step_length_[rings_.offset(v) + i];
+    return u != b && (flags_[u] & kCrowded) ? length * (1.0 + kCrowdingPenalty) : length;
+  };
+  search_.expand(a, 0.0, neighbours, [&](int, int u, double d, int i) {
+    const double du = d + cost(a, u, i);
     if (u == b) {
       if (leaves_ok(b) && enters_ok(a) && !path_edges_.contains(undirected_edge_key(a, b)) &&
           du < best)
         best = du, best_last = a;
       return kInf;
     }
-    return blocked_[u] || avoided_[u] || !leaves_ok(u) ? kInf : du;
+    return (flags_[u] & (kBlocked | kAvoided)) || !leaves_ok(u) ? kInf : du;
   }, bound);
   search_.run(
       neighbours,
-      [&](int v, int u, double d) {
-        const double du = d + step_cost(v, u, b);
+      [&](int v, int u, double d, int i) {
+        const double du = d + cost(v, u, i);
         if (u == b) {
           if (du < best && enters_ok(v)) best = du, best_last = v;
           return kInf;
         }
-        return blocked_[u] || avoided_[u] ? kInf : du;
+        return flags_[u] & (kBlocked | kAvoided) ? kInf : du;
       },
       bound, [&](double key, int) { return key >= best; });
   if (best_last < 0) return std::nullopt;
@@ -160,19 +169,19 @@ std::optional<std::vector<int>> MeshSide::trace(int fa, int wa, int fb, int wb,
 
 double MeshSide::step_cost(int v, int u, int b) const {
   const double length = (position(u) - position(v)).norm();
-  return u != b && crowded_[u] ? length * (1.0 + kCrowdingPenalty) : length;
+  return u != b && (flags_[u] & kCrowded) ? length * (1.0 + kCrowdingPenalty) : length;
 }
 
 bool MeshSide::still_free(const std::vector<int>& path) const {
   for (std::size_t i = 1; i + 1 < path.size(); ++i)
-    if (blocked_[path[i]]) return false;
+    if (is_blocked(path[i])) return false;
   return path.size() > 2 || !path_edges_.contains(undirected_edge_key(path[0], path[1]));
 }
 
 void MeshSide::accept(std::vector<int> path) {
-  for (int v : path) blocked_[v] = 1;
+  for (int v : path) flags_[v] |= kBlocked;
   for (std::size_t i = 1; i + 1 < path.size(); ++i)
-    for (int u : rings_.ring(path[i])) crowded_[u] = 1;
+    for (int u : rings_.ring(path[i])) flags_[u] |= kCrowded;
   for (std::size_t i = 0; i + 1 < path.size(); ++i)
     path_edges_.insert(undirected_edge_key(path[i], path[i + 1]));
   paths_.push_back(std::move(path));
@@ -192,9 +201,14 @@ int MeshSide::face_of_directed(int p, int q) const {
       if (face[i] == p && face[(i + 1) % 3] == q) return true;
     return false;
   };
-  if (p + 1 < static_cast<int>(vertex_faces_.offsets.size()))
+  if (p + 1 < static_cast<int>(vertex_faces_.offsets.size())) {
+    // The rings' face after q (as of the last rebuild) holds p -> q unless a split changed it;
+    // a directed edge lies in one face only, so a hit is the answer the scan would give.
+    if (const int i = rings_.position_in_ring(p, q); i >= 0 && holds(rings_.ring_face(p, i)))
+      return rings_.ring_face(p, i);
     for (int i = vertex_faces_.offsets[p]; i < vertex_faces_.offsets[p + 1]; ++i)
       if (holds(vertex_faces_.faces[i])) return vertex_faces_.faces[i];
+  }
   if (const auto it = faces_since_rebuild_.find(p); it != faces_since_rebuild_.end())
     for (int f : it->second)
       if (holds(f)) return f;
@@ -243,12 +257,12 @@ std::vector<char> MeshSide::reachable_from(int f, int e, const std::vector<int>&
   std::vector<int> stack;
   const int a = feature_vertex_[f];
   for (int u : rings_.ring(a))
-    if (!blocked_[u] && wedge_of(f, u, edges_at_f) == e) reached[u] = 1, stack.push_back(u);
+    if (!is_blocked(u) && wedge_of(f, u, edges_at_f) == e) reached[u] = 1, stack.push_back(u);
   while (!stack.empty()) {
     const int v = stack.back();
     stack.pop_back();
     for (int u : rings_.ring(v))
-      if (!blocked_[u] && !reached[u]) reached[u] = 1, stack.push_back(u);
+      if (!is_blocked(u) && !reached[u]) reached[u] = 1, stack.push_back(u);
   }
   return reached;
 }
@@ -258,7 +272,7 @@ std::vector<std::array<int, 2>> MeshSide::chords_facing(const std::vector<char>&
   for (const Face& face : mesh_->faces)
     for (int i = 0; i < 3; ++i) {
       const int p = face[i], q = face[(i + 1) % 3], x = face[(i + 2) % 3];
-      if (reached[x] && blocked_[p] && blocked_[q] && !is_path_edge(p, q) && (x != p && x != q))
+      if (reached[x] && is_blocked(p) && is_blocked(q) && !is_path_edge(p, q) && (x != p && x != q))
         out.push_back({p, q});
     }
   return out;

@@ -80,8 +80,11 @@ class MeshSide {
 
   void accept(std::vector<int> path);
 
-  bool is_path_edge(int a, int b) const { return path_edges_.contains(undirected_edge_key(a, b)); }
-  bool is_blocked(int v) const { return blocked_[v] != 0; }
+  /// (Both ends of a path edge are blocked: that test spares most lookups.)
+  bool is_path_edge(int a, int b) const {
+    return is_blocked(a) && is_blocked(b) && path_edges_.contains(undirected_edge_key(a, b));
+  }
+  bool is_blocked(int v) const { return (flags_[v] & kBlocked) != 0; }
   std::span<const int> ring_of(int v) const { return rings_.ring(v); }
 
   /// The mesh face in the wedge right after layout edge e at feature f (the face between the
@@ -120,11 +123,15 @@ class MeshSide {
   /// Vertices no path may pass through (the --features inside patches): a feature on a patch
   /// side could not be warped, the side being fixed.
   std::vector<int> avoided_vertices_;
-  std::vector<char> avoided_;
   double scale_ = 1.0;
   VertexRings rings_{TriangleMesh{}};
-  std::vector<char> blocked_;
-  std::vector<char> crowded_;  // next to the inside of an accepted path
+  /// Per vertex: on an accepted path or a feature (kBlocked), an avoided vertex (kAvoided),
+  /// next to the inside of an accepted path (kCrowded). One byte, so the search reads one
+  /// array per step (it is most of the layout's time on large meshes).
+  static constexpr std::uint8_t kBlocked = 1, kAvoided = 2, kCrowded = 4;
+  std::vector<std::uint8_t> flags_;
+  /// Per ring entry (VertexRings::offset), the 3D length of the step v -> ring(v)[i].
+  std::vector<double> step_length_;
   std::vector<std::vector<int>> paths_;
   std::unordered_set<std::uint64_t> path_edges_;
   EdgePathSearch search_;  ///< reused by every trace (reset by the vertices it reached)

@@ -13,6 +13,7 @@ VertexRings::VertexRings(const TriangleMesh& mesh) {
   const int n = mesh.num_vertices();
   offsets_.assign(n + 1, 0);
   neighbours_.reserve(vf.faces.size());
+  faces_.reserve(vf.faces.size());
   std::vector<int> after, before;  // per face around v: the ring step before -> after
   for (int v = 0; v < n; ++v) {
     offsets_[v] = static_cast<int>(neighbours_.size());
@@ -32,6 +33,7 @@ VertexRings::VertexRings(const TriangleMesh& mesh) {
       std::size_t j = 0;
       while (j < degree && before[j] != current) ++j;
       if (j == degree) throw InternalError("VertexRings: the mesh is not closed around a vertex");
+      faces_.push_back(vf.faces[vf.offsets[v] + static_cast<int>(j)]);
       current = after[j];
     }
     if (current != before[0]) throw InternalError("VertexRings: a vertex ring does not close");

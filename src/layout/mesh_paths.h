@@ -11,7 +11,7 @@ namespace metamorph {
 
 /// The neighbours of every vertex of a closed, consistently oriented manifold mesh, in
 /// counter-clockwise order (the order of the faces around the vertex). Face (v, ring[i],
-/// ring[i + 1]) is a mesh face for every i (cyclically).
+/// ring[i + 1]) is a mesh face for every i (cyclically); ring_face(v, i) is its index.
 class VertexRings {
  public:
   /// \pre `mesh` is a closed, consistently oriented 2-manifold (validate_mesh passed)
@@ -21,12 +21,20 @@ class VertexRings {
     return {neighbours_.data() + offsets_[v], neighbours_.data() + offsets_[v + 1]};
   }
   int degree(int v) const { return offsets_[v + 1] - offsets_[v]; }
+  /// Where ring(v) starts among all ring entries (0 .. entries() - 1): per-entry tables (the
+  /// step lengths of the layout's path search) are indexed by offset(v) + i.
+  int offset(int v) const { return offsets_[v]; }
+  int entries() const { return static_cast<int>(neighbours_.size()); }
+  /// The mesh face (v, ring(v)[i], ring(v)[i + 1]): the face that holds the directed edge
+  /// v -> ring(v)[i].
+  int ring_face(int v, int i) const { return faces_[offsets_[v] + i]; }
   /// Index of u in the ring of v, or -1 when u is not a neighbour.
   int position_in_ring(int v, int u) const;
 
  private:
   std::vector<int> offsets_;
   std::vector<int> neighbours_;
+  std::vector<int> faces_;  ///< per ring entry, the face after it (see ring_face)
 };
 
 /// Dijkstra distances along mesh edges (3D lengths) from the nearest of `sources`.

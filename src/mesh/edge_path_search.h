@@ -13,6 +13,7 @@
 #include <functional>
 #include <limits>
 #include <queue>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -44,13 +45,19 @@ class EdgePathSearch {
   }
 
   /// Relaxes the edges from `v` at distance `d`: `through(v, u, d)` is u's distance by v
-  /// (kUnreached: u may not be entered from v), `bound(u)` a lower bound of what is left from
+  /// (kUnreached: u may not be entered from v; `through(v, u, d, i)` when it takes u's index i
+  /// in neighbours(v)), `bound(u)` a lower bound of what is left from
   /// u (0 for Dijkstra), `entered(u, v)` is told of every improvement.
   template <class Neighbours, class Through, class Bound, class Entered>
   void expand(int v, double d, const Neighbours& neighbours, const Through& through,
               const Bound& bound, const Entered& entered) {
+    int i = 0;  // u's place among v's neighbours, for a `through` that looks steps up by it
     for (int u : neighbours(v)) {
-      const double du = through(v, u, d);
+      double du;
+      if constexpr (std::is_invocable_v<const Through&, int, int, double, int>)
+        du = through(v, u, d, i++);
+      else
+        du = through(v, u, d);
       if (!(du < distance_[u])) continue;
       enter(u, du, v);
       entered(u, v);
