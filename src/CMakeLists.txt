@@ -140,10 +140,16 @@ find_package(TinyGLTF REQUIRED GLOBAL)  # GLOBAL: tests/test_gltf reads the file
 find_package(meshoptimizer REQUIRED GLOBAL)
 # The morph file's version 2 (frames/morph_file.cpp): zstd, Debian's libzstd-dev.
 find_package(zstd REQUIRED)
+# The embedding's direct solve of large patches (embedding/embedding.cpp): UMFPACK's sparse LU
+# from Debian's libsuitesparse-dev (no CMake package there, hence the plain find).
+find_path(UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(UMFPACK_LIBRARY umfpack REQUIRED)
+set_source_files_properties(embedding/embedding.cpp PROPERTIES INCLUDE_DIRECTORIES
+                            ${UMFPACK_INCLUDE_DIR})
 target_link_libraries(metamorph_lib
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE CGAL::CGAL TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer zstd::libzstd_shared
-          metamorph_warnings)
+          ${UMFPACK_LIBRARY} metamorph_warnings)
 target_compile_features(metamorph_lib PUBLIC cxx_std_20)
 metamorph_pch(metamorph_lib ${METAMORPH_PCH_HEADERS})  # cmake/build_speed.cmake
 

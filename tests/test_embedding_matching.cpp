@@ -36,6 +36,41 @@ TEST(Embedding, RandomDisksAreFoldOverFreeWithBoundaryOnTheSides) {
   }
 }
 
+TEST(Embedding, LargePatchesSatisfyTheirMeanValueEquationsToRounding) {
+  // 60k+ unknowns take the direct solve (UMFPACK) first: the embedding must be fold-over free
+  // and solve the mean-value equations to rounding (the iteration stops at a 1e-10 residual).
+  const InputMesh s = make_input_mesh(make_random_disk(64000, 7), "s");
+  const InputMesh t = make_input_mesh(make_random_disk(400, 8), "t");
+  const SurfacePair pair = embed_disk_pair(s, t, std::nullopt);
+  const TriangleMesh& mesh = pair.source.mesh;
+  const BoundaryLayout& layout = pair.patches[0].source_layout;
+  const Embedding& e = pair.patches[0].source_embedding;
+  ASSERT_EQ(e.weights_used, EmbeddingWeights::mean_value);
+  EXPECT_EQ(first_folded_face(mesh.faces, e.positions), -1);
+  int unknowns = 0;
+  for (int v = 0; v < mesh.num_vertices(); ++v) unknowns += !layout.is_boundary(v);
+  ASSERT_GE(unknowns, 60000);
+  // Residual of each interior vertex's equation, relative to its weights (Floater's
+  // tan(angle / 2) / length per face corner), recomputed here from the mesh.
+  std::vector<double> rx(mesh.num_vertices(), 0.0), ry(rx), weight(rx);
+  for (const Face& f : mesh.faces)
+    for (int i = 0; i < 3; ++i) {
+      const int a = f[i], b = f[(i + 1) % 3], c = f[(i + 2) % 3];
+      const Vec3 eb = mesh.positions[b] - mesh.positions[a];
+      const Vec3 ec = mesh.positions[c] - mesh.positions[a];
+      const double tan_half = eb.cross(ec).norm() / (eb.norm() * ec.norm() + eb.dot(ec));
+      for (const auto& [u, w] : {std::pair{b, tan_half / eb.norm()}, std::pair{c, tan_half / ec.norm()}}) {
+        rx[a] += w * (e.positions[a].x - e.positions[u].x);
+        ry[a] += w * (e.positions[a].y - e.positions[u].y);
+        weight[a] += w;
+      }
+    }
+  double worst = 0.0;
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    if (!layout.is_boundary(v)) worst = std::max(worst, std::hypot(rx[v], ry[v]) / weight[v]);
+  EXPECT_LT(worst, 1e-13);
+}
+
 TEST(Embedding, DividingEdgesAreSplitBySteinerVertices) {
   // A fan: every interior edge of a triangle strip along the boundary joins boundary vertices.
   TriangleMesh m;

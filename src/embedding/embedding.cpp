@@ -3,6 +3,7 @@
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/Sparse>
 #include <Eigen/SparseLU>
+#include <Eigen/UmfPackSupport>
 #include <cmath>
 #include <string>
 
@@ -21,6 +22,25 @@ double tan_half_angle(const Vec3& a, const Vec3& b) {
 }
 
 enum class SolveMethod { iterative, direct };
+
+// From this many unknowns a patch is solved directly first (UMFPACK's sparse LU, SuiteSparse):
+// BiCGSTAB + ILUT grows faster than the patch (14 iterations at 200k unknowns against 5 at 20k),
+// the LU less so; on a mean-value disk system 1.6x faster at 90k unknowns, 1.7x at 200k, and
+// exact to rounding (residual 1e-15 against the iteration's 1e-10). Below it the iteration
+// stays first: every pair up to venus's 50k vertices keeps its embeddings bit for bit.
+constexpr int kDirectFirstFrom = 60000;
+
+/// x with matrix * x = rhs by UMFPACK, refined once by the residual (nearly degenerate patches
+/// are judged by exact predicates); empty when the matrix does not factorize.
+Eigen::MatrixXd direct_solve(const SparseMatrix& matrix, const Eigen::MatrixXd& rhs) {
+  Eigen::UmfPackLU<SparseMatrix> lu;
+  lu.compute(matrix);
+  if (lu.info() != Eigen::Success) return {};
+  Eigen::MatrixXd x = lu.solve(rhs);
+  const Eigen::MatrixXd residual = rhs - matrix * x;
+  x += lu.solve(residual);
+  return x;
+}
 
 std::vector<Point2> solve(const TriangleMesh& mesh, const BoundaryLayout& layout,
                           const DiskDomain& domain, EmbeddingWeights weights, SolveMethod method) {
@@ -80,7 +100,8 @@ std::vector<Point2> solve(const TriangleMesh& mesh, const BoundaryLayout& layout
   matrix.makeCompressed();
   Eigen::MatrixXd x;
   bool solved = false;
-  if (method == SolveMethod::iterative) {
+  const bool large = unknowns >= kDirectFirstFrom;
+  if (method == SolveMethod::iterative && !large) {
     // BiCGSTAB with an incomplete LU preconditioner beats a sparse LU on large patches (about
     // 1.3x at 50k vertices, and it needs less memory); the caller falls back to the direct solve
     // if the result is not fold-over free in exact arithmetic.
@@ -96,6 +117,10 @@ std::vector<Point2> solve(const TriangleMesh& mesh, const BoundaryLayout& layout
       x = solver.solve(rhs);
       solved = solver.info() == Eigen::Success;
     }
+  }
+  if (!solved && large) {
+    x = direct_solve(matrix, rhs);
+    solved = x.rows() == unknowns;
   }
   if (!solved) {
     Eigen::SparseLU<SparseMatrix, Eigen::COLAMDOrdering<int>> lu;
@@ -131,7 +156,13 @@ Outcome<Embedding> embed_disk(const TriangleMesh& mesh, const BoundaryLayout& la
       {EmbeddingWeights::mean_value, SolveMethod::iterative},
       {EmbeddingWeights::mean_value, SolveMethod::direct},
       {EmbeddingWeights::uniform, SolveMethod::direct}};
+  int unknowns = 0;
+  for (int v = 0; v < mesh.num_vertices(); ++v) unknowns += !layout.is_boundary(v);
   for (const auto& [weights, method] : attempts) {
+    // A large patch's first attempt is already the direct solve.
+    if (unknowns >= kDirectFirstFrom && weights == EmbeddingWeights::mean_value &&
+        method == SolveMethod::direct)
+      continue;
     Embedding e;
     e.positions = solve(mesh, layout, domain, weights, method);
     e.weights_used = weights;
