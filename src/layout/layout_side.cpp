@@ -113,16 +113,16 @@ std::optional<std::vector<int>> MeshSide::trace(int fa, int wa, int fb, int wb,
     return (wb == kAnyWedge || wedge_of(fb, u, edges_at[fb]) == wb) &&
            keeps_room(fb, u, edges_at[fb], room.before_b, room.after_b);
   };
-  // A wedge with no free vertex cannot be left or entered (except by the direct edge a-b):
-  // answering that from the rings spares a search of the whole region.
-  auto has_room = [&](int f, int w, int other) {
-    if (w == kAnyWedge) return true;
+  // The path's first step goes to a free ring vertex of a that may be left to (or straight to
+  // b), its last step comes from a free ring vertex of b that may enter it (or from a): when
+  // a ring has none, no path exists, and answering that from the rings spares a search of the
+  // whole region (a wedge without free vertices, or one whose room rule rejects them all).
+  auto can_pass = [&](int f, int other, const auto& ok) {
     for (int u : rings_.ring(feature_vertex_[f]))
-      if ((!(flags_[u] & (kBlocked | kAvoided)) || u == other) && wedge_of(f, u, edges_at[f]) == w)
-        return true;
+      if ((!(flags_[u] & (kBlocked | kAvoided)) || u == other) && ok(u)) return true;
     return false;
   };
-  if (!has_room(fa, wa, b) || !has_room(fb, wb, a)) return std::nullopt;
+  if (!can_pass(fa, b, leaves_ok) || !can_pass(fb, a, enters_ok)) return std::nullopt;
   search_.reset();
   // A* with the straight-line distance to b: a lower bound of every remaining step cost
   // (steps are at least their length), so the first time b's bound is reached it is exact.
@@ -134,8 +134,8 @@ std::optional<std::vector<int>> MeshSide::trace(int fa, int wa, int fb, int wb,
   int best_last = -1;
   // step_cost from the stored step lengths (the same products, so the same paths).
   auto cost = [&](int v, int u, int i) {
-    const double length = step_length_[rings_.offset(v) + i];
-    return u != b && (flags_[u] & kCrowded) ? length * (1.0 + kCrowdingPenalty) : length;
+    const double step = step_length_[rings_.offset(v) + i];
+    return u != b && (flags_[u] & kCrowded) ? step * (1.0 + kCrowdingPenalty) : step;
   };
   search_.expand(a, 0.0, neighbours, [&](int, int u, double d, int i) {
     const double du = d + cost(a, u, i);
