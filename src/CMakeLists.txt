@@ -96,6 +96,7 @@ add_library(metamorph_lib
   correspondence/affine_alignment.cpp
   correspondence/candidate_maps.cpp
   correspondence/correspondence.cpp
+  correspondence/seed_checks.cpp
   correspondence/correspondence_files.cpp
   pipeline/input_mesh.cpp
   pipeline/patch_pipeline.cpp

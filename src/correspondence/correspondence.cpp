@@ -4,50 +4,18 @@
 #include <chrono>
 #include <cmath>
 
-#include "core/errors.h"
 #include "core/parallel.h"
 #include "correspondence/candidate_maps.h"
 #include "correspondence/map_distortion.h"
 #include "correspondence/map_orientation.h"
 #include "correspondence/mesh_proxy.h"
 #include "correspondence/orientation_operator.h"
+#include "correspondence/seed_checks.h"
 #include "correspondence/start_screen.h"
 #include "layout/feature_selection.h"
 
 namespace metamorph {
 namespace {
-
-/// Two seeds contradict when one side has them at (nearly) the same place, 3 % of the
-/// diameter or one edge, and the other far apart, a third of it: no continuous map does that.
-/// Distances alone cannot say more (the shared horse's tail touches its hock: 8 % apart, while the
-/// cow's tail and hoof are 73 % apart).
-void check_seed_distances(const SpectralShape& src, const SpectralShape& tgt,
-                          const std::vector<std::array<int, 2>>& seeds,
-                          const CorrespondenceOptions& options) {
-  const double near = 0.03, far = 1.0 / 3.0;
-  for (std::size_t i = 0; i < seeds.size(); ++i) {
-    const std::vector<double> ds = geodesic_distances(src.graph, seeds[i][0]);
-    const std::vector<double> dt = geodesic_distances(tgt.graph, seeds[i][1]);
-    for (std::size_t j = i + 1; j < seeds.size(); ++j) {
-      const double a = ds[seeds[j][0]] / src.extremities.diameter;
-      const double b = dt[seeds[j][1]] / tgt.extremities.diameter;
-      auto adjacent = [](const SpectralShape& shape, int u, int v) {
-        const EdgeGraph& g = shape.graph;
-        return u == v || std::count(g.neighbours.begin() + g.offsets[u],
-                                    g.neighbours.begin() + g.offsets[u + 1], v) > 0;
-      };
-      const bool source_near = a < near || adjacent(src, seeds[i][0], seeds[j][0]);
-      const bool target_near = b < near || adjacent(tgt, seeds[i][1], seeds[j][1]);
-      if ((source_near && b > far) || (target_near && a > far))
-        throw InputError(options.seeds_file, describe_pair(int(i), options.seeds[i]) + " and " +
-                                                 describe_pair(int(j), options.seeds[j]) +
-                                                 " contradict each other: side by side on the " +
-                                                 (source_near ? "source" : "target") +
-                                                 ", far apart on the " +
-                                                 (source_near ? "target" : "source"));
-    }
-  }
-}
 
 /// Per full source vertex the target vertex. On a mesh that is its own proxy, the map itself;
 /// else the images of the source vertex's 4 nearest proxy vertices, averaged with inverse
@@ -360,20 +328,7 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
                      assignment_of);
   const double snap_floor = ctx.affine_floor;
   const std::vector<const Candidate*> ranked = rank(candidates, snap_floor);
-  // A single point cannot ask for a reflection (every point is on some mirror plane of its
-  // shape), so one seed no candidate keeps is no reason to refuse: the refinement pulls it onto
-  // its partner (nonrigid_refinement's landmarks) and the map is flagged unsure below. With more
-  // seeds a reflection can be what keeps them, and they are refused as before.
-  const bool seeds_kept = ranked.empty() || ranked[0]->seed_error < 0.1;
-  const bool lone_seed_moved = seeds.size() == 1 && !ranked.empty() && !seeds_kept;
-  if (!seeds.empty() && !lone_seed_moved && (ranked.empty() || !seeds_kept)) {
-    std::string names;
-    for (std::size_t i = 0; i < options.seeds.size(); ++i)
-      names += (i ? ", " : "") + describe_pair(int(i), options.seeds[i]);
-    throw InputError(options.seeds_file,
-                     names + " ask for a mirrored (orientation-reversing) map or for one the " +
-                         "shapes do not support; check left and right");
-  }
+  const SeedsVerdict seeds_verdict = judge_seeds(seeds, ranked, options);  // may refuse them
   Correspondence out;
   out.source_symmetric = src.symmetry.symmetric;
   out.target_symmetric = tgt.symmetry.symmetric;
@@ -493,10 +448,9 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
                assignment_of[index] >= 0 ? &assignments[assignment_of[index]] : nullptr, seeds,
                options, out);
   const double radius_of_tips = options.shape.extremities.tip_radius;
-  if (lone_seed_moved) {
+  if (seeds_verdict == SeedsVerdict::lone_seed_moved) {
     out.unsure = true;
-    out.reason = "no candidate map keeps " + describe_pair(0, options.seeds[0]) +
-                 "; the refinement pulls it onto its partner";
+    out.reason = "no candidate map keeps " + describe_pair(0, options.seeds[0]) + "; pulled in";
   } else if (ranked.empty()) {
     out.unsure = out.reflected = true;
     out.reason = "every candidate map turns the surface over (a reflection)";
