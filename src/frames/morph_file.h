@@ -53,7 +53,7 @@ struct LoadedMorph {
 /// Writes the morph atomically (a temporary sibling renamed into place).
 /// `glides`: the geomorphs the frames were made with (their overlay glides are stored, so the
 /// file shows the same frames); null: computed here from options.geomorph_window.
-/// \pre build_surface_transformation ran on `morph`; options.version is 1 to 4
+/// \pre build_surface_transformation ran on `morph`; options.version is 1 to kMorphFileVersion
 /// \throw InputError naming the file when it cannot be written; UsageError for version 1 or 2
 ///        with the second pass by the smallest angle (they cannot hold it)
 void write_morph_file(const std::filesystem::path& file, const SurfaceMorph& morph,
