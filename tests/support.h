@@ -109,4 +109,7 @@ long long env_or(const char* name, long long fallback);
 int run_python(const std::filesystem::path& script, const std::vector<std::filesystem::path>& args,
                std::string& output);
 
+/// Distance from p to the closed triangle abc (Ericson, Real-Time Collision Detection, 5.1.5).
+double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
 }  // namespace metamorph::testing

@@ -184,8 +184,10 @@ std::vector<std::array<int, 2>> open_edges(std::span<const Face> faces, bool& ma
 /// as the fan from a (old) and the fan from d (new), swapped at t = 0.5.
 OverlayGlides crowded_group_glides(double offset, OverlayGlideStats& stats) {
   const double h = 1.0 / 274877906944.0;  // 2^-38, one step of the side grid
-  const std::vector<Point2> domain = {{0.5, 0.5},            {0.5 + offset, -0.5},
-                                      {1.5, 0.5},            {1.5, 0.5 + h},
+  const std::vector<Point2> domain = {{0.5, 0.5},
+                                      {0.5 + offset, -0.5},
+                                      {1.5, 0.5},
+                                      {1.5, 0.5 + h},
                                       {0.5 + offset, 1.5}};  // a, d, b1, b2, e
   MorphProblem problem;
   for (const Point2& p : domain) {
@@ -226,28 +228,6 @@ TEST(Geomorph, OverlayGlidesAreCleanDisksOrNone) {
   }
 }
 
-/// Distance from p to the closed triangle (a, b, c) (Ericson, Real-Time Collision Detection 5.1.5).
-double distance_to_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return (p - a).norm();
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return (p - b).norm();
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + d1 / (d1 - d3) * ab)).norm();
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return (p - c).norm();
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + d2 / (d2 - d6) * ac)).norm();
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
-    return (p - (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b))).norm();
-  const double denom = 1.0 / (va + vb + vc);
-  return (p - (a + ab * (vb * denom) + ac * (vc * denom))).norm();
-}
-
 /// The triangles of `x` whose three corners (rounded to `grid`) are no triangle of `y`: what
 /// changed between two frames a moment apart.
 std::vector<Face> changed_faces(const TriangleMesh& x, const TriangleMesh& y, double grid) {
@@ -277,11 +257,13 @@ double changed_hausdorff(const TriangleMesh& x, const TriangleMesh& y, double gr
       for (int i = 0; i <= 10; ++i)
         for (int j = 0; i + j <= 10; ++j) {
           const Vec3 p = (i * from.positions[f[0]] + j * from.positions[f[1]] +
-                          (10 - i - j) * from.positions[f[2]]) / 10.0;
+                          (10 - i - j) * from.positions[f[2]]) /
+                         10.0;
           double best = std::numeric_limits<double>::infinity();
           for (const Face& g : to.faces)
-            best = std::min(best, distance_to_triangle(p, to.positions[g[0]],
-                                                       to.positions[g[1]], to.positions[g[2]]));
+            best =
+                std::min(best, testing::point_triangle_distance(
+                                   p, to.positions[g[0]], to.positions[g[1]], to.positions[g[2]]));
           worst = std::max(worst, best);
         }
     return worst;
@@ -317,8 +299,8 @@ TEST(Geomorph, PoppingBoundsTheJumpBetweenTheFramesAroundAStamp) {
     return report.per_frame[2 * a + 1] > report.per_frame[2 * b + 1];
   });
   ASSERT_GT(order.size(), 6u);
-  SurfaceFrameBuilder frames(run.morph, {.second_pass = false, .flat_overlay_swaps = false,
-                                         .geomorph = &glides});
+  SurfaceFrameBuilder frames(
+      run.morph, {.second_pass = false, .flat_overlay_swaps = false, .geomorph = &glides});
   double largest_seen = 0.0;
   for (std::size_t k = 0; k < 6; ++k) {
     const double s = stamps[order[k]];
@@ -343,7 +325,10 @@ SurfaceMorph ten_vertex_morph() {
     MorphVertex& x = morph.vertices[v];
     x.source_index = v;
     x.source = x.target = Vec3(v, 0, 0);
-    if (v < 4) x.removal = 0.5; else x.target_index = v - 4;
+    if (v < 4)
+      x.removal = 0.5;
+    else
+      x.target_index = v - 4;
   }
   morph.source_vertex_count = 10;
   morph.target_vertex_count = 6;
@@ -375,8 +360,7 @@ TEST(Geomorph, OverlayGlidesShortenTheirWindowToFitTheVertexBound) {
   EXPECT_EQ(patches[0].glides[0].end, 0.55);
   EXPECT_EQ(patches[0].glides[1].begin, 0.55) << "a window that fits stays whole";
   // Three glides of 2 extra vertices over (0.5, 0.6), 6 vertices there: two fit, whole.
-  std::vector<OverlayGlides> crowded{
-      made_up_glides({{0.5, 0.6}, {0.5, 0.6}, {0.5, 0.6}}, 2)};
+  std::vector<OverlayGlides> crowded{made_up_glides({{0.5, 0.6}, {0.5, 0.6}, {0.5, 0.6}}, 2)};
   const OverlayGlideLimits c = limit_overlay_glides(morph, crowded, 0.0, 0.01);
   EXPECT_EQ(c.dropped, 1) << "6 + 2 + 2 <= 10 < 6 + 2 + 2 + 2";
   EXPECT_EQ(c.shortened, 0);

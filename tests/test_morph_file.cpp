@@ -7,13 +7,13 @@
 #include <algorithm>
 #include <fstream>
 #include <limits>
-#include <sstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "core/errors.h"
 #include "frames/morph_file.h"
-#include "mesh/generate.h"
 #include "io/mesh_io.h"
+#include "mesh/generate.h"
 #include "pipeline/morph_job.h"
 #include "support.h"
 
@@ -170,13 +170,15 @@ TEST_F(MorphFile, OlderVersionsStillReadToTheSameFrames) {
     return std::string(std::istreambuf_iterator<char>(in), {});
   };
   EXPECT_EQ(content(dir() / "again.morph"), content(job.output / "morph.morph"));
-  const LoadedMorph v1 = read_morph_file(dir() / "v1.morph"), v2 = read_morph_file(dir() / "v2.morph");
+  const LoadedMorph v1 = read_morph_file(dir() / "v1.morph"),
+                    v2 = read_morph_file(dir() / "v2.morph");
   EXPECT_EQ(v1.options.version, 1u);
   EXPECT_EQ(v2.options.version, 2u);
   // Compression (the same content; version 4's overlay glides' section is not in version 1 or 2).
   EXPECT_LT(fs::file_size(dir() / "v2.morph") * 3, fs::file_size(dir() / "v1.morph") * 2);
-  SurfaceFrameBuilder by_aspect(v1.morph, {.second_pass_criterion = SecondPassCriterion::aspect_ratio,
-                                           .geomorph = &v1.glides});
+  SurfaceFrameBuilder by_aspect(
+      v1.morph,
+      {.second_pass_criterion = SecondPassCriterion::aspect_ratio, .geomorph = &v1.glides});
   int differing = 0;
   for (const double t : {0.0, 0.25, 0.5, 0.8, 1.0}) {
     for (const LoadedMorph* old : {&v1, &v2}) {
@@ -259,33 +261,11 @@ TEST_F(MorphFile, ExtractWritesTheSameBytesAsMorph) {
       2);
 }
 
-/// Distance from p to the triangle abc (Ericson, Real-Time Collision Detection, 5.1.5).
-double point_triangle_distance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
-  const Vec3 ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return (p - a).norm();
-  const Vec3 bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return (p - b).norm();
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + ab * (d1 / (d1 - d3)))).norm();
-  const Vec3 cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return (p - c).norm();
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + ac * (d2 / (d2 - d6)))).norm();
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0)
-    return (p - (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6))))).norm();
-  const double denom = 1.0 / (va + vb + vc);
-  return (p - (a + ab * (vb * denom) + ac * (vc * denom))).norm();
-}
-
 double distance_to_mesh(const Vec3& p, const TriangleMesh& mesh) {
   double best = std::numeric_limits<double>::infinity();
   for (const Face& f : mesh.faces)
-    best = std::min(best, point_triangle_distance(p, mesh.positions[f[0]], mesh.positions[f[1]],
-                                                  mesh.positions[f[2]]));
+    best = std::min(best, testing::point_triangle_distance(
+                              p, mesh.positions[f[0]], mesh.positions[f[1]], mesh.positions[f[2]]));
   return best;
 }
 
@@ -302,10 +282,9 @@ std::vector<Vec3> read_point_lines(const fs::path& file) {
 // target surface, for a closed pair with pairs and an automatic disk pair.
 TEST_F(MorphFile, SourceToTargetMapSendsPairsOntoTheirPartnersAndEveryVertexOntoTheTarget) {
   std::string out;
-  const std::string closed = (dir() / "closed_a.off").string() + " " +
-                             (dir() / "closed_b.ply").string();
-  ASSERT_EQ(testing::run_cli("match " + closed + " -o " + (dir() / "match").string(), out),
-            0)
+  const std::string closed =
+      (dir() / "closed_a.off").string() + " " + (dir() / "closed_b.ply").string();
+  ASSERT_EQ(testing::run_cli("match " + closed + " -o " + (dir() / "match").string(), out), 0)
       << out;
   const fs::path pairs = dir() / "match" / "pairs.txt";
   ASSERT_EQ(testing::run_cli("morph " + closed + " -o " + (dir() / "closed").string() +
