@@ -299,7 +299,10 @@ int main(int argc, char** argv) {
   std::printf(
       "\n## Popping and triangle quality\n\nPopping: the largest jump of the surface at one "
       "operation beyond the smooth motion, relative to the bounding-box diagonal (quantiles over "
-      "all operations; `stats.json` → `popping`). Min angle: the smallest triangle angle over all "
+      "all operations; `stats.json` → `popping`). An operation counts with the operations of its "
+      "stamp on connected triangles, which happen at the same instant (no frame shows the state "
+      "between them; docs/frame-quality.md), so the per-kind maxima (max VSO, VRO, ESO) include "
+      "the swaps of the same group. Min angle: the smallest triangle angle over all "
       "frames (degrees); aspect p1: the smallest 1st-percentile aspect ratio of any frame "
       "(1 = equilateral).\n\n");
   std::printf(
