@@ -45,10 +45,11 @@ SeedsVerdict judge_seeds(const std::vector<std::array<int, 2>>& seeds,
   // Kept: the mean distance of the seeds' images from their partners under a tenth of the
   // target's diameter (rank() puts such candidates first).
   if (seeds.empty() || (!ranked.empty() && ranked[0]->seed_error < 0.1)) return SeedsVerdict::kept;
-  // A single point cannot ask for a reflection (every point is on some mirror plane of its
-  // shape), so one seed no candidate keeps is no reason to refuse: the refinement pulls it onto
-  // its partner (nonrigid_refinement's landmarks) and the map is flagged unsure. With more
-  // seeds a reflection can be what keeps them.
+  // A single point cannot ask for a reflection (a mirror through a plane containing it leaves it
+  // in place, so one point cannot tell a mirrored map from a right one): one seed no candidate
+  // keeps is no reason to refuse. The refinement pulls it onto its partner
+  // (nonrigid_refinement's landmarks) and the map is flagged unsure. With more seeds a
+  // reflection can be what keeps them.
   if (seeds.size() == 1 && !ranked.empty()) return SeedsVerdict::lone_seed_moved;
   std::string names;
   for (std::size_t i = 0; i < options.seeds.size(); ++i)
