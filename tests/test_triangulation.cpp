@@ -50,6 +50,15 @@ MorphProblem grid_problem(int size, const std::vector<Point2>& extra) {
   return p;
 }
 
+/// The 8 x 8 grid_problem with `count` extra vertices at random eighths inside it (drawn from
+/// `rng`, which the caller goes on using).
+MorphProblem random_eighths_problem(std::mt19937& rng, int count) {
+  std::uniform_int_distribution<int> coordinate(1, 63);
+  std::vector<Point2> extra;
+  for (int i = 0; i < count; ++i) extra.push_back({coordinate(rng) / 8.0, coordinate(rng) / 8.0});
+  return grid_problem(8, extra);
+}
+
 TEST(Triangulation, BuildsConsistentAdjacency) {
   const MorphProblem p = grid_problem(4, {});
   TransformContext ctx(p, CheckLevel::full);
@@ -212,10 +221,7 @@ TEST(FirstPassEdgeSwap, PostponesBehindAProtectedSourceEdge) {
 
 TEST(Triangulation, RandomMutationsStayConsistentAndReplay) {
   std::mt19937 rng(11);
-  std::uniform_int_distribution<int> coordinate(1, 63);
-  std::vector<Point2> extra;
-  for (int i = 0; i < 300; ++i) extra.push_back({coordinate(rng) / 8.0, coordinate(rng) / 8.0});
-  const MorphProblem p = grid_problem(8, extra);
+  const MorphProblem p = random_eighths_problem(rng, 300);
   TransformContext ctx(p, CheckLevel::full);
   const int first_extra = 81;
   int inserted = 0;
@@ -260,10 +266,7 @@ TEST(Triangulation, FlipIsReplace) {
   // flip() writes the state directly; it must be the one replace() of the two triangles by the
   // flipped pair leaves (triangle ids, adjacency, incidences), or replays would diverge.
   std::mt19937 rng(5);
-  std::uniform_int_distribution<int> coordinate(1, 63);
-  std::vector<Point2> extra;
-  for (int i = 0; i < 120; ++i) extra.push_back({coordinate(rng) / 8.0, coordinate(rng) / 8.0});
-  const MorphProblem p = grid_problem(8, extra);
+  const MorphProblem p = random_eighths_problem(rng, 120);
   TransformContext ctx(p, CheckLevel::full);
   for (int v = 81; v < 81 + 120; ++v) {  // an irregular mesh with a used free list
     const auto loc = locate_vertex_split(ctx, v, -1);

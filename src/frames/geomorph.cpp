@@ -194,10 +194,32 @@ std::vector<char> overlay_removed_vertices(const MorphProblem& problem,
   return removed;
 }
 
+/// The surface's geomorph around given overlay glides: per patch (in parallel, largest first)
+/// `glides(i, patch, overlay_removed)`, the vertex glides without the vertices the patch's
+/// overlays take over (none for a patch without overlays).
+template <class PatchGlides>
+SurfaceGeomorph glides_beside_overlays(const SurfaceMorph& morph, const GeomorphOptions& options,
+                                       std::vector<OverlayGlides> overlays, int threads,
+                                       const PatchGlides& glides) {
+  SurfaceGeomorph out;
+  out.options = options;
+  out.overlays = std::move(overlays);
+  out.patches.resize(morph.patches.size());
+  parallel_for_largest_first(patch_sizes(morph), threads, [&](std::size_t i) {
+    const PatchMorph& p = morph.patches[i];
+    std::vector<char> overlay_removed;
+    if (i < out.overlays.size())
+      overlay_removed = overlay_removed_vertices(p.problem, out.overlays[i]);
+    out.patches[i] = glides(i, p, overlay_removed);
+  });
+  return out;
+}
+
 }  // namespace
 
 SurfaceGeomorph compute_geomorphs(const SurfaceMorph& morph, GeomorphOptions options, int threads) {
-  if (!(options.overlays && options.window > 0.0)) return compute_geomorphs(morph, options, {}, threads);
+  if (!(options.overlays && options.window > 0.0))
+    return compute_geomorphs(morph, options, {}, threads);
   std::vector<OverlayGlides> overlays(morph.patches.size());
   std::vector<OverlayGlideStats> stats(morph.patches.size());
   std::vector<Geomorph> plain(morph.patches.size());  // the vertex glides without overlays
@@ -208,23 +230,19 @@ SurfaceGeomorph compute_geomorphs(const SurfaceMorph& morph, GeomorphOptions opt
     // limit_overlay_glides would drop for it are skipped before their overlay is built.
     plain[i] = Geomorph(p.problem, p.transformation.log, options);
     const OverlayJumpFilter filter{&plain[i], least};
-    overlays[i] = compute_overlay_glides(p.problem, p.transformation.log, options.window,
-                                         &stats[i], &filter);
+    overlays[i] =
+        compute_overlay_glides(p.problem, p.transformation.log, options.window, &stats[i], &filter);
     measure_overlay_jumps(p.problem, plain[i], overlays[i]);
   });
-  const OverlayGlideLimits limits = limit_overlay_glides(morph, overlays, options.overlay_min_jump,
-                                                         options.overlay_min_window);
+  const OverlayGlideLimits limits =
+      limit_overlay_glides(morph, overlays, options.overlay_min_jump, options.overlay_min_window);
   // The final glides from the plain ones (no second replay of the logs; the same glides as
   // Geomorph(problem, log, options, overlay_removed), test Geomorph.DerivedGlidesAreBuiltOnes).
-  SurfaceGeomorph out;
-  out.options = options;
-  out.overlays = std::move(overlays);
-  out.patches.resize(morph.patches.size());
-  parallel_for_largest_first(patch_sizes(morph), threads, [&](std::size_t i) {
-    const PatchMorph& p = morph.patches[i];
-    out.patches[i] = plain[i].with_overlay_removed(
-        p.problem, p.transformation.log, overlay_removed_vertices(p.problem, out.overlays[i]));
-  });
+  SurfaceGeomorph out = glides_beside_overlays(
+      morph, options, std::move(overlays), threads,
+      [&](std::size_t i, const PatchMorph& p, const std::vector<char>& overlay_removed) {
+        return plain[i].with_overlay_removed(p.problem, p.transformation.log, overlay_removed);
+      });
   for (const OverlayGlides& o : out.overlays)
     out.overlay_stats.glides += static_cast<long long>(o.glides.size());
   for (const OverlayGlideStats& s : stats) {
@@ -240,17 +258,11 @@ SurfaceGeomorph compute_geomorphs(const SurfaceMorph& morph, GeomorphOptions opt
 
 SurfaceGeomorph compute_geomorphs(const SurfaceMorph& morph, GeomorphOptions options,
                                   std::vector<OverlayGlides> overlays, int threads) {
-  SurfaceGeomorph out;
-  out.options = options;
-  out.overlays = std::move(overlays);
-  out.patches.resize(morph.patches.size());
-  parallel_for_largest_first(patch_sizes(morph), threads, [&](std::size_t i) {
-    const PatchMorph& p = morph.patches[i];
-    std::vector<char> overlay_removed;
-    if (i < out.overlays.size()) overlay_removed = overlay_removed_vertices(p.problem, out.overlays[i]);
-    out.patches[i] = Geomorph(p.problem, p.transformation.log, options, overlay_removed);
-  });
-  return out;
+  return glides_beside_overlays(
+      morph, options, std::move(overlays), threads,
+      [&](std::size_t, const PatchMorph& p, const std::vector<char>& overlay_removed) {
+        return Geomorph(p.problem, p.transformation.log, options, overlay_removed);
+      });
 }
 
 MotionAt::MotionAt(const MorphProblem& problem, const Geomorph* geomorph, double t)
@@ -283,7 +295,8 @@ Vec3 MotionAt::position(int v) {
   // Most vertices are outside their glides' windows at t: their position is the plain
   // trajectory, which evaluate() returns without touching another vertex and the memo would
   // only repeat (below the depth bound, where the memo path returns exactly that value too).
-  if (depth_ < kMaxGlideDepth && on_plain_trajectory(v)) return problem_.position_at(v, motion_, shapes_);
+  if (depth_ < kMaxGlideDepth && on_plain_trajectory(v))
+    return problem_.position_at(v, motion_, shapes_);
   Memo& m = memo(v);
   if (m.state == 2) return m.value;
   if (m.state == 1 || depth_ >= kMaxGlideDepth) {
@@ -306,7 +319,8 @@ Vec3 MotionAt::position(int v) {
 }
 
 bool MotionAt::on_plain_trajectory(int v) const {
-  // The cases in which evaluate(v, false) returns problem_.position_at(v, motion_, shapes_) unchanged.
+  // The cases in which evaluate(v, false) returns problem_.position_at(v, motion_, shapes_)
+  // unchanged.
   const SurfaceAnchor* in = geomorph_->insertion_anchor(v);
   if (in && t_ < in->end) return false;
   const SurfaceAnchor* out = geomorph_->removal_anchor(v);
