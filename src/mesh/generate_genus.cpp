@@ -45,8 +45,8 @@ std::vector<Loop> domain_loops(int genus, double spacing_ratio, std::mt19937_64&
     const double rh = 0.35 + 0.15 * unit(rng);
     const double ex = 1.0 + 0.15 * unit(rng), ey = 1.0 - 0.1 * unit(rng);
     loops.push_back(circle(Point(0, 0), ex, ey, 2.0, true));
-    loops.push_back(circle(Point(0.05 * (unit(rng) - 0.5), 0.05 * (unit(rng) - 0.5)), rh, rh, 2.0,
-                           false));
+    loops.push_back(
+        circle(Point(0.05 * (unit(rng) - 0.5), 0.05 * (unit(rng) - 0.5)), rh, rh, 2.0, false));
     return loops;
   }
   const double r = 0.3;
@@ -134,6 +134,109 @@ std::vector<Point> interior_points(const std::vector<Loop>& loops, int count, do
   return points;
 }
 
+struct SlabShape {
+  double thickness_ratio, bend_x, bend_y, turn;
+};
+
+// The domain's constrained Delaunay triangulation: the loops as constraints, random interior
+// points, refined until no face or interior edge joins rim vertices only (see below).
+struct DomainTriangulation {
+  Cdt cdt;
+  std::vector<Point> point_of;  // CDT vertex info -> 2D point
+  std::vector<char> on_boundary;
+};
+
+bool face_in_domain(const DomainTriangulation& dt, const std::vector<Loop>& loops,
+                    Cdt::Face_handle f) {
+  Point c = Point::Zero();
+  for (int i = 0; i < 3; ++i) c += dt.point_of[f->vertex(i)->info()];
+  return inside(loops, c / 3.0);
+}
+
+DomainTriangulation triangulate_domain(const std::vector<Loop>& loops, int interior_count, double h,
+                                       std::mt19937_64& rng) {
+  DomainTriangulation dt;
+  Cdt& cdt = dt.cdt;
+  std::vector<Point>& point_of = dt.point_of;
+  std::vector<char>& on_boundary = dt.on_boundary;
+  auto insert = [&](const Point& p, bool rim) {
+    const Cdt::Vertex_handle v = cdt.insert(Kernel::Point_2(p.x(), p.y()));
+    v->info() = static_cast<int>(point_of.size());
+    point_of.push_back(p);
+    on_boundary.push_back(rim);
+    return v;
+  };
+  for (const Loop& l : loops) {
+    std::vector<Cdt::Vertex_handle> handles;
+    for (const Point& p : l) handles.push_back(insert(p, true));
+    for (std::size_t i = 0; i < handles.size(); ++i)
+      cdt.insert_constraint(handles[i], handles[(i + 1) % handles.size()]);
+  }
+  for (const Point& p : interior_points(loops, interior_count, 0.8 * h, rng)) insert(p, false);
+
+  auto in_domain = [&](Cdt::Face_handle f) { return face_in_domain(dt, loops, f); };
+  // Doubling needs every rim vertex pair joined by a boundary edge only: a face with three
+  // rim vertices, or an interior edge between two rim vertices, would be shared by the top and
+  // bottom sheets (a duplicated face or a non-manifold edge). Refine them away.
+  for (int round = 0; round < 50; ++round) {
+    std::vector<Point> extra;
+    for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
+      if (!in_domain(f)) continue;
+      const int a = f->vertex(0)->info(), b = f->vertex(1)->info(), c = f->vertex(2)->info();
+      if (on_boundary[a] && on_boundary[b] && on_boundary[c])
+        extra.push_back((point_of[a] + point_of[b] + point_of[c]) / 3.0);
+      for (int i = 0; i < 3; ++i) {
+        const int p = f->vertex(Cdt::cw(i))->info(), q = f->vertex(Cdt::ccw(i))->info();
+        if (on_boundary[p] && on_boundary[q] && !cdt.is_constrained({f, i}) && p < q)
+          extra.push_back(0.5 * (point_of[p] + point_of[q]));
+      }
+    }
+    if (extra.empty()) break;
+    for (const Point& p : extra) insert(p, false);
+  }
+  return dt;
+}
+
+// The slab: the triangulation lifted to a top and a bottom sheet that meet at the rims, with
+// the shape's thickness, bends and turn.
+TriangleMesh lift_to_slab(const DomainTriangulation& dt, const std::vector<Loop>& loops,
+                          const SlabShape& shape) {
+  const std::vector<Point>& point_of = dt.point_of;
+  const std::vector<char>& on_boundary = dt.on_boundary;
+  // The rim profile: a quarter ellipse from the boundary to half the narrowest band, flat beyond.
+  double gap = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < loops.size(); ++i)
+    for (std::size_t j = i + 1; j < loops.size(); ++j)
+      for (const Point& p : loops[i])
+        for (const Point& q : loops[j]) gap = std::min(gap, (p - q).norm());
+  const double w = 0.5 * gap;
+  const double thickness = w * shape.thickness_ratio;
+  auto lift = [&](const Point& p, double sign) {
+    const double d = std::min(boundary_distance(loops, p), w) / w;
+    const double z = sign * thickness * std::sqrt(std::max(0.0, 1.0 - (1.0 - d) * (1.0 - d)));
+    const Point r(std::cos(shape.turn) * p.x() - std::sin(shape.turn) * p.y(),
+                  std::sin(shape.turn) * p.x() + std::cos(shape.turn) * p.y());
+    return Vec3(r.x(), r.y(), z + shape.bend_x * p.x() * p.x() + shape.bend_y * p.y() * p.y());
+  };
+  TriangleMesh mesh;
+  std::vector<int> top(point_of.size()), bottom(point_of.size());
+  for (std::size_t i = 0; i < point_of.size(); ++i) {
+    top[i] = mesh.num_vertices();
+    mesh.positions.push_back(on_boundary[i] ? lift(point_of[i], 0.0) : lift(point_of[i], 1.0));
+  }
+  for (std::size_t i = 0; i < point_of.size(); ++i) {
+    bottom[i] = on_boundary[i] ? top[i] : mesh.num_vertices();
+    if (!on_boundary[i]) mesh.positions.push_back(lift(point_of[i], -1.0));
+  }
+  for (auto f = dt.cdt.finite_faces_begin(); f != dt.cdt.finite_faces_end(); ++f) {
+    if (!face_in_domain(dt, loops, f)) continue;
+    const int a = f->vertex(0)->info(), b = f->vertex(1)->info(), c = f->vertex(2)->info();
+    mesh.faces.push_back({top[a], top[b], top[c]});           // counter-clockwise seen from +z
+    mesh.faces.push_back({bottom[a], bottom[c], bottom[b]});  // seen from -z
+  }
+  return mesh;
+}
+
 }  // namespace
 
 TriangleMesh make_random_genus(const GenusShapeOptions& options, std::uint64_t seed) {
@@ -155,87 +258,15 @@ TriangleMesh make_random_genus(const GenusShapeOptions& options, std::uint64_t s
 
   // The shape's draws come before the sampling's, so one seed at two vertex counts is one shape
   // meshed twice.
-  const double thickness_ratio = 0.8 + 0.6 * unit(rng);
-  const double bend_x = 0.3 * (unit(rng) - 0.5), bend_y = 0.3 * (unit(rng) - 0.5);
-  const double turn = 2.0 * std::numbers::pi * unit(rng);
+  SlabShape shape;
+  shape.thickness_ratio = 0.8 + 0.6 * unit(rng);
+  shape.bend_x = 0.3 * (unit(rng) - 0.5);
+  shape.bend_y = 0.3 * (unit(rng) - 0.5);
+  shape.turn = 2.0 * std::numbers::pi * unit(rng);
 
-  Cdt cdt;
-  std::vector<Point> point_of;  // CDT vertex info -> 2D point
-  std::vector<char> on_boundary;
-  auto insert = [&](const Point& p, bool rim) {
-    const Cdt::Vertex_handle v = cdt.insert(Kernel::Point_2(p.x(), p.y()));
-    v->info() = static_cast<int>(point_of.size());
-    point_of.push_back(p);
-    on_boundary.push_back(rim);
-    return v;
-  };
-  for (const Loop& l : loops) {
-    std::vector<Cdt::Vertex_handle> handles;
-    for (const Point& p : l) handles.push_back(insert(p, true));
-    for (std::size_t i = 0; i < handles.size(); ++i)
-      cdt.insert_constraint(handles[i], handles[(i + 1) % handles.size()]);
-  }
-  for (const Point& p :
-       interior_points(loops, std::max(1, (vertices - boundary) / 2), 0.8 * h, rng))
-    insert(p, false);
-
-  auto in_domain = [&](Cdt::Face_handle f) {
-    Point c = Point::Zero();
-    for (int i = 0; i < 3; ++i) c += point_of[f->vertex(i)->info()];
-    return inside(loops, c / 3.0);
-  };
-  // Doubling needs every rim vertex pair joined by a boundary edge only: a face with three
-  // rim vertices, or an interior edge between two rim vertices, would be shared by the top and
-  // bottom sheets (a duplicated face or a non-manifold edge). Refine them away.
-  for (int round = 0; round < 50; ++round) {
-    std::vector<Point> extra;
-    for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
-      if (!in_domain(f)) continue;
-      const int a = f->vertex(0)->info(), b = f->vertex(1)->info(), c = f->vertex(2)->info();
-      if (on_boundary[a] && on_boundary[b] && on_boundary[c])
-        extra.push_back((point_of[a] + point_of[b] + point_of[c]) / 3.0);
-      for (int i = 0; i < 3; ++i) {
-        const int p = f->vertex(Cdt::cw(i))->info(), q = f->vertex(Cdt::ccw(i))->info();
-        if (on_boundary[p] && on_boundary[q] && !cdt.is_constrained({f, i}) && p < q)
-          extra.push_back(0.5 * (point_of[p] + point_of[q]));
-      }
-    }
-    if (extra.empty()) break;
-    for (const Point& p : extra) insert(p, false);
-  }
-
-  // The rim profile: a quarter ellipse from the boundary to half the narrowest band, flat beyond.
-  double gap = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < loops.size(); ++i)
-    for (std::size_t j = i + 1; j < loops.size(); ++j)
-      for (const Point& p : loops[i])
-        for (const Point& q : loops[j]) gap = std::min(gap, (p - q).norm());
-  const double w = 0.5 * gap;
-  const double thickness = w * thickness_ratio;
-  auto lift = [&](const Point& p, double sign) {
-    const double d = std::min(boundary_distance(loops, p), w) / w;
-    const double z = sign * thickness * std::sqrt(std::max(0.0, 1.0 - (1.0 - d) * (1.0 - d)));
-    const Point r(std::cos(turn) * p.x() - std::sin(turn) * p.y(),
-                  std::sin(turn) * p.x() + std::cos(turn) * p.y());
-    return Vec3(r.x(), r.y(), z + bend_x * p.x() * p.x() + bend_y * p.y() * p.y());
-  };
-  TriangleMesh mesh;
-  std::vector<int> top(point_of.size()), bottom(point_of.size());
-  for (std::size_t i = 0; i < point_of.size(); ++i) {
-    top[i] = mesh.num_vertices();
-    mesh.positions.push_back(on_boundary[i] ? lift(point_of[i], 0.0) : lift(point_of[i], 1.0));
-  }
-  for (std::size_t i = 0; i < point_of.size(); ++i) {
-    bottom[i] = on_boundary[i] ? top[i] : mesh.num_vertices();
-    if (!on_boundary[i]) mesh.positions.push_back(lift(point_of[i], -1.0));
-  }
-  for (auto f = cdt.finite_faces_begin(); f != cdt.finite_faces_end(); ++f) {
-    if (!in_domain(f)) continue;
-    const int a = f->vertex(0)->info(), b = f->vertex(1)->info(), c = f->vertex(2)->info();
-    mesh.faces.push_back({top[a], top[b], top[c]});        // counter-clockwise seen from +z
-    mesh.faces.push_back({bottom[a], bottom[c], bottom[b]});  // seen from -z
-  }
-  return mesh;
+  const DomainTriangulation dt =
+      triangulate_domain(loops, std::max(1, (vertices - boundary) / 2), h, rng);
+  return lift_to_slab(dt, loops, shape);
 }
 
 }  // namespace metamorph

@@ -163,7 +163,12 @@ MeshTopology analyze_topology(const TriangleMesh& mesh) {
   return topo;
 }
 
-std::optional<std::string> mesh_problem(const TriangleMesh& mesh) {
+namespace {
+
+// Each check returns the first problem it finds; mesh_problem() runs them in an order where a
+// later check may rely on what the earlier ones exclude (indices in range before edges).
+
+std::optional<std::string> index_problem(const TriangleMesh& mesh) {
   const int nv = mesh.num_vertices();
   if (nv == 0) return std::string("the mesh has no vertices");
   if (mesh.faces.empty()) return std::string("the mesh has no faces");
@@ -187,7 +192,10 @@ std::optional<std::string> mesh_problem(const TriangleMesh& mesh) {
   for (int v = 0; v < nv; ++v)
     if (valence[v] == 0)
       return std::string("vertex " + std::to_string(v) + " is isolated (in no face)");
+  return std::nullopt;
+}
 
+std::optional<std::string> edge_problem(const TriangleMesh& mesh) {
   // Edges: each undirected edge in at most two faces, and then once in each direction.
   struct Half {
     std::uint64_t undirected;
@@ -239,7 +247,11 @@ std::optional<std::string> mesh_problem(const TriangleMesh& mesh) {
     }
     i = j;
   }
+  return std::nullopt;
+}
 
+std::optional<std::string> fan_problem(const TriangleMesh& mesh) {
+  const int nv = mesh.num_vertices();
   // Vertices: the faces around each vertex must form a single fan.
   const VertexFaces around = vertex_faces(mesh);
   const std::vector<int>& incident = around.faces;
@@ -265,13 +277,20 @@ std::optional<std::string> mesh_problem(const TriangleMesh& mesh) {
       return std::string("non-manifold vertex " + std::to_string(v) + " joins " +
                          std::to_string(fans) + " separate fans of faces");
   }
+  return std::nullopt;
+}
 
+std::optional<std::string> zero_area_problem(const TriangleMesh& mesh) {
   for (int f = 0; f < mesh.num_faces(); ++f) {
     const Face& face = mesh.faces[f];
     if (zero_area(mesh.positions[face[0]], mesh.positions[face[1]], mesh.positions[face[2]]))
       return std::string("face " + std::to_string(f) + " has zero area");
   }
+  return std::nullopt;
+}
 
+std::optional<std::string> component_problem(const TriangleMesh& mesh) {
+  const int nv = mesh.num_vertices();
   UnionFind components(nv);
   for (const Face& f : mesh.faces) {
     components.unite(f[0], f[1]);
@@ -282,6 +301,15 @@ std::optional<std::string> mesh_problem(const TriangleMesh& mesh) {
   if (count > 1)
     return std::string("the mesh has " + std::to_string(count) +
                        " connected components; metamorph needs exactly one");
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<std::string> mesh_problem(const TriangleMesh& mesh) {
+  for (auto check :
+       {index_problem, edge_problem, fan_problem, zero_area_problem, component_problem})
+    if (std::optional<std::string> problem = check(mesh)) return problem;
   return std::nullopt;
 }
 
