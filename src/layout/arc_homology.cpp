@@ -1,6 +1,8 @@
 #include "layout/arc_homology.h"
 
+#include <array>
 #include <numeric>
+#include <utility>
 
 #include "core/errors.h"
 #include "mesh/mesh_topology.h"
@@ -13,95 +15,129 @@ int find(std::vector<int>& parent, int x) {
   return x;
 }
 
-}  // namespace
-
-ArcHomology::ArcHomology(const TriangleMesh& surface) : vertices_(surface.num_vertices()) {
-  const MeshTopology topology = analyze_topology(surface);
-  if (topology.genus > 32) throw InternalError("ArcHomology needs a surface of genus <= 32");
-  // The capped surface: one apex per boundary loop, a cone face per boundary edge.
-  loop_of_.assign(surface.num_vertices(), -1);
+// The capped surface: one apex per boundary loop (vertex n + l), a cone face per boundary edge.
+std::vector<Face> cap_boundary_loops(const TriangleMesh& surface, const MeshTopology& topology,
+                                     std::vector<int>& loop_of) {
+  loop_of.assign(surface.num_vertices(), -1);
   std::vector<Face> faces = surface.faces;
   const int n = surface.num_vertices();
   for (int l = 0; l < static_cast<int>(topology.boundary_loops.size()); ++l) {
     const auto& loop = topology.boundary_loops[l];
     for (std::size_t i = 0; i < loop.size(); ++i) {
-      loop_of_[loop[i]] = l;
+      loop_of[loop[i]] = l;
       faces.push_back({loop[(i + 1) % loop.size()], loop[i], n + l});
     }
   }
-  const int total = n + static_cast<int>(topology.boundary_loops.size());
-  // Every undirected edge gets an id (from its corner a -> b with a < b) and its two faces.
-  half_edges_.emplace(faces, total);
-  const HalfEdges& he = *half_edges_;
-  edge_of_corner_.assign(3 * faces.size(), -1);
-  std::vector<std::array<int, 2>> faces_of;
+  return faces;
+}
+
+struct EdgeGraph {
+  std::vector<std::array<int, 2>> faces_of;                // by edge id
+  std::vector<std::vector<std::pair<int, int>>> adjacent;  // by vertex: (neighbour, edge)
+};
+
+// Every undirected edge gets an id (from its corner a -> b with a < b) and its two faces.
+EdgeGraph number_edges(const std::vector<Face>& faces, int total, const HalfEdges& he,
+                       std::vector<int>& edge_of_corner) {
+  EdgeGraph g;
+  edge_of_corner.assign(3 * faces.size(), -1);
   for (int f = 0; f < static_cast<int>(faces.size()); ++f)
     for (int i = 0; i < 3; ++i)
       if (faces[f][i] < faces[f][(i + 1) % 3]) {
-        edge_of_corner_[3 * f + i] = static_cast<int>(faces_of.size());
-        faces_of.push_back({f, -1});
+        edge_of_corner[3 * f + i] = static_cast<int>(g.faces_of.size());
+        g.faces_of.push_back({f, -1});
       }
-  std::vector<std::vector<std::pair<int, int>>> adjacent(total);  // (neighbour, edge)
+  g.adjacent.resize(total);
   for (int f = 0; f < static_cast<int>(faces.size()); ++f)
     for (int i = 0; i < 3; ++i) {
       const int a = faces[f][i], b = faces[f][(i + 1) % 3];
       if (a < b) continue;
       const int twin = he.find(b, a);
       if (twin < 0) throw InternalError("ArcHomology: the capped surface is not closed");
-      const int e = edge_of_corner_[twin];
-      edge_of_corner_[3 * f + i] = e;
-      faces_of[e][1] = f;
-      adjacent[a].push_back({b, e});
-      adjacent[b].push_back({a, e});
+      const int e = edge_of_corner[twin];
+      edge_of_corner[3 * f + i] = e;
+      g.faces_of[e][1] = f;
+      g.adjacent[a].push_back({b, e});
+      g.adjacent[b].push_back({a, e});
     }
-  // A primal spanning tree (breadth first), then a dual spanning tree of the other edges.
-  std::vector<char> in_tree_vertex(total, 0), tree_edge(faces_of.size(), 0);
+  return g;
+}
+
+// A primal spanning tree (breadth first from vertex 0): 1 for its edges.
+std::vector<char> primal_tree(const EdgeGraph& g) {
+  std::vector<char> in_tree_vertex(g.adjacent.size(), 0), tree_edge(g.faces_of.size(), 0);
   std::vector<int> queue{0};
   in_tree_vertex[0] = 1;
   for (std::size_t q = 0; q < queue.size(); ++q)
-    for (const auto& [w, e] : adjacent[queue[q]])
+    for (const auto& [w, e] : g.adjacent[queue[q]])
       if (!in_tree_vertex[w]) {
         in_tree_vertex[w] = 1;
         tree_edge[e] = 1;
         queue.push_back(w);
       }
-  std::vector<int> parent(faces.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  std::vector<std::vector<std::pair<int, int>>> dual(faces.size());
+  return tree_edge;
+}
+
+// A dual spanning tree of the edges not in the primal tree, rooted at face 0, and the edges
+// left over (2g of them on a closed surface of genus g): each closes one dual cycle.
+struct DualTree {
+  std::vector<int> up, depth, up_edge;  // by face
   std::vector<int> leftover;
-  for (int e = 0; e < static_cast<int>(faces_of.size()); ++e) {
+};
+
+DualTree dual_tree(const EdgeGraph& g, const std::vector<char>& tree_edge, int face_count) {
+  std::vector<int> parent(face_count);
+  std::iota(parent.begin(), parent.end(), 0);
+  std::vector<std::vector<std::pair<int, int>>> dual(face_count);
+  DualTree t;
+  for (int e = 0; e < static_cast<int>(g.faces_of.size()); ++e) {
     if (tree_edge[e]) continue;
-    const auto [f0, f1] = faces_of[e];
+    const auto [f0, f1] = g.faces_of[e];
     const int x = find(parent, f0), y = find(parent, f1);
     if (x == y) {
-      leftover.push_back(e);
+      t.leftover.push_back(e);
       continue;
     }
     parent[x] = y;
     dual[f0].push_back({f1, e});
     dual[f1].push_back({f0, e});
   }
-  // Root the dual tree; each leftover edge closes one dual cycle through it.
-  std::vector<int> up(faces.size(), -1), depth(faces.size(), -1), up_edge(faces.size(), -1);
+  t.up.assign(face_count, -1);
+  t.depth.assign(face_count, -1);
+  t.up_edge.assign(face_count, -1);
   std::vector<int> order{0};
-  depth[0] = 0;
+  t.depth[0] = 0;
   for (std::size_t q = 0; q < order.size(); ++q)
-    for (const auto& [g, e] : dual[order[q]])
-      if (depth[g] < 0) {
-        depth[g] = depth[order[q]] + 1;
-        up[g] = order[q];
-        up_edge[g] = e;
-        order.push_back(g);
+    for (const auto& [h, e] : dual[order[q]])
+      if (t.depth[h] < 0) {
+        t.depth[h] = t.depth[order[q]] + 1;
+        t.up[h] = order[q];
+        t.up_edge[h] = e;
+        order.push_back(h);
       }
-  mask_.assign(faces_of.size(), 0);
-  for (std::size_t j = 0; j < leftover.size() && j < 64; ++j) {
+  return t;
+}
+
+}  // namespace
+
+ArcHomology::ArcHomology(const TriangleMesh& surface) : vertices_(surface.num_vertices()) {
+  const MeshTopology topology = analyze_topology(surface);
+  if (topology.genus > 32) throw InternalError("ArcHomology needs a surface of genus <= 32");
+  const std::vector<Face> faces = cap_boundary_loops(surface, topology, loop_of_);
+  const int total = surface.num_vertices() + static_cast<int>(topology.boundary_loops.size());
+  half_edges_.emplace(faces, total);
+  const EdgeGraph graph = number_edges(faces, total, *half_edges_, edge_of_corner_);
+  const DualTree tree = dual_tree(graph, primal_tree(graph), static_cast<int>(faces.size()));
+  // Bit j of an edge's mask: whether the edge is on the dual cycle that leftover edge j closes.
+  mask_.assign(graph.faces_of.size(), 0);
+  for (std::size_t j = 0; j < tree.leftover.size() && j < 64; ++j) {
     const std::uint64_t bit = std::uint64_t{1} << j;
-    mask_[leftover[j]] ^= bit;
-    auto [f, g] = faces_of[leftover[j]];
+    mask_[tree.leftover[j]] ^= bit;
+    auto [f, g] = graph.faces_of[tree.leftover[j]];
     while (f != g) {
-      if (depth[f] < depth[g]) std::swap(f, g);
-      mask_[up_edge[f]] ^= bit;
-      f = up[f];
+      if (tree.depth[f] < tree.depth[g]) std::swap(f, g);
+      mask_[tree.up_edge[f]] ^= bit;
+      f = tree.up[f];
     }
   }
 }

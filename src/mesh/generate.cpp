@@ -63,65 +63,82 @@ TriangleMesh make_random_disk(int vertices, std::uint64_t seed) {
   return mesh;
 }
 
-TriangleMesh make_random_closed(int vertices, std::uint64_t seed, ClosedShape shape) {
-  using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-  using Point = Kernel::Point_3;
-  using Hull = CGAL::Surface_mesh<Point>;
-  vertices = std::max(vertices, 8);
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
+namespace {
+
+using HullKernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using HullPoint = HullKernel::Point_3;
+using Hull = CGAL::Surface_mesh<HullPoint>;
+
+// The order of function arguments' evaluation is unspecified (GCC goes right to left, clang
+// left to right): draws are sequenced explicitly, z first, so every compiler makes the same
+// mesh as the GCC builds always did.
+template <class Distribution>
+Vec3 random_vector(Distribution& distribution, std::mt19937_64& rng, double scale, double offset) {
+  const double z = offset + scale * distribution(rng);
+  const double y = offset + scale * distribution(rng);
+  const double x = offset + scale * distribution(rng);
+  return Vec3(x, y, z);
+}
+
+std::vector<HullPoint> random_unit_sphere_points(int count, std::mt19937_64& rng) {
   std::normal_distribution<double> normal(0.0, 1.0);
-  // The order of function arguments' evaluation is unspecified (GCC goes right to left, clang
-  // left to right): draws are sequenced explicitly, z first, so every compiler makes the same
-  // mesh as the GCC builds always did.
-  auto random_vector = [&](auto& distribution, double scale, double offset) {
-    const double z = offset + scale * distribution(rng);
-    const double y = offset + scale * distribution(rng);
-    const double x = offset + scale * distribution(rng);
-    return Vec3(x, y, z);
-  };
-  std::vector<Point> points;
-  while (static_cast<int>(points.size()) < vertices) {
-    const Vec3 d = random_vector(normal, 1.0, 0.0);
+  std::vector<HullPoint> points;
+  while (static_cast<int>(points.size()) < count) {
+    const Vec3 d = random_vector(normal, rng, 1.0, 0.0);
     if (d.norm() < 1e-6) continue;
     const Vec3 p = d.normalized();
     points.emplace_back(p.x(), p.y(), p.z());
   }
-  Hull hull;
-  CGAL::convex_hull_3(points.begin(), points.end(), hull);
+  return points;
+}
 
-  // Star-shaped deformations keep every face facing outwards.
-  const Vec3 axes = random_vector(unit, 1.2, 0.4);
+// Star-shaped deformations of the unit sphere keep every face facing outwards.
+struct StarShape {
   struct Bump {
     Vec3 direction;
     double height, sharpness;
   };
+  Vec3 axes;  // of the ellipsoid
   std::vector<Bump> bumps;
+
+  Vec3 place(const Vec3& d, ClosedShape shape) const {
+    if (shape == ClosedShape::ellipsoid) return d.cwiseProduct(axes);
+    if (shape != ClosedShape::blobby && shape != ClosedShape::spiky) return d;
+    double r = 1.0;
+    for (const Bump& b : bumps) r += b.height * std::exp(-b.sharpness * (1.0 - d.dot(b.direction)));
+    return r * d;
+  }
+};
+
+StarShape draw_star_shape(ClosedShape shape, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  StarShape star;
+  star.axes = random_vector(unit, rng, 1.2, 0.4);
   for (int k = 0; k < 5; ++k) {
-    const Vec3 d = random_vector(normal, 1.0, 0.0).normalized();
-    bumps.push_back({d, k < 2 ? 0.6 + 0.6 * unit(rng) : 0.2 * unit(rng), k < 2 ? 12.0 : 3.0});
+    const Vec3 d = random_vector(normal, rng, 1.0, 0.0).normalized();
+    star.bumps.push_back({d, k < 2 ? 0.6 + 0.6 * unit(rng) : 0.2 * unit(rng), k < 2 ? 12.0 : 3.0});
   }
   // Long thin spikes (drawn after everything the other shapes draw, which stay as they were).
   if (shape == ClosedShape::spiky)
     for (int k = 0; k < 6; ++k) {
-      const Vec3 d = random_vector(normal, 1.0, 0.0).normalized();
-      bumps.push_back({d, 1.5 + 2.0 * unit(rng), 300.0});
+      const Vec3 d = random_vector(normal, rng, 1.0, 0.0).normalized();
+      star.bumps.push_back({d, 1.5 + 2.0 * unit(rng), 300.0});
     }
-  auto radius = [&](const Vec3& d) {
-    double r = 1.0;
-    for (const Bump& b : bumps) r += b.height * std::exp(-b.sharpness * (1.0 - d.dot(b.direction)));
-    return r;
-  };
+  return star;
+}
 
-  // The hull's own vertex and face order depends on CGAL's internals; number the vertices in
-  // input order and sort the faces, so the mesh depends on the seed alone.
+// The hull's own vertex and face order depends on CGAL's internals; number the vertices in
+// input order and sort the faces, so the mesh depends on the seed alone.
+TriangleMesh hull_in_input_order(const std::vector<HullPoint>& points, const Hull& hull,
+                                 const StarShape& star, ClosedShape shape) {
   std::map<std::array<double, 3>, int> input_index;
   for (int i = 0; i < static_cast<int>(points.size()); ++i)
     input_index.emplace(std::array<double, 3>{points[i].x(), points[i].y(), points[i].z()}, i);
   std::vector<int> used_inputs;
   std::vector<int> input_of(hull.number_of_vertices(), -1);
   for (Hull::Vertex_index v : hull.vertices()) {
-    const Point& p = hull.point(v);
+    const HullPoint& p = hull.point(v);
     input_of[v.idx()] = input_index.at({p.x(), p.y(), p.z()});
     used_inputs.push_back(input_of[v.idx()]);
   }
@@ -129,12 +146,8 @@ TriangleMesh make_random_closed(int vertices, std::uint64_t seed, ClosedShape sh
   std::vector<int> index_of_input(points.size(), -1);
   TriangleMesh mesh;
   for (int i : used_inputs) {
-    const Vec3 d(points[i].x(), points[i].y(), points[i].z());
-    Vec3 q = d;
-    if (shape == ClosedShape::ellipsoid) q = d.cwiseProduct(axes);
-    if (shape == ClosedShape::blobby || shape == ClosedShape::spiky) q = radius(d) * d;
     index_of_input[i] = mesh.num_vertices();
-    mesh.positions.push_back(q);
+    mesh.positions.push_back(star.place(Vec3(points[i].x(), points[i].y(), points[i].z()), shape));
   }
   for (Hull::Face_index f : hull.faces()) {
     Face face{};
@@ -146,6 +159,19 @@ TriangleMesh make_random_closed(int vertices, std::uint64_t seed, ClosedShape sh
   }
   std::sort(mesh.faces.begin(), mesh.faces.end());
   return mesh;
+}
+
+}  // namespace
+
+TriangleMesh make_random_closed(int vertices, std::uint64_t seed, ClosedShape shape) {
+  std::mt19937_64 rng(seed);
+  // The sphere's points, then the shape's draws: the order the generator has always drawn in
+  // (another order would change every generated mesh, the tests' and the users' seeds).
+  const std::vector<HullPoint> points = random_unit_sphere_points(std::max(vertices, 8), rng);
+  Hull hull;
+  CGAL::convex_hull_3(points.begin(), points.end(), hull);
+  const StarShape star = draw_star_shape(shape, rng);
+  return hull_in_input_order(points, hull, star, shape);
 }
 
 }  // namespace metamorph
