@@ -42,22 +42,18 @@ Eigen::MatrixXd direct_solve(const SparseMatrix& matrix, const Eigen::MatrixXd& 
   return x;
 }
 
-std::vector<Point2> solve(const TriangleMesh& mesh, const BoundaryLayout& layout,
-                          const DiskDomain& domain, EmbeddingWeights weights, SolveMethod method) {
-  const int nv = mesh.num_vertices();
-  std::vector<Point2> pos(nv);
-  std::vector<int> unknown(nv, -1);
-  int unknowns = 0;
-  for (int v = 0; v < nv; ++v) {
-    if (layout.is_boundary(v)) {
-      const int c = layout.corner_index_of[v];
-      pos[v] =
-          c >= 0 ? domain.corner(c) : domain.point_on_side(layout.side_of[v], layout.param_of[v]);
-    } else {
-      unknown[v] = unknowns++;
-    }
-  }
-  if (unknowns == 0) return pos;
+// The linear system of a patch's interior vertices.
+struct EmbeddingSystem {
+  SparseMatrix matrix;
+  Eigen::MatrixXd rhs;  // two columns: x and y
+};
+
+// The mean-value (or uniform) equations of the interior vertices, the boundary's known
+// positions moved to the right-hand side. \p unknown numbers the interior vertices (-1 on the
+// boundary), \p pos holds the boundary's positions.
+EmbeddingSystem assemble_system(const TriangleMesh& mesh, const std::vector<Point2>& pos,
+                                const std::vector<int>& unknown, int unknowns,
+                                EmbeddingWeights weights) {
   std::vector<Eigen::Triplet<double>> triplets;
   triplets.reserve(mesh.faces.size() * 6);
   for (const Face& f : mesh.faces) {
@@ -98,6 +94,15 @@ std::vector<Point2> solve(const TriangleMesh& mesh, const BoundaryLayout& layout
   SparseMatrix matrix(unknowns, unknowns);
   matrix.setFromTriplets(system.begin(), system.end());
   matrix.makeCompressed();
+  return {std::move(matrix), std::move(rhs)};
+}
+
+// BiCGSTAB + ILUT first for patches below kDirectFirstFrom, UMFPACK first above; Eigen's
+// SparseLU when both fail.
+/// \throw InternalError when no solver factorizes the matrix.
+Eigen::MatrixXd solve_system(const SparseMatrix& matrix, const Eigen::MatrixXd& rhs,
+                             SolveMethod method) {
+  const int unknowns = static_cast<int>(matrix.rows());
   Eigen::MatrixXd x;
   bool solved = false;
   const bool large = unknowns >= kDirectFirstFrom;
@@ -133,6 +138,27 @@ std::vector<Point2> solve(const TriangleMesh& mesh, const BoundaryLayout& layout
     const Eigen::MatrixXd residual = rhs - matrix * x;
     x += lu.solve(residual);
   }
+  return x;
+}
+
+std::vector<Point2> solve(const TriangleMesh& mesh, const BoundaryLayout& layout,
+                          const DiskDomain& domain, EmbeddingWeights weights, SolveMethod method) {
+  const int nv = mesh.num_vertices();
+  std::vector<Point2> pos(nv);
+  std::vector<int> unknown(nv, -1);
+  int unknowns = 0;
+  for (int v = 0; v < nv; ++v) {
+    if (layout.is_boundary(v)) {
+      const int c = layout.corner_index_of[v];
+      pos[v] =
+          c >= 0 ? domain.corner(c) : domain.point_on_side(layout.side_of[v], layout.param_of[v]);
+    } else {
+      unknown[v] = unknowns++;
+    }
+  }
+  if (unknowns == 0) return pos;
+  const EmbeddingSystem system = assemble_system(mesh, pos, unknown, unknowns, weights);
+  const Eigen::MatrixXd x = solve_system(system.matrix, system.rhs, method);
   for (int v = 0; v < nv; ++v)
     if (unknown[v] >= 0) pos[v] = {x(unknown[v], 0), x(unknown[v], 1)};
   return pos;
