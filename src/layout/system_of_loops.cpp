@@ -87,7 +87,8 @@ std::vector<std::array<int, 3>> face_neighbours(const TriangleMesh& m, const Hal
 bool connected_without(const TriangleMesh& m, const std::vector<std::array<int, 3>>& across,
                        const std::vector<int>& path, std::vector<int>& seen, int stamp) {
   std::unordered_set<std::uint64_t> cut;
-  for (std::size_t i = 0; i + 1 < path.size(); ++i) cut.insert(undirected_edge_key(path[i], path[i + 1]));
+  for (std::size_t i = 0; i + 1 < path.size(); ++i)
+    cut.insert(undirected_edge_key(path[i], path[i + 1]));
   std::vector<int> stack{0};
   seen[0] = stamp;
   int count = 1;
@@ -120,10 +121,9 @@ std::vector<double> guide_factor(const TriangleMesh& mesh, const std::vector<int
   const auto edges = unique_edges(mesh);
   for (const auto& [a, b] : edges) mean += (mesh.positions[a] - mesh.positions[b]).norm();
   mean /= std::max<std::size_t>(1, edges.size());
-  const Forest f = shortest_forest(adj, image, std::vector<char>(mesh.num_vertices(), 0),
-                                   [&](int a, int b) {
-                                     return (mesh.positions[a] - mesh.positions[b]).norm();
-                                   });
+  const Forest f =
+      shortest_forest(adj, image, std::vector<char>(mesh.num_vertices(), 0),
+                      [&](int a, int b) { return (mesh.positions[a] - mesh.positions[b]).norm(); });
   std::vector<double> factor(mesh.num_vertices());
   for (int v = 0; v < mesh.num_vertices(); ++v)
     factor[v] = 8.0 * std::min(1.0, f.dist[v] / (4.0 * mean));
@@ -151,10 +151,10 @@ void orient_like(std::vector<int>& loop, const TriangleMesh& mesh, const std::ve
 /// of the shortest-path tree and one edge (the shortest loop of the greedy system of
 /// Erickson & Whittlesey when it is simple). Nothing when every such loop leaves and comes back
 /// through one neighbour of the base.
-std::optional<std::vector<int>> first_loop(const TriangleMesh& mesh, int base, const EdgeCost& cost) {
+std::optional<std::vector<int>> first_loop(const TriangleMesh& mesh, int base,
+                                           const EdgeCost& cost) {
   const auto adj = neighbours(mesh);
-  const Forest tree =
-      shortest_forest(adj, {base}, std::vector<char>(mesh.num_vertices(), 0), cost);
+  const Forest tree = shortest_forest(adj, {base}, std::vector<char>(mesh.num_vertices(), 0), cost);
   // The branch of every vertex: the neighbour of the base its tree path starts with.
   std::vector<int> branch(mesh.num_vertices(), -1);
   std::vector<int> order(mesh.num_vertices());
@@ -243,8 +243,8 @@ std::vector<std::array<int, 2>> chords(const CutMesh& cut, int base = -1, int ri
   }
   std::vector<std::array<int, 2>> out;
   for (const auto& [a, b] : unique_edges(cut.mesh))
-    if (boundary[a] && boundary[b] && std::min(hops[a], hops[b]) <= rings &&
-        he.contains(a, b) && he.contains(b, a))
+    if (boundary[a] && boundary[b] && std::min(hops[a], hops[b]) <= rings && he.contains(a, b) &&
+        he.contains(b, a))
       out.push_back({cut.original[a], cut.original[b]});
   return out;
 }
@@ -276,8 +276,9 @@ std::vector<std::array<int, 2>> dividing_edges(const CutMesh& disk, int base) {
   for (const auto& [a, b] : unique_edges(disk.mesh)) {
     if (sides[a][1] < 0 || sides[b][1] < 0) continue;
     if (!he.contains(a, b) || !he.contains(b, a)) continue;
-    const bool shared = sides[a][1] == sides[b][1] || sides[a][1] == sides[b][0] ||
-                        (sides[a][0] >= 0 && (sides[a][0] == sides[b][1] || sides[a][0] == sides[b][0]));
+    const bool shared =
+        sides[a][1] == sides[b][1] || sides[a][1] == sides[b][0] ||
+        (sides[a][0] >= 0 && (sides[a][0] == sides[b][1] || sides[a][0] == sides[b][0]));
     if (shared) out.push_back({disk.original[a], disk.original[b]});
   }
   return out;
@@ -335,7 +336,9 @@ struct ArcSearch {
     forest = shortest_forest(adj, sources, blocked, cost_function());
   }
 
-  double cost(int a, int b) const { return base_cost(a, b) * (1.0 + 0.5 * (beside[a] + beside[b])); }
+  double cost(int a, int b) const {
+    return base_cost(a, b) * (1.0 + 0.5 * (beside[a] + beside[b]));
+  }
   EdgeCost cost_function() const {
     return [this](int a, int b) { return cost(a, b); };
   }
@@ -371,7 +374,8 @@ void arc_candidates(const ArcSearch& search, std::vector<Candidate>& simple,
   std::vector<int> branch(n, -1), order;
   for (int v = 0; v < n; ++v)
     if (forest.root[v] >= 0) order.push_back(v);
-  std::sort(order.begin(), order.end(), [&](int x, int y) { return forest.dist[x] < forest.dist[y]; });
+  std::sort(order.begin(), order.end(),
+            [&](int x, int y) { return forest.dist[x] < forest.dist[y]; });
   for (int v : order)
     if (forest.parent[v] >= 0)
       branch[v] = forest.parent[v] == forest.root[v] ? v : branch[forest.parent[v]];
@@ -410,7 +414,8 @@ std::vector<int> rerouted(const ArcSearch& search, const Candidate& c) {
   std::vector<int> arc = path_from_root(forest, c.a);
   const std::vector<int> other = path_from_root(forest, c.b);
   std::size_t fork = 0;  // the last vertex the two tree paths share
-  while (fork + 1 < arc.size() && fork + 1 < other.size() && arc[fork + 1] == other[fork + 1]) ++fork;
+  while (fork + 1 < arc.size() && fork + 1 < other.size() && arc[fork + 1] == other[fork + 1])
+    ++fork;
   for (std::size_t i = other.size() - 1; i > fork; --i) arc.push_back(other[i]);
   std::vector<char> avoid = search.blocked;
   for (int v : arc) avoid[v] = 1;
@@ -422,7 +427,8 @@ std::vector<int> rerouted(const ArcSearch& search, const Candidate& c) {
   const Forest back = shortest_forest(search.adj, {arc.back()}, avoid, search.cost_function());
   int best = -1;
   for (int e : ends)
-    if (back.root[e] >= 0 && e != arc.back() && (best < 0 || back.dist[e] < back.dist[best])) best = e;
+    if (back.root[e] >= 0 && e != arc.back() && (best < 0 || back.dist[e] < back.dist[best]))
+      best = e;
   if (best < 0) return {};
   const std::vector<int> way = path_from_root(back, best);
   arc.insert(arc.end(), way.begin() + 1, way.end());
@@ -483,11 +489,11 @@ bool next_arc(const CutMesh& cut, LoopSystem& system, int k, const LoopSystemOpt
   const std::size_t simple_count = first + candidates.size();
   const std::size_t total = simple_count + std::min(kLassoTries, lassos.size());
   for (std::size_t next = 0; next < total; ++next) {
-    std::vector<int> arc = next < first ? std::move(direct)
-                           : next < simple_count
-                               ? arc_through(search.forest, candidates[next - first].a,
-                                             candidates[next - first].b)
-                               : rerouted(search, lassos[next - simple_count]);
+    std::vector<int> arc =
+        next < first ? std::move(direct)
+        : next < simple_count
+            ? arc_through(search.forest, candidates[next - first].a, candidates[next - first].b)
+            : rerouted(search, lassos[next - simple_count]);
     if (arc.size() < 3) continue;
     // The masks decide; the flood fill confirms (and checks the direct path, which has none).
     if (!connected_without(search.m, across, arc, seen, ++stamp)) continue;
@@ -509,7 +515,8 @@ std::vector<std::array<int, 2>> ring_edges(const TriangleMesh& mesh, int base,
   std::unordered_set<std::uint64_t> used;
   std::unordered_set<int> on_loop;
   for (const auto& loop : loops) {
-    for (std::size_t i = 0; i + 1 < loop.size(); ++i) used.insert(undirected_edge_key(loop[i], loop[i + 1]));
+    for (std::size_t i = 0; i + 1 < loop.size(); ++i)
+      used.insert(undirected_edge_key(loop[i], loop[i + 1]));
     on_loop.insert(loop.begin(), loop.end());
   }
   std::vector<std::array<int, 2>> ring;
@@ -517,17 +524,43 @@ std::vector<std::array<int, 2>> ring_edges(const TriangleMesh& mesh, int base,
     for (int i = 0; i < 3; ++i) {
       const int a = f[(i + 1) % 3], b = f[(i + 2) % 3];
       if (f[i] != base || used.count(undirected_edge_key(a, b))) continue;
-      if ((on_loop.count(a) && b >= first_steiner) || (on_loop.count(b) && a >= first_steiner)) continue;
+      if ((on_loop.count(a) && b >= first_steiner) || (on_loop.count(b) && a >= first_steiner))
+        continue;
       ring.push_back({std::min(a, b), std::max(a, b)});
     }
   return ring;
 }
 
+/// The polygon schema of the cut disk: its corners (the copies of the base along \p boundary,
+/// starting at the copy that the first loop's first end bounds) and the word of loop sides
+/// between them.
+/// \throw InternalError when the disk is not a 4g-gon.
+void read_polygon_schema(LoopSystem& system, std::vector<int> boundary) {
+  const int base = system.base;
+  const auto copies = base_copies(system.disk, system);
+  const auto first = std::find_if(copies.begin(), copies.end(),
+                                  [](const std::array<int, 2>& c) { return c[1] == 0; });
+  std::rotate(boundary.begin(), std::find(boundary.begin(), boundary.end(), (*first)[0]),
+              boundary.end());
+  for (std::size_t i = 0; i < boundary.size(); ++i) {
+    if (system.disk.original[boundary[i]] != base) continue;
+    system.corners.push_back(boundary[i]);
+    const int next = system.disk.original[boundary[(i + 1) % boundary.size()]];
+    for (int j = 0; j < static_cast<int>(system.loops.size()); ++j) {
+      const auto& loop = system.loops[j];
+      if (loop[1] == next) system.word.push_back({j, 1});
+      if (loop[loop.size() - 2] == next) system.word.push_back({j, -1});
+    }
+  }
+  if (system.word.size() != 2 * system.loops.size() || system.corners.size() != system.word.size())
+    throw InternalError("the cut disk is not a 4g-gon");
+}
+
 }  // namespace
 
 Outcome<LoopSystem> find_system_of_loops(TriangleMesh& mesh, int genus, int base,
-                                const LoopSystemOptions& options,
-                                const std::filesystem::path& file) {
+                                         const LoopSystemOptions& options,
+                                         const std::filesystem::path& file) {
   LoopSystem system;
   system.base = base;
   const int first_steiner = mesh.num_vertices();
@@ -540,7 +573,8 @@ Outcome<LoopSystem> find_system_of_loops(TriangleMesh& mesh, int genus, int base
       for (const auto& image : options.images) factors.push_back(guide_factor(mesh, image));
   };
   refresh_factors();
-  auto cost_for = [&](int loop, const std::vector<int>& original, const TriangleMesh& m) -> EdgeCost {
+  auto cost_for = [&](int loop, const std::vector<int>& original,
+                      const TriangleMesh& m) -> EdgeCost {
     const std::vector<double>* factor =
         loop >= 0 && loop < static_cast<int>(factors.size()) ? &factors[loop] : nullptr;
     const std::vector<char>& blocked = options.blocked;
@@ -560,15 +594,16 @@ Outcome<LoopSystem> find_system_of_loops(TriangleMesh& mesh, int genus, int base
         first_loop(mesh, base, cost_for(0, whole.original, mesh));
     // A guide that passes beside the base makes every cheap loop a lasso (one stick out to the
     // guide and back): then the first loop is the shortest, walked the way its image goes.
-    if (!loop && !factors.empty()) loop = first_loop(mesh, base, cost_for(-1, whole.original, mesh));
+    if (!loop && !factors.empty())
+      loop = first_loop(mesh, base, cost_for(-1, whole.original, mesh));
     if (loop) {
       system.loops.push_back(std::move(*loop));
       break;
     }
     if (round == 2)
-      return Failure{file, "no simple non-separating loop through vertex " +
-                                 std::to_string(base) + " (every shortest one leaves it and "
-                                 "comes back through the same neighbour)"};
+      return Failure{file, "no simple non-separating loop through vertex " + std::to_string(base) +
+                               " (every shortest one leaves it and "
+                               "comes back through the same neighbour)"};
     // More neighbours give the loops more ways to leave the base: split its ring edges.
     system.steiner_vertices += split_edges(mesh, ring_edges(mesh, base, {}, first_steiner));
     refresh_factors();
@@ -591,12 +626,12 @@ Outcome<LoopSystem> find_system_of_loops(TriangleMesh& mesh, int genus, int base
       if (thin.empty() || round >= 2) thin = chords(cut);
       if (round >= options.refinement_rounds || thin.empty())
         return Failure{file, "no loop " + std::to_string(k + 1) + " through vertex " +
-                                   std::to_string(base) + " keeps the cut surface connected"};
+                                 std::to_string(base) + " keeps the cut surface connected"};
       system.steiner_vertices += split_edges(mesh, thin);
       if (system.steiner_vertices > steiner_limit)
-        return Failure{file, "the loops through vertex " + std::to_string(base) + " need more than " +
-                                   std::to_string(steiner_limit) + " Steiner vertices (at loop " +
-                                   std::to_string(k + 1) + ")"};
+        return Failure{file, "the loops through vertex " + std::to_string(base) +
+                                 " need more than " + std::to_string(steiner_limit) +
+                                 " Steiner vertices (at loop " + std::to_string(k + 1) + ")"};
       refresh_factors();
     }
   // Dividing edges of the disk: one round of splits removes them all (a midpoint is inside).
@@ -606,25 +641,7 @@ Outcome<LoopSystem> find_system_of_loops(TriangleMesh& mesh, int genus, int base
   if (topology.boundary_loops.size() != 1 || topology.genus != 0)
     throw InternalError("the loops did not cut the surface into a disk");
   system.disk = std::move(cut);
-  // The polygon schema, from the copy that the first loop's first end bounds.
-  std::vector<int> boundary = topology.boundary_loops[0];
-  const auto copies = base_copies(system.disk, system);
-  const auto first = std::find_if(copies.begin(), copies.end(),
-                                  [](const std::array<int, 2>& c) { return c[1] == 0; });
-  std::rotate(boundary.begin(), std::find(boundary.begin(), boundary.end(), (*first)[0]),
-              boundary.end());
-  for (std::size_t i = 0; i < boundary.size(); ++i) {
-    if (system.disk.original[boundary[i]] != base) continue;
-    system.corners.push_back(boundary[i]);
-    const int next = system.disk.original[boundary[(i + 1) % boundary.size()]];
-    for (int j = 0; j < static_cast<int>(system.loops.size()); ++j) {
-      const auto& loop = system.loops[j];
-      if (loop[1] == next) system.word.push_back({j, 1});
-      if (loop[loop.size() - 2] == next) system.word.push_back({j, -1});
-    }
-  }
-  if (system.word.size() != 2 * system.loops.size() || system.corners.size() != system.word.size())
-    throw InternalError("the cut disk is not a 4g-gon");
+  read_polygon_schema(system, topology.boundary_loops[0]);
   return system;
 }
 
