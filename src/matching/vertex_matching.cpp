@@ -53,17 +53,10 @@ void side_candidates(const EmbeddedMesh& s, const EmbeddedMesh& t, int side,
   }
 }
 
-}  // namespace
-
-VertexMatching match_vertices(const EmbeddedMesh& source, const EmbeddedMesh& target,
-                              const MatchingOptions& options) {
-  const TriangleMesh& sm = *source.mesh;
-  const int ns = sm.num_vertices(), nt = target.mesh->num_vertices();
-  VertexMatching result;
-  result.source_to_target.assign(ns, -1);
-  result.target_to_source.assign(nt, -1);
-  result.snapped_source = source.domain;
-
+// The corners, and the options' forced pairs, matched before any search.
+/// \throw InternalError when a forced pair is not at one domain point or is matched twice.
+void match_fixed(VertexMatching& result, const EmbeddedMesh& source, const EmbeddedMesh& target,
+                 const MatchingOptions& options) {
   const BoundaryLayout& sl = *source.layout;
   const BoundaryLayout& tl = *target.layout;
   for (int c = 0; c < sl.corner_count(); ++c) {
@@ -80,67 +73,106 @@ VertexMatching match_vertices(const EmbeddedMesh& source, const EmbeddedMesh& ta
     result.target_to_source[b] = a;
     ++result.matched;
   }
+}
 
-  // Faces around each source vertex, for the fold-over test of a move; and the mean length of
-  // a source vertex's edges in the domain, which bounds the moves of the later rounds.
-  const VertexFaces around = vertex_faces(sm);
-  std::vector<double> spacing(ns, 0.0);
-  for (int v = 0; v < ns; ++v) {
+// The mean length of each vertex's edges in the domain, which bounds the moves of the later
+// rounds.
+std::vector<double> domain_spacing(const TriangleMesh& mesh, const VertexFaces& around,
+                                   const std::vector<Point2>& domain) {
+  std::vector<double> spacing(mesh.num_vertices(), 0.0);
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
     int count = 0;
     for (int k = around.offsets[v]; k < around.offsets[v + 1]; ++k)
-      for (int w : sm.faces[around.faces[k]])
-        if (w != v) spacing[v] += std::sqrt(distance2(source.domain[v], source.domain[w])), ++count;
+      for (int w : mesh.faces[around.faces[k]])
+        if (w != v) spacing[v] += std::sqrt(distance2(domain[v], domain[w])), ++count;
     if (count > 0) spacing[v] /= count;
   }
+  return spacing;
+}
 
+// One round's mutual nearest neighbours among the unmatched vertices (interior by domain
+// position, side vertices by side parameter), nearest first; after round 0 only moves shorter
+// than half the source vertex's spacing.
+std::vector<Candidate> round_candidates(const EmbeddedMesh& source, const EmbeddedMesh& target,
+                                        const VertexMatching& result, int round,
+                                        const std::vector<double>& spacing,
+                                        const MatchingOptions& options) {
+  const BoundaryLayout& sl = *source.layout;
+  const BoundaryLayout& tl = *target.layout;
+  auto free_source = [&](int v) { return result.source_to_target[v] < 0; };
+  auto free_target = [&](int v) { return result.target_to_source[v] < 0; };
+  std::vector<Candidate> candidates;
+  const PointGrid target_grid(target.domain,
+                              [&](int v) { return !tl.is_boundary(v) && free_target(v); });
+  const PointGrid source_grid(source.domain,
+                              [&](int v) { return !sl.is_boundary(v) && free_source(v); });
+  for (int v = 0; v < source.mesh->num_vertices(); ++v) {
+    if (sl.is_boundary(v) || !free_source(v)) continue;
+    const int w = target_grid.nearest(source.domain[v]);
+    if (w >= 0 && source_grid.nearest(target.domain[w]) == v)
+      candidates.push_back({distance2(source.domain[v], target.domain[w]), v, w});
+  }
+  for (int side = 0; side < sl.corner_count() && options.match_sides; ++side)
+    side_candidates(source, target, side, free_source, free_target, candidates);
+  if (round > 0)
+    std::erase_if(candidates, [&](const Candidate& c) {
+      return !free_source(c.source) || !free_target(c.target) ||
+             c.distance2 > 0.25 * spacing[c.source] * spacing[c.source];
+    });
+  std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
+    return x.distance2 != y.distance2 ? x.distance2 < y.distance2 : x.source < y.source;
+  });
+  return candidates;
+}
+
+// Each candidate in order, when both ends are still free and moving the source vertex onto its
+// partner folds none of its faces over.
+void accept_fold_free(const std::vector<Candidate>& candidates, const TriangleMesh& sm,
+                      const VertexFaces& around, const std::vector<Point2>& target_domain,
+                      VertexMatching& result) {
   std::vector<Point2>& pos = result.snapped_source;
+  for (const Candidate& c : candidates) {
+    if (result.source_to_target[c.source] >= 0 || result.target_to_source[c.target] >= 0) continue;
+    const Point2 old = pos[c.source];
+    pos[c.source] = target_domain[c.target];
+    bool valid = true;
+    for (int k = around.offsets[c.source]; k < around.offsets[c.source + 1] && valid; ++k) {
+      const Face& f = sm.faces[around.faces[k]];
+      valid = orient2d(pos[f[0]], pos[f[1]], pos[f[2]]) > 0;
+    }
+    if (!valid) {
+      pos[c.source] = old;
+      continue;
+    }
+    result.source_to_target[c.source] = c.target;
+    result.target_to_source[c.target] = c.source;
+    ++result.matched;
+  }
+}
+
+}  // namespace
+
+VertexMatching match_vertices(const EmbeddedMesh& source, const EmbeddedMesh& target,
+                              const MatchingOptions& options) {
+  const TriangleMesh& sm = *source.mesh;
+  const int ns = sm.num_vertices(), nt = target.mesh->num_vertices();
+  VertexMatching result;
+  result.source_to_target.assign(ns, -1);
+  result.target_to_source.assign(nt, -1);
+  result.snapped_source = source.domain;
+  match_fixed(result, source, target, options);
+  // Faces around each source vertex, for the fold-over test of a move.
+  const VertexFaces around = vertex_faces(sm);
+  const std::vector<double> spacing = domain_spacing(sm, around, source.domain);
   // Round 1 is the paper's rule: mutual nearest neighbours. A vertex whose nearest partner went
   // to another vertex gets further rounds among the vertices still unmatched, but only for a
   // move shorter than half its typical edge, so the correspondence stays close: more matches
   // mean fewer VRO/VSO and less popping.
   constexpr int kRounds = 3;
   for (int round = 0; round < kRounds; ++round) {
-    auto free_source = [&](int v) { return result.source_to_target[v] < 0; };
-    auto free_target = [&](int v) { return result.target_to_source[v] < 0; };
-    std::vector<Candidate> candidates;
-    const PointGrid target_grid(target.domain,
-                                [&](int v) { return !tl.is_boundary(v) && free_target(v); });
-    const PointGrid source_grid(source.domain,
-                                [&](int v) { return !sl.is_boundary(v) && free_source(v); });
-    for (int v = 0; v < ns; ++v) {
-      if (sl.is_boundary(v) || !free_source(v)) continue;
-      const int w = target_grid.nearest(source.domain[v]);
-      if (w >= 0 && source_grid.nearest(target.domain[w]) == v)
-        candidates.push_back({distance2(source.domain[v], target.domain[w]), v, w});
-    }
-    for (int side = 0; side < sl.corner_count() && options.match_sides; ++side)
-      side_candidates(source, target, side, free_source, free_target, candidates);
-    if (round > 0)
-      std::erase_if(candidates, [&](const Candidate& c) {
-        return !free_source(c.source) || !free_target(c.target) ||
-               c.distance2 > 0.25 * spacing[c.source] * spacing[c.source];
-      });
-    std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
-      return x.distance2 != y.distance2 ? x.distance2 < y.distance2 : x.source < y.source;
-    });
     const int before = result.matched;
-    for (const Candidate& c : candidates) {
-      if (!free_source(c.source) || !free_target(c.target)) continue;
-      const Point2 old = pos[c.source];
-      pos[c.source] = target.domain[c.target];
-      bool valid = true;
-      for (int k = around.offsets[c.source]; k < around.offsets[c.source + 1] && valid; ++k) {
-        const Face& f = sm.faces[around.faces[k]];
-        valid = orient2d(pos[f[0]], pos[f[1]], pos[f[2]]) > 0;
-      }
-      if (!valid) {
-        pos[c.source] = old;
-        continue;
-      }
-      result.source_to_target[c.source] = c.target;
-      result.target_to_source[c.target] = c.source;
-      ++result.matched;
-    }
+    accept_fold_free(round_candidates(source, target, result, round, spacing, options), sm, around,
+                     target.domain, result);
     // Another round costs a full nearest-neighbour pass; stop when this one hardly paid.
     if ((result.matched - before) * 200 < std::min(ns, nt)) break;
   }
