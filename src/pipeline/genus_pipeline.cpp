@@ -20,7 +20,6 @@
 namespace metamorph {
 namespace {
 
-
 /// The correspondence's features at least 3 rings away from the loops on both meshes: layout
 /// corners inside the disks (a corner beside a loop leaves the paths no room).
 std::vector<VertexPair> inside_corners(const SurfacePair& pair, const TriangleMesh& sm,
@@ -65,13 +64,13 @@ Correspondence genus_correspondence(const InputMesh& source, const InputMesh& ta
   return correspondence;
 }
 
-
 /// The loops of `mesh` following `lead` (the other mesh's), guided by where `map` sends the
 /// leader's loop vertices (the same word, so the same polygon).
 /// \return the Failure naming `file` as find_system_of_loops does, or when the words differ
 Outcome<LoopSystem> follow_loops(TriangleMesh& mesh, const LoopSystem& lead,
                                  const std::vector<int>& map, int base, int rounds,
-                                 const std::vector<char>& blocked, const std::filesystem::path& file) {
+                                 const std::vector<char>& blocked,
+                                 const std::filesystem::path& file) {
   LoopSystemOptions follow{.follow = &lead, .refinement_rounds = rounds, .blocked = blocked};
   for (const auto& loop : lead.loops) {
     std::vector<int>& image = follow.images.emplace_back(1, base);
@@ -79,10 +78,12 @@ Outcome<LoopSystem> follow_loops(TriangleMesh& mesh, const LoopSystem& lead,
       if (v < static_cast<int>(map.size())) image.push_back(map[v]);
     image.push_back(base);
   }
-  Outcome<LoopSystem> system = find_system_of_loops(mesh, lead.loops.size() / 2, base, follow, file);
+  Outcome<LoopSystem> system =
+      find_system_of_loops(mesh, lead.loops.size() / 2, base, follow, file);
   if (system.ok() && system->word != lead.word)
-    return Failure{file, "its handles cannot be matched to the other mesh's (the loops cut it "
-                         "into a different polygon)"};
+    return Failure{file,
+                   "its handles cannot be matched to the other mesh's (the loops cut it "
+                   "into a different polygon)"};
   return system;
 }
 
@@ -103,8 +104,6 @@ std::vector<int> inverse_map(const std::vector<int>& dense, const TriangleMesh& 
   return inverse;
 }
 
-
-
 /// The disks split into triangular patches (layout/genus_layout.h), embedded and matched as
 /// the closed genus-0 pipeline does, glued crack-free along the shared sides.
 /// \return the Failure of build_genus_layout or embed_patches
@@ -118,8 +117,8 @@ Status several_patches(SurfacePair& out, const InputMesh& source, const InputMes
   // refines the meshes only once it succeeds).
   std::vector<VertexPair> inside = inside_corners(out, sm, tm, s, t);
   for (bool sectors = true;;) {
-    Outcome<PatchLayout> layout = build_genus_layout(
-        {&sm, &s, source.file}, {&tm, &t, target.file}, inside, sectors, options.pairs_file);
+    Outcome<PatchLayout> layout = build_genus_layout({&sm, &s, source.file}, {&tm, &t, target.file},
+                                                     inside, sectors, options.pairs_file);
     if (layout.ok()) {
       out.layout = std::move(*layout);
       break;
@@ -166,7 +165,8 @@ Outcome<LoopPair> find_loops(const InputMesh& source, const InputMesh& target, V
                              const std::array<std::vector<char>, 2>& blocked, int first_leader) {
   const int genus = source.topology.genus;
   const std::array<const InputMesh*, 2> lead_of{&source, &target}, follower_of{&target, &source};
-  const std::array<int, 2> lead_base{base.source, base.target}, follow_base{base.target, base.source};
+  const std::array<int, 2> lead_base{base.source, base.target},
+      follow_base{base.target, base.source};
   std::array<std::optional<std::pair<TriangleMesh, LoopSystem>>, 2> leader;
   std::array<bool, 2> leader_failed{false, false};
   std::optional<std::vector<int>> inverse;
@@ -186,18 +186,21 @@ Outcome<LoopPair> find_loops(const InputMesh& source, const InputMesh& target, V
         }
         leader[role].emplace(std::move(mesh), std::move(*system));
       }
-      if (role == 1 && !inverse) inverse = inverse_map(correspondence.dense, source.mesh, target.mesh);
+      if (role == 1 && !inverse)
+        inverse = inverse_map(correspondence.dense, source.mesh, target.mesh);
       TriangleMesh mesh = follower_of[role]->mesh;
-      Outcome<LoopSystem> followed = follow_loops(
-          mesh, leader[role]->second, role == 0 ? correspondence.dense : *inverse,
-          follow_base[role], rounds, blocked[1 - role], follower_of[role]->file);
+      Outcome<LoopSystem> followed =
+          follow_loops(mesh, leader[role]->second, role == 0 ? correspondence.dense : *inverse,
+                       follow_base[role], rounds, blocked[1 - role], follower_of[role]->file);
       if (!followed.ok()) {
         last = followed.failure();
         continue;
       }
       if (role == 0)
-        return LoopPair{leader[0]->first, std::move(mesh), leader[0]->second, std::move(*followed), 0};
-      return LoopPair{std::move(mesh), leader[1]->first, std::move(*followed), leader[1]->second, 1};
+        return LoopPair{leader[0]->first, std::move(mesh), leader[0]->second, std::move(*followed),
+                        0};
+      return LoopPair{std::move(mesh), leader[1]->first, std::move(*followed), leader[1]->second,
+                      1};
     }
   return last;
 }
@@ -213,18 +216,19 @@ std::vector<VertexPair> automatic_bases(const TriangleMesh& source, const Corres
   std::vector<double> distance(source.num_vertices(), std::numeric_limits<double>::infinity());
   auto add = [&](int v) {
     for (int w = 0; w < source.num_vertices(); ++w)
-      distance[w] = std::min(distance[w], (source.positions[w] - source.positions[v]).squaredNorm());
+      distance[w] =
+          std::min(distance[w], (source.positions[w] - source.positions[v]).squaredNorm());
   };
   for (const VertexPair& b : bases) add(b.source);
   while (bases.size() < count) {
-    const int v = static_cast<int>(std::max_element(distance.begin(), distance.end()) - distance.begin());
+    const int v =
+        static_cast<int>(std::max_element(distance.begin(), distance.end()) - distance.begin());
     if (distance[v] <= 0.0 || v >= static_cast<int>(c.dense.size())) break;
     bases.push_back({v, c.dense[v]});
     add(v);
   }
   return bases;
 }
-
 
 /// An open mesh's caps (pipeline/open_surface.h: a cone per boundary loop) for the loops: the
 /// capped mesh and the vertices no loop may pass (cones and rims). A closed mesh as it is.
@@ -242,7 +246,8 @@ Capped capped(const InputMesh& in) {
 
 /// Bases at least two rings from every boundary loop on both meshes (no loop may pass a rim or
 /// its neighbours, layout/hole_arcs.h cap_vertices).
-void keep_off_rims(std::vector<VertexPair>& bases, const InputMesh& source, const InputMesh& target) {
+void keep_off_rims(std::vector<VertexPair>& bases, const InputMesh& source,
+                   const InputMesh& target) {
   if (source.topology.boundary_loops.empty()) return;
   constexpr int kRings = 2;
   const std::vector<int> ds = edge_rings_from(source.mesh, source.topology.boundary_loops, kRings),
@@ -256,8 +261,8 @@ void keep_off_rims(std::vector<VertexPair>& bases, const InputMesh& source, cons
 /// Open meshes: the loops found on the capped meshes, the caps dropped again, and per hole an
 /// arc from the base to it, the target's following the source's (layout/hole_arcs.h); then the
 /// one disk pair.
-Status open_disk(SurfacePair& out, const InputMesh& source, const InputMesh& target,
-                 LoopPair loops, VertexPair base, const ClosedLayoutOptions& options) {
+Status open_disk(SurfacePair& out, const InputMesh& source, const InputMesh& target, LoopPair loops,
+                 VertexPair base, const ClosedLayoutOptions& options) {
   const auto &srims = source.topology.boundary_loops, &trims = target.topology.boundary_loops;
   const int holes = static_cast<int>(srims.size());
   TriangleMesh sm = uncap(loops.sm, source.mesh.num_vertices(), holes, loops.s);
@@ -342,10 +347,27 @@ Status closed_disk(SurfacePair& out, const InputMesh& source, const InputMesh& t
   return one_disk(out, source, target, loops.sm, loops.tm, *s, *t, base, options);
 }
 
+/// The bases to cut from, in the order they are tried: the --pairs seeds (the first one the
+/// base), then automatic_bases() of the correspondence, kept off the rims, at most kBases.
+std::vector<VertexPair> cutting_bases(const InputMesh& source, const InputMesh& target,
+                                      const ClosedLayoutOptions& options,
+                                      const Correspondence& correspondence, VertexPair base) {
+  constexpr std::size_t kBases = 8;
+  std::vector<VertexPair> bases;
+  if (options.pairs) bases = *options.pairs;
+  for (const VertexPair& b : automatic_bases(source.mesh, correspondence, base, 2 * kBases))
+    if (std::none_of(bases.begin(), bases.end(),
+                     [&](const VertexPair& c) { return c.source == b.source; }))
+      bases.push_back(b);
+  keep_off_rims(bases, source, target);
+  if (bases.size() > kBases) bases.resize(kBases);
+  return bases;
+}
+
 }  // namespace
 
 SurfacePair prepare_genus_pair(const InputMesh& source, const InputMesh& target,
-                              const ClosedLayoutOptions& options) {
+                               const ClosedLayoutOptions& options) {
   const Capped cs = capped(source), ct = capped(target);
   const bool open = !source.topology.boundary_loops.empty();
   if ((signed_volume(cs.mesh.mesh) > 0) != (signed_volume(ct.mesh.mesh) > 0))
@@ -365,16 +387,9 @@ SurfacePair prepare_genus_pair(const InputMesh& source, const InputMesh& target,
   // bases whose disks folded are split into triangular patches (slower, and it seldom lays out
   // where one disk folds; closed meshes only). Every step is bounded, so a pair that fails fails
   // in bounded time, with the last failure.
-  constexpr std::size_t kBases = 8, kPatchBases = 2;
-  std::vector<VertexPair> bases;
-  if (options.pairs) bases = *options.pairs;  // the seeds first, the first one the base
-  for (const VertexPair& b : automatic_bases(source.mesh, *out.correspondence, base, 2 * kBases))
-    if (std::none_of(bases.begin(), bases.end(), [&](const VertexPair& c) {
-          return c.source == b.source;
-        }))
-      bases.push_back(b);
-  keep_off_rims(bases, source, target);
-  if (bases.size() > kBases) bases.resize(kBases);
+  constexpr std::size_t kPatchBases = 2;
+  const std::vector<VertexPair> bases =
+      cutting_bases(source, target, options, *out.correspondence, base);
   std::vector<LoopPair> folded;
   Failure last{source.file, "has no vertex two rings away from its boundary loops to cut from"};
   auto failed = [&](const Failure& f) {
@@ -399,8 +414,8 @@ SurfacePair prepare_genus_pair(const InputMesh& source, const InputMesh& target,
                                            {cs.blocked[0], ct.blocked[0]}, first_leader);
       // Holes beside a handle: loops beside the rims then (the arcs split their way past).
       if (!loops.ok() && open)
-        loops = find_loops(cs.mesh, ct.mesh, b, *out.correspondence,
-                           {cs.blocked[1], ct.blocked[1]}, first_leader);
+        loops = find_loops(cs.mesh, ct.mesh, b, *out.correspondence, {cs.blocked[1], ct.blocked[1]},
+                           first_leader);
       if (!loops.ok()) {
         failed(loops.failure());
         break;
