@@ -336,8 +336,16 @@ int main(int argc, char** argv) {
       floor_repeat = std::atoi(argv[++i]);
     else if (a == "--max-rss-mib" && i + 1 < argc)
       max_rss_mib = std::atol(argv[++i]);
-    else
+    else if (!a.empty() && a.find_first_not_of("0123456789") == std::string::npos)
       sizes.push_back(std::atoi(argv[i]));
+    else {
+      // An unknown option (--help among them) ran the whole default benchmark before.
+      std::fprintf(stderr,
+                   "usage: bench_morph [--frames N] [--threads T] [--closed-only] [--series]\n"
+                   "                   [--series-sizes N,N,...] [--max-rss-mib M] "
+                   "[--floor [--repeat R]] [SIZE...]\n");
+      return 2;
+    }
   }
   if (floor_repeat > 0) {
     print_floor_table(METAMORPH_SHARED_MODELS, METAMORPH_EXAMPLES, frames, threads, floor_repeat);
