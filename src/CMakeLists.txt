@@ -97,6 +97,7 @@ add_library(metamorph_lib
   correspondence/candidate_maps.cpp
   correspondence/correspondence.cpp
   correspondence/seed_checks.cpp
+  correspondence/seed_reflection.cpp
   correspondence/correspondence_files.cpp
   pipeline/input_mesh.cpp
   pipeline/patch_pipeline.cpp

@@ -37,6 +37,7 @@ set(test_sources
   test_gltf.cpp
   test_correspondence.cpp
   test_correspondence_search.cpp
+  test_seed_sets.cpp
   test_symmetry.cpp
   test_open_meshes.cpp
   test_open_loops.cpp

@@ -227,8 +227,10 @@ Candidate seeded_candidate(const MapContext& ctx, const std::vector<std::array<i
   seeds.insert(seeds.end(), more.begin(), more.end());
   FunctionalMapOptions fm;
   fm.orientation_sign = orientation_sign;
-  return refined_candidate(ctx, estimate_functional_map(map_terms(ctx, seeds), fm),
-                           std::move(method));
+  Candidate c = refined_candidate(ctx, estimate_functional_map(map_terms(ctx, seeds), fm),
+                                  std::move(method));
+  c.seeded = !ctx.user_seeds.empty();
+  return c;
 }
 
 /// An extrinsic fit as a start: nearest aligned target vertex, its functional map, refined.

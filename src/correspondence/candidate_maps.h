@@ -37,6 +37,9 @@ struct Candidate {
   /// not ZoomOut's reading of `fmap` on the target samples.
   bool pointwise = false;
   double seed_error = 0.0;  ///< mean distance of the seeds' images to their partners
+  /// The user's seeds are terms of its functional map (seeded_candidate): it bends to keep them,
+  /// mirrored ones too, so it cannot say whether they ask for a reflection (seed_checks.h).
+  bool seeded = false;
   /// A rigid start that only the intrinsic screen chose (start_screen.h): it must beat the
   /// others by more than the distortion's noise, a tie goes to them (rank).
   bool screened = false;

@@ -328,7 +328,7 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
                      assignment_of);
   const double snap_floor = ctx.affine_floor;
   const std::vector<const Candidate*> ranked = rank(candidates, snap_floor);
-  const SeedsVerdict seeds_verdict = judge_seeds(seeds, ranked, options);  // may refuse them
+  const SeedsVerdict seeds_verdict = judge_seeds(seeds, ranked, ctx, source, target, options);
   Correspondence out;
   out.source_symmetric = src.symmetry.symmetric;
   out.target_symmetric = tgt.symmetry.symmetric;
@@ -448,9 +448,9 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
                assignment_of[index] >= 0 ? &assignments[assignment_of[index]] : nullptr, seeds,
                options, out);
   const double radius_of_tips = options.shape.extremities.tip_radius;
-  if (seeds_verdict == SeedsVerdict::lone_seed_moved) {
+  if (seeds_verdict == SeedsVerdict::seeds_moved) {
     out.unsure = true;
-    out.reason = "no candidate map keeps " + describe_pair(0, options.seeds[0]) + "; pulled in";
+    out.reason = moved_seeds_reason(options);
   } else if (ranked.empty()) {
     out.unsure = out.reflected = true;
     out.reason = "every candidate map turns the surface over (a reflection)";

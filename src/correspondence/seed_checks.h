@@ -1,9 +1,11 @@
 #pragma once
 // The user's 1-3 seeds (`--pairs` with fewer than four pairs) checked before and after the
-// candidate maps: seeds no continuous map can keep, and seeds only a reflection keeps, are
-// refused with one line naming them; one seed no map keeps is pulled in and flagged.
+// candidate maps: seeds no continuous map can keep, and seeds a reflection keeps much better
+// than any orientation-preserving candidate (seed_reflection.h), are refused with one line
+// naming them; other seeds no candidate keeps are pulled in and flagged.
 
 #include <array>
+#include <string>
 #include <vector>
 
 #include "correspondence/candidate_maps.h"
@@ -21,14 +23,26 @@ void check_seed_distances(const SpectralShape& src, const SpectralShape& tgt,
 
 /// What the ranked candidates (rank(), best first) say of the seeds.
 enum class SeedsVerdict {
-  kept,            ///< no seeds, or the best candidate keeps them
-  lone_seed_moved  ///< one seed, kept by no candidate: the refinement pulls it, flagged unsure
+  kept,        ///< no seeds, or the best candidate keeps them
+  seeds_moved  ///< kept by no candidate, nor asking for a reflection: pulled in, flagged unsure
 };
 
-/// \throw InputError naming options.seeds_file and the pairs when two or more seeds are kept by
-///        no orientation-preserving candidate (a reflection, or a map the shapes do not support).
+struct SeedJudgement {
+  /// A reflection asks for the seeds when it keeps them at most this fraction of the seeds'
+  /// error under the best orientation-preserving candidate.
+  double reflection_ratio = 0.5;
+};
+
+/// \pre source and target are the meshes of ctx's proxies; ranked are ctx's candidates
+/// \throw InputError naming options.seeds_file and the pairs when two or more seeds that no
+///        candidate keeps are kept much better by a reflection (seed_reflection.h), or when
+///        every candidate is a reflection.
 SeedsVerdict judge_seeds(const std::vector<std::array<int, 2>>& seeds,
-                         const std::vector<const Candidate*>& ranked,
-                         const CorrespondenceOptions& options);
+                         const std::vector<const Candidate*>& ranked, const MapContext& ctx,
+                         const TriangleMesh& source, const TriangleMesh& target,
+                         const CorrespondenceOptions& options, const SeedJudgement& judgement = {});
+
+/// The warning of SeedsVerdict::seeds_moved, naming the pairs.
+std::string moved_seeds_reason(const CorrespondenceOptions& options);
 
 }  // namespace metamorph
