@@ -27,7 +27,7 @@ TOOLS = "/work/shared/tools"
 PAIRS = {
     "cow-horse": ("cow.off", "horse.off"),
     "pig-triceratops": ("pig.off", "triceratops.off"),
-    "max-planck-venus": ("max-planck.off", "venus.off"),
+    "max-planck-venus": ("max-planck.obj", "venus.off"),
     "bunny-horse": ("bunny.off", "horse.off"),
 }
 

@@ -50,28 +50,30 @@ std::string pair_names(const CorrespondenceOptions& options) {
   return names;
 }
 
-/// Whether the seeds are kept much better by a reflection than by the orientation-preserving
-/// maps fitted without them. On two different shapes right seeds are missed by a tenth of the
-/// diameter or more (cow -> horse, nose and tail: 0.16), so how far is no test; and the maps
-/// seeded by them bend to keep mirrored seeds too (cow -> horse, nose and the right front hoof
-/// onto the left: kept, by a twisted map). Seed by seed: seeds on the mirror plane are kept
-/// alike by both and would dilute a mean (cow -> horse, nose and tail with one hoof swapped:
-/// means 0.28 against 0.15, the hoof 0.50 against 0.03), so one seed that every unseeded
-/// preserving map misses and the reflection keeps at least twice as well asks for it.
+/// Whether the seeds ask for a reflection: a reflection fitted the same way (seed_reflection.h)
+/// sends a seed at least a quarter nearer its partner than the map the surfaces alone choose (the
+/// best unseeded candidate, ranked as without seeds) does, which misses it (>= 0.1 of the
+/// diameter). Not "no candidate keeps them": on two different shapes right seeds are missed by a
+/// tenth of the diameter or more (cow -> horse, nose and tail: 0.16). Not the seeded candidates:
+/// they bend to keep mirrored seeds too (cow -> horse, nose and the right front hoof onto the
+/// left: kept, by a twisted map). Not the best of all unseeded candidates: some are themselves
+/// turned (pig -> triceratops: one sends the left front hoof 0.03 from the right one). Seed by
+/// seed: seeds on the mirror plane are kept alike by both and would dilute a mean.
 bool asks_for_reflection(const std::vector<std::array<int, 2>>& seeds,
                          const std::vector<const Candidate*>& ranked, const MapContext& ctx,
                          const TriangleMesh& source, const TriangleMesh& target,
                          const SeedJudgement& judgement) {
+  std::vector<Candidate> unseeded;
+  for (const Candidate* c : ranked)
+    if (!c->seeded) unseeded.push_back(*c), unseeded.back().seed_error = 0.0;
+  const std::vector<const Candidate*> alone = rank(unseeded, ctx.affine_floor);
+  if (alone.empty()) return false;
   const Candidate reversing = reflected_candidate(ctx, source, target);
   const double diameter = ctx.tgt.extremities.diameter;
   for (const auto& [s, t] : seeds) {
-    std::vector<int> images = {reversing.map[s]};
-    for (const Candidate* c : ranked)
-      if (!c->seeded) images.push_back(c->map[s]);
-    const std::vector<double> d = geodesic_distances_to(ctx.tgt.graph, t, images);
-    const double kept = *std::min_element(d.begin() + 1, d.end()) / diameter;
-    if (images.size() > 1 && kept >= 0.1 && d[0] / diameter <= judgement.reflection_ratio * kept)
-      return true;
+    const std::vector<double> d =
+        geodesic_distances_to(ctx.tgt.graph, t, {alone[0]->map[s], reversing.map[s]});
+    if (d[0] / diameter >= 0.1 && d[1] <= judgement.reflection_ratio * d[0]) return true;
   }
   return false;
 }

@@ -1,8 +1,9 @@
 #pragma once
 // The user's 1-3 seeds (`--pairs` with fewer than four pairs) checked before and after the
-// candidate maps: seeds no continuous map can keep, and seeds a reflection keeps much better
-// than any orientation-preserving candidate (seed_reflection.h), are refused with one line
-// naming them; other seeds no candidate keeps are pulled in and flagged.
+// candidate maps: seeds no continuous map can keep, and seeds that ask for a reflection (a
+// reflected fit keeps one clearly better than the map the surfaces alone choose,
+// seed_reflection.h), are refused with one line naming them; other seeds no candidate keeps are
+// pulled in and flagged unsure.
 
 #include <array>
 #include <string>
@@ -28,15 +29,15 @@ enum class SeedsVerdict {
 };
 
 struct SeedJudgement {
-  /// A reflection asks for the seeds when it keeps them at most this fraction of the seeds'
-  /// error under the best orientation-preserving candidate.
-  double reflection_ratio = 0.5;
+  /// A seed asks for a reflection when the reflected fit sends it at most this fraction as far
+  /// from its partner as the unseeded map does (a quarter nearer).
+  double reflection_ratio = 0.75;
 };
 
-/// \pre source and target are the meshes of ctx's proxies; ranked are ctx's candidates
-/// \throw InputError naming options.seeds_file and the pairs when two or more seeds that no
-///        candidate keeps are kept much better by a reflection (seed_reflection.h), or when
-///        every candidate is a reflection.
+/// \pre source and target are the full meshes of ctx's proxies; ranked are ctx's candidates
+/// \throw InputError naming options.seeds_file and the pairs when two or more seeds ask for a
+///        reflection (a reflected fit, seed_reflection.h, keeps one clearly better than the
+///        unseeded map), or when every candidate is a reflection.
 SeedsVerdict judge_seeds(const std::vector<std::array<int, 2>>& seeds,
                          const std::vector<const Candidate*>& ranked, const MapContext& ctx,
                          const TriangleMesh& source, const TriangleMesh& target,
