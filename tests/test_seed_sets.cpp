@@ -107,11 +107,9 @@ TEST(SeedSets, RightSeedsAcceptedOnASymmetricShape) {
   }
 }
 
-// The same animal with a left leg paired with the right one. Disabled: measured 2026-12-17, 2 of
-// these 3 sets are accepted (pulled in, flagged unsure), not refused: on this shape some
-// unseeded orientation-preserving candidate comes as near the swapped partner as the reflected
-// fit does (docs/correspondence.md, "Seeds asked of a reflection", what is weak).
-TEST(SeedSets, DISABLED_MirroredSeedsRefusedOnASymmetricShape) {
+// The same animal with a left leg paired with the right one: refused, naming the pairs (with an
+// intermediate rule that took the best of all unseeded candidates, 2 of these 3 were accepted).
+TEST(SeedSets, MirroredSeedsRefusedOnASymmetricShape) {
   const SymmetricAnimal s = symmetric_animal(2500, 3, 1.0), t = symmetric_animal(2800, 4, 1.4);
   expect_refused_naming(s.mesh, t.mesh, {{s.nose, t.nose}, {s.left_front, t.right_front}});
   expect_refused_naming(s.mesh, t.mesh,
@@ -145,6 +143,21 @@ TEST(SeedSets, CowHorseSwappedHoofRefused) {
   const TriangleMesh source = read_mesh(cow), target = read_mesh(horse);
   expect_refused_naming(source, target, {{1156, 493}, {771, 977}});
   expect_refused_naming(source, target, {{1156, 493}, {2334, 178}, {771, 977}});
+}
+
+// pig -> triceratops, the nose with the front-left hoof (examples/pig-triceratops.pairs: 127 ->
+// 1239) and with the hoof paired with the right one (1366). The map the surfaces choose tells the
+// short front legs apart only weakly (the pig's hoof lands 0.14 of the diameter from the left
+// one, 0.22 from the right), the reflected fit 0.10 from the right one: the swapped set is
+// refused, the right one accepted.
+TEST(SeedSets, PigTriceratopsFrontHoofSwappedRefusedRightAccepted) {
+  const auto pig = testing::shared_model("pig.off"), tri = testing::shared_model("triceratops.off");
+  if (pig.empty() || tri.empty()) GTEST_SKIP() << "../shared/models not present";
+  const TriangleMesh source = read_mesh(pig), target = read_mesh(tri);
+  CorrespondenceOptions options;
+  options.seeds = {{716, 409}, {127, 1239}};
+  EXPECT_NO_THROW(find_correspondence(source, target, options));
+  expect_refused_naming(source, target, {{716, 409}, {127, 1366}});
 }
 
 }  // namespace
