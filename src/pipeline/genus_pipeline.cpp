@@ -355,6 +355,12 @@ SurfacePair prepare_genus_pair(const InputMesh& source, const InputMesh& target,
   const auto start = std::chrono::steady_clock::now();
   SurfacePair out;
   VertexPair base;
+  // The pairs' loop ties are checked before the pairs seed the correspondence: pairs that tie
+  // one loop to two are refused for that, not for what they would ask of the map (a reflection).
+  if (open && options.pairs) {
+    std::vector<std::vector<int>> on_loop;
+    (void)loops_tied_by_pairs(source, target, *options.pairs, options.pairs_file, on_loop);
+  }
   out.correspondence = genus_correspondence(source, target, options, base);
   out.features_automatic = !options.pairs;
   out.feature_seconds =
