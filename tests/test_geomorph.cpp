@@ -6,8 +6,11 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <limits>
+#include <ranges>
 #include <span>
+#include <tuple>
 #include <vector>
 
 #include "frames/frame_sequence.h"
@@ -366,6 +369,165 @@ TEST(Geomorph, OverlayGlidesShortenTheirWindowToFitTheVertexBound) {
   EXPECT_EQ(c.shortened, 0);
   ASSERT_EQ(crowded[0].glides.size(), 2u);
   EXPECT_EQ(crowded[0].glides[1].begin, 0.5);
+}
+
+TEST(Geomorph, StepWindowsHoldEachTimeOnce) {
+  // Every double t of (begin, end) lies in exactly one step's open window, the boundaries and
+  // their neighbours included (counted by brute force over the steps).
+  for (const auto& [begin, end, count] :
+       {std::tuple{0.5, 0.6, 2}, std::tuple{0.988805, 0.998805, 19}, std::tuple{0.0, 1.0, 7}}) {
+    std::vector<double> times{std::nextafter(begin, 2.0), std::nextafter(end, -1.0)};
+    for (int k = 0; k < count; ++k) {
+      const auto [b, e] = step_window(begin, end, k, count);
+      EXPECT_LT(b, e);
+      for (double t : {b, e, std::nextafter(e, -1.0), std::nextafter(e, 2.0), 0.5 * (b + e)})
+        if (t > begin && t < end) times.push_back(t);
+    }
+    EXPECT_EQ(step_window(begin, end, 0, count)[0], begin);
+    EXPECT_EQ(step_window(begin, end, count - 1, count)[1], end);
+    for (double t : times) {
+      int holding = 0;
+      for (int k = 0; k < count; ++k) {
+        const auto [b, e] = step_window(begin, end, k, count);
+        holding += b < t && t < e;
+      }
+      EXPECT_EQ(holding, 1) << "t=" << t;
+    }
+  }
+}
+
+TEST(Geomorph, GroupsGlideInStepsWhereTheirWholeGlideDoesNotFit) {
+  const SurfaceMorph morph = ten_vertex_morph();
+  // Three groups over (0.5, 0.6), 3 extra vertices each, or 2 steps of 1: 6 vertices there and
+  // a bound of 10, so one whole glide and two stepped ones would not fit (6 + 3 + 1 + 1 = 11)
+  // but three stepped ones do (9).
+  auto stepped_group = [](OverlayGlides& o) {
+    for (int k = 0; k < 3; ++k) {
+      o.glides.push_back({.begin = 0.45, .end = 0.6});
+      o.jumps.push_back(1.0);
+      o.extra_vertices.push_back(k == 0 ? 3 : 1);
+      o.side_vertex.push_back(-1);
+      o.steps.push_back(k == 0 ? 2 : -1);
+    }
+  };
+  std::vector<OverlayGlides> crowded(1);
+  for (int g = 0; g < 3; ++g) stepped_group(crowded[0]);
+  const OverlayGlideLimits c = limit_overlay_glides(morph, crowded, 0.0, 0.01);
+  EXPECT_EQ(c.dropped, 0);
+  EXPECT_EQ(c.stepped, 3);
+  EXPECT_EQ(c.step_glides, 6);
+  ASSERT_EQ(crowded[0].glides.size(), 6u);
+  EXPECT_TRUE(crowded[0].steps.empty());
+  // In stamp (end) order: the three first steps (0.5, 0.55), then the three second ones.
+  for (int k = 0; k < 6; ++k) {
+    const auto [b, e] = step_window(0.5, 0.6, k / 3, 2);
+    EXPECT_EQ(crowded[0].glides[k].begin, b) << k;
+    EXPECT_EQ(crowded[0].glides[k].end, e) << k;
+  }
+  // One such group alone fits whole (6 + 3): its steps are not used.
+  std::vector<OverlayGlides> alone(1);
+  stepped_group(alone[0]);
+  const OverlayGlideLimits a = limit_overlay_glides(morph, alone, 0.0, 0.01);
+  EXPECT_EQ(a.stepped, 0);
+  ASSERT_EQ(alone[0].glides.size(), 1u);
+  EXPECT_EQ(alone[0].glides[0].begin, 0.5);
+  EXPECT_EQ(alone[0].glides[0].end, 0.6);
+}
+
+/// Whether `mesh` is a closed 2-manifold: every directed edge once, and its reverse once.
+bool closed_manifold(const TriangleMesh& mesh) {
+  std::vector<std::array<int, 2>> directed;
+  for (const Face& f : mesh.faces)
+    for (int i = 0; i < 3; ++i) directed.push_back({f[i], f[(i + 1) % 3]});
+  std::sort(directed.begin(), directed.end());
+  if (std::adjacent_find(directed.begin(), directed.end()) != directed.end()) return false;
+  for (const auto& [a, b] : directed)
+    if (!std::binary_search(directed.begin(), directed.end(), std::array<int, 2>{b, a}))
+      return false;
+  return true;
+}
+
+// Under a bound that leaves room for a few crossings only, the swap chains glide one swap at
+// a time. The frames are the reference: at each step's end (the largest double below it, in
+// that step, against the end itself, in the next) they are the same surface, they stay clean
+// closed manifolds within the bound, and at the stamp of a stepped group the frames an instant
+// apart differ by no more than the popping measure's unglided jump there.
+TEST(Geomorph, SwapChainsGlideInStepsUnderATightBound) {
+  const ClosedRun run = generated_closed_run();
+  const GeomorphOptions options;
+  std::vector<OverlayGlides> overlays(run.morph.patches.size());
+  for (std::size_t i = 0; i < overlays.size(); ++i) {
+    const PatchMorph& p = run.morph.patches[i];
+    overlays[i] = compute_overlay_glides(p.problem, p.transformation.log, options.window);
+    measure_overlay_jumps(p.problem, Geomorph(p.problem, p.transformation.log, options),
+                          overlays[i]);
+  }
+  // The most vertices any time holds without glides, plus 3: the bound of `tight`.
+  std::vector<std::pair<double, int>> events;
+  for (const MorphVertex& v : run.morph.vertices) {
+    events.push_back({v.insertion > 0.0 ? v.insertion : 0.0, 1});
+    if (v.removal < 1.0) events.push_back({v.removal, -1});
+  }
+  std::sort(events.begin(), events.end());
+  long long count = 0, most = 0;
+  for (std::size_t k = 0; k < events.size(); ++k) {
+    count += events[k].second;
+    if (k + 1 == events.size() || events[k + 1].first != events[k].first)
+      most = std::max(most, count);
+  }
+  SurfaceMorph tight = run.morph;
+  const long long bound = most + 3;
+  tight.matched_vertices = static_cast<int>(
+      std::max<long long>(tight.source_vertex_count + tight.target_vertex_count - bound,
+                          static_cast<long long>(tight.source_mesh->positions.size() +
+                                                 tight.target_mesh->positions.size()) -
+                              bound));
+  const OverlayGlideLimits limits =
+      limit_overlay_glides(tight, overlays, options.overlay_min_jump, options.overlay_min_window);
+  ASSERT_GT(limits.stepped, 0);
+  const SurfaceGeomorph glides = compute_geomorphs(run.morph, options, overlays, 1);
+  SurfaceFrameBuilder frames(run.morph, {.geomorph = &glides});
+  SurfaceFrameBuilder plain_frames(
+      run.morph, {.second_pass = false, .flat_overlay_swaps = false, .geomorph = &glides});
+  const double diagonal = end_shapes_diagonal(run.morph);
+  int boundaries = 0, stamps = 0;
+  for (std::size_t i = 0; i < overlays.size() && boundaries < 12; ++i) {
+    const OperationLog& log = run.morph.patches[i].transformation.log;
+    std::vector<double> stamp_times;
+    for (std::size_t k = 0; k < log.size(); ++k) stamp_times.push_back(log.entry(k).time);
+    for (const OverlayGlide& g : overlays[i].glides) {
+      const bool step_end = !std::binary_search(stamp_times.begin(), stamp_times.end(), g.end);
+      if (!step_end) continue;
+      const double e = g.end, before = std::nextafter(e, -1.0);
+      const TriangleMesh a = plain_frames.frame_at(before).mesh, b = plain_frames.frame_at(e).mesh;
+      EXPECT_LE(changed_hausdorff(a, b, 1e-9 * diagonal), 1e-7 * diagonal) << "t=" << e;
+      for (double t : {before, e, 0.5 * (g.begin + g.end)}) {
+        const TriangleMesh m = frames.frame_at(t).mesh;
+        EXPECT_TRUE(closed_manifold(m)) << "t=" << t;
+        EXPECT_LE(static_cast<long long>(m.positions.size()), bound) << "t=" << t;
+      }
+      ++boundaries;
+    }
+    // The stamps that end a group's last step: no jump beyond the unglided groups' there.
+    for (std::size_t k = 1; k < overlays[i].glides.size() && stamps < 4; ++k) {
+      const OverlayGlide& g = overlays[i].glides[k];
+      if (!std::binary_search(stamp_times.begin(), stamp_times.end(), g.end)) continue;
+      const auto old = overlays[i].old_of(g);
+      bool last_step = false;
+      for (const OverlayGlide& h : overlays[i].glides)
+        last_step = last_step || (h.end < g.end && h.end > g.begin &&
+                                  std::ranges::equal(overlays[i].old_of(h), old));
+      if (!last_step) continue;
+      const double before = std::nextafter(g.end, -1.0);
+      const PoppingReport report = measure_popping(run.morph, glides, true, {before, g.end});
+      const double seen = changed_hausdorff(plain_frames.frame_at(before).mesh,
+                                            plain_frames.frame_at(g.end).mesh, 1e-9 * diagonal);
+      EXPECT_LE(seen, (report.per_frame[1] + 1e-7) * diagonal) << "t=" << g.end;
+      ++stamps;
+    }
+  }
+  EXPECT_GT(boundaries, 0);
+  EXPECT_GT(stamps, 0);
 }
 
 TEST(TriangleQuality, MeasuresAnglesAndAspectRatios) {

@@ -253,6 +253,9 @@ SurfaceGeomorph compute_geomorphs(const SurfaceMorph& morph, GeomorphOptions opt
   }
   out.overlays_dropped = limits.dropped;
   out.overlays_shortened = limits.shortened;
+  out.overlays_stepped = limits.stepped;
+  // A stepped group is one glide of the edit (its steps are glides of the morph file).
+  out.overlay_stats.glides -= limits.step_glides - limits.stepped;
   return out;
 }
 

@@ -129,9 +129,10 @@ struct SurfaceGeomorph {
   GeomorphOptions options;
   std::vector<Geomorph> patches;
   std::vector<OverlayGlides> overlays;
-  OverlayGlideStats overlay_stats;  ///< summed over the patches (computation only)
-  long long overlays_dropped = 0;   ///< glides dropped for the vertex bound
+  OverlayGlideStats overlay_stats;   ///< summed over the patches (computation only)
+  long long overlays_dropped = 0;    ///< glides dropped for the vertex bound
   long long overlays_shortened = 0;  ///< glides kept with a shorter window for it
+  long long overlays_stepped = 0;    ///< groups glided one swap at a time for it
 };
 
 /// Geomorph per patch, `threads` patches at a time (0: one per core); independent of it. With

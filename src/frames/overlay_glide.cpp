@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
-#include <map>
 #include <limits>
+#include <map>
 #include <numeric>
 #include <optional>
 #include <tuple>
@@ -162,7 +162,8 @@ bool triangulate_convex(std::vector<Labelled>& poly, std::vector<Face>& out) {
       if (q > best_quality) best_quality = q, best = i;
     }
     if (best == rest.size()) return false;
-    const std::size_t prev = (best + rest.size() - 1) % rest.size(), next = (best + 1) % rest.size();
+    const std::size_t prev = (best + rest.size() - 1) % rest.size(),
+                      next = (best + 1) % rest.size();
     out.push_back({rest[prev].label, rest[best].label, rest[next].label});
     rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(best));
   }
@@ -231,7 +232,7 @@ double point_jump(MotionAt& motion, int vertex, std::span<const OverlayTerm> old
   Vec3 a = Vec3::Zero(), b = Vec3::Zero();
   for (const OverlayTerm& t : old_terms)
     a += t.weight * (t.vertex == vertex ? motion.position_before_removal(t.vertex)
-                                         : motion.position(t.vertex));
+                                        : motion.position(t.vertex));
   for (const OverlayTerm& t : new_terms) b += t.weight * motion.position(t.vertex);
   return (a - b).norm();
 }
@@ -239,10 +240,13 @@ double point_jump(MotionAt& motion, int vertex, std::span<const OverlayTerm> old
 /// The operations of one group, gathered while the log is replayed.
 struct Group {
   double time = 0.0;
-  std::vector<int> old_ids;      ///< triangles created before the stamp that the group removes
+  std::vector<int> old_ids;  ///< triangles created before the stamp that the group removes
   std::vector<Face> old_faces;
-  std::vector<Face> new_faces;   ///< triangles the group adds and keeps
-  double created = -1.0;         ///< latest creation stamp of an old triangle (-1: the source's)
+  std::vector<Face> new_faces;  ///< triangles the group adds and keeps
+  double created = -1.0;        ///< latest creation stamp of an old triangle (-1: the source's)
+  /// Its operations in log order when all are swaps (each: the faces it removes, then the
+  /// faces it adds), else empty: the steps GlideBuilder::build_steps glides one at a time.
+  std::vector<std::array<std::vector<Face>, 2>> swaps;
 };
 
 class GlideBuilder {
@@ -256,7 +260,13 @@ class GlideBuilder {
     }
   }
 
-  void build(Group& g);
+  /// The group's glide (false: none, the reasons counted in the stats). A step (build_steps)
+  /// is built like a group's glide of its swap's two triangles, without the jump filter and
+  /// the stats, and shows the region's `untouched` triangles beside its overlay.
+  bool build(const Group& g, std::span<const Face> untouched = {}, bool step = false);
+  /// After the group's own glide (index `glide`): its swaps as steps, one glide each, or none
+  /// if one of them gets no glide.
+  void build_steps(const Group& g, std::size_t glide);
 
  private:
   bool overlay(std::span<const Face> old_faces, std::span<const Face> new_faces,
@@ -293,8 +303,8 @@ class GlideBuilder {
 /// triangulations crosses none of either, so only old-only edges meet new-only ones; overlay()
 /// meets a crossing first at the first old face holding its old edge, then the first new face
 /// holding its new edge (their boxes overlap: both hold the crossing), edge positions i, j.
-void GlideBuilder::find_crossings(std::span<const Face> old_faces,
-                                  std::span<const Face> new_faces, Crossings& crossings) {
+void GlideBuilder::find_crossings(std::span<const Face> old_faces, std::span<const Face> new_faces,
+                                  Crossings& crossings) {
   auto edges_of = [](std::span<const Face> faces, std::vector<FaceEdge>& out) {
     out.clear();
     for (int f = 0; f < static_cast<int>(faces.size()); ++f)
@@ -306,9 +316,10 @@ void GlideBuilder::find_crossings(std::span<const Face> old_faces,
     std::sort(out.begin(), out.end(), [](const FaceEdge& x, const FaceEdge& y) {
       return std::tie(x.a, x.b, x.face, x.i) < std::tie(y.a, y.b, y.face, y.i);
     });
-    out.erase(std::unique(out.begin(), out.end(),
-                          [](const FaceEdge& x, const FaceEdge& y) { return x.a == y.a && x.b == y.b; }),
-              out.end());
+    out.erase(
+        std::unique(out.begin(), out.end(),
+                    [](const FaceEdge& x, const FaceEdge& y) { return x.a == y.a && x.b == y.b; }),
+        out.end());
   };
   edges_of(old_faces, old_edges_);
   edges_of(new_faces, new_edges_);
@@ -390,7 +401,8 @@ bool GlideBuilder::overlay(std::span<const Face> old_faces, std::span<const Face
                            Crossings& crossings, std::vector<Face>& faces) {
   std::vector<Labelled> poly;
   double old_area = 0.0, overlay_area = 0.0;
-  for (const Face& o : old_faces) old_area += signed_area(domain_[o[0]], domain_[o[1]], domain_[o[2]]);
+  for (const Face& o : old_faces)
+    old_area += signed_area(domain_[o[0]], domain_[o[1]], domain_[o[2]]);
   boxes_of(domain_, new_faces, new_boxes_);
   for (const Face& o : old_faces) {
     const Box old_box = box_of(domain_, o);
@@ -448,17 +460,19 @@ std::vector<std::array<double, 2>> GlideBuilder::spread_points(
   for (int side = 0; side < 2; ++side) {
     std::map<std::array<int, 2>, std::vector<int>> on_edge;
     for (std::size_t k = 0; k < list.size(); ++k)
-      on_edge[{list[k].edges[2 * side], list[k].edges[2 * side + 1]}].push_back(static_cast<int>(k));
+      on_edge[{list[k].edges[2 * side], list[k].edges[2 * side + 1]}].push_back(
+          static_cast<int>(k));
     for (auto& [edge, ks] : on_edge) {
-      std::sort(ks.begin(), ks.end(), [&](int a, int b) { return exact[a][side] < exact[b][side]; });
+      std::sort(ks.begin(), ks.end(),
+                [&](int a, int b) { return exact[a][side] < exact[b][side]; });
       for (std::size_t r = 0; r < ks.size(); ++r) {
         const double even = static_cast<double>(r + 1) / static_cast<double>(ks.size() + 1);
         spread[ks[r]][side] = (1.0 - kCrossingSpread) * exact[ks[r]][side] + kCrossingSpread * even;
       }
     }
   }
-  const std::uint32_t first_term =
-      first_point < out_.points.size() ? out_.points[first_point].first_term
+  const std::uint32_t first_term = first_point < out_.points.size()
+                                       ? out_.points[first_point].first_term
                                        : static_cast<std::uint32_t>(out_.terms.size());
   const std::vector<OverlayTerm> original(out_.terms.begin() + first_term, out_.terms.end());
   std::vector<OverlayTerm> pulled = original;
@@ -538,8 +552,8 @@ std::array<int, 3> side_split(const std::vector<std::array<int, 2>>& old_boundar
   return {v, whole[0], whole[1]};
 }
 
-void GlideBuilder::build(Group& g) {
-  ++stats_.groups;
+bool GlideBuilder::build(const Group& g, std::span<const Face> untouched, bool step) {
+  if (!step) ++stats_.groups;
   const std::vector<Face>& new_faces = g.new_faces;
   boundary_of(g.old_faces, edges_, old_boundary_);
   boundary_of(new_faces, edges_, new_boundary_);
@@ -549,8 +563,8 @@ void GlideBuilder::build(Group& g) {
   if (old_boundary != new_boundary) {
     side = side_split(old_boundary, new_boundary, domain_);
     if (side[0] < 0) {
-      ++stats_.side_groups;
-      return;
+      if (!step) ++stats_.side_groups;
+      return false;
     }
   }
   // The side vertex's point on the side edge (a, b): its projection, exactly on the edge.
@@ -563,8 +577,8 @@ void GlideBuilder::build(Group& g) {
   }
   const double begin = std::max({0.0, g.time - window_, g.created});
   if (!(begin < g.time)) {
-    ++stats_.empty_window;
-    return;
+    if (!step) ++stats_.empty_window;
+    return false;
   }
   std::vector<int> old_vertices, new_vertices;
   for (const Face& f : g.old_faces) old_vertices.insert(old_vertices.end(), f.begin(), f.end());
@@ -575,15 +589,16 @@ void GlideBuilder::build(Group& g) {
   }
   Crossings crossings(domain_);
   // (A side glide takes its twin's jump, limit_overlay_glides: it is always built.)
-  if (motion_ && side[0] < 0 && jumps_below_floor(g, old_vertices, new_vertices, crossings))
-    return;
+  if (motion_ && side[0] < 0 && !step &&
+      jumps_below_floor(g, old_vertices, new_vertices, crossings))
+    return false;
   std::vector<Face> faces;
   // The overlay's boundary: the region's, with a side vertex the group inserts or removes.
   const auto& region = new_boundary.size() > old_boundary.size() ? new_boundary : old_boundary;
   if (!overlay(g.old_faces, new_faces, crossings, faces) ||
       !covers_region(faces, g.old_faces, region, edges_, overlay_open_)) {
-    ++stats_.failed;
-    return;
+    if (!step) ++stats_.failed;
+    return false;
   }
   OverlayGlide glide;
   glide.begin = begin;
@@ -628,12 +643,50 @@ void GlideBuilder::build(Group& g) {
       if (label < 0) label = ~static_cast<int>(vertex_points + static_cast<std::uint32_t>(~label));
     out_.faces.push_back(f);
   }
-  glide.face_count = static_cast<std::uint32_t>(faces.size());
+  out_.faces.insert(out_.faces.end(), untouched.begin(), untouched.end());
+  glide.face_count = static_cast<std::uint32_t>(faces.size() + untouched.size());
   out_.glides.push_back(glide);
   out_.jumps.push_back(0.0);
   out_.extra_vertices.push_back(extra);
   out_.side_vertex.push_back(side[0]);
-  ++stats_.glides;
+  out_.steps.push_back(step ? -1 : 0);
+  if (!step) ++stats_.glides;
+  return true;
+}
+
+void GlideBuilder::build_steps(const Group& g, std::size_t glide) {
+  if (g.swaps.size() < 2) return;
+  const std::array<std::size_t, 7> sizes{
+      out_.glides.size(),      out_.old_triangles.size(), out_.points.size(), out_.terms.size(),
+      out_.exact_terms.size(), out_.faces.size(),         out_.steps.size()};
+  // The region's triangles between two swaps: the log's own intermediate triangulations.
+  std::vector<Face> current = g.old_faces, untouched;
+  auto same = [](const Face& a, const Face& b) {
+    return std::is_permutation(a.begin(), a.end(), b.begin());
+  };
+  Group step;
+  step.time = g.time;
+  step.old_ids = g.old_ids;  // a step, too, replaces the replay's triangles before the stamp
+  step.created = g.created;
+  for (const auto& [removed, added] : g.swaps) {
+    untouched.clear();
+    for (const Face& f : current)
+      if (std::none_of(removed.begin(), removed.end(), [&](const Face& r) { return same(f, r); }))
+        untouched.push_back(f);
+    step.old_faces = removed;
+    step.new_faces = added;
+    if (untouched.size() + removed.size() != current.size() || !build(step, untouched, true)) {
+      out_.glides.resize(sizes[0]), out_.old_triangles.resize(sizes[1]);
+      out_.points.resize(sizes[2]), out_.terms.resize(sizes[3]);
+      out_.exact_terms.resize(sizes[4]), out_.faces.resize(sizes[5]);
+      out_.steps.resize(sizes[6]), out_.jumps.resize(sizes[0]);
+      out_.extra_vertices.resize(sizes[0]), out_.side_vertex.resize(sizes[0]);
+      return;
+    }
+    current = untouched;
+    current.insert(current.end(), added.begin(), added.end());
+  }
+  out_.steps[glide] = static_cast<int>(g.swaps.size());
 }
 
 }  // namespace
@@ -648,7 +701,8 @@ void measure_overlay_jumps(const MorphProblem& problem, const Geomorph& anchors,
     double jump = 0.0;
     for (const OverlayPoint& p : glides.points_of(g)) {
       const bool have_exact = glides.exact_terms.size() == glides.terms.size();
-      const OverlayTerm* exact = (have_exact ? glides.exact_terms : glides.terms).data() + p.first_term;
+      const OverlayTerm* exact =
+          (have_exact ? glides.exact_terms : glides.terms).data() + p.first_term;
       jump = std::max(jump, point_jump(motion, p.vertex, {exact, p.old_terms},
                                        {exact + p.old_terms, p.new_terms}));
     }
@@ -681,6 +735,8 @@ OverlayGlides compute_overlay_glides(const MorphProblem& problem, const Operatio
     return i;
   };
   struct OpTris {
+    bool swap = false;
+    std::vector<Face> removed_faces;  ///< every triangle it removes, as it was
     std::vector<int> old_ids;
     std::vector<Face> old_faces;
     double old_created = -1.0;
@@ -693,6 +749,8 @@ OverlayGlides compute_overlay_glides(const MorphProblem& problem, const Operatio
   auto close_block = [&](std::size_t end) {
     // One Group per root (ordered by the root's op index: deterministic).
     std::map<int, Group> groups;
+    std::map<int, bool> swaps_only;
+    for (std::size_t i = block; i < end; ++i) swaps_only[root(static_cast<int>(i - block))] = true;
     for (std::size_t i = block; i < end; ++i) {
       const int local = static_cast<int>(i - block);
       Group& g = groups[root(local)];
@@ -705,8 +763,13 @@ OverlayGlides compute_overlay_glides(const MorphProblem& problem, const Operatio
         if (o.kept[k]) g.new_faces.push_back(o.new_faces[k]);
         made[o.new_ids[k]] = {-1, -1};
       }
+      swaps_only[root(local)] &= o.swap;
+      g.swaps.push_back({std::move(o.removed_faces), std::move(o.new_faces)});
     }
-    for (auto& entry : groups) builder.build(entry.second);
+    for (auto& [r, g] : groups) {
+      if (!swaps_only[r]) g.swaps.clear();
+      if (builder.build(g)) builder.build_steps(g, out.glides.size() - 1);
+    }
     ops.clear();
     parent.clear();
     block = end;
@@ -717,7 +780,11 @@ OverlayGlides compute_overlay_glides(const MorphProblem& problem, const Operatio
     const int local = static_cast<int>(i - block);
     parent.push_back(local);
     ops.emplace_back();
+    ops.back().swap = log.entry(i).kind != OperationKind::vro &&
+                      log.entry(i).kind != OperationKind::vso && log.removed(i).size() == 2 &&
+                      log.added(i).size() == 2;
     for (int tri : log.removed(i)) {
+      ops.back().removed_faces.push_back(replay.triangle(tri).v);
       const auto [op, k] = made[tri];
       if (op >= 0) {
         parent[root(local)] = root(op);  // made at this stamp: one group
@@ -752,9 +819,15 @@ OverlayGlides compute_overlay_glides(const MorphProblem& problem, const Operatio
 }
 
 void OverlayGlides::retain(const std::vector<char>& keep) {
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < glides.size(); ++i)
+    if (keep[i]) order.push_back(i);
+  reorder(order);
+}
+
+void OverlayGlides::reorder(const std::vector<std::size_t>& order) {
   OverlayGlides out;
-  for (std::size_t i = 0; i < glides.size(); ++i) {
-    if (!keep[i]) continue;
+  for (const std::size_t i : order) {
     OverlayGlide g = glides[i];
     const std::span<const int> old = old_of(g);
     const std::span<const OverlayPoint> pts = points_of(g);
@@ -776,8 +849,17 @@ void OverlayGlides::retain(const std::vector<char>& keep) {
     if (i < jumps.size()) out.jumps.push_back(jumps[i]);
     if (i < extra_vertices.size()) out.extra_vertices.push_back(extra_vertices[i]);
     if (i < side_vertex.size()) out.side_vertex.push_back(side_vertex[i]);
+    if (i < steps.size()) out.steps.push_back(steps[i]);
   }
   *this = std::move(out);
+}
+
+std::array<double, 2> step_window(double begin, double end, int k, int count) {
+  auto at = [&](int j) {
+    return j == count ? end : begin + (end - begin) * static_cast<double>(j) / count;
+  };
+  const double b = k == 0 ? begin : std::nextafter(at(k), -1.0);
+  return {b, at(k + 1)};
 }
 
 }  // namespace metamorph

@@ -14,6 +14,7 @@
 // (limit_overlay_glides). Windows never reach behind the creation of a triangle they replace, so
 // the old triangles are alive and untouched by the log during the whole window.
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -73,6 +74,13 @@ struct OverlayGlides {
   /// domain crossing, where the surface's jump is measured (`terms` may spread them along their
   /// edges, GlideBuilder::crossing_params).
   std::vector<OverlayTerm> exact_terms;
+  /// Per glide (computation only): for a group's glide, the number of *step glides* stored right
+  /// after it (0: none), else -1 (a step). The steps are the same edit one swap at a time, each
+  /// over its share of the window with one crossing: a frame in a step shows the log's
+  /// triangulation between two swaps of the group, and one extra vertex. limit_overlay_glides
+  /// keeps the group's glide or its steps (where the group's does not fit the vertex bound),
+  /// then gives the steps their windows (step_windows).
+  std::vector<int> steps;
 
   bool empty() const { return glides.empty(); }
   std::span<const int> old_of(const OverlayGlide& g) const {
@@ -92,15 +100,25 @@ struct OverlayGlides {
   }
   /// Keeps the glides with keep[i] (the arrays rebuilt, order kept).
   void retain(const std::vector<char>& keep);
+  /// The glides order[0], order[1], ... (a subset, in that order; the arrays rebuilt).
+  void reorder(const std::vector<std::size_t>& order);
 };
+
+/// Step k of `count` of a window [begin, end]: equal shares, the last one ending at `end`; each
+/// step after the first begins at the largest double below the previous step's end, so that
+/// every t in (begin, end) lies in exactly one step's open window begin < t < end (the frames
+/// show glides with begin < t < end) and no frame shows the group's old triangles between two
+/// steps.
+/// \pre begin < end, 0 <= k < count, and end - begin at least count times a few ulps of end
+std::array<double, 2> step_window(double begin, double end, int k, int count);
 
 /// What the grouping found (for docs/frame-quality.md and the tests).
 struct OverlayGlideStats {
-  long long groups = 0;         ///< groups of operations with one stamp and connected triangles
-  long long glides = 0;         ///< groups given a glide
-  long long side_groups = 0;    ///< groups that change a patch side (a VSO/VRO on it): no glide
-  long long failed = 0;         ///< overlay not a clean disk in floating point: no glide
-  long long empty_window = 0;   ///< a replaced triangle was created at the same stamp: no glide
+  long long groups = 0;        ///< groups of operations with one stamp and connected triangles
+  long long glides = 0;        ///< groups given a glide
+  long long side_groups = 0;   ///< groups that change a patch side (a VSO/VRO on it): no glide
+  long long failed = 0;        ///< overlay not a clean disk in floating point: no glide
+  long long empty_window = 0;  ///< a replaced triangle was created at the same stamp: no glide
 };
 
 /// Skips, before their overlay is built, the groups whose glide limit_overlay_glides would drop
@@ -128,11 +146,16 @@ void measure_overlay_jumps(const MorphProblem& problem, const Geomorph& anchors,
 /// triangles), then, largest removed jump first, keeps each glide whose extra vertices fit
 /// under m + n - k at every frame time 0 < t < 1 where it is shown (with the glides kept
 /// before it): with its whole window, else with the longest window ending at its stamp that
-/// fits and is at least `min_window` long (its begin moved later), else not at all.
+/// fits and is at least `min_window` long (its begin moved later), else not at all. A group
+/// with steps (OverlayGlides::steps) is first placed by its steps (one extra vertex), and
+/// glided whole only where that fits too (no glide is dropped for another's extra vertices
+/// while steps would fit both). The result is in stamp (end) order, with no step marks left.
 /// Deterministic.
 struct OverlayGlideLimits {
-  long long dropped = 0;    ///< glides dropped for the vertex bound
-  long long shortened = 0;  ///< glides kept with a shorter window for it
+  long long dropped = 0;      ///< glides dropped for the vertex bound
+  long long shortened = 0;    ///< glides kept with a shorter window for it
+  long long stepped = 0;      ///< groups glided in steps for it (OverlayGlides::steps)
+  long long step_glides = 0;  ///< the steps they are glided by (in the morph's glides)
 };
 OverlayGlideLimits limit_overlay_glides(const SurfaceMorph& morph,
                                         std::vector<OverlayGlides>& patches, double min_jump,

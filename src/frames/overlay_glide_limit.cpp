@@ -1,8 +1,8 @@
 // limit_overlay_glides (frames/overlay_glide.h): which overlay glides a morph keeps — the ones
 // that remove a jump worth their narrow triangles, side twins together, under the vertex bound.
 #include <algorithm>
-#include <limits>
 #include <array>
+#include <limits>
 #include <map>
 #include <optional>
 #include <utility>
@@ -62,8 +62,8 @@ double overlay_jump_floor(const SurfaceMorph& morph, double min_jump) {
 /// stamp and side vertex in the other patch. Per patch, per glide: {patch, glide} of its twin,
 /// {-1, -1} for a glide inside its patch, {-2, -2} for a side glide without a twin (its other
 /// patch's group got no glide).
-std::vector<std::vector<std::array<int, 2>>> glide_twins(const SurfaceMorph& morph,
-                                                         const std::vector<OverlayGlides>& patches) {
+std::vector<std::vector<std::array<int, 2>>> glide_twins(
+    const SurfaceMorph& morph, const std::vector<OverlayGlides>& patches) {
   std::vector<std::vector<std::array<int, 2>>> twin(patches.size());
   std::map<std::pair<double, int>, std::vector<std::array<int, 2>>> by_side;
   for (std::size_t p = 0; p < patches.size(); ++p) {
@@ -121,14 +121,19 @@ class VertexBudget {
   bool fits(std::size_t b, std::size_t last, long long extra, long long bound) const {
     return tree_.max(2 * b + 1, 2 * last) + extra <= bound;
   }
-  void add(std::size_t b, std::size_t last, long long extra) { tree_.add(2 * b + 1, 2 * last, extra); }
+  void add(std::size_t b, std::size_t last, long long extra) {
+    tree_.add(2 * b + 1, 2 * last, extra);
+  }
   /// The earliest b in [lo, hi) that fits, else hi: the tree's maximum over (x[b], x[last])
   /// does not grow with b, so a binary search finds it.
   std::size_t earliest_fit(std::size_t lo, std::size_t hi, std::size_t last, long long extra,
                            long long bound) const {
     while (lo < hi) {
       const std::size_t mid = lo + (hi - lo) / 2;
-      if (fits(mid, last, extra, bound)) hi = mid; else lo = mid + 1;
+      if (fits(mid, last, extra, bound))
+        hi = mid;
+      else
+        lo = mid + 1;
     }
     return lo;
   }
@@ -173,8 +178,8 @@ class VertexBudget {
 /// m + n - k of the refined meshes, and of the input files where they differ (Steiner vertices
 /// count in m and n but not in the files; stats.json's check uses the files).
 long long vertex_bound(const SurfaceMorph& morph) {
-  long long bound = static_cast<long long>(morph.source_vertex_count) +
-                    morph.target_vertex_count - morph.matched_vertices;
+  long long bound = static_cast<long long>(morph.source_vertex_count) + morph.target_vertex_count -
+                    morph.matched_vertices;
   if (morph.source_mesh && morph.target_mesh)
     bound = std::min(bound, static_cast<long long>(morph.source_mesh->positions.size() +
                                                    morph.target_mesh->positions.size()) -
@@ -182,13 +187,16 @@ long long vertex_bound(const SurfaceMorph& morph) {
   return bound;
 }
 
-/// One glide to place: its jump, where it is, its twin's {patch, glide} or {-1, -1}, and the
-/// extra vertices of both.
+/// One glide to place: its jump, where it is, its twin's {patch, glide} or {-1, -1}, the
+/// extra vertices of both, and its steps (OverlayGlides::steps: how many, the most extra
+/// vertices of one; 0, 0 for none).
 struct Candidate {
   double jump;
   std::size_t patch, glide;
   std::array<int, 2> twin;
   long long extra;
+  int steps = 0;
+  long long step_extra = 0;
 };
 
 /// The glides, largest jump first, twins once (the first of the two; extra vertices summed).
@@ -201,16 +209,56 @@ std::vector<Candidate> candidates(const SurfaceMorph& morph,
   std::vector<Candidate> order;
   for (std::size_t p = 0; p < patches.size(); ++p)
     for (std::size_t i = 0; i < patches[p].glides.size(); ++i) {
+      const int steps = i < patches[p].steps.size() ? patches[p].steps[i] : 0;
+      if (steps < 0) continue;  // placed with its group's glide
       const auto [q, j] = twin[p][i];
       if (q >= 0 && (static_cast<std::size_t>(q) < p ||
                      (static_cast<std::size_t>(q) == p && static_cast<std::size_t>(j) < i)))
         continue;
       const double jump = patches[p].jumps.empty() ? 0.0 : patches[p].jumps[i];
       order.push_back({jump, p, i, twin[p][i], extra_of(p, i) + (q >= 0 ? extra_of(q, j) : 0)});
+      for (int k = 1; k <= steps; ++k) {
+        order.back().steps = steps;
+        order.back().step_extra = std::max(order.back().step_extra, extra_of(p, i + k));
+      }
     }
   std::stable_sort(order.begin(), order.end(),
                    [](const Candidate& a, const Candidate& b) { return a.jump > b.jump; });
   return order;
+}
+
+/// Keeps the placed glides (a stepped group: its steps, over its window), in stamp order.
+void keep_placed(const std::vector<Candidate>& order, const std::vector<char>& kept,
+                 const std::vector<char>& stepped, std::vector<OverlayGlides>& patches) {
+  std::vector<std::vector<char>> keep(patches.size());
+  for (std::size_t p = 0; p < patches.size(); ++p) keep[p].assign(patches[p].glides.size(), 0);
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    if (!kept[k]) continue;
+    OverlayGlides& o = patches[order[k].patch];
+    const std::size_t i = order[k].glide;
+    if (const auto [q, j] = order[k].twin; q >= 0) keep[q][j] = 1;
+    if (!stepped[k]) {
+      keep[order[k].patch][i] = 1;
+      continue;
+    }
+    for (int s = 0; s < order[k].steps; ++s) {
+      OverlayGlide& step = o.glides[i + 1 + s];
+      const auto [begin, end] = step_window(o.glides[i].begin, o.glides[i].end, s, order[k].steps);
+      step.begin = begin, step.end = end;
+      keep[order[k].patch][i + 1 + s] = 1;
+    }
+  }
+  for (std::size_t p = 0; p < patches.size(); ++p) {
+    OverlayGlides& o = patches[p];
+    std::vector<std::size_t> by_end;
+    for (std::size_t i = 0; i < o.glides.size(); ++i)
+      if (keep[p][i]) by_end.push_back(i);
+    std::stable_sort(by_end.begin(), by_end.end(), [&](std::size_t a, std::size_t b) {
+      return o.glides[a].end < o.glides[b].end;
+    });
+    o.reorder(by_end);
+    o.steps.clear();
+  }
 }
 
 }  // namespace
@@ -223,18 +271,20 @@ OverlayGlideLimits limit_overlay_glides(const SurfaceMorph& morph,
   for (OverlayGlides& p : patches) {
     std::vector<char> keep(p.glides.size(), 1);
     for (std::size_t i = 0; i < keep.size() && i < p.jumps.size(); ++i)
-      keep[i] = p.jumps[i] >= least;
+      keep[i] = i < p.steps.size() && p.steps[i] < 0 ? keep[i - 1] : p.jumps[i] >= least;
     p.retain(keep);
   }
   const long long bound = vertex_bound(morph);
   VertexBudget budget(morph, patches, min_window);
   const std::vector<Candidate> order = candidates(morph, patches);
   // First as many glides as fit, each with its shortest window (its own, or the last
-  // min_window before its stamp), largest jump first; then, in the same order, each window
-  // made as long as what is left allows, up to its own. A glide's old triangles are alive over
-  // any part of its window, so a later begin is always valid.
+  // min_window before its stamp) and its fewest extra vertices (its steps, where it has
+  // them), largest jump first; then, in the same order, each glide whole where it fits, its
+  // window made as long as what is left allows, up to its own. A glide's old triangles are
+  // alive over any part of its window, so a later begin is always valid.
   std::vector<std::size_t> shortest(order.size());
-  std::vector<char> kept(order.size(), 0);
+  std::vector<char> kept(order.size(), 0), stepped(order.size(), 0);
+  auto extra = [&](std::size_t k) { return stepped[k] ? order[k].step_extra : order[k].extra; };
   OverlayGlideLimits out;
   for (std::size_t k = 0; k < order.size(); ++k) {
     const OverlayGlide& g = patches[order[k].patch].glides[order[k].glide];
@@ -244,33 +294,30 @@ OverlayGlideLimits limit_overlay_glides(const SurfaceMorph& morph,
       kept[k] = 1;
       continue;
     }
-    if (!budget.fits(shortest[k], last, order[k].extra, bound)) {
+    stepped[k] = order[k].steps > 0 && order[k].step_extra < order[k].extra;
+    if (!budget.fits(shortest[k], last, extra(k), bound)) {
       out.dropped += order[k].twin[0] >= 0 ? 2 : 1;
       continue;
     }
-    budget.add(shortest[k], last, order[k].extra);
+    budget.add(shortest[k], last, extra(k));
     kept[k] = 1;
   }
   for (std::size_t k = 0; k < order.size(); ++k) {
     OverlayGlide& g = patches[order[k].patch].glides[order[k].glide];
     const std::size_t first = budget.index(g.begin), last = budget.index(g.end);
-    if (!kept[k] || order[k].extra <= 0 || shortest[k] >= last || first == shortest[k]) continue;
-    budget.add(shortest[k], last, -order[k].extra);
-    const std::size_t b = budget.earliest_fit(first, shortest[k], last, order[k].extra, bound);
-    budget.add(b, last, order[k].extra);
+    if (!kept[k] || order[k].extra <= 0 || shortest[k] >= last) continue;
+    budget.add(shortest[k], last, -extra(k));
+    if (stepped[k] && budget.fits(shortest[k], last, order[k].extra, bound)) stepped[k] = 0;
+    const std::size_t b = budget.earliest_fit(first, shortest[k], last, extra(k), bound);
+    budget.add(b, last, extra(k));
+    out.stepped += stepped[k];
+    out.step_glides += stepped[k] ? order[k].steps : 0;
     if (b == first) continue;
     g.begin = budget.time(b);
     if (const auto [q, j] = order[k].twin; q >= 0) patches[q].glides[j].begin = g.begin;
     ++out.shortened;
   }
-  std::vector<std::vector<char>> keep(patches.size());
-  for (std::size_t p = 0; p < patches.size(); ++p) keep[p].assign(patches[p].glides.size(), 0);
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    if (!kept[k]) continue;
-    keep[order[k].patch][order[k].glide] = 1;
-    if (const auto [q, j] = order[k].twin; q >= 0) keep[q][j] = 1;
-  }
-  for (std::size_t p = 0; p < patches.size(); ++p) patches[p].retain(keep[p]);
+  keep_placed(order, kept, stepped, patches);
   return out;
 }
 

@@ -410,7 +410,8 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
         {"empty_window", g.overlay_stats.empty_window},
         {"inconsistent", g.overlay_stats.failed},
         {"dropped_for_vertex_bound", g.overlays_dropped},
-        {"shortened_for_vertex_bound", g.overlays_shortened}};
+        {"shortened_for_vertex_bound", g.overlays_shortened},
+        {"stepped_for_vertex_bound", g.overlays_stepped}};
   }
   stats["bytes"] = output_sizes(job, times, staging.path(), overlay);
   seconds["total"] = seconds_since(start);
