@@ -61,6 +61,7 @@ add_library(metamorph_lib
   frames/second_pass_edge_swap.cpp
   frames/overlay_swap.cpp
   frames/frame_builder.cpp
+  frames/fold_relaxation.cpp
   frames/frame_sequence.cpp
   frames/geomorph.cpp
   frames/overlay_glide.cpp
@@ -120,6 +121,7 @@ add_library(metamorph_lib
   evaluation/conformal_distortion.cpp
   evaluation/cgal_surface.cpp
   evaluation/self_intersections.cpp
+  evaluation/intersection_census.cpp
   evaluation/surface_step.cpp
   evaluation/svg_plot.cpp
   evaluation/morph_evaluation.cpp

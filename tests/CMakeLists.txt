@@ -45,6 +45,7 @@ set(test_sources
   test_matching.cpp
   test_shape_trajectories.cpp
   test_evaluation.cpp
+  test_fold_relaxation.cpp
 )
 # Under the sanitizers (scripts/sanitize) the end-to-end suites are left out: they drive the CLI
 # and the writers on the code paths the unit suites, the soak and the fuzzers already take under

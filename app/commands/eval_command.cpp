@@ -13,13 +13,13 @@ namespace {
 struct EvalArgs {
   std::string dir, output;
   int threads = 0;
-  bool force = false, quiet = false;
+  bool force = false, quiet = false, faces = false;
 };
 
 int run_eval(const EvalArgs& a) {
   const std::filesystem::path json_file =
       a.output.empty() ? std::filesystem::path(a.dir) / "eval.json" : std::filesystem::path(a.output);
-  const MorphEvaluation evaluation = evaluate_morph_folder(a.dir, {.threads = a.threads});
+  const MorphEvaluation evaluation = evaluate_morph_folder(a.dir, {.threads = a.threads, .keep_face_pairs = a.faces});
   write_evaluation(evaluation, json_file, a.force);
   if (!a.quiet) {
     const nlohmann::json s = evaluation_json(evaluation)["summary"];
@@ -54,6 +54,9 @@ Subcommand add_eval_command(CLI::App& app) {
       ->check(CLI::Range(0, 256))
       ->default_val(0);
   eval->add_flag("-q,--quiet", args->quiet, "No summary line");
+  eval->add_flag("--intersecting-faces", args->faces,
+                 "Also list each frame's intersecting triangle pairs (face indices of its file) "
+                 "in the JSON, as per_frame[i].intersecting_faces");
   return {eval, [args] { return run_eval(*args); }};
 }
 

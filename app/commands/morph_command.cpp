@@ -58,7 +58,7 @@ struct MorphArgs {
   std::vector<std::string> pcf_vs, pcf_es, pcf_vt, pcf_et;
   std::vector<std::string> formats = {"ply"};
   std::string interpolation = "auto", method = "progressive", morph_file, side_params = "arc-length";
-  bool quiet = false, check = false, no_second_pass = false, force = false, no_geomorph = false, no_overlay_glides = false, relax_map = false,
+  bool quiet = false, check = false, no_second_pass = false, relax_folds = false, force = false, no_geomorph = false, no_overlay_glides = false, relax_map = false,
        repair = false;
 };
 
@@ -144,6 +144,9 @@ void add_schedule_options(CLI::App* morph, MorphArgs& a) {
       ->default_val("auto");
   morph->add_flag("--check", a.check, "Validate the triangulation after every operation (slower)");
   morph->add_flag("--no-second-pass", a.no_second_pass, "Skip SecondPassEdgeSwap in the frames");
+  morph->add_flag("--relax-folds", a.relax_folds,
+                  "In-between triangles turned away from where both ends point them pull their "
+                  "corners towards their neighbours (an experiment: the player cannot show it)");
   morph
       ->add_option("--method", a.method,
                    "progressive: the paper's progressive connectivity transformation; overlay: "
@@ -214,6 +217,7 @@ void apply_schedule(const MorphArgs& a, MorphJob& job) {
                       : a.interpolation == "arap"     ? Interpolation::arap
                                                       : Interpolation::automatic;
   job.second_pass = !a.no_second_pass;
+  job.relax_folds = a.relax_folds;
   job.geomorph = !a.no_geomorph;
   job.overlay_glides = !a.no_overlay_glides;
   job.relax_map = a.relax_map;

@@ -54,6 +54,14 @@ nlohmann::json frame_json(const FrameEvaluation& e) {
                                                     {"max", e.distortion->max},
                                                     {"degenerate", e.distortion->degenerate}}
                                    : nlohmann::json(nullptr);
+  row["self_intersection_kinds"] =
+      e.census ? nlohmann::json{{"near", e.census->near},
+                                {"distant", e.census->distant},
+                                {"at_fold", e.census->at_fold},
+                                {"turned_over", e.census->turned_over},
+                                {"fold_triangles", e.census->fold_triangles},
+                                {"turned_triangles", e.census->turned_triangles}}
+               : nlohmann::json(nullptr);
   return row;
 }
 
@@ -173,7 +181,10 @@ nlohmann::json evaluation_json(const MorphEvaluation& evaluation) {
                         {"step_relative_to", "larger bounding-box diagonal of the two ends"}};
   out["summary"] = summary_json(evaluation);
   out["per_frame"] = nlohmann::json::array();
-  for (const FrameEvaluation& e : evaluation.frames) out["per_frame"].push_back(frame_json(e));
+  for (const FrameEvaluation& e : evaluation.frames) {
+    out["per_frame"].push_back(frame_json(e));
+    if (evaluation.face_pairs_kept) out["per_frame"].back()["intersecting_faces"] = e.intersections.face_pairs;
+  }
   return out;
 }
 

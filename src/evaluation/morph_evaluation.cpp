@@ -5,6 +5,7 @@
 #include "core/errors.h"
 #include "core/parallel.h"
 #include "evaluation/surface_step.h"
+#include "frames/fold_relaxation.h"
 #include "io/mesh_io.h"
 
 namespace metamorph {
@@ -27,7 +28,7 @@ std::vector<TriangleMesh> read_frames(const MorphFolder& folder, int threads) {
 
 /// Everything that needs only the frame itself (and its rest shape).
 FrameEvaluation measure_frame(const FrameFile& file, const TriangleMesh& mesh,
-                              const RestShapes& rest, std::size_t k) {
+                              const RestShapes& rest, std::size_t k, bool keep_face_pairs) {
   FrameEvaluation e;
   e.t = file.t;
   e.file = file.file;
@@ -36,8 +37,14 @@ FrameEvaluation measure_frame(const FrameFile& file, const TriangleMesh& mesh,
   e.shape = measure_shape(mesh);
   e.angles = measure_angles(mesh);
   e.intersections = find_self_intersections(mesh, file.file);
-  if (rest.source != RestSource::none)
+  if (rest.source != RestSource::none) {
     e.distortion = measure_distortion(mesh, rest.rest_positions(k, file.t));
+    const std::vector<Vec3> expected =
+        expected_normals(mesh, rest.rest_positions(k, 0.0), rest.rest_positions(k, 1.0),
+                         rest.motion->frame(file.t));
+    e.census = census_intersections(mesh, e.intersections.face_pairs, expected);
+  }
+  if (!keep_face_pairs) e.intersections.face_pairs = {};
   return e;
 }
 
@@ -63,11 +70,13 @@ MorphEvaluation evaluate_morph_folder(const std::filesystem::path& dir,
   MorphEvaluation evaluation;
   evaluation.dir = dir;
   evaluation.rest = rest.source;
+  evaluation.face_pairs_kept = options.keep_face_pairs;
   evaluation.diagonal =
       std::max(bounding_diagonal(meshes.front()), bounding_diagonal(meshes.back()));
   evaluation.frames.resize(meshes.size());
   parallel_for(meshes.size(), options.threads, [&](std::size_t k) {
-    evaluation.frames[k] = measure_frame(folder.frames[k], meshes[k], rest, k);
+    evaluation.frames[k] =
+        measure_frame(folder.frames[k], meshes[k], rest, k, options.keep_face_pairs);
   });
   add_blends(evaluation);
   // The step to 1e-4 of the diagonal: far finer than anything it is compared with (popping

@@ -12,6 +12,7 @@
 
 #include "evaluation/angle_statistics.h"
 #include "evaluation/conformal_distortion.h"
+#include "evaluation/intersection_census.h"
 #include "evaluation/rest_shapes.h"
 #include "evaluation/self_intersections.h"
 #include "evaluation/shape_measures.h"
@@ -20,6 +21,9 @@ namespace metamorph {
 
 struct EvaluationOptions {
   int threads = 0;  ///< 0: one per core (the results do not depend on it)
+  /// Keep every intersecting pair's face indices (the JSON's per-frame "intersecting_faces",
+  /// for rendering them); else only their counts and census are kept.
+  bool keep_face_pairs = false;
 };
 
 struct FrameEvaluation {
@@ -32,6 +36,7 @@ struct FrameEvaluation {
   double area_blend = 0.0;
   std::optional<DistortionStatistics> distortion;  ///< none without rest shapes
   SelfIntersections intersections;
+  std::optional<IntersectionCensus> census;  ///< what kind they are; none without rest shapes
   AngleStatistics angles;
   /// Largest distance between this frame's surface and the previous one's, relative to the
   /// diagonal (evaluation/surface_step.h); 0 for the first frame.
@@ -43,6 +48,7 @@ struct MorphEvaluation {
   RestSource rest = RestSource::none;
   bool ends_present = false;  ///< frames at t = 0 and t = 1 (the blends need them)
   double diagonal = 0.0;      ///< larger bounding-box diagonal of the first and last frame
+  bool face_pairs_kept = false;  ///< EvaluationOptions::keep_face_pairs
   std::vector<FrameEvaluation> frames;  ///< in increasing t
 };
 

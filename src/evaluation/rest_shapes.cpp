@@ -42,7 +42,8 @@ RestShapes from_morph_file(const MorphFolder& folder, const std::vector<Triangle
   const FrameOptions options{.second_pass = loaded.options.second_pass,
                              .second_pass_criterion = loaded.options.second_pass_criterion,
                              .flat_overlay_swaps = loaded.options.version >= 6,
-                             .geomorph = loaded.options.geomorph ? &loaded.glides : nullptr};
+                             .geomorph = loaded.options.geomorph ? &loaded.glides : nullptr,
+                             .relax_folds = loaded.options.relax_folds};
   for_each_frame(loaded.morph, times, options, threads, [&](std::size_t k, Frame&& frame) {
     check_same_frame(folder.frames[k], meshes[k], frame);
     const auto count = static_cast<int>(loaded.morph.vertices.size());
@@ -55,6 +56,7 @@ RestShapes from_morph_file(const MorphFolder& folder, const std::vector<Triangle
     rest.ids[k] = std::move(frame.morph_ids);
     rest.crossing_terms[k] = std::move(frame.crossing_terms);
   });
+  rest.motion = loaded.morph.motion;
   for (const MorphVertex& v : loaded.morph.vertices) {
     rest.source_end.push_back(v.source);
     rest.target_end.push_back(v.target);

@@ -12,10 +12,12 @@
 // Without morph.morph (--method overlay, frames from elsewhere) the vertices are identified by
 // index only when every frame has the same vertex count and the same faces.
 
+#include <memory>
 #include <vector>
 
 #include "evaluation/frame_folder.h"
 #include "frames/overlay_glide.h"
+#include "transform/motion_plan.h"
 #include "mesh/triangle_mesh.h"
 
 namespace metamorph {
@@ -36,6 +38,8 @@ struct RestShapes {
   std::vector<std::vector<std::vector<OverlayTerm>>> crossing_terms;
   std::vector<Vec3> source_end;  ///< per identity: where its trajectory starts
   std::vector<Vec3> target_end;  ///< ... and ends
+  /// The whole object's motion between them (the morph's plan; linear without morph.morph).
+  std::shared_ptr<const MotionPlan> motion = linear_motion();
 
   /// Rest position of every vertex of frame `frame` (at time t).
   /// \pre source != none

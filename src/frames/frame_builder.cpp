@@ -161,7 +161,11 @@ Frame FrameBuilder::frame_at(double t, const Vec3* shaped) {
 }
 
 SurfaceFrameBuilder::SurfaceFrameBuilder(const SurfaceMorph& morph, FrameOptions options)
-    : morph_(morph), single_disk_(is_single_disk(morph)), trajectories_(options.trajectories) {
+    : morph_(morph),
+      relax_folds_(options.relax_folds),
+      fold_relaxation_(options.fold_relaxation),
+      single_disk_(is_single_disk(morph)),
+      trajectories_(options.trajectories) {
   if (!trajectories_ && !morph.patches.empty() &&
       morph.motion->interpolation == Interpolation::arap) {
     own_trajectories_ = std::make_shared<const ShapeTrajectories>(morph);
@@ -180,7 +184,41 @@ SurfaceFrameBuilder::SurfaceFrameBuilder(const SurfaceMorph& morph, FrameOptions
   }
 }
 
+namespace {
+
+/// Every vertex of `frame` at the source (or target) end of its trajectory; a glide's crossing
+/// at the same combination of its terms' ends.
+std::vector<Vec3> trajectory_ends(const Frame& frame, const std::vector<MorphVertex>& vertices,
+                                  bool source) {
+  std::vector<Vec3> out;
+  out.reserve(frame.morph_ids.size());
+  std::size_t crossing = 0;
+  for (int id : frame.morph_ids) {
+    if (id >= 0) {
+      out.push_back(source ? vertices[id].source : vertices[id].target);
+      continue;
+    }
+    Vec3 at = Vec3::Zero();
+    for (const OverlayTerm& term : frame.crossing_terms[crossing++])
+      at += term.weight * (source ? vertices[term.vertex].source : vertices[term.vertex].target);
+    out.push_back(at);
+  }
+  return out;
+}
+
+}  // namespace
+
 Frame SurfaceFrameBuilder::frame_at(double t) {
+  Frame out = glued_frame_at(t);
+  if (!relax_folds_ || !(t > 0.0 && t < 1.0)) return out;
+  const std::vector<Vec3> expected =
+      expected_normals(out.mesh, trajectory_ends(out, morph_.vertices, true),
+                       trajectory_ends(out, morph_.vertices, false), morph_.motion->frame(t));
+  relax_folds(out.mesh, expected, fold_relaxation_);
+  return out;
+}
+
+Frame SurfaceFrameBuilder::glued_frame_at(double t) {
   if (!(t >= 0.0 && t <= 1.0)) throw UsageError("frame time must lie in [0, 1]");
   const std::optional<TriangleMesh>* end_mesh =
       t == 0.0 ? &morph_.source_mesh : (t == 1.0 ? &morph_.target_mesh : nullptr);

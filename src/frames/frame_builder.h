@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "frames/fold_relaxation.h"
 #include "frames/geomorph.h"
 #include "frames/second_pass_edge_swap.h"
 #include "frames/shape_trajectories.h"
@@ -45,6 +46,10 @@ struct FrameOptions {
   /// Interpolation::arap: the carrier solve, made once per morph (a SurfaceFrameBuilder
   /// without one makes its own).
   const ShapeTrajectories* trajectories = nullptr;
+  /// Interior frames of a SurfaceFrameBuilder: the triangles turned away from where their ends
+  /// point them are relaxed (frames/fold_relaxation.h), after the second pass and the glides.
+  bool relax_folds = false;
+  FoldRelaxationOptions fold_relaxation;
 };
 
 class FrameBuilder {
@@ -87,7 +92,12 @@ class SurfaceFrameBuilder {
   Frame frame_at(double t);
 
  private:
+  /// The patches' frames glued, before the fold relaxation.
+  Frame glued_frame_at(double t);
+
   const SurfaceMorph& morph_;
+  bool relax_folds_ = false;
+  FoldRelaxationOptions fold_relaxation_;
   bool single_disk_ = false;
   std::shared_ptr<const ShapeTrajectories> own_trajectories_;
   const ShapeTrajectories* trajectories_ = nullptr;  ///< for Interpolation::arap

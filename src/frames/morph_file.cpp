@@ -91,7 +91,8 @@ Frame LoadedMorph::frame_at(double t) const {
                                       .second_pass_criterion = options.second_pass_criterion,
                                       .flat_overlay_swaps = options.version >= 6,
                                       .geomorph = options.geomorph ? &glides : nullptr,
-                                      .trajectories = trajectories.get()});
+                                      .trajectories = trajectories.get(),
+                                      .relax_folds = options.relax_folds});
   return builder.frame_at(t);
 }
 
@@ -153,7 +154,8 @@ std::vector<char> morph_image(const SurfaceMorph& morph, const MorphFileOptions&
     glides = &computed.emplace(compute_geomorphs(morph, {.window = options.geomorph_window}));
   const bool overlays = version >= 4 && options.geomorph && !glides->overlays.empty();
   w.put(static_cast<std::uint32_t>((options.second_pass ? 1u : 0u) | (options.geomorph ? 2u : 0u) |
-                                   (by_angle ? 4u : 0u) | (overlays ? 8u : 0u)));
+                                   (by_angle ? 4u : 0u) | (overlays ? 8u : 0u) |
+                                   (options.relax_folds ? 16u : 0u)));
   w.put(options.geomorph_window);
   const MotionPlan& motion = *morph.motion;
   w.put(static_cast<std::uint32_t>(motion.interpolation));
@@ -310,6 +312,7 @@ std::shared_ptr<const MotionPlan> read_options(Reader& r, const fs::path& file,
   overlays = version >= 4 && (flags & 8u);
   options.second_pass = flags & 1u;
   options.geomorph = flags & 2u;
+  options.relax_folds = flags & 16u;
   options.second_pass_criterion = version >= 3 && (flags & 4u)
                                       ? SecondPassCriterion::smallest_angle
                                       : SecondPassCriterion::aspect_ratio;

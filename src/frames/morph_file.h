@@ -38,6 +38,8 @@ struct MorphFileOptions {
   /// chords oriented by the target surface (an arap morph is written as 5 at least), 6: as 5,
   /// the frames with flat swaps among the overlay faces
   std::uint32_t version = kMorphFileVersion;
+  /// Interior frames relaxed at their folds (frames/fold_relaxation.h; flags bit 4).
+  bool relax_folds = false;
 };
 
 struct LoadedMorph {

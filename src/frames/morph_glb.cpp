@@ -13,7 +13,8 @@ std::string encode_loaded_morph_glb(const LoadedMorph& loaded, const std::vector
   const FrameOptions frame_options{.second_pass = loaded.options.second_pass,
                                    .second_pass_criterion = loaded.options.second_pass_criterion,
                                    .flat_overlay_swaps = loaded.options.version >= 6,
-                                   .geomorph = loaded.options.geomorph ? &loaded.glides : nullptr};
+                                   .geomorph = loaded.options.geomorph ? &loaded.glides : nullptr,
+                                   .relax_folds = loaded.options.relax_folds};
   for_each_frame(loaded.morph, times, frame_options, threads, [&](std::size_t k, Frame&& frame) {
     frames[k] = make_glb_frame(times[k], frame.mesh);
   });

@@ -234,7 +234,8 @@ WrittenFrames write_frames(const MorphJob& job, const PreparedMorph& prepared,
   } else {
     const FrameOptions frame_options{.second_pass = job.second_pass,
                                      .geomorph = job.geomorph ? &*prepared.glides : nullptr,
-                                     .trajectories = prepared.trajectories.get()};
+                                     .trajectories = prepared.trajectories.get(),
+                                     .relax_folds = job.relax_folds};
     for_each_frame(prepared.morph, times, frame_options, job.threads,
                    [&](std::size_t k, Frame&& frame) {
                      second_pass_swaps += frame.second_pass_swaps;
@@ -359,7 +360,8 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
           const auto start_writing = Clock::now();
           const MorphFileOptions file_options{.second_pass = job.second_pass,
                                               .geomorph = job.geomorph,
-                                              .geomorph_window = job.geomorph_window};
+                                              .geomorph_window = job.geomorph_window,
+                                              .relax_folds = job.relax_folds};
           write_morph_file(staging.path() / "morph.morph", prepared.morph, file_options,
                            job.geomorph ? &*prepared.glides : nullptr);
           // Where the morph sends each source vertex, as text: what a user's script (and the

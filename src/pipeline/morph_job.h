@@ -48,6 +48,8 @@ struct MorphJob {
   Interpolation interpolation = Interpolation::automatic;
   MorphMethod method = MorphMethod::progressive;
   bool second_pass = true;
+  /// Interior frames' triangles turned away from their ends relaxed (frames/fold_relaxation.h).
+  bool relax_folds = false;
   /// Inserted vertices glide in from the surface and removed ones onto it (frames/geomorph.h).
   bool geomorph = true;
   double geomorph_window = 0.1;  ///< length of each glide in morph time

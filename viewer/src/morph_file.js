@@ -104,6 +104,8 @@ function parseChecked(buffer) {
   // Interpolation::arap (3, images of version 4): a sparse least-squares solve per frame, not ported.
   if (morph.interpolation === 3) throw new Error('this morph moves on arap trajectories, which the player cannot compute yet (see them with metamorph render, or morph with --interpolation rigid to play it)');
   if (morph.interpolation > 3) throw new Error('corrupt morph file (unknown interpolation)');
+  // Flags bit 4: frames relaxed at their folds (frames/fold_relaxation.h), not ported.
+  if ((flags & 16) !== 0) throw new Error('this morph relaxes its in-between folds (--relax-folds), which the player cannot compute yet (see it with metamorph render, or morph without --relax-folds to play it)');
   const n = c.u32();
   morph.source = new Float64Array(n * 3);
   morph.target = new Float64Array(n * 3);
