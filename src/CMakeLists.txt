@@ -19,6 +19,7 @@ add_library(metamorph_lib
   mesh/generate.cpp
   mesh/generate_genus.cpp
   mesh/punch_holes.cpp
+  mesh/point_index.cpp
   embedding/boundary_layout.cpp
   embedding/disk_corners.cpp
   embedding/dividing_edges.cpp
@@ -76,7 +77,6 @@ add_library(metamorph_lib
   frames/morph_glb.cpp
   overlay/embedding_overlay.cpp
   correspondence/mesh_proxy.cpp
-  correspondence/point_index.cpp
   correspondence/map_distortion.cpp
   correspondence/start_screen.cpp
   correspondence/spectral_nearest.cpp

@@ -8,7 +8,7 @@
 
 #include "correspondence/geodesic_extremities.h"
 #include "correspondence/map_distortion.h"
-#include "correspondence/point_index.h"
+#include "mesh/point_index.h"
 #include "correspondence/spectral_nearest.h"
 #include "mesh/generate.h"
 
@@ -37,6 +37,37 @@ TEST(SpectralNearest, AgreesWithBruteForceOnOddSizes) {
       const double d_found = (target.row(found[i]) - source.row(i)).cast<double>().squaredNorm();
       const double d_best = (target.row(best) - source.row(i)).cast<double>().squaredNorm();
       EXPECT_LE(d_found, d_best * (1.0 + 1e-4) + 1e-6) << "row " << i << " of " << ns;
+    }
+  }
+}
+
+/// The kernel's argmin, taken lane by lane in vectors and reduced per row, is the argmin of one
+/// scan in row order: the same float distance |t|^2 - 2 s.t (the dot summed over the columns
+/// in order, one rounding per product and sum), the first row of the least one. Exact ties are
+/// planted (duplicated target rows, source rows on target rows) across different lanes.
+TEST(SpectralNearest, VectorArgminIsTheScanInRowOrder) {
+  std::mt19937 random(11);
+  std::normal_distribution<float> normal;
+  for (const auto [ns, nt, k] : {std::array<int, 3>{9, 40, 5}, {61, 300, 24}, {130, 777, 60}}) {
+    Eigen::MatrixXf source(ns, k), target(nt, k);
+    for (int j = 0; j < nt; ++j)
+      for (int c = 0; c < k; ++c) target(j, c) = normal(random);
+    for (int j = 0; j < nt / 3; ++j) target.row(nt - 1 - j) = target.row(j);
+    for (int i = 0; i < ns; ++i)
+      for (int c = 0; c < k; ++c) source(i, c) = normal(random);
+    for (int i = 0; i < ns / 2; ++i) source.row(i) = target.row((7 * i + 3) % nt);
+    const Eigen::VectorXf norms = target.rowwise().squaredNorm();
+    const std::vector<int> found = nearest_rows(source, target);
+    for (int i = 0; i < ns; ++i) {
+      float best = 3e38f;
+      int arg = 0;
+      for (int j = 0; j < nt; ++j) {
+        float dot = 0.0f;
+        for (int c = 0; c < k; ++c) dot += source(i, c) * target(j, c);
+        const float d = norms[j] - 2.0f * dot;
+        if (d < best) best = d, arg = j;
+      }
+      EXPECT_EQ(found[i], arg) << "row " << i << " of " << ns << " x " << nt << " x " << k;
     }
   }
 }

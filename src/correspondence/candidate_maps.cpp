@@ -13,7 +13,7 @@
 #include "correspondence/map_orientation.h"
 #include "correspondence/mesh_proxy.h"
 #include "correspondence/orientation_operator.h"
-#include "correspondence/point_index.h"
+#include "mesh/point_index.h"
 #include "correspondence/spectral_descriptors.h"
 
 namespace metamorph {

@@ -4,7 +4,7 @@
 
 #include <meshoptimizer.h>
 
-#include "correspondence/point_index.h"
+#include "mesh/point_index.h"
 
 namespace metamorph {
 

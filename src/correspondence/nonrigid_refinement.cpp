@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "correspondence/mesh_proxy.h"
-#include "correspondence/point_index.h"
+#include "mesh/point_index.h"
 #include "correspondence/zoomout.h"
 
 namespace metamorph {

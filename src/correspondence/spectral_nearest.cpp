@@ -10,6 +10,30 @@ constexpr int kLanes = 16;  // target rows per block: two 8-float vectors
 constexpr float kFar = 3e38f;
 
 typedef float Float8 __attribute__((vector_size(32)));
+typedef int Int8 __attribute__((vector_size(32)));
+
+/// Per lane, keeps the distance `d` and its target row `row` where `d` is below the lane's best
+/// (strict: a lane keeps the first, i.e. lowest, row of its least distance). A bit select, not
+/// `?:`, so GCC and Clang compile it alike.
+inline void keep_lower(const Float8& d, const Int8& row, Float8& best, Int8& arg) {
+  const Int8 lower = d < best;
+  best = (Float8)(((Int8)d & lower) | ((Int8)best & ~lower));
+  arg = (row & lower) | (arg & ~lower);
+}
+
+/// The least of a row's 16 lane minima, ties to the lower target row: what one scan of the rows
+/// in order with a strict comparison finds (each lane holds the lowest row of its own least).
+inline int lowest_of(const Float8& best0, const Int8& arg0, const Float8& best1, const Int8& arg1) {
+  float value[kLanes];
+  int row[kLanes];
+  __builtin_memcpy(value, &best0, 32), __builtin_memcpy(value + 8, &best1, 32);
+  __builtin_memcpy(row, &arg0, 32), __builtin_memcpy(row + 8, &arg1, 32);
+  float b = value[0];
+  int a = row[0];
+  for (int l = 1; l < kLanes; ++l)
+    if (value[l] < b || (value[l] == b && row[l] < a)) b = value[l], a = row[l];
+  return a;
+}
 
 }  // namespace
 
@@ -24,11 +48,16 @@ typedef float Float8 __attribute__((vector_size(32)));
 #else
 #define METAMORPH_SIMD_CLONES
 #endif
-METAMORPH_SIMD_CLONES void nearest_rows_kernel(
-    const float* s, long ns, const float* t, long nt, const float* t_norm, int k, int* out) {
+METAMORPH_SIMD_CLONES void nearest_rows_kernel(const float* s, long ns, const float* t, long nt,
+                                               const float* t_norm, int k, int* out) {
+  const Int8 lane = {0, 1, 2, 3, 4, 5, 6, 7};
   for (long i = 0; i < ns; i += kRows) {
-    float best[kRows] = {kFar, kFar, kFar, kFar};
-    int arg[kRows] = {0, 0, 0, 0};
+    // Per source row and lane the least distance so far and its target row: the argmin is
+    // taken in vectors, 16 target rows at a time, and the lanes are reduced once per row.
+    Float8 best[kRows][2];
+    Int8 arg[kRows][2];
+    for (int r = 0; r < kRows; ++r)
+      for (int h = 0; h < 2; ++h) best[r][h] = Float8{} + kFar, arg[r][h] = Int8{};
     for (long j = 0; j < nt; j += kLanes) {
       Float8 a00 = {}, a01 = {}, a10 = {}, a11 = {}, a20 = {}, a21 = {}, a30 = {}, a31 = {};
       for (int c = 0; c < k; ++c) {
@@ -41,18 +70,22 @@ METAMORPH_SIMD_CLONES void nearest_rows_kernel(
         a20 += sc[2] * t0, a21 += sc[2] * t1;
         a30 += sc[3] * t0, a31 += sc[3] * t1;
       }
-      float dots[kRows][kLanes];
-      __builtin_memcpy(dots[0], &a00, 32), __builtin_memcpy(dots[0] + 8, &a01, 32);
-      __builtin_memcpy(dots[1], &a10, 32), __builtin_memcpy(dots[1] + 8, &a11, 32);
-      __builtin_memcpy(dots[2], &a20, 32), __builtin_memcpy(dots[2] + 8, &a21, 32);
-      __builtin_memcpy(dots[3], &a30, 32), __builtin_memcpy(dots[3] + 8, &a31, 32);
-      for (int r = 0; r < kRows; ++r)
-        for (int l = 0; l < kLanes; ++l) {
-          const float d = t_norm[j + l] - 2.0f * dots[r][l];
-          if (d < best[r]) best[r] = d, arg[r] = static_cast<int>(j + l);
-        }
+      // |t|^2 - 2 s.t: the doubling is exact, so one rounding as in a scalar d = n - 2 * dot.
+      Float8 n0, n1;
+      __builtin_memcpy(&n0, t_norm + j, sizeof n0);
+      __builtin_memcpy(&n1, t_norm + j + 8, sizeof n1);
+      const Int8 row0 = lane + static_cast<int>(j), row1 = row0 + 8;
+      keep_lower(n0 - 2.0f * a00, row0, best[0][0], arg[0][0]);
+      keep_lower(n1 - 2.0f * a01, row1, best[0][1], arg[0][1]);
+      keep_lower(n0 - 2.0f * a10, row0, best[1][0], arg[1][0]);
+      keep_lower(n1 - 2.0f * a11, row1, best[1][1], arg[1][1]);
+      keep_lower(n0 - 2.0f * a20, row0, best[2][0], arg[2][0]);
+      keep_lower(n1 - 2.0f * a21, row1, best[2][1], arg[2][1]);
+      keep_lower(n0 - 2.0f * a30, row0, best[3][0], arg[3][0]);
+      keep_lower(n1 - 2.0f * a31, row1, best[3][1], arg[3][1]);
     }
-    for (int r = 0; r < kRows; ++r) out[i + r] = arg[r];
+    for (int r = 0; r < kRows; ++r)
+      out[i + r] = lowest_of(best[r][0], arg[r][0], best[r][1], arg[r][1]);
   }
 }
 

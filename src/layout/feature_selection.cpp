@@ -7,6 +7,7 @@
 
 #include "embedding/principal_frame.h"
 #include "layout/mesh_paths.h"
+#include "mesh/point_index.h"
 
 namespace metamorph {
 namespace {
@@ -15,6 +16,39 @@ struct AlignedMesh {
   std::vector<Vec3> points;
   Eigen::Affine3d frame = Eigen::Affine3d::Identity();  ///< input position -> point
 };
+
+/// The summed squares of the vertices' coordinates in the mesh's principal frame turned by
+/// `rotation`, computed as `aligned` computes its points.
+Vec3 squared_extents(const TriangleMesh& mesh, const PrincipalFrame& frame,
+                     const Eigen::Matrix3d& rotation) {
+  Vec3 sum = Vec3::Zero();
+  for (const Vec3& p : mesh.positions)
+    sum += (rotation * frame.axes * (p - frame.center)).cwiseAbs2();
+  return sum;
+}
+
+/// Per turned axis the factor to unit RMS extent (`per_axis`), else to unit RMS radius, from
+/// the summed squares of `count` points.
+Vec3 unit_scales(const Vec3& sum, std::size_t count, bool per_axis) {
+  // Each principal axis scaled to unit RMS extent: a cow and a horse differ in proportions, and
+  // their tips (nose, tail, hooves) only come close once length, height and width all match.
+  Vec3 rms = (sum / std::max<std::size_t>(1, count)).cwiseSqrt();
+  if (!per_axis) rms.setConstant(rms.norm());
+  Vec3 inverse = Vec3::Ones();
+  for (int i = 0; i < 3; ++i)
+    if (rms[i] > 0.0) inverse[i] = 1.0 / rms[i];
+  return inverse;
+}
+
+/// The affine map of `aligned`: into the principal frame, turned, scaled by `inverse`.
+Eigen::Affine3d aligned_frame(const PrincipalFrame& frame, const Eigen::Matrix3d& rotation,
+                              const Vec3& inverse) {
+  Eigen::Affine3d out = Eigen::Affine3d::Identity();
+  const Eigen::Matrix3d linear = inverse.asDiagonal() * rotation * frame.axes;
+  out.linear() = linear;
+  out.translation() = -linear * frame.center;
+  return out;
+}
 
 /// Vertex positions in the mesh's principal frame, turned by `rotation` (axis order and signs),
 /// at unit RMS radius, or with every axis at unit RMS extent when `per_axis`.
@@ -27,17 +61,9 @@ AlignedMesh aligned(const TriangleMesh& mesh, const PrincipalFrame& frame,
     out.points.push_back(rotation * frame.axes * (p - frame.center));
     sum += out.points.back().cwiseAbs2();
   }
-  // Each principal axis scaled to unit RMS extent: a cow and a horse differ in proportions, and
-  // their tips (nose, tail, hooves) only come close once length, height and width all match.
-  Vec3 rms = (sum / std::max<std::size_t>(1, out.points.size())).cwiseSqrt();
-  if (!per_axis) rms.setConstant(rms.norm());
-  Vec3 inverse = Vec3::Ones();
-  for (int i = 0; i < 3; ++i)
-    if (rms[i] > 0.0) inverse[i] = 1.0 / rms[i];
+  const Vec3 inverse = unit_scales(sum, out.points.size(), per_axis);
   for (Vec3& p : out.points) p = p.cwiseProduct(inverse);
-  const Eigen::Matrix3d linear = inverse.asDiagonal() * rotation * frame.axes;
-  out.frame.linear() = linear;
-  out.frame.translation() = -linear * frame.center;
+  out.frame = aligned_frame(frame, rotation, inverse);
   return out;
 }
 
@@ -49,30 +75,30 @@ std::vector<Vec3> subsample(const std::vector<Vec3>& points, std::size_t count) 
   return out;
 }
 
-/// The point of `set` nearest to p (brute force: the sets here are a few hundred samples).
-/// \pre set is not empty
-const Vec3& nearest_point(const Vec3& p, const std::vector<Vec3>& set) {
-  std::size_t best = 0;
-  double best_d2 = (set[0] - p).squaredNorm();
-  for (std::size_t i = 1; i < set.size(); ++i)
-    if (const double d2 = (set[i] - p).squaredNorm(); d2 < best_d2) best = i, best_d2 = d2;
-  return set[best];
-}
-
-double one_sided_distance(const std::vector<Vec3>& from, const std::vector<Vec3>& to) {
+/// Mean distance from each point of `from` to its nearest of `to` (indexed by `to_index`).
+double one_sided_distance(const std::vector<Vec3>& from, const std::vector<Vec3>& to,
+                          const PointIndex& to_index) {
+  const std::vector<int> nearest = to_index.nearest(from);
   double sum = 0.0;
-  for (const Vec3& p : from) sum += (nearest_point(p, to) - p).norm();
+  for (std::size_t i = 0; i < from.size(); ++i) sum += (to[nearest[i]] - from[i]).norm();
   return sum / std::max<std::size_t>(1, from.size());
 }
 
 /// ICP correspondences both ways: each moving point with its nearest fixed point, and each
-/// fixed point with its nearest moving point, as (moving, fixed).
+/// fixed point with its nearest moving point, as (moving, fixed). kd-trees (until 2026-12-17 a
+/// brute-force scan, 8 % of the correspondence stage's instructions on max-planck -> venus):
+/// the same nearest points, as the distances are computed alike; only an exact tie between two
+/// different points may go the other way.
 std::vector<std::pair<Vec3, Vec3>> closest_pairs(const std::vector<Vec3>& moving,
-                                                 const std::vector<Vec3>& fixed) {
+                                                 const std::vector<Vec3>& fixed,
+                                                 const PointIndex& fixed_index) {
+  const PointIndex moving_index(moving);
+  const std::vector<int> to_fixed = fixed_index.nearest(moving);
+  const std::vector<int> to_moving = moving_index.nearest(fixed);
   std::vector<std::pair<Vec3, Vec3>> pairs;
   pairs.reserve(moving.size() + fixed.size());
-  for (const Vec3& p : moving) pairs.push_back({p, nearest_point(p, fixed)});
-  for (const Vec3& q : fixed) pairs.push_back({nearest_point(q, moving), q});
+  for (std::size_t i = 0; i < moving.size(); ++i) pairs.push_back({moving[i], fixed[to_fixed[i]]});
+  for (std::size_t i = 0; i < fixed.size(); ++i) pairs.push_back({moving[to_moving[i]], fixed[i]});
   return pairs;
 }
 
@@ -101,8 +127,9 @@ std::vector<int> extremities(const TriangleMesh& mesh, const std::vector<Vec3>& 
 Eigen::Affine3d refine_alignment(const std::vector<Vec3>& fixed, std::vector<Vec3>& moving) {
   Eigen::Affine3d applied = Eigen::Affine3d::Identity();
   const std::vector<Vec3> f_sample = subsample(fixed, 400);
+  const PointIndex f_index(f_sample);
   for (int round = 0; round < 12; ++round) {
-    const auto pairs = closest_pairs(subsample(moving, 400), f_sample);
+    const auto pairs = closest_pairs(subsample(moving, 400), f_sample, f_index);
     // Least squares for [A | b]: minimize sum |A m + b - f|^2.
     Eigen::Matrix4d normal = Eigen::Matrix4d::Zero();
     Eigen::Matrix<double, 4, 3> rhs = Eigen::Matrix<double, 4, 3>::Zero();
@@ -127,9 +154,10 @@ Eigen::Affine3d refine_alignment(const std::vector<Vec3>& fixed, std::vector<Vec
 /// Rigid ICP with uniform scale (Umeyama) on samples, from the given start: the similarity that
 /// best takes `moving` onto its nearest points of `fixed` and back. Returns the two-sided mean
 /// distance after it and applies it to `moving`.
-double fit_similarity(const std::vector<Vec3>& fixed, std::vector<Vec3>& moving, int rounds) {
+double fit_similarity(const std::vector<Vec3>& fixed, const PointIndex& fixed_index,
+                      std::vector<Vec3>& moving, int rounds) {
   for (int round = 0; round < rounds; ++round) {
-    const auto pairs = closest_pairs(moving, fixed);
+    const auto pairs = closest_pairs(moving, fixed, fixed_index);
     Eigen::Matrix3Xd from(3, pairs.size()), to(3, pairs.size());
     for (std::size_t k = 0; k < pairs.size(); ++k) {
       from.col(static_cast<Eigen::Index>(k)) = pairs[k].first;
@@ -139,7 +167,8 @@ double fit_similarity(const std::vector<Vec3>& fixed, std::vector<Vec3>& moving,
     if (!t.allFinite()) break;
     for (Vec3& p : moving) p = t.topLeftCorner<3, 3>() * p + t.topRightCorner<3, 1>();
   }
-  return one_sided_distance(moving, fixed) + one_sided_distance(fixed, moving);
+  return one_sided_distance(moving, fixed, fixed_index) +
+         one_sided_distance(fixed, moving, PointIndex(moving));
 }
 
 int extreme_vertex(const std::vector<Vec3>& points, const Vec3& direction) {
@@ -162,9 +191,14 @@ std::vector<RigidStart> rigid_starts(const TriangleMesh& source, const TriangleM
   const AlignedMesh s = aligned(source, source_frame, Eigen::Matrix3d::Identity(), false);
   const AlignedMesh t_unturned = aligned(target, target_frame, Eigen::Matrix3d::Identity(), false);
   const std::vector<Vec3> s_sample = subsample(s.points, 200);
+  const PointIndex s_index(s_sample);
   const std::vector<Vec3> t_base = subsample(t_unturned.points, 200);
   const Eigen::Affine3d source_points =
       aligned(source, source_frame, Eigen::Matrix3d::Identity(), true).frame;
+  // A turn by a signed axis permutation permutes and negates the coordinates exactly, so the
+  // turned target's summed squares are the unturned ones permuted: each start's frame is what
+  // `aligned` gives, without turning every target vertex 24 times.
+  const Vec3 target_extents = squared_extents(target, target_frame, Eigen::Matrix3d::Identity());
   std::vector<RigidStart> starts;  // in rotation order
   const int permutations[6][3] = {{0, 1, 2}, {1, 2, 0}, {2, 0, 1}, {0, 2, 1}, {2, 1, 0}, {1, 0, 2}};
   for (const auto& perm : permutations)
@@ -174,9 +208,12 @@ std::vector<RigidStart> rigid_starts(const TriangleMesh& source, const TriangleM
       if (r.determinant() < 0) continue;
       std::vector<Vec3> t_sample = t_base;
       for (Vec3& p : t_sample) p = r * p;
-      RigidStart start{r, fit_similarity(s_sample, t_sample, 6), {}};
+      RigidStart start{
+          r, fit_similarity(s_sample, s_index, t_sample, 6), {}, source_frame, target_frame};
       start.frames.source_frame = source_points;
-      start.frames.target_frame = aligned(target, target_frame, r, true).frame;
+      const Vec3 extents = r.cwiseAbs() * target_extents;
+      start.frames.target_frame =
+          aligned_frame(target_frame, r, unit_scales(extents, target.positions.size(), true));
       starts.push_back(std::move(start));
     }
   std::stable_sort(starts.begin(), starts.end(), [](const RigidStart& a, const RigidStart& b) {
@@ -187,8 +224,8 @@ std::vector<RigidStart> rigid_starts(const TriangleMesh& source, const TriangleM
 
 ExtrinsicFit refined_fit(const TriangleMesh& source, const TriangleMesh& target,
                          const RigidStart& start) {
-  const PrincipalFrame source_frame = principal_frame(source);
-  const PrincipalFrame target_frame = principal_frame(target);
+  const PrincipalFrame& source_frame = start.source_axes;
+  const PrincipalFrame& target_frame = start.target_axes;
   const AlignedMesh source_points =
       aligned(source, source_frame, Eigen::Matrix3d::Identity(), true);
   ExtrinsicFit fit;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "embedding/disk_corners.h"
+#include "embedding/principal_frame.h"
 #include "mesh/triangle_mesh.h"
 
 namespace metamorph {
@@ -56,6 +57,8 @@ struct RigidStart {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
   double residual = 0.0;
   ExtrinsicFit frames;  ///< source_frame and target_frame only (no points)
+  /// The meshes' principal frames, found once for all 24 starts and their affine ICPs.
+  PrincipalFrame source_axes, target_axes;
 };
 
 /// All 24 starts, best residual first (a tie keeps the earlier rotation).

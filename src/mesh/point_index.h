@@ -3,7 +3,8 @@
 // (nanoflann's KDTreeSingleIndexAdaptor). The correspondence stage searches the same target
 // proxy in every ICP round of every candidate; building the tree once per point set, and a
 // tree that builds and searches faster than CGAL's Orthogonal_k_neighbor_search, is what keeps
-// those searches a small part of the stage (docs/correspondence.md, "Cost").
+// those searches a small part of the stage (docs/correspondence.md, "Cost"). In mesh/ so that
+// the extrinsic fit's ICP (layout/feature_selection.h) searches with it too.
 
 #include <memory>
 #include <vector>

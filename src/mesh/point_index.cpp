@@ -1,4 +1,4 @@
-#include "correspondence/point_index.h"
+#include "mesh/point_index.h"
 
 #include <algorithm>
 #include <nanoflann.hpp>
