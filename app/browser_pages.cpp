@@ -46,10 +46,10 @@ void add_automatic_pairs(nlohmann::json& data, const InputMesh& source, const In
               : choose_features(source.mesh, target.mesh);
   data["pairs"] = pairs_json(pairs);
   if (!c) return;
-  data["automatic"] = {{"method", c->method},
-                       {"confidence", c->confidence},
-                       {"unsure", c->unsure ? c->reason : ""}};
-  if (const std::vector<VertexPair> runner = runner_up_pairs(*c); runner.size() >= 4 && !c->reflected)
+  data["automatic"] = {
+      {"method", c->method}, {"confidence", c->confidence}, {"unsure", c->unsure ? c->reason : ""}};
+  if (const std::vector<VertexPair> runner = runner_up_pairs(*c);
+      runner.size() >= 4 && !c->reflected)
     data["runner_up"] = {{"method", c->runner_up_method},
                          {"confidence", c->runner_up_confidence},
                          {"pairs", pairs_json(runner)}};

@@ -28,9 +28,9 @@ int run(int argc, char** argv) {
     return std::string("metamorph: usage error: ") + e.what() + "\n";
   });
   const std::vector<Subcommand> subcommands = {
-      add_morph_command(app),  add_extract_command(app),  add_view_command(app),
-      add_pick_command(app),   add_render_command(app),   add_generate_command(app),
-      add_nearest_command(app), add_match_command(app), add_eval_command(app)};
+      add_morph_command(app),   add_extract_command(app), add_view_command(app),
+      add_pick_command(app),    add_render_command(app),  add_generate_command(app),
+      add_nearest_command(app), add_match_command(app),   add_eval_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

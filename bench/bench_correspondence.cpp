@@ -21,10 +21,10 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -55,14 +55,17 @@ double diagonal(const TriangleMesh& m) {
 bool report_candidates = false;
 bool use_symmetry = false;
 bool refine = true;
-bool cues = false;  // --cues: CorrespondenceOptions::bilateral on
-bool tip_landmarks = false;  // --tip-landmarks: CorrespondenceOptions::tip_landmarks on
-int landmark_level = -1;  // --landmark-level K: NonrigidOptions::landmark_level (-1: default)
-double landmark_weight = -1.0;  // --tip-landmarks: the winner's matched tips pull the refinement too (tip_landmarks, off).
+bool cues = false;              // --cues: CorrespondenceOptions::bilateral on
+bool tip_landmarks = false;     // --tip-landmarks: CorrespondenceOptions::tip_landmarks on
+int landmark_level = -1;        // --landmark-level K: NonrigidOptions::landmark_level (-1: default)
+double landmark_weight = -1.0;  // --tip-landmarks: the winner's matched tips pull the refinement
+                                // too (tip_landmarks, off).
 // --landmark-weight W: NonrigidOptions::landmark_weight (-1: default)
 int seed_count = 0;
 int starts = 0;
-int intrinsic = -1;  // --intrinsic N: CorrespondenceOptions::intrinsic_starts (-1: the default)  // --starts N: CorrespondenceOptions::extrinsic_starts (0: the default)  // --seeds N: the first N landmarks seed the stage
+int intrinsic = -1;  // --intrinsic N: CorrespondenceOptions::intrinsic_starts (-1: the default)  //
+                     // --starts N: CorrespondenceOptions::extrinsic_starts (0: the default)  //
+                     // --seeds N: the first N landmarks seed the stage
 
 std::string landmark_error(const Row& row, const std::vector<int>& dense) {
   if (row.landmarks.empty()) return "-";
@@ -121,16 +124,16 @@ void run(const Row& row, int runs) {
   const std::string landmarks = landmark_error(row, best.dense);
   std::printf("| %s | %d | %d | %.3f | %.3f | %zu | %.2f%s | %s | %s |\n", row.name.c_str(),
               row.source.num_vertices(), row.target.num_vertices(), seconds, cpu,
-              best.features.size(),
-              best.confidence, best.unsure ? " (unsure)" : "", landmarks.c_str(),
-              best.method.c_str());
+              best.features.size(), best.confidence, best.unsure ? " (unsure)" : "",
+              landmarks.c_str(), best.method.c_str());
   if (report_candidates) {
     print_candidates(best);
     for (const auto& k : best.candidates)
       std::printf(
-          "|   flipped %.2f distortion %.3f descriptors %.3f rigid %.3f affine %.4f cues %.3f | | | | | | | %s | %s |\n",
-          k.flipped, k.distortion, k.descriptor_error, k.rigid_residual, k.affine_residual, k.cue_error,
-          landmark_error(row, k.dense).c_str(), k.method.c_str());
+          "|   flipped %.2f distortion %.3f descriptors %.3f rigid %.3f affine %.4f cues %.3f | | "
+          "| | | | | %s | %s |\n",
+          k.flipped, k.distortion, k.descriptor_error, k.rigid_residual, k.affine_residual,
+          k.cue_error, landmark_error(row, k.dense).c_str(), k.method.c_str());
   }
   std::fflush(stdout);
 }
@@ -175,7 +178,8 @@ int main(int argc, char** argv) {
     else {
       std::fprintf(stderr,
                    "usage: bench_correspondence [--models DIR] [--runs N] [--no-large] "
-                   "[--candidates] [--symmetry] [--no-refine] [--cues] [--pair SOURCE TARGET PAIRS]... [--seeds N] [--starts N] [--intrinsic N]\n");
+                   "[--candidates] [--symmetry] [--no-refine] [--cues] [--pair SOURCE TARGET "
+                   "PAIRS]... [--seeds N] [--starts N] [--intrinsic N]\n");
       return 2;
     }
   }
@@ -188,9 +192,10 @@ int main(int argc, char** argv) {
                              {"max-planck.obj", "venus.off", "max-planck-venus.pairs"}};
   for (const auto& [s, t, p] : pairs) {
     Row row{fs::path(s).stem().string() + " -> " + fs::path(t).stem().string(),
-            load_input_mesh(s).mesh, load_input_mesh(t).mesh, {}};
-    row.landmarks =
-        read_vertex_pairs(p, row.source.num_vertices(), row.target.num_vertices());
+            load_input_mesh(s).mesh,
+            load_input_mesh(t).mesh,
+            {}};
+    row.landmarks = read_vertex_pairs(p, row.source.num_vertices(), row.target.num_vertices());
     run(row, runs);
   }
   if (!pairs.empty()) return 0;

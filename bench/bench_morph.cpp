@@ -33,17 +33,17 @@
 
 #include "closed_run.h"
 #include "frames/frame_sequence.h"
+#include "io/mesh_io.h"
 #include "io/pairs_file.h"
 #include "io_floor.h"
 #include "kernel_limit.h"
 #include "mesh/generate.h"
-#include "io/mesh_io.h"
 #include "mesh/mesh_topology.h"
-#include "pipeline/patch_pipeline.h"
 #include "pipeline/closed_preparation.h"
-#include "pipeline/morph_job.h"
 #include "pipeline/disk_pair.h"
 #include "pipeline/input_mesh.h"
+#include "pipeline/morph_job.h"
+#include "pipeline/patch_pipeline.h"
 
 using namespace metamorph;
 using Clock = std::chrono::steady_clock;
@@ -237,8 +237,8 @@ void print_floor_table(const std::filesystem::path& models, const std::filesyste
     std::fprintf(stderr, "--floor: %s or %s is missing\n", source.c_str(), target.c_str());
     std::exit(77);
   }
-  const char* stages[] = {"load",     "layout", "features",   "embed",  "priorities",
-                          "schedule", "geomorph", "frames", "morph_file", "popping"};
+  const char* stages[] = {"load",     "layout",   "features", "embed",      "priorities",
+                          "schedule", "geomorph", "frames",   "morph_file", "popping"};
   std::printf(
       "\nmax-planck -> venus end to end, %d binary PLY frames, %d runs each, every run after "
       "its own I/O floor (parse both inputs, write the frames of the larger one); median "
@@ -258,10 +258,10 @@ void print_floor_table(const std::filesystem::path& models, const std::filesyste
     std::vector<std::vector<double>> stage(std::size(stages));
     std::string load_after;
     for (int i = 0; i < repeat; ++i) {
-      const ClosedRow r = run_closed(with_pairs ? "pairs" : "no flags", source, target,
-                                     with_pairs ? std::optional(examples / "max-planck-venus.pairs")
-                                                : std::nullopt,
-                                     frames, threads);
+      const ClosedRow r =
+          run_closed(with_pairs ? "pairs" : "no flags", source, target,
+                     with_pairs ? std::optional(examples / "max-planck-venus.pairs") : std::nullopt,
+                     frames, threads);
       wall.push_back(r.wall);
       floor.push_back(r.floor.seconds);
       ratio.push_back(r.wall / r.floor.seconds);
@@ -291,8 +291,9 @@ void print_floor_table(const std::filesystem::path& models, const std::filesyste
     for (const auto& v : stage) medians.push_back(median(v));
     stage_rows.push_back(medians);
   }
-  std::printf("\nMedian seconds per stage (stats.json; features is part of layout, priorities of "
-              "schedule):\n\n| case |");
+  std::printf(
+      "\nMedian seconds per stage (stats.json; features is part of layout, priorities of "
+      "schedule):\n\n| case |");
   for (const char* s : stages) std::printf(" %s |", s);
   std::printf("\n|---|");
   for (std::size_t k = 0; k < std::size(stages); ++k) std::printf("---|");
@@ -503,10 +504,10 @@ int main(int argc, char** argv) {
           "| %d | %.3f | %.2f | %.2f | %.0f | %zu | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | "
           "%.3f | %s |\n",
           r.n, total, total / (r.n * std::log2(r.n)) / base_c, r.cpu, r.peak_kib / 1024.0,
-          r.stats["corners"].size(), r.stats["patches"].get<int>(),
-          sec["load"].get<double>(), sec["layout"].get<double>(), sec["embed"].get<double>(),
-          sec["schedule"].get<double>(), sec.value("geomorph", 0.0), sec["frames"].get<double>(),
-          sec["popping"].get<double>(), r.load.c_str());
+          r.stats["corners"].size(), r.stats["patches"].get<int>(), sec["load"].get<double>(),
+          sec["layout"].get<double>(), sec["embed"].get<double>(), sec["schedule"].get<double>(),
+          sec.value("geomorph", 0.0), sec["frames"].get<double>(), sec["popping"].get<double>(),
+          r.load.c_str());
     }
   }
   return 0;

@@ -65,7 +65,8 @@ ClosedRow run_closed(const std::string& name, const std::filesystem::path& sourc
     const int middle = frames / 2;
     const double t = static_cast<double>(middle) / frames;  // as regular_frame_times
     const auto t1 = std::chrono::steady_clock::now();
-    write_mesh(scratch / "extract.ply", read_morph_file(job.output / "morph.morph").frame_at(t).mesh);
+    write_mesh(scratch / "extract.ply",
+               read_morph_file(job.output / "morph.morph").frame_at(t).mesh);
     row.extract = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     char frame[32];
     std::snprintf(frame, sizeof frame, "frame_%04d.ply", middle);

@@ -7,10 +7,9 @@
 // write it) and checks that it wrote the job's frame byte for byte.
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-
-#include <nlohmann/json.hpp>
 
 #include "io_floor.h"
 

@@ -11,10 +11,10 @@
 namespace metamorph {
 
 struct IoFloor {
-  double seconds = 0.0;          ///< parse both inputs + write every frame
-  double cpu_seconds = 0.0;      ///< the same, user + system time of all threads
+  double seconds = 0.0;            ///< parse both inputs + write every frame
+  double cpu_seconds = 0.0;        ///< the same, user + system time of all threads
   std::uintmax_t frame_bytes = 0;  ///< all frame files together
-  int vertices = 0;              ///< of the larger mesh (the one written)
+  int vertices = 0;                ///< of the larger mesh (the one written)
 };
 
 /// Measures the floor into `folder` (created, emptied afterwards) and checks what it wrote:

@@ -17,12 +17,12 @@
 #include <vector>
 
 #include "core/errors.h"
-#include "io/index_file.h"
 #include "core/output_files.h"
 #include "core/staging_folder.h"
 #include "ground_truth/ground_truth_case.h"
 #include "ground_truth/remesh.h"
 #include "ground_truth/surface_projection.h"
+#include "io/index_file.h"
 #include "io/mesh_io.h"
 #include "mesh/mesh_topology.h"
 
@@ -64,7 +64,8 @@ std::vector<gt::LandmarkPair> read_landmarks(const std::string& file, bool targe
     if (!index || *index >= mesh.num_vertices())
       throw InputError(file, "line " + std::to_string(line) + ": not a vertex pair of this mesh");
     const std::string note = line < static_cast<int>(comments.size()) ? comments[line] : "";
-    out.push_back({static_cast<int>(*index), -1, note.empty() ? "line " + std::to_string(line) : note});
+    out.push_back(
+        {static_cast<int>(*index), -1, note.empty() ? "line " + std::to_string(line) : note});
   });
   return out;
 }
@@ -119,13 +120,17 @@ int run(const Arguments& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Correspondence cases with a known true map (remeshed, moved, mirrored, bent copies)"};
+  CLI::App app{
+      "Correspondence cases with a known true map (remeshed, moved, mirrored, bent copies)"};
   Arguments args;
   app.add_option("source", args.source, "Closed genus-0 source mesh")->required();
   app.add_option("-o,--output", args.output, "Output folder, one sub-folder per case")->required();
-  app.add_option("--cases", args.cases, "Cases (default all): remesh-half, remesh-double, "
-                 "similarity, mirror, mirror-symmetric, bend, joint, stretch")->delimiter(',');
-  app.add_option("--landmarks", args.landmarks, "A --pairs file whose one side are landmarks of "
+  app.add_option("--cases", args.cases,
+                 "Cases (default all): remesh-half, remesh-double, "
+                 "similarity, mirror, mirror-symmetric, bend, joint, stretch")
+      ->delimiter(',');
+  app.add_option("--landmarks", args.landmarks,
+                 "A --pairs file whose one side are landmarks of "
                  "this mesh (default: farthest points)");
   app.add_option("--landmark-side", args.landmark_side, "Which column of --landmarks is this mesh")
       ->check(CLI::IsMember({"source", "target"}));
@@ -138,7 +143,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 45.0));
   app.add_option("--stretch", args.options.stretch_factors,
                  "Scale of the stretch case along the principal axes, longest first")
-      ->delimiter(',')->check(CLI::Range(0.2, 5.0));
+      ->delimiter(',')
+      ->check(CLI::Range(0.2, 5.0));
   app.add_flag("--same-mesh", args.same_mesh,
                "Deform the source's own mesh instead of a remeshed copy (same connectivity, "
                "shuffled)");

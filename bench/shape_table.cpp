@@ -79,11 +79,10 @@ void print_shape_table(const ShapeRuns& pairs) {
       const nlohmann::json& ends = s["ends"];
       std::string label = r.interpolation->label;
       if (r.interpolation->interpolation == Interpolation::automatic) label += " → " + r.resolved;
-      const std::string below =
-          linear && linear != &r
-              ? std::to_string(frames_below_linear(r, *linear)) + "/" +
-                    std::to_string(s["interior_frames"].get<int>())
-              : "-";
+      const std::string below = linear && linear != &r
+                                    ? std::to_string(frames_below_linear(r, *linear)) + "/" +
+                                          std::to_string(s["interior_frames"].get<int>())
+                                    : "-";
       std::printf(
           "| %s | %s | %s–%s | %s | %s–%s | %s | %s | %s | %d / %lld (%lld, %lld) | %s (%.2f, "
           "%.2f) | %s (%.2f, %.2f) | %s | %.1f |\n",
@@ -136,7 +135,8 @@ void write_shape_plots(const fs::path& out_dir, const std::string& slug_name,
       }
       plot.series.push_back(std::move(series));
     }
-    std::ofstream(out_dir / ("shape_" + slug_name + "_" + c.file + ".svg")) << render_svg_plot(plot);
+    std::ofstream(out_dir / ("shape_" + slug_name + "_" + c.file + ".svg"))
+        << render_svg_plot(plot);
   }
 }
 

@@ -20,9 +20,9 @@ struct EvalPair {
   const char* pairs;  ///< examples/ file, written source -> target
 };
 inline const EvalPair kEvalPairs[] = {{"cow.off", "horse.off", "cow-horse.pairs"},
-                               {"pig.off", "triceratops.off", "pig-triceratops.pairs"},
-                               {"bunny.off", "horse.off", "bunny-horse.pairs"},
-                               {"max-planck.obj", "venus.off", "max-planck-venus.pairs"}};
+                                      {"pig.off", "triceratops.off", "pig-triceratops.pairs"},
+                                      {"bunny.off", "horse.off", "bunny-horse.pairs"},
+                                      {"max-planck.obj", "venus.off", "max-planck-venus.pairs"}};
 
 /// The trajectories compared by `metamorph eval`; the first is the default, "linear" the
 /// paper's (the others are compared with it frame by frame).
@@ -30,9 +30,10 @@ struct EvalInterpolation {
   const char* label;
   Interpolation interpolation;
 };
-inline const EvalInterpolation kEvalInterpolations[] = {{"default (auto)", Interpolation::automatic},
-                                                 {"linear", Interpolation::linear},
-                                                 {"rigid", Interpolation::rigid}};
+inline const EvalInterpolation kEvalInterpolations[] = {
+    {"default (auto)", Interpolation::automatic},
+    {"linear", Interpolation::linear},
+    {"rigid", Interpolation::rigid}};
 
 struct ShapeRun {
   const EvalInterpolation* interpolation;

@@ -87,3 +87,18 @@ function(metamorph_unity_build target)
     set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 16)
   endif()
 endfunction()
+
+# 4. ccache, where it is installed (scripts/setup installs it): a rebuild, or a second checkout
+#    of the same sources (a git worktree beside this one), compiles only what changed. The
+#    compiler's output is the same; CCACHE_BASEDIR (the folder above the checkout) makes the
+#    paths on the command line relative, so two checkouts share the cache's entries, and the
+#    sloppiness lets the precompiled header (1.) be cached. -DMETAMORPH_CCACHE=OFF turns it off.
+option(METAMORPH_CCACHE "Compile through ccache where it is installed" ON)
+find_program(METAMORPH_CCACHE_PROGRAM ccache)
+if(METAMORPH_CCACHE AND METAMORPH_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  get_filename_component(metamorph_checkout_parent "${CMAKE_SOURCE_DIR}" DIRECTORY)
+  set(CMAKE_CXX_COMPILER_LAUNCHER
+      ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${metamorph_checkout_parent}
+      CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
+      ${METAMORPH_CCACHE_PROGRAM})
+endif()

@@ -36,7 +36,8 @@ TriangleMesh to_mesh(const py::handle& vertices, const py::handle& faces) {
   const Indices f = rows_of_three<Indices>(faces, "faces");
   TriangleMesh mesh;
   auto vv = v.unchecked<2>();
-  for (py::ssize_t i = 0; i < vv.shape(0); ++i) mesh.positions.emplace_back(vv(i, 0), vv(i, 1), vv(i, 2));
+  for (py::ssize_t i = 0; i < vv.shape(0); ++i)
+    mesh.positions.emplace_back(vv(i, 0), vv(i, 1), vv(i, 2));
   auto ff = f.unchecked<2>();
   for (py::ssize_t i = 0; i < ff.shape(0); ++i) {
     Face face{};
@@ -199,11 +200,11 @@ PYBIND11_MODULE(metamorph, m) {
       "features: closed meshes, pairs met inside the patches; pcf: linear, ease, split, "
       "subdivide; interpolation: auto, linear, normalized, rigid, arap.";
   for (const char* name : {"morph", "prepare_morph"})
-    m.def(name, &morph_meshes, py::arg("source"), py::arg("target"),
-          py::arg("pairs") = py::none(), py::arg("features") = py::none(),
-          py::arg("pcf") = "ease", py::arg("interpolation") = "auto",
-          py::arg("second_pass") = true, py::arg("geomorph") = true,
-          py::arg("geomorph_window") = 0.1, py::arg("threads") = 0, morph_doc);
+    m.def(name, &morph_meshes, py::arg("source"), py::arg("target"), py::arg("pairs") = py::none(),
+          py::arg("features") = py::none(), py::arg("pcf") = "ease",
+          py::arg("interpolation") = "auto", py::arg("second_pass") = true,
+          py::arg("geomorph") = true, py::arg("geomorph_window") = 0.1, py::arg("threads") = 0,
+          morph_doc);
   m.def(
       "load_morph",
       [](const std::filesystem::path& file) {

@@ -196,8 +196,7 @@ void expect_closed_after_every_operation(const ClosedRun& run, std::size_t limit
       const MeshTopology topo = validate_mesh(f.mesh, "frame");
       const std::size_t loops = run.source.topology.boundary_loops.size();
       if (topo.boundary_loops.size() != loops ||
-          topo.euler_characteristic !=
-              2 - 2 * run.source.topology.genus - static_cast<int>(loops))
+          topo.euler_characteristic != 2 - 2 * run.source.topology.genus - static_cast<int>(loops))
         ++failures;
     } catch (const InputError& e) {
       if (++failures < 4) ADD_FAILURE() << "after the operations at t=" << t << ": " << e.what();

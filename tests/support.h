@@ -6,12 +6,12 @@
 #include <string>
 #include <vector>
 
+#include "frames/frame_builder.h"
 #include "mesh/generate.h"
 #include "mesh/mesh_topology.h"
-#include "frames/frame_builder.h"
 #include "pipeline/disk_pair.h"
-#include "pipeline/patch_pipeline.h"
 #include "pipeline/input_mesh.h"
+#include "pipeline/patch_pipeline.h"
 
 namespace metamorph::testing {
 

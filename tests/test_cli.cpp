@@ -10,8 +10,8 @@
 #include <set>
 #include <sstream>
 
-#include "mesh/generate.h"
 #include "io/mesh_io.h"
+#include "mesh/generate.h"
 #include "mesh/mesh_topology.h"
 #include "support.h"
 

@@ -20,9 +20,9 @@
 #include "correspondence/map_orientation.h"
 #include "correspondence/mesh_proxy.h"
 #include "correspondence/nonrigid_refinement.h"
+#include "io/mesh_io.h"
 #include "io/pairs_file.h"
 #include "mesh/generate.h"
-#include "io/mesh_io.h"
 #include "support.h"
 
 namespace metamorph {
@@ -223,8 +223,7 @@ TEST(CandidateRanking, AlikeDistortionsAreDecidedByDescriptorsWhenTheyCompare) {
   const std::vector<Candidate> candidates = {
       scored("twin", 0.02, 0.0202, 0.125, 0.010), scored("right", 0.02, 0.0208, 0.117, 0.001),
       scored("far", 0.02, 0.0500, 0.100, 0.001), scored("reflection", 0.6, 0.0100, 0.1, 0.0)};
-  EXPECT_EQ(ranked_methods(candidates),
-            (std::vector<std::string>{"right", "twin", "far"}));
+  EXPECT_EQ(ranked_methods(candidates), (std::vector<std::string>{"right", "twin", "far"}));
 }
 
 TEST(CandidateRanking, FarFromIsometricPairsAreDecidedByTheRigidResidual) {
@@ -365,7 +364,8 @@ TEST(Correspondence, OneSeedIsKeptByTheDenseMap) {
 // was); the map is flagged unsure, naming the pair, and the refinement pulls the seed onto its
 // partner.
 TEST(Correspondence, OneSeedNoMapKeepsIsPulledAndFlaggedNotRefused) {
-  const auto pig = testing::shared_model("pig.off"), horn = testing::shared_model("triceratops.off");
+  const auto pig = testing::shared_model("pig.off"),
+             horn = testing::shared_model("triceratops.off");
   if (pig.empty() || horn.empty()) GTEST_SKIP() << "../shared/models not present";
   const TriangleMesh source = read_mesh(pig), target = read_mesh(horn);
   CorrespondenceOptions options;
@@ -383,7 +383,8 @@ TEST(Correspondence, OneSeedNoMapKeepsIsPulledAndFlaggedNotRefused) {
 
 TEST(RunnerUp, PairsAreTheSameSourceFeaturesSentByTheRunnerUpMap) {
   Correspondence c;
-  c.features = {{0, 5, 1.0, "a"}, {1, 6, 1.0, "b"}, {2, 6, 1.0, "same target as b"}, {3, 7, 1.0, "c"}};
+  c.features = {
+      {0, 5, 1.0, "a"}, {1, 6, 1.0, "b"}, {2, 6, 1.0, "same target as b"}, {3, 7, 1.0, "c"}};
   EXPECT_TRUE(runner_up_pairs(c).empty());  // no runner-up
   c.runner_up = {9, 8, 8, 9, 4};
   // Features 0, 1, 3 (2 shares b's target); 3's runner-up image is 0's: kept once.

@@ -8,9 +8,9 @@
 
 #include "correspondence/geodesic_extremities.h"
 #include "correspondence/map_distortion.h"
-#include "mesh/point_index.h"
 #include "correspondence/spectral_nearest.h"
 #include "mesh/generate.h"
+#include "mesh/point_index.h"
 
 namespace metamorph {
 namespace {

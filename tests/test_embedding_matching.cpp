@@ -21,7 +21,8 @@ TEST(Embedding, RandomDisksAreFoldOverFreeWithBoundaryOnTheSides) {
     for (const auto* side : {&s, &t}) {
       const BoundaryLayout& layout =
           side == &s ? pair.patches[0].source_layout : pair.patches[0].target_layout;
-      const Embedding& e = side == &s ? pair.patches[0].source_embedding : pair.patches[0].target_embedding;
+      const Embedding& e =
+          side == &s ? pair.patches[0].source_embedding : pair.patches[0].target_embedding;
       const TriangleMesh& mesh = side == &s ? pair.source.mesh : pair.target.mesh;
       EXPECT_EQ(first_folded_face(mesh.faces, e.positions), -1) << "seed " << seed;
       EXPECT_FALSE(find_dividing_edge(mesh, layout).has_value());
@@ -32,7 +33,8 @@ TEST(Embedding, RandomDisksAreFoldOverFreeWithBoundaryOnTheSides) {
             orient2d(pair.domain.corner(sd), pair.domain.corner((sd + 1) % k), e.positions[v]), 0);
       }
     }
-    EXPECT_EQ(pair.patches[0].source_layout.corner_count(), pair.patches[0].target_layout.corner_count());
+    EXPECT_EQ(pair.patches[0].source_layout.corner_count(),
+              pair.patches[0].target_layout.corner_count());
   }
 }
 
@@ -59,7 +61,8 @@ TEST(Embedding, LargePatchesSatisfyTheirMeanValueEquationsToRounding) {
       const Vec3 eb = mesh.positions[b] - mesh.positions[a];
       const Vec3 ec = mesh.positions[c] - mesh.positions[a];
       const double tan_half = eb.cross(ec).norm() / (eb.norm() * ec.norm() + eb.dot(ec));
-      for (const auto& [u, w] : {std::pair{b, tan_half / eb.norm()}, std::pair{c, tan_half / ec.norm()}}) {
+      for (const auto& [u, w] :
+           {std::pair{b, tan_half / eb.norm()}, std::pair{c, tan_half / ec.norm()}}) {
         rx[a] += w * (e.positions[a].x - e.positions[u].x);
         ry[a] += w * (e.positions[a].y - e.positions[u].y);
         weight[a] += w;
@@ -89,9 +92,11 @@ TEST(Embedding, DividingEdgesAreSplitBySteinerVertices) {
   const SurfacePair pair = embed_disk_pair(s, t, pairs);
   EXPECT_EQ(pair.layout.features.size(), 3u);  // no corner is added
   EXPECT_GT(pair.layout.source_steiner_vertices, 0);
-  EXPECT_EQ(pair.source.mesh.num_vertices(), s.mesh.num_vertices() + pair.layout.source_steiner_vertices);
+  EXPECT_EQ(pair.source.mesh.num_vertices(),
+            s.mesh.num_vertices() + pair.layout.source_steiner_vertices);
   EXPECT_FALSE(find_dividing_edge(pair.source.mesh, pair.patches[0].source_layout).has_value());
-  EXPECT_EQ(first_folded_face(pair.source.mesh.faces, pair.patches[0].source_embedding.positions), -1);
+  EXPECT_EQ(first_folded_face(pair.source.mesh.faces, pair.patches[0].source_embedding.positions),
+            -1);
 }
 
 /// An annulus whose inner ring continues into a closed horn of `rings` rings: a long protrusion.

@@ -29,7 +29,8 @@ namespace fs = std::filesystem;
 TriangleMesh octahedron(double r, int levels) {
   TriangleMesh m;
   m.positions = {{r, 0, 0}, {-r, 0, 0}, {0, r, 0}, {0, -r, 0}, {0, 0, r}, {0, 0, -r}};
-  m.faces = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  m.faces = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4},
+             {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
   for (int level = 0; level < levels; ++level) {
     std::map<std::pair<int, int>, int> midpoint;
     auto mid = [&](int a, int b) {
@@ -159,7 +160,8 @@ TEST(EvaluationMeasures, AnglesOfKnownTriangles) {
   auto add_equilateral = [&](int count) {
     for (int i = 0; i < count; ++i) {
       const int base = m.num_vertices();
-      m.positions.insert(m.positions.end(), {{0, 0, 1.0 + i}, {1, 0, 1.0 + i}, {0.5, std::sqrt(0.75), 1.0 + i}});
+      m.positions.insert(m.positions.end(),
+                         {{0, 0, 1.0 + i}, {1, 0, 1.0 + i}, {0.5, std::sqrt(0.75), 1.0 + i}});
       m.faces.push_back({base, base + 1, base + 2});
     }
   };

@@ -203,13 +203,14 @@ TEST(FeatureAlignment, ARepartitionKeepsTheConformalSidesOfThePatchesItKeeps) {
   // parameterization: the glued frames are closed manifolds.
   Case c = make_case(41);
   const int largest = largest_patch(c.base);
-  const std::vector<VertexPair> features =
-      features_in_patch(c.base.patches[largest], 12, 0.08, 41);
-  const ClosedRun run = run_closed_pipeline(
-      c.source, c.target,
-      {.intrinsic = false, .inside_features = features, .features_file = "features.txt",
-       .side_parameterization = SideParameterization::conformal},
-      priority_control_preset("ease"), CheckLevel::local);
+  const std::vector<VertexPair> features = features_in_patch(c.base.patches[largest], 12, 0.08, 41);
+  const ClosedRun run =
+      run_closed_pipeline(c.source, c.target,
+                          {.intrinsic = false,
+                           .inside_features = features,
+                           .features_file = "features.txt",
+                           .side_parameterization = SideParameterization::conformal},
+                          priority_control_preset("ease"), CheckLevel::local);
   EXPECT_GE(run.pair.alignment.repartitions, 1);
   for (const PatchPair& p : run.pair.patches)
     EXPECT_EQ(first_folded_face(p.source_mesh.faces, p.source_embedding.positions), -1);

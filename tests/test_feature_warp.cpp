@@ -175,14 +175,14 @@ LatticeTriangle lattice_triangle(const Point2& a, const Point2& b, const Point2&
 /// Each side's (arc-length parameter, conformal parameter) in loop order.
 std::vector<std::vector<std::array<double, 2>>> side_params_of(const LatticeTriangle& t,
                                                                const DiskDomain& domain) {
-  const BoundaryLayout layout =
-      make_boundary_layout(t.mesh, analyze_topology(t.mesh).boundary_loops[0],
-                           {t.corners.begin(), t.corners.end()});
+  const BoundaryLayout layout = make_boundary_layout(
+      t.mesh, analyze_topology(t.mesh).boundary_loops[0], {t.corners.begin(), t.corners.end()});
   const std::vector<double> u = conformal_side_params(t.mesh, layout, domain);
   std::vector<std::vector<std::array<double, 2>>> sides(3);
   if (u.empty()) return sides;
   for (int v : layout.loop)
-    if (layout.corner_index_of[v] < 0) sides[layout.side_of[v]].push_back({layout.param_of[v], u[v]});
+    if (layout.corner_index_of[v] < 0)
+      sides[layout.side_of[v]].push_back({layout.param_of[v], u[v]});
   return sides;
 }
 
@@ -190,7 +190,8 @@ TEST(ConformalSideParams, AMeshOfTheDomainItselfKeepsItsSidePoints) {
   // The identity is conformal, so the side points stay where they are (the cotangent weights
   // of an acute mesh are exact: no clamping).
   const DiskDomain domain(3);
-  const LatticeTriangle t = lattice_triangle(domain.corner(0), domain.corner(1), domain.corner(2), 12);
+  const LatticeTriangle t =
+      lattice_triangle(domain.corner(0), domain.corner(1), domain.corner(2), 12);
   const auto sides = side_params_of(t, domain);
   for (const auto& side : sides) {
     ASSERT_EQ(side.size(), 11u);

@@ -4,23 +4,23 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
-#include <tuple>
 #include <map>
 #include <random>
-#include <cstdlib>
 #include <set>
+#include <tuple>
 #include <unordered_set>
 
 #include "core/errors.h"
+#include "io/mesh_io.h"
 #include "layout/system_of_loops.h"
 #include "mesh/generate_genus.h"
-#include "io/mesh_io.h"
-#include "pipeline/genus_pipeline.h"
-#include "pipeline/morph_job.h"
 #include "mesh/mesh_topology.h"
 #include "mesh/punch_holes.h"
+#include "pipeline/genus_pipeline.h"
+#include "pipeline/morph_job.h"
 #include "support.h"
 
 namespace metamorph::testing {
@@ -160,7 +160,8 @@ TEST(SystemOfLoops, TheSecondMeshFollowsTheFirstsWord) {
       int near = 0;
       for (int v : second.loops[j]) {
         double best = 1e300;
-        for (int w : follow.images[j]) best = std::min(best, (b.positions[v] - b.positions[w]).norm());
+        for (int w : follow.images[j])
+          best = std::min(best, (b.positions[v] - b.positions[w]).norm());
         near += best < 0.15;
       }
       EXPECT_GT(near, 0.8 * second.loops[j].size()) << "loop " << j;
@@ -197,7 +198,8 @@ void expect_simplicial_layout(const PatchLayout& layout, int genus) {
   }
   for (const auto& t : layout.patches) {
     EXPECT_TRUE(t[0] != t[1] && t[1] != t[2] && t[0] != t[2]);
-    for (int i = 0; i < 3; ++i) ++borders[{std::min(t[i], t[(i + 1) % 3]), std::max(t[i], t[(i + 1) % 3])}];
+    for (int i = 0; i < 3; ++i)
+      ++borders[{std::min(t[i], t[(i + 1) % 3]), std::max(t[i], t[(i + 1) % 3])}];
   }
   for (const auto& [e, count] : borders) EXPECT_EQ(count, 2) << e.first << "-" << e.second;
   EXPECT_EQ(static_cast<int>(layout.features.size() - layout.edges.size() + layout.patches.size()),
@@ -269,13 +271,15 @@ TEST(GenusMorph, TheSharedTorusAndEightMorphWithGeneratedShapes) {
 /// correspondents break its near symmetry. Every source loop must end where it started: on the
 /// corresponding handle of the target, not on a neighbouring one (1.5 away).
 void expect_handles_keep_identity(int genus, int m, int n) {
-  SCOPED_TRACE("genus " + std::to_string(genus) + ", " + std::to_string(m) + " -> " + std::to_string(n));
+  SCOPED_TRACE("genus " + std::to_string(genus) + ", " + std::to_string(m) + " -> " +
+               std::to_string(n));
   const TriangleMesh a = make_random_genus({.genus = genus, .vertices = m, .hole_spacing = 5.0}, 9);
   const TriangleMesh b = make_random_genus({.genus = genus, .vertices = n, .hole_spacing = 5.0}, 9);
   const std::vector<int> map = nearest_vertices(a, b);
   ClosedLayoutOptions options;
   options.pairs = std::vector<VertexPair>{};
-  for (int v : {0, a.num_vertices() / 3, 2 * a.num_vertices() / 3}) options.pairs->push_back({v, map[v]});
+  for (int v : {0, a.num_vertices() / 3, 2 * a.num_vertices() / 3})
+    options.pairs->push_back({v, map[v]});
   const InputMesh source = make_input_mesh(a, "a"), target = make_input_mesh(b, "b");
   const SurfacePair pair = prepare_genus_pair(source, target, options);
   const SurfaceMorph morph = make_surface_morph(pair, priority_control_preset("ease"));
@@ -307,8 +311,10 @@ TEST(OpenGenusMorph, GeneratedHoledToriAndDoubleToriMorph) {
   for (const auto& [genus, holes, m, n, a, b] :
        {std::tuple{1, 2, 900, 1300, 16, 116}, {2, 1, 1300, 900, 8, 108}}) {
     SCOPED_TRACE("genus " + std::to_string(genus) + ", " + std::to_string(holes) + " holes");
-    const TriangleMesh source = holed_genus(genus, holes, m, a), target = holed_genus(genus, holes, n, b);
-    ASSERT_EQ(validate_mesh(source, "source").boundary_loops.size(), static_cast<std::size_t>(holes));
+    const TriangleMesh source = holed_genus(genus, holes, m, a),
+                       target = holed_genus(genus, holes, n, b);
+    ASSERT_EQ(validate_mesh(source, "source").boundary_loops.size(),
+              static_cast<std::size_t>(holes));
     ASSERT_EQ(euler_characteristic_open(source), 2 - 2 * genus - holes);
     const ClosedRun run = expect_genus_pair_morphs(source, target, 60);
     EXPECT_EQ(run.pair.domain.corner_count(), 4 * genus + 3 * holes);
@@ -396,9 +402,9 @@ TEST(OpenGenusMorph, TheCliMorphsGeneratedHoledToriAndTheSharedCheckerAgrees) {
                             (dir / "b.obj").string() + " -o " + (dir / "out").string() +
                             " --frames 6 --save-layout " + (dir / "layout").string();
   ASSERT_EQ(std::system(morph.c_str()), 0) << morph;
-  const std::string verify = "/usr/bin/python3 " + checker.string() + " " + (dir / "a.obj").string() +
-                             " " + (dir / "b.obj").string() + " " + (dir / "out").string() +
-                             " > " + (dir / "verify.json").string();
+  const std::string verify = "/usr/bin/python3 " + checker.string() + " " +
+                             (dir / "a.obj").string() + " " + (dir / "b.obj").string() + " " +
+                             (dir / "out").string() + " > " + (dir / "verify.json").string();
   EXPECT_EQ(std::system(verify.c_str()), 0) << verify;
   std::ifstream paths(dir / "layout" / "source_paths.obj");
   int polylines = 0;
@@ -406,9 +412,10 @@ TEST(OpenGenusMorph, TheCliMorphsGeneratedHoledToriAndTheSharedCheckerAgrees) {
   EXPECT_EQ(polylines, 6) << "two loops, an arc to each hole and the two rims";
 }
 
-// Random generated pairs of genus 1 to METAMORPH_SOAK_MAX_GENUS (default 3; METAMORPH_SOAK_GENUS_PAIRS
-// of them, default 6; a third with one or two holes) of 300 to METAMORPH_SOAK_MAX_VERTICES vertices (default 2500), checked like
-// the fixed pairs on a sample of operation times (docs/architecture.md has the rates).
+// Random generated pairs of genus 1 to METAMORPH_SOAK_MAX_GENUS (default 3;
+// METAMORPH_SOAK_GENUS_PAIRS of them, default 6; a third with one or two holes) of 300 to
+// METAMORPH_SOAK_MAX_VERTICES vertices (default 2500), checked like the fixed pairs on a sample of
+// operation times (docs/architecture.md has the rates).
 TEST(GenusSoak, RandomPairsMorphWithExactEnds) {
   const int pairs = static_cast<int>(env_or("METAMORPH_SOAK_GENUS_PAIRS", 6));
   const int max_genus = static_cast<int>(env_or("METAMORPH_SOAK_MAX_GENUS", 3));
@@ -423,13 +430,15 @@ TEST(GenusSoak, RandomPairsMorphWithExactEnds) {
     const int holes = a % 3 == 0 ? 1 + static_cast<int>(b % 2) : 0;
     SCOPED_TRACE("pair " + std::to_string(i) + ": genus " + std::to_string(genus) + ", " +
                  std::to_string(holes) + " holes, " + std::to_string(m) + " (seed " +
-                 std::to_string(a) + ") -> " + std::to_string(n) + " (seed " + std::to_string(b) + ")");
+                 std::to_string(a) + ") -> " + std::to_string(n) + " (seed " + std::to_string(b) +
+                 ")");
     expect_genus_pair_morphs(holed_genus(genus, holes, m, a), holed_genus(genus, holes, n, b), 40);
   }
 }
 
 TEST(GenusMorph, AMismatchedGenusIsOneLine) {
-  const InputMesh torus = make_input_mesh(make_random_genus({.genus = 1, .vertices = 400}, 1), "a.obj");
+  const InputMesh torus =
+      make_input_mesh(make_random_genus({.genus = 1, .vertices = 400}, 1), "a.obj");
   const InputMesh pretzel =
       make_input_mesh(make_random_genus({.genus = 2, .vertices = 400}, 1), "b.obj");
   try {

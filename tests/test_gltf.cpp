@@ -19,8 +19,8 @@
 #include "frames/glb_meshopt.h"
 #include "frames/gltf_writer.h"
 #include "frames/morph_glb.h"
-#include "mesh/generate.h"
 #include "io/mesh_io.h"
+#include "mesh/generate.h"
 #include "pipeline/morph_job.h"
 #include "support.h"
 

@@ -14,8 +14,8 @@
 #include <set>
 #include <sstream>
 
-#include "mesh/generate.h"
 #include "io/mesh_io.h"
+#include "mesh/generate.h"
 #include "mesh/mesh_repair.h"
 #include "mesh/mesh_topology.h"
 #include "pipeline/input_mesh.h"
@@ -415,7 +415,8 @@ std::vector<HostileCase> catalog() {
         far = v;
     const std::string pairs = std::to_string(a) + " " + std::to_string(a) + "\n" +
                               std::to_string(b) + " " + std::to_string(far) + "\n";
-    c.push_back({"ContradictingSeedPairs", text_file("p.txt", pairs), spheres + " --pairs {d}/p.txt",
+    c.push_back({"ContradictingSeedPairs", text_file("p.txt", pairs),
+                 spheres + " --pairs {d}/p.txt",
                  "{d}/p.txt: pair 0 (" + std::to_string(a) + " " + std::to_string(a) +
                      ") and pair 1 (" + std::to_string(b) + " " + std::to_string(far) +
                      ") contradict each other: side by side on the source, far apart on the "

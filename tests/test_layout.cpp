@@ -94,7 +94,8 @@ TEST(EdgePathSearch, AStarTowardsAGoalFindsTheDijkstraDistanceAlongMeshEdges) {
     search.reset();
     auto bound = [&](int v) { return (mesh.positions[v] - mesh.positions[goal]).norm(); };
     search.start(from, 0.0, bound(from));
-    const int reached = search.run(neighbours, through, bound, [&](double, int v) { return v == goal; });
+    const int reached =
+        search.run(neighbours, through, bound, [&](double, int v) { return v == goal; });
     ASSERT_EQ(reached, goal);
     EXPECT_NEAR(search.distance(goal), reference[goal], 1e-12 * reference[goal]);
     const std::vector<int> path = search.path_to(goal);
@@ -115,7 +116,9 @@ TEST(EdgePathSearch, AStarTowardsAGoalFindsTheDijkstraDistanceAlongMeshEdges) {
   search.start(from);
   const int reached = search.run(
       neighbours,
-      [&](int v, int u, double d) { return blocked[u] ? EdgePathSearch::kUnreached : through(v, u, d); },
+      [&](int v, int u, double d) {
+        return blocked[u] ? EdgePathSearch::kUnreached : through(v, u, d);
+      },
       kNoBound, [&](double, int v) { return v == goal; });
   EXPECT_EQ(reached, -1);
   EXPECT_EQ(search.distance(goal), EdgePathSearch::kUnreached);
@@ -139,12 +142,14 @@ struct LaidOut {
 
 LaidOut lay_out(int source_vertices, int target_vertices, int k) {
   LaidOut out{make_random_closed(source_vertices, 3, ClosedShape::sphere),
-              make_random_closed(target_vertices, 4, ClosedShape::sphere), {}, {}};
-  const std::vector<Vec3> directions = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},   {0, -1, 0},
-                                        {0, 0, 1},  {0, 0, -1}, {1, 1, 1},   {-1, -1, 1}};
+              make_random_closed(target_vertices, 4, ClosedShape::sphere),
+              {},
+              {}};
+  const std::vector<Vec3> directions = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0},
+                                        {0, 0, 1}, {0, 0, -1}, {1, 1, 1}, {-1, -1, 1}};
   for (int i = 0; i < k; ++i)
-    out.features.push_back({extreme_vertex(out.source, directions[i]),
-                            extreme_vertex(out.target, directions[i])});
+    out.features.push_back(
+        {extreme_vertex(out.source, directions[i]), extreme_vertex(out.target, directions[i])});
   out.layout = build_patch_layout({&out.source, "s"}, {&out.target, "t"}, out.features);
   return out;
 }
@@ -192,7 +197,8 @@ void expect_cell_complex(const TriangleMesh& mesh, const std::vector<std::vector
     for (std::size_t i = 1; i + 1 < path.size(); ++i) ++uses[path[i]];
   }
   for (const auto& [v, n] : uses) EXPECT_EQ(n, 1) << "vertex " << v << " is on " << n << " paths";
-  for (const VertexPair& f : layout.features) EXPECT_FALSE(uses.contains(source ? f.source : f.target));
+  for (const VertexPair& f : layout.features)
+    EXPECT_FALSE(uses.contains(source ? f.source : f.target));
   ASSERT_EQ(face_patch.size(), mesh.faces.size());
   for (int p = 0; p < static_cast<int>(layout.patches.size()); ++p) {
     TriangleMesh patch;
@@ -232,8 +238,7 @@ TEST(PatchLayout, IsTheSameCellComplexOnBothMeshes) {
     // Every layout edge borders exactly two patches, and the patches agree with the edges.
     std::map<std::pair<int, int>, int> borders;
     for (const auto& t : layout.patches)
-      for (int i = 0; i < 3; ++i)
-        ++borders[std::minmax(t[i], t[(i + 1) % 3])];
+      for (int i = 0; i < 3; ++i) ++borders[std::minmax(t[i], t[(i + 1) % 3])];
     for (const auto& [a, b] : layout.edges) EXPECT_EQ((borders[std::minmax(a, b)]), 2);
     for (int f = 0; f < k; ++f)
       EXPECT_EQ(patches_around(run.source, layout.source_face_patch, layout.features[f].source),
@@ -267,8 +272,8 @@ TEST(PatchLayout, AvoidedVerticesAreOnNoPath) {
   TriangleMesh s = make_random_closed(600, 3, ClosedShape::sphere);
   TriangleMesh t = make_random_closed(650, 4, ClosedShape::sphere);
   std::vector<VertexPair> features;
-  for (const Vec3& d : {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0),
-                        Vec3(0, 0, 1), Vec3(0, 0, -1)})
+  for (const Vec3& d : {Vec3(1, 0, 0), Vec3(-1, 0, 0), Vec3(0, 1, 0), Vec3(0, -1, 0), Vec3(0, 0, 1),
+                        Vec3(0, 0, -1)})
     features.push_back({extreme_vertex(s, d), extreme_vertex(t, d)});
   // Vertices halfway between two features, where the shortest paths would run.
   const Vec3 between = Vec3(1, 1, 0).normalized();

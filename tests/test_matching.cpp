@@ -114,7 +114,8 @@ TEST(SideMatching, ADiskMatchesItsOwnSidesWithoutSharedSides) {
   EXPECT_EQ(patch.matching.source_to_target, direct.source_to_target);
   int boundary_matches = 0;
   for (int v = 0; v < patch.source_mesh.num_vertices(); ++v)
-    boundary_matches += patch.source_layout.is_boundary(v) && patch.matching.source_to_target[v] >= 0;
+    boundary_matches +=
+        patch.source_layout.is_boundary(v) && patch.matching.source_to_target[v] >= 0;
   EXPECT_GT(boundary_matches, static_cast<int>(pair.layout.features.size()))
       << "only the corners were matched on the boundary";
 }

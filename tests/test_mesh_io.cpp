@@ -8,8 +8,8 @@
 #include <sstream>
 
 #include "core/errors.h"
-#include "mesh/generate.h"
 #include "io/mesh_io.h"
+#include "mesh/generate.h"
 #include "support.h"
 
 namespace metamorph {

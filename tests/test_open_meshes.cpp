@@ -8,8 +8,8 @@
 #include <cstdlib>
 #include <string>
 
-#include "mesh/generate.h"
 #include "io/mesh_io.h"
+#include "mesh/generate.h"
 #include "mesh/punch_holes.h"
 #include "open_meshes.h"
 #include "support.h"
@@ -117,14 +117,14 @@ TEST(OpenMeshes, SeveralLoopsMorphAndTheSharedCheckerAgrees) {
     const std::string k = std::to_string(holes);
     const auto source = dir / std::string("s").append(k).append(".off");
     const auto target = dir / std::string("t").append(k).append(".off");
-    write_mesh(source, punch_holes(make_random_closed(600, 80 + holes, ClosedShape::sphere),
-                                   holes, 80 + holes));
-    write_mesh(target, punch_holes(make_random_closed(1100, 90 + holes, ClosedShape::blobby),
-                                   holes, 90 + holes));
+    write_mesh(source, punch_holes(make_random_closed(600, 80 + holes, ClosedShape::sphere), holes,
+                                   80 + holes));
+    write_mesh(target, punch_holes(make_random_closed(1100, 90 + holes, ClosedShape::blobby), holes,
+                                   90 + holes));
     const auto out = dir / std::string("out").append(k);
     std::string output;
-    ASSERT_EQ(run_cli("morph " + source.string() + " " + target.string() + " -o " +
-                          out.string() + " --frames 8 -q",
+    ASSERT_EQ(run_cli("morph " + source.string() + " " + target.string() + " -o " + out.string() +
+                          " --frames 8 -q",
                       output),
               0)
         << output;

@@ -94,9 +94,9 @@ TEST(RealClosed, ConformalSideParametersStretchTheMapLessAndKeepTheInvariants) {
     for (std::size_t e = 0; e < run.pair.layout.edges.size(); ++e)
       for (const PatchPair& p : run.pair.patches)
         for (int l : p.source_layout.loop)
-          if (const auto it = std::find(run.pair.layout.source_paths[e].begin() + 1,
-                                        run.pair.layout.source_paths[e].end() - 1,
-                                        p.source_vertex[l]);
+          if (const auto it =
+                  std::find(run.pair.layout.source_paths[e].begin() + 1,
+                            run.pair.layout.source_paths[e].end() - 1, p.source_vertex[l]);
               it != run.pair.layout.source_paths[e].end() - 1) {
             const double s_e =
                 run.pair.source_side_params[e][it - run.pair.layout.source_paths[e].begin()];

@@ -1,8 +1,8 @@
 // The per-frame second pass by the smallest angle (frames/second_pass_edge_swap.h): its two
 // geometric tests on hand-made triangles, and on the real cow -> horse (with its example pairs)
 // that its in-between frames have a better 1st-percentile angle than with the paper's
-// aspect-ratio pass, the same vertices, and the same end frames. The angles are measured here with acos, not with
-// the pass's own cosine-based quality.
+// aspect-ratio pass, the same vertices, and the same end frames. The angles are measured here with
+// acos, not with the pass's own cosine-based quality.
 
 #include <gtest/gtest.h>
 
@@ -11,8 +11,8 @@
 #include <numbers>
 
 #include "frames/frame_builder.h"
-#include "frames/overlay_swap.h"
 #include "frames/morph_file.h"
+#include "frames/overlay_swap.h"
 #include "pipeline/morph_job.h"
 #include "support.h"
 
@@ -108,8 +108,7 @@ TEST(OverlaySwap, SwapsAFlatSliverPairOnlyWhereTheSurfaceStaysAndTheEdgeIsNew) {
     const std::vector<Vec3> points = {{0, 0, 0}, {2, 0, 0}, {1, 0.05, lift}, {1, -0.05, lift}};
     faces = {{0, 1, 2}, {1, 0, 3}};  // (a, b, x), (b, a, y)
     return swap_flat_overlay_edges(
-        faces, [&](int label) { return points[label]; },
-        [&](int, int) { return elsewhere; });
+        faces, [&](int label) { return points[label]; }, [&](int, int) { return elsewhere; });
   };
   std::vector<Face> faces;
   EXPECT_EQ(run(0.0, false, faces), 1);

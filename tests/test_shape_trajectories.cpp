@@ -10,10 +10,10 @@
 #include <filesystem>
 #include <fstream>
 
+#include "evaluation/self_intersections.h"
 #include "frames/frame_sequence.h"
 #include "frames/morph_file.h"
 #include "frames/shape_trajectories.h"
-#include "evaluation/self_intersections.h"
 #include "io/mesh_io.h"
 #include "io/pairs_file.h"
 #include "metamorph/morph.h"
@@ -48,9 +48,9 @@ TriangleMesh strip(int nx, int ny, bool folded) {
 double area(const TriangleMesh& m) {
   double sum = 0.0;
   for (const Face& f : m.faces)
-    sum += 0.5 * (m.positions[f[1]] - m.positions[f[0]])
-                     .cross(m.positions[f[2]] - m.positions[f[0]])
-                     .norm();
+    sum +=
+        0.5 *
+        (m.positions[f[1]] - m.positions[f[0]]).cross(m.positions[f[2]] - m.positions[f[0]]).norm();
   return sum;
 }
 
@@ -85,11 +85,11 @@ TEST(ShapeTrajectories, EndsAreTheInputsAndFramesDoNotDependOnThreads) {
   EXPECT_TRUE(one.frame(0.0).positions == strip(24, 4, false).positions);
   EXPECT_TRUE(one.frame(1.0).positions == strip(24, 4, true).positions);
   const int nx = 24, last = (nx + 1) * 5 - 1;
-  const Morph two = prepare_morph(
-      strip(24, 4, false), strip(24, 4, true),
-      {.pairs = {{0, 0}, {nx, nx}, {last, last}, {last - nx, last - nx}},
-       .interpolation = Interpolation::arap,
-       .threads = 2});
+  const Morph two =
+      prepare_morph(strip(24, 4, false), strip(24, 4, true),
+                    {.pairs = {{0, 0}, {nx, nx}, {last, last}, {last - nx, last - nx}},
+                     .interpolation = Interpolation::arap,
+                     .threads = 2});
   for (double t : {1e-9, 0.3, 0.77, 1.0 - 1e-9}) {
     const TriangleMesh a = one.frame(t), b = two.frame(t);
     EXPECT_TRUE(a.positions == b.positions) << t;
@@ -112,7 +112,8 @@ TEST(ShapeTrajectories, ClosedFramesKeepEveryInvariant) {
   testing::expect_closed_morph_invariants(run, 10, {.geomorph = &glides});
   // Every morph vertex is on the carrier or placed in one of its triangles.
   const ShapeTrajectories trajectories(run.morph);
-  EXPECT_EQ(trajectories.carrier().face_count(), static_cast<int>(run.pair.source.mesh.faces.size()));
+  EXPECT_EQ(trajectories.carrier().face_count(),
+            static_cast<int>(run.pair.source.mesh.faces.size()));
   for (const Vec3& p : trajectories.positions_at(0.5)) EXPECT_TRUE(p.allFinite());
 }
 
@@ -128,10 +129,9 @@ TEST(ShapeTrajectories, ChordsOrientedByTheTargetSurfaceCrumpleLessThanByTheirOw
   const std::vector<VertexPair> pairs =
       read_vertex_pairs(fs::path(METAMORPH_EXAMPLES) / "bunny-horse.pairs",
                         source.mesh.num_vertices(), target.mesh.num_vertices());
-  const testing::ClosedRun run =
-      testing::run_closed_pipeline(std::move(source), std::move(target), pairs,
-                                   priority_control_preset("ease"), CheckLevel::none,
-                                   Interpolation::arap);
+  const testing::ClosedRun run = testing::run_closed_pipeline(
+      std::move(source), std::move(target), pairs, priority_control_preset("ease"),
+      CheckLevel::none, Interpolation::arap);
   const ShapeTrajectories by_surface(run.morph);
   const ShapeTrajectories by_chord(run.morph, {.orient_by_target_surface = false});
   EXPECT_GT(by_surface.carrier().reoriented_face_count(), by_surface.carrier().face_count() / 20);
@@ -171,10 +171,10 @@ TEST(ShapeTrajectories, TheMorphFileIsTheCurrentVersionAndExtractsTheSameFrames)
     EXPECT_TRUE(a.mesh.positions == b.mesh.positions) << t;
     EXPECT_TRUE(a.mesh.faces == b.mesh.faces) << t;
   }
-  EXPECT_THROW(write_morph_file(file, run.morph,
-                                {.second_pass_criterion = SecondPassCriterion::aspect_ratio,
-                                 .version = 2}),
-               UsageError);
+  EXPECT_THROW(
+      write_morph_file(file, run.morph,
+                       {.second_pass_criterion = SecondPassCriterion::aspect_ratio, .version = 2}),
+      UsageError);
   fs::remove(file);
 }
 

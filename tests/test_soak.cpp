@@ -190,8 +190,8 @@ TEST(Soak, RandomHoledPairsKeepEveryLoop) {
     const ClosedShape a = shapes[rng() % 3], b = shapes[rng() % 3];
     const std::string& preset = presets[rng() % presets.size()];
     SCOPED_TRACE("holed pair " + std::to_string(i) + ": " + std::to_string(holes) + " holes, " +
-                 std::to_string(ns) + "v seed " + std::to_string(ss) + " -> " +
-                 std::to_string(nt) + "v seed " + std::to_string(st) + ", " + preset);
+                 std::to_string(ns) + "v seed " + std::to_string(ss) + " -> " + std::to_string(nt) +
+                 "v seed " + std::to_string(st) + ", " + preset);
     // Holes can merge when they are punched (punch_holes says so): the next seed then.
     auto holed = [holes](int n, std::uint64_t from, ClosedShape shape) {
       for (std::uint64_t k = 0;; ++k) try {
@@ -202,8 +202,8 @@ TEST(Soak, RandomHoledPairsKeepEveryLoop) {
     };
     const TriangleMesh source = holed(ns, ss, a), target = holed(nt, st, b);
     try {
-      const LoopsRun run = run_loops(source, target, std::nullopt, preset,
-                                     Interpolation::automatic, 1);
+      const LoopsRun run =
+          run_loops(source, target, std::nullopt, preset, Interpolation::automatic, 1);
       expect_loops_kept(run, 40);
     } catch (const std::exception& e) {
       ADD_FAILURE() << "threw: " << e.what();

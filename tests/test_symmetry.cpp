@@ -134,10 +134,12 @@ TEST(Correspondence, WithSymmetryOnAMirrorSymmetricCopyIsMatchedAndNotReflected)
 /// and moved by kShift. `cheek_of` gets per vertex the cheek it lies on (0, 1; -1: none).
 TriangleMesh head_like_shape(std::vector<int>* cheek_of = nullptr) {
   TriangleMesh mesh = make_random_closed(2500, 11, ClosedShape::sphere);
-  const std::array<Vec3, 2> c = {Vec3(0.6, -0.1, 0.7).normalized(), Vec3(0.6, -0.1, -0.7).normalized()};
+  const std::array<Vec3, 2> c = {Vec3(0.6, -0.1, 0.7).normalized(),
+                                 Vec3(0.6, -0.1, -0.7).normalized()};
   const double cut = std::cos(30.0 * std::acos(-1.0) / 180.0);
   auto shaped = [](Vec3 q) {
-    if (q.x() > 0.0) q.y() *= q.y() > 0.0 ? 1.0 + 0.8 * q.x() : 1.0 - 0.5 * q.x();  // forehead, chin
+    if (q.x() > 0.0)
+      q.y() *= q.y() > 0.0 ? 1.0 + 0.8 * q.x() : 1.0 - 0.5 * q.x();  // forehead, chin
     q.z() *= 0.75;  // narrower than deep and tall: one plane of symmetry, z = 0
     return Vec3(kTurn * q + kShift);
   };
@@ -158,9 +160,9 @@ TriangleMesh head_like_shape(std::vector<int>* cheek_of = nullptr) {
 Eigen::VectorXd lumped_mass(const TriangleMesh& m) {
   Eigen::VectorXd mass = Eigen::VectorXd::Zero(m.num_vertices());
   for (const Face& f : m.faces) {
-    const double a = 0.5 * (m.positions[f[1]] - m.positions[f[0]])
-                               .cross(m.positions[f[2]] - m.positions[f[0]])
-                               .norm();
+    const double a =
+        0.5 *
+        (m.positions[f[1]] - m.positions[f[0]]).cross(m.positions[f[2]] - m.positions[f[0]]).norm();
     for (int v : f) mass[v] += a / 3.0;
   }
   return mass;
@@ -205,7 +207,8 @@ TEST(BilateralCues, FitOfATurnedOrMirroredCopyIsATurnNeverAReflection) {
     const BilateralCues t = cues_of(target);
     ASSERT_TRUE(t.found) << "mirrored " << mirrored;
     const ExtrinsicFit fit = bilateral_fit(s, t);
-    const Eigen::Matrix3d rotation = fit.target_frame.linear().inverse() * fit.source_frame.linear();
+    const Eigen::Matrix3d rotation =
+        fit.target_frame.linear().inverse() * fit.source_frame.linear();
     EXPECT_GT(rotation.determinant(), 0.0) << "mirrored " << mirrored;
     // The copy is the shape turned by `turn` (mirrored: its mirror image is itself): the fit's
     // rotation is that turn within a few degrees.

@@ -17,15 +17,17 @@ struct EvalArgs {
 };
 
 int run_eval(const EvalArgs& a) {
-  const std::filesystem::path json_file =
-      a.output.empty() ? std::filesystem::path(a.dir) / "eval.json" : std::filesystem::path(a.output);
-  const MorphEvaluation evaluation = evaluate_morph_folder(a.dir, {.threads = a.threads, .keep_face_pairs = a.faces});
+  const std::filesystem::path json_file = a.output.empty()
+                                              ? std::filesystem::path(a.dir) / "eval.json"
+                                              : std::filesystem::path(a.output);
+  const MorphEvaluation evaluation =
+      evaluate_morph_folder(a.dir, {.threads = a.threads, .keep_face_pairs = a.faces});
   write_evaluation(evaluation, json_file, a.force);
   if (!a.quiet) {
     const nlohmann::json s = evaluation_json(evaluation)["summary"];
     std::cout << "metamorph: " << evaluation.frames.size() << " frames evaluated into "
-              << json_file.string() << " (interior frames: volume/blend "
-              << s["volume_ratio_min"] << ".." << s["volume_ratio_max"]
+              << json_file.string() << " (interior frames: volume/blend " << s["volume_ratio_min"]
+              << ".." << s["volume_ratio_max"]
               << ", median distortion <= " << s["distortion_median_max"] << ", "
               << s["frames_with_self_intersections"] << " with self-intersections, min angle "
               << s["min_angle"] << ", largest step " << s["step_max"] << ")\n";
@@ -42,8 +44,9 @@ Subcommand add_eval_command(CLI::App& app) {
       "Measure a morph output folder's frames: volume and area against the straight blend of "
       "the ends, conformal distortion, self-intersections, smallest angles, steps between "
       "frames; writes eval.json and one SVG plot per curve");
-  eval->add_option("dir", args->dir, "Output folder of 'metamorph morph' (frame files, "
-                                     "stats.json, morph.morph)")
+  eval->add_option("dir", args->dir,
+                   "Output folder of 'metamorph morph' (frame files, "
+                   "stats.json, morph.morph)")
       ->required();
   eval->add_option("-o,--output", args->output,
                    "The JSON file to write (default DIR/eval.json); the plots go beside it as "

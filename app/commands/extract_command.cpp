@@ -53,8 +53,7 @@ int run_extract(const ExtractArgs& a, const CLI::App& extract) {
       throw UsageError("--frames, --fps and --glb-compress write a .glb: -o NAME.glb");
     mesh_format_from_path(a.output);  // a clear error before the work
   }
-  const std::vector<double> times =
-      at ? std::vector<double>{a.at} : regular_frame_times(a.frames);
+  const std::vector<double> times = at ? std::vector<double>{a.at} : regular_frame_times(a.frames);
   if (is_glb_path(a.output)) glb_frame_seconds(a.glb, times.size());
   check_output_path(a.output, OutputKind::file, a.force);
   const LoadedMorph loaded = read_morph_file(a.file);

@@ -6,9 +6,9 @@
 
 #include "core/errors.h"
 #include "core/output_files.h"
+#include "io/mesh_io.h"
 #include "mesh/generate.h"
 #include "mesh/generate_genus.h"
-#include "io/mesh_io.h"
 #include "mesh/punch_holes.h"
 #include "subcommand.h"
 
@@ -31,7 +31,9 @@ ClosedShape closed_shape(const std::string& name) {
 
 int run_generate(const GenerateArgs& a) {
   if (a.holes > 0 && a.shape == "disk")
-    throw UsageError("--holes is for the closed shapes (sphere, ellipsoid, blobby, spiky, torus, double-torus, genus)");
+    throw UsageError(
+        "--holes is for the closed shapes (sphere, ellipsoid, blobby, spiky, torus, double-torus, "
+        "genus)");
   const bool handles = a.shape == "torus" || a.shape == "double-torus" || a.shape == "genus";
   if (a.shape == "genus" && a.genus == 0) throw UsageError("--shape genus needs --genus G");
   if (a.genus > 0 && a.shape != "genus")
@@ -58,8 +60,7 @@ Subcommand add_generate_command(CLI::App& app) {
   auto a = std::make_shared<GenerateArgs>();
   CLI::App* generate =
       app.add_subcommand("generate", "Write a random mesh (for experiments without data)");
-  generate->add_option("output", a->output, "Mesh file to write (.obj, .off or .ply)")
-      ->required();
+  generate->add_option("output", a->output, "Mesh file to write (.obj, .off or .ply)")->required();
   generate->add_flag("--force", a->force, force_help);
   generate->add_option("--vertices", a->vertices, "Approximate vertex count")
       ->check(CLI::Range(16, 10000000));

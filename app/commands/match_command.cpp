@@ -7,8 +7,8 @@
 #include "core/staging_folder.h"
 #include "correspondence/correspondence_files.h"
 #include "io/pairs_file.h"
-#include "pipeline/patch_pipeline.h"
 #include "pipeline/input_mesh.h"
+#include "pipeline/patch_pipeline.h"
 
 namespace metamorph {
 
@@ -52,8 +52,9 @@ Subcommand add_match_command(CLI::App& app) {
   auto command = std::make_shared<MatchCommand>();
   auto pairs = std::make_shared<std::string>();
   CLI::App* match = app.add_subcommand(
-      "match", "Write what the automatic correspondence decides: pairs.txt, the dense map "
-               "(source_to_target.txt) and colour-coded PLYs");
+      "match",
+      "Write what the automatic correspondence decides: pairs.txt, the dense map "
+      "(source_to_target.txt) and colour-coded PLYs");
   match->add_option("source", command->source, "Source mesh")->required();
   match->add_option("target", command->target, "Target mesh")->required();
   match->add_option("-o,--output", command->output, "Output folder (created; see --force)")

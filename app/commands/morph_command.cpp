@@ -57,9 +57,10 @@ struct MorphArgs {
   std::string source, target, output, pairs, layout, save_layout, features, pcf = "ease";
   std::vector<std::string> pcf_vs, pcf_es, pcf_vt, pcf_et;
   std::vector<std::string> formats = {"ply"};
-  std::string interpolation = "auto", method = "progressive", morph_file, side_params = "arc-length";
-  bool quiet = false, check = false, no_second_pass = false, relax_folds = false, force = false, no_geomorph = false, no_overlay_glides = false, relax_map = false,
-       repair = false;
+  std::string interpolation = "auto", method = "progressive", morph_file,
+              side_params = "arc-length";
+  bool quiet = false, check = false, no_second_pass = false, relax_folds = false, force = false,
+       no_geomorph = false, no_overlay_glides = false, relax_map = false, repair = false;
 };
 
 void add_input_options(CLI::App* morph, MorphArgs& a) {

@@ -42,9 +42,7 @@ Subcommand add_nearest_command(CLI::App& app) {
       "nearest",
       "List the vertices of MESH nearest to given points (to write --pairs files by hand)");
   nearest->add_option("mesh", a->mesh, "Mesh file")->required();
-  nearest->add_option("points", a->points, "x y z [x y z ...]")
-      ->required()
-      ->check(finite_number);
+  nearest->add_option("points", a->points, "x y z [x y z ...]")->required()->check(finite_number);
   return {nearest, [a] { return run_nearest(*a); }};
 }
 

@@ -23,12 +23,10 @@ struct PickArgs {
 };
 
 int run_pick(const PickArgs& a) {
-  const InputMesh source_mesh = load_input_mesh(a.source),
-                  target_mesh = load_input_mesh(a.target);
-  const fs::path folder =
-      a.folder.empty()
-          ? fs::temp_directory_path() / ("metamorph-pick-" + std::to_string(::getpid()))
-          : fs::path(a.folder);
+  const InputMesh source_mesh = load_input_mesh(a.source), target_mesh = load_input_mesh(a.target);
+  const fs::path folder = a.folder.empty() ? fs::temp_directory_path() /
+                                                 ("metamorph-pick-" + std::to_string(::getpid()))
+                                           : fs::path(a.folder);
   fs::create_directories(folder / "viewer");
   install_page(folder / "viewer");
   write_pick_data(folder / "pick.json", source_mesh, target_mesh);
@@ -41,8 +39,7 @@ int run_pick(const PickArgs& a) {
                             [&](int port) {
                               std::cout << "metamorph: pick at http://127.0.0.1:" << port
                                         << "/viewer/index.html?pick&token=" << token << " (saves "
-                                        << pairs_file.string() << "; Ctrl-C to stop)"
-                                        << std::endl;
+                                        << pairs_file.string() << "; Ctrl-C to stop)" << std::endl;
                             },
                         .post_path = "/save-pairs",
                         .on_post =
@@ -61,8 +58,7 @@ Subcommand add_pick_command(CLI::App& app) {
       "pick", "Pick corresponding points on two meshes in the browser and save a --pairs file");
   pick->add_option("source", a->source, "Source mesh")->required();
   pick->add_option("target", a->target, "Target mesh")->required();
-  pick->add_option("-o,--output", a->output, "Pairs file the page saves")
-      ->default_val("pairs.txt");
+  pick->add_option("-o,--output", a->output, "Pairs file the page saves")->default_val("pairs.txt");
   pick->add_option("--folder", a->folder,
                    "Folder for the page and its data (default: a temporary one)");
   pick->add_option("--port", a->port, "Port on 127.0.0.1 (0: any free one)")

@@ -10,7 +10,7 @@
 namespace metamorph {
 
 struct Subcommand {
-  CLI::App* app = nullptr;    ///< the parsed subcommand (`*app` is true when it was given)
+  CLI::App* app = nullptr;   ///< the parsed subcommand (`*app` is true when it was given)
   std::function<int()> run;  ///< runs it; returns the exit code, throws metamorph errors
 };
 

@@ -92,7 +92,8 @@ TriangleMesh shuffled(const TriangleMesh& mesh, std::uint64_t seed) {
     new_index[order[k]] = static_cast<int>(k);
     out.positions.push_back(mesh.positions[order[k]]);
   }
-  for (const Face& f : mesh.faces) out.faces.push_back({new_index[f[0]], new_index[f[1]], new_index[f[2]]});
+  for (const Face& f : mesh.faces)
+    out.faces.push_back({new_index[f[0]], new_index[f[1]], new_index[f[2]]});
   std::shuffle(out.faces.begin(), out.faces.end(), rng);
   return out;
 }
@@ -111,12 +112,11 @@ void make_mirror_symmetric(const TriangleMesh& mesh, const CaseOptions& options,
   // keep most of its triangles.
   const double factor = 1.2 * (options.remesh_factor > 0.0 ? options.remesh_factor : 1.0);
   const TriangleMesh copy = remesh_to_vertex_count(
-      symmetric,
-      {.target_vertices = static_cast<int>(std::lround(factor * mesh.num_vertices()))});
+      symmetric, {.target_vertices = static_cast<int>(std::lround(factor * mesh.num_vertices()))});
   out.target = mapped_mesh(copy, plane, true);
   out.true_map = projected_images(out.source, out.target, [](const Vec3& p) { return p; });
-  out.reflected_map = projected_images(out.source, out.target,
-                                       [&](const Vec3& p) { return plane.apply(p); });
+  out.reflected_map =
+      projected_images(out.source, out.target, [&](const Vec3& p) { return plane.apply(p); });
   out.parameters["plane"] = {{"point", vec(plane.point)}, {"normal", vec(plane.normal)}};
 }
 
@@ -131,7 +131,8 @@ double diagonal(const TriangleMesh& mesh) {
 void record_truth_checks(GroundTruthCase& out) {
   const SurfaceProjector projector(out.target);
   double worst = 0.0;
-  for (const Vec3& p : *out.true_map) worst = std::max(worst, (projector.closest(p).position - p).norm());
+  for (const Vec3& p : *out.true_map)
+    worst = std::max(worst, (projector.closest(p).position - p).norm());
   out.parameters["true_map_max_distance_to_target"] = worst / diagonal(out.target);
 }
 
@@ -252,10 +253,12 @@ void write_case(const std::filesystem::path& folder, const GroundTruthCase& gt_c
     write_bytes(folder / "true_map.txt",
                 map_text(*gt_case.true_map, "true image on target.off of each source vertex"));
   if (gt_case.reflected_map)
-    write_bytes(folder / "reflected_map.txt",
-                map_text(*gt_case.reflected_map, "the reflected (wrong) map, for checking checkers"));
-  std::string pairs = "# source_index target_index: the source landmark and the target vertex "
-                      "nearest its true image\n";
+    write_bytes(
+        folder / "reflected_map.txt",
+        map_text(*gt_case.reflected_map, "the reflected (wrong) map, for checking checkers"));
+  std::string pairs =
+      "# source_index target_index: the source landmark and the target vertex "
+      "nearest its true image\n";
   for (const LandmarkPair& p : gt_case.landmarks)
     pairs += std::to_string(p.source) + " " + std::to_string(p.target) +
              (p.note.empty() ? "" : "  # " + p.note) + "\n";

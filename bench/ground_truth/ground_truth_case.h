@@ -6,12 +6,11 @@
 
 #include <array>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "mesh/triangle_mesh.h"
 
@@ -38,15 +37,15 @@ CaseKind case_kind(std::string_view name);
 std::vector<CaseKind> all_case_kinds();
 
 struct CaseOptions {
-  std::uint64_t seed = 1;             ///< the similarity's randomness
-  double bend_degrees = 35.0;         ///< angle at each end of the bend field
-  double joint_degrees = 35.0;        ///< lean of the limbs beyond the joint
+  std::uint64_t seed = 1;       ///< the similarity's randomness
+  double bend_degrees = 35.0;   ///< angle at each end of the bend field
+  double joint_degrees = 35.0;  ///< lean of the limbs beyond the joint
   /// The stretch case's scale along the principal axes, longest first.
   std::array<double, 3> stretch_factors{1.5, 1.0, 1.0};
   /// Vertex count of the remeshed copy in the deformed cases, relative to the source; 0: the
   /// source's own mesh (vertices and faces shuffled only).
   double remesh_factor = 1.0;
-  int fallback_landmarks = 8;         ///< farthest-point landmarks when none are given
+  int fallback_landmarks = 8;  ///< farthest-point landmarks when none are given
 };
 
 struct LandmarkPair {

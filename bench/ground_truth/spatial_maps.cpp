@@ -17,7 +17,8 @@ double diagonal(const TriangleMesh& mesh) {
 }
 
 /// Extent of the mesh along `direction` from `center`: {min, max}.
-std::pair<double, double> extent(const TriangleMesh& mesh, const Vec3& center, const Vec3& direction) {
+std::pair<double, double> extent(const TriangleMesh& mesh, const Vec3& center,
+                                 const Vec3& direction) {
   double lo = 0.0, hi = 0.0;
   for (const Vec3& p : mesh.positions) {
     const double s = (p - center).dot(direction);

@@ -1,7 +1,7 @@
 #include "ground_truth/symmetrize.h"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <numeric>
 #include <unordered_map>
@@ -41,8 +41,8 @@ Half positive_half(const TriangleMesh& mesh, const Reflection& plane) {
   };
   const auto vertex = [&](int v) {
     if (kept[v] < 0)
-      kept[v] = add(d[v] == 0.0 ? Vec3(mesh.positions[v] - raw[v] * plane.normal) : mesh.positions[v],
-                    d[v]);
+      kept[v] = add(
+          d[v] == 0.0 ? Vec3(mesh.positions[v] - raw[v] * plane.normal) : mesh.positions[v], d[v]);
     return kept[v];
   };
   const auto crossing = [&](int a, int b) {
@@ -63,7 +63,8 @@ Half positive_half(const TriangleMesh& mesh, const Reflection& plane) {
     for (int k = 0; k < 3; ++k) {
       const int a = f[k], b = f[(k + 1) % 3];
       if (d[a] >= 0.0) polygon.push_back(vertex(a));
-      if ((d[a] > 0.0 && d[b] < 0.0) || (d[a] < 0.0 && d[b] > 0.0)) polygon.push_back(crossing(a, b));
+      if ((d[a] > 0.0 && d[b] < 0.0) || (d[a] < 0.0 && d[b] > 0.0))
+        polygon.push_back(crossing(a, b));
     }
     for (std::size_t k = 1; k + 1 < polygon.size(); ++k)
       half.faces.push_back({polygon[0], polygon[k], polygon[k + 1]});
@@ -149,9 +150,11 @@ TriangleMesh symmetrized(const TriangleMesh& mesh, const Reflection& plane) {
   // positive side keeps at least a triangle), so there are no unused vertices.
   const MeshTopology topology = validate_mesh(out, "symmetrized mesh");
   if (topology.genus != 0 || !topology.boundary_loops.empty())
-    throw InputError("symmetrize: the plane cuts the shape into a surface that is not one closed "
-                     "genus-0 manifold (genus " + std::to_string(topology.genus) + ", " +
-                     std::to_string(topology.boundary_loops.size()) + " boundary loops)");
+    throw InputError(
+        "symmetrize: the plane cuts the shape into a surface that is not one closed "
+        "genus-0 manifold (genus " +
+        std::to_string(topology.genus) + ", " + std::to_string(topology.boundary_loops.size()) +
+        " boundary loops)");
   return out;
 }
 

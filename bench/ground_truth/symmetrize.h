@@ -14,8 +14,9 @@ namespace metamorph::ground_truth {
 Reflection best_mirror_plane(const TriangleMesh& mesh);
 
 /// The half of `mesh` on the positive side of `plane` (triangles cut at the plane; only its largest
-/// connected piece), glued to its mirror image along the cut. The result has sliver triangles along the cut: remesh it.
-/// \throw InputError when the result is not one closed genus-0 manifold (the plane cuts the shape
+/// connected piece), glued to its mirror image along the cut. The result has sliver triangles along
+/// the cut: remesh it. \throw InputError when the result is not one closed genus-0 manifold (the
+/// plane cuts the shape
 ///        into several pieces or touches it without crossing).
 TriangleMesh symmetrized(const TriangleMesh& mesh, const Reflection& plane);
 

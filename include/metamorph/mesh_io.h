@@ -1,8 +1,9 @@
 #pragma once
 // Reading and writing triangle meshes (public; one file per format in src/io/): OBJ, OFF, PLY
-// (ascii, binary little/big endian), STL (ascii and binary). Coordinates are parsed into double exactly (std::from_chars) and written
-// with the shortest representation that reads back to the same double (std::to_chars), so a
-// frame written at t = 0 re-reads bit for bit equal to the source file.
+// (ascii, binary little/big endian), STL (ascii and binary). Coordinates are parsed into double
+// exactly (std::from_chars) and written with the shortest representation that reads back to the
+// same double (std::to_chars), so a frame written at t = 0 re-reads bit for bit equal to the source
+// file.
 
 #include <filesystem>
 #include <string>

@@ -17,8 +17,8 @@ constexpr std::size_t kPathBytes = 4096;
 // Plain static storage the handler can read without allocating or locking.
 char g_paths[kSlots][kPathBytes];
 char g_moved_paths[kSlots][kPathBytes + 16];  // where the handler moves the path before removing it
-std::atomic<bool> g_claimed[kSlots];  // a RemoveOnInterrupt owns the slot
-std::atomic<bool> g_used[kSlots];     // its path is complete: the handler may use it
+std::atomic<bool> g_claimed[kSlots];          // a RemoveOnInterrupt owns the slot
+std::atomic<bool> g_used[kSlots];             // its path is complete: the handler may use it
 std::atomic<bool> g_installed{false};
 
 void on_interrupt(int sig) {

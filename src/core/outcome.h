@@ -27,7 +27,7 @@ struct Failure {
 template <class T>
 class [[nodiscard]] Outcome {
  public:
-  Outcome(T value) : state_(std::move(value)) {}          // NOLINT: implicit, as a result
+  Outcome(T value) : state_(std::move(value)) {}            // NOLINT: implicit, as a result
   Outcome(Failure failure) : state_(std::move(failure)) {}  // NOLINT: implicit, as a result
 
   bool ok() const { return state_.index() == 0; }

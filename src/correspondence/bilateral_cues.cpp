@@ -108,8 +108,7 @@ BilateralCues bilateral_cues(const TriangleMesh& proxy, const Eigen::VectorXd& m
   const std::array<int, 2> next =
       best_pair(shape.flatness, away, side, partner, options.patch_offset * r);
   out.flatness = 0.5 * (shape.flatness[patches[0]] + shape.flatness[patches[1]]);
-  out.next_flatness =
-      next[0] < 0 ? 1.0 : 0.5 * (shape.flatness[next[0]] + shape.flatness[next[1]]);
+  out.next_flatness = next[0] < 0 ? 1.0 : 0.5 * (shape.flatness[next[0]] + shape.flatness[next[1]]);
   // A blob's flattest spot is anywhere: only a pair clearly flatter than every other is a part.
   if (out.flatness > options.distinct * out.next_flatness) return out;
   const Vec3 middle = 0.5 * (x[patches[0]] + x[patches[1]]);
@@ -130,8 +129,8 @@ BilateralCues bilateral_cues(const TriangleMesh& proxy, const Eigen::VectorXd& m
   out.found = true;
   // The frame's third axis, front x normal, then points down on both shapes.
   out.normal = above > below ? plane.normal : Vec3(-plane.normal);
-  out.patches = out.normal.dot(plane.normal) > 0.0 ? patches
-                                                   : std::array<int, 2>{patches[1], patches[0]};
+  out.patches =
+      out.normal.dot(plane.normal) > 0.0 ? patches : std::array<int, 2>{patches[1], patches[0]};
   return out;
 }
 
@@ -146,9 +145,9 @@ double bilateral_cue_error(const std::vector<int>& map, const TriangleMesh& targ
                            const BilateralCues& source, const BilateralCues& target) {
   double sum = 0.0;
   for (int i = 0; i < 2; ++i)
-    sum += (target_proxy.positions[map[source.patches[i]]] -
-            target_proxy.positions[target.patches[i]])
-               .norm();
+    sum +=
+        (target_proxy.positions[map[source.patches[i]]] - target_proxy.positions[target.patches[i]])
+            .norm();
   return 0.5 * sum / target.radius;
 }
 

@@ -46,8 +46,8 @@ struct BilateralCues {
   Vec3 normal = Vec3::UnitX();         ///< the plane's, turned so that front x up points along it
   Vec3 front = Vec3::UnitY();          ///< unit, in the plane: centroid to the patches' midpoint
   Vec3 centroid = Vec3::Zero();
-  double radius = 1.0;  ///< RMS radius
-  double flatness = 1.0;  ///< RMS off-plane spread of the patches over their radius
+  double radius = 1.0;         ///< RMS radius
+  double flatness = 1.0;       ///< RMS off-plane spread of the patches over their radius
   double next_flatness = 1.0;  ///< of the flattest pair away from them (1: none)
 };
 

@@ -13,8 +13,8 @@
 #include "correspondence/map_orientation.h"
 #include "correspondence/mesh_proxy.h"
 #include "correspondence/orientation_operator.h"
-#include "mesh/point_index.h"
 #include "correspondence/spectral_descriptors.h"
+#include "mesh/point_index.h"
 
 namespace metamorph {
 namespace {
@@ -190,8 +190,18 @@ Eigen::MatrixXd plane_distances(const SpectralShape& shape) {
 MapContext map_context(const SpectralShape& src, const SpectralShape& tgt,
                        std::vector<std::array<int, 2>> user_seeds,
                        const CorrespondenceOptions& options) {
-  MapContext ctx{src, tgt, std::move(user_seeds), 0, options.zoomout, {}, {}, {}, {},
-                 affine_floor(tgt.proxy.mesh), {}, {}};
+  MapContext ctx{src,
+                 tgt,
+                 std::move(user_seeds),
+                 0,
+                 options.zoomout,
+                 {},
+                 {},
+                 {},
+                 {},
+                 affine_floor(tgt.proxy.mesh),
+                 {},
+                 {}};
   if (options.symmetry && src.symmetry.symmetric && tgt.symmetry.symmetric &&
       options.symmetry_weight > 0.0) {
     ctx.source_extra = plane_distances(src);
@@ -227,8 +237,8 @@ Candidate seeded_candidate(const MapContext& ctx, const std::vector<std::array<i
   seeds.insert(seeds.end(), more.begin(), more.end());
   FunctionalMapOptions fm;
   fm.orientation_sign = orientation_sign;
-  Candidate c = refined_candidate(ctx, estimate_functional_map(map_terms(ctx, seeds), fm),
-                                  std::move(method));
+  Candidate c =
+      refined_candidate(ctx, estimate_functional_map(map_terms(ctx, seeds), fm), std::move(method));
   c.seeded = !ctx.user_seeds.empty();
   return c;
 }
@@ -252,8 +262,7 @@ std::optional<Candidate> aligned_candidate(const MapContext& ctx, const Extrinsi
   std::vector<Vec3> sample;
   for (int v : sample_rows(Eigen::Index(start.source.size()), ctx.zoom.target_samples))
     sample.push_back(start.source[v]);
-  const Eigen::Matrix4d fit =
-      affine_icp(sample, start.target, unit_vertex_normals(aligned_target));
+  const Eigen::Matrix4d fit = affine_icp(sample, start.target, unit_vertex_normals(aligned_target));
   std::vector<Vec3> moved = start.source;
   for (Vec3& p : moved) p = fit.topLeftCorner<3, 3>() * p + fit.topRightCorner<3, 1>();
   Candidate c;

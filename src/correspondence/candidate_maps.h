@@ -101,8 +101,8 @@ double distortion_noise(double distortion);
 
 /// Valid candidates (not reflections), best first: by geodesic distortion; within 10 % of each
 /// other the descriptors or the rigid fit decide; with bilateral cues, the cue error decides
-/// first among the maps within 20 % of the lowest distortion. Seeds, when given, are a hard preference: the candidates
-/// that keep them (image within a tenth of the diameter) come first.
+/// first among the maps within 20 % of the lowest distortion. Seeds, when given, are a hard
+/// preference: the candidates that keep them (image within a tenth of the diameter) come first.
 /// With `snap_floor` > 0 (affine_floor): when an alike map is affine to within it, the
 /// affine residual decides among the alike first (a stretched copy).
 std::vector<const Candidate*> rank(const std::vector<Candidate>& candidates,

@@ -108,8 +108,8 @@ std::vector<std::pair<int, std::array<int, 2>>> agreeing_tips(const SpectralShap
       if (t != partner) others.push_back(t);
     const std::vector<double> d = geodesic_distances_to(tgt.graph, map[s], others);
     const bool onto_another =
-        d[0] > target_radius && std::any_of(d.begin() + 1, d.end(),
-                                            [&](double x) { return x < target_radius; });
+        d[0] > target_radius &&
+        std::any_of(d.begin() + 1, d.end(), [&](double x) { return x < target_radius; });
     if (!onto_another) out.push_back({static_cast<int>(i), {s, partner}});
   }
   return out;
@@ -323,9 +323,8 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
 
   std::vector<TipAssignment> assignments;
   std::vector<int> assignment_of;
-  const std::vector<Candidate> candidates =
-      all_candidates(ctx, fits, symmetric, both_cues ? cues : nullptr, options, assignments,
-                     assignment_of);
+  const std::vector<Candidate> candidates = all_candidates(
+      ctx, fits, symmetric, both_cues ? cues : nullptr, options, assignments, assignment_of);
   const double snap_floor = ctx.affine_floor;
   const std::vector<const Candidate*> ranked = rank(candidates, snap_floor);
   const SeedsVerdict seeds_verdict = judge_seeds(seeds, ranked, ctx, source, target, options);
@@ -426,13 +425,13 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   const bool affine_copy = !ranked.empty() && best->affine_residual <= snap_floor;
   double margin = 1.0;
   if (runner && runner->flipped < 0.5) {
-    margin = std::clamp((runner->distortion - best->distortion) /
-                            (2.0 * distortion_noise(best->distortion)),
-                        0.0, 1.0);
+    margin = std::clamp(
+        (runner->distortion - best->distortion) / (2.0 * distortion_noise(best->distortion)), 0.0,
+        1.0);
     if (affine_copy)
-      margin = std::max(margin, std::clamp((runner->affine_residual - best->affine_residual) /
-                                               (2.0 * snap_floor),
-                                           0.0, 1.0));
+      margin = std::max(
+          margin, std::clamp((runner->affine_residual - best->affine_residual) / (2.0 * snap_floor),
+                             0.0, 1.0));
   }
   // The map's own quality is read on the map returned, after the refinement: the spectral map
   // of a thin-legged pair turns many triangles over that the deformation puts right (camel ->

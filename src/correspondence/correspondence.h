@@ -40,8 +40,9 @@ struct CorrespondenceOptions {
   int extrinsic_starts = 2;  ///< best rigid alignments (of 24) refined as candidates
   /// More rigid starts: of all 24, up to this many whose nearest-point maps on the proxies
   /// distort the geodesic distances less than those of every one of the `extrinsic_starts`
-  /// (start_screen.h: seen through ZoomOut's first steps), refined as candidates too. The extrinsic residual alone prefers the
-  /// wrong pose when the shapes differ in proportion (a camel's raised neck fits a cow's back).
+  /// (start_screen.h: seen through ZoomOut's first steps), refined as candidates too. The extrinsic
+  /// residual alone prefers the wrong pose when the shapes differ in proportion (a camel's raised
+  /// neck fits a cow's back).
   int intrinsic_starts = 2;
   /// Use the shapes' planes of mirror symmetry (symmetry_plane.h): when both have one, the best
   /// `symmetric_starts` plane-preserving alignments (symmetric_alignment.h) become candidates and

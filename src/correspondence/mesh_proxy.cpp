@@ -1,8 +1,8 @@
 #include "correspondence/mesh_proxy.h"
 
-#include <algorithm>
-
 #include <meshoptimizer.h>
+
+#include <algorithm>
 
 #include "mesh/point_index.h"
 

@@ -6,8 +6,8 @@
 #include <cmath>
 
 #include "correspondence/mesh_proxy.h"
-#include "mesh/point_index.h"
 #include "correspondence/zoomout.h"
+#include "mesh/point_index.h"
 
 namespace metamorph {
 namespace {
@@ -104,9 +104,8 @@ Eigen::MatrixXd solve_displacement(const Eigen::MatrixXd& basis, const Eigen::Ve
 /// reach of the target vertex and nearer to it than to any rival.
 bool agrees(const Landmark& l, const Vec3& at, const TriangleMesh& target) {
   const double d = (at - target.positions[l.target]).norm();
-  return d < l.reach && std::none_of(l.rivals.begin(), l.rivals.end(), [&](int r) {
-           return (at - target.positions[r]).norm() < d;
-         });
+  return d < l.reach && std::none_of(l.rivals.begin(), l.rivals.end(),
+                                     [&](int r) { return (at - target.positions[r]).norm() < d; });
 }
 
 }  // namespace
@@ -151,9 +150,9 @@ RefinedMap refine_nonrigid(const SpectralShape& source, const SpectralShape& tar
         queries.push_back(moved[v]);
         query_normals.push_back(normals[v]);
       }
-      const std::vector<int> forward = facing_nearest(t.positions, target_normals, queries,
-                                                      query_normals, options.neighbours,
-                                                      options.facing, false);
+      const std::vector<int> forward =
+          facing_nearest(t.positions, target_normals, queries, query_normals, options.neighbours,
+                         options.facing, false);
       const std::vector<int> backward =
           facing_nearest(moved, normals, target_points, target_point_normals, options.neighbours,
                          options.facing, false);
@@ -165,15 +164,13 @@ RefinedMap refine_nonrigid(const SpectralShape& source, const SpectralShape& tar
       };
       for (std::size_t i = 0; i < source_rows.size(); ++i)
         if (forward[i] >= 0)
-          pull(source_rows[i], t.positions[forward[i]],
-               source.mass[source_rows[i]] / source_drawn);
+          pull(source_rows[i], t.positions[forward[i]], source.mass[source_rows[i]] / source_drawn);
       for (std::size_t i = 0; i < target_rows.size(); ++i)
         if (backward[i] >= 0)
           pull(backward[i], target_points[i], target.mass[target_rows[i]] / target_drawn);
       for (const Landmark& l : landmarks)
         if (level >= options.landmark_level && agrees(l, moved[l.source], t))
-          pull(l.source, t.positions[l.target],
-               options.landmark_weight / double(landmarks.size()));
+          pull(l.source, t.positions[l.target], options.landmark_weight / double(landmarks.size()));
       const Eigen::MatrixX3d displacement =
           basis * solve_displacement(basis, values, weight, offset, options.stiffness);
       for (std::size_t v = 0; v < n; ++v)

@@ -71,8 +71,7 @@ struct RefinedMap {
 ///      options.levels.back() eigenfunctions (fewer: the basis size is used); every landmark's
 ///      vertices are vertices of the proxies
 RefinedMap refine_nonrigid(const SpectralShape& source, const SpectralShape& target,
-                           const std::vector<int>& map,
-                           const std::vector<Landmark>& landmarks = {},
+                           const std::vector<int>& map, const std::vector<Landmark>& landmarks = {},
                            const NonrigidOptions& options = {});
 
 }  // namespace metamorph

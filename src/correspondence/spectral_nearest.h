@@ -5,9 +5,9 @@
 // is a product of the two embeddings followed by an argmin; it is half of the correspondence
 // stage's cost. One register-blocked kernel (4 source rows x 16 target rows at a time, the
 // argmin taken as the dots are made, so no product matrix is stored) is compiled twice, for
-// x86-64-v3 (AVX2, without fused multiply-adds: the same bits as the baseline) and for the baseline, and the loader picks the one the processor runs
-// (GCC/Clang target_clones): 2x faster than Eigen's SSE2 product on this machine, the same
-// argmins.
+// x86-64-v3 (AVX2, without fused multiply-adds: the same bits as the baseline) and for the
+// baseline, and the loader picks the one the processor runs (GCC/Clang target_clones): 2x faster
+// than Eigen's SSE2 product on this machine, the same argmins.
 
 #include <Eigen/Core>
 #include <vector>

@@ -30,14 +30,13 @@ std::vector<int> zoomout_screened_starts(const MapContext& ctx,
     const Eigen::MatrixXd initial =
         functional_map_of(nearest_points(start.target, start.source), src.spectrum.vectors,
                           src.mass, tgt.spectrum.vectors, ctx.k);
-    const Eigen::MatrixXd c = zoomout(initial, src.spectrum.vectors, src.mass,
-                                      tgt.spectrum.vectors, zoom, ctx.source_extra,
-                                      ctx.target_extra);
+    const Eigen::MatrixXd c = zoomout(initial, src.spectrum.vectors, src.mass, tgt.spectrum.vectors,
+                                      zoom, ctx.source_extra, ctx.target_extra);
     // The images of the distortion's samples only: the rest of the map is not read.
     std::vector<int> map(src.spectrum.vectors.rows(), 0);
-    const std::vector<int> images = pointwise_map(src.spectrum.vectors, samples,
-                                                  tgt.spectrum.vectors, target_rows, c,
-                                                  ctx.source_extra, ctx.target_extra);
+    const std::vector<int> images =
+        pointwise_map(src.spectrum.vectors, samples, tgt.spectrum.vectors, target_rows, c,
+                      ctx.source_extra, ctx.target_extra);
     for (std::size_t i = 0; i < samples.size(); ++i) map[samples[i]] = images[i];
     const double distortion = geodesic_distortion(src, tgt, map, bound);
     if (static_cast<int>(f) < reference)

@@ -129,8 +129,8 @@ class Relaxer {
       const Face& face = target.faces[f];
       for (int v : face) incident_[v].push_back(f);
       double x[4];
-      if (!flatten(target.positions[face[0]], target.positions[face[1]],
-                   target.positions[face[2]], x))
+      if (!flatten(target.positions[face[0]], target.positions[face[1]], target.positions[face[2]],
+                   x))
         continue;
       const double det = x[0] * x[3] - x[1] * x[2];
       frames_[f].inverse[0] = x[3] / det, frames_[f].inverse[1] = -x[1] / det;
@@ -166,7 +166,8 @@ class Relaxer {
       const auto a = locator_.locate(lo), b = locator_.locate(hi);
       if (!a || !b) return false;
       g[axis] = (energy_at(v, scale_ * b->point, normal_of(b->face)) -
-                 energy_at(v, scale_ * a->point, normal_of(a->face))) / (2 * h);
+                 energy_at(v, scale_ * a->point, normal_of(a->face))) /
+                (2 * h);
     }
     const double norm = std::hypot(g[0], g[1]);
     if (!(norm > 0) || !std::isfinite(norm)) return false;
@@ -274,7 +275,8 @@ void add_map_stretch(const TriangleMesh& mesh, const std::vector<Point2>& mesh_d
     if (const auto hit = locator.locate(mesh_domain[v])) images[v] = hit->point;
   for (const Face& f : mesh.faces) {
     ++out.triangles;
-    out.own_aspects.push_back(aspect(mesh.positions[f[0]], mesh.positions[f[1]], mesh.positions[f[2]]));
+    out.own_aspects.push_back(
+        aspect(mesh.positions[f[0]], mesh.positions[f[1]], mesh.positions[f[2]]));
     const Vec3 &a = images[f[0]], &b = images[f[1]], &c = images[f[2]];
     out.aspects.push_back(aspect(a, b, c));
     const Point2 centre{(mesh_domain[f[0]].x + mesh_domain[f[1]].x + mesh_domain[f[2]].x) / 3,

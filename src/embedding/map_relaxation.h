@@ -30,8 +30,8 @@ enum class RelaxedSide { source, target, both };
 struct MapRelaxationOptions {
   bool enabled = false;  ///< --relax-map
   RelaxedSide side = RelaxedSide::source;
-  int sweeps = 10;    ///< Gauss-Seidel sweeps over the interior vertices
-  int halvings = 5;   ///< backtracking steps of one vertex's line search
+  int sweeps = 10;   ///< Gauss-Seidel sweeps over the interior vertices
+  int halvings = 5;  ///< backtracking steps of one vertex's line search
 };
 
 /// How stretched a mesh is when laid on the other surface (every vertex at its image, its own

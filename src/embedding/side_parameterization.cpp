@@ -14,7 +14,7 @@ namespace {
 /// parameter along the side's direction; a corner: none).
 struct AffinePoint {
   Point2 constant{0.0, 0.0};
-  int var = -1;       ///< first unknown (interior: x, then y is var + 1; side: its parameter)
+  int var = -1;  ///< first unknown (interior: x, then y is var + 1; side: its parameter)
   bool interior = false;
   Point2 direction{0.0, 0.0};  ///< a side vertex: the side's vector
 };
@@ -37,8 +37,10 @@ std::vector<std::pair<std::array<int, 2>, double>> cotangent_weights(const Trian
   std::sort(halves.begin(), halves.end());
   std::vector<std::pair<std::array<int, 2>, double>> merged;
   for (const auto& h : halves) {
-    if (!merged.empty() && merged.back().first == h.first) merged.back().second += h.second;
-    else merged.push_back(h);
+    if (!merged.empty() && merged.back().first == h.first)
+      merged.back().second += h.second;
+    else
+      merged.push_back(h);
   }
   // Obtuse pairs give negative weights; clamped (with a small floor) the matrix is a weighted
   // graph Laplacian, positive definite with the corners fixed, on any mesh.

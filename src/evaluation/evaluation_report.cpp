@@ -15,8 +15,8 @@ namespace metamorph {
 namespace fs = std::filesystem;
 namespace {
 
-const char* const kCurves[] = {"volume", "area", "distortion", "self_intersections", "angles",
-                               "step"};
+const char* const kCurves[] = {"volume", "area", "distortion", "self_intersections",
+                               "angles", "step"};
 
 nlohmann::json optional_number(const std::optional<double>& value) {
   return value && std::isfinite(*value) ? nlohmann::json(*value) : nlohmann::json(nullptr);
@@ -102,31 +102,30 @@ nlohmann::json summary_json(const MorphEvaluation& ev) {
   }
   auto finite = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
   auto ends = [&](auto value) { return nlohmann::json::array({value(first), value(last)}); };
-  nlohmann::json s = {
-      {"interior_frames", interior},
-      {"volume_ratio_min", finite(vmin)},
-      {"volume_ratio_max", finite(vmax)},
-      {"volume_range_excess", volumes ? finite(excess) : nlohmann::json()},
-      {"area_ratio_min", finite(amin)},
-      {"area_ratio_max", finite(amax)},
-      {"frames_with_self_intersections", with},
-      {"self_intersecting_pairs_max", most},
-      {"min_angle", interior ? nlohmann::json(min_angle) : nlohmann::json()},
-      {"p1_angle_min", interior ? nlohmann::json(p1_angle) : nlohmann::json()},
-      {"step_max", step},
-      {"step_max_t", step_t}};
-  s["distortion_median_max"] = ev.rest != RestSource::none ? nlohmann::json(median) : nlohmann::json();
+  nlohmann::json s = {{"interior_frames", interior},
+                      {"volume_ratio_min", finite(vmin)},
+                      {"volume_ratio_max", finite(vmax)},
+                      {"volume_range_excess", volumes ? finite(excess) : nlohmann::json()},
+                      {"area_ratio_min", finite(amin)},
+                      {"area_ratio_max", finite(amax)},
+                      {"frames_with_self_intersections", with},
+                      {"self_intersecting_pairs_max", most},
+                      {"min_angle", interior ? nlohmann::json(min_angle) : nlohmann::json()},
+                      {"p1_angle_min", interior ? nlohmann::json(p1_angle) : nlohmann::json()},
+                      {"step_max", step},
+                      {"step_max_t", step_t}};
+  s["distortion_median_max"] =
+      ev.rest != RestSource::none ? nlohmann::json(median) : nlohmann::json();
   s["distortion_p99_max"] = ev.rest != RestSource::none ? nlohmann::json(p99) : nlohmann::json();
-  s["ends"] = {
-      {"t", ends([](const FrameEvaluation& e) { return e.t; })},
-      {"volume", ends([](const FrameEvaluation& e) {
-         return e.shape.closed ? nlohmann::json(e.shape.volume) : nlohmann::json();
-       })},
-      {"area", ends([](const FrameEvaluation& e) { return e.shape.area; })},
-      {"self_intersecting_pairs",
-       ends([](const FrameEvaluation& e) { return e.intersections.pairs; })},
-      {"min_angle", ends([](const FrameEvaluation& e) { return e.angles.min_degrees; })},
-      {"p1_angle", ends([](const FrameEvaluation& e) { return e.angles.p1_degrees; })}};
+  s["ends"] = {{"t", ends([](const FrameEvaluation& e) { return e.t; })},
+               {"volume", ends([](const FrameEvaluation& e) {
+                  return e.shape.closed ? nlohmann::json(e.shape.volume) : nlohmann::json();
+                })},
+               {"area", ends([](const FrameEvaluation& e) { return e.shape.area; })},
+               {"self_intersecting_pairs",
+                ends([](const FrameEvaluation& e) { return e.intersections.pairs; })},
+               {"min_angle", ends([](const FrameEvaluation& e) { return e.angles.min_degrees; })},
+               {"p1_angle", ends([](const FrameEvaluation& e) { return e.angles.p1_degrees; })}};
   return s;
 }
 
@@ -141,7 +140,8 @@ std::vector<Plot> plots(const MorphEvaluation& ev) {
   std::vector<Plot> out(std::size(kCurves));
   out[0] = {"Volume", "t", "volume", {}, false};
   out[0].series = {
-      series(ev, "frame", [](const FrameEvaluation& e) { return e.shape.closed ? e.shape.volume : NAN; }),
+      series(ev, "frame",
+             [](const FrameEvaluation& e) { return e.shape.closed ? e.shape.volume : NAN; }),
       series(ev, "straight blend of the ends",
              [](const FrameEvaluation& e) { return e.volume_blend.value_or(NAN); })};
   out[1] = {"Area", "t", "area", {}, false};
@@ -183,7 +183,8 @@ nlohmann::json evaluation_json(const MorphEvaluation& evaluation) {
   out["per_frame"] = nlohmann::json::array();
   for (const FrameEvaluation& e : evaluation.frames) {
     out["per_frame"].push_back(frame_json(e));
-    if (evaluation.face_pairs_kept) out["per_frame"].back()["intersecting_faces"] = e.intersections.face_pairs;
+    if (evaluation.face_pairs_kept)
+      out["per_frame"].back()["intersecting_faces"] = e.intersections.face_pairs;
   }
   return out;
 }
@@ -209,8 +210,8 @@ void write_evaluation(const MorphEvaluation& evaluation, const fs::path& json_fi
   std::vector<fs::path> temporaries;
   try {
     for (const auto& [file, bytes] : outputs) {
-      const fs::path temporary =
-          file.parent_path() / (".tmp-" + std::to_string(::getpid()) + "-" + file.filename().string());
+      const fs::path temporary = file.parent_path() / (".tmp-" + std::to_string(::getpid()) + "-" +
+                                                       file.filename().string());
       cleanups.push_back(std::make_unique<RemoveOnInterrupt>(temporary));
       temporaries.push_back(temporary);
       write_bytes(temporary, bytes);

@@ -18,8 +18,7 @@ std::vector<double> listed_times(const fs::path& stats_file, std::string& method
   std::ifstream in(stats_file);
   if (!in) throw InputError(stats_file, "not found (not a metamorph morph output folder?)");
   const nlohmann::json stats = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (stats.is_discarded() || !stats.is_object())
-    throw InputError(stats_file, "not valid JSON");
+  if (stats.is_discarded() || !stats.is_object()) throw InputError(stats_file, "not valid JSON");
   if (!stats.contains("frames") || !stats["frames"].is_array())
     throw InputError(stats_file, "has no \"frames\" list");
   std::vector<double> times;
@@ -62,8 +61,8 @@ MorphFolder open_morph_folder(const fs::path& dir) {
     throw InputError(dir / "stats.json", "lists fewer than two frames (nothing to evaluate)");
   for (std::size_t k = 1; k < folder.frames.size(); ++k)
     if (folder.frames[k].t == folder.frames[k - 1].t)
-      throw InputError(dir / "stats.json", "lists two frames at t = " +
-                                               format_double(folder.frames[k].t));
+      throw InputError(dir / "stats.json",
+                       "lists two frames at t = " + format_double(folder.frames[k].t));
   if (fs::is_regular_file(dir / "morph.morph")) folder.morph_file = dir / "morph.morph";
   return folder;
 }

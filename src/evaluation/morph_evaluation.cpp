@@ -39,9 +39,8 @@ FrameEvaluation measure_frame(const FrameFile& file, const TriangleMesh& mesh,
   e.intersections = find_self_intersections(mesh, file.file);
   if (rest.source != RestSource::none) {
     e.distortion = measure_distortion(mesh, rest.rest_positions(k, file.t));
-    const std::vector<Vec3> expected =
-        expected_normals(mesh, rest.rest_positions(k, 0.0), rest.rest_positions(k, 1.0),
-                         rest.motion->frame(file.t));
+    const std::vector<Vec3> expected = expected_normals(
+        mesh, rest.rest_positions(k, 0.0), rest.rest_positions(k, 1.0), rest.motion->frame(file.t));
     e.census = census_intersections(mesh, e.intersections.face_pairs, expected);
   }
   if (!keep_face_pairs) e.intersections.face_pairs = {};

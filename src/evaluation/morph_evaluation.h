@@ -46,8 +46,8 @@ struct FrameEvaluation {
 struct MorphEvaluation {
   std::filesystem::path dir;
   RestSource rest = RestSource::none;
-  bool ends_present = false;  ///< frames at t = 0 and t = 1 (the blends need them)
-  double diagonal = 0.0;      ///< larger bounding-box diagonal of the first and last frame
+  bool ends_present = false;     ///< frames at t = 0 and t = 1 (the blends need them)
+  double diagonal = 0.0;         ///< larger bounding-box diagonal of the first and last frame
   bool face_pairs_kept = false;  ///< EvaluationOptions::keep_face_pairs
   std::vector<FrameEvaluation> frames;  ///< in increasing t
 };

@@ -47,8 +47,8 @@ RestShapes from_morph_file(const MorphFolder& folder, const std::vector<Triangle
   for_each_frame(loaded.morph, times, options, threads, [&](std::size_t k, Frame&& frame) {
     check_same_frame(folder.frames[k], meshes[k], frame);
     const auto count = static_cast<int>(loaded.morph.vertices.size());
-    const auto crossings = static_cast<std::size_t>(
-        std::count(frame.morph_ids.begin(), frame.morph_ids.end(), -1));
+    const auto crossings =
+        static_cast<std::size_t>(std::count(frame.morph_ids.begin(), frame.morph_ids.end(), -1));
     for (int id : frame.morph_ids)
       if (id < -1 || id >= count) throw InternalError("a frame vertex without a morph vertex");
     if (crossings != frame.crossing_terms.size())
@@ -94,7 +94,8 @@ std::vector<Vec3> RestShapes::rest_positions(std::size_t frame, double t) const 
       continue;
     }
     Vec3 at = Vec3::Zero();
-    for (const OverlayTerm& term : crossing_terms[frame][crossing++]) at += term.weight * end[term.vertex];
+    for (const OverlayTerm& term : crossing_terms[frame][crossing++])
+      at += term.weight * end[term.vertex];
     out.push_back(at);
   }
   return out;

@@ -17,8 +17,8 @@
 
 #include "evaluation/frame_folder.h"
 #include "frames/overlay_glide.h"
-#include "transform/motion_plan.h"
 #include "mesh/triangle_mesh.h"
+#include "transform/motion_plan.h"
 
 namespace metamorph {
 

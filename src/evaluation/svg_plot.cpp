@@ -15,10 +15,14 @@ const char* const kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#94
 std::string escape(const std::string& text) {
   std::string out;
   for (char c : text) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else out += c;
+    if (c == '<')
+      out += "&lt;";
+    else if (c == '>')
+      out += "&gt;";
+    else if (c == '&')
+      out += "&amp;";
+    else
+      out += c;
   }
   return out;
 }
@@ -69,13 +73,13 @@ void axes(std::ostringstream& svg, const Plot& plot, const Range& x, const Range
         << kTop + h + 5 << "' stroke='#444'/><text x='" << px(v) << "' y='" << kTop + h + 18
         << "' text-anchor='middle'>" << number(v) << "</text>\n";
   for (double v : ticks(y.lo, y.hi))
-    svg << "<line x1='" << kLeft << "' y1='" << py(v) << "' x2='" << kLeft + w << "' y2='"
-        << py(v) << "' stroke='#ddd'/><text x='" << kLeft - 6 << "' y='" << py(v) + 4
+    svg << "<line x1='" << kLeft << "' y1='" << py(v) << "' x2='" << kLeft + w << "' y2='" << py(v)
+        << "' stroke='#ddd'/><text x='" << kLeft - 6 << "' y='" << py(v) + 4
         << "' text-anchor='end'>" << number(v) << "</text>\n";
   svg << "<text x='" << kLeft + w / 2 << "' y='" << kHeight - 12 << "' text-anchor='middle'>"
       << escape(plot.x_label) << "</text>\n"
-      << "<text transform='translate(16," << kTop + h / 2
-      << ") rotate(-90)' text-anchor='middle'>" << escape(plot.y_label) << "</text>\n"
+      << "<text transform='translate(16," << kTop + h / 2 << ") rotate(-90)' text-anchor='middle'>"
+      << escape(plot.y_label) << "</text>\n"
       << "<text x='" << kWidth / 2 << "' y='22' text-anchor='middle' font-weight='bold'>"
       << escape(plot.title) << "</text>\n";
 }

@@ -71,8 +71,8 @@ std::vector<Vec3> target_surface_normals(const SurfaceMorph& morph,
     for (int t = 0; t < tri.triangle_capacity(); ++t) {
       if (!tri.is_alive(t)) continue;
       const Face& f = tri.triangle(t).v;
-      const Vec3 n =
-          (point(global[f[1]]) - point(global[f[0]])).cross(point(global[f[2]]) - point(global[f[0]]));
+      const Vec3 n = (point(global[f[1]]) - point(global[f[0]]))
+                         .cross(point(global[f[2]]) - point(global[f[0]]));
       for (int k = 0; k < 3; ++k) {
         normal[global[f[k]]] += n;
         placed[global[f[k]]] = 1;
@@ -157,7 +157,8 @@ void ArapCarrier::make_face(CarrierFace& f, const std::vector<Vec3>* target_norm
                                   global_rotation_.toRotationMatrix() * from.col(2));
   bool reoriented = false;
   if (target_normals) {
-    const Vec3 n = (*target_normals)[f.v[0]] + (*target_normals)[f.v[1]] + (*target_normals)[f.v[2]];
+    const Vec3 n =
+        (*target_normals)[f.v[0]] + (*target_normals)[f.v[1]] + (*target_normals)[f.v[2]];
     if (to.col(2).dot(n) < 0.0) {  // a chord turned against the target surface
       to.col(2) = -to.col(2);
       reoriented = true;
@@ -204,9 +205,8 @@ void ArapCarrier::make_turns_consistent() {
         if (f != g) neighbours[f].push_back(g);
   std::vector<int> order(faces_.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return faces_[a].turn.norm() < faces_[b].turn.norm();
-  });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return faces_[a].turn.norm() < faces_[b].turn.norm(); });
   std::vector<char> done(faces_.size(), 0);
   std::queue<int> queue;
   for (int seed : order) {
@@ -224,7 +224,8 @@ void ArapCarrier::make_turns_consistent() {
         if (!(angle > 0.0)) continue;
         const Vec3 full_turn = faces_[g].turn * (2.0 * M_PI / angle);
         Vec3 best = faces_[g].turn;
-        for (const Vec3& other : {Vec3(faces_[g].turn - full_turn), Vec3(faces_[g].turn + full_turn)})
+        for (const Vec3& other :
+             {Vec3(faces_[g].turn - full_turn), Vec3(faces_[g].turn + full_turn)})
           if ((other - faces_[f].turn).norm() < (best - faces_[f].turn).norm()) best = other;
         faces_[g].turn = best;
       }
@@ -232,8 +233,8 @@ void ArapCarrier::make_turns_consistent() {
   }
 }
 
-Eigen::Matrix3d ArapCarrier::face_rotation(const CarrierFace& f,
-                                                 const Eigen::Matrix3d& global, double s) const {
+Eigen::Matrix3d ArapCarrier::face_rotation(const CarrierFace& f, const Eigen::Matrix3d& global,
+                                           double s) const {
   const double angle = f.turn.norm();
   if (!(angle > 0.0)) return global;
   return global * Eigen::AngleAxisd(s * angle, f.turn / angle).toRotationMatrix();
@@ -287,8 +288,8 @@ void ArapCarrier::factorize() {
   laplacian.setFromTriplets(entries.begin(), entries.end());
   solver_.compute(laplacian);
   if (solver_.info() != Eigen::Success)
-    throw InternalError("the carrier's Laplacian for the arap trajectories is not positive definite");
-
+    throw InternalError(
+        "the carrier's Laplacian for the arap trajectories is not positive definite");
 }
 
 std::vector<Vec3> ArapCarrier::fit(double s) const {
@@ -315,7 +316,8 @@ std::vector<Vec3> ArapCarrier::fit(double s) const {
     mean[component_[c]] += p[c];
   }
   for (std::size_t k = 0; k < mean.size(); ++k)
-    mean[k] = (1.0 - s) * centroid_source_[k] + s * centroid_target_[k] - mean[k] / component_size_[k];
+    mean[k] =
+        (1.0 - s) * centroid_source_[k] + s * centroid_target_[k] - mean[k] / component_size_[k];
   for (int c = 0; c < nc; ++c) p[c] += mean[component_[c]];
   return p;
 }
@@ -349,7 +351,8 @@ void ArapCarrier::place_free_vertices(const SurfaceMorph& morph,
       }
       p.source_offset = morph_source_[g] - base_source;
       const double size = std::exp(f.log_stretch.sum() / 3.0);
-      p.target_offset = face_rotation(f, global, 1.0).transpose() * (morph_target_[g] - base_target) / size;
+      p.target_offset =
+          face_rotation(f, global, 1.0).transpose() * (morph_target_[g] - base_target) / size;
       placed[g] = 1;
     }
   }

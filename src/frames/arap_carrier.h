@@ -83,18 +83,20 @@ class ArapCarrier {
   void make_face(CarrierFace& f, const std::vector<Vec3>* target_normals);
   void make_turns_consistent();
   void factorize();
-  Eigen::Matrix3d face_rotation(const CarrierFace& f, const Eigen::Matrix3d& global, double s) const;
+  Eigen::Matrix3d face_rotation(const CarrierFace& f, const Eigen::Matrix3d& global,
+                                double s) const;
   /// The least-squares fit at s (carrier vertices, centroids on their straight lines).
   std::vector<Vec3> fit(double s) const;
-  void place_free_vertices(const SurfaceMorph& morph, const std::vector<Triangulation>& connectivity,
+  void place_free_vertices(const SurfaceMorph& morph,
+                           const std::vector<Triangulation>& connectivity,
                            const std::vector<std::vector<int>>& face_of_triangle);
 
   std::vector<int> carrier_vertex_;  ///< carrier index -> global morph vertex
   std::vector<int> carrier_of_;      ///< global morph vertex -> carrier index, or -1
   std::vector<CarrierFace> faces_;
-  std::vector<Vec3> source_, target_;     ///< carrier vertices' end points
-  std::vector<int> component_;       ///< carrier index -> connected component
-  std::vector<int> unknown_;         ///< carrier index -> row of the reduced system, or -1
+  std::vector<Vec3> source_, target_;  ///< carrier vertices' end points
+  std::vector<int> component_;         ///< carrier index -> connected component
+  std::vector<int> unknown_;           ///< carrier index -> row of the reduced system, or -1
   std::vector<Vec3> centroid_source_, centroid_target_;
   std::vector<int> component_size_;
   Eigen::Quaterniond global_rotation_ = Eigen::Quaterniond::Identity();

@@ -74,17 +74,19 @@ Frame FrameBuilder::frame_at(double t, const Vec3* shaped) {
   Frame out;
   out.t = t;
   if (options_.second_pass)
-    out.second_pass_swaps = second_pass_edge_swap(frame, problem_, t, positions,
-                                                  options_.second_pass_criterion,
-                                                  glides.empty() ? nullptr : &frozen);
+    out.second_pass_swaps =
+        second_pass_edge_swap(frame, problem_, t, positions, options_.second_pass_criterion,
+                              glides.empty() ? nullptr : &frozen);
   // The glides' moving points, from the positions before any of them is moved.
   std::vector<Vec3> point_at;
   for (const OverlayGlide* g : glides) {
     const double l = overlay_weight(*g, t);
     for (const OverlayPoint& p : overlays_->points_of(*g)) {
       Vec3 a = Vec3::Zero(), b = Vec3::Zero();
-      for (const OverlayTerm& term : overlays_->old_terms(p)) a += term.weight * positions[term.vertex];
-      for (const OverlayTerm& term : overlays_->new_terms(p)) b += term.weight * positions[term.vertex];
+      for (const OverlayTerm& term : overlays_->old_terms(p))
+        a += term.weight * positions[term.vertex];
+      for (const OverlayTerm& term : overlays_->new_terms(p))
+        b += term.weight * positions[term.vertex];
       point_at.push_back((1.0 - l) * a + l * b);
     }
   }
@@ -149,8 +151,7 @@ Frame FrameBuilder::frame_at(double t, const Vec3* shaped) {
   if (options_.second_pass && options_.flat_overlay_swaps && !overlay_faces.empty() &&
       options_.second_pass_criterion == SecondPassCriterion::smallest_angle)
     out.overlay_swaps = swap_flat_overlay_edges(
-        overlay_faces,
-        [&](int label) { return label >= 0 ? positions[label] : point_at[~label]; },
+        overlay_faces, [&](int label) { return label >= 0 ? positions[label] : point_at[~label]; },
         [&](int a, int b) { return frame.find_edge(a, b).has_value(); });
   for (const Face& f : overlay_faces) {
     Face face;

@@ -24,7 +24,7 @@ struct Frame {
   double t = 0.0;
   TriangleMesh mesh;
   int second_pass_swaps = 0;
-  int overlay_swaps = 0;   ///< swaps among the overlay faces (frames/overlay_swap.h)
+  int overlay_swaps = 0;  ///< swaps among the overlay faces (frames/overlay_swap.h)
   /// morph vertex id of each output vertex (frame vertex i is morph vertex ids[i]); -1 for the
   /// crossing vertices of overlay glides (frames/overlay_glide.h), which come last
   std::vector<int> morph_ids;

@@ -38,7 +38,8 @@ class Writer {
   void put(const T& value) {
     static_assert(std::is_trivially_copyable_v<T>);
     // (A store into reserved space: an insert or resize per field was ~1/4 of the image's cost.)
-    if (size_ + sizeof(T) > bytes_.size()) bytes_.resize(std::max<std::size_t>(2 * bytes_.size(), 4096));
+    if (size_ + sizeof(T) > bytes_.size())
+      bytes_.resize(std::max<std::size_t>(2 * bytes_.size(), 4096));
     std::memcpy(bytes_.data() + size_, &value, sizeof(T));
     size_ += sizeof(T);
   }

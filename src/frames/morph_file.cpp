@@ -3,6 +3,7 @@
 #include "frames/morph_file.h"
 
 #include <unistd.h>
+#include <zstd.h>
 
 #include <algorithm>
 #include <bit>
@@ -10,14 +11,12 @@
 #include <cstring>
 #include <fstream>
 #include <future>
-#include <optional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <system_error>
 #include <thread>
 #include <vector>
-
-#include <zstd.h>
 
 #include "core/errors.h"
 #include "core/output_files.h"
@@ -206,9 +205,9 @@ std::vector<char> compress_image(const std::vector<char>& image, std::uint32_t v
   if (context == nullptr) throw std::bad_alloc();
   ZSTD_CCtx_setParameter(context, ZSTD_c_compressionLevel, kZstdLevel);
   ZSTD_CCtx_setParameter(context, ZSTD_c_checksumFlag, 1);
-  const std::size_t size = ZSTD_compress2(context, out.data() + kCompressedHeader,
-                                          out.size() - kCompressedHeader, image.data(),
-                                          image.size());
+  const std::size_t size =
+      ZSTD_compress2(context, out.data() + kCompressedHeader, out.size() - kCompressedHeader,
+                     image.data(), image.size());
   ZSTD_freeCCtx(context);
   // With a buffer of ZSTD_compressBound bytes compression cannot fail but for lack of memory.
   if (ZSTD_isError(size)) throw std::bad_alloc();
@@ -257,8 +256,7 @@ std::vector<char> decompress_image(const fs::path& file, const std::vector<char>
   return image;
 }
 
-LoadedMorph parse_image(const fs::path& file, const std::vector<char>& bytes,
-                        bool verify_checksum);
+LoadedMorph parse_image(const fs::path& file, const std::vector<char>& bytes, bool verify_checksum);
 
 }  // namespace
 
@@ -313,9 +311,8 @@ std::shared_ptr<const MotionPlan> read_options(Reader& r, const fs::path& file,
   options.second_pass = flags & 1u;
   options.geomorph = flags & 2u;
   options.relax_folds = flags & 16u;
-  options.second_pass_criterion = version >= 3 && (flags & 4u)
-                                      ? SecondPassCriterion::smallest_angle
-                                      : SecondPassCriterion::aspect_ratio;
+  options.second_pass_criterion = version >= 3 && (flags & 4u) ? SecondPassCriterion::smallest_angle
+                                                               : SecondPassCriterion::aspect_ratio;
   options.geomorph_window = r.get<double>();
   MotionPlan motion;
   const auto interpolation = r.get<std::uint32_t>();
@@ -481,7 +478,8 @@ std::vector<OverlayGlides> read_overlays(Reader& r, const SurfaceMorph& morph,
           label = r.get<std::int32_t>();
           const bool crossing = label < 0 && ~label < static_cast<int>(g.point_count) &&
                                 o.points[g.first_point + ~label].vertex < 0;
-          if (label >= nv || (label < 0 && !crossing)) r.fail("an overlay face label is out of range");
+          if (label >= nv || (label < 0 && !crossing))
+            r.fail("an overlay face label is out of range");
         }
         o.faces.push_back(f);
       }
@@ -489,7 +487,6 @@ std::vector<OverlayGlides> read_overlays(Reader& r, const SurfaceMorph& morph,
   }
   return out;
 }
-
 
 /// An image (version 1, 3, 4, 5 or 6): header, fields, checksum (docs/morph-file.md).
 LoadedMorph parse_image(const fs::path& file, const std::vector<char>& bytes,
@@ -533,11 +530,11 @@ LoadedMorph parse_image(const fs::path& file, const std::vector<char>& bytes,
   try {
     // Replaying every log once validates the triangle ids it refers to (and builds the glides;
     // files before version 4 have no overlay glides, so they keep their frames).
-    out.glides = compute_geomorphs(
-        morph,
-        {.window = out.options.geomorph ? out.options.geomorph_window : 0.0,
-         .overlays = has_overlays},
-        std::move(overlays));
+    out.glides =
+        compute_geomorphs(morph,
+                          {.window = out.options.geomorph ? out.options.geomorph_window : 0.0,
+                           .overlays = has_overlays},
+                          std::move(overlays));
   } catch (const std::exception& e) {
     throw InputError(file, std::string("corrupt morph file (its operation log does not replay: ") +
                                e.what() + ")");

@@ -34,9 +34,9 @@ struct MorphFileOptions {
   bool geomorph = true;
   double geomorph_window = 0.1;
   /// 1: uncompressed, 2: zstd-compressed (both: the aspect-ratio second pass only), 3: as 2,
-  /// with the second-pass criterion, 4: as 3, with the overlay glides (frames/overlay_glide.h), 5: as 4, arap
-  /// chords oriented by the target surface (an arap morph is written as 5 at least), 6: as 5,
-  /// the frames with flat swaps among the overlay faces
+  /// with the second-pass criterion, 4: as 3, with the overlay glides (frames/overlay_glide.h), 5:
+  /// as 4, arap chords oriented by the target surface (an arap morph is written as 5 at least), 6:
+  /// as 5, the frames with flat swaps among the overlay faces
   std::uint32_t version = kMorphFileVersion;
   /// Interior frames relaxed at their folds (frames/fold_relaxation.h; flags bit 4).
   bool relax_folds = false;
@@ -45,7 +45,7 @@ struct MorphFileOptions {
 struct LoadedMorph {
   SurfaceMorph morph;
   MorphFileOptions options;
-  SurfaceGeomorph glides;  ///< recomputed when options.geomorph
+  SurfaceGeomorph glides;                                 ///< recomputed when options.geomorph
   std::shared_ptr<const ShapeTrajectories> trajectories;  ///< Interpolation::arap: recomputed
 
   /// The frame at time t, identical to the one `metamorph morph` wrote for it.

@@ -57,8 +57,8 @@ int swap_flat_overlay_edges(std::vector<Face>& faces, const std::function<Vec3(i
     const int y = faces[g][(j + 2) % 3];
     if (face_of.count(key(x, y)) || face_of.count(key(y, x))) return false;
     const Vec3 px = position(x), pa = position(a), py = position(y), pb = position(b);
-    const double after = std::min(smallest_angle_quality(px, pa, py),
-                                  smallest_angle_quality(px, py, pb));
+    const double after =
+        std::min(smallest_angle_quality(px, pa, py), smallest_angle_quality(px, py, pb));
     if (!(after > before * (1.0 + 1e-9) + 1e-15)) return false;
     if (!is_consistent_swap(px, pa, py, pb) || !is_flat_swap(px, pa, py, pb, kOverlayFlatness))
       return false;

@@ -78,10 +78,12 @@ double group_jump(const std::vector<Point2>& domain, MotionAt& motion, const Sta
   vertices_of(g.new_faces, s.new_v);
   const std::vector<int>&old_v = s.old_v, &new_v = s.new_v;
   auto removed = [&](int v) { return !std::binary_search(new_v.begin(), new_v.end(), v); };
-  auto before = [&](int v) { return removed(v) ? motion.position_before_removal(v) : motion.position(v); };
+  auto before = [&](int v) {
+    return removed(v) ? motion.position_before_removal(v) : motion.position(v);
+  };
   auto after = [&](int v) { return motion.position(v); };
-  auto surface = [&](const std::vector<Face>& faces, const Point2& p, auto&& at)
-      -> std::optional<Vec3> {
+  auto surface = [&](const std::vector<Face>& faces, const Point2& p,
+                     auto&& at) -> std::optional<Vec3> {
     const auto f = face_holding(domain, faces, p);
     if (!f) return std::nullopt;
     const auto w = barycentric_weights(domain[(*f)[0]], domain[(*f)[1]], domain[(*f)[2]], p);
@@ -90,10 +92,12 @@ double group_jump(const std::vector<Point2>& domain, MotionAt& motion, const Sta
   double jump = 0.0;
   for (int v : old_v)
     if (removed(v))
-      if (const auto q = surface(g.new_faces, domain[v], after)) jump = std::max(jump, (before(v) - *q).norm());
+      if (const auto q = surface(g.new_faces, domain[v], after))
+        jump = std::max(jump, (before(v) - *q).norm());
   for (int v : new_v)
     if (!std::binary_search(old_v.begin(), old_v.end(), v))
-      if (const auto q = surface(g.old_faces, domain[v], before)) jump = std::max(jump, (after(v) - *q).norm());
+      if (const auto q = surface(g.old_faces, domain[v], before))
+        jump = std::max(jump, (after(v) - *q).norm());
   edges_only_on_one_side(g, s);
   for (const auto& [p, q] : s.old_e)
     for (const auto& [x, y] : s.new_e) {
@@ -108,9 +112,8 @@ double group_jump(const std::vector<Point2>& domain, MotionAt& motion, const Sta
 
 /// The operations of one stamp, log entries [first, end), applied to `replay` and grouped into
 /// s.groups[0, s.used). `marked`: triangles an overlay glide ending at the stamp replaces.
-void apply_stamp(const OperationLog& log, std::size_t first, std::size_t end,
-                 Triangulation& replay, const std::vector<char>& marked,
-                 std::vector<int>& made_by, StampScratch& s) {
+void apply_stamp(const OperationLog& log, std::size_t first, std::size_t end, Triangulation& replay,
+                 const std::vector<char>& marked, std::vector<int>& made_by, StampScratch& s) {
   const std::size_t n = end - first;
   s.parent.resize(n);
   for (std::size_t k = 0; k < n; ++k) s.parent[k] = static_cast<int>(k);

@@ -39,8 +39,8 @@ bool is_flat_swap(const Vec3& x, const Vec3& p, const Vec3& y, const Vec3& q, do
   const D3 old_diagonal = minus(q, p), new_diagonal = minus(y, x);
   const D3 normal = cross(old_diagonal, new_diagonal);
   const double height = std::abs(dot(minus(x, p), normal));  // times |normal|
-  return height <= flatness * (std::sqrt(dot(new_diagonal, new_diagonal)) *
-                               std::sqrt(dot(normal, normal)));
+  return height <=
+         flatness * (std::sqrt(dot(new_diagonal, new_diagonal)) * std::sqrt(dot(normal, normal)));
 }
 
 int second_pass_edge_swap(Triangulation& frame, const MorphProblem& problem, double t,
@@ -69,8 +69,7 @@ int second_pass_edge_swap(Triangulation& frame, const MorphProblem& problem, dou
   // Tries one edge; on a swap, queues the four edges of its quadrilateral.
   auto attempt = [&](Triangulation::EdgeRef e) {
     const Triangulation::Quad k = frame.quad(e);
-    if (k.other < 0 ||
-        std::min(triangle_quality_of[k.tri], triangle_quality_of[k.other]) >= narrow)
+    if (k.other < 0 || std::min(triangle_quality_of[k.tri], triangle_quality_of[k.other]) >= narrow)
       return;
     // (A flip keeps the ids of a frozen triangle's neighbours alive, so `frozen` stays valid.)
     if (frozen && ((*frozen)[k.tri] || (*frozen)[k.other])) return;

@@ -1,14 +1,13 @@
 #include "io/layout_files.h"
 
 #include <algorithm>
-
 #include <cmath>
 #include <fstream>
 #include <string>
 
 #include "core/errors.h"
-#include "io/mesh_io.h"
 #include "io/index_file.h"
+#include "io/mesh_io.h"
 
 namespace metamorph {
 namespace fs = std::filesystem;
@@ -122,17 +121,16 @@ void write_layout_files(const fs::path& folder, const PatchLayout& layout,
   const int patches = static_cast<int>(layout.patches.size());
   write_patch_ply(folder / "source_patches.ply", source, layout.source_face_patch);
   write_patch_ply(folder / "target_patches.ply", target, layout.target_face_patch);
-  write_patch_obj(folder / "source_patches.obj", source, layout.source_face_patch,
-                  patches);
-  write_patch_obj(folder / "target_patches.obj", target, layout.target_face_patch,
-                  patches);
+  write_patch_obj(folder / "source_patches.obj", source, layout.source_face_patch, patches);
+  write_patch_obj(folder / "target_patches.obj", target, layout.target_face_patch, patches);
   write_paths_obj(folder / "source_paths.obj", source, layout.source_paths, layout.edges);
   write_paths_obj(folder / "target_paths.obj", target, layout.target_paths, layout.edges);
   {
     const fs::path file = folder / "layout.txt";
     std::ofstream out(file);
     // A genus-g pair cut into one 4g-gon disk has one patch whose corners are all the base.
-    const bool one_disk = layout.patches.size() == 1 && layout.patches[0][0] == layout.patches[0][1];
+    const bool one_disk =
+        layout.patches.size() == 1 && layout.patches[0][0] == layout.patches[0][1];
     // Its loops join pair 0 to itself; with boundary loops, an arc joins pair 0 to each hole's
     // pair and the hole's rim joins that pair to itself.
     const auto loops = std::count_if(layout.edges.begin(), layout.edges.end(),

@@ -3,8 +3,8 @@
 // token scanning with '#' comments, exact number parsing and printing, and polygon faces kept
 // in their place until every vertex is read.
 
-#include <charconv>
 #include <cctype>
+#include <charconv>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -75,7 +75,8 @@ bool parse_double(std::string_view token, double& value);
 bool parse_int(std::string_view token, long long& value);
 
 /// \throw InputError "FILE: line N: problem"
-[[noreturn]] void fail_line(const std::filesystem::path& path, int line, const std::string& problem);
+[[noreturn]] void fail_line(const std::filesystem::path& path, int line,
+                            const std::string& problem);
 
 /// A polygon face, triangulated once all vertices are read (an OBJ face may name vertices that
 /// come later); a placeholder face keeps its place in the face order.

@@ -1,5 +1,6 @@
 #pragma once
-// OFF (and COFF, NOFF, CNOFF): a header with counts, vertex lines, face lines (private to src/io/; io/mesh_io.h is the interface).
+// OFF (and COFF, NOFF, CNOFF): a header with counts, vertex lines, face lines (private to src/io/;
+// io/mesh_io.h is the interface).
 
 #include <filesystem>
 #include <string>
@@ -10,7 +11,8 @@
 namespace metamorph::io_detail {
 
 /// \throw InputError naming `path` and the line
-TriangleMesh read_off(const std::filesystem::path& path, std::string_view text, PendingPolygons& polygons);
+TriangleMesh read_off(const std::filesystem::path& path, std::string_view text,
+                      PendingPolygons& polygons);
 
 /// The OFF text of `mesh` (exact coordinates).
 std::string off_text(const TriangleMesh& mesh);

@@ -1,5 +1,6 @@
 #pragma once
-// STL: ascii and binary triangle soups, welded by identical coordinates (read only: STL loses connectivity) (private to src/io/; io/mesh_io.h is the interface).
+// STL: ascii and binary triangle soups, welded by identical coordinates (read only: STL loses
+// connectivity) (private to src/io/; io/mesh_io.h is the interface).
 
 #include <filesystem>
 #include <string>

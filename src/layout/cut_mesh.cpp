@@ -61,9 +61,9 @@ CutMesh cut_open(const CutMesh& in, const std::vector<std::array<int, 2>>& edges
       if (a > b || cut.count(undirected_edge_key(a, b))) continue;
       const int twin = he.find(b, a);
       if (twin < 0) continue;
-      const int g = twin / 3, j = twin % 3;  // g holds b -> a at corner j
-      unite(3 * f + i, 3 * g + (j + 1) % 3);                  // the corners at a
-      unite(3 * f + (i + 1) % 3, 3 * g + j);                  // the corners at b
+      const int g = twin / 3, j = twin % 3;   // g holds b -> a at corner j
+      unite(3 * f + i, 3 * g + (j + 1) % 3);  // the corners at a
+      unite(3 * f + (i + 1) % 3, 3 * g + j);  // the corners at b
     }
   CutMesh out;
   std::vector<int> id(parent.size(), -1);
@@ -85,7 +85,7 @@ int split_edges(TriangleMesh& mesh, std::vector<std::array<int, 2>> edges) {
   std::sort(edges.begin(), edges.end());
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
   int count = 0;
-  const HalfEdges he = half_edges(mesh);  // of the mesh before the splits
+  const HalfEdges he = half_edges(mesh);           // of the mesh before the splits
   std::unordered_map<std::uint64_t, int> changed;  // half-edges the splits moved (-1: gone)
   auto corner_of = [&](int a, int b) {
     const auto it = changed.find(directed_edge_key(a, b));
@@ -103,7 +103,8 @@ int split_edges(TriangleMesh& mesh, std::vector<std::array<int, 2>> edges) {
     changed[directed_edge_key(p, q)] = changed[directed_edge_key(q, p)] = -1;
     for (int face : {ff, gf, mesh.num_faces() - 2, mesh.num_faces() - 1})
       for (int i = 0; i < 3; ++i)
-        changed[directed_edge_key(mesh.faces[face][i], mesh.faces[face][(i + 1) % 3])] = 3 * face + i;
+        changed[directed_edge_key(mesh.faces[face][i], mesh.faces[face][(i + 1) % 3])] =
+            3 * face + i;
     ++count;
   }
   return count;

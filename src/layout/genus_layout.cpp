@@ -83,9 +83,10 @@ std::vector<double> distances_from(const TriangleMesh& mesh,
                                    const std::vector<std::vector<int>>& adjacent, int source) {
   EdgePathSearch search(mesh.num_vertices());
   search.start(source);
-  search.run([&](int u) -> const std::vector<int>& { return adjacent[u]; },
-             [&](int u, int v, double du) { return du + (mesh.positions[u] - mesh.positions[v]).norm(); },
-             kNoBound, kNeverStop);
+  search.run(
+      [&](int u) -> const std::vector<int>& { return adjacent[u]; },
+      [&](int u, int v, double du) { return du + (mesh.positions[u] - mesh.positions[v]).norm(); },
+      kNoBound, kNeverStop);
   return std::move(search.distances());
 }
 
@@ -114,7 +115,8 @@ std::vector<int> inside_neighbours(const CappedDisk& capped, const TriangleMesh&
   const std::size_t n = capped.boundary_features.size();
   std::vector<int> out;
   for (std::size_t c = 0; c < n; ++c) {
-    const double reach = 0.5 * std::min(length(capped.arcs[(c + n - 1) % n]), length(capped.arcs[c]));
+    const double reach =
+        0.5 * std::min(length(capped.arcs[(c + n - 1) % n]), length(capped.arcs[c]));
     const std::vector<double> d = distances_from(disk, adjacent, capped.boundary_features[c]);
     int best = -1;
     for (int v = 0; v < disk.num_vertices(); ++v)
@@ -173,7 +175,8 @@ PatchLayout glue_layout(const SphereLayout& sphere, const std::vector<VertexPair
     const int a = cls[in.edges[e][0]], b = cls[in.edges[e][1]];
     if (a < 0 || b < 0) continue;  // a spoke of the cap
     std::vector<int> sp = mapped(in.source_paths[e], 0), tp = mapped(in.target_paths[e], 1);
-    const auto [it, fresh] = edge_of.insert({undirected_edge_key(a, b), static_cast<int>(out.edges.size())});
+    const auto [it, fresh] =
+        edge_of.insert({undirected_edge_key(a, b), static_cast<int>(out.edges.size())});
     if (!fresh) {  // the other copy of a loop arc: the same vertices
       const bool same = out.edges[it->second][0] == a;
       if (!same) std::reverse(sp.begin(), sp.end()), std::reverse(tp.begin(), tp.end());
@@ -231,7 +234,8 @@ std::vector<VertexPair> sphere_features(const GenusLayoutSide& source,
   }
   std::array<std::unordered_map<int, int>, 2> copy_of;  // mesh vertex -> its disk copy
   for (int s = 0; s < 2; ++s)
-    for (int v = 0; v < capped[s].disk_vertices; ++v) copy_of[s][sides[s]->system->disk.original[v]] = v;
+    for (int v = 0; v < capped[s].disk_vertices; ++v)
+      copy_of[s][sides[s]->system->disk.original[v]] = v;
   for (const VertexPair& p : inside) {
     sphere.feature_class.push_back(static_cast<int>(glued.size()));
     features.push_back({copy_of[0].at(p.source), copy_of[1].at(p.target)});
@@ -266,7 +270,8 @@ PatchLayoutOptions sphere_options(const std::array<CappedDisk, 2>& capped,
   options.feature_class = feature_class;
   options.feature_class[0] = -1;
   for (std::size_t i = 0; i < capped[0].labels.size(); ++i) {
-    options.seed_paths.push_back({0, static_cast<int>(i) + 1,
+    options.seed_paths.push_back({0,
+                                  static_cast<int>(i) + 1,
                                   {capped[0].disk_vertices, capped[0].boundary_features[i]},
                                   {capped[1].disk_vertices, capped[1].boundary_features[i]}});
     const int next = 1 + static_cast<int>((i + 1) % capped[0].labels.size());
@@ -303,12 +308,13 @@ Outcome<PatchLayout> build_genus_layout(const GenusLayoutSide& source,
   sphere.layout = std::move(*layout);
   std::array<std::vector<int>, 2> vertex_of, face_of;
   for (int s = 0; s < 2; ++s) {
-    vertex_of[s] = glue(*sides[s]->mesh, capped[s], refined[s], sides[s]->system->disk.original,
-                        face_of[s]);
+    vertex_of[s] =
+        glue(*sides[s]->mesh, capped[s], refined[s], sides[s]->system->disk.original, face_of[s]);
     if (mesh_problem(*sides[s]->mesh))
       throw InternalError("the layout's refinement split a cut loop on one side only");
     const MeshTopology t = analyze_topology(*sides[s]->mesh);
-    if (!t.boundary_loops.empty() || 2 * t.genus != static_cast<int>(sides[s]->system->loops.size()))
+    if (!t.boundary_loops.empty() ||
+        2 * t.genus != static_cast<int>(sides[s]->system->loops.size()))
       throw InternalError("the layout's refinement split a cut loop on one side only");
   }
   PatchLayout out = glue_layout(sphere, glued, vertex_of, face_of,

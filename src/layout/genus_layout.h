@@ -25,7 +25,7 @@
 namespace metamorph {
 
 struct GenusLayoutSide {
-  TriangleMesh* mesh = nullptr;       ///< the mesh the loops are on; refined in place
+  TriangleMesh* mesh = nullptr;        ///< the mesh the loops are on; refined in place
   const LoopSystem* system = nullptr;  ///< its loops and the disk they cut it into
   std::filesystem::path file;
 };
@@ -39,9 +39,9 @@ struct GenusLayoutSide {
 /// meshes have a free inside vertex there). The Failure (naming `pairs_file` as
 /// try_patch_layout does, or a mesh whose cut loop is too short) when no layout exists; the
 /// meshes are refined only when the layout succeeds.
-Outcome<PatchLayout> build_genus_layout(const GenusLayoutSide& source, const GenusLayoutSide& target,
-                                        const std::vector<VertexPair>& inside,
-                                        bool sector_corners,
+Outcome<PatchLayout> build_genus_layout(const GenusLayoutSide& source,
+                                        const GenusLayoutSide& target,
+                                        const std::vector<VertexPair>& inside, bool sector_corners,
                                         const std::filesystem::path& pairs_file);
 
 }  // namespace metamorph

@@ -55,16 +55,17 @@ std::vector<int> hole_arc(const CutMesh& cut, const LoopSystem& system,
     if (std::find(labels.begin(), labels.end(), l) != labels.end())
       search.start(copy), start[copy] = 1, label_of[copy] = l;
   const auto adj = neighbours(m);
-  const int reached = search.run(
-      [&](int u) -> const std::vector<int>& { return adj[u]; },
-      [&](int u, int v, double d) {
-        if (on_rim[u] || (boundary[v] && !on_rim[v]) || (start[u] && on_rim[v]))
-          return EdgePathSearch::kUnreached;
-        double cost = (m.positions[u] - m.positions[v]).norm();
-        if (factor) cost *= 1.0 + 0.5 * ((*factor)[cut.original[u]] + (*factor)[cut.original[v]]);
-        return d + cost;
-      },
-      kNoBound, [&](double, int v) { return on_rim[v] != 0; });
+  const int reached =
+      search.run([&](int u) -> const std::vector<int>& { return adj[u]; },
+                 [&](int u, int v, double d) {
+                   if (on_rim[u] || (boundary[v] && !on_rim[v]) || (start[u] && on_rim[v]))
+                     return EdgePathSearch::kUnreached;
+                   double cost = (m.positions[u] - m.positions[v]).norm();
+                   if (factor)
+                     cost *= 1.0 + 0.5 * ((*factor)[cut.original[u]] + (*factor)[cut.original[v]]);
+                   return d + cost;
+                 },
+                 kNoBound, [&](double, int v) { return on_rim[v] != 0; });
   if (reached < 0) return {};
   std::vector<int> arc = search.path_to(reached);
   label = label_of[arc.front()];
@@ -98,8 +99,10 @@ bool read_word(DiskCut& out, const LoopSystem& system, const std::vector<int>& h
     int found = 0;
     for (int j = 0; j < static_cast<int>(out.paths.size()); ++j) {
       const auto& p = out.paths[j];
-      if (p.front() == c && p[1] == w) out.word.push_back({j, 1}), ++found;
-      else if (out.glued[j] && p.back() == c && p[p.size() - 2] == w) out.word.push_back({j, -1}), ++found;
+      if (p.front() == c && p[1] == w)
+        out.word.push_back({j, 1}), ++found;
+      else if (out.glued[j] && p.back() == c && p[p.size() - 2] == w)
+        out.word.push_back({j, -1}), ++found;
     }
     if (found != 1) return false;
   }
@@ -120,8 +123,8 @@ DiskCut loop_disk(const LoopSystem& system) {
 }
 
 Outcome<DiskCut> cut_holes(TriangleMesh& mesh, const LoopSystem& system,
-                           const std::vector<std::vector<int>>& rims,
-                           const HoleArcOptions& options, const std::filesystem::path& file) {
+                           const std::vector<std::vector<int>>& rims, const HoleArcOptions& options,
+                           const std::filesystem::path& file) {
   const int holes = static_cast<int>(rims.size());
   DiskCut out;
   out.base = system.base;
@@ -145,14 +148,15 @@ Outcome<DiskCut> cut_holes(TriangleMesh& mesh, const LoopSystem& system,
     std::vector<int> arc =
         hole_arc(cut, system, labels, rims[hole], end, factor.empty() ? nullptr : &factor, label);
     if (arc.size() < 3 && end >= 0)  // that rim vertex has no room: any of the rim
-      arc = hole_arc(cut, system, labels, rims[hole], -1, factor.empty() ? nullptr : &factor, label);
+      arc =
+          hole_arc(cut, system, labels, rims[hole], -1, factor.empty() ? nullptr : &factor, label);
     // A strip without inner vertices between two cuts (or a cut and a rim) in the way: split
     // the edges across such strips, a few rounds.
     for (int round = 0; arc.size() < 3 && round < 3; ++round) {
       if (split_edges(mesh, chords(cut_along(mesh, out.paths))) == 0) break;
       if (!factor.empty()) factor = guide_factor(mesh, options.images[l]);
-      arc = hole_arc(cut_along(mesh, out.paths), system, labels, rims[hole],
-                     -1, factor.empty() ? nullptr : &factor, label);
+      arc = hole_arc(cut_along(mesh, out.paths), system, labels, rims[hole], -1,
+                     factor.empty() ? nullptr : &factor, label);
     }
     if (arc.size() < 3)
       return Failure{file, "no arc from vertex " + std::to_string(system.base) +
@@ -172,7 +176,8 @@ Outcome<DiskCut> cut_holes(TriangleMesh& mesh, const LoopSystem& system,
   // map: split such edges (their midpoints are inside) until there is none.
   for (int round = 0;; ++round) {
     out.disk = cut_along(mesh, out.paths);
-    if (!read_word(out, system, hole_ends)) throw InternalError("the arcs did not cut the holed surface into a disk");
+    if (!read_word(out, system, hole_ends))
+      throw InternalError("the arcs did not cut the holed surface into a disk");
     const BoundaryLayout layout = make_boundary_layout(
         out.disk.mesh, analyze_topology(out.disk.mesh).boundary_loops[0], out.corners);
     const auto dividing = find_dividing_edge(out.disk.mesh, layout);
@@ -181,8 +186,9 @@ Outcome<DiskCut> cut_holes(TriangleMesh& mesh, const LoopSystem& system,
     split_edges(mesh, {{out.disk.original[(*dividing)[0]], out.disk.original[(*dividing)[1]]}});
   }
   if (options.follow && out.word != options.follow->word)
-    return Failure{file, "its handles and holes cannot be matched to the other mesh's (the cuts "
-                         "give a different polygon)"};
+    return Failure{file,
+                   "its handles and holes cannot be matched to the other mesh's (the cuts "
+                   "give a different polygon)"};
   return out;
 }
 
@@ -213,7 +219,8 @@ TriangleMesh uncap(const TriangleMesh& capped, int open_vertices, int cones, Loo
   };
   TriangleMesh out;
   for (int v = 0; v < capped.num_vertices(); ++v)
-    if (v < open_vertices || v >= open_vertices + cones) out.positions.push_back(capped.positions[v]);
+    if (v < open_vertices || v >= open_vertices + cones)
+      out.positions.push_back(capped.positions[v]);
   for (const Face& f : capped.faces) {
     if (std::any_of(f.begin(), f.end(),
                     [&](int v) { return v >= open_vertices && v < open_vertices + cones; }))

@@ -60,8 +60,8 @@ struct HoleArcOptions {
 /// \return the Failure naming `file` when a hole cannot be reached by an arc or the followed
 ///         word cannot be matched.
 Outcome<DiskCut> cut_holes(TriangleMesh& mesh, const LoopSystem& system,
-                           const std::vector<std::vector<int>>& rims,
-                           const HoleArcOptions& options, const std::filesystem::path& file);
+                           const std::vector<std::vector<int>>& rims, const HoleArcOptions& options,
+                           const std::filesystem::path& file);
 
 }  // namespace metamorph
 

@@ -137,16 +137,19 @@ std::optional<std::vector<int>> MeshSide::trace(int fa, int wa, int fb, int wb,
     const double step = step_length_[rings_.offset(v) + i];
     return u != b && (flags_[u] & kCrowded) ? step * (1.0 + kCrowdingPenalty) : step;
   };
-  search_.expand(a, 0.0, neighbours, [&](int, int u, double d, int i) {
-    const double du = d + cost(a, u, i);
-    if (u == b) {
-      if (leaves_ok(b) && enters_ok(a) && !path_edges_.contains(undirected_edge_key(a, b)) &&
-          du < best)
-        best = du, best_last = a;
-      return kInf;
-    }
-    return (flags_[u] & (kBlocked | kAvoided)) || !leaves_ok(u) ? kInf : du;
-  }, bound);
+  search_.expand(
+      a, 0.0, neighbours,
+      [&](int, int u, double d, int i) {
+        const double du = d + cost(a, u, i);
+        if (u == b) {
+          if (leaves_ok(b) && enters_ok(a) && !path_edges_.contains(undirected_edge_key(a, b)) &&
+              du < best)
+            best = du, best_last = a;
+          return kInf;
+        }
+        return (flags_[u] & (kBlocked | kAvoided)) || !leaves_ok(u) ? kInf : du;
+      },
+      bound);
   search_.run(
       neighbours,
       [&](int v, int u, double d, int i) {

@@ -14,8 +14,8 @@
 #include <vector>
 
 #include "layout/mesh_paths.h"
-#include "mesh/edge_path_search.h"
 #include "layout/patch_layout.h"
+#include "mesh/edge_path_search.h"
 #include "mesh/mesh_topology.h"
 #include "mesh/triangle_mesh.h"
 
@@ -134,7 +134,7 @@ class MeshSide {
   std::vector<double> step_length_;
   std::vector<std::vector<int>> paths_;
   std::unordered_set<std::uint64_t> path_edges_;
-  EdgePathSearch search_;  ///< reused by every trace (reset by the vertices it reached)
+  EdgePathSearch search_;     ///< reused by every trace (reset by the vertices it reached)
   VertexFaces vertex_faces_;  // faces around each vertex, as of the last rebuild
   std::unordered_map<int, std::vector<int>> faces_since_rebuild_;  // faces a split touched
   int steiner_ = 0;

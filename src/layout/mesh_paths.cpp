@@ -54,9 +54,10 @@ namespace {
 void search_from(const TriangleMesh& mesh, const VertexRings& rings, std::span<const int> sources,
                  EdgePathSearch& search) {
   for (int s : sources) search.start(s);
-  search.run([&](int v) { return rings.ring(v); },
-             [&](int v, int u, double d) { return d + (mesh.positions[u] - mesh.positions[v]).norm(); },
-             kNoBound, kNeverStop);
+  search.run(
+      [&](int v) { return rings.ring(v); },
+      [&](int v, int u, double d) { return d + (mesh.positions[u] - mesh.positions[v]).norm(); },
+      kNoBound, kNeverStop);
 }
 
 }  // namespace

@@ -20,7 +20,6 @@
 #include <vector>
 
 #include "core/outcome.h"
-
 #include "embedding/disk_corners.h"
 #include "mesh/triangle_mesh.h"
 

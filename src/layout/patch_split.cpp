@@ -117,14 +117,13 @@ class SideSplitter {
     const BoundaryLayout& boundary = *patch_.boundary;
     EdgePathSearch search(patch_.mesh->num_vertices());
     search.start(from);
-    const int goal = search.run(
-        [&](int v) -> const std::vector<int>& { return neighbours_[v]; },
-        [&](int v, int u, double d) {
-          if (!is_goal(u) && (blocked[u] || boundary.is_boundary(u)))
-            return EdgePathSearch::kUnreached;
-          return d + step_cost(v, u) + 1e-12;  // ties: fewer steps
-        },
-        kNoBound, [&](double, int v) { return v != from && is_goal(v); });
+    const int goal = search.run([&](int v) -> const std::vector<int>& { return neighbours_[v]; },
+                                [&](int v, int u, double d) {
+                                  if (!is_goal(u) && (blocked[u] || boundary.is_boundary(u)))
+                                    return EdgePathSearch::kUnreached;
+                                  return d + step_cost(v, u) + 1e-12;  // ties: fewer steps
+                                },
+                                kNoBound, [&](double, int v) { return v != from && is_goal(v); });
     if (goal < 0) return std::nullopt;
     return search.path_to(goal);
   }

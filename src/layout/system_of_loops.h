@@ -77,8 +77,8 @@ struct LoopSystemOptions {
 /// \return the Failure naming `file` when no simple loop system through `base` exists after a
 ///        few refinements, or it needs more than options.max_steiner_vertices.
 Outcome<LoopSystem> find_system_of_loops(TriangleMesh& mesh, int genus, int base,
-                                const LoopSystemOptions& options,
-                                const std::filesystem::path& file);
+                                         const LoopSystemOptions& options,
+                                         const std::filesystem::path& file);
 
 /// Per vertex: the cost factor of a path step beside `image` (vertices where a followed path
 /// maps): 0 on it, growing linearly to 8 four mean edge lengths away.

@@ -23,7 +23,7 @@ struct SidePatch {
   const BoundaryLayout* source_layout = nullptr;
   const BoundaryLayout* target_layout = nullptr;
   const std::vector<Point2>* target_positions = nullptr;  ///< the target embedding
-  VertexMatching* matching = nullptr;  ///< in local ids; side matches are added
+  VertexMatching* matching = nullptr;                     ///< in local ids; side matches are added
 };
 
 /// A side shared by two patches: its path on each mesh (mesh vertices, corners at both ends)

@@ -61,7 +61,8 @@ TriangleMesh punched(const TriangleMesh& closed, int holes, std::uint64_t seed, 
   Vec3 centre = Vec3::Zero();
   for (const Vec3& p : closed.positions) centre += p;
   centre /= closed.num_vertices();
-  const double radius = shrink * 0.45 / std::sqrt(std::max(1, holes));  // radians; 5 holes: ~11 degrees
+  const double radius =
+      shrink * 0.45 / std::sqrt(std::max(1, holes));  // radians; 5 holes: ~11 degrees
   const std::vector<Vec3> centres = hole_centres(holes, 3.0 * radius, rng);
   TriangleMesh mesh;
   mesh.positions = closed.positions;
@@ -97,14 +98,14 @@ TriangleMesh punch_holes(const TriangleMesh& closed, int holes, std::uint64_t se
     TriangleMesh mesh = punched(closed, holes, seed + 1000003ull * draw, std::pow(0.85, draw));
     if (mesh_problem(mesh)) continue;
     topology = analyze_topology(mesh);
-    if (topology.genus == genus &&
-        static_cast<int>(topology.boundary_loops.size()) == holes)
+    if (topology.genus == genus && static_cast<int>(topology.boundary_loops.size()) == holes)
       return mesh;
   }
   throw InputError("punched mesh", "has " + std::to_string(topology.boundary_loops.size()) +
-                                       " boundary loops and genus " + std::to_string(topology.genus) +
-                                       ", not " + std::to_string(holes) + " and " +
-                                       std::to_string(genus) + " (too few vertices for the holes?)");
+                                       " boundary loops and genus " +
+                                       std::to_string(topology.genus) + ", not " +
+                                       std::to_string(holes) + " and " + std::to_string(genus) +
+                                       " (too few vertices for the holes?)");
 }
 
 }  // namespace metamorph

@@ -105,9 +105,8 @@ std::vector<VertexPair> corner_pairs(const InputMesh& source, const InputMesh& t
   }
   if (features.size() >= static_cast<std::size_t>(f.min_features)) return features;
   // Too few features agree (or the intrinsic stage is off): the extrinsic choice tops up.
-  const std::vector<VertexPair> extrinsic =
-      fit ? choose_features(source.mesh, target.mesh, *fit, f)
-          : choose_features(source.mesh, target.mesh, f);
+  const std::vector<VertexPair> extrinsic = fit ? choose_features(source.mesh, target.mesh, *fit, f)
+                                                : choose_features(source.mesh, target.mesh, f);
   for (const VertexPair& p : extrinsic) {
     if (features.size() >= static_cast<std::size_t>(f.min_features)) break;
     if (std::none_of(features.begin(), features.end(), [&](const VertexPair& q) {

@@ -80,8 +80,8 @@ void conformal_path_params(const SurfacePair& pair, const std::vector<int>& path
 }  // namespace
 
 void make_sides_conformal(const SurfacePair& pair, const std::vector<int>& todo, int threads,
-                           std::vector<std::vector<double>>& source_params,
-                           std::vector<std::vector<double>>& target_params) {
+                          std::vector<std::vector<double>>& source_params,
+                          std::vector<std::vector<double>>& target_params) {
   std::vector<std::array<std::vector<double>, 2>> conformal(pair.patches.size());
   std::vector<char> kept(pair.patches.size(), 1);
   for (int p : todo) kept[p] = 0;
@@ -103,6 +103,5 @@ void make_sides_conformal(const SurfacePair& pair, const std::vector<int>& todo,
                           conformal, target_params[e]);
   }
 }
-
 
 }  // namespace metamorph

@@ -27,7 +27,7 @@ namespace metamorph {
 /// (as embed_patches).
 /// \throw InputError naming the features file when a feature's two vertices lie in different
 ///        patches of a layout the user gave (--pairs, --layout).
-Status align_inside_features(SurfacePair& pair, const InputMesh& source,
-                             const InputMesh& target, const ClosedLayoutOptions& options);
+Status align_inside_features(SurfacePair& pair, const InputMesh& source, const InputMesh& target,
+                             const ClosedLayoutOptions& options);
 
 }  // namespace metamorph

@@ -12,13 +12,12 @@
 namespace metamorph {
 namespace {
 
-
 /// Corners at the copies of the base (and of the arcs' ends); every side vertex gets its path's
 /// parameter, walked the way the side walks the path, so the two copies of a loop or arc vertex
 /// have s and exactly 1 - s.
 Outcome<BoundaryLayout> disk_boundary(const DiskCut& system,
-                             const std::vector<std::vector<double>>& params,
-                             const std::filesystem::path& file) {
+                                      const std::vector<std::vector<double>>& params,
+                                      const std::filesystem::path& file) {
   const TriangleMesh& disk = system.disk.mesh;
   const MeshTopology topology = analyze_topology(disk);
   BoundaryLayout layout = make_boundary_layout(disk, topology.boundary_loops[0], system.corners);
@@ -76,9 +75,10 @@ std::vector<std::vector<std::array<int, 2>>> loop_copies(const CutSurface& cut) 
   return copies;
 }
 
-/// VertexMatching() along the loops (and arcs and rims), once per path for both of its sides: a source and a target
-/// loop vertex are matched when they are mutual nearest neighbours by loop parameter and moving
-/// both copies of the source vertex keeps the source embedding fold-over free (exact).
+/// VertexMatching() along the loops (and arcs and rims), once per path for both of its sides: a
+/// source and a target loop vertex are matched when they are mutual nearest neighbours by loop
+/// parameter and moving both copies of the source vertex keeps the source embedding fold-over free
+/// (exact).
 void match_loop_vertices(PatchPair& patch, const CutSurface& source, const CutSurface& target) {
   const auto source_copies = loop_copies(source), target_copies = loop_copies(target);
   const VertexFaces around = vertex_faces(patch.source_mesh);
@@ -106,7 +106,8 @@ void match_loop_vertices(PatchPair& patch, const CutSurface& source, const CutSu
     std::vector<std::array<double, 3>> candidates;  // distance, source index, target index
     for (int i = 1; i + 1 < static_cast<int>(ss.size()); ++i) {
       const int k = nearest(ts, ss[i]);
-      if (k >= 0 && nearest(ss, ts[k]) == i) candidates.push_back({std::abs(ss[i] - ts[k]), 1.0 * i, 1.0 * k});
+      if (k >= 0 && nearest(ss, ts[k]) == i)
+        candidates.push_back({std::abs(ss[i] - ts[k]), 1.0 * i, 1.0 * k});
     }
     std::sort(candidates.begin(), candidates.end());
     for (const auto& c : candidates) {
@@ -114,7 +115,8 @@ void match_loop_vertices(PatchPair& patch, const CutSurface& source, const CutSu
       const auto lt = target_copies[j][static_cast<int>(c[2])];
       const int sides = ls[1] >= 0 ? 2 : 1;  // a rim is walked once
       const std::array<Point2, 2> old{pos[ls[0]], pos[ls[sides - 1]]};
-      for (int side = 0; side < sides; ++side) pos[ls[side]] = patch.target_embedding.positions[lt[side]];
+      for (int side = 0; side < sides; ++side)
+        pos[ls[side]] = patch.target_embedding.positions[lt[side]];
       if (folds_around(ls[0]) || folds_around(ls[sides - 1])) {
         pos[ls[0]] = old[0], pos[ls[sides - 1]] = old[1];
         continue;
@@ -138,9 +140,9 @@ InputMesh refined(const InputMesh& input, TriangleMesh mesh) {
   return copy;
 }
 
-Status one_disk(SurfacePair& out, const InputMesh& source, const InputMesh& target,
-                TriangleMesh sm, TriangleMesh tm, const CutSurface& s, const CutSurface& t,
-                VertexPair base, const ClosedLayoutOptions& options) {
+Status one_disk(SurfacePair& out, const InputMesh& source, const InputMesh& target, TriangleMesh sm,
+                TriangleMesh tm, const CutSurface& s, const CutSurface& t, VertexPair base,
+                const ClosedLayoutOptions& options) {
   out.source = refined(source, std::move(sm));
   out.target = refined(target, std::move(tm));
   out.unrefined_source = source.mesh;
@@ -182,15 +184,17 @@ Status one_disk(SurfacePair& out, const InputMesh& source, const InputMesh& targ
     Outcome<Embedding> e = embed_disk(src ? patch.source_mesh : patch.target_mesh,
                                       src ? patch.source_layout : patch.target_layout, out.domain,
                                       src ? source.file : target.file);
-    if (!e.ok()) failed[side] = e.failure();
-    else (src ? patch.source_embedding : patch.target_embedding) = std::move(*e);
+    if (!e.ok())
+      failed[side] = e.failure();
+    else
+      (src ? patch.source_embedding : patch.target_embedding) = std::move(*e);
   });
   for (const Status& f : failed)
     if (f) return f;
-  patch.matching = match_vertices(
-      {&patch.source_mesh, &patch.source_layout, patch.source_embedding.positions},
-      {&patch.target_mesh, &patch.target_layout, patch.target_embedding.positions},
-      {.match_sides = false, .forced = {}});
+  patch.matching =
+      match_vertices({&patch.source_mesh, &patch.source_layout, patch.source_embedding.positions},
+                     {&patch.target_mesh, &patch.target_layout, patch.target_embedding.positions},
+                     {.match_sides = false, .forced = {}});
   match_loop_vertices(patch, s, t);
   out.embed_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - embed_start).count();

@@ -34,8 +34,8 @@ InputMesh refined(const InputMesh& input, TriangleMesh mesh);
 
 /// The two disks as one patch pair (`sm`, `tm`: the refined meshes they cut) into `out`.
 /// \return the Failure of embed_disk (a long-armed disk at genus 3 and more folds over)
-Status one_disk(SurfacePair& out, const InputMesh& source, const InputMesh& target,
-                TriangleMesh sm, TriangleMesh tm, const CutSurface& s, const CutSurface& t,
-                VertexPair base, const ClosedLayoutOptions& options);
+Status one_disk(SurfacePair& out, const InputMesh& source, const InputMesh& target, TriangleMesh sm,
+                TriangleMesh tm, const CutSurface& s, const CutSurface& t, VertexPair base,
+                const ClosedLayoutOptions& options);
 
 }  // namespace metamorph

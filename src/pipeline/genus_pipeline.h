@@ -9,7 +9,8 @@
 // same time and the glued frames are closed manifolds of genus g.
 //
 // The base pair and the loops' images come from the correspondence stage (its most prominent
-// feature, its dense map); with --pairs (1-3, all seeds of the map) the pairs are the first bases tried.
+// feature, its dense map); with --pairs (1-3, all seeds of the map) the pairs are the first bases
+// tried.
 
 #include "pipeline/patch_pipeline.h"
 
@@ -20,6 +21,6 @@ namespace metamorph {
 /// \throw InputError naming the mesh whose loops cannot be found or matched, or the pairs file
 ///        when a pair is unusable; for meshes of opposite orientation.
 SurfacePair prepare_genus_pair(const InputMesh& source, const InputMesh& target,
-                              const ClosedLayoutOptions& options);
+                               const ClosedLayoutOptions& options);
 
 }  // namespace metamorph

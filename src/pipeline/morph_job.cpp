@@ -22,13 +22,13 @@
 #include "frames/popping.h"
 #include "frames/triangle_quality.h"
 #include "io/layout_files.h"
-#include "io/point_map_file.h"
 #include "io/pairs_file.h"
+#include "io/point_map_file.h"
 #include "overlay/embedding_overlay.h"
-#include "pipeline/patch_pipeline.h"
-#include "transform/multi_patch_transformation.h"
 #include "pipeline/morph_preparation.h"
 #include "pipeline/morph_report.h"
+#include "pipeline/patch_pipeline.h"
+#include "transform/multi_patch_transformation.h"
 
 namespace metamorph {
 namespace fs = std::filesystem;
@@ -131,9 +131,10 @@ void check_kind_options(const MorphJob& job, SurfaceKind kind) {
                          ? "--layout is for closed meshes; a disk pair has one patch"
                          : "--layout is for closed genus-0 meshes; a genus-g pair is cut by loops");
   if (job.features && kind != SurfaceKind::closed_sphere)
-    throw UsageError(kind == SurfaceKind::disk
-                         ? "--features is for closed meshes; on a disk, give the features as --pairs"
-                         : "--features is for closed genus-0 meshes (not yet for genus g)");
+    throw UsageError(
+        kind == SurfaceKind::disk
+            ? "--features is for closed meshes; on a disk, give the features as --pairs"
+            : "--features is for closed genus-0 meshes (not yet for genus g)");
   if (job.morph_file && job.method == MorphMethod::overlay)
     throw UsageError("--morph-file stores an operation log; --method overlay has none");
   if (job.save_layout && kind != SurfaceKind::closed_sphere && kind != SurfaceKind::closed_genus &&
@@ -159,8 +160,8 @@ LoadedInputs load_inputs(const MorphJob& job) {
   // error when both fail, as reading them one after the other did.
   LoadedInputs in;
   parallel_for(2, job.threads, [&](std::size_t k) {
-    (k == 0 ? in.source : in.target) = load_input_mesh(k == 0 ? job.source : job.target,
-                                                       input_options);
+    (k == 0 ? in.source : in.target) =
+        load_input_mesh(k == 0 ? job.source : job.target, input_options);
   });
   if (job.repair) fill_holes_to_match(in.source, in.target, *job.repair);
   for (const InputMesh* input : {&in.source, &in.target}) {
@@ -282,8 +283,8 @@ nlohmann::json popping_json(const PoppingReport& popping) {
 }
 
 /// stats.json: the morph's own stats (morph_report.h) and what this run added.
-nlohmann::json job_stats(const MorphJob& job, const LoadedInputs& in,
-                         const PreparedMorph& prepared, const WrittenFrames& frames) {
+nlohmann::json job_stats(const MorphJob& job, const LoadedInputs& in, const PreparedMorph& prepared,
+                         const WrittenFrames& frames) {
   nlohmann::json stats = morph_stats_json(prepared.stats);
   stats["source"]["file"] = in.source.file.string();
   stats["target"]["file"] = in.target.file.string();
@@ -346,8 +347,8 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
       prepare_surface_morph(in.source, in.target, preparation_options(job, in));
   for (const auto& [step, s] : prepared.stats.seconds) seconds[step] = s;
   if (layout_staging)
-    write_layout_files(layout_staging->path(), prepared.pair.layout,
-                       prepared.pair.source.mesh, prepared.pair.target.mesh);
+    write_layout_files(layout_staging->path(), prepared.pair.layout, prepared.pair.source.mesh,
+                       prepared.pair.target.mesh);
 
   const bool overlay = prepared.overlay.has_value();
   // The morph file is written while the frames are computed (it needs only the log); with
@@ -355,8 +356,7 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
   std::future<double> morph_file_seconds;
   if (!overlay)
     morph_file_seconds = std::async(
-        job.threads == 1 ? std::launch::deferred : std::launch::async,
-        [&job, &prepared, &staging] {
+        job.threads == 1 ? std::launch::deferred : std::launch::async, [&job, &prepared, &staging] {
           const auto start_writing = Clock::now();
           const MorphFileOptions file_options{.second_pass = job.second_pass,
                                               .geomorph = job.geomorph,
@@ -402,18 +402,19 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
     const SurfaceGeomorph& g = *prepared.glides;
     stats["popping"]["glided"] = popping->glided;
     const auto& above = popping->above_half_percent;
-    stats["popping"]["above_half_percent"] = {
-        {"vro", above[0]}, {"vso", above[1]}, {"eso_refine", above[2]},
-        {"eso_vro", above[3]}, {"eso_first_pass", above[4]}};
-    stats["popping"]["overlay_glides"] = {
-        {"groups", g.overlay_stats.groups},
-        {"glides", g.overlay_stats.glides},
-        {"patch_side_groups", g.overlay_stats.side_groups},
-        {"empty_window", g.overlay_stats.empty_window},
-        {"inconsistent", g.overlay_stats.failed},
-        {"dropped_for_vertex_bound", g.overlays_dropped},
-        {"shortened_for_vertex_bound", g.overlays_shortened},
-        {"stepped_for_vertex_bound", g.overlays_stepped}};
+    stats["popping"]["above_half_percent"] = {{"vro", above[0]},
+                                              {"vso", above[1]},
+                                              {"eso_refine", above[2]},
+                                              {"eso_vro", above[3]},
+                                              {"eso_first_pass", above[4]}};
+    stats["popping"]["overlay_glides"] = {{"groups", g.overlay_stats.groups},
+                                          {"glides", g.overlay_stats.glides},
+                                          {"patch_side_groups", g.overlay_stats.side_groups},
+                                          {"empty_window", g.overlay_stats.empty_window},
+                                          {"inconsistent", g.overlay_stats.failed},
+                                          {"dropped_for_vertex_bound", g.overlays_dropped},
+                                          {"shortened_for_vertex_bound", g.overlays_shortened},
+                                          {"stepped_for_vertex_bound", g.overlays_stepped}};
   }
   stats["bytes"] = output_sizes(job, times, staging.path(), overlay);
   seconds["total"] = seconds_since(start);

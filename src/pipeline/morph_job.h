@@ -20,7 +20,6 @@
 
 namespace metamorph {
 
-
 struct MorphJob {
   std::filesystem::path source;
   std::filesystem::path target;

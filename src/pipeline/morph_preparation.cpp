@@ -147,15 +147,14 @@ SurfacePair prepare_closed(const InputMesh& source, const InputMesh& target,
   seconds.emplace_back("features", pair.feature_seconds);  // part of "layout"
   if (const auto& c = pair.correspondence) {
     seconds.emplace_back("correspondence", c->seconds);  // part of "features"
-    out.stats.correspondence =
-        summarize(*c, options.pairs.has_value() || genus, caps.has_value());
+    out.stats.correspondence = summarize(*c, options.pairs.has_value() || genus, caps.has_value());
     // Closed meshes take an unsure map's features all the same (docs/correspondence.md), a
     // genus-g pair always follows the map (its base and the loops' images); open ones place
     // their corners by the loops alone.
     const std::string instead = options.pairs || genus ? ""
-                                : caps           ? "; only the boundary loops place the corners"
-                                : c->reflected   ? "; the corners come from a rigid fit instead"
-                                                 : "";
+                                : caps         ? "; only the boundary loops place the corners"
+                                : c->reflected ? "; the corners come from a rigid fit instead"
+                                               : "";
     if (c->unsure && options.warning)
       options.warning("the automatic correspondence is unsure (" + c->reason + instead +
                       "); check it with `metamorph match`, fix it with `metamorph pick` or a "
@@ -167,8 +166,8 @@ SurfacePair prepare_closed(const InputMesh& source, const InputMesh& target,
 /// The one morph of every surface kind: priorities, the motion plan and one problem per patch
 /// (make_surface_morph); several loops drop their virtual caps' patches.
 void make_morph(const SurfacePair& pair, const std::optional<CappedPair>& caps,
-                const InputMesh& source, const InputMesh& target,
-                const PreparationOptions& options, PreparedMorph& out) {
+                const InputMesh& source, const InputMesh& target, const PreparationOptions& options,
+                PreparedMorph& out) {
   out.morph = make_surface_morph(pair, options.control, options.interpolation);
   LayoutResult& layout = out.stats.layout;
   if (out.kind == SurfaceKind::disk) {
@@ -210,16 +209,18 @@ void record_counts(const SurfaceMorph& morph, MorphStats& stats) {
 PreparedMorph prepare_surface_morph(const InputMesh& source, const InputMesh& target,
                                     const PreparationOptions& options) {
   if (options.method == MorphMethod::overlay && options.interpolation == Interpolation::arap)
-    throw UsageError("--interpolation arap needs the progressive method (--method overlay moves "
-                     "its common mesh on straight or rigid trajectories)");
+    throw UsageError(
+        "--interpolation arap needs the progressive method (--method overlay moves "
+        "its common mesh on straight or rigid trajectories)");
   PreparedMorph out;
   out.kind = require_same_kind(source, target);
-  out.stats.surface =
-      out.kind == SurfaceKind::disk           ? "disk"
-      : out.kind == SurfaceKind::holed        ? "open"
-      : out.kind == SurfaceKind::closed_genus ? "closed genus " + std::to_string(source.topology.genus)
-      : out.kind == SurfaceKind::open_genus   ? "open genus " + std::to_string(source.topology.genus)
-                                              : "closed";
+  out.stats.surface = out.kind == SurfaceKind::disk    ? "disk"
+                      : out.kind == SurfaceKind::holed ? "open"
+                      : out.kind == SurfaceKind::closed_genus
+                          ? "closed genus " + std::to_string(source.topology.genus)
+                      : out.kind == SurfaceKind::open_genus
+                          ? "open genus " + std::to_string(source.topology.genus)
+                          : "closed";
   out.stats.boundary_loops = static_cast<int>(source.topology.boundary_loops.size());
   out.stats.source = mesh_counts(source.topology);
   out.stats.target = mesh_counts(target.topology);
@@ -241,11 +242,10 @@ PreparedMorph prepare_surface_morph(const InputMesh& source, const InputMesh& ta
     // The glides' anchors also locate every operation for the popping measure, so they are
     // computed with geomorphs off too.
     t0 = Clock::now();
-    out.glides = compute_geomorphs(
-        out.morph,
-        {.window = options.geomorph ? options.geomorph_window : 0.0,
-         .overlays = options.overlay_glides},
-        options.threads);
+    out.glides = compute_geomorphs(out.morph,
+                                   {.window = options.geomorph ? options.geomorph_window : 0.0,
+                                    .overlays = options.overlay_glides},
+                                   options.threads);
     seconds.emplace_back("geomorph", seconds_since(t0));
     if (out.morph.motion->interpolation == Interpolation::arap) {
       t0 = Clock::now();

@@ -18,8 +18,8 @@
 #include "frames/shape_trajectories.h"
 #include "metamorph/morph.h"
 #include "overlay/embedding_overlay.h"
-#include "pipeline/patch_pipeline.h"
 #include "pipeline/input_mesh.h"
+#include "pipeline/patch_pipeline.h"
 #include "priority/priority_control.h"
 #include "transform/transform_context.h"
 
@@ -57,7 +57,7 @@ struct PreparationOptions {
 struct PreparedMorph {
   SurfaceKind kind = SurfaceKind::disk;
   SurfaceMorph morph;
-  std::optional<OverlayMorph> overlay;   ///< MorphMethod::overlay
+  std::optional<OverlayMorph> overlay;    ///< MorphMethod::overlay
   std::optional<SurfaceGeomorph> glides;  ///< MorphMethod::progressive
   /// Interpolation::arap: the carrier's factorization, made once for every frame.
   std::shared_ptr<const ShapeTrajectories> trajectories;

@@ -20,12 +20,8 @@ nlohmann::json correspondence_json(const CorrespondenceSummary& c) {
                         {"target", c.features[i].target},
                         {"confidence", c.feature_confidence[i]},
                         {"label", c.feature_labels[i]}});
-  return {{"method", c.method},
-          {"features", features},
-          {"confidence", c.confidence},
-          {"unsure", c.unsure},
-          {"reason", c.reason},
-          {"runner_up", c.runner_up},
+  return {{"method", c.method},  {"features", features}, {"confidence", c.confidence},
+          {"unsure", c.unsure},  {"reason", c.reason},   {"runner_up", c.runner_up},
           {"corners", c.corners}};
 }
 

@@ -9,8 +9,8 @@
 
 #include "core/errors.h"
 #include "mesh/edge_rings.h"
-#include "pipeline/loop_correspondence.h"
 #include "pipeline/closed_preparation.h"
+#include "pipeline/loop_correspondence.h"
 
 namespace metamorph {
 namespace fs = std::filesystem;
@@ -219,10 +219,8 @@ std::vector<int> loop_arc(const std::vector<int>& loop, int from, int to) {
 std::vector<VertexPair> away_from_loops(const std::vector<VertexPair>& pairs,
                                         const InputMesh& source, const InputMesh& target,
                                         int rings = 3) {
-  const std::vector<int> ds =
-      edge_rings_from(source.mesh, source.topology.boundary_loops, rings);
-  const std::vector<int> dt =
-      edge_rings_from(target.mesh, target.topology.boundary_loops, rings);
+  const std::vector<int> ds = edge_rings_from(source.mesh, source.topology.boundary_loops, rings);
+  const std::vector<int> dt = edge_rings_from(target.mesh, target.topology.boundary_loops, rings);
   std::vector<VertexPair> out;
   for (const VertexPair& p : pairs)
     if (ds[p.source] >= rings && dt[p.target] >= rings) out.push_back(p);

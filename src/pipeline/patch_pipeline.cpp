@@ -11,8 +11,8 @@
 #include "embedding/patch_extraction.h"
 #include "embedding/surface_map.h"
 #include "matching/side_matching.h"
-#include "pipeline/conformal_sides.h"
 #include "mesh/mesh_topology.h"
+#include "pipeline/conformal_sides.h"
 #include "priority/operation_stamps.h"
 
 namespace metamorph {
@@ -40,10 +40,10 @@ std::vector<int> corner_order(const std::vector<int>& loop, const std::vector<in
 /// Failure when an interior edge joins two vertices of one side (no embedding could keep it).
 /// \pre `loop` is the patch's only boundary loop
 Outcome<BoundaryLayout> patch_boundary(const TriangleMesh& local, const std::vector<int>& loop,
-                              const std::vector<int>& local_of, const PatchLayout& layout,
-                              const std::vector<int>& corners, bool source,
-                              const std::vector<std::vector<double>>& params,
-                              const std::filesystem::path& file) {
+                                       const std::vector<int>& local_of, const PatchLayout& layout,
+                                       const std::vector<int>& corners, bool source,
+                                       const std::vector<std::vector<double>>& params,
+                                       const std::filesystem::path& file) {
   std::vector<int> corner_vertices;
   for (int f : corners)
     corner_vertices.push_back(
@@ -155,13 +155,13 @@ Status extract_patch_pair(SurfacePair& pair, int p,
       corner_order(tt.boundary_loops[0], target_local_of, layout, layout.patches[p], false))
     throw InternalError("a patch has its corners in different orders on the two meshes");
   std::copy(corners.begin(), corners.end(), patch.features.begin());
-  Outcome<BoundaryLayout> sl = patch_boundary(patch.source_mesh, st.boundary_loops[0],
-                                              source_local_of, layout, corners, true,
-                                              source_params, pair.source.file);
+  Outcome<BoundaryLayout> sl =
+      patch_boundary(patch.source_mesh, st.boundary_loops[0], source_local_of, layout, corners,
+                     true, source_params, pair.source.file);
   if (!sl.ok()) return sl.failure();
-  Outcome<BoundaryLayout> tl = patch_boundary(patch.target_mesh, tt.boundary_loops[0],
-                                              target_local_of, layout, corners, false,
-                                              target_params, pair.target.file);
+  Outcome<BoundaryLayout> tl =
+      patch_boundary(patch.target_mesh, tt.boundary_loops[0], target_local_of, layout, corners,
+                     false, target_params, pair.target.file);
   if (!tl.ok()) return tl.failure();
   patch.source_layout = std::move(*sl);
   patch.target_layout = std::move(*tl);
@@ -189,8 +189,8 @@ Status embed_patches(SurfacePair& pair, int threads, const std::vector<int>& cha
   const PatchLayout& layout = pair.layout;
   std::vector<std::vector<double>> source_params, target_params;
   if (Status failed = side_params(pair, source_params, target_params)) return failed;
-  const bool conformal = pair.side_parameterization == SideParameterization::conformal &&
-                         !layout.edges.empty();
+  const bool conformal =
+      pair.side_parameterization == SideParameterization::conformal && !layout.edges.empty();
   std::vector<int> todo = changed;
   if (changed.empty()) {
     pair.patches.clear();
@@ -229,8 +229,10 @@ Status embed_patches(SurfacePair& pair, int threads, const std::vector<int>& cha
     Outcome<Embedding> e =
         source ? embed_disk(patch.source_mesh, patch.source_layout, pair.domain, pair.source.file)
                : embed_disk(patch.target_mesh, patch.target_layout, pair.domain, pair.target.file);
-    if (!e.ok()) embedded[job] = e.failure();
-    else (source ? patch.source_embedding : patch.target_embedding) = std::move(*e);
+    if (!e.ok())
+      embedded[job] = e.failure();
+    else
+      (source ? patch.source_embedding : patch.target_embedding) = std::move(*e);
   });
   for (Status& failed : embedded)
     if (failed) return failed;

@@ -14,13 +14,13 @@
 #include <optional>
 #include <vector>
 
+#include "correspondence/correspondence.h"
 #include "embedding/boundary_layout.h"
 #include "embedding/disk_corners.h"
 #include "embedding/disk_domain.h"
 #include "embedding/embedding.h"
 #include "embedding/map_relaxation.h"
 #include "embedding/side_parameterization.h"
-#include "correspondence/correspondence.h"
 #include "layout/feature_selection.h"
 #include "layout/patch_layout.h"
 #include "matching/vertex_matching.h"
@@ -45,7 +45,7 @@ struct ClosedLayoutOptions {
   /// aligned inside the patches (section 3.2), so the morph follows the dense map.
   bool dense_features = true;
   CorrespondenceOptions correspondence;
-  int threads = 0;                                   ///< for the patch embeddings (0: one per core)
+  int threads = 0;  ///< for the patch embeddings (0: one per core)
   /// --features: pairs to align inside the patches (section 3.2); no layout path touches them.
   std::vector<VertexPair> inside_features;
   std::filesystem::path features_file;
@@ -73,7 +73,7 @@ struct PatchPair {
   /// Layout triangles: their feature indices in the domain's corner order (unused for a disk
   /// or a genus-g disk, whose corners are the domain's k corners).
   std::array<int, 3> features{};
-  TriangleMesh source_mesh;       ///< the patch's faces, local vertex ids
+  TriangleMesh source_mesh;  ///< the patch's faces, local vertex ids
   TriangleMesh target_mesh;
   std::vector<int> source_vertex;  ///< local id -> vertex of the (refined) source mesh
   std::vector<int> target_vertex;
@@ -113,9 +113,9 @@ struct SurfacePair {
   std::optional<Correspondence> correspondence;
   /// The pairs aligned inside the patches: --features, or the correspondence's samples.
   std::vector<VertexPair> inside_features;
-  int embedding_retries = 0;     ///< automatic layouts given more features to embed cleanly
-  double embed_seconds = 0.0;    ///< time spent in embed_patches (the last, successful one)
-  int features_dropped = 0;      ///< automatic features given up because no layout joined them
+  int embedding_retries = 0;   ///< automatic layouts given more features to embed cleanly
+  double embed_seconds = 0.0;  ///< time spent in embed_patches (the last, successful one)
+  int features_dropped = 0;    ///< automatic features given up because no layout joined them
   FeatureAlignmentStats alignment;
   int corners_added = 0;  ///< a disk: corner pairs added in pockets (embedding/disk_refinement.h)
   DiskDomain domain{3};

@@ -34,10 +34,10 @@ SurfaceKind require_same_kind(const InputMesh& source, const InputMesh& target) 
             describe(source.topology) + "; both must be of the same kind" +
             (repair_would_match_kinds(source, target) ? " (--repair fixes this)" : ""));
   if (surface_kind(source.topology) == SurfaceKind::other)
-    throw NotSupportedError(
-        source.file, "is " + describe(source.topology) +
-                         "; metamorph morphs genus-0 meshes (closed or with boundary loops) "
-                         "and closed meshes of any genus");
+    throw NotSupportedError(source.file,
+                            "is " + describe(source.topology) +
+                                "; metamorph morphs genus-0 meshes (closed or with boundary loops) "
+                                "and closed meshes of any genus");
   return surface_kind(source.topology);
 }
 

@@ -44,7 +44,9 @@ struct MotionFrame {
   Vec3 position(const Vec3& source, const Vec3& target) const;
 
   /// Whether position() blends the two shapes below (0 < t < 1, not linear).
-  bool blends_shapes() const { return t > 0.0 && t < 1.0 && interpolation != Interpolation::linear; }
+  bool blends_shapes() const {
+    return t > 0.0 && t < 1.0 && interpolation != Interpolation::linear;
+  }
   /// A vertex's shapes, which do not depend on t (so they may be kept for all times; \pre
   /// target_shape: a frame that blends_shapes(), where `back` is set).
   Vec3 source_shape(const Vec3& source) const;

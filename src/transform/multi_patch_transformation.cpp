@@ -63,8 +63,7 @@ std::vector<Vec3> source_vertex_images(const SurfaceMorph& morph) {
       morph.source_mesh ? morph.source_mesh->num_vertices() : morph.source_vertex_count;
   std::vector<Vec3> images(count);
   for (const MorphVertex& v : morph.vertices)
-    if (v.source_index >= 0 && v.source_index < count)
-      images[v.source_index] = v.target;
+    if (v.source_index >= 0 && v.source_index < count) images[v.source_index] = v.target;
   return images;
 }
 

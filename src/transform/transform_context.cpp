@@ -66,11 +66,10 @@ bool TransformContext::try_improving_flip(Triangulation::EdgeRef e, OperationKin
   // Cheapest test first: most candidates do not improve. The four corners are interpolated
   // once, not once per triangle.
   if (!motion_at_now || motion_at_now->t != now) motion_at_now = problem.motion_frame(now);
-  const Vec3 corner[4] = {
-      problem.position_at(k.x, *motion_at_now, shapes_),
-      problem.position_at(k.p, *motion_at_now, shapes_),
-      problem.position_at(k.y, *motion_at_now, shapes_),
-      problem.position_at(k.q, *motion_at_now, shapes_)};
+  const Vec3 corner[4] = {problem.position_at(k.x, *motion_at_now, shapes_),
+                          problem.position_at(k.p, *motion_at_now, shapes_),
+                          problem.position_at(k.y, *motion_at_now, shapes_),
+                          problem.position_at(k.q, *motion_at_now, shapes_)};
   auto at = [&](int v) -> const Vec3& {
     return corner[v == k.x ? 0 : v == k.p ? 1 : v == k.y ? 2 : 3];
   };

@@ -265,7 +265,7 @@ std::array<int, 2> Triangulation::flip(EdgeRef e, std::vector<int>* new_ids) {
   const Quad k = quad(e);
   if (k.other < 0) throw InternalError("flip() of a boundary edge");
   const Triangle a = triangles_[k.tri], b = triangles_[k.other];  // (x, p, q) from corner e.i
-  const int j = b.v[0] == k.y ? 0 : (b.v[1] == k.y ? 1 : 2);     // (y, q, p) from corner j
+  const int j = b.v[0] == k.y ? 0 : (b.v[1] == k.y ? 1 : 2);      // (y, q, p) from corner j
   const int n_qx = a.n[next3(e.i)], n_xp = a.n[prev3(e.i)], n_py = b.n[next3(j)],
             n_yq = b.n[prev3(j)];
   triangles_[k.other] = {{k.x, k.p, k.y}, {n_py, k.tri, n_xp}};

@@ -1,7 +1,8 @@
 // The whole `metamorph morph` job on small generated meshes (disks, some with ears or strips,
-// spheres with holes, or closed of genus 0 to 3, some of genus 1 to 3 with holes, 30 to 400 vertices, stretched up to 1000:1) with random pairs, random priority curves and random
-// options, validating after every operation. Bad pairs and curves must be refused with one line;
-// every morph that runs must start exactly at the source and end exactly at the target.
+// spheres with holes, or closed of genus 0 to 3, some of genus 1 to 3 with holes, 30 to 400
+// vertices, stretched up to 1000:1) with random pairs, random priority curves and random options,
+// validating after every operation. Bad pairs and curves must be refused with one line; every morph
+// that runs must start exactly at the source and end exactly at the target.
 
 #include <fuzzer/FuzzedDataProvider.h>
 
@@ -12,11 +13,11 @@
 #include <sstream>
 #include <string>
 
-#include "fuzz_harness.h"
 #include "core/errors.h"
+#include "fuzz_harness.h"
+#include "io/mesh_io.h"
 #include "mesh/generate.h"
 #include "mesh/generate_genus.h"
-#include "io/mesh_io.h"
 #include "mesh/punch_holes.h"
 #include "open_meshes.h"
 #include "pipeline/morph_job.h"
@@ -52,11 +53,11 @@ TriangleMesh random_mesh(FuzzedDataProvider& in, bool closed, int genus, int hol
   const auto seed = in.ConsumeIntegral<std::uint32_t>();
   TriangleMesh mesh =
       genus > 0 ? make_random_genus({.genus = genus, .vertices = std::max(vertices, 100)}, seed)
-      : closed  ? make_random_closed(vertices, seed,
-                                     in.PickValueInArray({ClosedShape::sphere,
-                                                          ClosedShape::ellipsoid,
-                                                          ClosedShape::blobby}))
-                : random_open(in, vertices, seed);
+      : closed
+          ? make_random_closed(vertices, seed,
+                               in.PickValueInArray({ClosedShape::sphere, ClosedShape::ellipsoid,
+                                                    ClosedShape::blobby}))
+          : random_open(in, vertices, seed);
   // Handles with holes (open genus g); where the holes cannot be punched, closed.
   if (genus > 0 && holes > 0) try {
       mesh = punch_holes(mesh, holes, seed);
@@ -91,8 +92,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const bool closed = in.ConsumeBool();
   // A quarter of the closed pairs have handles: genus 1 to 3 (issue 17), a third of those with
   // one or two holes in both meshes.
-  const int genus = closed && in.ConsumeIntegralInRange(0, 3) == 0 ? in.ConsumeIntegralInRange(1, 3) : 0;
-  const int holes = genus > 0 && in.ConsumeIntegralInRange(0, 2) == 0 ? in.ConsumeIntegralInRange(1, 2) : 0;
+  const int genus =
+      closed && in.ConsumeIntegralInRange(0, 3) == 0 ? in.ConsumeIntegralInRange(1, 3) : 0;
+  const int holes =
+      genus > 0 && in.ConsumeIntegralInRange(0, 2) == 0 ? in.ConsumeIntegralInRange(1, 2) : 0;
   const TriangleMesh source = random_mesh(in, closed, genus, holes),
                      target = random_mesh(in, closed, genus, holes);
   write_mesh(folder / "source.ply", source);
