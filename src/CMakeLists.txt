@@ -64,6 +64,7 @@ add_library(metamorph_lib
   frames/frame_builder.cpp
   frames/fold_relaxation.cpp
   frames/frame_sequence.cpp
+  frames/trajectory_ends.cpp
   frames/geomorph.cpp
   frames/overlay_glide.cpp
   frames/overlay_glide_limit.cpp

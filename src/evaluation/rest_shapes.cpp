@@ -7,6 +7,7 @@
 #include "core/number_format.h"
 #include "frames/frame_sequence.h"
 #include "frames/morph_file.h"
+#include "frames/trajectory_ends.h"
 
 namespace metamorph {
 namespace {
@@ -84,21 +85,11 @@ RestShapes from_fixed_connectivity(const MorphFolder& folder,
 }  // namespace
 
 std::vector<Vec3> RestShapes::rest_positions(std::size_t frame, double t) const {
-  const std::vector<Vec3>& end = t <= 0.5 ? source_end : target_end;
-  std::vector<Vec3> out;
-  out.reserve(ids[frame].size());
-  std::size_t crossing = 0;
-  for (int id : ids[frame]) {
-    if (id >= 0) {
-      out.push_back(end[id]);
-      continue;
-    }
-    Vec3 at = Vec3::Zero();
-    for (const OverlayTerm& term : crossing_terms[frame][crossing++])
-      at += term.weight * end[term.vertex];
-    out.push_back(at);
-  }
-  return out;
+  // Fixed-connectivity rest shapes have no crossings, and no crossing_terms at all.
+  const std::span<const std::vector<OverlayTerm>> crossings =
+      frame < crossing_terms.size() ? std::span(crossing_terms[frame])
+                                    : std::span<const std::vector<OverlayTerm>>();
+  return trajectory_ends(ids[frame], crossings, t <= 0.5 ? source_end : target_end);
 }
 
 RestShapes find_rest_shapes(const MorphFolder& folder, const std::vector<TriangleMesh>& meshes,

@@ -5,6 +5,7 @@
 #include "core/errors.h"
 #include "frames/overlay_swap.h"
 #include "frames/second_pass_edge_swap.h"
+#include "frames/trajectory_ends.h"
 
 namespace metamorph {
 
@@ -185,36 +186,19 @@ SurfaceFrameBuilder::SurfaceFrameBuilder(const SurfaceMorph& morph, FrameOptions
   }
 }
 
-namespace {
-
-/// Every vertex of `frame` at the source (or target) end of its trajectory; a glide's crossing
-/// at the same combination of its terms' ends.
-std::vector<Vec3> trajectory_ends(const Frame& frame, const std::vector<MorphVertex>& vertices,
-                                  bool source) {
-  std::vector<Vec3> out;
-  out.reserve(frame.morph_ids.size());
-  std::size_t crossing = 0;
-  for (int id : frame.morph_ids) {
-    if (id >= 0) {
-      out.push_back(source ? vertices[id].source : vertices[id].target);
-      continue;
-    }
-    Vec3 at = Vec3::Zero();
-    for (const OverlayTerm& term : frame.crossing_terms[crossing++])
-      at += term.weight * (source ? vertices[term.vertex].source : vertices[term.vertex].target);
-    out.push_back(at);
-  }
-  return out;
-}
-
-}  // namespace
-
 Frame SurfaceFrameBuilder::frame_at(double t) {
   Frame out = glued_frame_at(t);
   if (!relax_folds_ || !(t > 0.0 && t < 1.0)) return out;
-  const std::vector<Vec3> expected =
-      expected_normals(out.mesh, trajectory_ends(out, morph_.vertices, true),
-                       trajectory_ends(out, morph_.vertices, false), morph_.motion->frame(t));
+  std::vector<Vec3> source_ends, target_ends;
+  source_ends.reserve(morph_.vertices.size());
+  target_ends.reserve(morph_.vertices.size());
+  for (const MorphVertex& v : morph_.vertices) {
+    source_ends.push_back(v.source);
+    target_ends.push_back(v.target);
+  }
+  const std::vector<Vec3> expected = expected_normals(
+      out.mesh, trajectory_ends(out.morph_ids, out.crossing_terms, source_ends),
+      trajectory_ends(out.morph_ids, out.crossing_terms, target_ends), morph_.motion->frame(t));
   relax_folds(out.mesh, expected, fold_relaxation_);
   return out;
 }
