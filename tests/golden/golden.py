@@ -12,6 +12,20 @@ frame quality, a new trajectory), regenerate the file and commit it with that ch
 
     tests/golden/golden.py build/app/metamorph --update
 
+Machine variants: a case may also pass with a known variant of some of its hashes, stored under
+"variants" in hashes.json with the machine it was measured on. The cow -> horse --features case
+differs on an AMD EPYC machine (2026-12-17) from every earlier machine: the layout, embedding and
+correspondence keys are equal, the popping, frame, morph-file and map hashes are not, the same for
+main's binary of the day before; not the thread count, not ASLR, not glibc's FMA dispatch
+(GLIBC_TUNABLES=glibc.cpu.hwcaps=-FMA,-AVX2 changes eight cases). A variant is taken only as a
+whole (every key it lists must match), so it cannot hide a change on either machine:
+
+    tests/golden/golden.py build/app/metamorph --add-variant "what machine"
+
+stores, for each failing case, the measured hashes that differ (regenerate them with --update
+on either machine when outputs change on purpose; --update drops the variants of the cases it
+rewrites, which are then stale).
+
 Exit 0: all equal; 1: a difference (each one listed); 77: skipped (no such CLI).
 """
 import argparse
@@ -142,11 +156,31 @@ def run_case(cli, name, work):
     return hashes
 
 
+def differing_keys(want, got):
+    return [key for key in sorted(set(want) | set(got)) if want.get(key) != got.get(key)]
+
+
+def matching_variant(golden, name, want, got):
+    """The machine of the first stored variant that, taken whole, turns `want` into `got`."""
+    for variant in golden.get("variants", {}).get(name, []):
+        if not differing_keys(dict(want, **variant["hashes"]), got):
+            return variant["machine"]
+    return None
+
+
+def write_hashes(golden):
+    with open(HASHES, "w") as file:
+        json.dump(golden, file, indent=1, sort_keys=True)
+        file.write("\n")
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("cli", help="the metamorph executable")
     parser.add_argument("--update", action="store_true", help="rewrite tests/golden/hashes.json")
     parser.add_argument("--case", action="append", help="run only this case (repeatable)")
+    parser.add_argument("--add-variant", metavar="MACHINE",
+                        help="store the failing cases' differing hashes as a variant for MACHINE")
     args = parser.parse_args()
     if not os.access(args.cli, os.X_OK):
         print("no CLI at " + args.cli)
@@ -171,18 +205,28 @@ def main():
             if want is None:
                 failures.append(name + ": no golden hashes (run with --update)")
                 continue
-            for key in sorted(set(want) | set(measured[name])):
-                if want.get(key) != measured[name].get(key):
-                    failures.append(name + ": " + key + " differs" +
-                                    (" (missing)" if key not in measured[name] else "") +
-                                    (" (new)" if key not in want else ""))
-            print(("ok   " if not any(f.startswith(name + ":") for f in failures) else "FAIL ") +
+            differing = differing_keys(want, measured[name])
+            variant = matching_variant(golden, name, want, measured[name])
+            if differing and variant is None and args.add_variant:
+                golden.setdefault("variants", {}).setdefault(name, []).append(
+                    {"machine": args.add_variant,
+                     "hashes": {key: measured[name].get(key) for key in differing}})
+                variant = args.add_variant + " (added)"
+            if differing and variant is None:
+                failures += [name + ": " + key + " differs" +
+                             (" (missing)" if key not in measured[name] else "") +
+                             (" (new)" if key not in want else "") for key in differing]
+            print(("ok   " if not differing else
+                   "ok   (variant: " + variant + ") " if variant else "FAIL ") +
                   name + " (" + str(len(measured[name])) + " hashes)")
+    if args.add_variant:
+        write_hashes(golden)
+        return 1 if failures else 0
     if args.update:
         golden.update(measured)
-        with open(HASHES, "w") as file:
-            json.dump(golden, file, indent=1, sort_keys=True)
-            file.write("\n")
+        for name in measured:
+            golden.get("variants", {}).pop(name, None)
+        write_hashes(golden)
         print("wrote " + HASHES + " (" + str(len(measured)) + " cases)")
         return 0
     for failure in failures:
