@@ -184,79 +184,68 @@ std::string image_link(const fs::path& out_dir, const fs::path& figure) {
   return "![" + name + "](" + (dir.filename() / name).string() + ")";
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const std::string load_before = load_average();
+struct Options {
   int frames = 50;
   fs::path out_dir = "paper_tables";
   fs::path models = METAMORPH_SHARED_MODELS;
+};
+
+Options parse_options(int argc, char** argv) {
+  Options o;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--frames" && i + 1 < argc)
-      frames = std::atoi(argv[++i]);
+      o.frames = std::atoi(argv[++i]);
     else if (a == "--out" && i + 1 < argc)
-      out_dir = argv[++i];
+      o.out_dir = argv[++i];
     else if (a == "--models" && i + 1 < argc)
-      models = argv[++i];
+      o.models = argv[++i];
     else
       fail("usage: paper_tables [--frames N] [--out DIR] [--models DIR]");
   }
-  fs::create_directories(out_dir);
+  return o;
+}
+
+/// One pair's runs: every priority-control preset (geomorph on), ease without geomorphs, and
+/// the embedding-merging baseline.
+struct Result {
+  const PaperPair* pair;
+  std::map<std::string, Run> presets;  // progressive, geomorph on
+  Run plain;                           // ease, --no-geomorph
+  Run overlay;                         // ease layout, --method overlay
+};
+
+Result run_paper_pair(const PaperPair& p, const Options& o, const fs::path& scratch) {
   const fs::path examples = METAMORPH_EXAMPLES;
-  const fs::path scratch =
-      fs::temp_directory_path() / ("metamorph_paper_pairs_" + std::to_string(::getpid()));
-  fs::create_directories(scratch);
-
-  struct Result {
-    const PaperPair* pair;
-    std::map<std::string, Run> presets;  // progressive, geomorph on
-    Run plain;                           // ease, --no-geomorph
-    Run overlay;                         // ease layout, --method overlay
-  };
-  std::vector<Result> results;
-  for (const PaperPair& p : kPairs) {
-    if (!fs::exists(models / p.source) || !fs::exists(models / p.target)) {
-      std::fprintf(stderr, "skipping %s: %s or %s not in %s\n", p.figure, p.source, p.target,
-                   models.c_str());
-      continue;
-    }
-    MorphJob base;
-    base.source = models / p.source;
-    base.target = models / p.target;
-    base.frames = frames;
-    base.pairs = examples / p.pairs;
-    if (p.reverse_pairs) {
-      // The example lists the pair the other way round: swap its columns.
-      const auto pairs = read_vertex_pairs(examples / p.pairs, 1 << 30, 1 << 30);
-      base.pairs = scratch / (slug(p) + ".pairs");
-      std::ofstream f(*base.pairs);
-      for (const VertexPair& v : pairs) f << v.target << ' ' << v.source << '\n';
-    }
-    Result r{&p, {}, {}, {}};
-    for (const std::string& preset : priority_control_presets()) {
-      MorphJob job = base;
-      job.preset = preset;
-      job.control = priority_control_preset(preset);
-      r.presets[preset] = run_job(slug(p) + " " + preset, job);
-    }
-    MorphJob plain = base;
-    plain.geomorph = false;
-    r.plain = run_job(slug(p) + " no geomorph", plain);
-    MorphJob overlay = base;
-    overlay.method = MorphMethod::overlay;
-    r.overlay = run_job(slug(p) + " overlay", overlay);
-    results.push_back(std::move(r));
-    std::fprintf(stderr, "done %s\n", p.figure);
+  MorphJob base;
+  base.source = o.models / p.source;
+  base.target = o.models / p.target;
+  base.frames = o.frames;
+  base.pairs = examples / p.pairs;
+  if (p.reverse_pairs) {
+    // The example lists the pair the other way round: swap its columns.
+    const auto pairs = read_vertex_pairs(examples / p.pairs, 1 << 30, 1 << 30);
+    base.pairs = scratch / (slug(p) + ".pairs");
+    std::ofstream f(*base.pairs);
+    for (const VertexPair& v : pairs) f << v.target << ' ' << v.source << '\n';
   }
-  fs::remove_all(scratch);
-  if (results.empty()) fail("no pair found in " + models.string());
+  Result r{&p, {}, {}, {}};
+  for (const std::string& preset : priority_control_presets()) {
+    MorphJob job = base;
+    job.preset = preset;
+    job.control = priority_control_preset(preset);
+    r.presets[preset] = run_job(slug(p) + " " + preset, job);
+  }
+  MorphJob plain = base;
+  plain.geomorph = false;
+  r.plain = run_job(slug(p) + " no geomorph", plain);
+  MorphJob overlay = base;
+  overlay.method = MorphMethod::overlay;
+  r.overlay = run_job(slug(p) + " overlay", overlay);
+  return r;
+}
 
-  std::printf("# The paper's tables on ../shared/models\n\n");
-  std::printf(
-      "Pairs as in the paper's figures, with the feature pairs of `examples/`; %d frames written "
-      "as binary PLY; priority control `ease` (Fig. 7e) unless stated.\n\n",
-      frames);
+void print_table1(const std::vector<Result>& results, int frames) {
   std::printf("## Table 1\n\n");
   std::printf(
       "| figure | pair | source V / E | target V / E | matched V | matched E | VRO | VSO | ESO in "
@@ -274,7 +263,9 @@ int main(int argc, char** argv) {
                 st["eso_second_pass"].get<long long>(), r.presets.at("ease").wall);
     std::printf("| %s | paper | %s |\n", r.pair->figure, r.pair->paper_table1);
   }
+}
 
+void print_table2(const std::vector<Result>& results) {
   std::printf("\n## Table 2: vertices / faces over the in-between meshes\n\n");
   std::printf("| figure | source V / F | target V / F |");
   for (const std::string& preset : priority_control_presets()) std::printf(" %s |", preset.c_str());
@@ -295,7 +286,9 @@ int main(int argc, char** argv) {
     std::printf(" %d / %d | %s |\n", r.overlay.stats["overlay"]["vertices"].get<int>(),
                 r.overlay.stats["overlay"]["faces"].get<int>(), r.pair->paper_table2);
   }
+}
 
+void print_popping_table(const std::vector<Result>& results) {
   std::printf(
       "\n## Popping and triangle quality\n\nPopping: the largest jump of the surface at one "
       "operation beyond the smooth motion, relative to the bounding-box diagonal (quantiles over "
@@ -328,68 +321,77 @@ int main(int argc, char** argv) {
     std::printf("| %s | overlay | 0 | 0 | 0 | 0 | - | - | - | %.3f | %.3f | %.3f |\n",
                 r.pair->figure, angle, p1, r.overlay.wall);
   }
+}
 
-  // Issue 18's shape quality: metamorph eval on each trajectory kind.
+/// Issue 18's shape quality: metamorph eval on each trajectory kind.
+bench::ShapeRuns run_shape_quality(const Options& o) {
+  const fs::path examples = METAMORPH_EXAMPLES;
   bench::ShapeRuns shapes;
   for (const bench::EvalPair& p : bench::kEvalPairs) {
-    if (!fs::exists(models / p.source) || !fs::exists(models / p.target)) continue;
+    if (!fs::exists(o.models / p.source) || !fs::exists(o.models / p.target)) continue;
     MorphJob job;
-    job.source = models / p.source;
-    job.target = models / p.target;
-    job.frames = frames;
+    job.source = o.models / p.source;
+    job.target = o.models / p.target;
+    job.frames = o.frames;
     job.pairs = examples / p.pairs;
     const std::string name =
         fs::path(p.source).stem().string() + "-" + fs::path(p.target).stem().string();
     std::vector<bench::ShapeRun> runs;
     for (const bench::EvalInterpolation& how : bench::kEvalInterpolations)
       runs.push_back(bench::run_shape_job(name + " " + how.label, job, how));
-    bench::write_shape_plots(out_dir, name, runs);
+    bench::write_shape_plots(o.out_dir, name, runs);
     shapes.emplace_back(name, std::move(runs));
     std::fprintf(stderr, "evaluated %s\n", name.c_str());
   }
-  bench::print_shape_table(shapes);
+  return shapes;
+}
 
-  // Fig. 8: vertex count against t, and the popping per frame.
-  const char* colours[] = {"#1f77b4", "#2ca02c", "#d62728", "#9467bd", "#ff7f0e", "#555555"};
-  std::printf("\n## Figures\n\n");
-  for (const Result& r : results) {
-    std::vector<Series> counts;
-    int c = 0;
-    auto series_of = [](const nlohmann::json& frames_json, const char* key) {
-      Series s;
-      for (const auto& f : frames_json) {
-        s.x.push_back(f["t"].get<double>());
-        s.y.push_back(f[key].get<double>());
-      }
-      return s;
-    };
-    for (const std::string& preset : priority_control_presets()) {
-      Series s = series_of(r.presets.at(preset).stats["frames"], "vertices");
-      s.label = preset;
-      s.colour = colours[c++ % 6];
-      counts.push_back(std::move(s));
-    }
-    Series o = series_of(r.overlay.stats["frames"], "vertices");
-    o.label = "overlay";
-    o.colour = colours[5];
-    o.dashed = true;
-    counts.push_back(std::move(o));
-    const fs::path fig8 = out_dir / ("fig8_" + slug(*r.pair) + ".svg");
-    write_svg(fig8, std::string(r.pair->figure) + " " + slug(*r.pair) + ": vertices of M(t)", "t",
-              "vertices", counts);
-    Series with = series_of(r.presets.at("ease").stats["frames"], "popping");
-    with.label = "geomorph";
-    with.colour = colours[1];
-    Series without = series_of(r.plain.stats["frames"], "popping");
-    without.label = "no geomorph";
-    without.colour = colours[2];
-    without.dashed = true;
-    const fs::path pop = out_dir / ("popping_" + slug(*r.pair) + ".svg");
-    write_svg(pop, std::string(r.pair->figure) + " " + slug(*r.pair) + ": largest jump per frame",
-              "t", "jump / bbox diagonal", {without, with});
-    std::printf("- %s: %s, %s\n", r.pair->figure, image_link(out_dir, fig8).c_str(),
-                image_link(out_dir, pop).c_str());
+Series series_of(const nlohmann::json& frames_json, const char* key) {
+  Series s;
+  for (const auto& f : frames_json) {
+    s.x.push_back(f["t"].get<double>());
+    s.y.push_back(f[key].get<double>());
   }
+  return s;
+}
+
+/// Fig. 8 (vertex count against t per preset and for the overlay) and the popping per frame.
+void write_pair_figures(const Result& r, const fs::path& out_dir) {
+  const char* colours[] = {"#1f77b4", "#2ca02c", "#d62728", "#9467bd", "#ff7f0e", "#555555"};
+  std::vector<Series> counts;
+  int c = 0;
+  for (const std::string& preset : priority_control_presets()) {
+    Series s = series_of(r.presets.at(preset).stats["frames"], "vertices");
+    s.label = preset;
+    s.colour = colours[c++ % 6];
+    counts.push_back(std::move(s));
+  }
+  Series o = series_of(r.overlay.stats["frames"], "vertices");
+  o.label = "overlay";
+  o.colour = colours[5];
+  o.dashed = true;
+  counts.push_back(std::move(o));
+  const fs::path fig8 = out_dir / ("fig8_" + slug(*r.pair) + ".svg");
+  write_svg(fig8, std::string(r.pair->figure) + " " + slug(*r.pair) + ": vertices of M(t)", "t",
+            "vertices", counts);
+  Series with = series_of(r.presets.at("ease").stats["frames"], "popping");
+  with.label = "geomorph";
+  with.colour = colours[1];
+  Series without = series_of(r.plain.stats["frames"], "popping");
+  without.label = "no geomorph";
+  without.colour = colours[2];
+  without.dashed = true;
+  const fs::path pop = out_dir / ("popping_" + slug(*r.pair) + ".svg");
+  write_svg(pop, std::string(r.pair->figure) + " " + slug(*r.pair) + ": largest jump per frame",
+            "t", "jump / bbox diagonal", {without, with});
+  std::printf("- %s: %s, %s\n", r.pair->figure, image_link(out_dir, fig8).c_str(),
+              image_link(out_dir, pop).c_str());
+}
+
+void print_figures(const std::vector<Result>& results, const bench::ShapeRuns& shapes,
+                   const fs::path& out_dir) {
+  std::printf("\n## Figures\n\n");
+  for (const Result& r : results) write_pair_figures(r, out_dir);
   for (const auto& [name, runs] : shapes) {
     std::printf("- %s (shape quality):", name.c_str());
     for (const char* curve : {"volume", "distortion", "self_intersections", "angles"})
@@ -397,6 +399,41 @@ int main(int argc, char** argv) {
                   image_link(out_dir, out_dir / ("shape_" + name + "_" + curve + ".svg")).c_str());
     std::printf("\n");
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string load_before = load_average();
+  const Options options = parse_options(argc, argv);
+  fs::create_directories(options.out_dir);
+  const fs::path scratch =
+      fs::temp_directory_path() / ("metamorph_paper_pairs_" + std::to_string(::getpid()));
+  fs::create_directories(scratch);
+  std::vector<Result> results;
+  for (const PaperPair& p : kPairs) {
+    if (!fs::exists(options.models / p.source) || !fs::exists(options.models / p.target)) {
+      std::fprintf(stderr, "skipping %s: %s or %s not in %s\n", p.figure, p.source, p.target,
+                   options.models.c_str());
+      continue;
+    }
+    results.push_back(run_paper_pair(p, options, scratch));
+    std::fprintf(stderr, "done %s\n", p.figure);
+  }
+  fs::remove_all(scratch);
+  if (results.empty()) fail("no pair found in " + options.models.string());
+
+  std::printf("# The paper's tables on ../shared/models\n\n");
+  std::printf(
+      "Pairs as in the paper's figures, with the feature pairs of `examples/`; %d frames written "
+      "as binary PLY; priority control `ease` (Fig. 7e) unless stated.\n\n",
+      options.frames);
+  print_table1(results, options.frames);
+  print_table2(results);
+  print_popping_table(results);
+  const bench::ShapeRuns shapes = run_shape_quality(options);
+  bench::print_shape_table(shapes);
+  print_figures(results, shapes, options.out_dir);
   std::printf(
       "\nLoad average (1/5/15 min) before the runs %s, after them %s: every seconds column is "
       "wall time at that load.\n",
