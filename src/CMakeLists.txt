@@ -65,6 +65,7 @@ add_library(metamorph_lib
   frames/fold_relaxation.cpp
   frames/frame_sequence.cpp
   frames/trajectory_ends.cpp
+  frames/edit_groups.cpp
   frames/geomorph.cpp
   frames/overlay_glide.cpp
   frames/overlay_glide_limit.cpp

@@ -1,7 +1,7 @@
-// Over 500 lines: grouping the log, the jump pre-pass that skips groups below the keep
+// Over 500 lines: the jump pre-pass that skips groups below the keep
 // threshold, clipping the old against the new triangles (the exact overlay) and placing its
-// moving points share one GlideBuilder state; which glides a morph
-// keeps is frames/overlay_glide_limit.cpp.
+// moving points share one GlideBuilder state; the groups are frames/edit_groups.cpp, which
+// glides a morph keeps is frames/overlay_glide_limit.cpp.
 #include "frames/overlay_glide.h"
 
 #include <algorithm>
@@ -14,6 +14,7 @@
 #include <tuple>
 
 #include "core/predicates.h"
+#include "frames/edit_groups.h"
 #include "frames/geomorph.h"
 #include "frames/second_pass_edge_swap.h"
 #include "transform/triangulation.h"
@@ -238,17 +239,6 @@ double point_jump(MotionAt& motion, int vertex, std::span<const OverlayTerm> old
 }
 
 /// The operations of one group, gathered while the log is replayed.
-struct Group {
-  double time = 0.0;
-  std::vector<int> old_ids;  ///< triangles created before the stamp that the group removes
-  std::vector<Face> old_faces;
-  std::vector<Face> new_faces;  ///< triangles the group adds and keeps
-  double created = -1.0;        ///< latest creation stamp of an old triangle (-1: the source's)
-  /// Its operations in log order when all are swaps (each: the faces it removes, then the
-  /// faces it adds), else empty: the steps GlideBuilder::build_steps glides one at a time.
-  std::vector<std::array<std::vector<Face>, 2>> swaps;
-};
-
 class GlideBuilder {
  public:
   GlideBuilder(const MorphProblem& problem, const std::vector<Point2>& domain, double window,
@@ -263,17 +253,17 @@ class GlideBuilder {
   /// The group's glide (false: none, the reasons counted in the stats). A step (build_steps)
   /// is built like a group's glide of its swap's two triangles, without the jump filter and
   /// the stats, and shows the region's `untouched` triangles beside its overlay.
-  bool build(const Group& g, std::span<const Face> untouched = {}, bool step = false);
+  bool build(const EditGroup& g, std::span<const Face> untouched = {}, bool step = false);
   /// After the group's own glide (index `glide`): its swaps as steps, one glide each, or none
   /// if one of them gets no glide.
-  void build_steps(const Group& g, std::size_t glide);
+  void build_steps(const EditGroup& g, std::size_t glide);
 
  private:
   bool overlay(std::span<const Face> old_faces, std::span<const Face> new_faces,
                Crossings& crossings, std::vector<Face>& faces);
   void find_crossings(std::span<const Face> old_faces, std::span<const Face> new_faces,
                       Crossings& crossings);
-  bool jumps_below_floor(const Group& g, const std::vector<int>& old_vertices,
+  bool jumps_below_floor(const EditGroup& g, const std::vector<int>& old_vertices,
                          const std::vector<int>& new_vertices, Crossings& crossings);
   void add_point(int vertex, std::span<const OverlayTerm> old_terms,
                  std::span<const OverlayTerm> new_terms);
@@ -351,7 +341,7 @@ void GlideBuilder::find_crossings(std::span<const Face> old_faces, std::span<con
 
 /// Whether the group's glide would remove a jump below the filter's floor: its points' exact
 /// terms, queried in the order measure_overlay_jumps queries them (the same values).
-bool GlideBuilder::jumps_below_floor(const Group& g, const std::vector<int>& old_vertices,
+bool GlideBuilder::jumps_below_floor(const EditGroup& g, const std::vector<int>& old_vertices,
                                      const std::vector<int>& new_vertices, Crossings& crossings) {
   MotionAt& motion = *motion_;
   motion.reset(g.time);
@@ -552,7 +542,7 @@ std::array<int, 3> side_split(const std::vector<std::array<int, 2>>& old_boundar
   return {v, whole[0], whole[1]};
 }
 
-bool GlideBuilder::build(const Group& g, std::span<const Face> untouched, bool step) {
+bool GlideBuilder::build(const EditGroup& g, std::span<const Face> untouched, bool step) {
   if (!step) ++stats_.groups;
   const std::vector<Face>& new_faces = g.new_faces;
   boundary_of(g.old_faces, edges_, old_boundary_);
@@ -654,7 +644,7 @@ bool GlideBuilder::build(const Group& g, std::span<const Face> untouched, bool s
   return true;
 }
 
-void GlideBuilder::build_steps(const Group& g, std::size_t glide) {
+void GlideBuilder::build_steps(const EditGroup& g, std::size_t glide) {
   if (g.swaps.size() < 2) return;
   const std::array<std::size_t, 7> sizes{
       out_.glides.size(),      out_.old_triangles.size(), out_.points.size(), out_.terms.size(),
@@ -664,7 +654,7 @@ void GlideBuilder::build_steps(const Group& g, std::size_t glide) {
   auto same = [](const Face& a, const Face& b) {
     return std::is_permutation(a.begin(), a.end(), b.begin());
   };
-  Group step;
+  EditGroup step;
   step.time = g.time;
   step.old_ids = g.old_ids;  // a step, too, replaces the replay's triangles before the stamp
   step.created = g.created;
@@ -724,96 +714,20 @@ OverlayGlides compute_overlay_glides(const MorphProblem& problem, const Operatio
   std::vector<Point2> domain;
   domain.reserve(problem.vertices.size());
   for (const MorphVertex& v : problem.vertices) domain.push_back(v.domain);
-  Triangulation replay(domain, problem.source_faces);
-  std::vector<double> created(static_cast<std::size_t>(replay.triangle_capacity()), -1.0);
-  // Per triangle id made at the current stamp: the op (index in the stamp's block) and entry.
-  std::vector<std::array<int, 2>> made(created.size(), {-1, -1});
   GlideBuilder builder(problem, domain, std::max(0.0, window), out, stats, filter);
-  std::vector<int> parent, new_ids;  // union-find over the ops of one stamp
-  auto root = [&](int i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];
-    return i;
-  };
-  struct OpTris {
-    bool swap = false;
-    std::vector<Face> removed_faces;  ///< every triangle it removes, as it was
-    std::vector<int> old_ids;
-    std::vector<Face> old_faces;
-    double old_created = -1.0;
-    std::vector<int> new_ids;
-    std::vector<Face> new_faces;
-    std::vector<char> kept;
-  };
-  std::vector<OpTris> ops;
-  std::size_t block = 0;
-  auto close_block = [&](std::size_t end) {
-    // One Group per root (ordered by the root's op index: deterministic).
-    std::map<int, Group> groups;
-    std::map<int, bool> swaps_only;
-    for (std::size_t i = block; i < end; ++i) swaps_only[root(static_cast<int>(i - block))] = true;
-    for (std::size_t i = block; i < end; ++i) {
-      const int local = static_cast<int>(i - block);
-      Group& g = groups[root(local)];
-      g.time = log.entry(i).time;
-      OpTris& o = ops[static_cast<std::size_t>(local)];
-      g.old_ids.insert(g.old_ids.end(), o.old_ids.begin(), o.old_ids.end());
-      g.old_faces.insert(g.old_faces.end(), o.old_faces.begin(), o.old_faces.end());
-      g.created = std::max(g.created, o.old_created);
-      for (std::size_t k = 0; k < o.new_ids.size(); ++k) {
-        if (o.kept[k]) g.new_faces.push_back(o.new_faces[k]);
-        made[o.new_ids[k]] = {-1, -1};
-      }
-      swaps_only[root(local)] &= o.swap;
-      g.swaps.push_back({std::move(o.removed_faces), std::move(o.new_faces)});
-    }
-    for (auto& [r, g] : groups) {
-      if (!swaps_only[r]) g.swaps.clear();
+  EditGrouper grouper(problem, domain);
+  auto glide_stamp = [&] {
+    for (const EditGroup& g : grouper.close())
       if (builder.build(g)) builder.build_steps(g, out.glides.size() - 1);
-    }
-    ops.clear();
-    parent.clear();
-    block = end;
   };
-  for (std::size_t i = 0; i < log.size(); ++i) {
-    const double time = log.entry(i).time;
-    if (i > block && time != log.entry(block).time) close_block(i);
-    const int local = static_cast<int>(i - block);
-    parent.push_back(local);
-    ops.emplace_back();
-    ops.back().swap = log.entry(i).kind != OperationKind::vro &&
-                      log.entry(i).kind != OperationKind::vso && log.removed(i).size() == 2 &&
-                      log.added(i).size() == 2;
-    for (int tri : log.removed(i)) {
-      ops.back().removed_faces.push_back(replay.triangle(tri).v);
-      const auto [op, k] = made[tri];
-      if (op >= 0) {
-        parent[root(local)] = root(op);  // made at this stamp: one group
-        ops[static_cast<std::size_t>(op)].kept[static_cast<std::size_t>(k)] = 0;
-        made[tri] = {-1, -1};
-      } else {
-        OpTris& o = ops.back();
-        o.old_ids.push_back(tri);
-        o.old_faces.push_back(replay.triangle(tri).v);
-        o.old_created = std::max(o.old_created, created[tri]);
-      }
+  for (std::size_t i = 0, block = 0; i < log.size(); ++i) {
+    if (i > block && log.entry(i).time != log.entry(block).time) {
+      glide_stamp();
+      block = i;
     }
-    replay.replace(log.removed(i), log.added(i), &new_ids);
-    const auto capacity = static_cast<std::size_t>(replay.triangle_capacity());
-    if (created.size() < capacity) {
-      created.resize(capacity, -1.0);
-      made.resize(capacity, {-1, -1});
-    }
-    OpTris& o = ops.back();
-    const std::span<const Face> added = log.added(i);
-    for (std::size_t k = 0; k < new_ids.size(); ++k) {
-      created[new_ids[k]] = time;
-      made[new_ids[k]] = {local, static_cast<int>(o.new_ids.size())};
-      o.new_ids.push_back(new_ids[k]);
-      o.new_faces.push_back(added[k]);
-      o.kept.push_back(1);
-    }
+    grouper.add(log, i);
   }
-  if (block < log.size()) close_block(log.size());
+  glide_stamp();  // the last stamp (nothing when the log is empty)
   if (stats_out) *stats_out = stats;
   return out;
 }
