@@ -271,6 +271,15 @@ class GlideBuilder {
   std::vector<std::array<double, 2>> spread_points(const std::vector<Crossings::Entry>& list,
                                                    const std::vector<Face>& faces,
                                                    std::uint32_t first_point);
+  /// The side vertex's point on its side edge (a, b): its projection, exactly on the edge.
+  std::vector<OverlayTerm> on_side_edge(const std::array<int, 3>& side) const;
+  /// Appends the built overlay (`faces` over the group's region, with `crossings`) to out_ as
+  /// one glide over [begin, g.time]: its moving points (vertices the group removes, then those
+  /// it inserts, then the crossings), faces, and bookkeeping.
+  void append_glide(const EditGroup& g, double begin, const std::vector<int>& old_vertices,
+                    const std::vector<int>& new_vertices, const std::array<int, 3>& side,
+                    const Crossings& crossings, const std::vector<Face>& faces,
+                    std::span<const Face> untouched, bool step);
 
   const std::vector<Point2>& domain_;
   double window_;
@@ -557,14 +566,6 @@ bool GlideBuilder::build(const EditGroup& g, std::span<const Face> untouched, bo
       return false;
     }
   }
-  // The side vertex's point on the side edge (a, b): its projection, exactly on the edge.
-  std::vector<OverlayTerm> on_side;
-  if (side[0] >= 0) {
-    const Point2 &a = domain_[side[1]], &b = domain_[side[2]], &p = domain_[side[0]];
-    const double s = ((p.x - a.x) * (b.x - a.x) + (p.y - a.y) * (b.y - a.y)) /
-                     ((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y));
-    on_side = {{side[1], 1.0 - s}, {side[2], s}};
-  }
   const double begin = std::max({0.0, g.time - window_, g.created});
   if (!(begin < g.time)) {
     if (!step) ++stats_.empty_window;
@@ -590,6 +591,27 @@ bool GlideBuilder::build(const EditGroup& g, std::span<const Face> untouched, bo
     if (!step) ++stats_.failed;
     return false;
   }
+  append_glide(g, begin, old_vertices, new_vertices, side, crossings, faces, untouched, step);
+  if (!step) ++stats_.glides;
+  return true;
+}
+
+std::vector<OverlayTerm> GlideBuilder::on_side_edge(const std::array<int, 3>& side) const {
+  if (side[0] < 0) return {};
+  const Point2 &a = domain_[side[1]], &b = domain_[side[2]], &p = domain_[side[0]];
+  const double s = ((p.x - a.x) * (b.x - a.x) + (p.y - a.y) * (b.y - a.y)) /
+                   ((b.x - a.x) * (b.x - a.x) + (b.y - a.y) * (b.y - a.y));
+  return {{side[1], 1.0 - s}, {side[2], s}};
+}
+
+void GlideBuilder::append_glide(const EditGroup& g, double begin,
+                                const std::vector<int>& old_vertices,
+                                const std::vector<int>& new_vertices,
+                                const std::array<int, 3>& side, const Crossings& crossings,
+                                const std::vector<Face>& faces, std::span<const Face> untouched,
+                                bool step) {
+  const std::vector<Face>& new_faces = g.new_faces;
+  const std::vector<OverlayTerm> on_side = on_side_edge(side);
   OverlayGlide glide;
   glide.begin = begin;
   glide.end = g.time;
@@ -597,7 +619,6 @@ bool GlideBuilder::build(const EditGroup& g, std::span<const Face> untouched, bo
   glide.old_count = static_cast<std::uint32_t>(g.old_ids.size());
   out_.old_triangles.insert(out_.old_triangles.end(), g.old_ids.begin(), g.old_ids.end());
   glide.first_point = static_cast<std::uint32_t>(out_.points.size());
-  const std::vector<OverlayTerm> none;
   int extra = 0;
   for (int v : old_vertices)
     if (!std::binary_search(new_vertices.begin(), new_vertices.end(), v)) {
@@ -640,8 +661,6 @@ bool GlideBuilder::build(const EditGroup& g, std::span<const Face> untouched, bo
   out_.extra_vertices.push_back(extra);
   out_.side_vertex.push_back(side[0]);
   out_.steps.push_back(step ? -1 : 0);
-  if (!step) ++stats_.glides;
-  return true;
 }
 
 void GlideBuilder::build_steps(const EditGroup& g, std::size_t glide) {
