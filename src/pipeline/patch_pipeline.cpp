@@ -284,72 +284,85 @@ void match_patches(SurfacePair& pair, int threads) {
   if (shared_sides) match_shared_sides(pair);
 }
 
-SurfaceMorph make_surface_morph(const SurfacePair& pair, const PriorityControl& control,
-                                Interpolation interpolation) {
-  const TriangleMesh& sm = pair.source.mesh;
-  const TriangleMesh& tm = pair.target.mesh;
-  const int m = sm.num_vertices(), n = tm.num_vertices();
+namespace {
 
-  // Global matching: interior matches of every patch, and the features.
-  std::vector<int> s2t(m, -1), t2s(n, -1);
+/// The global matching: every patch's interior matches, and the features.
+struct GlobalMatching {
+  std::vector<int> s2t, t2s;  ///< partner vertex or -1
+};
+
+GlobalMatching global_matching(const SurfacePair& pair) {
+  GlobalMatching g{std::vector<int>(pair.source.mesh.num_vertices(), -1),
+                   std::vector<int>(pair.target.mesh.num_vertices(), -1)};
   for (const PatchPair& patch : pair.patches)
     for (int l = 0; l < patch.source_mesh.num_vertices(); ++l)
       if (const int j = patch.matching.source_to_target[l]; j >= 0) {
-        s2t[patch.source_vertex[l]] = patch.target_vertex[j];
-        t2s[patch.target_vertex[j]] = patch.source_vertex[l];
+        g.s2t[patch.source_vertex[l]] = patch.target_vertex[j];
+        g.t2s[patch.target_vertex[j]] = patch.source_vertex[l];
       }
+  return g;
+}
 
-  SurfaceMorph morph;
-  morph.source_mesh = pair.unrefined_source;
-  morph.target_mesh = pair.unrefined_target;
-  morph.source_vertex_count = m;
-  morph.target_vertex_count = n;
-  morph.matched_vertices =
-      static_cast<int>(std::count_if(s2t.begin(), s2t.end(), [](int j) { return j >= 0; }));
+std::vector<double> patch_sizes(const SurfacePair& pair) {
+  std::vector<double> sizes;
+  for (const PatchPair& patch : pair.patches)
+    sizes.push_back(patch.source_mesh.num_vertices() + patch.target_mesh.num_vertices());
+  return sizes;
+}
 
-  // Reference maps of each patch (built and evaluated in parallel, patches being independent);
-  // a vertex's partner position comes from its first patch.
-  std::vector<std::vector<Vec3>> source_partner(pair.patches.size()),
-      target_partner(pair.patches.size());
-  {
-    std::vector<double> sizes;
-    for (const PatchPair& patch : pair.patches)
-      sizes.push_back(patch.source_mesh.num_vertices() + patch.target_mesh.num_vertices());
-    parallel_for_largest_first(sizes, 0, [&](std::size_t p) {
-      const PatchPair& patch = pair.patches[p];
-      const SurfaceMap source_map(patch.source_mesh, patch.matching.snapped_source);
-      const SurfaceMap target_map(patch.target_mesh, patch.target_embedding.positions);
-      // Where each unmatched source vertex lands on the target, and each unmatched target
-      // vertex on the source (matched ones are skipped: their partner is a vertex).
-      source_partner[p].assign(patch.source_mesh.num_vertices(), Vec3::Zero());
-      for (int l = 0; l < patch.source_mesh.num_vertices(); ++l)
-        if (s2t[patch.source_vertex[l]] < 0)
-          source_partner[p][l] = target_map.evaluate(patch.matching.snapped_source[l]);
-      target_partner[p].assign(patch.target_mesh.num_vertices(), Vec3::Zero());
-      for (int l = 0; l < patch.target_mesh.num_vertices(); ++l)
-        if (t2s[patch.target_vertex[l]] < 0)
-          target_partner[p][l] = source_map.evaluate(patch.target_embedding.positions[l]);
-    });
-  }
-  std::vector<MorphVertex>& vertices = morph.vertices;
+/// Per patch, where each unmatched source vertex lands on the target and each unmatched target
+/// vertex on the source, through the patch's reference maps (matched ones are left at zero:
+/// their partner is a vertex). Built and evaluated in parallel, the patches being independent.
+struct PartnerPositions {
+  std::vector<std::vector<Vec3>> source, target;  ///< [patch][local vertex]
+};
+
+PartnerPositions partner_positions(const SurfacePair& pair, const GlobalMatching& g) {
+  PartnerPositions out{std::vector<std::vector<Vec3>>(pair.patches.size()),
+                       std::vector<std::vector<Vec3>>(pair.patches.size())};
+  parallel_for_largest_first(patch_sizes(pair), 0, [&](std::size_t p) {
+    const PatchPair& patch = pair.patches[p];
+    const SurfaceMap source_map(patch.source_mesh, patch.matching.snapped_source);
+    const SurfaceMap target_map(patch.target_mesh, patch.target_embedding.positions);
+    out.source[p].assign(patch.source_mesh.num_vertices(), Vec3::Zero());
+    for (int l = 0; l < patch.source_mesh.num_vertices(); ++l)
+      if (g.s2t[patch.source_vertex[l]] < 0)
+        out.source[p][l] = target_map.evaluate(patch.matching.snapped_source[l]);
+    out.target[p].assign(patch.target_mesh.num_vertices(), Vec3::Zero());
+    for (int l = 0; l < patch.target_mesh.num_vertices(); ++l)
+      if (g.t2s[patch.target_vertex[l]] < 0)
+        out.target[p][l] = source_map.evaluate(patch.target_embedding.positions[l]);
+  });
+  return out;
+}
+
+/// The morph's vertices: the source's (ids 0..m-1, with their partner or their point on the
+/// target), then the unmatched target vertices; a vertex's partner position comes from its
+/// first patch. Returns the global id of every target vertex.
+std::vector<int> add_global_vertices(const SurfacePair& pair, const GlobalMatching& g,
+                                     const PartnerPositions& partners,
+                                     std::vector<MorphVertex>& vertices) {
+  const TriangleMesh& sm = pair.source.mesh;
+  const TriangleMesh& tm = pair.target.mesh;
+  const int m = sm.num_vertices(), n = tm.num_vertices();
   vertices.resize(m);
   std::vector<char> placed(m, 0);
   std::vector<int> global_of_target(n, -1);
   for (int j = 0; j < n; ++j)
-    if (t2s[j] >= 0) global_of_target[j] = t2s[j];
+    if (g.t2s[j] >= 0) global_of_target[j] = g.t2s[j];
   for (int v = 0; v < m; ++v) {
     vertices[v].source = sm.positions[v];
     vertices[v].source_index = v;
-    vertices[v].target_index = s2t[v];
-    if (s2t[v] >= 0) vertices[v].target = tm.positions[s2t[v]];
+    vertices[v].target_index = g.s2t[v];
+    if (g.s2t[v] >= 0) vertices[v].target = tm.positions[g.s2t[v]];
   }
   vertices.reserve(m + n);
   for (std::size_t p = 0; p < pair.patches.size(); ++p) {
     const PatchPair& patch = pair.patches[p];
     for (int l = 0; l < patch.source_mesh.num_vertices(); ++l) {
       const int v = patch.source_vertex[l];
-      if (s2t[v] >= 0 || placed[v]) continue;
-      vertices[v].target = source_partner[p][l];
+      if (g.s2t[v] >= 0 || placed[v]) continue;
+      vertices[v].target = partners.source[p][l];
       placed[v] = 1;
     }
     for (int l = 0; l < patch.target_mesh.num_vertices(); ++l) {
@@ -357,78 +370,104 @@ SurfaceMorph make_surface_morph(const SurfacePair& pair, const PriorityControl& 
       if (global_of_target[j] >= 0) continue;
       MorphVertex mv;
       mv.target = tm.positions[j];
-      mv.source = target_partner[p][l];
+      mv.source = partners.target[p][l];
       mv.target_index = j;
       global_of_target[j] = static_cast<int>(vertices.size());
       vertices.push_back(mv);
     }
   }
+  return global_of_target;
+}
 
-  const OperationStamps stamps = stamp_operations(sm, tm, s2t, t2s, control);
+/// One patch's disk problem: its vertices in local ids (the source's, then the target's
+/// unmatched ones), faces, and the global stamps of its edges.
+void fill_patch_problem(const PatchPair& patch, const std::vector<MorphVertex>& vertices,
+                        const std::vector<int>& global_of_target, const OperationStamps& stamps,
+                        std::shared_ptr<const MotionPlan> motion, PatchMorph& pm) {
+  MorphProblem& problem = pm.problem;
+  problem.motion = std::move(motion);
+  const int ms = patch.source_mesh.num_vertices(), nt = patch.target_mesh.num_vertices();
+  problem.source_vertex_count = ms;
+  problem.target_vertex_count = nt;
+  problem.matched_vertices = patch.matching.matched;
+  std::vector<int> local_of_target(nt, -1);
+  for (int l = 0; l < ms; ++l) {
+    MorphVertex mv = vertices[patch.source_vertex[l]];
+    mv.domain = patch.matching.snapped_source[l];
+    mv.source_index = l;
+    mv.target_index = patch.matching.source_to_target[l];
+    if (mv.target_index >= 0) local_of_target[mv.target_index] = l;
+    problem.vertices.push_back(mv);
+    pm.global_ids.push_back(patch.source_vertex[l]);
+  }
+  for (int l = 0; l < nt; ++l) {
+    if (local_of_target[l] >= 0) continue;
+    const int g = global_of_target[patch.target_vertex[l]];
+    if (vertices[g].source_index >= 0)
+      throw InternalError("a target vertex is matched outside its patch");
+    MorphVertex mv = vertices[g];
+    mv.domain = patch.target_embedding.positions[l];
+    mv.target_index = l;
+    local_of_target[l] = static_cast<int>(problem.vertices.size());
+    problem.vertices.push_back(mv);
+    pm.global_ids.push_back(g);
+  }
+  problem.source_faces = patch.source_mesh.faces;
+  for (const Face& f : patch.target_mesh.faces)
+    problem.target_faces.push_back(
+        {local_of_target[f[0]], local_of_target[f[1]], local_of_target[f[2]]});
+  const auto source_edges = unique_edges(patch.source_mesh);
+  problem.source_edge_dissolve = EdgeTable(source_edges.size());
+  for (const auto& [a, b] : source_edges)
+    problem.source_edge_dissolve.set(
+        a, b, stamps.source_dissolve.get(patch.source_vertex[a], patch.source_vertex[b], 0.0));
+  const auto target_edges = unique_edges(patch.target_mesh);
+  problem.target_edge_set = EdgeTable(target_edges.size());
+  for (const auto& [a, b] : target_edges) {
+    const int la = local_of_target[a], lb = local_of_target[b];
+    const double s =
+        stamps.target_creation.get(patch.target_vertex[a], patch.target_vertex[b], 0.0);
+    problem.target_edges.push_back({la, lb});
+    problem.target_edge_creation.push_back(s);
+    problem.target_edge_set.set(la, lb, s);
+  }
+}
+
+}  // namespace
+
+SurfaceMorph make_surface_morph(const SurfacePair& pair, const PriorityControl& control,
+                                Interpolation interpolation) {
+  const TriangleMesh& sm = pair.source.mesh;
+  const TriangleMesh& tm = pair.target.mesh;
+  const int m = sm.num_vertices(), n = tm.num_vertices();
+  const GlobalMatching g = global_matching(pair);
+
+  SurfaceMorph morph;
+  morph.source_mesh = pair.unrefined_source;
+  morph.target_mesh = pair.unrefined_target;
+  morph.source_vertex_count = m;
+  morph.target_vertex_count = n;
+  morph.matched_vertices =
+      static_cast<int>(std::count_if(g.s2t.begin(), g.s2t.end(), [](int j) { return j >= 0; }));
+  std::vector<MorphVertex>& vertices = morph.vertices;
+  const std::vector<int> global_of_target =
+      add_global_vertices(pair, g, partner_positions(pair, g), vertices);
+
+  const OperationStamps stamps = stamp_operations(sm, tm, g.s2t, g.t2s, control);
   for (int v = 0; v < m; ++v) vertices[v].removal = stamps.removal[v];
   for (int j = 0; j < n; ++j)
-    if (t2s[j] < 0) vertices[global_of_target[j]].insertion = stamps.insertion[j];
+    if (g.t2s[j] < 0) vertices[global_of_target[j]].insertion = stamps.insertion[j];
   if (pair.layout.edges.empty())
     keep_steiner_vertices_out_of_the_peak(vertices, pair.layout.source_steiner_vertices, m);
   else
     defer_removals_globally(vertices, std::min(m, n));
-  morph.motion = std::make_shared<const MotionPlan>(plan_motion(interpolation, sm, tm, s2t));
+  morph.motion = std::make_shared<const MotionPlan>(plan_motion(interpolation, sm, tm, g.s2t));
 
   // One disk problem per patch (independent: in parallel, largest first).
   morph.patches.resize(pair.patches.size());
-  std::vector<double> sizes;
-  for (const PatchPair& patch : pair.patches)
-    sizes.push_back(patch.source_mesh.num_vertices() + patch.target_mesh.num_vertices());
-  parallel_for_largest_first(sizes, 0, [&](std::size_t p) {
-    PatchMorph& pm = morph.patches[p];
-    const PatchPair& patch = pair.patches[p];
-    MorphProblem& problem = pm.problem;
-    problem.motion = morph.motion;
-    const int ms = patch.source_mesh.num_vertices(), nt = patch.target_mesh.num_vertices();
-    problem.source_vertex_count = ms;
-    problem.target_vertex_count = nt;
-    problem.matched_vertices = patch.matching.matched;
-    std::vector<int> local_of_target(nt, -1);
-    for (int l = 0; l < ms; ++l) {
-      MorphVertex mv = vertices[patch.source_vertex[l]];
-      mv.domain = patch.matching.snapped_source[l];
-      mv.source_index = l;
-      mv.target_index = patch.matching.source_to_target[l];
-      if (mv.target_index >= 0) local_of_target[mv.target_index] = l;
-      problem.vertices.push_back(mv);
-      pm.global_ids.push_back(patch.source_vertex[l]);
-    }
-    for (int l = 0; l < nt; ++l) {
-      if (local_of_target[l] >= 0) continue;
-      const int g = global_of_target[patch.target_vertex[l]];
-      if (vertices[g].source_index >= 0)
-        throw InternalError("a target vertex is matched outside its patch");
-      MorphVertex mv = vertices[g];
-      mv.domain = patch.target_embedding.positions[l];
-      mv.target_index = l;
-      local_of_target[l] = static_cast<int>(problem.vertices.size());
-      problem.vertices.push_back(mv);
-      pm.global_ids.push_back(g);
-    }
-    problem.source_faces = patch.source_mesh.faces;
-    for (const Face& f : patch.target_mesh.faces)
-      problem.target_faces.push_back(
-          {local_of_target[f[0]], local_of_target[f[1]], local_of_target[f[2]]});
-    const auto source_edges = unique_edges(patch.source_mesh);
-    problem.source_edge_dissolve = EdgeTable(source_edges.size());
-    for (const auto& [a, b] : source_edges)
-      problem.source_edge_dissolve.set(
-          a, b, stamps.source_dissolve.get(patch.source_vertex[a], patch.source_vertex[b], 0.0));
-    const auto target_edges = unique_edges(patch.target_mesh);
-    problem.target_edge_set = EdgeTable(target_edges.size());
-    for (const auto& [a, b] : target_edges) {
-      const int la = local_of_target[a], lb = local_of_target[b];
-      const double s =
-          stamps.target_creation.get(patch.target_vertex[a], patch.target_vertex[b], 0.0);
-      problem.target_edges.push_back({la, lb});
-      problem.target_edge_creation.push_back(s);
-      problem.target_edge_set.set(la, lb, s);
-    }
+  parallel_for_largest_first(patch_sizes(pair), 0, [&](std::size_t p) {
+    fill_patch_problem(pair.patches[p], vertices, global_of_target, stamps, morph.motion,
+                       morph.patches[p]);
   });
   return morph;
 }
