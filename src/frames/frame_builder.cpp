@@ -78,33 +78,9 @@ Frame FrameBuilder::frame_at(double t, const Vec3* shaped) {
     out.second_pass_swaps =
         second_pass_edge_swap(frame, problem_, t, positions, options_.second_pass_criterion,
                               glides.empty() ? nullptr : &frozen);
-  // The glides' moving points, from the positions before any of them is moved.
-  std::vector<Vec3> point_at;
-  for (const OverlayGlide* g : glides) {
-    const double l = overlay_weight(*g, t);
-    for (const OverlayPoint& p : overlays_->points_of(*g)) {
-      Vec3 a = Vec3::Zero(), b = Vec3::Zero();
-      for (const OverlayTerm& term : overlays_->old_terms(p))
-        a += term.weight * positions[term.vertex];
-      for (const OverlayTerm& term : overlays_->new_terms(p))
-        b += term.weight * positions[term.vertex];
-      point_at.push_back((1.0 - l) * a + l * b);
-    }
-  }
-
-  // Output order: morph id order (the source order at t = 0); at t = 1 the target's own order,
-  // so the last frame is the target file vertex for vertex. Crossings last, glide by glide.
+  const std::vector<Vec3> point_at = glide_points(glides, t, positions);
+  out.morph_ids = output_order(frame, shown, t);
   std::vector<int>& ids = out.morph_ids;
-  for (int v = 0; v < frame.vertex_capacity(); ++v)
-    if (frame.has_vertex(v) || shown[v]) ids.push_back(v);
-  if (t == 1.0) {
-    for (int v : ids)
-      if (problem_.vertices[v].target_index < 0)
-        throw InternalError("a source-only vertex survives to t = 1");
-    std::sort(ids.begin(), ids.end(), [&](int a, int b) {
-      return problem_.vertices[a].target_index < problem_.vertices[b].target_index;
-    });
-  }
   std::vector<int> index_of(problem_.vertices.size(), -1);
   out.mesh.positions.reserve(ids.size());
   std::size_t k = 0;
@@ -123,11 +99,54 @@ Frame FrameBuilder::frame_at(double t, const Vec3* shaped) {
     const auto& v = frame.triangle(tri).v;
     out.mesh.faces.push_back({index_of[v[0]], index_of[v[1]], index_of[v[2]]});
   }
+  append_overlay_faces(glides, t, frame, positions, point_at, index_of, out);
+  return out;
+}
+
+std::vector<Vec3> FrameBuilder::glide_points(std::span<const OverlayGlide* const> glides, double t,
+                                             const std::vector<Vec3>& positions) const {
+  std::vector<Vec3> point_at;
+  for (const OverlayGlide* g : glides) {
+    const double l = overlay_weight(*g, t);
+    for (const OverlayPoint& p : overlays_->points_of(*g)) {
+      Vec3 a = Vec3::Zero(), b = Vec3::Zero();
+      for (const OverlayTerm& term : overlays_->old_terms(p))
+        a += term.weight * positions[term.vertex];
+      for (const OverlayTerm& term : overlays_->new_terms(p))
+        b += term.weight * positions[term.vertex];
+      point_at.push_back((1.0 - l) * a + l * b);
+    }
+  }
+  return point_at;
+}
+
+std::vector<int> FrameBuilder::output_order(const Triangulation& frame,
+                                            const std::vector<char>& shown, double t) const {
+  std::vector<int> ids;
+  for (int v = 0; v < frame.vertex_capacity(); ++v)
+    if (frame.has_vertex(v) || shown[v]) ids.push_back(v);
+  if (t == 1.0) {
+    for (int v : ids)
+      if (problem_.vertices[v].target_index < 0)
+        throw InternalError("a source-only vertex survives to t = 1");
+    std::sort(ids.begin(), ids.end(), [&](int a, int b) {
+      return problem_.vertices[a].target_index < problem_.vertices[b].target_index;
+    });
+  }
+  return ids;
+}
+
+void FrameBuilder::append_overlay_faces(std::span<const OverlayGlide* const> glides, double t,
+                                        const Triangulation& frame,
+                                        const std::vector<Vec3>& positions,
+                                        const std::vector<Vec3>& point_at,
+                                        const std::vector<int>& index_of, Frame& out) const {
+  std::vector<int>& ids = out.morph_ids;
+  std::size_t k = 0;
   // The overlay faces by label (a morph vertex, or ~k: the k-th point of point_at), swapped
   // where flat at t (frames/overlay_swap.h), then in output indices.
   std::vector<Face> overlay_faces;
   std::vector<int> output_of(point_at.size(), -1);  // crossing k -> output index
-  k = 0;
   for (const OverlayGlide* g : glides) {
     const std::span<const OverlayPoint> points = overlays_->points_of(*g);
     const double l = overlay_weight(*g, t);
@@ -159,7 +178,6 @@ Frame FrameBuilder::frame_at(double t, const Vec3* shaped) {
     for (int c = 0; c < 3; ++c) face[c] = f[c] >= 0 ? index_of[f[c]] : output_of[~f[c]];
     out.mesh.faces.push_back(face);
   }
-  return out;
 }
 
 SurfaceFrameBuilder::SurfaceFrameBuilder(const SurfaceMorph& morph, FrameOptions options)

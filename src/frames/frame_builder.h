@@ -6,6 +6,7 @@
 // runs SecondPassEdgeSwap on its own copy. A frame therefore depends on t alone.
 
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "frames/fold_relaxation.h"
@@ -69,6 +70,19 @@ class FrameBuilder {
  private:
   /// The overlay glides shown at t (begin < t < end), in stamp order.
   void active_glides(double t, std::vector<const OverlayGlide*>& out) const;
+  /// The active glides' moving points at t, from the positions before any of them is moved.
+  std::vector<Vec3> glide_points(std::span<const OverlayGlide* const> glides, double t,
+                                 const std::vector<Vec3>& positions) const;
+  /// Output order: morph id order (the source order at t = 0); at t = 1 the target's own
+  /// order, so the last frame is the target file vertex for vertex (crossings come after).
+  std::vector<int> output_order(const Triangulation& frame, const std::vector<char>& shown,
+                                double t) const;
+  /// The glides' overlay faces (their crossings appended to out's vertices, glide by glide),
+  /// swapped where flat at t (frames/overlay_swap.h), in output indices.
+  void append_overlay_faces(std::span<const OverlayGlide* const> glides, double t,
+                            const Triangulation& frame, const std::vector<Vec3>& positions,
+                            const std::vector<Vec3>& point_at, const std::vector<int>& index_of,
+                            Frame& out) const;
 
   const MorphProblem& problem_;
   const OperationLog& log_;
