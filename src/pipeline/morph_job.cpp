@@ -329,6 +329,50 @@ void copy_morph_file(const fs::path& staged, const fs::path& file) {
   }
 }
 
+/// Writes the morph file and source_to_target.txt into `folder` while the frames are computed
+/// (they need only the log); with --threads 1 where it is waited for. Returns its seconds.
+std::future<double> start_morph_file_writer(const MorphJob& job, const PreparedMorph& prepared,
+                                            const std::filesystem::path& folder) {
+  return std::async(job.threads == 1 ? std::launch::deferred : std::launch::async,
+                    [&job, &prepared, folder] {
+                      const auto start_writing = Clock::now();
+                      const MorphFileOptions file_options{.second_pass = job.second_pass,
+                                                          .geomorph = job.geomorph,
+                                                          .geomorph_window = job.geomorph_window,
+                                                          .relax_folds = job.relax_folds};
+                      write_morph_file(folder / "morph.morph", prepared.morph, file_options,
+                                       job.geomorph ? &*prepared.glides : nullptr);
+                      // Where the morph sends each source vertex, as text: what a user's script
+                      // (and the independent checker ../shared/tools/correspondence_error.py, which
+                      // reads only morph files of version 1) reads without parsing the morph file.
+                      write_bytes(folder / "source_to_target.txt",
+                                  format_point_map(source_vertex_images(prepared.morph)));
+                      return seconds_since(start_writing);
+                    });
+}
+
+/// stats.json's "popping": the measure's quantiles, how many jumps stay above half a percent
+/// by kind, and what became of the overlay glides.
+nlohmann::json popping_stats(const PoppingReport& popping, const SurfaceGeomorph& g) {
+  nlohmann::json out = popping_json(popping);
+  out["glided"] = popping.glided;
+  const auto& above = popping.above_half_percent;
+  out["above_half_percent"] = {{"vro", above[0]},
+                               {"vso", above[1]},
+                               {"eso_refine", above[2]},
+                               {"eso_vro", above[3]},
+                               {"eso_first_pass", above[4]}};
+  out["overlay_glides"] = {{"groups", g.overlay_stats.groups},
+                           {"glides", g.overlay_stats.glides},
+                           {"patch_side_groups", g.overlay_stats.side_groups},
+                           {"empty_window", g.overlay_stats.empty_window},
+                           {"inconsistent", g.overlay_stats.failed},
+                           {"dropped_for_vertex_bound", g.overlays_dropped},
+                           {"shortened_for_vertex_bound", g.overlays_shortened},
+                           {"stepped_for_vertex_bound", g.overlays_stepped}};
+  return out;
+}
+
 nlohmann::json run_staged_morph_job(const MorphJob& job) {
   check_job(job);
   // The staging folders are created now too; they replace the real ones only at the very end.
@@ -354,23 +398,7 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
   // The morph file is written while the frames are computed (it needs only the log); with
   // --threads 1 it is written where it is waited for.
   std::future<double> morph_file_seconds;
-  if (!overlay)
-    morph_file_seconds = std::async(
-        job.threads == 1 ? std::launch::deferred : std::launch::async, [&job, &prepared, &staging] {
-          const auto start_writing = Clock::now();
-          const MorphFileOptions file_options{.second_pass = job.second_pass,
-                                              .geomorph = job.geomorph,
-                                              .geomorph_window = job.geomorph_window,
-                                              .relax_folds = job.relax_folds};
-          write_morph_file(staging.path() / "morph.morph", prepared.morph, file_options,
-                           job.geomorph ? &*prepared.glides : nullptr);
-          // Where the morph sends each source vertex, as text: what a user's script (and the
-          // independent checker ../shared/tools/correspondence_error.py, which reads only
-          // morph files of version 1) reads without parsing the morph file.
-          write_bytes(staging.path() / "source_to_target.txt",
-                      format_point_map(source_vertex_images(prepared.morph)));
-          return seconds_since(start_writing);
-        });
+  if (!overlay) morph_file_seconds = start_morph_file_writer(job, prepared, staging.path());
   t0 = Clock::now();
   const std::vector<double> times = job.at.empty() ? regular_frame_times(job.frames) : job.at;
   WrittenFrames frames = write_frames(job, prepared, times, staging.path());
@@ -397,25 +425,7 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
     seconds["popping"] = seconds_since(t0);
   }
   nlohmann::json stats = job_stats(job, in, prepared, frames);
-  if (popping) {
-    stats["popping"] = popping_json(*popping);
-    const SurfaceGeomorph& g = *prepared.glides;
-    stats["popping"]["glided"] = popping->glided;
-    const auto& above = popping->above_half_percent;
-    stats["popping"]["above_half_percent"] = {{"vro", above[0]},
-                                              {"vso", above[1]},
-                                              {"eso_refine", above[2]},
-                                              {"eso_vro", above[3]},
-                                              {"eso_first_pass", above[4]}};
-    stats["popping"]["overlay_glides"] = {{"groups", g.overlay_stats.groups},
-                                          {"glides", g.overlay_stats.glides},
-                                          {"patch_side_groups", g.overlay_stats.side_groups},
-                                          {"empty_window", g.overlay_stats.empty_window},
-                                          {"inconsistent", g.overlay_stats.failed},
-                                          {"dropped_for_vertex_bound", g.overlays_dropped},
-                                          {"shortened_for_vertex_bound", g.overlays_shortened},
-                                          {"stepped_for_vertex_bound", g.overlays_stepped}};
-  }
+  if (popping) stats["popping"] = popping_stats(*popping, *prepared.glides);
   stats["bytes"] = output_sizes(job, times, staging.path(), overlay);
   seconds["total"] = seconds_since(start);
   stats["seconds"] = seconds;
