@@ -364,57 +364,45 @@ std::vector<VertexPair> cutting_bases(const InputMesh& source, const InputMesh& 
   return bases;
 }
 
-}  // namespace
-
-SurfacePair prepare_genus_pair(const InputMesh& source, const InputMesh& target,
-                               const ClosedLayoutOptions& options) {
-  const Capped cs = capped(source), ct = capped(target);
-  const bool open = !source.topology.boundary_loops.empty();
-  if ((signed_volume(cs.mesh.mesh) > 0) != (signed_volume(ct.mesh.mesh) > 0))
-    throw InputError(target.file, "is oriented inside out relative to the source " +
-                                      source.file.string() +
-                                      " (the faces of one mesh face inwards)");
-  const auto start = std::chrono::steady_clock::now();
-  SurfacePair out;
-  VertexPair base;
-  // The pairs' loop ties are checked before the pairs seed the correspondence: pairs that tie
-  // one loop to two are refused for that, not for what they would ask of the map (a reflection).
-  if (open && options.pairs) {
-    std::vector<std::vector<int>> on_loop;
-    (void)loops_tied_by_pairs(source, target, *options.pairs, options.pairs_file, on_loop);
-  }
-  out.correspondence = genus_correspondence(source, target, options, base);
-  out.features_automatic = !options.pairs;
-  out.feature_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  // Bases in turn (the --pairs seeds, then automatic_bases), until one gives loops and a disk
-  // that embeds (the loops, and how evenly the disk spreads, depend much on the base; the seeds
-  // steer the dense map that the follower's loops follow, whichever the base). Only then the first
-  // bases whose disks folded are split into triangular patches (slower, and it seldom lays out
-  // where one disk folds; closed meshes only). Every step is bounded, so a pair that fails fails
-  // in bounded time, with the last failure.
-  constexpr std::size_t kPatchBases = 2;
-  const std::vector<VertexPair> bases =
-      cutting_bases(source, target, options, *out.correspondence, base);
-  std::vector<LoopPair> folded;
-  Failure last{source.file, "has no vertex two rings away from its boundary loops to cut from"};
-  auto failed = [&](const Failure& f) {
-    last = f;
-    out.patches.clear();
-    out.layout = PatchLayout{};
-    ++out.embedding_retries;
-  };
+/// The search for a cut disk over the cutting bases, in turn (the --pairs seeds, then
+/// automatic_bases), until one gives loops and a disk that embeds (the loops, and how evenly the
+/// disk spreads, depend much on the base; the seeds steer the dense map that the follower's loops
+/// follow, whichever the base). Only then the first bases whose disks folded are split into
+/// triangular patches (slower, and it seldom lays out where one disk folds; closed meshes only).
+/// Every step is bounded, so a pair that fails fails in bounded time, with the last failure.
+struct DiskSearch {
+  static constexpr std::size_t kPatchBases = 2;
   // A disk whose gluing strays from the correspondence by a handle's distance (a follower that
   // went round another handle) is kept only as the best so far: the other leader, then other
   // bases, are tried, at most kStrayTries such disks in all (generated pairs of different shapes
   // stray by 0.05-0.08 of the diagonal, a loop round a neighbouring handle by 0.25-0.8; four
   // tries left a far-apart genus-3 pair on another handle).
-  constexpr double kStray = 0.1;
-  constexpr int kStrayTries = 8;
+  static constexpr double kStray = 0.1;
+  static constexpr int kStrayTries = 8;
+
+  const InputMesh& source;
+  const InputMesh& target;
+  const Capped& cs;
+  const Capped& ct;
+  const ClosedLayoutOptions& options;
+  SurfacePair out;  ///< the pair being built (its correspondence set)
+  bool open = !source.topology.boundary_loops.empty();
+  std::vector<LoopPair> folded;
+  Failure last{source.file, "has no vertex two rings away from its boundary loops to cut from"};
   std::optional<SurfacePair> best;
   double best_stray = std::numeric_limits<double>::infinity();
   int strays = 0;
-  for (const VertexPair& b : bases) {
+  bool done_with_out = false;  ///< try_base's result is `out` itself, not `best`
+
+  void failed(const Failure& f) {
+    last = f;
+    out.patches.clear();
+    out.layout = PatchLayout{};
+    ++out.embedding_retries;
+  }
+
+  /// Tries base b with either mesh leading; true when a disk that does not stray is found.
+  bool try_base(const VertexPair& b) {
     for (int first_leader = 0; first_leader < 2 && strays < kStrayTries; ++first_leader) {
       Outcome<LoopPair> loops = find_loops(cs.mesh, ct.mesh, b, *out.correspondence,
                                            {cs.blocked[0], ct.blocked[0]}, first_leader);
@@ -439,24 +427,68 @@ SurfacePair prepare_genus_pair(const InputMesh& source, const InputMesh& target,
         break;
       }
       const double stray = handle_stray(out, out.correspondence->dense);
-      if (stray <= kStray && !best) return out;
+      if (stray <= kStray && !best) {
+        done_with_out = true;
+        return true;
+      }
       if (stray < best_stray) best_stray = stray, best = out;
       if (stray <= kStray) break;
       ++strays;
       failed(Failure{target.file, "its loops stray from the correspondence"});
       if (loops->leader == 1) break;  // the target led already
     }
-    if (best && best_stray <= kStray) return std::move(*best);
-    if (strays >= kStrayTries || (options.genus_patches && folded.size() == kPatchBases)) break;
+    return best && best_stray <= kStray;
   }
-  if (best) return std::move(*best);
-  for (LoopPair& loops : folded) {
-    const Status status = several_patches(out, source, target, std::move(loops.sm),
-                                          std::move(loops.tm), loops.s, loops.t, options);
-    if (!status) return out;
-    failed(*status);
+
+  SurfacePair take_result() { return done_with_out ? std::move(out) : std::move(*best); }
+
+  bool exhausted() const {
+    return strays >= kStrayTries || (options.genus_patches && folded.size() == kPatchBases);
   }
-  last.raise();
+
+  /// The folded bases' disks split into triangular patches, else the last failure.
+  SurfacePair several_patches_or_raise() {
+    for (LoopPair& loops : folded) {
+      const Status status = several_patches(out, source, target, std::move(loops.sm),
+                                            std::move(loops.tm), loops.s, loops.t, options);
+      if (!status) return std::move(out);
+      failed(*status);
+    }
+    last.raise();
+  }
+};
+
+}  // namespace
+
+SurfacePair prepare_genus_pair(const InputMesh& source, const InputMesh& target,
+                               const ClosedLayoutOptions& options) {
+  const Capped cs = capped(source), ct = capped(target);
+  const bool open = !source.topology.boundary_loops.empty();
+  if ((signed_volume(cs.mesh.mesh) > 0) != (signed_volume(ct.mesh.mesh) > 0))
+    throw InputError(target.file, "is oriented inside out relative to the source " +
+                                      source.file.string() +
+                                      " (the faces of one mesh face inwards)");
+  const auto start = std::chrono::steady_clock::now();
+  SurfacePair out;
+  VertexPair base;
+  // The pairs' loop ties are checked before the pairs seed the correspondence: pairs that tie
+  // one loop to two are refused for that, not for what they would ask of the map (a reflection).
+  if (open && options.pairs) {
+    std::vector<std::vector<int>> on_loop;
+    (void)loops_tied_by_pairs(source, target, *options.pairs, options.pairs_file, on_loop);
+  }
+  out.correspondence = genus_correspondence(source, target, options, base);
+  out.features_automatic = !options.pairs;
+  out.feature_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  DiskSearch search{source, target, cs, ct, options, std::move(out)};
+  for (const VertexPair& b :
+       cutting_bases(source, target, options, *search.out.correspondence, base)) {
+    if (search.try_base(b)) return search.take_result();
+    if (search.exhausted()) break;
+  }
+  if (search.best) return std::move(*search.best);
+  return search.several_patches_or_raise();
 }
 
 }  // namespace metamorph
