@@ -558,26 +558,29 @@ void read_polygon_schema(LoopSystem& system, std::vector<int> boundary) {
 
 }  // namespace
 
-Outcome<LoopSystem> find_system_of_loops(TriangleMesh& mesh, int genus, int base,
-                                         const LoopSystemOptions& options,
-                                         const std::filesystem::path& file) {
-  LoopSystem system;
-  system.base = base;
-  const int first_steiner = mesh.num_vertices();
-  const int steiner_limit =
-      options.max_steiner_vertices > 0 ? options.max_steiner_vertices : 2 * mesh.num_vertices();
-  std::vector<std::vector<double>> factors;
-  auto refresh_factors = [&] {
-    factors.clear();
-    if (options.follow)
-      for (const auto& image : options.images) factors.push_back(guide_factor(mesh, image));
-  };
-  refresh_factors();
-  auto cost_for = [&](int loop, const std::vector<int>& original,
-                      const TriangleMesh& m) -> EdgeCost {
+namespace {
+
+/// The loop search's edge costs: lengths, weighted by loop k's guide (how far an edge is from
+/// its image on the other mesh) when the loops follow images, infinite at blocked vertices.
+class LoopCosts {
+ public:
+  LoopCosts(const TriangleMesh& mesh, const LoopSystemOptions& options)
+      : mesh_(mesh), options_(options) {
+    refresh();
+  }
+  /// The guides again, after the mesh gained Steiner vertices.
+  void refresh() {
+    factors_.clear();
+    if (options_.follow)
+      for (const auto& image : options_.images) factors_.push_back(guide_factor(mesh_, image));
+  }
+  bool guided() const { return !factors_.empty(); }
+  /// Loop `loop`'s costs on `m` (the mesh or a cut of it; `original`: its vertices' ids on the
+  /// mesh); loop -1: plain lengths. The cost refers to m and original: they must outlive it.
+  EdgeCost for_loop(int loop, const std::vector<int>& original, const TriangleMesh& m) const {
     const std::vector<double>* factor =
-        loop >= 0 && loop < static_cast<int>(factors.size()) ? &factors[loop] : nullptr;
-    const std::vector<char>& blocked = options.blocked;
+        loop >= 0 && loop < static_cast<int>(factors_.size()) ? &factors_[loop] : nullptr;
+    const std::vector<char>& blocked = options_.blocked;
     return [&m, &original, factor, &blocked](int a, int b) {
       auto is_blocked = [&](int v) {
         return original[v] < static_cast<int>(blocked.size()) && blocked[original[v]];
@@ -587,53 +590,90 @@ Outcome<LoopSystem> find_system_of_loops(TriangleMesh& mesh, int genus, int base
       if (!factor) return length;
       return length * (1.0 + 0.5 * ((*factor)[original[a]] + (*factor)[original[b]]));
     };
-  };
+  }
+
+ private:
+  const TriangleMesh& mesh_;
+  const LoopSystemOptions& options_;
+  std::vector<std::vector<double>> factors_;  ///< per loop its guide factor per vertex
+};
+
+/// The first loop through the base, after up to two rounds of splitting the base's ring edges
+/// (more neighbours give the loops more ways to leave the base).
+Status add_first_loop(TriangleMesh& mesh, LoopSystem& system, int first_steiner, LoopCosts& costs,
+                      const std::filesystem::path& file) {
+  const int base = system.base;
   for (int round = 0;; ++round) {
     const CutMesh whole = uncut(mesh);
     std::optional<std::vector<int>> loop =
-        first_loop(mesh, base, cost_for(0, whole.original, mesh));
+        first_loop(mesh, base, costs.for_loop(0, whole.original, mesh));
     // A guide that passes beside the base makes every cheap loop a lasso (one stick out to the
     // guide and back): then the first loop is the shortest, walked the way its image goes.
-    if (!loop && !factors.empty())
-      loop = first_loop(mesh, base, cost_for(-1, whole.original, mesh));
+    if (!loop && costs.guided())
+      loop = first_loop(mesh, base, costs.for_loop(-1, whole.original, mesh));
     if (loop) {
       system.loops.push_back(std::move(*loop));
-      break;
+      return std::nullopt;
     }
     if (round == 2)
       return Failure{file, "no simple non-separating loop through vertex " + std::to_string(base) +
                                " (every shortest one leaves it and "
                                "comes back through the same neighbour)"};
-    // More neighbours give the loops more ways to leave the base: split its ring edges.
     system.steiner_vertices += split_edges(mesh, ring_edges(mesh, base, {}, first_steiner));
-    refresh_factors();
+    costs.refresh();
   }
+}
+
+/// Loop k (k >= 1): an arc on the surface cut along the loops so far, after rounds of splitting
+/// the thin places that keep one from starting or the cut surface connected.
+Status add_loop(TriangleMesh& mesh, LoopSystem& system, int k, int first_steiner, int steiner_limit,
+                const LoopSystemOptions& options, LoopCosts& costs,
+                const std::filesystem::path& file) {
+  const int base = system.base;
+  for (int round = 0;; ++round) {
+    const CutMesh cut = cut_along(mesh, system.loops);
+    if (next_arc(cut, system, k, options, costs.for_loop(k, cut.original, cut.mesh)))
+      return std::nullopt;
+    // Near the copies of the base first (a sector without an inner vertex cannot start an
+    // arc), then wider, then everywhere.
+    auto thin = chords(cut, base, round == 0 ? 1 : 4);
+    if (round < 2) {
+      // A sector with one inner neighbour of the base cannot hold an arc back to itself:
+      // more neighbours (the base's ring edges that no loop uses).
+      const auto ring = ring_edges(mesh, base, system.loops, first_steiner);
+      thin.insert(thin.end(), ring.begin(), ring.end());
+    }
+    if (thin.empty() || round >= 2) thin = chords(cut);
+    if (round >= options.refinement_rounds || thin.empty())
+      return Failure{file, "no loop " + std::to_string(k + 1) + " through vertex " +
+                               std::to_string(base) + " keeps the cut surface connected"};
+    system.steiner_vertices += split_edges(mesh, thin);
+    if (system.steiner_vertices > steiner_limit)
+      return Failure{file, "the loops through vertex " + std::to_string(base) + " need more than " +
+                               std::to_string(steiner_limit) + " Steiner vertices (at loop " +
+                               std::to_string(k + 1) + ")"};
+    costs.refresh();
+  }
+}
+
+}  // namespace
+
+Outcome<LoopSystem> find_system_of_loops(TriangleMesh& mesh, int genus, int base,
+                                         const LoopSystemOptions& options,
+                                         const std::filesystem::path& file) {
+  LoopSystem system;
+  system.base = base;
+  const int first_steiner = mesh.num_vertices();
+  const int steiner_limit =
+      options.max_steiner_vertices > 0 ? options.max_steiner_vertices : 2 * mesh.num_vertices();
+  LoopCosts costs(mesh, options);
+  if (Status failure = add_first_loop(mesh, system, first_steiner, costs, file)) return *failure;
   if (options.follow && !options.images.empty())
     orient_like(system.loops[0], mesh, options.images[0]);
   for (int k = 1; k < 2 * genus; ++k)
-    for (int round = 0;; ++round) {
-      const CutMesh cut = cut_along(mesh, system.loops);
-      if (next_arc(cut, system, k, options, cost_for(k, cut.original, cut.mesh))) break;
-      // Near the copies of the base first (a sector without an inner vertex cannot start an
-      // arc), then wider, then everywhere.
-      auto thin = chords(cut, base, round == 0 ? 1 : 4);
-      if (round < 2) {
-        // A sector with one inner neighbour of the base cannot hold an arc back to itself:
-        // more neighbours (the base's ring edges that no loop uses).
-        const auto ring = ring_edges(mesh, base, system.loops, first_steiner);
-        thin.insert(thin.end(), ring.begin(), ring.end());
-      }
-      if (thin.empty() || round >= 2) thin = chords(cut);
-      if (round >= options.refinement_rounds || thin.empty())
-        return Failure{file, "no loop " + std::to_string(k + 1) + " through vertex " +
-                                 std::to_string(base) + " keeps the cut surface connected"};
-      system.steiner_vertices += split_edges(mesh, thin);
-      if (system.steiner_vertices > steiner_limit)
-        return Failure{file, "the loops through vertex " + std::to_string(base) +
-                                 " need more than " + std::to_string(steiner_limit) +
-                                 " Steiner vertices (at loop " + std::to_string(k + 1) + ")"};
-      refresh_factors();
-    }
+    if (Status failure =
+            add_loop(mesh, system, k, first_steiner, steiner_limit, options, costs, file))
+      return *failure;
   // Dividing edges of the disk: one round of splits removes them all (a midpoint is inside).
   system.steiner_vertices += split_edges(mesh, dividing_edges(cut_along(mesh, system.loops), base));
   CutMesh cut = cut_along(mesh, system.loops);
