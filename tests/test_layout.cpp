@@ -287,5 +287,28 @@ TEST(PatchLayout, AvoidedVerticesAreOnNoPath) {
     EXPECT_EQ(std::count(path.begin(), path.end(), options.avoid_target[0]), 0);
 }
 
+TEST(PatchLayout, TracingBothMeshesAtOnceGivesTheSameLayout) {
+  // The large-mesh path (two threads per candidate) forced on a small pair: every path,
+  // patch and Steiner split must be those of tracing one mesh after the other.
+  for (int k : {6, 8}) {
+    SCOPED_TRACE("k = " + std::to_string(k));
+    LaidOut serial = lay_out(500, 700, k);
+    TriangleMesh s = make_random_closed(500, 3, ClosedShape::sphere);
+    TriangleMesh t = make_random_closed(700, 4, ClosedShape::sphere);
+    PatchLayoutOptions options;
+    options.threads = 2;
+    options.parallel_trace_from = 0;
+    const PatchLayout parallel = build_patch_layout({&s, "s"}, {&t, "t"}, serial.features, options);
+    EXPECT_EQ(parallel.edges, serial.layout.edges);
+    EXPECT_EQ(parallel.patches, serial.layout.patches);
+    EXPECT_EQ(parallel.source_paths, serial.layout.source_paths);
+    EXPECT_EQ(parallel.target_paths, serial.layout.target_paths);
+    EXPECT_EQ(parallel.source_face_patch, serial.layout.source_face_patch);
+    EXPECT_EQ(parallel.target_face_patch, serial.layout.target_face_patch);
+    EXPECT_EQ(s.faces, serial.source.faces);
+    EXPECT_EQ(t.faces, serial.target.faces);
+  }
+}
+
 }  // namespace
 }  // namespace metamorph

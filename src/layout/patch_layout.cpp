@@ -14,6 +14,7 @@
 #include <unordered_set>
 
 #include "core/errors.h"
+#include "core/parallel.h"
 #include "layout/layout_side.h"
 #include "layout/mesh_paths.h"
 
@@ -60,7 +61,10 @@ class LayoutBuilder {
         k_(static_cast<int>(features.size())),
         sides_{MeshSide(source, feature_list(features, true), options.avoid_source),
                MeshSide(target, feature_list(features, false), options.avoid_target)},
-        edges_at_(k_) {
+        edges_at_(k_),
+        trace_in_parallel_(options.threads != 1 &&
+                           std::min(source.mesh->num_vertices(), target.mesh->num_vertices()) >=
+                               options.parallel_trace_from) {
     if (!options.required_patches.empty()) read_required_rotation();
   }
 
@@ -179,16 +183,22 @@ class LayoutBuilder {
   }
 
   /// Traces a candidate on both meshes with the given wedges; false when a mesh has no path.
+  /// On large meshes both at once (trace_in_parallel_): the same paths, as each mesh's search
+  /// only reads the shared layout graph; a target search whose source failed is wasted work.
   bool trace_both(Candidate& c, const Room& room = {}) {
     double ls = 0.0, lt = 0.0;
-    auto trace_side = [&](int side, double* length) {
-      return sides_[side].trace(c.from.feature, c.from.edge, c.to.feature, c.to.edge, edges_at_,
-                                length, room);
+    std::optional<std::vector<int>> ps, pt;
+    auto trace_side = [&](std::size_t side) {
+      (side == 0 ? ps : pt) = sides_[side].trace(c.from.feature, c.from.edge, c.to.feature,
+                                                 c.to.edge, edges_at_, side == 0 ? &ls : &lt, room);
     };
-    std::optional<std::vector<int>> ps = trace_side(0, &ls);
-    if (!ps) return false;
-    std::optional<std::vector<int>> pt = trace_side(1, &lt);
-    if (!pt) return false;
+    if (trace_in_parallel_) {
+      parallel_for(2, 2, trace_side);
+    } else {
+      trace_side(0);
+      if (ps) trace_side(1);
+    }
+    if (!ps || !pt) return false;
     c.key = ls / sides_[0].scale() + lt / sides_[1].scale();
     c.source_path = std::move(*ps);
     c.target_path = std::move(*pt);
@@ -593,6 +603,7 @@ class LayoutBuilder {
   std::array<MeshSide, 2> sides_;
   std::vector<std::array<int, 2>> edges_;
   std::vector<std::vector<int>> edges_at_;
+  bool trace_in_parallel_;  ///< see trace_both
   std::vector<std::vector<int>> required_ring_;
 };
 

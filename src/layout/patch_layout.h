@@ -68,6 +68,14 @@ struct PatchLayoutOptions {
   /// Vertices no path may pass through (features that must end up inside patches).
   std::vector<int> avoid_source;
   std::vector<int> avoid_target;
+  /// Threads for tracing a candidate on the two meshes at once (0: one per core; 1: one after
+  /// the other). The two searches are independent (each mesh has its own search state), so the
+  /// paths are the same either way.
+  int threads = 1;
+  /// ... only when the smaller mesh has this many vertices: there a search floods up to ~10^5
+  /// vertices (milliseconds) against tens of microseconds to start a thread; on a small mesh
+  /// the thread would cost more than the search.
+  int parallel_trace_from = 50000;
 };
 
 /// The layout, or the Failure (naming the pairs or layout file, or a mesh, and the features)

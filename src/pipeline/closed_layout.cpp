@@ -196,6 +196,7 @@ Outcome<SurfacePair> layout_closed_pair(const InputMesh& source, const InputMesh
   check_inside_features(features, options);
   layout_options.pairs_file = options.pairs_file;
   layout_options.seed_paths = options.seed_paths;
+  layout_options.threads = options.threads;
   if (options.layout_file) {
     layout_options.required_file = *options.layout_file;
     layout_options.required_patches =
