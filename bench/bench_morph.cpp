@@ -14,6 +14,9 @@
 // its I/O floor (io_floor.h) and prints the ratio.
 // --series-sizes replaces the series' sizes (e.g. 1000000 for the million-vertex pair);
 // --max-rss-mib fails the run when a series child's peak memory exceeds M MiB.
+//
+// Over 500 lines: one program for the four tables (disk pairs, closed pairs, the kernel limit,
+// the series), each run and checked by its own function here, the runs beside them.
 
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -27,6 +30,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -305,9 +309,7 @@ void print_floor_table(const std::filesystem::path& models, const std::filesyste
   }
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Options {
   int frames = 50;
   int threads = 0;
   bool closed_only = false;
@@ -316,77 +318,73 @@ int main(int argc, char** argv) {
   long max_rss_mib = 0;
   int floor_repeat = 0;
   std::vector<int> sizes;
+};
+
+/// The options, or nothing after printing the usage (an unknown option, --help among them, ran
+/// the whole default benchmark before).
+std::optional<Options> parse_options(int argc, char** argv) {
+  Options o;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--frames" && i + 1 < argc)
-      frames = std::atoi(argv[++i]);
+      o.frames = std::atoi(argv[++i]);
     else if (a == "--threads" && i + 1 < argc)
-      threads = std::atoi(argv[++i]);
+      o.threads = std::atoi(argv[++i]);
     else if (a == "--closed-only")
-      closed_only = true;
+      o.closed_only = true;
     else if (a == "--series")
-      series = true;
+      o.series = true;
     else if (a == "--series-sizes" && i + 1 < argc) {
-      series = true;
-      series_sizes.clear();
+      o.series = true;
+      o.series_sizes.clear();
       std::istringstream list(argv[++i]);
-      for (std::string n; std::getline(list, n, ',');) series_sizes.push_back(std::atoi(n.c_str()));
+      for (std::string n; std::getline(list, n, ',');)
+        o.series_sizes.push_back(std::atoi(n.c_str()));
     } else if (a == "--floor")
-      floor_repeat = std::max(floor_repeat, 5);
+      o.floor_repeat = std::max(o.floor_repeat, 5);
     else if (a == "--repeat" && i + 1 < argc)
-      floor_repeat = std::atoi(argv[++i]);
+      o.floor_repeat = std::atoi(argv[++i]);
     else if (a == "--max-rss-mib" && i + 1 < argc)
-      max_rss_mib = std::atol(argv[++i]);
+      o.max_rss_mib = std::atol(argv[++i]);
     else if (!a.empty() && a.find_first_not_of("0123456789") == std::string::npos)
-      sizes.push_back(std::atoi(argv[i]));
+      o.sizes.push_back(std::atoi(argv[i]));
     else {
-      // An unknown option (--help among them) ran the whole default benchmark before.
       std::fprintf(stderr,
                    "usage: bench_morph [--frames N] [--threads T] [--closed-only] [--series]\n"
                    "                   [--series-sizes N,N,...] [--max-rss-mib M] "
                    "[--floor [--repeat R]] [SIZE...]\n");
-      return 2;
+      return std::nullopt;
     }
   }
-  if (floor_repeat > 0) {
-    print_floor_table(METAMORPH_SHARED_MODELS, METAMORPH_EXAMPLES, frames, threads, floor_repeat);
-    return 0;
-  }
-  if (sizes.empty() && !closed_only) sizes = {1000, 10000, 50000, 100000};
-  // The series first, while this process is small: a child's peak memory includes what it
-  // shares with its parent at the fork.
-  std::vector<SeriesRow> rows_n;
-  if (series)
-    for (int n : series_sizes) {
-      rows_n.push_back(series_row(n, frames, threads));
-      std::fprintf(stderr, "done series %d\n", n);
-      // The documented memory bound (docs/reliability.md), checked where it is claimed.
-      if (max_rss_mib > 0 && rows_n.back().peak_kib / 1024 > max_rss_mib) {
-        std::fprintf(stderr, "series %d: peak %ld MiB exceeds --max-rss-mib %ld\n", n,
-                     rows_n.back().peak_kib / 1024, max_rss_mib);
-        return 1;
-      }
-    }
+  if (o.sizes.empty() && !o.closed_only) o.sizes = {1000, 10000, 50000, 100000};
+  return o;
+}
+
+/// Generated disk pairs of each size (same size, different random connectivity: seeds 42 and
+/// 43), then the real head pair.
+std::vector<Row> disk_rows(const Options& o) {
   std::vector<Row> rows;
-  for (int size : sizes) {
-    // Same size, different random connectivity (seeds 42 and 43).
+  for (int size : o.sizes) {
     const InputMesh s = make_input_mesh(make_random_disk(size, 42), "generated");
     const InputMesh t = make_input_mesh(make_random_disk(size, 43), "generated");
     rows.push_back(run("disk " + std::to_string(size) + " <-> " + std::to_string(size), s, t,
-                       frames, threads));
+                       o.frames, o.threads));
     std::fprintf(stderr, "done %s\n", rows.back().name.c_str());
   }
   const std::filesystem::path models(METAMORPH_SHARED_MODELS);
-  if (!closed_only && std::filesystem::exists(models / "face.obj") &&
+  if (!o.closed_only && std::filesystem::exists(models / "face.obj") &&
       std::filesystem::exists(models / "mannequin-devil.off"))
     rows.push_back(run("face -> mannequin-devil", load_input_mesh(models / "face.obj"),
-                       load_input_mesh(models / "mannequin-devil.off"), frames, threads));
+                       load_input_mesh(models / "mannequin-devil.off"), o.frames, o.threads));
+  return rows;
+}
 
+void print_disk_table(const std::vector<Row>& rows, const Options& o) {
   std::printf(
       "\n%d frames, %d frame threads (0 = one per core); log+frames is the transformation "
       "(building the "
       "operation log) plus all frames in memory.\n\n",
-      frames, threads);
+      o.frames, o.threads);
   std::printf(
       "| pair | source V / E | target V / E | matched V | matched E | VRO | VSO | ESO VRO | ESO "
       "1st | "
@@ -399,116 +397,153 @@ int main(int argc, char** argv) {
         r.name.c_str(), r.sv, r.se, r.tv, r.te, r.matched_v, r.matched_e, r.vro, r.vso, r.eso_vro,
         r.eso_first, r.eso_second, r.min_v, r.max_v, r.embed, r.match, r.prioritize, r.schedule,
         r.frames, r.schedule + r.frames);
+}
 
-  // Closed pairs, end to end as `metamorph morph` runs them (load, layout, embed, schedule, and
-  // all frames written as binary PLY), with automatic features and with examples/ pairs.
-  const std::filesystem::path examples(METAMORPH_EXAMPLES);
-  struct ClosedCase {
-    const char *source, *target, *pairs;
-  };
-  const ClosedCase cases[] = {{"cow.off", "horse.off", "cow-horse.pairs"},
-                              {"pig.off", "triceratops.off", "pig-triceratops.pairs"},
-                              {"bunny.off", "horse.off", "bunny-horse.pairs"},
-                              {"max-planck.obj", "venus.off", "max-planck-venus.pairs"},
-                              {"sphere.off", "bunny.off", "sphere-bunny.pairs"}};
+struct ClosedCase {
+  const char *source, *target, *pairs;
+};
+const ClosedCase kClosedCases[] = {{"cow.off", "horse.off", "cow-horse.pairs"},
+                                   {"pig.off", "triceratops.off", "pig-triceratops.pairs"},
+                                   {"bunny.off", "horse.off", "bunny-horse.pairs"},
+                                   {"max-planck.obj", "venus.off", "max-planck-venus.pairs"},
+                                   {"sphere.off", "bunny.off", "sphere-bunny.pairs"}};
+
+std::string case_name(const ClosedCase& c) {
+  return std::filesystem::path(c.source).stem().string() + " -> " +
+         std::filesystem::path(c.target).stem().string();
+}
+
+/// Closed pairs, end to end as `metamorph morph` runs them (load, layout, embed, schedule, and
+/// all frames written as binary PLY), with automatic features and with examples/ pairs.
+void closed_table(const Options& o) {
+  const std::filesystem::path models(METAMORPH_SHARED_MODELS), examples(METAMORPH_EXAMPLES);
   std::vector<ClosedRow> closed;
-  for (const ClosedCase& c : cases) {
+  for (const ClosedCase& c : kClosedCases) {
     if (!std::filesystem::exists(models / c.source) || !std::filesystem::exists(models / c.target))
       continue;
-    const std::string base = std::filesystem::path(c.source).stem().string() + " -> " +
-                             std::filesystem::path(c.target).stem().string();
-    closed.push_back(
-        run_closed(base + " (auto)", models / c.source, models / c.target, {}, frames, threads));
+    const std::string base = case_name(c);
+    closed.push_back(run_closed(base + " (auto)", models / c.source, models / c.target, {},
+                                o.frames, o.threads));
     if (c.pairs)
       closed.push_back(run_closed(base + " (pairs)", models / c.source, models / c.target,
-                                  examples / c.pairs, frames, threads));
+                                  examples / c.pairs, o.frames, o.threads));
     std::fprintf(stderr, "done %s\n", closed.back().name.c_str());
   }
-  if (!closed.empty()) {
-    std::printf(
-        "\nClosed pairs, end to end: %d frames written as binary PLY (the time a user waits).\n\n",
-        frames);
-    std::printf(
-        "| pair | source V / E | target V / E | features | Steiner | matched V | matched E | VRO | "
-        "VSO | ESO VRO | ESO 1st | ESO 2nd | V range | load s | layout s | embed s | schedule s | "
-        "frames s | total s | floor s | × floor |\n");
-    std::printf(
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-    for (const ClosedRow& r : closed) {
-      const auto& st = r.stats;
-      int lo = 1 << 30, hi = 0;
-      for (const auto& f : st["frames"]) {
-        lo = std::min(lo, f["vertices"].get<int>());
-        hi = std::max(hi, f["vertices"].get<int>());
-      }
-      const auto& sec = st["seconds"];
-      std::printf(
-          "| %s | %d / %d | %d / %d | %zu | %d | %d | %d | %d | %d | %d | %d | %lld | %d-%d | %.3f "
-          "| "
-          "%.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f |\n",
-          r.name.c_str(), st["source"]["vertices"].get<int>(), st["source"]["edges"].get<int>(),
-          st["target"]["vertices"].get<int>(), st["target"]["edges"].get<int>(),
-          st["corners"].size(),
-          st["steiner_vertices"]["source"].get<int>() + st["steiner_vertices"]["target"].get<int>(),
-          st["matched_vertices"].get<int>(), st["matched_edges"].get<int>(), st["vro"].get<int>(),
-          st["vso"].get<int>(), st["eso_vro"].get<int>(), st["eso_first_pass"].get<int>(),
-          st["eso_second_pass"].get<long long>(), lo, hi, sec["load"].get<double>(),
-          sec["layout"].get<double>(), sec["embed"].get<double>(), sec["schedule"].get<double>(),
-          sec["frames"].get<double>(), r.wall, r.floor.seconds, r.wall / r.floor.seconds);
+  if (closed.empty()) return;
+  std::printf(
+      "\nClosed pairs, end to end: %d frames written as binary PLY (the time a user waits).\n\n",
+      o.frames);
+  std::printf(
+      "| pair | source V / E | target V / E | features | Steiner | matched V | matched E | VRO | "
+      "VSO | ESO VRO | ESO 1st | ESO 2nd | V range | load s | layout s | embed s | schedule s | "
+      "frames s | total s | floor s | × floor |\n");
+  std::printf(
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const ClosedRow& r : closed) {
+    const auto& st = r.stats;
+    int lo = 1 << 30, hi = 0;
+    for (const auto& f : st["frames"]) {
+      lo = std::min(lo, f["vertices"].get<int>());
+      hi = std::max(hi, f["vertices"].get<int>());
     }
+    const auto& sec = st["seconds"];
+    std::printf(
+        "| %s | %d / %d | %d / %d | %zu | %d | %d | %d | %d | %d | %d | %d | %lld | %d-%d | %.3f "
+        "| "
+        "%.3f | %.3f | %.3f | %.3f | %.3f | %.3f | %.1f |\n",
+        r.name.c_str(), st["source"]["vertices"].get<int>(), st["source"]["edges"].get<int>(),
+        st["target"]["vertices"].get<int>(), st["target"]["edges"].get<int>(), st["corners"].size(),
+        st["steiner_vertices"]["source"].get<int>() + st["steiner_vertices"]["target"].get<int>(),
+        st["matched_vertices"].get<int>(), st["matched_edges"].get<int>(), st["vro"].get<int>(),
+        st["vso"].get<int>(), st["eso_vro"].get<int>(), st["eso_first_pass"].get<int>(),
+        st["eso_second_pass"].get<long long>(), lo, hi, sec["load"].get<double>(),
+        sec["layout"].get<double>(), sec["embed"].get<double>(), sec["schedule"].get<double>(),
+        sec["frames"].get<double>(), r.wall, r.floor.seconds, r.wall / r.floor.seconds);
   }
+}
 
-  // The kernel limit, on the real pairs with the examples' feature pairs.
+/// The kernel limit, on the real pairs with the examples' feature pairs.
+void kernel_table(const Options& o) {
+  const std::filesystem::path models(METAMORPH_SHARED_MODELS), examples(METAMORPH_EXAMPLES);
   std::vector<KernelRow> kernel;
-  for (const ClosedCase& c : cases) {
+  for (const ClosedCase& c : kClosedCases) {
     if (!std::filesystem::exists(models / c.source) || !std::filesystem::exists(models / c.target))
       continue;
-    const std::string base = std::filesystem::path(c.source).stem().string() + " -> " +
-                             std::filesystem::path(c.target).stem().string();
+    const std::string base = case_name(c);
     kernel.push_back(kernel_row(base, models / c.source, models / c.target, examples / c.pairs));
     std::fprintf(stderr, "done kernel %s\n", base.c_str());
   }
-  if (!kernel.empty()) {
-    std::printf(
-        "\nThe transformation step against the kernel limit: CGAL's Constrained_triangulation_2 "
-        "(exact predicates) inserting the same target vertices and target edges into the source "
-        "embedding's vertices, patch by patch, one thread. Ours also removes the source-only "
-        "vertices, orders every edit by its stamp, logs it and keeps the triangles well "
-        "shaped.\n\n");
-    std::printf(
-        "| pair | operations | target-only V | target E | ours 1 thread s | CGAL s | ratio | "
-        "ours %s s |\n|---|---|---|---|---|---|---|---|\n",
-        threads == 0 ? "all cores" : "threads");
-    for (const KernelRow& r : kernel)
-      std::printf("| %s | %zu | %lld | %lld | %.3f | %.3f | %.2f | %.3f |\n", r.name.c_str(),
-                  r.operations, r.cgal.vertices, r.cgal.constraints, r.ours_one_thread,
-                  r.cgal.seconds, r.ours_one_thread / r.cgal.seconds, r.ours);
-  }
+  if (kernel.empty()) return;
+  std::printf(
+      "\nThe transformation step against the kernel limit: CGAL's Constrained_triangulation_2 "
+      "(exact predicates) inserting the same target vertices and target edges into the source "
+      "embedding's vertices, patch by patch, one thread. Ours also removes the source-only "
+      "vertices, orders every edit by its stamp, logs it and keeps the triangles well "
+      "shaped.\n\n");
+  std::printf(
+      "| pair | operations | target-only V | target E | ours 1 thread s | CGAL s | ratio | "
+      "ours %s s |\n|---|---|---|---|---|---|---|---|\n",
+      o.threads == 0 ? "all cores" : "threads");
+  for (const KernelRow& r : kernel)
+    std::printf("| %s | %zu | %lld | %lld | %.3f | %.3f | %.2f | %.3f |\n", r.name.c_str(),
+                r.operations, r.cgal.vertices, r.cgal.constraints, r.ours_one_thread,
+                r.cgal.seconds, r.ours_one_thread / r.cgal.seconds, r.ours);
+}
 
-  if (series) {
+void print_series_table(const std::vector<SeriesRow>& rows_n, const Options& o) {
+  std::printf(
+      "\nGenerated closed pairs (blobby -> ellipsoid, n vertices each, automatic features), end "
+      "to end with %d binary PLY frames written, each in its own process. c = total / (n log2 "
+      "n), relative to the smallest size: flat means n log n growth.\n\n",
+      o.frames);
+  std::printf(
+      "| n | total s | c | CPU s | peak MiB | corners | patches | load s | layout s | embed s | "
+      "schedule s | geomorph s | frames s | popping s | load average |\n"
+      "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  const double base_c = rows_n.front().stats["seconds"]["total"].get<double>() /
+                        (rows_n.front().n * std::log2(rows_n.front().n));
+  for (const SeriesRow& r : rows_n) {
+    const auto& sec = r.stats["seconds"];
+    const double total = sec["total"].get<double>();
     std::printf(
-        "\nGenerated closed pairs (blobby -> ellipsoid, n vertices each, automatic features), end "
-        "to end with %d binary PLY frames written, each in its own process. c = total / (n log2 "
-        "n), relative to the smallest size: flat means n log n growth.\n\n",
-        frames);
-    std::printf(
-        "| n | total s | c | CPU s | peak MiB | corners | patches | load s | layout s | embed s | "
-        "schedule s | geomorph s | frames s | popping s | load average |\n"
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-    const double base_c = rows_n.front().stats["seconds"]["total"].get<double>() /
-                          (rows_n.front().n * std::log2(rows_n.front().n));
-    for (const SeriesRow& r : rows_n) {
-      const auto& sec = r.stats["seconds"];
-      const double total = sec["total"].get<double>();
-      std::printf(
-          "| %d | %.3f | %.2f | %.2f | %.0f | %zu | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | "
-          "%.3f | %s |\n",
-          r.n, total, total / (r.n * std::log2(r.n)) / base_c, r.cpu, r.peak_kib / 1024.0,
-          r.stats["corners"].size(), r.stats["patches"].get<int>(), sec["load"].get<double>(),
-          sec["layout"].get<double>(), sec["embed"].get<double>(), sec["schedule"].get<double>(),
-          sec.value("geomorph", 0.0), sec["frames"].get<double>(), sec["popping"].get<double>(),
-          r.load.c_str());
-    }
+        "| %d | %.3f | %.2f | %.2f | %.0f | %zu | %d | %.3f | %.3f | %.3f | %.3f | %.3f | %.3f | "
+        "%.3f | %s |\n",
+        r.n, total, total / (r.n * std::log2(r.n)) / base_c, r.cpu, r.peak_kib / 1024.0,
+        r.stats["corners"].size(), r.stats["patches"].get<int>(), sec["load"].get<double>(),
+        sec["layout"].get<double>(), sec["embed"].get<double>(), sec["schedule"].get<double>(),
+        sec.value("geomorph", 0.0), sec["frames"].get<double>(), sec["popping"].get<double>(),
+        r.load.c_str());
   }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::optional<Options> options = parse_options(argc, argv);
+  if (!options) return 2;
+  const Options& o = *options;
+  if (o.floor_repeat > 0) {
+    print_floor_table(METAMORPH_SHARED_MODELS, METAMORPH_EXAMPLES, o.frames, o.threads,
+                      o.floor_repeat);
+    return 0;
+  }
+  // The series first, while this process is small: a child's peak memory includes what it
+  // shares with its parent at the fork.
+  std::vector<SeriesRow> rows_n;
+  if (o.series)
+    for (int n : o.series_sizes) {
+      rows_n.push_back(series_row(n, o.frames, o.threads));
+      std::fprintf(stderr, "done series %d\n", n);
+      // The documented memory bound (docs/reliability.md), checked where it is claimed.
+      if (o.max_rss_mib > 0 && rows_n.back().peak_kib / 1024 > o.max_rss_mib) {
+        std::fprintf(stderr, "series %d: peak %ld MiB exceeds --max-rss-mib %ld\n", n,
+                     rows_n.back().peak_kib / 1024, o.max_rss_mib);
+        return 1;
+      }
+    }
+  print_disk_table(disk_rows(o), o);
+  closed_table(o);
+  kernel_table(o);
+  if (o.series) print_series_table(rows_n, o);
   return 0;
 }
