@@ -15,6 +15,10 @@
 // (CorrespondenceOptions::refine off: the map as ZoomOut leaves it).
 // --pair SOURCE TARGET PAIRS (repeatable): these pairs only (e.g. bench/cross_pairs.py's
 // landmarks.pairs), instead of the shared pairs and the generated ones.
+// --refined-choice: near-tied candidates decided by their non-rigid refinement
+// (CorrespondenceOptions::refined_choice); --refined-measure fit-then-strain|residual|strain|
+// displacement: by which of its scores; --refine-all (with --candidates): every valid candidate
+// refined and its scores printed (costly: a refinement each).
 // --candidates: after each row, every candidate map's scores and landmark error, and the
 // symmetry planes' residuals (what the stage chose from).
 
@@ -61,6 +65,9 @@ int landmark_level = -1;        // --landmark-level K: NonrigidOptions::landmark
 double landmark_weight = -1.0;  // --tip-landmarks: the winner's matched tips pull the refinement
                                 // too (tip_landmarks, off).
 // --landmark-weight W: NonrigidOptions::landmark_weight (-1: default)
+bool refined_choice = false;  // --refined-choice
+bool refine_all = false;      // --refine-all
+int refined_measure = -1;     // --refined-measure: RefinedMeasure (-1: the default)
 int seed_count = 0;
 int starts = 0;
 int intrinsic = -1;  // --intrinsic N: CorrespondenceOptions::intrinsic_starts (-1: the default)  //
@@ -107,6 +114,9 @@ void run(const Row& row, int runs) {
   options.bilateral = cues;
   if (landmark_weight >= 0.0) options.nonrigid.landmark_weight = landmark_weight;
   options.tip_landmarks = tip_landmarks;
+  options.refined_choice = refined_choice;
+  options.score_every_refinement = refine_all;
+  if (refined_measure >= 0) options.refined.measure = static_cast<RefinedMeasure>(refined_measure);
   if (landmark_level >= 0) options.nonrigid.landmark_level = landmark_level;
   if (starts > 0) options.extrinsic_starts = starts;
   if (intrinsic >= 0) options.intrinsic_starts = intrinsic;
@@ -130,10 +140,13 @@ void run(const Row& row, int runs) {
     print_candidates(best);
     for (const auto& k : best.candidates)
       std::printf(
-          "|   flipped %.2f distortion %.3f descriptors %.3f rigid %.3f affine %.4f cues %.3f | | "
-          "| | | | | %s | %s |\n",
+          "|   flipped %.2f distortion %.3f descriptors %.3f rigid %.3f affine %.4f cues %.3f "
+          "refined residual %.3f strain %.4f displacement %.4f | | | | | | | %s -> %s | %s |\n",
           k.flipped, k.distortion, k.descriptor_error, k.rigid_residual, k.affine_residual,
-          k.cue_error, landmark_error(row, k.dense).c_str(), k.method.c_str());
+          k.cue_error, k.refined_residual, k.refined_strain, k.refined_displacement,
+          landmark_error(row, k.dense).c_str(),
+          k.refined_dense.empty() ? "-" : landmark_error(row, k.refined_dense).c_str(),
+          k.method.c_str());
   }
   std::fflush(stdout);
 }
@@ -165,7 +178,14 @@ int main(int argc, char** argv) {
       landmark_level = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--tip-landmarks"))
       tip_landmarks = true;
-    else if (!std::strcmp(argv[i], "--cues"))
+    else if (!std::strcmp(argv[i], "--refined-choice"))
+      refined_choice = true;
+    else if (!std::strcmp(argv[i], "--refine-all"))
+      refine_all = true;
+    else if (!std::strcmp(argv[i], "--refined-measure") && i + 1 < argc) {
+      const std::string m = argv[++i];
+      refined_measure = m == "residual" ? 1 : m == "strain" ? 2 : m == "displacement" ? 3 : 0;
+    } else if (!std::strcmp(argv[i], "--cues"))
       cues = true;
     else if (!std::strcmp(argv[i], "--intrinsic") && i + 1 < argc)
       intrinsic = std::atoi(argv[++i]);

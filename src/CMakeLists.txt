@@ -97,6 +97,8 @@ add_library(metamorph_lib
   correspondence/bilateral_cues.cpp
   correspondence/affine_alignment.cpp
   correspondence/candidate_maps.cpp
+  correspondence/refinement_score.cpp
+  correspondence/refined_choice.cpp
   correspondence/correspondence.cpp
   correspondence/seed_checks.cpp
   correspondence/seed_reflection.cpp

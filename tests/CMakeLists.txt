@@ -36,6 +36,7 @@ set(test_sources
   test_soak.cpp
   test_gltf.cpp
   test_correspondence.cpp
+  test_refined_choice.cpp
   test_correspondence_search.cpp
   test_seed_sets.cpp
   test_symmetry.cpp

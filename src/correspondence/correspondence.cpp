@@ -10,6 +10,7 @@
 #include "correspondence/map_orientation.h"
 #include "correspondence/mesh_proxy.h"
 #include "correspondence/orientation_operator.h"
+#include "correspondence/refined_choice.h"
 #include "correspondence/seed_checks.h"
 #include "correspondence/start_screen.h"
 #include "layout/feature_selection.h"
@@ -230,6 +231,33 @@ std::vector<Candidate> all_candidates(const MapContext& ctx, const std::vector<E
   return candidates;
 }
 
+/// The refinement scores of the reported candidates (`reports`, one per candidate, in order):
+/// the contenders' and, with options.score_every_refinement, every valid candidate's.
+void report_refinements(const TriangleMesh& source, const TriangleMesh& target,
+                        const MapContext& ctx, const std::vector<Candidate>& candidates,
+                        const std::vector<RefinedContender>& contenders,
+                        const CorrespondenceOptions& options,
+                        std::vector<Correspondence::CandidateReport>& reports) {
+  for (std::size_t i = 0; i < candidates.size() && i < reports.size(); ++i) {
+    const Candidate& c = candidates[i];
+    RefinementScore score;
+    const RefinedMap* refined = nullptr;
+    RefinedMap own;
+    for (const RefinedContender& r : contenders)
+      if (r.candidate == &c && !r.refined.map.empty()) score = r.score, refined = &r.refined;
+    if (!refined && options.score_every_refinement && c.flipped < 0.5) {
+      own = refine_nonrigid(ctx.src, ctx.tgt, candidate_point_map(ctx, c), {}, options.nonrigid);
+      score = refinement_score(ctx.src, ctx.tgt, own);
+      refined = &own;
+    }
+    if (!refined) continue;
+    reports[i].refined_dense = dense_map(source, target, ctx.src, ctx.tgt, refined->map, false);
+    reports[i].refined_residual = score.residual;
+    reports[i].refined_strain = score.strain;
+    reports[i].refined_displacement = score.displacement;
+  }
+}
+
 /// The features (the user's seeds, the best map's tips, the other tips through the map, at
 /// least four) and the dense-map samples away from them.
 void add_features(const SpectralShape& src, const SpectralShape& tgt,
@@ -339,7 +367,7 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   if (options.report_candidates)
     for (const Candidate& c : candidates)
       out.candidates.push_back({c.method, c.flipped, c.distortion, c.descriptor_error,
-                                c.rigid_residual, c.affine_residual, c.cue_error,
+                                c.rigid_residual, c.affine_residual, c.cue_error, -1, -1, -1,
                                 dense_map(source, target, src, tgt, c.map, false)});
   out.extrinsic_fit = std::move(full_fits.front());
   // With every candidate a reflection (nothing orientation-preserving fits), the least turned
@@ -350,16 +378,22 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
                                                      return a.flipped < b.flipped;
                                                    })
                               : ranked[0];
+  // Near-ties of a map and its turned twin: each refined, the one the deformation fits best wins
+  // (refined_choice.h). Not with seeds (they decide) nor for an affine copy (its residual does).
+  std::vector<RefinedContender> contenders;
+  if (options.refine && options.refined_choice && !ranked.empty() && seeds.empty() &&
+      ranked[0]->affine_residual > snap_floor) {
+    contenders = refined_contenders(ctx, ranked, {}, options.nonrigid, options.refined);
+    best = contenders[0].candidate;
+  }
+  if (options.report_candidates)
+    report_refinements(source, target, ctx, candidates, contenders, options, out.candidates);
   // The runner-up at the samples' resolution (it is shown, not used).
   auto full_map = [&](const Candidate& c) {
     return dense_map(source, target, src, tgt, c.map, false);
   };
-  const bool own_extra = best->source_extra.size() > 0;
   std::vector<int> best_map =
-      best->pointwise ? best->map
-                      : pointwise_map(src.spectrum.vectors, tgt.spectrum.vectors, best->fmap,
-                                      own_extra ? best->source_extra : ctx.source_extra,
-                                      own_extra ? best->target_extra : ctx.target_extra);
+      contenders.empty() ? candidate_point_map(ctx, *best) : std::move(contenders[0].start_map);
   out.method = best->method;
   // The deformation keeps the orientation by construction (a rotation, then a smooth field);
   // a refined map that turns the surface over all the same is not taken.
@@ -391,7 +425,10 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
           if (!near_a_seed(src, seeds, pair[0], radius))
             landmarks.push_back({pair[0], pair[1], reach, rivals_of(tgt, pair[1])});
     }
-    RefinedMap refined = refine_nonrigid(src, tgt, best_map, landmarks, options.nonrigid);
+    // The winner of the refined choice was refined already, without landmarks.
+    RefinedMap refined = contenders.size() > 1 && landmarks.empty()
+                             ? std::move(contenders[0].refined)
+                             : refine_nonrigid(src, tgt, best_map, landmarks, options.nonrigid);
     if (flipped_fraction(src.proxy.mesh, tgt.proxy.mesh, refined.map) < 0.5) {
       best_map = std::move(refined.map);
       parts_map = std::move(refined.unpulled);

@@ -24,6 +24,7 @@
 
 #include "correspondence/bilateral_cues.h"
 #include "correspondence/nonrigid_refinement.h"
+#include "correspondence/refinement_score.h"
 #include "correspondence/spectral_shape.h"
 #include "correspondence/symmetric_alignment.h"
 #include "correspondence/tip_matching.h"
@@ -79,6 +80,13 @@ struct CorrespondenceOptions {
   /// the map there (remeshed Venus: dense max 0.036 -> 0.105). Off (docs/correspondence.md,
   /// "Round 5").
   bool tip_landmarks = false;
+  /// Among the valid candidates whose distortion is within the ranking's noise of the lowest
+  /// and that are different maps (a map and its turned twin), the one whose non-rigid refinement
+  /// leaves the smaller score wins (refined_choice.h; with refine, no seeds, not an affine copy).
+  bool refined_choice = false;
+  RefinedChoiceOptions refined;
+  /// Benchmarks (with report_candidates): refine every valid candidate and report its scores.
+  bool score_every_refinement = false;
   TipMatchingOptions tips;
   std::vector<VertexPair> seeds;     ///< 1-3 user pairs (full mesh vertices)
   std::filesystem::path seeds_file;  ///< named in the error when the seeds contradict
@@ -117,7 +125,10 @@ struct Correspondence {
     double flipped = 0, distortion = 0, descriptor_error = 0, rigid_residual = 0;
     double affine_residual = 0;
     double cue_error = -1;
-    std::vector<int> dense;  ///< per full source vertex (nearest proxy vertex's image)
+    /// Its refinement's scores (refinement_score.h), when it was refined; else negative.
+    double refined_residual = -1, refined_strain = -1, refined_displacement = -1;
+    std::vector<int> dense;          ///< per full source vertex (nearest proxy vertex's image)
+    std::vector<int> refined_dense;  ///< the same of its refinement, when it was refined
   };
   std::vector<CandidateReport> candidates;
   bool source_symmetric = false, target_symmetric = false;

@@ -179,6 +179,8 @@ RefinedMap refine_nonrigid(const SpectralShape& source, const SpectralShape& tar
   }
   out.map = landing();
   if (out.unpulled.empty()) out.unpulled = out.map;
+  out.start = start;
+  out.deformed = std::move(moved);
   return out;
 }
 

@@ -64,6 +64,9 @@ struct Landmark {
 /// construction).
 struct RefinedMap {
   std::vector<int> map, unpulled;
+  /// The source proxy's vertices after the similarity start and after the last stage: what a
+  /// score of the deformation reads (refinement_score.h).
+  std::vector<Vec3> start, deformed;
 };
 
 /// The refined map. `landmarks` pull as options.landmark_weight says; may be empty.
