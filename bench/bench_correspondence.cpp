@@ -68,6 +68,7 @@ double landmark_weight = -1.0;  // --tip-landmarks: the winner's matched tips pu
 bool refined_choice = false;  // --refined-choice
 bool refine_all = false;      // --refine-all
 int refined_measure = -1;     // --refined-measure: RefinedMeasure (-1: the default)
+int contenders = -1;          // --contenders N: RefinedChoiceOptions::contenders (-1: the default)
 int seed_count = 0;
 int starts = 0;
 int intrinsic = -1;  // --intrinsic N: CorrespondenceOptions::intrinsic_starts (-1: the default)  //
@@ -117,6 +118,7 @@ void run(const Row& row, int runs) {
   options.refined_choice = refined_choice;
   options.score_every_refinement = refine_all;
   if (refined_measure >= 0) options.refined.measure = static_cast<RefinedMeasure>(refined_measure);
+  if (contenders > 0) options.refined.contenders = contenders;
   if (landmark_level >= 0) options.nonrigid.landmark_level = landmark_level;
   if (starts > 0) options.extrinsic_starts = starts;
   if (intrinsic >= 0) options.intrinsic_starts = intrinsic;
@@ -180,6 +182,8 @@ int main(int argc, char** argv) {
       tip_landmarks = true;
     else if (!std::strcmp(argv[i], "--refined-choice"))
       refined_choice = true;
+    else if (!std::strcmp(argv[i], "--contenders") && i + 1 < argc)
+      contenders = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--refine-all"))
       refine_all = true;
     else if (!std::strcmp(argv[i], "--refined-measure") && i + 1 < argc) {

@@ -1,3 +1,6 @@
+// Over 500 lines: the stage's one entry point (find_correspondence: candidates, choice,
+// refinement, confidence, features) and the helpers it alone uses (the dense map, the tip
+// assignments and features), which share this file's anonymous namespace.
 #include "correspondence/correspondence.h"
 
 #include <algorithm>
@@ -231,33 +234,6 @@ std::vector<Candidate> all_candidates(const MapContext& ctx, const std::vector<E
   return candidates;
 }
 
-/// The refinement scores of the reported candidates (`reports`, one per candidate, in order):
-/// the contenders' and, with options.score_every_refinement, every valid candidate's.
-void report_refinements(const TriangleMesh& source, const TriangleMesh& target,
-                        const MapContext& ctx, const std::vector<Candidate>& candidates,
-                        const std::vector<RefinedContender>& contenders,
-                        const CorrespondenceOptions& options,
-                        std::vector<Correspondence::CandidateReport>& reports) {
-  for (std::size_t i = 0; i < candidates.size() && i < reports.size(); ++i) {
-    const Candidate& c = candidates[i];
-    RefinementScore score;
-    const RefinedMap* refined = nullptr;
-    RefinedMap own;
-    for (const RefinedContender& r : contenders)
-      if (r.candidate == &c && !r.refined.map.empty()) score = r.score, refined = &r.refined;
-    if (!refined && options.score_every_refinement && c.flipped < 0.5) {
-      own = refine_nonrigid(ctx.src, ctx.tgt, candidate_point_map(ctx, c), {}, options.nonrigid);
-      score = refinement_score(ctx.src, ctx.tgt, own);
-      refined = &own;
-    }
-    if (!refined) continue;
-    reports[i].refined_dense = dense_map(source, target, ctx.src, ctx.tgt, refined->map, false);
-    reports[i].refined_residual = score.residual;
-    reports[i].refined_strain = score.strain;
-    reports[i].refined_displacement = score.displacement;
-  }
-}
-
 /// The features (the user's seeds, the best map's tips, the other tips through the map, at
 /// least four) and the dense-map samples away from them.
 void add_features(const SpectralShape& src, const SpectralShape& tgt,
@@ -386,8 +362,18 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
     contenders = refined_contenders(ctx, ranked, {}, options.nonrigid, options.refined);
     best = contenders[0].candidate;
   }
-  if (options.report_candidates)
-    report_refinements(source, target, ctx, candidates, contenders, options, out.candidates);
+  if (options.report_candidates) {
+    const std::vector<RefinedContender> refined = candidate_refinements(
+        ctx, candidates, contenders, options.nonrigid, options.score_every_refinement);
+    for (std::size_t i = 0; i < refined.size(); ++i) {
+      if (refined[i].refined.map.empty()) continue;
+      Correspondence::CandidateReport& r = out.candidates[i];
+      r.refined_dense = dense_map(source, target, src, tgt, refined[i].refined.map, false);
+      r.refined_residual = refined[i].score.residual;
+      r.refined_strain = refined[i].score.strain;
+      r.refined_displacement = refined[i].score.displacement;
+    }
+  }
   // The runner-up at the samples' resolution (it is shown, not used).
   auto full_map = [&](const Candidate& c) {
     return dense_map(source, target, src, tgt, c.map, false);

@@ -60,4 +60,22 @@ std::vector<RefinedContender> refined_contenders(const MapContext& ctx,
   return out;
 }
 
+std::vector<RefinedContender> candidate_refinements(const MapContext& ctx,
+                                                    const std::vector<Candidate>& candidates,
+                                                    const std::vector<RefinedContender>& contenders,
+                                                    const NonrigidOptions& nonrigid, bool every) {
+  std::vector<RefinedContender> out(candidates.size());
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const Candidate& c = candidates[i];
+    out[i].candidate = &c;
+    for (const RefinedContender& r : contenders)
+      if (r.candidate == &c && !r.refined.map.empty()) out[i] = r;
+    if (out[i].refined.map.empty() && every && c.flipped < 0.5) {
+      out[i].refined = refine_nonrigid(ctx.src, ctx.tgt, candidate_point_map(ctx, c), {}, nonrigid);
+      out[i].score = refinement_score(ctx.src, ctx.tgt, out[i].refined);
+    }
+  }
+  return out;
+}
+
 }  // namespace metamorph

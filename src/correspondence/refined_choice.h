@@ -34,4 +34,11 @@ std::vector<RefinedContender> refined_contenders(const MapContext& ctx,
                                                  const NonrigidOptions& nonrigid,
                                                  const RefinedChoiceOptions& options = {});
 
+/// Per candidate (in order) its refinement when there is one: a refined contender's, else, with
+/// `every` (benchmarks), its own when it is valid (one refinement each); else an empty map.
+std::vector<RefinedContender> candidate_refinements(const MapContext& ctx,
+                                                    const std::vector<Candidate>& candidates,
+                                                    const std::vector<RefinedContender>& contenders,
+                                                    const NonrigidOptions& nonrigid, bool every);
+
 }  // namespace metamorph
