@@ -1,3 +1,6 @@
+// Over 500 lines: the stage's one entry point (find_correspondence: candidates, choice,
+// refinement, confidence, features) and the helpers it alone uses (the dense map, the tip
+// assignments and features), which share this file's anonymous namespace.
 #include "correspondence/correspondence.h"
 
 #include <algorithm>
@@ -10,6 +13,7 @@
 #include "correspondence/map_orientation.h"
 #include "correspondence/mesh_proxy.h"
 #include "correspondence/orientation_operator.h"
+#include "correspondence/refined_choice.h"
 #include "correspondence/seed_checks.h"
 #include "correspondence/start_screen.h"
 #include "layout/feature_selection.h"
@@ -339,7 +343,7 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   if (options.report_candidates)
     for (const Candidate& c : candidates)
       out.candidates.push_back({c.method, c.flipped, c.distortion, c.descriptor_error,
-                                c.rigid_residual, c.affine_residual, c.cue_error,
+                                c.rigid_residual, c.affine_residual, c.cue_error, -1, -1, -1,
                                 dense_map(source, target, src, tgt, c.map, false)});
   out.extrinsic_fit = std::move(full_fits.front());
   // With every candidate a reflection (nothing orientation-preserving fits), the least turned
@@ -350,16 +354,32 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
                                                      return a.flipped < b.flipped;
                                                    })
                               : ranked[0];
+  // Near-ties of a map and its turned twin: each refined, the one the deformation fits best wins
+  // (refined_choice.h). Not with seeds (they decide) nor for an affine copy (its residual does).
+  std::vector<RefinedContender> contenders;
+  if (options.refine && options.refined_choice && !ranked.empty() && seeds.empty() &&
+      ranked[0]->affine_residual > snap_floor) {
+    contenders = refined_contenders(ctx, ranked, {}, options.nonrigid, options.refined);
+    best = contenders[0].candidate;
+  }
+  if (options.report_candidates) {
+    const std::vector<RefinedContender> refined = candidate_refinements(
+        ctx, candidates, contenders, options.nonrigid, options.score_every_refinement);
+    for (std::size_t i = 0; i < refined.size(); ++i) {
+      if (refined[i].refined.map.empty()) continue;
+      Correspondence::CandidateReport& r = out.candidates[i];
+      r.refined_dense = dense_map(source, target, src, tgt, refined[i].refined.map, false);
+      r.refined_residual = refined[i].score.residual;
+      r.refined_strain = refined[i].score.strain;
+      r.refined_displacement = refined[i].score.displacement;
+    }
+  }
   // The runner-up at the samples' resolution (it is shown, not used).
   auto full_map = [&](const Candidate& c) {
     return dense_map(source, target, src, tgt, c.map, false);
   };
-  const bool own_extra = best->source_extra.size() > 0;
   std::vector<int> best_map =
-      best->pointwise ? best->map
-                      : pointwise_map(src.spectrum.vectors, tgt.spectrum.vectors, best->fmap,
-                                      own_extra ? best->source_extra : ctx.source_extra,
-                                      own_extra ? best->target_extra : ctx.target_extra);
+      contenders.empty() ? candidate_point_map(ctx, *best) : std::move(contenders[0].start_map);
   out.method = best->method;
   // The deformation keeps the orientation by construction (a rotation, then a smooth field);
   // a refined map that turns the surface over all the same is not taken.
@@ -391,7 +411,10 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
           if (!near_a_seed(src, seeds, pair[0], radius))
             landmarks.push_back({pair[0], pair[1], reach, rivals_of(tgt, pair[1])});
     }
-    RefinedMap refined = refine_nonrigid(src, tgt, best_map, landmarks, options.nonrigid);
+    // The winner of the refined choice was refined already, without landmarks.
+    RefinedMap refined = contenders.size() > 1 && landmarks.empty()
+                             ? std::move(contenders[0].refined)
+                             : refine_nonrigid(src, tgt, best_map, landmarks, options.nonrigid);
     if (flipped_fraction(src.proxy.mesh, tgt.proxy.mesh, refined.map) < 0.5) {
       best_map = std::move(refined.map);
       parts_map = std::move(refined.unpulled);
