@@ -166,8 +166,11 @@ Candidate refined_candidate(const MapContext& ctx, const Eigen::MatrixXd& initia
                             std::string method) {
   Candidate c;
   c.method = std::move(method);
-  c.fmap = zoomout(initial, ctx.src.spectrum.vectors, ctx.src.mass, ctx.tgt.spectrum.vectors,
-                   ctx.zoom, ctx.source_extra, ctx.target_extra);
+  c.fmap = initial.rows() == ctx.plan.initial_size
+               ? zoomout(initial, ctx.src.spectrum.vectors, ctx.tgt.spectrum.vectors, ctx.plan,
+                         ctx.source_extra, ctx.target_extra)
+               : zoomout(initial, ctx.src.spectrum.vectors, ctx.src.mass, ctx.tgt.spectrum.vectors,
+                         ctx.zoom, ctx.source_extra, ctx.target_extra);
   c.map = pointwise_map(ctx.src.spectrum.vectors, ctx.source_rows, ctx.tgt.spectrum.vectors,
                         ctx.target_rows, c.fmap, ctx.source_extra, ctx.target_extra);
   evaluate(c, ctx.src, ctx.tgt, ctx.user_seeds);
@@ -201,6 +204,7 @@ MapContext map_context(const SpectralShape& src, const SpectralShape& tgt,
                  {},
                  affine_floor(tgt.proxy.mesh),
                  {},
+                 {},
                  {}};
   if (options.symmetry && src.symmetry.symmetric && tgt.symmetry.symmetric &&
       options.symmetry_weight > 0.0) {
@@ -220,6 +224,7 @@ MapContext map_context(const SpectralShape& src, const SpectralShape& tgt,
   ctx.source_rows.resize(src.spectrum.vectors.rows());
   for (std::size_t v = 0; v < ctx.source_rows.size(); ++v) ctx.source_rows[v] = static_cast<int>(v);
   ctx.target_rows = sample_rows(tgt.spectrum.vectors.rows(), ctx.zoom.target_samples);
+  ctx.plan = zoomout_plan(src.spectrum.vectors, tgt.spectrum.vectors.rows(), ctx.k, ctx.zoom);
   // Orientation operators of every tenth energy (they vary slowly with the energy).
   for (Eigen::Index e = 5; e < src.descriptors.cols(); e += 10) {
     ctx.source_operators.push_back(orientation_operator(

@@ -50,6 +50,8 @@ struct Candidate {
   /// Coordinates of its own added to the spectral embedding of its nearest-neighbour searches
   /// (empty: the context's), e.g. the bilateral cue frame that keeps the map near its start.
   Eigen::MatrixXd source_extra, target_extra;
+  /// The candidates' ZoomOut samples and least-squares factorizations, made once (zoomout.h).
+  ZoomOutPlan plan;
 };
 
 /// What every candidate map shares: the two shapes, the fit, the basis sizes, the samples and
@@ -67,6 +69,8 @@ struct MapContext {
   /// Coordinates added to the spectral embedding in every nearest-neighbour search (empty, or
   /// the distance to the symmetry plane when both shapes are mirror symmetric).
   Eigen::MatrixXd source_extra, target_extra;
+  /// The candidates' ZoomOut samples and least-squares factorizations, made once (zoomout.h).
+  ZoomOutPlan plan;
 };
 
 MapContext map_context(const SpectralShape& src, const SpectralShape& tgt,

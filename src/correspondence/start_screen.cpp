@@ -21,6 +21,9 @@ std::vector<int> zoomout_screened_starts(const MapContext& ctx,
   const std::vector<int>& samples = src.extremities.samples;
   std::vector<int> target_rows(tgt.spectrum.vectors.rows());
   for (std::size_t v = 0; v < target_rows.size(); ++v) target_rows[v] = static_cast<int>(v);
+  // The same samples for all 24 starts: their least-squares factorizations are made once.
+  const ZoomOutPlan plan =
+      zoomout_plan(src.spectrum.vectors, tgt.spectrum.vectors.rows(), ctx.k, zoom);
   std::vector<std::pair<double, int>> scored;
   double bound = std::numeric_limits<double>::infinity();  // the reference starts' best
   for (std::size_t f = 0; f < starts.size(); ++f) {
@@ -30,8 +33,8 @@ std::vector<int> zoomout_screened_starts(const MapContext& ctx,
     const Eigen::MatrixXd initial =
         functional_map_of(nearest_points(start.target, start.source), src.spectrum.vectors,
                           src.mass, tgt.spectrum.vectors, ctx.k);
-    const Eigen::MatrixXd c = zoomout(initial, src.spectrum.vectors, src.mass, tgt.spectrum.vectors,
-                                      zoom, ctx.source_extra, ctx.target_extra);
+    const Eigen::MatrixXd c = zoomout(initial, src.spectrum.vectors, tgt.spectrum.vectors, plan,
+                                      ctx.source_extra, ctx.target_extra);
     // The images of the distortion's samples only: the rest of the map is not read.
     std::vector<int> map(src.spectrum.vectors.rows(), 0);
     const std::vector<int> images =

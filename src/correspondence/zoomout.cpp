@@ -74,27 +74,64 @@ Eigen::MatrixXd functional_map_of(const std::vector<int>& map, const Eigen::Matr
   return source_basis.leftCols(k).transpose() * source_mass.asDiagonal() * pulled;
 }
 
+namespace {
+
+/// The basis sizes of ZoomOut's steps from `initial_size`: one more step of options.step each,
+/// the last one options.final_size.
+std::vector<int> step_sizes(int initial_size, const ZoomOutOptions& options) {
+  std::vector<int> out;
+  for (int k = initial_size + options.step;; k += options.step) {
+    k = std::min(k, options.final_size);
+    out.push_back(k);
+    if (k >= options.final_size) break;
+  }
+  return out;
+}
+
+}  // namespace
+
+ZoomOutPlan zoomout_plan(const Eigen::MatrixXd& source_basis, Eigen::Index target_vertices,
+                         int initial_size, const ZoomOutOptions& options) {
+  ZoomOutPlan plan;
+  plan.options = options;
+  plan.initial_size = initial_size;
+  plan.source_rows = sample_rows(source_basis.rows(), options.source_samples);
+  plan.target_rows = sample_rows(target_vertices, options.target_samples);
+  for (int k : step_sizes(initial_size, options)) {
+    Eigen::MatrixXd phi_s(plan.source_rows.size(), k);
+    for (std::size_t i = 0; i < plan.source_rows.size(); ++i)
+      phi_s.row(i) = source_basis.row(plan.source_rows[i]).head(k);
+    plan.gram.emplace_back(phi_s.transpose() * phi_s);
+    plan.phi_s.push_back(std::move(phi_s));
+  }
+  return plan;
+}
+
+Eigen::MatrixXd zoomout(const Eigen::MatrixXd& initial, const Eigen::MatrixXd& source_basis,
+                        const Eigen::MatrixXd& target_basis, const ZoomOutPlan& plan,
+                        const Eigen::MatrixXd& source_extra, const Eigen::MatrixXd& target_extra) {
+  Eigen::MatrixXd c = initial;
+  for (std::size_t step = 0; step < plan.phi_s.size(); ++step) {
+    const Eigen::MatrixXd& phi_s = plan.phi_s[step];
+    const Eigen::Index k = phi_s.cols();
+    const std::vector<int> map = pointwise_map(source_basis, plan.source_rows, target_basis,
+                                               plan.target_rows, c, source_extra, target_extra);
+    // On samples the basis is not orthonormal: C by least squares, Phi_s(S) C = Phi_t(T(S)).
+    Eigen::MatrixXd phi_t(plan.source_rows.size(), k);
+    for (std::size_t i = 0; i < plan.source_rows.size(); ++i)
+      phi_t.row(i) = target_basis.row(map[i]).head(k);
+    c = plan.gram[step].solve(phi_s.transpose() * phi_t);
+  }
+  return c;
+}
+
 Eigen::MatrixXd zoomout(const Eigen::MatrixXd& initial, const Eigen::MatrixXd& source_basis,
                         const Eigen::VectorXd& /*source_mass*/, const Eigen::MatrixXd& target_basis,
                         const ZoomOutOptions& options, const Eigen::MatrixXd& source_extra,
                         const Eigen::MatrixXd& target_extra) {
-  const std::vector<int> source_rows = sample_rows(source_basis.rows(), options.source_samples);
-  const std::vector<int> target_rows = sample_rows(target_basis.rows(), options.target_samples);
-  Eigen::MatrixXd c = initial;
-  for (int k = static_cast<int>(c.rows()) + options.step;; k += options.step) {
-    k = std::min(k, options.final_size);
-    const std::vector<int> map = pointwise_map(source_basis, source_rows, target_basis, target_rows,
-                                               c, source_extra, target_extra);
-    // On samples the basis is not orthonormal: C by least squares, Phi_s(S) C = Phi_t(T(S)).
-    Eigen::MatrixXd phi_s(source_rows.size(), k), phi_t(source_rows.size(), k);
-    for (std::size_t i = 0; i < source_rows.size(); ++i) {
-      phi_s.row(i) = source_basis.row(source_rows[i]).head(k);
-      phi_t.row(i) = target_basis.row(map[i]).head(k);
-    }
-    c = (phi_s.transpose() * phi_s).ldlt().solve(phi_s.transpose() * phi_t);
-    if (k >= options.final_size) break;
-  }
-  return c;
+  const ZoomOutPlan plan =
+      zoomout_plan(source_basis, target_basis.rows(), static_cast<int>(initial.rows()), options);
+  return zoomout(initial, source_basis, target_basis, plan, source_extra, target_extra);
 }
 
 }  // namespace metamorph

@@ -5,6 +5,7 @@
 // two projections (nearest neighbours in the spectral embedding, least squares), so a coarse,
 // noisy map from a small basis becomes a smooth dense one in the large basis.
 
+#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <vector>
 
@@ -48,12 +49,36 @@ Eigen::MatrixXd functional_map_of(const std::vector<int>& map, const Eigen::Matr
                                   const Eigen::VectorXd& source_mass,
                                   const Eigen::MatrixXd& target_basis, int k);
 
+/// What every ZoomOut of one source basis with the same options shares: the samples of both
+/// meshes and, per basis size of the iterations, the source samples' basis rows and the
+/// factorization of their Gram matrix Phi_s(S)^T Phi_s(S), the left side of each step's least
+/// squares. The stage runs ZoomOut from 29 starts on the same samples (docs/correspondence.md,
+/// "Cost"); made once, the same bits as made per step.
+struct ZoomOutPlan {
+  ZoomOutOptions options;
+  int initial_size = 0;  ///< the functional maps it starts from are this square size
+  std::vector<int> source_rows, target_rows;
+  std::vector<Eigen::MatrixXd> phi_s;              ///< per step: Phi_s(S), the first k columns
+  std::vector<Eigen::LDLT<Eigen::MatrixXd>> gram;  ///< per step: of Phi_s(S)^T Phi_s(S)
+};
+
+/// \pre 1 <= initial_size <= options.final_size <= source_basis.cols()
+ZoomOutPlan zoomout_plan(const Eigen::MatrixXd& source_basis, Eigen::Index target_vertices,
+                         int initial_size, const ZoomOutOptions& options = {});
+
 /// Refines the functional map `initial` (k x k) up to options.final_size and returns the final
 /// functional map (point-to-point: pointwise_map of it).
 /// \pre both bases have at least options.final_size columns
 Eigen::MatrixXd zoomout(const Eigen::MatrixXd& initial, const Eigen::MatrixXd& source_basis,
                         const Eigen::VectorXd& source_mass, const Eigen::MatrixXd& target_basis,
                         const ZoomOutOptions& options = {},
+                        const Eigen::MatrixXd& source_extra = {},
+                        const Eigen::MatrixXd& target_extra = {});
+
+/// The same with a plan made for this source basis (and its options); the same result.
+/// \pre initial is plan.initial_size square
+Eigen::MatrixXd zoomout(const Eigen::MatrixXd& initial, const Eigen::MatrixXd& source_basis,
+                        const Eigen::MatrixXd& target_basis, const ZoomOutPlan& plan,
                         const Eigen::MatrixXd& source_extra = {},
                         const Eigen::MatrixXd& target_extra = {});
 
