@@ -1,14 +1,20 @@
 // The correspondence stage's search primitives against brute force: the spectral nearest-
 // neighbour kernel (both of its compiled versions give the argmin of the exact distances), the
-// kd-tree (point_index.h) and the early-exit Dijkstra (map_distortion.h).
+// kd-tree (point_index.h) and the early-exit Dijkstra (map_distortion.h); and the work shared
+// between calls (ZoomOut's plan, the orientation operators made together), bit for bit what
+// made per call gave.
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Cholesky>
 #include <random>
 
 #include "correspondence/geodesic_extremities.h"
+#include "correspondence/laplace_beltrami.h"
 #include "correspondence/map_distortion.h"
+#include "correspondence/orientation_operator.h"
 #include "correspondence/spectral_nearest.h"
+#include "correspondence/zoomout.h"
 #include "mesh/generate.h"
 #include "mesh/point_index.h"
 
@@ -108,6 +114,68 @@ TEST(GeodesicDistancesTo, StopsEarlyWithTheWholeFieldsValues) {
   const std::vector<double> some = geodesic_distances_to(graph, 17, to);
   ASSERT_EQ(some.size(), to.size());
   for (std::size_t i = 0; i < to.size(); ++i) EXPECT_NEAR(some[i], field[to[i]], 1e-12);
+}
+
+/// ZoomOut as it was before the plan (2026-12-17): the samples drawn and every step's
+/// least-squares system made and factorized per call.
+Eigen::MatrixXd zoomout_per_step(const Eigen::MatrixXd& initial, const Eigen::MatrixXd& source,
+                                 const Eigen::MatrixXd& target, const ZoomOutOptions& options) {
+  const std::vector<int> source_rows = sample_rows(source.rows(), options.source_samples);
+  const std::vector<int> target_rows = sample_rows(target.rows(), options.target_samples);
+  Eigen::MatrixXd c = initial;
+  for (int k = static_cast<int>(c.rows()) + options.step;; k += options.step) {
+    k = std::min(k, options.final_size);
+    const std::vector<int> map = pointwise_map(source, source_rows, target, target_rows, c);
+    Eigen::MatrixXd phi_s(source_rows.size(), k), phi_t(source_rows.size(), k);
+    for (std::size_t i = 0; i < source_rows.size(); ++i) {
+      phi_s.row(i) = source.row(source_rows[i]).head(k);
+      phi_t.row(i) = target.row(map[i]).head(k);
+    }
+    c = (phi_s.transpose() * phi_s).ldlt().solve(phi_s.transpose() * phi_t);
+    if (k >= options.final_size) break;
+  }
+  return c;
+}
+
+Spectrum spectrum_of(const TriangleMesh& mesh, int k) {
+  return laplace_spectrum(cotan_laplacian(mesh), k);
+}
+
+TEST(ZoomOutPlan, OnePlanForManyStartsGivesThePerStepResultBitForBit) {
+  const TriangleMesh a = make_random_closed(700, 3, ClosedShape::blobby);
+  const TriangleMesh b = make_random_closed(800, 9, ClosedShape::blobby);
+  const Spectrum sa = spectrum_of(a, 24), sb = spectrum_of(b, 24);
+  ZoomOutOptions options;
+  options.final_size = 24;
+  options.step = 3;  // 10 -> 13 -> ... -> 22 -> 24: the last step is shorter
+  options.source_samples = 300;
+  options.target_samples = 500;
+  const ZoomOutPlan plan = zoomout_plan(sa.vectors, sb.vectors.rows(), 10, options);
+  for (int start = 0; start < 3; ++start) {  // three starts through the same plan
+    Eigen::MatrixXd initial = Eigen::MatrixXd::Identity(10, 10);
+    if (start > 0) initial(start, start) = -1.0;
+    const Eigen::MatrixXd expected = zoomout_per_step(initial, sa.vectors, sb.vectors, options);
+    const Eigen::MatrixXd planned = zoomout(initial, sa.vectors, sb.vectors, plan);
+    ASSERT_EQ(planned.rows(), 24);
+    EXPECT_TRUE((planned.array() == expected.array()).all()) << "start " << start;
+  }
+}
+
+TEST(OrientationOperators, MadeTogetherAreEachOperatorBitForBit) {
+  const TriangleMesh mesh = make_random_closed(600, 5, ClosedShape::blobby);
+  const Eigen::MatrixXd basis = spectrum_of(mesh, 8).vectors;
+  Eigen::MatrixXd functions(mesh.num_vertices(), 3);
+  for (int v = 0; v < mesh.num_vertices(); ++v)
+    functions.row(v) << mesh.positions[v].x(), std::sin(3.0 * mesh.positions[v].y()),
+        mesh.positions[v].squaredNorm();
+  const std::vector<Eigen::MatrixXd> together = orientation_operators(mesh, basis, functions);
+  ASSERT_EQ(together.size(), 3u);
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::MatrixXd alone =
+        orientation_operator(mesh, basis, Eigen::VectorXd(functions.col(i)));
+    EXPECT_GT(alone.cwiseAbs().maxCoeff(), 0.0) << i;
+    EXPECT_TRUE((together[i].array() == alone.array()).all()) << "function " << i;
+  }
 }
 
 }  // namespace

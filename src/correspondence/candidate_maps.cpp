@@ -226,12 +226,17 @@ MapContext map_context(const SpectralShape& src, const SpectralShape& tgt,
   ctx.target_rows = sample_rows(tgt.spectrum.vectors.rows(), ctx.zoom.target_samples);
   ctx.plan = zoomout_plan(src.spectrum.vectors, tgt.spectrum.vectors.rows(), ctx.k, ctx.zoom);
   // Orientation operators of every tenth energy (they vary slowly with the energy).
-  for (Eigen::Index e = 5; e < src.descriptors.cols(); e += 10) {
-    ctx.source_operators.push_back(orientation_operator(
-        src.proxy.mesh, src.spectrum.vectors.leftCols(ctx.k), src.descriptors.col(e)));
-    ctx.target_operators.push_back(orientation_operator(
-        tgt.proxy.mesh, tgt.spectrum.vectors.leftCols(ctx.k), tgt.descriptors.col(e)));
-  }
+  std::vector<Eigen::Index> energies;
+  for (Eigen::Index e = 5; e < src.descriptors.cols(); e += 10) energies.push_back(e);
+  auto operators = [&](const SpectralShape& shape) {
+    Eigen::MatrixXd functions(shape.descriptors.rows(), Eigen::Index(energies.size()));
+    for (std::size_t i = 0; i < energies.size(); ++i)
+      functions.col(Eigen::Index(i)) = shape.descriptors.col(energies[i]);
+    return orientation_operators(shape.proxy.mesh, shape.spectrum.vectors.leftCols(ctx.k),
+                                 functions);
+  };
+  ctx.source_operators = operators(src);
+  ctx.target_operators = operators(tgt);
   return ctx;
 }
 

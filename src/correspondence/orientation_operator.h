@@ -7,6 +7,7 @@
 // k x k matrix, so the functional map energy can demand it.
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "mesh/triangle_mesh.h"
 
@@ -17,5 +18,14 @@ namespace metamorph {
 /// \pre basis is n x k with n == mesh vertices; f has n entries
 Eigen::MatrixXd orientation_operator(const TriangleMesh& mesh, const Eigen::MatrixXd& basis,
                                      const Eigen::VectorXd& f);
+
+/// orientation_operator of each column of `functions`, the same matrices: the faces' hat
+/// function gradients and the sparse operator's pattern are made once for all of them (the
+/// stage asks for 10 descriptor energies per shape; the pattern and its assembly from triplets
+/// were three quarters of the cost, docs/correspondence.md "Cost").
+/// \pre as orientation_operator, functions has n rows
+std::vector<Eigen::MatrixXd> orientation_operators(const TriangleMesh& mesh,
+                                                   const Eigen::MatrixXd& basis,
+                                                   const Eigen::MatrixXd& functions);
 
 }  // namespace metamorph
