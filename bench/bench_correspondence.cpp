@@ -5,8 +5,9 @@
 // on a busy machine).
 //
 //   bench_correspondence [--models DIR] [--runs N] [--no-large] [--candidates] [--symmetry]
-//                        [--no-refine] [--pair SOURCE TARGET PAIRS]...
+//                        [--no-refine] [--pair SOURCE TARGET PAIRS]... [--generated N]...
 //
+// --generated N: only the generated N -> N pair (e.g. 50000 under callgrind or perf).
 // --symmetry: the stage with CorrespondenceOptions::symmetry on (the mirror planes).
 // --tip-landmarks: the winner's matched tips pull the refinement too (tip_landmarks, off).
 // --landmark-weight W: the refinement's landmark pulls (NonrigidOptions::landmark_weight; 0: off).
@@ -146,6 +147,7 @@ int main(int argc, char** argv) {
   int runs = 3;
   bool large = true;
   std::vector<std::array<std::string, 3>> pairs;  // --pair S T PAIRS: instead of the shared pairs
+  std::vector<int> generated;  // --generated N: only the generated N -> N pair (profiling)
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--models") && i + 1 < argc)
       models = argv[++i];
@@ -173,13 +175,15 @@ int main(int argc, char** argv) {
       starts = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--seeds") && i + 1 < argc)
       seed_count = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--generated") && i + 1 < argc)
+      generated.push_back(std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--pair") && i + 3 < argc)
       pairs.push_back({argv[i + 1], argv[i + 2], argv[i + 3]}), i += 3;
     else {
       std::fprintf(stderr,
                    "usage: bench_correspondence [--models DIR] [--runs N] [--no-large] "
                    "[--candidates] [--symmetry] [--no-refine] [--cues] [--pair SOURCE TARGET "
-                   "PAIRS]... [--seeds N] [--starts N] [--intrinsic N]\n");
+                   "PAIRS]... [--generated N]... [--seeds N] [--starts N] [--intrinsic N]\n");
       return 2;
     }
   }
@@ -200,6 +204,7 @@ int main(int argc, char** argv) {
   }
   if (!pairs.empty()) return 0;
   for (const auto& [s, t, p] : shared) {
+    if (!generated.empty()) break;
     if (!fs::exists(models / s) || !fs::exists(models / t)) continue;
     Row row{std::string(s) + " -> " + t,
             load_input_mesh(models / s).mesh,
@@ -211,6 +216,7 @@ int main(int argc, char** argv) {
   }
   std::vector<int> sizes = {5000, 50000};
   if (large) sizes.push_back(500000);
+  if (!generated.empty()) sizes = generated;
   for (int n : sizes) {
     Row row{"blobby " + std::to_string(n / 1000) + "k -> blobby",
             make_random_closed(n, 1, ClosedShape::blobby),
