@@ -106,6 +106,24 @@ TEST(PointIndex, NearestAndKNearestAgreeWithBruteForce) {
   EXPECT_EQ(PointIndex(two).nearest({Vec3(0.1, 0, 0)}, 4), (std::vector<int>{0, 1, 1, 1}));
 }
 
+TEST(PointIndex, HintedNearestIsTheUnhintedOneWhateverTheHint) {
+  std::mt19937 random(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<Vec3> points(800), queries(200);
+  for (Vec3& p : points) p = Vec3(u(random), u(random), u(random));
+  for (Vec3& q : queries) q = 1.5 * Vec3(u(random), u(random), u(random));  // some outside
+  const PointIndex index(points);
+  const std::vector<int> plain = index.nearest(queries);
+  // Hints: the answer itself, a neighbour of it, a point far away, always point 0.
+  std::vector<int> itself = plain, near(queries.size()), far(queries.size()), zero(queries.size());
+  for (std::size_t q = 0; q < queries.size(); ++q) {
+    near[q] = index.nearest({queries[q]}, 3)[2];
+    far[q] = index.nearest({-queries[q]})[0];
+  }
+  for (const std::vector<int>* hints : {&itself, &near, &far, &zero})
+    EXPECT_EQ(index.nearest(queries, *hints), plain);
+}
+
 TEST(GeodesicDistancesTo, StopsEarlyWithTheWholeFieldsValues) {
   const TriangleMesh mesh = make_random_closed(1500, 4, ClosedShape::blobby);
   const EdgeGraph graph = edge_graph(mesh);

@@ -34,8 +34,10 @@ Eigen::Matrix4d affine_icp(const std::vector<Vec3>& source, const std::vector<Ve
   Eigen::Matrix4d applied = Eigen::Matrix4d::Identity();
   // Unknowns: the rows of [A | b], x = (a0, b0, a1, b1, a2, b2); the residual of a pair (p, q, n)
   // is n . (A p + b - q), and sqrt(w) (A p + b - q) for the point term.
+  std::vector<int> near;
   for (int round = 0; round < options.rounds; ++round) {
-    const std::vector<int> near = index.nearest(moved);
+    // From the second round on, the last round's nearest points bound the searches.
+    near = round == 0 ? index.nearest(moved) : index.nearest(moved, near);
     Eigen::Matrix<double, 12, 12> normal = Eigen::Matrix<double, 12, 12>::Zero();
     Eigen::Matrix<double, 12, 1> rhs = Eigen::Matrix<double, 12, 1>::Zero();
     for (std::size_t v = 0; v < moved.size(); ++v) {

@@ -122,7 +122,7 @@ double rigid_residual(const TriangleMesh& source, const TriangleMesh& target,
     const Eigen::Matrix4d t = Eigen::umeyama(from, to, true);
     for (Eigen::Index v = 0; v < n; ++v)
       moved[v] = t.topLeftCorner<3, 3>() * from.col(v) + t.topRightCorner<3, 1>();
-    near = index.nearest(moved);
+    near = index.nearest(moved, near);  // the last round's nearest bounds the search
     for (Eigen::Index v = 0; v < n; ++v) to.col(v) = target.positions[near[v]];
   }
   double sum = 0.0;

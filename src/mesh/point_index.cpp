@@ -18,6 +18,19 @@ struct Cloud {
   }
 };
 
+/// nanoflann's result-set interface for one nearest point whose distance starts at a bound:
+/// a point replaces the best only when strictly nearer, as in KNNResultSet of size 1.
+struct BoundedNearest {
+  double best;
+  unsigned index;
+  bool full() const { return true; }
+  double worstDist() const { return best; }
+  bool addPoint(double distance, unsigned i) {
+    if (distance < best) best = distance, index = i;
+    return true;
+  }
+};
+
 using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>,
                                                    Cloud, 3, unsigned>;
 
@@ -38,6 +51,20 @@ PointIndex::~PointIndex() = default;
 
 std::vector<int> PointIndex::nearest(const std::vector<Vec3>& queries) const {
   return nearest(queries, 1);
+}
+
+std::vector<int> PointIndex::nearest(const std::vector<Vec3>& queries,
+                                     const std::vector<int>& hints) const {
+  std::vector<int> out(queries.size(), 0);
+  if (tree_->cloud.points->empty()) return out;
+  for (std::size_t i = 0; i < queries.size(); ++i) {
+    // The hint's distance by the tree's own metric: the bits the search compares with.
+    const unsigned hint = static_cast<unsigned>(hints[i]);
+    BoundedNearest result{tree_->tree.distance.evalMetric(queries[i].data(), hint, 3), hint};
+    tree_->tree.findNeighbors(result, queries[i].data(), nanoflann::SearchParams());
+    out[i] = static_cast<int>(result.index);
+  }
+  return out;
 }
 
 std::vector<int> PointIndex::nearest(const std::vector<Vec3>& queries, int k) const {

@@ -24,6 +24,13 @@ class PointIndex {
   /// The nearest point to each query (ties: whichever the tree meets first).
   std::vector<int> nearest(const std::vector<Vec3>& queries) const;
 
+  /// The nearest point to each query, the search bounded from its start by the distance to
+  /// `hints[i]` (a point known to be near: the previous ICP round's nearest). The same points
+  /// as nearest(queries) except on an exact tie of distances with the hint (then the hint);
+  /// fewer tree nodes are visited when the hint is close.
+  /// \pre hints.size() == queries.size(), every hint a point index
+  std::vector<int> nearest(const std::vector<Vec3>& queries, const std::vector<int>& hints) const;
+
   /// The `k` nearest points to each query, nearest first, flattened (k entries per query;
   /// with fewer points than k the missing entries repeat the last found).
   /// \pre k >= 1
