@@ -52,8 +52,9 @@ Eigen::MatrixXd functional_map_of(const std::vector<int>& map, const Eigen::Matr
 /// What every ZoomOut of one source basis with the same options shares: the samples of both
 /// meshes and, per basis size of the iterations, the source samples' basis rows and the
 /// factorization of their Gram matrix Phi_s(S)^T Phi_s(S), the left side of each step's least
-/// squares. The stage runs ZoomOut from 29 starts on the same samples (docs/correspondence.md,
-/// "Cost"); made once, the same bits as made per step.
+/// squares. The stage runs ZoomOut from 24 screened starts on one sample set and from its ~5
+/// candidates on another (docs/correspondence.md, "Cost"); made once per set, the same bits as
+/// made per step.
 struct ZoomOutPlan {
   ZoomOutOptions options;
   int initial_size = 0;  ///< the functional maps it starts from are this square size
