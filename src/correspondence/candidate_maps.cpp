@@ -122,7 +122,7 @@ double rigid_residual(const TriangleMesh& source, const TriangleMesh& target,
     const Eigen::Matrix4d t = Eigen::umeyama(from, to, true);
     for (Eigen::Index v = 0; v < n; ++v)
       moved[v] = t.topLeftCorner<3, 3>() * from.col(v) + t.topRightCorner<3, 1>();
-    near = index.nearest(moved);
+    near = index.nearest(moved, near);  // the last round's nearest bounds the search
     for (Eigen::Index v = 0; v < n; ++v) to.col(v) = target.positions[near[v]];
   }
   double sum = 0.0;
@@ -166,8 +166,11 @@ Candidate refined_candidate(const MapContext& ctx, const Eigen::MatrixXd& initia
                             std::string method) {
   Candidate c;
   c.method = std::move(method);
-  c.fmap = zoomout(initial, ctx.src.spectrum.vectors, ctx.src.mass, ctx.tgt.spectrum.vectors,
-                   ctx.zoom, ctx.source_extra, ctx.target_extra);
+  c.fmap = initial.rows() == ctx.plan.initial_size
+               ? zoomout(initial, ctx.src.spectrum.vectors, ctx.tgt.spectrum.vectors, ctx.plan,
+                         ctx.source_extra, ctx.target_extra)
+               : zoomout(initial, ctx.src.spectrum.vectors, ctx.src.mass, ctx.tgt.spectrum.vectors,
+                         ctx.zoom, ctx.source_extra, ctx.target_extra);
   c.map = pointwise_map(ctx.src.spectrum.vectors, ctx.source_rows, ctx.tgt.spectrum.vectors,
                         ctx.target_rows, c.fmap, ctx.source_extra, ctx.target_extra);
   evaluate(c, ctx.src, ctx.tgt, ctx.user_seeds);
@@ -201,6 +204,7 @@ MapContext map_context(const SpectralShape& src, const SpectralShape& tgt,
                  {},
                  affine_floor(tgt.proxy.mesh),
                  {},
+                 {},
                  {}};
   if (options.symmetry && src.symmetry.symmetric && tgt.symmetry.symmetric &&
       options.symmetry_weight > 0.0) {
@@ -220,13 +224,19 @@ MapContext map_context(const SpectralShape& src, const SpectralShape& tgt,
   ctx.source_rows.resize(src.spectrum.vectors.rows());
   for (std::size_t v = 0; v < ctx.source_rows.size(); ++v) ctx.source_rows[v] = static_cast<int>(v);
   ctx.target_rows = sample_rows(tgt.spectrum.vectors.rows(), ctx.zoom.target_samples);
+  ctx.plan = zoomout_plan(src.spectrum.vectors, tgt.spectrum.vectors.rows(), ctx.k, ctx.zoom);
   // Orientation operators of every tenth energy (they vary slowly with the energy).
-  for (Eigen::Index e = 5; e < src.descriptors.cols(); e += 10) {
-    ctx.source_operators.push_back(orientation_operator(
-        src.proxy.mesh, src.spectrum.vectors.leftCols(ctx.k), src.descriptors.col(e)));
-    ctx.target_operators.push_back(orientation_operator(
-        tgt.proxy.mesh, tgt.spectrum.vectors.leftCols(ctx.k), tgt.descriptors.col(e)));
-  }
+  std::vector<Eigen::Index> energies;
+  for (Eigen::Index e = 5; e < src.descriptors.cols(); e += 10) energies.push_back(e);
+  auto operators = [&](const SpectralShape& shape) {
+    Eigen::MatrixXd functions(shape.descriptors.rows(), Eigen::Index(energies.size()));
+    for (std::size_t i = 0; i < energies.size(); ++i)
+      functions.col(Eigen::Index(i)) = shape.descriptors.col(energies[i]);
+    return orientation_operators(shape.proxy.mesh, shape.spectrum.vectors.leftCols(ctx.k),
+                                 functions);
+  };
+  ctx.source_operators = operators(src);
+  ctx.target_operators = operators(tgt);
   return ctx;
 }
 
