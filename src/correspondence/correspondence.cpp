@@ -271,42 +271,54 @@ void add_features(const SpectralShape& src, const SpectralShape& tgt,
   }
 }
 
-}  // namespace
+/// The two shapes' spectra (in parallel), their wave kernels, and the bilateral cues when asked.
+struct ShapePair {
+  SpectralShape shape[2];
+  BilateralCues cues[2];
+};
 
-Correspondence find_correspondence(const TriangleMesh& source, const TriangleMesh& target,
-                                   const CorrespondenceOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  SpectralShape shapes[2];
+ShapePair make_shape_pair(const TriangleMesh& source, const TriangleMesh& target,
+                          const CorrespondenceOptions& options) {
+  ShapePair out;
   SpectralShapeOptions shape_options = options.shape;
   // The bilateral cues need the mirror planes; the user's seeds, when given, decide instead.
   const bool use_cues = options.bilateral && options.seeds.empty();
   shape_options.mirror_plane = options.symmetry || use_cues;
-  BilateralCues cues[2];
   parallel_for(2, options.threads, [&](std::size_t i) {
-    shapes[i] = make_spectral_shape(i == 0 ? source : target, shape_options);
+    out.shape[i] = make_spectral_shape(i == 0 ? source : target, shape_options);
     if (use_cues)
-      cues[i] = bilateral_cues(shapes[i].proxy.mesh, shapes[i].mass, shapes[i].symmetry,
-                               shapes[i].surface, options.cues);
+      out.cues[i] = bilateral_cues(out.shape[i].proxy.mesh, out.shape[i].mass,
+                                   out.shape[i].symmetry, out.shape[i].surface, options.cues);
   });
-  const bool both_cues = cues[0].found && cues[1].found;
-  add_wave_kernels(shapes[0], shapes[1], options.shape.wave_kernel);
-  const SpectralShape& src = shapes[0];
-  const SpectralShape& tgt = shapes[1];
-  std::vector<std::array<int, 2>> seeds;
-  for (const VertexPair& p : options.seeds)
-    seeds.push_back({src.proxy.of_full[p.source], tgt.proxy.of_full[p.target]});
-  check_seed_distances(src, tgt, seeds, options);
-  // The rigid starts are fitted on the full meshes (their vertices spread with the area, the
-  // proxies' gather where the shape has detail and would pull the fit there) and read on the
-  // proxies.
-  // All 24 starts, best extrinsic residual first: the first `extrinsic_starts` are candidates,
-  // and the `intrinsic_starts` of least geodesic distortion (screened before their affine ICP).
+  add_wave_kernels(out.shape[0], out.shape[1], options.shape.wave_kernel);
+  return out;
+}
+
+/// What the result reports of the two shapes (their mirror planes and cues).
+Correspondence shapes_report(const ShapePair& shapes) {
+  Correspondence out;
+  out.source_symmetric = shapes.shape[0].symmetry.symmetric;
+  out.target_symmetric = shapes.shape[1].symmetry.symmetric;
+  out.source_symmetry_residual = shapes.shape[0].symmetry.residual;
+  out.target_symmetry_residual = shapes.shape[1].symmetry.residual;
+  out.cues = shapes.cues[0].found && shapes.cues[1].found;
+  out.source_cues = shapes.cues[0];
+  out.target_cues = shapes.cues[1];
+  return out;
+}
+
+/// The extrinsic fits the candidates start from, on the full meshes (their vertices spread with
+/// the area; the proxies' gather where the shape has detail and would pull the fit there). All 24
+/// rigid starts, best extrinsic residual first: the first `extrinsic_starts`, and the
+/// `intrinsic_starts` of least geodesic distortion (screened before their affine ICP) that the
+/// screen rates above all of the fit's own: where the extrinsic residual and the distortion
+/// agree nothing more is refined.
+std::vector<ExtrinsicFit> candidate_fits(const TriangleMesh& source, const TriangleMesh& target,
+                                         const MapContext& ctx,
+                                         const CorrespondenceOptions& options) {
   const std::vector<RigidStart> starts = rigid_starts(source, target);
   std::vector<int> chosen;
   for (int f = 0; f < options.extrinsic_starts && f < int(starts.size()); ++f) chosen.push_back(f);
-  // Only starts the screen rates above all of the fit's own are added: where the extrinsic
-  // residual and the distortion agree nothing more is refined.
-  const MapContext ctx = map_context(src, tgt, seeds, options);
   if (options.intrinsic_starts > 0) {
     const std::vector<int> better = zoomout_screened_starts(ctx, starts, options.extrinsic_starts);
     for (std::size_t i = 0; i < better.size() && i < std::size_t(options.intrinsic_starts); ++i)
@@ -314,16 +326,142 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   }
   std::vector<ExtrinsicFit> full_fits;
   for (int f : chosen) full_fits.push_back(refined_fit(source, target, starts[f]));
-  std::vector<ExtrinsicFit> fits;
-  for (const ExtrinsicFit& f : full_fits)
-    fits.push_back(fit_applied_to(f, src.proxy.mesh, tgt.proxy.mesh));
-  // Two mirror-symmetric shapes: starts that put the symmetry planes on each other.
+  return full_fits;
+}
+
+/// Two mirror-symmetric shapes (options.symmetry): starts that put the symmetry planes on each
+/// other, on the proxies.
+std::vector<ExtrinsicFit> symmetric_plane_fits(const SpectralShape& src, const SpectralShape& tgt,
+                                               const CorrespondenceOptions& options) {
   std::vector<ExtrinsicFit> symmetric;
   if (options.symmetry && src.symmetry.symmetric && tgt.symmetry.symmetric)
     for (const ExtrinsicFit& f :
          symmetric_fits(src.surface, src.symmetry, tgt.surface, tgt.symmetry,
                         options.symmetric_starts, options.symmetric))
       symmetric.push_back(fit_applied_to(f, src.proxy.mesh, tgt.proxy.mesh));
+  return symmetric;
+}
+
+/// --candidates: every candidate's refinement and its scores beside its report.
+void report_refinements(const TriangleMesh& source, const TriangleMesh& target,
+                        const MapContext& ctx, const std::vector<Candidate>& candidates,
+                        const std::vector<RefinedContender>& contenders,
+                        const CorrespondenceOptions& options, Correspondence& out) {
+  const SpectralShape& src = ctx.src;
+  const SpectralShape& tgt = ctx.tgt;
+  const std::vector<RefinedContender> refined = candidate_refinements(
+      ctx, candidates, contenders, options.nonrigid, options.score_every_refinement);
+  for (std::size_t i = 0; i < refined.size(); ++i) {
+    if (refined[i].refined.map.empty()) continue;
+    Correspondence::CandidateReport& r = out.candidates[i];
+    r.refined_dense = dense_map(source, target, src, tgt, refined[i].refined.map, false);
+    r.refined_residual = refined[i].score.residual;
+    r.refined_strain = refined[i].score.strain;
+    r.refined_displacement = refined[i].score.displacement;
+  }
+}
+
+/// The pairs the stage has decided that pull the deformation: the user's seeds and, with
+/// tip_landmarks, the tips that the map agrees with (those the features will keep), so a part's
+/// tip lands on the tip it was matched to (a tail on the tail, not on the hock). `matched`: the
+/// best candidate's own tip assignment, if it has one.
+std::vector<Landmark> refinement_landmarks(const SpectralShape& src, const SpectralShape& tgt,
+                                           const std::vector<std::array<int, 2>>& seeds,
+                                           const TipAssignment* matched,
+                                           const std::vector<int>& best_map,
+                                           const CorrespondenceOptions& options) {
+  std::vector<Landmark> landmarks;
+  for (const auto& [from, to] : seeds) landmarks.push_back({from, to});
+  if (!options.tip_landmarks) return landmarks;
+  std::vector<TipAssignment> own;
+  const TipAssignment* tips = matched;
+  if (!tips) {
+    own = tip_assignments(src, tgt, best_map, 1.0, options.tips);
+    if (!own.empty()) tips = &own[0];
+  }
+  // A tip pulls once the deformed source tip is within a tip radius of its partner (in the
+  // target's units; Euclidean, so at most that far along the surface).
+  const double radius = options.shape.extremities.tip_radius * src.extremities.diameter;
+  const double reach = options.shape.extremities.tip_radius * tgt.extremities.diameter;
+  if (tips)
+    for (const auto& [i, pair] : agreeing_tips(src, tgt, *tips, best_map, radius))
+      if (!near_a_seed(src, seeds, pair[0], radius))
+        landmarks.push_back({pair[0], pair[1], reach, rivals_of(tgt, pair[1])});
+  return landmarks;
+}
+
+/// The runner-up: the best candidate that is a different map (a tenth of the diagonal apart on
+/// average: the mirror, the head turned round), not one that converged alike; else the best
+/// reflected one, for `metamorph pick` to offer; null when there is none.
+const Candidate* runner_up_of(const SpectralShape& src, const SpectralShape& tgt,
+                              const std::vector<Candidate>& candidates,
+                              const std::vector<const Candidate*>& ranked, const Candidate* best) {
+  for (const Candidate* c : ranked)
+    if (c != best && map_difference(tgt, best->map, c->map, src.extremities.samples) > 0.1)
+      return c;
+  for (const Candidate& c : candidates)
+    if (&c != best && c.flipped >= 0.5) return &c;
+  return nullptr;
+}
+
+/// How far the best map is ahead of a different, valid runner-up (the confidence is halved when
+/// it scores as well): 0 at the same distortion, 1/2 at the edge of the ranking's noise band (the
+/// runner-up still alike: unsure), 1 from twice the band. Until 2026-12-16 the band here was 10 %
+/// of the distortion without the ranking's floor of 0.01: a stretched copy's wrong map (0.035)
+/// was called sure against a different map at 0.041, which the ranking itself called alike. A
+/// map that is affine to within the snap (a stretched copy) was chosen by that: then the
+/// runner-up is alike only when it is alike by both measures, as affine (within the floor) and
+/// as distorting (within the noise): either one separates them.
+double runner_margin(const Candidate& best, const Candidate* runner, bool affine_copy,
+                     double snap_floor) {
+  if (!runner || runner->flipped >= 0.5) return 1.0;
+  double margin = std::clamp(
+      (runner->distortion - best.distortion) / (2.0 * distortion_noise(best.distortion)), 0.0, 1.0);
+  if (affine_copy)
+    margin = std::max(
+        margin, std::clamp((runner->affine_residual - best.affine_residual) / (2.0 * snap_floor),
+                           0.0, 1.0));
+  return margin;
+}
+
+/// Why a valid map is unsure ("" when it is not): a runner-up alike, geodesics that disagree,
+/// or extremities sent onto no extremity (`parts_map`: where the surfaces alone put them).
+std::string unsure_reason(const SpectralShape& src, const SpectralShape& tgt,
+                          const std::vector<int>& parts_map, double margin, double confidence,
+                          bool affine_copy, const CorrespondenceOptions& options) {
+  if (margin < 0.5) return "two different candidate maps score alike";
+  if (confidence < 0.1) return "the geodesic distances disagree (shapes far from isometric)";
+  // (An affine copy's extremities are the same parts stretched, but a stretch moves the maxima
+  // of the average geodesic distance: the test of parts is not for it.) Fewer than a third:
+  // measured 0.17 on bunny -> horse (wrong), 0.40-0.86 on nine right or nearly right quadruped
+  // pairs (docs/correspondence.md, "Honest about parts").
+  if (const double kept = tips_kept(src, tgt, parts_map, options.shape.extremities.tip_radius);
+      !affine_copy && kept < 1.0 / 3.0)
+    return "the map sends " + std::to_string(int(std::lround(100.0 * (1.0 - kept)))) +
+           " % of the extremities (feet, head, tail, ears) onto no extremity";
+  return "";
+}
+
+}  // namespace
+
+Correspondence find_correspondence(const TriangleMesh& source, const TriangleMesh& target,
+                                   const CorrespondenceOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  ShapePair shapes = make_shape_pair(source, target, options);
+  const bool both_cues = shapes.cues[0].found && shapes.cues[1].found;
+  const BilateralCues* cues = shapes.cues;
+  const SpectralShape& src = shapes.shape[0];
+  const SpectralShape& tgt = shapes.shape[1];
+  std::vector<std::array<int, 2>> seeds;
+  for (const VertexPair& p : options.seeds)
+    seeds.push_back({src.proxy.of_full[p.source], tgt.proxy.of_full[p.target]});
+  check_seed_distances(src, tgt, seeds, options);
+  const MapContext ctx = map_context(src, tgt, seeds, options);
+  std::vector<ExtrinsicFit> full_fits = candidate_fits(source, target, ctx, options);
+  std::vector<ExtrinsicFit> fits;
+  for (const ExtrinsicFit& f : full_fits)
+    fits.push_back(fit_applied_to(f, src.proxy.mesh, tgt.proxy.mesh));
+  const std::vector<ExtrinsicFit> symmetric = symmetric_plane_fits(src, tgt, options);
 
   std::vector<TipAssignment> assignments;
   std::vector<int> assignment_of;
@@ -332,14 +470,7 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   const double snap_floor = ctx.affine_floor;
   const std::vector<const Candidate*> ranked = rank(candidates, snap_floor);
   const SeedsVerdict seeds_verdict = judge_seeds(seeds, ranked, ctx, source, target, options);
-  Correspondence out;
-  out.source_symmetric = src.symmetry.symmetric;
-  out.target_symmetric = tgt.symmetry.symmetric;
-  out.source_symmetry_residual = src.symmetry.residual;
-  out.target_symmetry_residual = tgt.symmetry.residual;
-  out.cues = both_cues;
-  out.source_cues = cues[0];
-  out.target_cues = cues[1];
+  Correspondence out = shapes_report(shapes);
   if (options.report_candidates)
     for (const Candidate& c : candidates)
       out.candidates.push_back({c.method, c.flipped, c.distortion, c.descriptor_error,
@@ -362,18 +493,8 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
     contenders = refined_contenders(ctx, ranked, {}, options.nonrigid, options.refined);
     best = contenders[0].candidate;
   }
-  if (options.report_candidates) {
-    const std::vector<RefinedContender> refined = candidate_refinements(
-        ctx, candidates, contenders, options.nonrigid, options.score_every_refinement);
-    for (std::size_t i = 0; i < refined.size(); ++i) {
-      if (refined[i].refined.map.empty()) continue;
-      Correspondence::CandidateReport& r = out.candidates[i];
-      r.refined_dense = dense_map(source, target, src, tgt, refined[i].refined.map, false);
-      r.refined_residual = refined[i].score.residual;
-      r.refined_strain = refined[i].score.strain;
-      r.refined_displacement = refined[i].score.displacement;
-    }
-  }
+  if (options.report_candidates)
+    report_refinements(source, target, ctx, candidates, contenders, options, out);
   // The runner-up at the samples' resolution (it is shown, not used).
   auto full_map = [&](const Candidate& c) {
     return dense_map(source, target, src, tgt, c.map, false);
@@ -384,33 +505,13 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   // The deformation keeps the orientation by construction (a rotation, then a smooth field);
   // a refined map that turns the surface over all the same is not taken.
   const int index = static_cast<int>(best - candidates.data());
-  const double radius = options.shape.extremities.tip_radius * src.extremities.diameter;
   // The map whose parts the extremities test reads: the refinement's landmarks put their tips
   // onto tips by construction, so the test reads where the surfaces alone put them.
   std::vector<int> parts_map = best_map;
   if (options.refine && !ranked.empty()) {
-    // The pairs the stage has decided pull the deformation: the user's seeds and, with
-    // tip_landmarks, the tips that the map agrees with (those the features will keep), so a
-    // part's tip lands on the tip it was matched to (a tail on the tail, not on the hock).
-    std::vector<Landmark> landmarks;
-    for (const auto& [from, to] : seeds) landmarks.push_back({from, to});
-    if (options.tip_landmarks) {
-      std::vector<TipAssignment> own;
-      const TipAssignment* tips = nullptr;
-      if (assignment_of[index] >= 0) {
-        tips = &assignments[assignment_of[index]];
-      } else {
-        own = tip_assignments(src, tgt, best_map, 1.0, options.tips);
-        if (!own.empty()) tips = &own[0];
-      }
-      // A tip pulls once the deformed source tip is within a tip radius of its partner (in the
-      // target's units; Euclidean, so at most that far along the surface).
-      const double reach = options.shape.extremities.tip_radius * tgt.extremities.diameter;
-      if (tips)
-        for (const auto& [i, pair] : agreeing_tips(src, tgt, *tips, best_map, radius))
-          if (!near_a_seed(src, seeds, pair[0], radius))
-            landmarks.push_back({pair[0], pair[1], reach, rivals_of(tgt, pair[1])});
-    }
+    const std::vector<Landmark> landmarks = refinement_landmarks(
+        src, tgt, seeds, assignment_of[index] >= 0 ? &assignments[assignment_of[index]] : nullptr,
+        best_map, options);
     // The winner of the refined choice was refined already, without landmarks.
     RefinedMap refined = contenders.size() > 1 && landmarks.empty()
                              ? std::move(contenders[0].refined)
@@ -422,40 +523,14 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
     }
   }
   out.dense = dense_map(source, target, src, tgt, best_map);
-  // The runner-up is the best candidate that is a different map (a tenth of the diagonal
-  // apart on average: the mirror, the head turned round), not one that converged alike.
-  const Candidate* runner = nullptr;
-  for (const Candidate* c : ranked)
-    if (!runner && c != best &&
-        map_difference(tgt, best->map, c->map, src.extremities.samples) > 0.1)
-      runner = c;
-  if (!runner)  // else the best reflected one, for `metamorph pick` to offer
-    for (const Candidate& c : candidates)
-      if (!runner && &c != best && c.flipped >= 0.5) runner = &c;
+  const Candidate* runner = runner_up_of(src, tgt, candidates, ranked, best);
   if (runner) {
     out.runner_up_method = runner->method;
     out.runner_up = full_map(*runner);
     out.runner_up_confidence = map_confidence(*runner);
   }
-  // Confidence: the map's own quality, halved when a different, valid map scores as well: 0
-  // at the same distortion, 1/2 at the edge of the ranking's noise band (the runner-up still
-  // alike, unsure below), 1 from twice the band. Until 2026-12-16 the band here was 10 % of
-  // the distortion without the ranking's floor of 0.01: a stretched copy's wrong map (0.035)
-  // was called sure against a different map at 0.041, which the ranking itself called alike.
-  // A map that is affine to within the snap (a stretched copy) was chosen by that: then the
-  // runner-up is alike only when it is alike by both measures, as affine (within the floor)
-  // and as distorting (within the noise): either one separates them.
   const bool affine_copy = !ranked.empty() && best->affine_residual <= snap_floor;
-  double margin = 1.0;
-  if (runner && runner->flipped < 0.5) {
-    margin = std::clamp(
-        (runner->distortion - best->distortion) / (2.0 * distortion_noise(best->distortion)), 0.0,
-        1.0);
-    if (affine_copy)
-      margin = std::max(
-          margin, std::clamp((runner->affine_residual - best->affine_residual) / (2.0 * snap_floor),
-                             0.0, 1.0));
-  }
+  const double margin = runner_margin(*best, runner, affine_copy, snap_floor);
   // The map's own quality is read on the map returned, after the refinement: the spectral map
   // of a thin-legged pair turns many triangles over that the deformation puts right (camel ->
   // bull: 0.48 of them before, 0.13 after), and a confidence of the map not returned said
@@ -469,28 +544,15 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   add_features(src, tgt, best_map,
                assignment_of[index] >= 0 ? &assignments[assignment_of[index]] : nullptr, seeds,
                options, out);
-  const double radius_of_tips = options.shape.extremities.tip_radius;
   if (seeds_verdict == SeedsVerdict::seeds_moved) {
     out.unsure = true;
     out.reason = moved_seeds_reason(options);
   } else if (ranked.empty()) {
     out.unsure = out.reflected = true;
     out.reason = "every candidate map turns the surface over (a reflection)";
-  } else if (margin < 0.5) {
-    out.unsure = true;
-    out.reason = "two different candidate maps score alike";
-  } else if (out.confidence < 0.1) {
-    out.unsure = true;
-    out.reason = "the geodesic distances disagree (shapes far from isometric)";
-  } else if (const double kept = tips_kept(src, tgt, parts_map, radius_of_tips);
-             !affine_copy && kept < 1.0 / 3.0) {
-    // (An affine copy's extremities are the same parts stretched, but a stretch moves the
-    // maxima of the average geodesic distance: the test of parts is not for it.)
-    // Fewer than a third: measured 0.17 on bunny -> horse (wrong), 0.40-0.86 on nine right
-    // or nearly right quadruped pairs (docs/correspondence.md, "Honest about parts").
-    out.unsure = true;
-    out.reason = "the map sends " + std::to_string(int(std::lround(100.0 * (1.0 - kept)))) +
-                 " % of the extremities (feet, head, tail, ears) onto no extremity";
+  } else {
+    out.reason = unsure_reason(src, tgt, parts_map, margin, out.confidence, affine_copy, options);
+    out.unsure = !out.reason.empty();
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
