@@ -244,12 +244,9 @@ Frame SurfaceFrameBuilder::glued_frame_at(double t) {
     return patches_.front().frame_at(t, shaped.empty() ? nullptr : shaped.data());
   const int nv = static_cast<int>(morph_.vertices.size());
   std::vector<Vec3>& local_shaped = local_shaped_;
-  std::vector<Vec3>& positions = positions_;  // (members: their storage is reused)
-  positions.resize(nv);
-  std::vector<char>& present = present_;
-  present.assign(nv, 0);
-  std::vector<Face>& faces = faces_;
-  faces.clear();
+  positions_.resize(nv);  // (members: their storage is reused from frame to frame)
+  present_.assign(nv, 0);
+  faces_.clear();
   std::vector<Vec3> crossings;  // global id nv + i; patch-interior, so never shared
   Frame out;
   out.t = t;
@@ -260,31 +257,43 @@ Frame SurfaceFrameBuilder::glued_frame_at(double t) {
       for (std::size_t v = 0; v < global.size(); ++v) local_shaped[v] = shaped[global[v]];
     }
     Frame local = patches_[p].frame_at(t, shaped.empty() ? nullptr : local_shaped.data());
-    out.second_pass_swaps += local.second_pass_swaps;
-    out.overlay_swaps += local.overlay_swaps;
-    std::vector<int>& global_of_frame = global_of_frame_;
-    global_of_frame.resize(local.morph_ids.size());
-    std::size_t crossing = 0;
-    for (std::size_t i = 0; i < local.morph_ids.size(); ++i) {
-      if (local.morph_ids[i] < 0) {
-        global_of_frame[i] = nv + static_cast<int>(crossings.size());
-        crossings.push_back(local.mesh.positions[i]);
-        std::vector<OverlayTerm>& terms = out.crossing_terms.emplace_back();
-        terms = std::move(local.crossing_terms[crossing++]);
-        for (OverlayTerm& term : terms) term.vertex = global[term.vertex];
-        continue;
-      }
-      const int g = global[local.morph_ids[i]];
-      global_of_frame[i] = g;
-      present[g] = 1;
-      positions[g] = local.mesh.positions[i];
-    }
-    for (const Face& f : local.mesh.faces)
-      faces.push_back({global_of_frame[f[0]], global_of_frame[f[1]], global_of_frame[f[2]]});
+    glue_patch(global, local, crossings, out);
   }
+  assemble_glued(t, crossings, out);
+  return out;
+}
+
+void SurfaceFrameBuilder::glue_patch(const std::vector<int>& global, Frame& local,
+                                     std::vector<Vec3>& crossings, Frame& out) {
+  const int nv = static_cast<int>(morph_.vertices.size());
+  out.second_pass_swaps += local.second_pass_swaps;
+  out.overlay_swaps += local.overlay_swaps;
+  std::vector<int>& global_of_frame = global_of_frame_;
+  global_of_frame.resize(local.morph_ids.size());
+  std::size_t crossing = 0;
+  for (std::size_t i = 0; i < local.morph_ids.size(); ++i) {
+    if (local.morph_ids[i] < 0) {
+      global_of_frame[i] = nv + static_cast<int>(crossings.size());
+      crossings.push_back(local.mesh.positions[i]);
+      std::vector<OverlayTerm>& terms = out.crossing_terms.emplace_back();
+      terms = std::move(local.crossing_terms[crossing++]);
+      for (OverlayTerm& term : terms) term.vertex = global[term.vertex];
+      continue;
+    }
+    const int g = global[local.morph_ids[i]];
+    global_of_frame[i] = g;
+    present_[g] = 1;
+    positions_[g] = local.mesh.positions[i];
+  }
+  for (const Face& f : local.mesh.faces)
+    faces_.push_back({global_of_frame[f[0]], global_of_frame[f[1]], global_of_frame[f[2]]});
+}
+
+void SurfaceFrameBuilder::assemble_glued(double t, const std::vector<Vec3>& crossings, Frame& out) {
+  const int nv = static_cast<int>(morph_.vertices.size());
   std::vector<int>& ids = out.morph_ids;
   for (int v = 0; v < nv; ++v)
-    if (present[v]) ids.push_back(v);
+    if (present_[v]) ids.push_back(v);
   if (t == 1.0)
     std::sort(ids.begin(), ids.end(), [&](int a, int b) {
       return morph_.vertices[a].target_index < morph_.vertices[b].target_index;
@@ -294,17 +303,16 @@ Frame SurfaceFrameBuilder::glued_frame_at(double t) {
   out.mesh.positions.reserve(ids.size() + crossings.size());
   for (int i = 0; i < static_cast<int>(ids.size()); ++i) {
     index_of[ids[i]] = i;
-    out.mesh.positions.push_back(positions[ids[i]]);
+    out.mesh.positions.push_back(positions_[ids[i]]);
   }
   for (std::size_t i = 0; i < crossings.size(); ++i) {
     index_of[nv + i] = static_cast<int>(out.mesh.positions.size());
     out.mesh.positions.push_back(crossings[i]);
     ids.push_back(-1);
   }
-  out.mesh.faces.reserve(faces.size());
-  for (const Face& f : faces)
+  out.mesh.faces.reserve(faces_.size());
+  for (const Face& f : faces_)
     out.mesh.faces.push_back({index_of[f[0]], index_of[f[1]], index_of[f[2]]});
-  return out;
 }
 
 }  // namespace metamorph

@@ -108,6 +108,13 @@ class SurfaceFrameBuilder {
  private:
   /// The patches' frames glued, before the fold relaxation.
   Frame glued_frame_at(double t);
+  /// Patch p's frame (local ids `global` maps to morph ids) added to the glued frame: its
+  /// vertices into positions_/present_, its faces into faces_ in global ids, its crossings after
+  /// the morph vertices (global id nv + i).
+  void glue_patch(const std::vector<int>& global, Frame& local, std::vector<Vec3>& crossings,
+                  Frame& out);
+  /// The glued frame's output: morph id order (the target's at t = 1), then the crossings.
+  void assemble_glued(double t, const std::vector<Vec3>& crossings, Frame& out);
 
   const SurfaceMorph& morph_;
   bool relax_folds_ = false;
