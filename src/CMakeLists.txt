@@ -14,6 +14,7 @@ add_library(metamorph_lib
   io/point_map_file.cpp
   mesh/polygon_triangulation.cpp
   mesh/mesh_topology.cpp
+  mesh/vertex_normals.cpp
   mesh/edge_rings.cpp
   mesh/mesh_repair.cpp
   mesh/generate.cpp

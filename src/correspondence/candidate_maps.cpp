@@ -15,6 +15,7 @@
 #include "correspondence/orientation_operator.h"
 #include "correspondence/spectral_descriptors.h"
 #include "mesh/point_index.h"
+#include "mesh/vertex_normals.h"
 
 namespace metamorph {
 namespace {
@@ -79,14 +80,7 @@ double descriptor_error(const SpectralShape& src, const SpectralShape& tgt,
 }
 
 std::vector<Vec3> unit_vertex_normals(const TriangleMesh& mesh) {
-  std::vector<Vec3> normal(mesh.positions.size(), Vec3::Zero());
-  for (const Face& f : mesh.faces) {
-    const Vec3 n = (mesh.positions[f[1]] - mesh.positions[f[0]])
-                       .cross(mesh.positions[f[2]] - mesh.positions[f[0]]);
-    for (int v : f) normal[v] += n;
-  }
-  for (Vec3& n : normal) n.normalize();
-  return normal;
+  return metamorph::unit_vertex_normals(mesh.positions, mesh.faces);
 }
 
 /// A map as two point sets, each source vertex beside its image, and the images' RMS radius

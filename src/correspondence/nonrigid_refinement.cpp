@@ -8,19 +8,10 @@
 #include "correspondence/mesh_proxy.h"
 #include "correspondence/zoomout.h"
 #include "mesh/point_index.h"
+#include "mesh/vertex_normals.h"
 
 namespace metamorph {
 namespace {
-
-std::vector<Vec3> unit_normals(const std::vector<Vec3>& positions, const std::vector<Face>& faces) {
-  std::vector<Vec3> normal(positions.size(), Vec3::Zero());
-  for (const Face& f : faces) {
-    const Vec3 n = (positions[f[1]] - positions[f[0]]).cross(positions[f[2]] - positions[f[0]]);
-    for (int v : f) normal[v] += n;
-  }
-  for (Vec3& n : normal) n.normalize();
-  return normal;
-}
 
 /// Per query, the nearest of `points` whose normal faces the query's way (cosine above
 /// `facing`) among its `k` nearest; when none does, the nearest (`nearest_when_none`) or -1.
@@ -117,7 +108,7 @@ RefinedMap refine_nonrigid(const SpectralShape& source, const SpectralShape& tar
   const TriangleMesh& t = target.proxy.mesh;
   const std::size_t n = s.positions.size();
   const std::vector<Vec3> start = similarity_start(s, t, map);
-  const std::vector<Vec3> target_normals = unit_normals(t.positions, t.faces);
+  const std::vector<Vec3> target_normals = unit_vertex_normals(t.positions, t.faces);
   // The drawn vertices, their masses scaled so each direction's data term weighs about 1.
   const std::vector<int> source_rows = sample_rows(static_cast<Eigen::Index>(n), options.samples);
   const std::vector<int> target_rows =
@@ -134,7 +125,7 @@ RefinedMap refine_nonrigid(const SpectralShape& source, const SpectralShape& tar
   std::vector<Vec3> moved = start;
   RefinedMap out;
   auto landing = [&] {
-    return facing_nearest(t.positions, target_normals, moved, unit_normals(moved, s.faces),
+    return facing_nearest(t.positions, target_normals, moved, unit_vertex_normals(moved, s.faces),
                           options.neighbours, options.facing, true);
   };
   for (int level : options.levels) {
@@ -144,7 +135,7 @@ RefinedMap refine_nonrigid(const SpectralShape& source, const SpectralShape& tar
     const Eigen::MatrixXd basis = source.spectrum.vectors.leftCols(k);
     const Eigen::VectorXd values = source.spectrum.values.head(k);
     for (int round = 0; round < options.rounds; ++round) {
-      const std::vector<Vec3> normals = unit_normals(moved, s.faces);
+      const std::vector<Vec3> normals = unit_vertex_normals(moved, s.faces);
       std::vector<Vec3> queries, query_normals;
       for (int v : source_rows) {
         queries.push_back(moved[v]);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "mesh/point_index.h"
+#include "mesh/vertex_normals.h"
 
 namespace metamorph {
 namespace {
@@ -16,16 +17,6 @@ double mean_edge_length(const TriangleMesh& mesh) {
     for (int i = 0; i < 3; ++i)
       sum += (mesh.positions[f[i]] - mesh.positions[f[(i + 1) % 3]]).norm();
   return sum / std::max<std::size_t>(1, 3 * mesh.faces.size());
-}
-
-std::vector<Vec3> unit_normals(const std::vector<Vec3>& positions, const std::vector<Face>& faces) {
-  std::vector<Vec3> normal(positions.size(), Vec3::Zero());
-  for (const Face& f : faces) {
-    const Vec3 n = (positions[f[1]] - positions[f[0]]).cross(positions[f[2]] - positions[f[0]]);
-    for (int v : f) normal[v] += n;
-  }
-  for (Vec3& n : normal) n.normalize();
-  return normal;
 }
 
 /// Mass-weighted mean point-to-plane distance from each of `from` to the tangent plane of the
@@ -61,8 +52,8 @@ RefinementScore refinement_score(const SpectralShape& source, const SpectralShap
   const TriangleMesh& t = target.proxy.mesh;
   RefinementScore out;
   const double spacing = std::max(1e-300, mean_edge_length(t));
-  const std::vector<Vec3> target_normals = unit_normals(t.positions, t.faces);
-  const std::vector<Vec3> deformed_normals = unit_normals(refined.deformed, s.faces);
+  const std::vector<Vec3> target_normals = unit_vertex_normals(t.positions, t.faces);
+  const std::vector<Vec3> deformed_normals = unit_vertex_normals(refined.deformed, s.faces);
   out.residual =
       0.5 *
       (mean_plane_distance(refined.deformed, source.mass, t.positions, target_normals) +
