@@ -93,6 +93,10 @@ endfunction()
 #    compiler's output is the same; CCACHE_BASEDIR (the folder above the checkout) makes the
 #    paths on the command line relative, so two checkouts share the cache's entries, and the
 #    sloppiness lets the precompiled header (1.) be cached. -DMETAMORPH_CCACHE=OFF turns it off.
+#    Measured: a second worktree's build took ~1 minute of CPU instead of ~11 with the PCH off;
+#    with the PCH on, a reconfigure that regenerates the .gch (a library file added) made every
+#    library file miss (a .gch is not byte-reproducible), so worktrees and day-to-day builds
+#    want -DMETAMORPH_PCH=OFF. CI builds once from scratch and gains nothing from either.
 option(METAMORPH_CCACHE "Compile through ccache where it is installed" ON)
 find_program(METAMORPH_CCACHE_PROGRAM ccache)
 if(METAMORPH_CCACHE AND METAMORPH_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
