@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "core/parallel.h"
+#include "core/stopwatch.h"
 #include "correspondence/candidate_maps.h"
 #include "correspondence/map_distortion.h"
 #include "correspondence/map_orientation.h"
@@ -554,7 +555,7 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
     out.reason = unsure_reason(src, tgt, parts_map, margin, out.confidence, affine_copy, options);
     out.unsure = !out.reason.empty();
   }
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.seconds = seconds_since(start);
   return out;
 }
 

@@ -190,7 +190,7 @@ long long vertex_bound(const SurfaceMorph& morph) {
 /// One glide to place: its jump, where it is, its twin's {patch, glide} or {-1, -1}, the
 /// extra vertices of both, and its steps (OverlayGlides::steps: how many, the most extra
 /// vertices of one; 0, 0 for none).
-struct Candidate {
+struct GlideCandidate {
   double jump;
   std::size_t patch, glide;
   std::array<int, 2> twin;
@@ -200,13 +200,13 @@ struct Candidate {
 };
 
 /// The glides, largest jump first, twins once (the first of the two; extra vertices summed).
-std::vector<Candidate> candidates(const SurfaceMorph& morph,
-                                  const std::vector<OverlayGlides>& patches) {
+std::vector<GlideCandidate> candidates(const SurfaceMorph& morph,
+                                       const std::vector<OverlayGlides>& patches) {
   const auto twin = glide_twins(morph, patches);
   auto extra_of = [&](std::size_t p, std::size_t i) -> long long {
     return patches[p].extra_vertices.empty() ? 0 : patches[p].extra_vertices[i];
   };
-  std::vector<Candidate> order;
+  std::vector<GlideCandidate> order;
   for (std::size_t p = 0; p < patches.size(); ++p)
     for (std::size_t i = 0; i < patches[p].glides.size(); ++i) {
       const int steps = i < patches[p].steps.size() ? patches[p].steps[i] : 0;
@@ -222,13 +222,14 @@ std::vector<Candidate> candidates(const SurfaceMorph& morph,
         order.back().step_extra = std::max(order.back().step_extra, extra_of(p, i + k));
       }
     }
-  std::stable_sort(order.begin(), order.end(),
-                   [](const Candidate& a, const Candidate& b) { return a.jump > b.jump; });
+  std::stable_sort(
+      order.begin(), order.end(),
+      [](const GlideCandidate& a, const GlideCandidate& b) { return a.jump > b.jump; });
   return order;
 }
 
 /// Keeps the placed glides (a stepped group: its steps, over its window), in stamp order.
-void keep_placed(const std::vector<Candidate>& order, const std::vector<char>& kept,
+void keep_placed(const std::vector<GlideCandidate>& order, const std::vector<char>& kept,
                  const std::vector<char>& stepped, std::vector<OverlayGlides>& patches) {
   std::vector<std::vector<char>> keep(patches.size());
   for (std::size_t p = 0; p < patches.size(); ++p) keep[p].assign(patches[p].glides.size(), 0);
@@ -276,7 +277,7 @@ OverlayGlideLimits limit_overlay_glides(const SurfaceMorph& morph,
   }
   const long long bound = vertex_bound(morph);
   VertexBudget budget(morph, patches, min_window);
-  const std::vector<Candidate> order = candidates(morph, patches);
+  const std::vector<GlideCandidate> order = candidates(morph, patches);
   // First as many glides as fit, each with its shortest window (its own, or the last
   // min_window before its stamp) and its fewest extra vertices (its steps, where it has
   // them), largest jump first; then, in the same order, each glide whole where it fits, its

@@ -31,15 +31,15 @@ std::vector<Face> cap_boundary_loops(const TriangleMesh& surface, const MeshTopo
   return faces;
 }
 
-struct EdgeGraph {
+struct ArcGraph {
   std::vector<std::array<int, 2>> faces_of;                // by edge id
   std::vector<std::vector<std::pair<int, int>>> adjacent;  // by vertex: (neighbour, edge)
 };
 
 // Every undirected edge gets an id (from its corner a -> b with a < b) and its two faces.
-EdgeGraph number_edges(const std::vector<Face>& faces, int total, const HalfEdges& he,
-                       std::vector<int>& edge_of_corner) {
-  EdgeGraph g;
+ArcGraph number_edges(const std::vector<Face>& faces, int total, const HalfEdges& he,
+                      std::vector<int>& edge_of_corner) {
+  ArcGraph g;
   edge_of_corner.assign(3 * faces.size(), -1);
   for (int f = 0; f < static_cast<int>(faces.size()); ++f)
     for (int i = 0; i < 3; ++i)
@@ -64,7 +64,7 @@ EdgeGraph number_edges(const std::vector<Face>& faces, int total, const HalfEdge
 }
 
 // A primal spanning tree (breadth first from vertex 0): 1 for its edges.
-std::vector<char> primal_tree(const EdgeGraph& g) {
+std::vector<char> primal_tree(const ArcGraph& g) {
   std::vector<char> in_tree_vertex(g.adjacent.size(), 0), tree_edge(g.faces_of.size(), 0);
   std::vector<int> queue{0};
   in_tree_vertex[0] = 1;
@@ -85,7 +85,7 @@ struct DualTree {
   std::vector<int> leftover;
 };
 
-DualTree dual_tree(const EdgeGraph& g, const std::vector<char>& tree_edge, int face_count) {
+DualTree dual_tree(const ArcGraph& g, const std::vector<char>& tree_edge, int face_count) {
   std::vector<int> parent(face_count);
   std::iota(parent.begin(), parent.end(), 0);
   std::vector<std::vector<std::pair<int, int>>> dual(face_count);
@@ -126,7 +126,7 @@ ArcHomology::ArcHomology(const TriangleMesh& surface) : vertices_(surface.num_ve
   const std::vector<Face> faces = cap_boundary_loops(surface, topology, loop_of_);
   const int total = surface.num_vertices() + static_cast<int>(topology.boundary_loops.size());
   half_edges_.emplace(faces, total);
-  const EdgeGraph graph = number_edges(faces, total, *half_edges_, edge_of_corner_);
+  const ArcGraph graph = number_edges(faces, total, *half_edges_, edge_of_corner_);
   const DualTree tree = dual_tree(graph, primal_tree(graph), static_cast<int>(faces.size()));
   // Bit j of an edge's mask: whether the edge is on the dual cycle that leftover edge j closes.
   mask_.assign(graph.faces_of.size(), 0);

@@ -110,4 +110,32 @@ int split_edges(TriangleMesh& mesh, std::vector<std::array<int, 2>> edges) {
   return count;
 }
 
+CutMesh cut_along(const TriangleMesh& mesh, const std::vector<std::vector<int>>& paths) {
+  std::vector<std::array<int, 2>> edges;
+  for (const auto& path : paths)
+    for (std::size_t i = 0; i + 1 < path.size(); ++i) edges.push_back({path[i], path[i + 1]});
+  return cut_open(uncut(mesh), edges);
+}
+
+std::vector<std::array<int, 2>> boundary_chords(const CutMesh& cut, int base, int rings) {
+  const HalfEdges he = half_edges(cut.mesh);
+  const std::vector<char> boundary = boundary_vertices(cut.mesh, he);
+  std::vector<int> hops(cut.mesh.num_vertices(), base < 0 ? 0 : rings + 1);
+  if (base >= 0) {
+    const auto adj = vertex_neighbours(cut.mesh);
+    std::vector<int> queue;
+    for (int v = 0; v < cut.mesh.num_vertices(); ++v)
+      if (cut.original[v] == base) hops[v] = 0, queue.push_back(v);
+    for (std::size_t q = 0; q < queue.size(); ++q)
+      for (int w : adj[queue[q]])
+        if (hops[w] > hops[queue[q]] + 1) hops[w] = hops[queue[q]] + 1, queue.push_back(w);
+  }
+  std::vector<std::array<int, 2>> out;
+  for (const auto& [a, b] : unique_edges(cut.mesh))
+    if (boundary[a] && boundary[b] && std::min(hops[a], hops[b]) <= rings && he.contains(a, b) &&
+        he.contains(b, a))
+      out.push_back({cut.original[a], cut.original[b]});
+  return out;
+}
+
 }  // namespace metamorph

@@ -24,6 +24,11 @@ CutMesh uncut(const TriangleMesh& mesh);
 /// \pre mesh.mesh is a consistently oriented manifold (with or without boundary)
 CutMesh cut_open(const CutMesh& mesh, const std::vector<std::array<int, 2>>& edges);
 
+/// `mesh` cut open along paths of its vertices (each pair of consecutive vertices an edge; a
+/// loop repeats its first vertex at its end): the loops of a system, the arcs to the holes.
+/// \pre as cut_open
+CutMesh cut_along(const TriangleMesh& mesh, const std::vector<std::vector<int>>& paths);
+
 /// The directed half-edges a -> b of a face list, each with the face corner holding it (3 f +
 /// the corner of a). Per vertex a flat list of its outgoing half-edges (no hashing: the loops
 /// build one per cut surface, and a hash map of them was a fifth of a genus-2 morph's time).
@@ -47,6 +52,12 @@ inline HalfEdges half_edges(const TriangleMesh& mesh) { return HalfEdges(mesh); 
 
 /// Per vertex: whether it lies on a boundary edge.
 std::vector<char> boundary_vertices(const TriangleMesh& mesh, const HalfEdges& he);
+
+/// Interior edges of the cut surface with both ends on its boundary, as edges of the uncut
+/// mesh: a region between two cuts without a vertex inside (no arc can cross it), or in a
+/// final disk an edge that the convex-combination map would lay along a side (a dividing edge).
+/// With `base` >= 0 only those within `rings` edges of one of its copies (where arcs start).
+std::vector<std::array<int, 2>> boundary_chords(const CutMesh& cut, int base = -1, int rings = 0);
 
 /// Splits each edge (given once, either way round) into two, with a Steiner vertex appended to
 /// the mesh: not the exact midpoint but 2 % of the way from it into the face on the edge's

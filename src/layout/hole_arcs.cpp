@@ -11,30 +11,6 @@
 namespace metamorph {
 namespace {
 
-CutMesh cut_along(const TriangleMesh& mesh, const std::vector<std::vector<int>>& paths) {
-  std::vector<std::array<int, 2>> edges;
-  for (const auto& path : paths)
-    for (std::size_t i = 0; i + 1 < path.size(); ++i) edges.push_back({path[i], path[i + 1]});
-  return cut_open(uncut(mesh), edges);
-}
-
-std::vector<std::vector<int>> neighbours(const TriangleMesh& m) {
-  std::vector<std::vector<int>> adj(m.num_vertices());
-  for (const auto& [a, b] : unique_edges(m)) adj[a].push_back(b), adj[b].push_back(a);
-  return adj;
-}
-
-/// Interior edges of the cut surface with both ends on its boundary, as edges of the mesh.
-std::vector<std::array<int, 2>> chords(const CutMesh& cut) {
-  const HalfEdges he = half_edges(cut.mesh);
-  const std::vector<char> boundary = boundary_vertices(cut.mesh, he);
-  std::vector<std::array<int, 2>> out;
-  for (const auto& [a, b] : unique_edges(cut.mesh))
-    if (boundary[a] && boundary[b] && he.contains(a, b) && he.contains(b, a))
-      out.push_back({cut.original[a], cut.original[b]});
-  return out;
-}
-
 /// The arc of one hole on the cut surface: from a copy of the base with a label in `labels`
 /// through interior vertices to a vertex of `rim` (never one edge straight from the copy: the
 /// arc needs an inner vertex; with `end` >= 0, to that vertex of the rim). Vertices of the mesh,
@@ -54,7 +30,7 @@ std::vector<int> hole_arc(const CutMesh& cut, const LoopSystem& system,
   for (const auto& [copy, l] : base_copies(cut, system))
     if (std::find(labels.begin(), labels.end(), l) != labels.end())
       search.start(copy), start[copy] = 1, label_of[copy] = l;
-  const auto adj = neighbours(m);
+  const auto adj = vertex_neighbours(m);
   const int reached =
       search.run([&](int u) -> const std::vector<int>& { return adj[u]; },
                  [&](int u, int v, double d) {
@@ -153,7 +129,7 @@ Outcome<DiskCut> cut_holes(TriangleMesh& mesh, const LoopSystem& system,
     // A strip without inner vertices between two cuts (or a cut and a rim) in the way: split
     // the edges across such strips, a few rounds.
     for (int round = 0; arc.size() < 3 && round < 3; ++round) {
-      if (split_edges(mesh, chords(cut_along(mesh, out.paths))) == 0) break;
+      if (split_edges(mesh, boundary_chords(cut_along(mesh, out.paths))) == 0) break;
       if (!factor.empty()) factor = guide_factor(mesh, options.images[l]);
       arc = hole_arc(cut_along(mesh, out.paths), system, labels, rims[hole], -1,
                      factor.empty() ? nullptr : &factor, label);

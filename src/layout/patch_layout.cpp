@@ -36,16 +36,16 @@ struct Corner {
   bool operator==(const Corner& o) const = default;
 };
 
-struct Candidate {
+struct PathCandidate {
   double key;
   Corner from, to;  ///< for tree candidates the edges are kAnyWedge
   bool exact = false;
   std::vector<int> source_path, target_path;
-  bool operator>(const Candidate& o) const { return key > o.key; }
+  bool operator>(const PathCandidate& o) const { return key > o.key; }
 };
 
-Candidate candidate(double key, Corner from, Corner to) {
-  Candidate c;
+PathCandidate candidate(double key, Corner from, Corner to) {
+  PathCandidate c;
   c.key = key;
   c.from = from;
   c.to = to;
@@ -185,7 +185,7 @@ class LayoutBuilder {
   /// Traces a candidate on both meshes with the given wedges; false when a mesh has no path.
   /// On large meshes both at once (trace_in_parallel_): the same paths, as each mesh's search
   /// only reads the shared layout graph; a target search whose source failed is wasted work.
-  bool trace_both(Candidate& c, const Room& room = {}) {
+  bool trace_both(PathCandidate& c, const Room& room = {}) {
     double ls = 0.0, lt = 0.0;
     std::optional<std::vector<int>> ps, pt;
     auto trace_side = [&](std::size_t side) {
@@ -207,7 +207,7 @@ class LayoutBuilder {
   }
 
   /// The wedges a traced path uses at its two features on one mesh.
-  std::pair<int, int> wedges_used(int side, const Candidate& c,
+  std::pair<int, int> wedges_used(int side, const PathCandidate& c,
                                   const std::vector<int>& path) const {
     const MeshSide& s = sides_[side];
     return {s.wedge_of(c.from.feature, path[1], edges_at_[c.from.feature]),
@@ -222,7 +222,7 @@ class LayoutBuilder {
       while (component[x] != x) x = component[x] = component[component[x]];
       return x;
     };
-    std::priority_queue<Candidate, std::vector<Candidate>, std::greater<>> queue;
+    std::priority_queue<PathCandidate, std::vector<PathCandidate>, std::greater<>> queue;
     for (int a = 0; a < k_; ++a)
       for (int b = a + 1; b < k_; ++b)
         if (options_.required_patches.empty() || is_required_edge(a, b))
@@ -239,7 +239,7 @@ class LayoutBuilder {
       }
     }
     while (joined < k_ - 1 && !queue.empty()) {
-      Candidate c = queue.top();
+      PathCandidate c = queue.top();
       queue.pop();
       const int a = c.from.feature, b = c.to.feature;
       if (find(a) == find(b)) continue;
@@ -267,7 +267,7 @@ class LayoutBuilder {
 
   /// Both meshes' paths of a tree candidate leave and enter the features in the same wedges
   /// (and, with --layout, in the prescribed ones).
-  bool consistent_wedges(const Candidate& c) const {
+  bool consistent_wedges(const PathCandidate& c) const {
     const auto ws = wedges_used(0, c, c.source_path);
     const auto wt = wedges_used(1, c, c.target_path);
     if (ws != wt || ws.first == kOnPath || ws.second == kOnPath) return false;
@@ -279,14 +279,14 @@ class LayoutBuilder {
 
   /// Tree paths keep a free vertex on both sides at both features where the meshes allow: the
   /// single face of a tree will be split from every corner.
-  bool trace_keeping_room(Candidate& c) {
+  bool trace_keeping_room(PathCandidate& c) {
     return trace_both(c, Room{true, true, true, true}) || trace_both(c);
   }
 
-  bool trace_tree_candidate(Candidate& c) {
+  bool trace_tree_candidate(PathCandidate& c) {
     const int a = c.from.feature, b = c.to.feature;
     if (!options_.required_patches.empty()) {
-      Candidate forced = c;
+      PathCandidate forced = c;
       forced.from.edge = required_wedge(a, b);
       forced.to.edge = required_wedge(b, a);
       if (!trace_keeping_room(forced)) return false;
@@ -294,7 +294,7 @@ class LayoutBuilder {
       c = std::move(forced);
       return true;
     }
-    Candidate free = c;
+    PathCandidate free = c;
     free.from.edge = free.to.edge = kAnyWedge;
     if (!trace_keeping_room(free)) return false;
     if (consistent_wedges(free)) {
@@ -303,11 +303,11 @@ class LayoutBuilder {
     }
     // The shortest paths leave a feature on different sides of its paths: force one mesh's
     // wedges on the other and keep the shorter consistent result.
-    std::optional<Candidate> best;
+    std::optional<PathCandidate> best;
     for (int side = 0; side < 2; ++side) {
       const auto w = wedges_used(side, free, side == 0 ? free.source_path : free.target_path);
       if (w.first == kOnPath || w.second == kOnPath) continue;
-      Candidate forced = c;
+      PathCandidate forced = c;
       forced.from.edge = w.first < 0 ? kAnyWedge : w.first;
       forced.to.edge = w.second < 0 ? kAnyWedge : w.second;
       if (trace_keeping_room(forced) && (!best || forced.key < best->key)) best = std::move(forced);
@@ -366,7 +366,7 @@ class LayoutBuilder {
   /// Splits faces while possible; returns the faces that remained larger than a triangle (empty
   /// when the layout is complete).
   std::vector<std::vector<Corner>> try_fill() {
-    std::priority_queue<Candidate, std::vector<Candidate>, std::greater<>> queue;
+    std::priority_queue<PathCandidate, std::vector<PathCandidate>, std::greater<>> queue;
     std::set<std::pair<Corner, Corner>> pushed;
     std::map<Corner, int> face_of;
     std::vector<std::vector<Corner>> faces;
@@ -390,7 +390,7 @@ class LayoutBuilder {
     };
     refresh();
     while (!queue.empty()) {
-      Candidate c = queue.top();
+      PathCandidate c = queue.top();
       queue.pop();
       const auto fi = face_of.find(c.from), fj = face_of.find(c.to);
       if (fi == face_of.end() || fj == face_of.end() || fi->second != fj->second ||

@@ -21,15 +21,6 @@ namespace {
 
 constexpr double kUnreached = std::numeric_limits<double>::infinity();
 
-std::vector<std::vector<int>> neighbours(const TriangleMesh& m) {
-  std::vector<std::vector<int>> adj(m.num_vertices());
-  for (const auto& [a, b] : unique_edges(m)) {
-    adj[a].push_back(b);
-    adj[b].push_back(a);
-  }
-  return adj;
-}
-
 struct Forest {
   std::vector<double> dist;
   std::vector<int> parent, root;
@@ -107,16 +98,10 @@ bool connected_without(const TriangleMesh& m, const std::vector<std::array<int, 
   return count == m.num_faces();
 }
 
-std::vector<std::array<int, 2>> path_edges(const std::vector<int>& path) {
-  std::vector<std::array<int, 2>> edges;
-  for (std::size_t i = 0; i + 1 < path.size(); ++i) edges.push_back({path[i], path[i + 1]});
-  return edges;
-}
-
 }  // namespace
 
 std::vector<double> guide_factor(const TriangleMesh& mesh, const std::vector<int>& image) {
-  const auto adj = neighbours(mesh);
+  const auto adj = vertex_neighbours(mesh);
   double mean = 0.0;
   const auto edges = unique_edges(mesh);
   for (const auto& [a, b] : edges) mean += (mesh.positions[a] - mesh.positions[b]).norm();
@@ -153,7 +138,7 @@ void orient_like(std::vector<int>& loop, const TriangleMesh& mesh, const std::ve
 /// through one neighbour of the base.
 std::optional<std::vector<int>> first_loop(const TriangleMesh& mesh, int base,
                                            const EdgeCost& cost) {
-  const auto adj = neighbours(mesh);
+  const auto adj = vertex_neighbours(mesh);
   const Forest tree = shortest_forest(adj, {base}, std::vector<char>(mesh.num_vertices(), 0), cost);
   // The branch of every vertex: the neighbour of the base its tree path starts with.
   std::vector<int> branch(mesh.num_vertices(), -1);
@@ -216,45 +201,12 @@ std::vector<std::array<int, 2>> base_copies(const CutMesh& cut, const LoopSystem
 
 namespace {
 
-/// The mesh cut along every loop found so far.
-CutMesh cut_along(const TriangleMesh& mesh, const std::vector<std::vector<int>>& loops) {
-  std::vector<std::array<int, 2>> edges;
-  for (const auto& loop : loops)
-    for (const auto& e : path_edges(loop)) edges.push_back(e);
-  return cut_open(uncut(mesh), edges);
-}
-
-/// Interior edges of the cut surface with both ends on its boundary, as edges of the mesh: a
-/// region between two cuts without a vertex inside (no arc can cross it), or in the final disk
-/// an edge that the convex-combination map would lay along a side (a dividing edge).
-std::vector<std::array<int, 2>> chords(const CutMesh& cut, int base = -1, int rings = 0) {
-  const HalfEdges he = half_edges(cut.mesh);
-  const std::vector<char> boundary = boundary_vertices(cut.mesh, he);
-  // With a base: only chords within `rings` edges of one of its copies (where arcs start).
-  std::vector<int> hops(cut.mesh.num_vertices(), base < 0 ? 0 : rings + 1);
-  if (base >= 0) {
-    const auto adj = neighbours(cut.mesh);
-    std::vector<int> queue;
-    for (int v = 0; v < cut.mesh.num_vertices(); ++v)
-      if (cut.original[v] == base) hops[v] = 0, queue.push_back(v);
-    for (std::size_t q = 0; q < queue.size(); ++q)
-      for (int w : adj[queue[q]])
-        if (hops[w] > hops[queue[q]] + 1) hops[w] = hops[queue[q]] + 1, queue.push_back(w);
-  }
-  std::vector<std::array<int, 2>> out;
-  for (const auto& [a, b] : unique_edges(cut.mesh))
-    if (boundary[a] && boundary[b] && std::min(hops[a], hops[b]) <= rings && he.contains(a, b) &&
-        he.contains(b, a))
-      out.push_back({cut.original[a], cut.original[b]});
-  return out;
-}
-
 /// Interior edges of the cut disk joining two vertices of one side (between two copies of the
 /// base along the boundary, both included): a convex-combination map would lay them along the
 /// side (Floater's dividing edges). Edges between different sides are harmless.
 std::vector<std::array<int, 2>> dividing_edges(const CutMesh& disk, int base) {
   const MeshTopology topology = analyze_topology(disk.mesh);
-  if (topology.boundary_loops.size() != 1) return chords(disk);
+  if (topology.boundary_loops.size() != 1) return boundary_chords(disk);
   const std::vector<int>& loop = topology.boundary_loops[0];
   std::size_t first = 0;
   while (first < loop.size() && disk.original[loop[first]] != base) ++first;
@@ -301,12 +253,12 @@ std::vector<int> spoke_order(const TriangleMesh& m, const HalfEdges& he, int c) 
   return spokes;
 }
 
-struct Candidate {
+struct LoopCandidate {
   double weight;
   int a, b;
 };
 
-bool lighter(const Candidate& x, const Candidate& y) {
+bool lighter(const LoopCandidate& x, const LoopCandidate& y) {
   return x.weight != y.weight ? x.weight < y.weight : x.a < y.a;
 }
 
@@ -320,7 +272,7 @@ struct ArcSearch {
         boundary(boundary_vertices(m, he)),
         copies(base_copies(cut, system, he)),
         follow(followed),
-        adj(neighbours(m)),
+        adj(vertex_neighbours(m)),
         base_cost(base) {
     for (const auto& [v, label] : copies)
       if (!follow || label == (*follow)[0] || label == (*follow)[1]) sources.push_back(v);
@@ -363,8 +315,8 @@ struct ArcSearch {
 /// The non-separating arcs through one non-tree edge each, cheapest first: simple ones (of the
 /// kind the followed arc is, between two copies or back to one) and lassos (whose two tree
 /// paths share a stick out to a handle).
-void arc_candidates(const ArcSearch& search, std::vector<Candidate>& simple,
-                    std::vector<Candidate>& lassos) {
+void arc_candidates(const ArcSearch& search, std::vector<LoopCandidate>& simple,
+                    std::vector<LoopCandidate>& lassos) {
   const Forest& forest = search.forest;
   const int n = search.m.num_vertices();
   // The branch of every reached vertex: the first vertex after its root on its tree path. An
@@ -394,7 +346,7 @@ void arc_candidates(const ArcSearch& search, std::vector<Candidate>& simple,
     const bool is_simple = two_copies || boundary[a] || boundary[b] || branch[a] != branch[b];
     const std::uint64_t mask = path_mask[a] ^ homology.edge_mask(a, b) ^ path_mask[b];
     if (!homology.non_separating(forest.root[a], forest.root[b], mask)) continue;
-    const Candidate c{forest.dist[a] + search.cost(a, b) + forest.dist[b], a, b};
+    const LoopCandidate c{forest.dist[a] + search.cost(a, b) + forest.dist[b], a, b};
     if (is_simple && (!follow || two_copies == ((*follow)[0] != (*follow)[1])))
       simple.push_back(c);
     else if (!is_simple)
@@ -407,7 +359,7 @@ void arc_candidates(const ArcSearch& search, std::vector<Candidate>& simple,
 /// A lasso (a stick out to a handle and a cycle around it, the stick walked twice) made simple:
 /// out along the stick and round the cycle, then back to a copy by another way, avoiding both.
 /// Empty when there is no other way back.
-std::vector<int> rerouted(const ArcSearch& search, const Candidate& c) {
+std::vector<int> rerouted(const ArcSearch& search, const LoopCandidate& c) {
   const Forest& forest = search.forest;
   const std::array<int, 3>* follow = search.follow;
   if (follow && search.label_of(forest.root[c.a]) != (*follow)[0]) return {};
@@ -478,7 +430,7 @@ bool next_arc(const CutMesh& cut, LoopSystem& system, int k, const LoopSystemOpt
               const EdgeCost& base_cost) {
   const ArcSearch search(cut, system, options.follow ? &options.follow->arcs[k - 1] : nullptr,
                          base_cost);
-  std::vector<Candidate> candidates, lassos;
+  std::vector<LoopCandidate> candidates, lassos;
   arc_candidates(search, candidates, lassos);
   std::vector<int> direct = direct_arc(search);
   const std::size_t first = direct.empty() ? 0 : 1;
@@ -636,14 +588,14 @@ Status add_loop(TriangleMesh& mesh, LoopSystem& system, int k, int first_steiner
       return std::nullopt;
     // Near the copies of the base first (a sector without an inner vertex cannot start an
     // arc), then wider, then everywhere.
-    auto thin = chords(cut, base, round == 0 ? 1 : 4);
+    auto thin = boundary_chords(cut, base, round == 0 ? 1 : 4);
     if (round < 2) {
       // A sector with one inner neighbour of the base cannot hold an arc back to itself:
       // more neighbours (the base's ring edges that no loop uses).
       const auto ring = ring_edges(mesh, base, system.loops, first_steiner);
       thin.insert(thin.end(), ring.begin(), ring.end());
     }
-    if (thin.empty() || round >= 2) thin = chords(cut);
+    if (thin.empty() || round >= 2) thin = boundary_chords(cut);
     if (round >= options.refinement_rounds || thin.empty())
       return Failure{file, "no loop " + std::to_string(k + 1) + " through vertex " +
                                std::to_string(base) + " keeps the cut surface connected"};

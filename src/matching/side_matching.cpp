@@ -25,23 +25,24 @@ int nearest(const std::vector<double>& params, double x) {
   return best;
 }
 
-struct Candidate {
+struct SideCandidate {
   double distance;
   int source_i, target_j;
 };
 
 /// Mutual nearest pairs of interior path vertices by side parameter, closest first.
-std::vector<Candidate> side_candidates(const SharedSide& side) {
+std::vector<SideCandidate> side_candidates(const SharedSide& side) {
   const auto& ss = *side.source_params;
   const auto& ts = *side.target_params;
-  std::vector<Candidate> candidates;
+  std::vector<SideCandidate> candidates;
   for (int i = 1; i + 1 < static_cast<int>(side.source_path->size()); ++i) {
     const int j = nearest(ts, ss[i]);
     if (j >= 0 && nearest(ss, ts[j]) == i) candidates.push_back({std::abs(ss[i] - ts[j]), i, j});
   }
-  std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
-    return x.distance != y.distance ? x.distance < y.distance : x.source_i < y.source_i;
-  });
+  std::sort(candidates.begin(), candidates.end(),
+            [](const SideCandidate& x, const SideCandidate& y) {
+              return x.distance != y.distance ? x.distance < y.distance : x.source_i < y.source_i;
+            });
   return candidates;
 }
 
@@ -65,7 +66,7 @@ void match_side_vertices(const std::vector<SidePatch>& patches,
   for (const SharedSide& side : sides) {
     const auto& sp = *side.source_path;
     const auto& tp = *side.target_path;
-    for (const Candidate& c : side_candidates(side)) {
+    for (const SideCandidate& c : side_candidates(side)) {
       bool valid = true;
       std::array<int, 2> ls{}, lt{};
       for (int k = 0; k < 2 && valid; ++k) {

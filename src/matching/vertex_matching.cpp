@@ -12,7 +12,7 @@
 namespace metamorph {
 namespace {
 
-struct Candidate {
+struct VertexCandidate {
   double distance2;
   int source;
   int target;
@@ -26,7 +26,7 @@ double distance2(const Point2& a, const Point2& b) {
 /// Mutual nearest neighbours along one side, by side parameter, among the vertices `free` allows.
 void side_candidates(const EmbeddedMesh& s, const EmbeddedMesh& t, int side,
                      const std::function<bool(int)>& free_s, const std::function<bool(int)>& free_t,
-                     std::vector<Candidate>& out) {
+                     std::vector<VertexCandidate>& out) {
   auto on_side = [side](const BoundaryLayout& l, const std::function<bool(int)>& free) {
     std::vector<int> ids;
     for (int v : l.loop)
@@ -93,15 +93,16 @@ std::vector<double> domain_spacing(const TriangleMesh& mesh, const VertexFaces& 
 // One round's mutual nearest neighbours among the unmatched vertices (interior by domain
 // position, side vertices by side parameter), nearest first; after round 0 only moves shorter
 // than half the source vertex's spacing.
-std::vector<Candidate> round_candidates(const EmbeddedMesh& source, const EmbeddedMesh& target,
-                                        const VertexMatching& result, int round,
-                                        const std::vector<double>& spacing,
-                                        const MatchingOptions& options) {
+std::vector<VertexCandidate> round_candidates(const EmbeddedMesh& source,
+                                              const EmbeddedMesh& target,
+                                              const VertexMatching& result, int round,
+                                              const std::vector<double>& spacing,
+                                              const MatchingOptions& options) {
   const BoundaryLayout& sl = *source.layout;
   const BoundaryLayout& tl = *target.layout;
   auto free_source = [&](int v) { return result.source_to_target[v] < 0; };
   auto free_target = [&](int v) { return result.target_to_source[v] < 0; };
-  std::vector<Candidate> candidates;
+  std::vector<VertexCandidate> candidates;
   const PointGrid target_grid(target.domain,
                               [&](int v) { return !tl.is_boundary(v) && free_target(v); });
   const PointGrid source_grid(source.domain,
@@ -115,23 +116,24 @@ std::vector<Candidate> round_candidates(const EmbeddedMesh& source, const Embedd
   for (int side = 0; side < sl.corner_count() && options.match_sides; ++side)
     side_candidates(source, target, side, free_source, free_target, candidates);
   if (round > 0)
-    std::erase_if(candidates, [&](const Candidate& c) {
+    std::erase_if(candidates, [&](const VertexCandidate& c) {
       return !free_source(c.source) || !free_target(c.target) ||
              c.distance2 > 0.25 * spacing[c.source] * spacing[c.source];
     });
-  std::sort(candidates.begin(), candidates.end(), [](const Candidate& x, const Candidate& y) {
-    return x.distance2 != y.distance2 ? x.distance2 < y.distance2 : x.source < y.source;
-  });
+  std::sort(candidates.begin(), candidates.end(),
+            [](const VertexCandidate& x, const VertexCandidate& y) {
+              return x.distance2 != y.distance2 ? x.distance2 < y.distance2 : x.source < y.source;
+            });
   return candidates;
 }
 
 // Each candidate in order, when both ends are still free and moving the source vertex onto its
 // partner folds none of its faces over.
-void accept_fold_free(const std::vector<Candidate>& candidates, const TriangleMesh& sm,
+void accept_fold_free(const std::vector<VertexCandidate>& candidates, const TriangleMesh& sm,
                       const VertexFaces& around, const std::vector<Point2>& target_domain,
                       VertexMatching& result) {
   std::vector<Point2>& pos = result.snapped_source;
-  for (const Candidate& c : candidates) {
+  for (const VertexCandidate& c : candidates) {
     if (result.source_to_target[c.source] >= 0 || result.target_to_source[c.target] >= 0) continue;
     const Point2 old = pos[c.source];
     pos[c.source] = target_domain[c.target];

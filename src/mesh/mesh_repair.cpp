@@ -24,12 +24,12 @@ namespace {
 
 namespace PMP = CGAL::Polygon_mesh_processing;
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Point = Kernel::Point_3;
-using Surface = CGAL::Surface_mesh<Point>;
+using SoupPoint = Kernel::Point_3;
+using Surface = CGAL::Surface_mesh<SoupPoint>;
 using Polygon = std::vector<std::size_t>;
 
 struct Soup {
-  std::vector<Point> points;
+  std::vector<SoupPoint> points;
   std::vector<Polygon> polygons;
 };
 
@@ -73,7 +73,7 @@ std::size_t remove_repeated_corner_faces(Soup& soup) {
 
 /// Did orient_polygon_soup turn triangle `after` against `before` (compared by position: it
 /// may have split a point where the surface is pinched)?
-bool turned(const Soup& soup, const Polygon& before, const std::vector<Point>& old_points,
+bool turned(const Soup& soup, const Polygon& before, const std::vector<SoupPoint>& old_points,
             const Polygon& after) {
   for (int shift = 0; shift < 3; ++shift) {
     bool same = true;
@@ -127,7 +127,7 @@ void read_back(const Surface& surface, const TriangleMesh& input, TriangleMesh& 
   const int n = static_cast<int>(surface.number_of_vertices());
   std::vector<std::pair<int, int>> rank(n);  // (first input vertex there, surface index)
   for (int v = 0; v < n; ++v) {
-    const Point& p = surface.point(Surface::Vertex_index(v));
+    const SoupPoint& p = surface.point(Surface::Vertex_index(v));
     const auto it = first_input.find({p.x(), p.y(), p.z()});
     rank[v] = {it == first_input.end() ? input.num_vertices() : it->second, v};
   }
@@ -136,7 +136,7 @@ void read_back(const Surface& surface, const TriangleMesh& input, TriangleMesh& 
   mesh = {};
   for (const auto& [first, v] : rank) {
     index[v] = mesh.num_vertices();
-    const Point& p = surface.point(Surface::Vertex_index(v));
+    const SoupPoint& p = surface.point(Surface::Vertex_index(v));
     mesh.positions.emplace_back(p.x(), p.y(), p.z());
   }
   for (Surface::Face_index f : surface.faces()) {
@@ -234,7 +234,7 @@ std::vector<int> small_holes_to_fill(const TriangleMesh& mesh,
 void fill_holes(TriangleMesh& mesh, const std::vector<std::vector<int>>& loops,
                 const std::vector<int>& holes, RepairReport& report) {
   Surface surface;
-  for (const Vec3& p : mesh.positions) surface.add_vertex(Point(p.x(), p.y(), p.z()));
+  for (const Vec3& p : mesh.positions) surface.add_vertex(SoupPoint(p.x(), p.y(), p.z()));
   for (const Face& f : mesh.faces)
     surface.add_face(Surface::Vertex_index(f[0]), Surface::Vertex_index(f[1]),
                      Surface::Vertex_index(f[2]));

@@ -143,6 +143,15 @@ std::vector<std::array<int, 2>> unique_edges(const TriangleMesh& mesh) {
   return edges;
 }
 
+std::vector<std::vector<int>> vertex_neighbours(const TriangleMesh& mesh) {
+  std::vector<std::vector<int>> adj(mesh.num_vertices());
+  for (const auto& [a, b] : unique_edges(mesh)) {
+    adj[a].push_back(b);
+    adj[b].push_back(a);
+  }
+  return adj;
+}
+
 MeshTopology analyze_topology(const TriangleMesh& mesh) {
   const OutgoingEdges out(mesh);
   MeshTopology topo;

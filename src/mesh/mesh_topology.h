@@ -56,6 +56,9 @@ double signed_volume(const TriangleMesh& mesh);
 /// Sorted, de-duplicated undirected edges (a < b) of the mesh.
 std::vector<std::array<int, 2>> unique_edges(const TriangleMesh& mesh);
 
+/// Per vertex, its neighbours across the mesh's edges (in unique_edges order).
+std::vector<std::vector<int>> vertex_neighbours(const TriangleMesh& mesh);
+
 /// Splits edge p -> q at its midpoint (a Steiner vertex on the surface) and returns the new
 /// vertex. Faces f (holding p -> q) and g (holding q -> p) are rewritten in place; their other
 /// halves are appended as faces num_faces() and num_faces() + 1, split from f and g.

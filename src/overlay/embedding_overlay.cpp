@@ -27,7 +27,7 @@ struct EdgePairHash {
 };
 
 /// A corner of an arrangement face: a morph vertex (id >= 0) or crossing -1 - id.
-struct Corner {
+struct OverlayCorner {
   int id;
   Point2 p;
 };
@@ -101,7 +101,7 @@ class PatchOverlayBuilder {
   bool add_intersection(const Face& source, const Face& target) {
     corners_.clear();
     auto add = [&](int id, const Point2& p) {
-      for (const Corner& c : corners_)
+      for (const OverlayCorner& c : corners_)
         if (c.id == id) return;
       corners_.push_back({id, p});
     };
@@ -123,32 +123,33 @@ class PatchOverlayBuilder {
     // The intersection of two triangles is convex: its corners in angular order around their
     // mean are its boundary, counter-clockwise.
     Point2 mean{0.0, 0.0};
-    for (const Corner& c : corners_) mean.x += c.p.x, mean.y += c.p.y;
+    for (const OverlayCorner& c : corners_) mean.x += c.p.x, mean.y += c.p.y;
     mean.x /= static_cast<double>(corners_.size());
     mean.y /= static_cast<double>(corners_.size());
-    std::sort(corners_.begin(), corners_.end(), [&](const Corner& l, const Corner& r) {
-      return std::atan2(l.p.y - mean.y, l.p.x - mean.x) <
-             std::atan2(r.p.y - mean.y, r.p.x - mean.x);
-    });
+    std::sort(corners_.begin(), corners_.end(),
+              [&](const OverlayCorner& l, const OverlayCorner& r) {
+                return std::atan2(l.p.y - mean.y, l.p.x - mean.x) <
+                       std::atan2(r.p.y - mean.y, r.p.x - mean.x);
+              });
     if (!has_area(corners_)) return false;  // touching along an edge or at a point
     triangulate_convex(corners_);
     return true;
   }
 
-  static bool has_area(const std::vector<Corner>& polygon) {
+  static bool has_area(const std::vector<OverlayCorner>& polygon) {
     for (std::size_t i = 1; i + 1 < polygon.size(); ++i)
       if (orient2d(polygon[0].p, polygon[i].p, polygon[i + 1].p) != 0) return true;
     return false;
   }
 
-  int output_id(const Corner& c) const {
+  int output_id(const OverlayCorner& c) const {
     return c.id >= 0 ? c.id : problem_.morph_vertex_count() + (-1 - c.id);
   }
 
   /// Ear clipping of a convex polygon that may have collinear corners: an ear must be strictly
   /// counter-clockwise and leave a polygon with area; of those, the one with the largest
   /// smallest angle goes first.
-  void triangulate_convex(std::vector<Corner> polygon) {
+  void triangulate_convex(std::vector<OverlayCorner> polygon) {
     while (polygon.size() > 3) {
       int best = -1;
       double best_angle = -1.0;
@@ -157,7 +158,7 @@ class PatchOverlayBuilder {
         const Point2 &a = polygon[(i + n - 1) % n].p, &b = polygon[i].p,
                      &c = polygon[(i + 1) % n].p;
         if (orient2d(a, b, c) <= 0) continue;
-        std::vector<Corner> rest = polygon;
+        std::vector<OverlayCorner> rest = polygon;
         rest.erase(rest.begin() + static_cast<std::ptrdiff_t>(i));
         if (!has_area(rest)) continue;
         const double angle = smallest_angle(a, b, c);
@@ -187,7 +188,7 @@ class PatchOverlayBuilder {
   Triangulation source_;
   PatchOverlay out_;
   std::unordered_map<std::pair<std::uint64_t, std::uint64_t>, int, EdgePairHash> crossing_index_;
-  std::vector<Corner> corners_;
+  std::vector<OverlayCorner> corners_;
 };
 
 }  // namespace

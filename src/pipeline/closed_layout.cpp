@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "core/errors.h"
+#include "core/stopwatch.h"
 #include "io/layout_files.h"
 #include "layout/feature_selection.h"
 #include "mesh/mesh_topology.h"
@@ -204,9 +205,7 @@ Outcome<SurfacePair> layout_closed_pair(const InputMesh& source, const InputMesh
   }
   SurfacePair out;
   // The stage ran before (once per pair): its own time counts here.
-  out.feature_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() +
-      (correspondence ? correspondence->seconds : 0.0);
+  out.feature_seconds = seconds_since(start) + (correspondence ? correspondence->seconds : 0.0);
   out.features_automatic = !given;
   out.side_parameterization = options.side_parameterization;
   out.correspondence = std::move(correspondence);

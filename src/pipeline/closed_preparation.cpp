@@ -5,6 +5,7 @@
 
 #include "core/errors.h"
 #include "core/outcome.h"
+#include "core/stopwatch.h"
 #include "pipeline/feature_alignment.h"
 
 namespace metamorph {
@@ -35,8 +36,7 @@ Outcome<SurfacePair> attempt_closed_pair(const InputMesh& source, const InputMes
   }
   relax_patch_maps(pair, options.relax_map, options.threads);
   match_patches(pair, options.threads);
-  pair.embed_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  pair.embed_seconds = seconds_since(start);
   return laid_out;
 }
 

@@ -7,6 +7,7 @@
 
 #include "core/errors.h"
 #include "core/parallel.h"
+#include "core/stopwatch.h"
 #include "mesh/mesh_topology.h"
 
 namespace metamorph {
@@ -196,8 +197,7 @@ Status one_disk(SurfacePair& out, const InputMesh& source, const InputMesh& targ
                      {&patch.target_mesh, &patch.target_layout, patch.target_embedding.positions},
                      {.match_sides = false, .forced = {}});
   match_loop_vertices(patch, s, t);
-  out.embed_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - embed_start).count();
+  out.embed_seconds = seconds_since(embed_start);
   return std::nullopt;
 }
 

@@ -8,6 +8,7 @@
 
 #include "core/errors.h"
 #include "core/parallel.h"
+#include "core/stopwatch.h"
 #include "layout/genus_layout.h"
 #include "layout/hole_arcs.h"
 #include "layout/system_of_loops.h"
@@ -138,8 +139,7 @@ Status several_patches(SurfacePair& out, const InputMesh& source, const InputMes
   if (Status failed = embed_patches(out, options.threads)) return failed;
   relax_patch_maps(out, options.relax_map, options.threads);
   match_patches(out, options.threads);
-  out.embed_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - embed_start).count();
+  out.embed_seconds = seconds_since(embed_start);
   return std::nullopt;
 }
 
@@ -479,8 +479,7 @@ SurfacePair prepare_genus_pair(const InputMesh& source, const InputMesh& target,
   }
   out.correspondence = genus_correspondence(source, target, options, base);
   out.features_automatic = !options.pairs;
-  out.feature_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.feature_seconds = seconds_since(start);
   DiskSearch search{source, target, cs, ct, options, std::move(out)};
   for (const VertexPair& b :
        cutting_bases(source, target, options, *search.out.correspondence, base)) {

@@ -16,6 +16,7 @@
 #include "core/output_files.h"
 #include "core/parallel.h"
 #include "core/staging_folder.h"
+#include "core/stopwatch.h"
 #include "frames/frame_sequence.h"
 #include "frames/geomorph.h"
 #include "frames/morph_file.h"
@@ -32,15 +33,6 @@
 
 namespace metamorph {
 namespace fs = std::filesystem;
-namespace {
-
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
-
-}  // namespace
-
 std::vector<double> regular_frame_times(int intervals) {
   std::vector<double> times;
   for (int i = 0; i <= intervals; ++i)
@@ -335,7 +327,7 @@ std::future<double> start_morph_file_writer(const MorphJob& job, const PreparedM
                                             const std::filesystem::path& folder) {
   return std::async(job.threads == 1 ? std::launch::deferred : std::launch::async,
                     [&job, &prepared, folder] {
-                      const auto start_writing = Clock::now();
+                      const auto start_writing = SteadyClock::now();
                       const MorphFileOptions file_options{.second_pass = job.second_pass,
                                                           .geomorph = job.geomorph,
                                                           .geomorph_window = job.geomorph_window,
@@ -379,11 +371,11 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
   StagingFolder staging(job.output);
   std::optional<StagingFolder> layout_staging;
   if (job.save_layout) layout_staging.emplace(*job.save_layout);
-  const auto start = Clock::now();
+  const auto start = SteadyClock::now();
   nlohmann::json seconds;
 
   if (job.stage) job.stage("loading");
-  auto t0 = Clock::now();
+  auto t0 = SteadyClock::now();
   const LoadedInputs in = load_inputs(job);
   seconds["load"] = seconds_since(t0);
   check_kind_options(job, require_same_kind(in.source, in.target));
@@ -399,12 +391,12 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
   // --threads 1 it is written where it is waited for.
   std::future<double> morph_file_seconds;
   if (!overlay) morph_file_seconds = start_morph_file_writer(job, prepared, staging.path());
-  t0 = Clock::now();
+  t0 = SteadyClock::now();
   const std::vector<double> times = job.at.empty() ? regular_frame_times(job.frames) : job.at;
   WrittenFrames frames = write_frames(job, prepared, times, staging.path());
   seconds["frames"] = seconds_since(t0);
   if (job.glb) {
-    t0 = Clock::now();
+    t0 = SteadyClock::now();
     write_bytes(staging.path() / "morph.glb",
                 encode_morph_glb(std::move(frames.glb_frames), job.glb_options));
     seconds["glb"] = seconds_since(t0);
@@ -412,13 +404,13 @@ nlohmann::json run_staged_morph_job(const MorphJob& job) {
   if (!overlay) {
     // Its own duration, mostly overlapped with the frames'; "morph_file_wait" is what the job
     // waited for it after them.
-    t0 = Clock::now();
+    t0 = SteadyClock::now();
     seconds["morph_file"] = morph_file_seconds.get();
     seconds["morph_file_wait"] = seconds_since(t0);
   }
   std::optional<PoppingReport> popping;
   if (!overlay) {
-    t0 = Clock::now();
+    t0 = SteadyClock::now();
     popping = measure_popping(prepared.morph, *prepared.glides, job.geomorph, times, job.threads);
     for (std::size_t k = 0; k < frames.rows.size(); ++k)
       frames.rows[k]["popping"] = popping->per_frame[k];

@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "core/stopwatch.h"
 #include "pipeline/closed_preparation.h"
 #include "pipeline/disk_pair.h"
 #include "pipeline/genus_pipeline.h"
@@ -9,11 +10,6 @@
 
 namespace metamorph {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 MeshCounts mesh_counts(const MeshTopology& t) { return {t.vertices, t.edges, t.faces}; }
 
@@ -23,12 +19,12 @@ SurfacePair prepare_disk(const InputMesh& source, const InputMesh& target,
                          const PreparationOptions& options, PreparedMorph& out) {
   auto& seconds = out.stats.seconds;
   if (options.stage) options.stage("embedding");
-  auto t0 = Clock::now();
+  auto t0 = SteadyClock::now();
   SurfacePair pair = embed_disk_pair(source, target, options.pairs, options.pairs_file);
   seconds.emplace_back("embed", seconds_since(t0));
 
   if (options.stage) options.stage("matching vertices");
-  t0 = Clock::now();
+  t0 = SteadyClock::now();
   relax_patch_maps(pair, options.relax_map, options.threads);
   match_patches(pair, options.threads);
   seconds.emplace_back("match", seconds_since(t0));
@@ -121,7 +117,7 @@ SurfacePair prepare_closed(const InputMesh& source, const InputMesh& target,
                            std::optional<CappedPair>& caps) {
   auto& seconds = out.stats.seconds;
   if (options.stage) options.stage("patch layout and embedding");
-  const auto t0 = Clock::now();
+  const auto t0 = SteadyClock::now();
   ClosedLayoutOptions layout_options;
   layout_options.pairs = options.pairs;
   layout_options.pairs_file = options.pairs_file;
@@ -229,7 +225,7 @@ PreparedMorph prepare_surface_morph(const InputMesh& source, const InputMesh& ta
                                            : prepare_closed(source, target, options, out, caps);
   // "priorities" and "schedule" (or "overlay") count from the start of the scheduling stage.
   if (options.stage) options.stage("scheduling the transformation");
-  auto t0 = Clock::now();
+  auto t0 = SteadyClock::now();
   make_morph(out.pair, caps, source, target, options, out);
   auto& seconds = out.stats.seconds;
   seconds.emplace_back("priorities", seconds_since(t0));
@@ -241,14 +237,14 @@ PreparedMorph prepare_surface_morph(const InputMesh& source, const InputMesh& ta
     seconds.emplace_back("schedule", seconds_since(t0));
     // The glides' anchors also locate every operation for the popping measure, so they are
     // computed with geomorphs off too.
-    t0 = Clock::now();
+    t0 = SteadyClock::now();
     out.glides = compute_geomorphs(out.morph,
                                    {.window = options.geomorph ? options.geomorph_window : 0.0,
                                     .overlays = options.overlay_glides},
                                    options.threads);
     seconds.emplace_back("geomorph", seconds_since(t0));
     if (out.morph.motion->interpolation == Interpolation::arap) {
-      t0 = Clock::now();
+      t0 = SteadyClock::now();
       out.trajectories = std::make_shared<const ShapeTrajectories>(out.morph);
       seconds.emplace_back("trajectories", seconds_since(t0));
     }

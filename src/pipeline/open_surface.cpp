@@ -111,14 +111,14 @@ std::vector<int> valences(const TriangleMesh& mesh) {
   return out;
 }
 
-struct LoopPair {
+struct OpenLoopPair {
   const std::vector<int>* source_loop;
   const std::vector<int>* target_loop;
 };
 
 /// The vertex of each loop farthest along one direction across it (the source's x axis, or y
 /// where x is along the loop's normal), turned onto the target by the fit; as loop positions.
-std::array<int, 2> facing_corner(const LoopPair& loops, const InputMesh& source,
+std::array<int, 2> facing_corner(const OpenLoopPair& loops, const InputMesh& source,
                                  const InputMesh& target, const LoopCorrespondence& fit) {
   const std::vector<int>&sloop = *loops.source_loop, &tloop = *loops.target_loop;
   const Vec3 source_normal = loop_normal(source.mesh, sloop),
@@ -142,7 +142,7 @@ std::array<int, 2> facing_corner(const LoopPair& loops, const InputMesh& source,
 /// there are three. Three, not four: every corner of a loop is a layout feature with little
 /// room on the surface side (two of its neighbours are on the loop), and on generated holed
 /// pairs four corners per loop needed about twice the Steiner vertices.
-std::vector<std::array<int, 2>> loop_corners(const LoopPair& loops, const InputMesh& source,
+std::vector<std::array<int, 2>> loop_corners(const OpenLoopPair& loops, const InputMesh& source,
                                              const InputMesh& target, const LoopCorrespondence& fit,
                                              const std::vector<VertexPair>& pairs,
                                              const std::vector<int>& given,
