@@ -57,6 +57,7 @@ function(metamorph_split_fuzz_core)
   # The same compile settings and dependencies as metamorph_lib, whatever they are.
   foreach(property INCLUDE_DIRECTORIES COMPILE_DEFINITIONS COMPILE_OPTIONS COMPILE_FEATURES
                    LINK_LIBRARIES POSITION_INDEPENDENT_CODE PRECOMPILE_HEADERS
+                   UNITY_BUILD UNITY_BUILD_BATCH_SIZE
                    INTERFACE_INCLUDE_DIRECTORIES INTERFACE_COMPILE_DEFINITIONS
                    INTERFACE_COMPILE_OPTIONS INTERFACE_COMPILE_FEATURES INTERFACE_LINK_LIBRARIES)
     get_target_property(value metamorph_lib ${property})
@@ -82,9 +83,15 @@ endfunction()
 #    units of 16 and 15 files 55 s (both cores busy), against ~200 s as 31 programs. Working on
 #    one test file: -DMETAMORPH_UNITY_BUILD=OFF compiles each file alone (same program).
 #    The app's 15 files likewise (-O1 like the tests; 94 s of CPU apart, 17 s as one unit).
+#    The library likewise, 8 files to a unit (5. below).
+# metamorph_unity_build(TARGET [BATCH_SIZE]): TARGET as a unity build (default 16 files a unit).
 function(metamorph_unity_build target)
+  set(batch_size 16)
+  if(ARGC GREATER 1)
+    set(batch_size ${ARGV1})
+  endif()
   if(METAMORPH_UNITY_BUILD)
-    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 16)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${batch_size})
   endif()
 endfunction()
 
@@ -106,3 +113,15 @@ if(METAMORPH_CCACHE AND METAMORPH_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUN
       CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
       ${METAMORPH_CCACHE_PROGRAM})
 endif()
+
+# 5. The library as a unity build too, 8 files to a unit (metamorph_unity_build(metamorph_lib 8)
+#    in src/): the CPU time of a library file is mostly the instantiation and optimization of the
+#    same Eigen, CGAL and standard inline code that its neighbours instantiate again (the
+#    precompiled header only saves the parsing). Measured under clang + ASan + UBSan (the fuzz
+#    build), 8 correspondence files: 193 s of CPU apart, 135 s as one unit (-30 %). 8, not 16:
+#    the largest units are the critical path of a 2-core build. The files that carry their own
+#    compile settings (embedding.cpp's include folder, spectral_nearest.cpp's -ffp-contract=off)
+#    are compiled alone. Its cost: names at file scope (anonymous namespaces, statics) must differ
+#    between the library's files, since a unit's files share one scope, and which files share a
+#    unit shifts as files are added, so a clash shows up when a file is added, as a compile error.
+#    Working on the library: -DMETAMORPH_UNITY_BUILD=OFF compiles each file alone (same code).

@@ -153,18 +153,20 @@ find_package(zstd REQUIRED)
 # from Debian's libsuitesparse-dev (no CMake package there, hence the plain find).
 find_path(UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(UMFPACK_LIBRARY umfpack REQUIRED)
+# (Files with their own compile settings are compiled alone in the unity build.)
 set_source_files_properties(embedding/embedding.cpp PROPERTIES INCLUDE_DIRECTORIES
-                            ${UMFPACK_INCLUDE_DIR})
+                            ${UMFPACK_INCLUDE_DIR} SKIP_UNITY_BUILD_INCLUSION ON)
 target_link_libraries(metamorph_lib
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE CGAL::CGAL TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer zstd::libzstd_shared
           ${UMFPACK_LIBRARY} metamorph_warnings)
 target_compile_features(metamorph_lib PUBLIC cxx_std_20)
 metamorph_pch(metamorph_lib ${METAMORPH_PCH_HEADERS})  # cmake/build_speed.cmake
+metamorph_unity_build(metamorph_lib 8)                  # cmake/build_speed.cmake, item 5
 
 # The two processor clones of the spectral nearest-neighbour kernel must compute the same bits
 # (correspondence/spectral_nearest.cpp): no fused multiply-adds in the AVX2 clone.
 set_source_files_properties(correspondence/spectral_nearest.cpp PROPERTIES COMPILE_OPTIONS
-                            -ffp-contract=off)
+                            -ffp-contract=off SKIP_UNITY_BUILD_INCLUSION ON)
 # The fuzz build compiles only what its harnesses link (cmake/build_speed.cmake).
 metamorph_split_fuzz_core()
