@@ -19,6 +19,7 @@
 #include "io/mesh_io.h"
 #include "mesh/generate.h"
 #include "support.h"
+#include "transform/motion_plan.h"
 
 namespace metamorph::testing {
 namespace {
@@ -184,6 +185,47 @@ TEST(EvaluationMeasures, ConformalDistortionOfAStretch) {
   EXPECT_NEAR(conformal_distortion(a, b, c, map(a), map(b), map(c)), 0.5, 1e-12);
   EXPECT_NEAR(conformal_distortion(a, b, c, 3.0 * a, 3.0 * b, 3.0 * c), 0.0, 1e-12);
   EXPECT_LT(conformal_distortion(a, b, 2.0 * b, a, b, c), 0.0);  // degenerate rest
+}
+
+/// The frame of `plan` at t, every vertex from its point on `source` to the same vertex's on
+/// `target`.
+TriangleMesh frame_of(const MotionPlan& plan, const TriangleMesh& source,
+                      const TriangleMesh& target, double t) {
+  const MotionFrame motion = plan.frame(t);
+  TriangleMesh m = source;
+  for (int v = 0; v < m.num_vertices(); ++v)
+    m.positions[v] = motion.position(source.positions[v], target.positions[v]);
+  return m;
+}
+
+// Issue 18 asks for a default whose median distortion is below linear's in every interior
+// frame. Against the nearer end in t (the measure docs/evaluation.md defines), that cannot hold
+// for a shape blend that is even in t when the ends differ in size: the straight blend
+// (1 - t) a + t b of a shape a and a k times smaller b is, up to a similarity, the blend of the
+// normalized shapes with weight u = t b / ((1 - t) a + t b) (1/(1 + k) at t = 1/2), so it keeps
+// the larger shape until late, measures almost nothing on the larger end's half and much on the
+// other. Known answer: a sphere and a 2:1 stretched copy of it 5 times smaller.
+TEST(EvaluationMeasures, NearerEndDistortionFavoursTheStraightBlendOnTheLargerEndsHalf) {
+  const TriangleMesh big = octahedron(1.0, 2);
+  const TriangleMesh small =
+      transformed(big, Eigen::Vector3d(0.4, 0.2, 0.2).asDiagonal(), Vec3(3, 0, 0));
+  MotionPlan even;  // `rigid` without a turn: normalized shapes blended with weight t
+  even.interpolation = Interpolation::rigid;
+  even.source_placement = shape_placement(big.positions);
+  even.target_placement = shape_placement(small.positions);
+  const double a = even.source_placement.size, b = even.target_placement.size;
+  const MotionPlan& straight = *linear_motion();
+  auto median = [&](const MotionPlan& plan, double t, const TriangleMesh& rest) {
+    return measure_distortion(frame_of(plan, big, small, t), rest.positions).median;
+  };
+  for (const double t : {0.3, 0.5, 0.7}) {
+    const double u = t * b / ((1.0 - t) * a + t * b);
+    EXPECT_NEAR(median(straight, t, big), median(even, u, big), 1e-9) << t;
+  }
+  // Source half: the straight blend is the big shape scaled, far below the even blend...
+  EXPECT_LT(median(straight, 0.5, big), 0.4 * median(even, 0.5, big));
+  // ...target half: far above it. Neither is lower in every frame.
+  EXPECT_GT(median(straight, 0.55, small), 2.0 * median(even, 0.55, small));
 }
 
 TEST_F(Evaluation, RealMorphFolderUsesTheMorphFileAndWritesJsonAndPlots) {
