@@ -22,6 +22,11 @@
 // refined and its scores printed (costly: a refinement each).
 // --candidates: after each row, every candidate map's scores and landmark error, and the
 // symmetry planes' residuals (what the stage chose from).
+// The cost levers of docs/correspondence.md ("Cost", round 3), each a parameter of the stage:
+// --screen-samples S T: the start screen's ZoomOut samples (StartScreenOptions, 250 500);
+// --screen-steps N: its ZoomOut steps (4); --zoomout-samples S T: the candidates' ZoomOut
+// samples (ZoomOutOptions, 600 1200); --zoomout-step N: eigenfunctions added per step (4);
+// --eigenpairs N: the basis size (60); --proxy-vertices N: the proxies' size (2500).
 
 #include <algorithm>
 #include <array>
@@ -75,6 +80,12 @@ int starts = 0;
 int intrinsic = -1;  // --intrinsic N: CorrespondenceOptions::intrinsic_starts (-1: the default)  //
                      // --starts N: CorrespondenceOptions::extrinsic_starts (0: the default)  //
                      // --seeds N: the first N landmarks seed the stage
+int screen_samples[2] = {-1, -1};   // --screen-samples S T (-1: the defaults)
+int screen_steps = -1;              // --screen-steps N
+int zoomout_samples[2] = {-1, -1};  // --zoomout-samples S T
+int zoomout_step = -1;              // --zoomout-step N
+int eigenpairs = -1;                // --eigenpairs N
+int proxy_vertices = -1;            // --proxy-vertices N
 
 std::string landmark_error(const Row& row, const std::vector<int>& dense) {
   if (row.landmarks.empty()) return "-";
@@ -123,6 +134,14 @@ void run(const Row& row, int runs) {
   if (landmark_level >= 0) options.nonrigid.landmark_level = landmark_level;
   if (starts > 0) options.extrinsic_starts = starts;
   if (intrinsic >= 0) options.intrinsic_starts = intrinsic;
+  if (screen_samples[0] > 0) options.screen.source_samples = screen_samples[0];
+  if (screen_samples[1] > 0) options.screen.target_samples = screen_samples[1];
+  if (screen_steps > 0) options.screen.steps = screen_steps;
+  if (zoomout_samples[0] > 0) options.zoomout.source_samples = zoomout_samples[0];
+  if (zoomout_samples[1] > 0) options.zoomout.target_samples = zoomout_samples[1];
+  if (zoomout_step > 0) options.zoomout.step = zoomout_step;
+  if (eigenpairs > 0) options.shape.eigenpairs = eigenpairs;
+  if (proxy_vertices > 0) options.shape.proxy.vertices = proxy_vertices;
   for (int i = 0; i < seed_count && i < static_cast<int>(row.landmarks.size()); ++i)
     options.seeds.push_back(row.landmarks[i]);
   for (int r = 0; r < runs; ++r) {
@@ -199,6 +218,20 @@ int main(int argc, char** argv) {
       starts = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--seeds") && i + 1 < argc)
       seed_count = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--screen-samples") && i + 2 < argc)
+      screen_samples[0] = std::atoi(argv[i + 1]), screen_samples[1] = std::atoi(argv[i + 2]),
+      i += 2;
+    else if (!std::strcmp(argv[i], "--screen-steps") && i + 1 < argc)
+      screen_steps = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--zoomout-samples") && i + 2 < argc)
+      zoomout_samples[0] = std::atoi(argv[i + 1]), zoomout_samples[1] = std::atoi(argv[i + 2]),
+      i += 2;
+    else if (!std::strcmp(argv[i], "--zoomout-step") && i + 1 < argc)
+      zoomout_step = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--eigenpairs") && i + 1 < argc)
+      eigenpairs = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--proxy-vertices") && i + 1 < argc)
+      proxy_vertices = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--generated") && i + 1 < argc)
       generated.push_back(std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--pair") && i + 3 < argc)
@@ -207,7 +240,9 @@ int main(int argc, char** argv) {
       std::fprintf(stderr,
                    "usage: bench_correspondence [--models DIR] [--runs N] [--no-large] "
                    "[--candidates] [--symmetry] [--no-refine] [--cues] [--pair SOURCE TARGET "
-                   "PAIRS]... [--generated N]... [--seeds N] [--starts N] [--intrinsic N]\n");
+                   "PAIRS]... [--generated N]... [--seeds N] [--starts N] [--intrinsic N] "
+                   "[--screen-samples S T] [--screen-steps N] [--zoomout-samples S T] "
+                   "[--zoomout-step N] [--eigenpairs N] [--proxy-vertices N]\n");
       return 2;
     }
   }

@@ -320,7 +320,8 @@ std::vector<ExtrinsicFit> candidate_fits(const TriangleMesh& source, const Trian
   std::vector<int> chosen;
   for (int f = 0; f < options.extrinsic_starts && f < int(starts.size()); ++f) chosen.push_back(f);
   if (options.intrinsic_starts > 0) {
-    const std::vector<int> better = zoomout_screened_starts(ctx, starts, options.extrinsic_starts);
+    const std::vector<int> better =
+        zoomout_screened_starts(ctx, starts, options.extrinsic_starts, options.screen);
     for (std::size_t i = 0; i < better.size() && i < std::size_t(options.intrinsic_starts); ++i)
       chosen.push_back(better[i]);
   }

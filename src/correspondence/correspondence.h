@@ -26,6 +26,7 @@
 #include "correspondence/nonrigid_refinement.h"
 #include "correspondence/refinement_score.h"
 #include "correspondence/spectral_shape.h"
+#include "correspondence/start_screen_options.h"
 #include "correspondence/symmetric_alignment.h"
 #include "correspondence/tip_matching.h"
 #include "correspondence/zoomout.h"
@@ -69,6 +70,7 @@ struct CorrespondenceOptions {
   /// (anchored_candidate): without them ZoomOut turns it back into the elongations' pose.
   double cue_weight = 4.0;
   ZoomOutOptions zoomout;
+  StartScreenOptions screen;  ///< how the rigid starts are screened (start_screen.h)
   /// Deform the source onto the target from the chosen map and take where it lands
   /// (nonrigid_refinement.h): the map then follows differences in proportion inside each part.
   bool refine = true;

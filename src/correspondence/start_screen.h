@@ -11,18 +11,9 @@
 #include <vector>
 
 #include "correspondence/candidate_maps.h"
+#include "correspondence/start_screen_options.h"
 
 namespace metamorph {
-
-struct StartScreenOptions {
-  /// ZoomOut steps after the first functional map (ctx.k eigenfunctions), ctx.zoom.step each:
-  /// 2 takes the default 20 to 28, the scale of legs, head and tail.
-  int steps = 4;
-  /// Samples of the screen's ZoomOut (source, target): a 28-function map is pinned by a few
-  /// hundred points (ten or more per coefficient column), at a tenth of the full ZoomOut's cost.
-  int source_samples = 250;
-  int target_samples = 500;
-};
 
 /// The starts after the first `reference` ones (the extrinsic fit's own candidates) that score
 /// below every one of those, least distortion first (a tie keeps the earlier start); each start
