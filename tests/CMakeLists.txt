@@ -37,6 +37,7 @@ set(test_sources
   test_gltf.cpp
   test_correspondence.cpp
   test_refined_choice.cpp
+  test_start_screen.cpp
   test_correspondence_search.cpp
   test_seed_sets.cpp
   test_symmetry.cpp
