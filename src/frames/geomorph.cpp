@@ -76,7 +76,7 @@ void spoke_crossings(const std::vector<Point2>& domain, int v, std::span<const F
 }
 
 Geomorph::Geomorph(const MorphProblem& problem, const OperationLog& log, GeomorphOptions options,
-                   const std::vector<char>& overlay_removed) {
+                   const std::vector<char>& overlay_removed, ReplayWatcher* watcher) {
   const int n = problem.morph_vertex_count();
   insertion_.assign(n, -1);
   removal_.assign(n, -1);
@@ -84,6 +84,7 @@ Geomorph::Geomorph(const MorphProblem& problem, const OperationLog& log, Geomorp
   domain.reserve(n);
   for (const MorphVertex& v : problem.vertices) domain.push_back(v.domain);
   Triangulation replay(domain, problem.source_faces);
+  if (watcher) watcher->started(replay);
   const double window = std::max(0.0, options.window);
   auto add_anchor = [&](std::vector<int>& slot, int v, double begin, double end) {
     slot[v] = static_cast<int>(anchors_.size());
@@ -95,7 +96,9 @@ Geomorph::Geomorph(const MorphProblem& problem, const OperationLog& log, Geomorp
   };
   std::vector<Face> host;  // the triangles an operation removes, as faces
   std::vector<SpokeCrossing> crossings;
+  std::vector<int> added_ids;  // (for the watcher)
   for (std::size_t i = 0; i < log.size(); ++i) {
+    if (watcher) watcher->before_edit(i, replay);
     const OperationLog::Entry& e = log.entry(i);
     const Point2& p = domain[e.vertex < 0 ? 0 : e.vertex];
     host.clear();
@@ -110,7 +113,12 @@ Geomorph::Geomorph(const MorphProblem& problem, const OperationLog& log, Geomorp
           if (w[k] != 0.0) add_term((*face)[k], w[k]);
       }
     }
-    log.apply(i, replay);
+    if (watcher) {
+      replay.replace(log.removed(i), log.added(i), &added_ids);
+      watcher->after_edit(i, replay, added_ids);
+    } else {
+      log.apply(i, replay);
+    }
     if (e.kind != OperationKind::vro) continue;
     const std::span<const Face> hole = log.added(i);
     const auto face = face_holding(domain, hole, p);
@@ -147,6 +155,7 @@ Geomorph::Geomorph(const MorphProblem& problem, const OperationLog& log, Geomorp
     for (std::uint32_t k = 0; k < anchor.term_count; ++k)
       terms_[anchor.first_term + k].weight /= denominator;
   }
+  if (watcher) watcher->finished(replay);
 }
 
 Geomorph Geomorph::with_overlay_removed(const MorphProblem& problem, const OperationLog& log,
@@ -257,6 +266,16 @@ SurfaceGeomorph compute_geomorphs(const SurfaceMorph& morph, GeomorphOptions opt
   // A stepped group is one glide of the edit (its steps are glides of the morph file).
   out.overlay_stats.glides -= limits.step_glides - limits.stepped;
   return out;
+}
+
+SurfaceGeomorph compute_geomorphs(const SurfaceMorph& morph, GeomorphOptions options,
+                                  std::vector<OverlayGlides> overlays,
+                                  const std::vector<Geomorph>& plain, int threads) {
+  return glides_beside_overlays(
+      morph, options, std::move(overlays), threads,
+      [&](std::size_t i, const PatchMorph& p, const std::vector<char>& overlay_removed) {
+        return plain[i].with_overlay_removed(p.problem, p.transformation.log, overlay_removed);
+      });
 }
 
 SurfaceGeomorph compute_geomorphs(const SurfaceMorph& morph, GeomorphOptions options,

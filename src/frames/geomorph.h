@@ -28,6 +28,8 @@
 
 namespace metamorph {
 
+class Triangulation;
+
 struct GeomorphOptions {
   /// Length of each glide, in morph time (0 disables geomorphs).
   double window = 0.1;
@@ -87,6 +89,23 @@ struct SpokeCrossing {
 void spoke_crossings(const std::vector<Point2>& domain, int v, std::span<const Face> star,
                      std::span<const Face> hole, std::vector<SpokeCrossing>& out);
 
+/// Watches the replay of Geomorph's constructor: the morph file's reader checks every edit in it
+/// (frames/morph_replay_check.h), so reading a file replays each log once instead of once to
+/// check it and once more for its glides. Each hook may throw to stop the replay.
+class ReplayWatcher {
+ public:
+  virtual ~ReplayWatcher() = default;
+  /// The start connectivity, just built.
+  virtual void started(const Triangulation& replay) = 0;
+  /// Before edit i is applied (before the constructor reads the triangles it removes).
+  virtual void before_edit(std::size_t i, const Triangulation& replay) = 0;
+  /// After edit i, with the ids of the triangles it added.
+  virtual void after_edit(std::size_t i, const Triangulation& replay,
+                          std::span<const int> added) = 0;
+  /// After the last edit.
+  virtual void finished(const Triangulation& replay) = 0;
+};
+
 /// The glides of one patch problem.
 class Geomorph {
  public:
@@ -95,8 +114,9 @@ class Geomorph {
   /// every VRO, the triangle of its hole triangulation that covers it. A vertex whose removal an
   /// overlay glide smooths (`overlay_removed[v]`, may be empty) does not glide itself: its
   /// anchor is the barycentric point of the hole triangle holding it, with an empty window.
+  /// `watcher` (may be null) sees the replay (ReplayWatcher); the glides do not depend on it.
   Geomorph(const MorphProblem& problem, const OperationLog& log, GeomorphOptions options = {},
-           const std::vector<char>& overlay_removed = {});
+           const std::vector<char>& overlay_removed = {}, ReplayWatcher* watcher = nullptr);
 
   /// The glides the constructor gives with `overlay_removed` when this one was built without:
   /// the same, but for those vertices' removal anchors (found from the log, without a replay).
@@ -145,6 +165,14 @@ SurfaceGeomorph compute_geomorphs(const SurfaceMorph& morph, GeomorphOptions opt
 /// \throw InputError-free: the caller has validated `overlays` against the logs
 SurfaceGeomorph compute_geomorphs(const SurfaceMorph& morph, GeomorphOptions options,
                                   std::vector<OverlayGlides> overlays, int threads = 0);
+
+/// The same from the patches' glides without overlays (`plain[i]`: Geomorph(patch i's problem,
+/// log, options), e.g. built while a morph file's logs were checked), without replaying the logs
+/// again: Geomorph::with_overlay_removed, as the first overload derives its final glides.
+/// \pre plain.size() == morph.patches.size()
+SurfaceGeomorph compute_geomorphs(const SurfaceMorph& morph, GeomorphOptions options,
+                                  std::vector<OverlayGlides> overlays,
+                                  const std::vector<Geomorph>& plain, int threads = 0);
 
 /// Positions of morph vertices at one time t, with the glides (`geomorph` may be null: plain
 /// trajectories). Glides can depend on each other in a cycle (an inserted vertex whose host is

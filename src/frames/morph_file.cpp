@@ -507,34 +507,36 @@ LoadedMorph parse_image(const fs::path& file, const std::vector<char>& bytes,
   read_vertices(r, morph);
   morph.patches.resize(r.get_count(4));
   if (morph.patches.empty()) throw InputError(file, "corrupt morph file (no patches)");
-  // Each patch's validating replay starts as soon as the patch is read, while the next one is
+  // Each patch's validating replay, which also builds its glides without overlays (the
+  // overlays come last in the file), starts as soon as the patch is read, while the next one is
   // parsed, at most one per core at a time. Errors read as if all parsing came first and the
   // replays after it, the lowest patch's first, whatever the timing: a parse error is thrown
   // here (the running replays are waited for, their outcome dropped), the replays' results
   // are collected in patch order at the end.
+  const GeomorphOptions glide_options{
+      .window = out.options.geomorph ? out.options.geomorph_window : 0.0, .overlays = has_overlays};
   const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
-  std::vector<std::future<void>> replays;
+  std::vector<std::future<Geomorph>> replays;
   replays.reserve(morph.patches.size());
   std::vector<std::size_t> triangle_bounds;  // per patch: more than any triangle id it uses
   for (PatchMorph& patch : morph.patches) {
     read_problem(r, file, morph, patch);
     triangle_bounds.push_back(read_log(r, file, patch));
     if (replays.size() >= cores) replays[replays.size() - cores].wait();
-    replays.push_back(
-        std::async(std::launch::async, [&file, &patch] { replay_checked(file, patch); }));
+    replays.push_back(std::async(std::launch::async, [&file, &patch, &glide_options] {
+      return replay_checked(file, patch, glide_options);
+    }));
   }
   std::vector<OverlayGlides> overlays;
   if (has_overlays) overlays = read_overlays(r, morph, triangle_bounds);
   if (!r.at_end()) throw InputError(file, "corrupt morph file (extra bytes after the patches)");
-  for (std::future<void>& replay : replays) replay.get();
+  std::vector<Geomorph> plain;
+  plain.reserve(replays.size());
+  for (std::future<Geomorph>& replay : replays) plain.push_back(replay.get());
   try {
-    // Replaying every log once validates the triangle ids it refers to (and builds the glides;
-    // files before version 4 have no overlay glides, so they keep their frames).
-    out.glides =
-        compute_geomorphs(morph,
-                          {.window = out.options.geomorph ? out.options.geomorph_window : 0.0,
-                           .overlays = has_overlays},
-                          std::move(overlays));
+    // The final glides from the plain ones, as compute_geomorphs derives them in the job (files
+    // before version 4 have no overlay glides, so they keep their frames).
+    out.glides = compute_geomorphs(morph, glide_options, std::move(overlays), plain);
   } catch (const std::exception& e) {
     throw InputError(file, std::string("corrupt morph file (its operation log does not replay: ") +
                                e.what() + ")");
