@@ -78,9 +78,8 @@ class Reader {
 
   template <typename T>
   T get() {
-    if (pos_ + sizeof(T) > end_)
-      throw InputError(file_, "truncated morph file (ends inside its data at byte " +
-                                  std::to_string(pos_) + ")");
+    if (pos_ + sizeof(T) > end_) [[unlikely]]
+      truncated();
     T value;
     std::memcpy(&value, bytes_.data() + pos_, sizeof(T));
     pos_ += sizeof(T);
@@ -101,9 +100,8 @@ class Reader {
   /// An index in [0, bound), or -1 ("none") where `may_be_none`.
   int get_index(int bound, const char* what, bool may_be_none = false) {
     const std::int32_t v = get<std::int32_t>();
-    if (v < (may_be_none ? -1 : 0) || v >= bound)
-      throw InputError(file_, std::string("corrupt morph file (") + what + " " + std::to_string(v) +
-                                  " out of range)");
+    if (v < (may_be_none ? -1 : 0) || v >= bound) [[unlikely]]
+      out_of_range(what, v);
     return v;
   }
   std::vector<Face> get_faces(int vertex_bound) {
@@ -133,6 +131,17 @@ class Reader {
   }
 
  private:
+  // The throwing paths out of line, so that get() and get_index() inline into the parser's loops
+  // (they were calls of their own, 6 % of extract's instructions).
+  [[noreturn, gnu::cold, gnu::noinline]] void truncated() const {
+    throw InputError(
+        file_, "truncated morph file (ends inside its data at byte " + std::to_string(pos_) + ")");
+  }
+  [[noreturn, gnu::cold, gnu::noinline]] void out_of_range(const char* what, int v) const {
+    throw InputError(file_, std::string("corrupt morph file (") + what + " " + std::to_string(v) +
+                                " out of range)");
+  }
+
   const std::filesystem::path& file_;
   const std::vector<char>& bytes_;
   std::size_t end_;
