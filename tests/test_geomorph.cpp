@@ -15,6 +15,7 @@
 
 #include "frames/frame_sequence.h"
 #include "frames/geomorph.h"
+#include "frames/morph_replay_check.h"
 #include "frames/overlay_glide.h"
 #include "frames/popping.h"
 #include "frames/triangle_quality.h"
@@ -32,6 +33,17 @@ std::vector<double> regular_times(int frames) {
   std::vector<double> times;
   for (int i = 0; i <= frames; ++i) times.push_back(i == frames ? 1.0 : double(i) / frames);
   return times;
+}
+
+/// An anchor's window and terms, comparable (none: empty).
+std::vector<double> anchor_of(const Geomorph& g, const SurfaceAnchor* a) {
+  if (!a) return {};
+  std::vector<double> out{a->begin, a->end};
+  for (const AnchorTerm& t : g.terms(*a)) {
+    out.push_back(t.vertex);
+    out.push_back(t.weight);
+  }
+  return out;
 }
 
 ClosedRun generated_closed_run() {
@@ -575,6 +587,35 @@ TEST(Geomorph, DerivedGlidesAreBuiltOnes) {
     }
   }
   EXPECT_GT(instant, 0);
+}
+
+// The morph file's reader builds the plain glides in the replay that checks the log
+// (ReplayWatcher): they must be the ones the constructor builds without it, and the final glides
+// derived from them (compute_geomorphs with `plain`) the ones built with the overlay-removed
+// vertices.
+TEST(Geomorph, GlidesOfTheCheckedReplayAreTheConstructorsOnes) {
+  const ClosedRun run = generated_closed_run();
+  GeomorphOptions options;
+  options.overlay_min_jump = 0.0005;
+  const SurfaceGeomorph built = compute_geomorphs(run.morph, options, 1);
+  std::vector<Geomorph> checked;
+  for (const PatchMorph& patch : run.morph.patches) {
+    checked.push_back(replay_checked("generated.morph", patch, options));
+    const Geomorph plain(patch.problem, patch.transformation.log, options);
+    for (int v = 0; v < patch.problem.morph_vertex_count(); ++v) {
+      EXPECT_EQ(anchor_of(checked.back(), checked.back().insertion_anchor(v)),
+                anchor_of(plain, plain.insertion_anchor(v)));
+      EXPECT_EQ(anchor_of(checked.back(), checked.back().removal_anchor(v)),
+                anchor_of(plain, plain.removal_anchor(v)));
+    }
+  }
+  const SurfaceGeomorph derived = compute_geomorphs(run.morph, options, built.overlays, checked);
+  ASSERT_EQ(derived.patches.size(), built.patches.size());
+  for (std::size_t i = 0; i < built.patches.size(); ++i)
+    for (int v = 0; v < run.morph.patches[i].problem.morph_vertex_count(); ++v) {
+      const Geomorph &a = derived.patches[i], &b = built.patches[i];
+      EXPECT_EQ(anchor_of(a, a.removal_anchor(v)), anchor_of(b, b.removal_anchor(v))) << i;
+    }
 }
 
 }  // namespace
