@@ -489,6 +489,9 @@ std::vector<OverlayGlides> read_overlays(Reader& r, const SurfaceMorph& morph,
 }
 
 /// An image (version 1, 3, 4, 5 or 6): header, fields, checksum (docs/morph-file.md).
+/// The fields after the version, the patches' checked replays and the glides.
+LoadedMorph parse_fields(Reader& r, const fs::path& file, std::uint32_t version);
+
 LoadedMorph parse_image(const fs::path& file, const std::vector<char>& bytes,
                         bool verify_checksum) {
   const std::size_t end = bytes.size() - 8;
@@ -497,9 +500,30 @@ LoadedMorph parse_image(const fs::path& file, const std::vector<char>& bytes,
   const auto version = r.get<std::uint32_t>();  // 1, 3, 4, 5 or 6 (checked by the caller)
   std::uint64_t stored;
   std::memcpy(&stored, bytes.data() + end, sizeof stored);
-  if (verify_checksum && checksum(bytes.data(), end) != stored)
-    throw InputError(file, "corrupt or truncated morph file (checksum mismatch)");
+  // The checksum is a serial hash, byte after byte (~27 ms for the 20 MB image of max-planck ->
+  // venus, on one core while the other idled): it runs beside the parsing now. Errors still
+  // read as if it came first: whatever the parsing throws, a mismatch is reported instead. (The
+  // parser never relied on the checksum: the fuzzer drives it without one.)
+  std::future<bool> intact;
+  if (verify_checksum)
+    intact = std::async(std::launch::async,
+                        [&bytes, end, stored] { return checksum(bytes.data(), end) == stored; });
+  auto check_intact = [&] {
+    if (intact.valid() && !intact.get())
+      throw InputError(file, "corrupt or truncated morph file (checksum mismatch)");
+  };
+  LoadedMorph out;
+  try {
+    out = parse_fields(r, file, version);
+    check_intact();
+  } catch (...) {
+    check_intact();  // (throws the mismatch instead of the parser's error)
+    throw;
+  }
+  return out;
+}
 
+LoadedMorph parse_fields(Reader& r, const fs::path& file, std::uint32_t version) {
   LoadedMorph out;
   SurfaceMorph& morph = out.morph;
   bool has_overlays = false;
