@@ -47,6 +47,7 @@ struct DiskScratch {
 };
 
 /// The number of distinct vertices of `faces`.
+/// \pre scratch.mark has a slot for every vertex (ids are checked against the patch's when read)
 std::size_t vertex_count(std::span<const Face> faces, DiskScratch& scratch) {
   if (++scratch.epoch == 0) {  // (after 2^32 counts: start the epochs over)
     std::fill(scratch.mark.begin(), scratch.mark.end(), 0u);
@@ -55,7 +56,6 @@ std::size_t vertex_count(std::span<const Face> faces, DiskScratch& scratch) {
   std::size_t count = 0;
   for (const Face& f : faces)
     for (const int v : f) {
-      if (static_cast<std::size_t>(v) >= scratch.mark.size()) scratch.mark.resize(v + 1, 0u);
       if (scratch.mark[v] != scratch.epoch) {
         scratch.mark[v] = scratch.epoch;
         ++count;
@@ -147,7 +147,9 @@ void region_boundary(const Triangulation& replay, std::span<const int> region,
 class CheckedReplay final : public ReplayWatcher {
  public:
   explicit CheckedReplay(const PatchMorph& patch)
-      : p_(patch.problem), log_(patch.transformation.log) {}
+      : p_(patch.problem), log_(patch.transformation.log) {
+    scratch_.mark.assign(p_.vertices.size(), 0u);
+  }
 
   /// The edit being checked (0 also for the start connectivity), for the message.
   std::size_t edit() const { return i_; }
