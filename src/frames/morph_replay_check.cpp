@@ -138,6 +138,10 @@ void region_boundary(const Triangulation& replay, std::span<const int> region,
       if (tri.n[k] >= 0) shared.push_back(edge);
     }
   }
+  // One triangle, or two neighbours, of the consistent triangulation (check_local: strictly
+  // counter-clockwise, so three distinct corners, and two triangles share at most one edge) is a
+  // disk by construction: most edits (a VSO in a face, every swap) need no check here.
+  if (region.size() == 1 || (region.size() == 2 && interior_halves == 2)) return;
   sort_small(boundary);
   check_disk(scratch, vertex_count(faces, scratch), interior_halves, faces.size(),
              "the region an edit removes");
