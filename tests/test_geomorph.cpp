@@ -13,6 +13,7 @@
 #include <tuple>
 #include <vector>
 
+#include "core/errors.h"
 #include "frames/frame_sequence.h"
 #include "frames/geomorph.h"
 #include "frames/morph_replay_check.h"
@@ -22,6 +23,7 @@
 #include "mesh/generate.h"
 #include "support.h"
 #include "transform/operation_log.h"
+#include "transform/triangulation.h"
 
 namespace metamorph {
 namespace {
@@ -616,6 +618,54 @@ TEST(Geomorph, GlidesOfTheCheckedReplayAreTheConstructorsOnes) {
       const Geomorph &a = derived.patches[i], &b = built.patches[i];
       EXPECT_EQ(anchor_of(a, a.removal_anchor(v)), anchor_of(b, b.removal_anchor(v))) << i;
     }
+}
+
+// The checked replay refuses a log whose edit removes two triangles that are not neighbours (the
+// shortcut for one triangle or two neighbours must not take them), and one whose added
+// triangles do not cover what it removes.
+TEST(Geomorph, CheckedReplayRefusesEditsThatAreNoDiskSwap) {
+  const ClosedRun run = generated_closed_run();
+  const PatchMorph& patch = run.morph.patches.front();
+  const OperationLog& log = patch.transformation.log;
+  std::size_t swap = 0;  // the first edit that removes two triangles and adds two
+  while (swap < log.size() && !(log.removed(swap).size() == 2 && log.added(swap).size() == 2))
+    ++swap;
+  ASSERT_LT(swap, log.size());
+  std::vector<Point2> domain;
+  for (const MorphVertex& v : patch.problem.vertices) domain.push_back(v.domain);
+  Triangulation before(domain, patch.problem.source_faces);
+  for (std::size_t i = 0; i < swap; ++i) log.apply(i, before);
+  const int first = log.removed(swap)[0];
+  int far = -1;  // an alive triangle that shares no corner with `first`
+  for (int t = 0; t < before.triangle_capacity() && far < 0; ++t) {
+    if (!before.is_alive(t)) continue;
+    bool apart = true;
+    for (const int a : before.triangle(t).v)
+      for (const int b : before.triangle(first).v) apart = apart && a != b;
+    if (apart) far = t;
+  }
+  ASSERT_GE(far, 0);
+  auto refused = [&](std::span<const int> removed, std::span<const Face> added,
+                     const std::string& fragment) {
+    PatchMorph bad = patch;
+    bad.transformation.log = OperationLog();
+    for (std::size_t i = 0; i < log.size(); ++i) {
+      const OperationLog::Entry& e = log.entry(i);
+      bad.transformation.log.append(e.time, e.kind, e.vertex, i == swap ? removed : log.removed(i),
+                                    i == swap ? added : log.added(i));
+    }
+    try {
+      replay_checked("bad.morph", bad, {});
+      ADD_FAILURE() << "accepted: " << fragment;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  };
+  const std::vector<int> apart{first, far};
+  refused(apart, log.added(swap), "the region an edit removes is not a disk");
+  refused(log.removed(swap), log.added(swap).first(1),
+          "the triangles an edit adds do not fit the region it removes");
+  EXPECT_NO_THROW(replay_checked("good.morph", patch, {}));
 }
 
 }  // namespace
