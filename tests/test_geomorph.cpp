@@ -623,7 +623,7 @@ TEST(Geomorph, GlidesOfTheCheckedReplayAreTheConstructorsOnes) {
 // The checked replay refuses a log whose edit removes two triangles that are not neighbours (the
 // shortcut for one triangle or two neighbours must not take them), and one whose added
 // triangles do not cover what it removes.
-TEST(Geomorph, CheckedReplayRefusesEditsThatAreNoDiskSwap) {
+TEST(Geomorph, CheckedReplayRefusesTwoTrianglesApartAndAddedFacesThatDoNotFit) {
   const ClosedRun run = generated_closed_run();
   const PatchMorph& patch = run.morph.patches.front();
   const OperationLog& log = patch.transformation.log;
