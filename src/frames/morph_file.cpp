@@ -488,10 +488,10 @@ std::vector<OverlayGlides> read_overlays(Reader& r, const SurfaceMorph& morph,
   return out;
 }
 
-/// An image (version 1, 3, 4, 5 or 6): header, fields, checksum (docs/morph-file.md).
 /// The fields after the version, the patches' checked replays and the glides.
 LoadedMorph parse_fields(Reader& r, const fs::path& file, std::uint32_t version);
 
+/// An image (version 1, 3, 4, 5 or 6): header, fields, checksum (docs/morph-file.md).
 LoadedMorph parse_image(const fs::path& file, const std::vector<char>& bytes,
                         bool verify_checksum) {
   const std::size_t end = bytes.size() - 8;
