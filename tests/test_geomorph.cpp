@@ -13,14 +13,17 @@
 #include <tuple>
 #include <vector>
 
+#include "core/errors.h"
 #include "frames/frame_sequence.h"
 #include "frames/geomorph.h"
+#include "frames/morph_replay_check.h"
 #include "frames/overlay_glide.h"
 #include "frames/popping.h"
 #include "frames/triangle_quality.h"
 #include "mesh/generate.h"
 #include "support.h"
 #include "transform/operation_log.h"
+#include "transform/triangulation.h"
 
 namespace metamorph {
 namespace {
@@ -32,6 +35,17 @@ std::vector<double> regular_times(int frames) {
   std::vector<double> times;
   for (int i = 0; i <= frames; ++i) times.push_back(i == frames ? 1.0 : double(i) / frames);
   return times;
+}
+
+/// An anchor's window and terms, comparable (none: empty).
+std::vector<double> anchor_of(const Geomorph& g, const SurfaceAnchor* a) {
+  if (!a) return {};
+  std::vector<double> out{a->begin, a->end};
+  for (const AnchorTerm& t : g.terms(*a)) {
+    out.push_back(t.vertex);
+    out.push_back(t.weight);
+  }
+  return out;
 }
 
 ClosedRun generated_closed_run() {
@@ -575,6 +589,83 @@ TEST(Geomorph, DerivedGlidesAreBuiltOnes) {
     }
   }
   EXPECT_GT(instant, 0);
+}
+
+// The morph file's reader builds the plain glides in the replay that checks the log
+// (ReplayWatcher): they must be the ones the constructor builds without it, and the final glides
+// derived from them (compute_geomorphs with `plain`) the ones built with the overlay-removed
+// vertices.
+TEST(Geomorph, GlidesOfTheCheckedReplayAreTheConstructorsOnes) {
+  const ClosedRun run = generated_closed_run();
+  GeomorphOptions options;
+  options.overlay_min_jump = 0.0005;
+  const SurfaceGeomorph built = compute_geomorphs(run.morph, options, 1);
+  std::vector<Geomorph> checked;
+  for (const PatchMorph& patch : run.morph.patches) {
+    checked.push_back(replay_checked("generated.morph", patch, options));
+    const Geomorph plain(patch.problem, patch.transformation.log, options);
+    for (int v = 0; v < patch.problem.morph_vertex_count(); ++v) {
+      EXPECT_EQ(anchor_of(checked.back(), checked.back().insertion_anchor(v)),
+                anchor_of(plain, plain.insertion_anchor(v)));
+      EXPECT_EQ(anchor_of(checked.back(), checked.back().removal_anchor(v)),
+                anchor_of(plain, plain.removal_anchor(v)));
+    }
+  }
+  const SurfaceGeomorph derived = compute_geomorphs(run.morph, options, built.overlays, checked);
+  ASSERT_EQ(derived.patches.size(), built.patches.size());
+  for (std::size_t i = 0; i < built.patches.size(); ++i)
+    for (int v = 0; v < run.morph.patches[i].problem.morph_vertex_count(); ++v) {
+      const Geomorph &a = derived.patches[i], &b = built.patches[i];
+      EXPECT_EQ(anchor_of(a, a.removal_anchor(v)), anchor_of(b, b.removal_anchor(v))) << i;
+    }
+}
+
+// The checked replay refuses a log whose edit removes two triangles that are not neighbours (the
+// shortcut for one triangle or two neighbours must not take them), and one whose added
+// triangles do not cover what it removes.
+TEST(Geomorph, CheckedReplayRefusesTwoTrianglesApartAndAddedFacesThatDoNotFit) {
+  const ClosedRun run = generated_closed_run();
+  const PatchMorph& patch = run.morph.patches.front();
+  const OperationLog& log = patch.transformation.log;
+  std::size_t swap = 0;  // the first edit that removes two triangles and adds two
+  while (swap < log.size() && !(log.removed(swap).size() == 2 && log.added(swap).size() == 2))
+    ++swap;
+  ASSERT_LT(swap, log.size());
+  std::vector<Point2> domain;
+  for (const MorphVertex& v : patch.problem.vertices) domain.push_back(v.domain);
+  Triangulation before(domain, patch.problem.source_faces);
+  for (std::size_t i = 0; i < swap; ++i) log.apply(i, before);
+  const int first = log.removed(swap)[0];
+  int far = -1;  // an alive triangle that shares no corner with `first`
+  for (int t = 0; t < before.triangle_capacity() && far < 0; ++t) {
+    if (!before.is_alive(t)) continue;
+    bool apart = true;
+    for (const int a : before.triangle(t).v)
+      for (const int b : before.triangle(first).v) apart = apart && a != b;
+    if (apart) far = t;
+  }
+  ASSERT_GE(far, 0);
+  auto refused = [&](std::span<const int> removed, std::span<const Face> added,
+                     const std::string& fragment) {
+    PatchMorph bad = patch;
+    bad.transformation.log = OperationLog();
+    for (std::size_t i = 0; i < log.size(); ++i) {
+      const OperationLog::Entry& e = log.entry(i);
+      bad.transformation.log.append(e.time, e.kind, e.vertex, i == swap ? removed : log.removed(i),
+                                    i == swap ? added : log.added(i));
+    }
+    try {
+      replay_checked("bad.morph", bad, {});
+      ADD_FAILURE() << "accepted: " << fragment;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  };
+  const std::vector<int> apart{first, far};
+  refused(apart, log.added(swap), "the region an edit removes is not a disk");
+  refused(log.removed(swap), log.added(swap).first(1),
+          "the triangles an edit adds do not fit the region it removes");
+  EXPECT_NO_THROW(replay_checked("good.morph", patch, {}));
 }
 
 }  // namespace
