@@ -41,6 +41,9 @@ endfunction()
 #    fails to link, which shows at once.
 set(METAMORPH_FUZZ_UNLINKED_SOURCES
     "^(evaluation/.*|api/morph|frames/morph_glb|correspondence/correspondence_files)\\.cpp$")
+# The fuzz core's slowest files to compile under clang + ASan (CGAL's repair and Delaunay
+# templates: mesh_repair.cpp alone ~115 s of CPU), put last in its unity build (item 5).
+set(METAMORPH_FUZZ_SLOW_SOURCES "^mesh/(generate|generate_genus|mesh_repair)\\.cpp$")
 
 # metamorph_split_fuzz_core(): called in src/ after metamorph_lib is complete (the source file
 # properties set there apply only to targets made in that folder).
@@ -53,11 +56,17 @@ function(metamorph_split_fuzz_core)
   list(FILTER core EXCLUDE REGEX "${METAMORPH_FUZZ_UNLINKED_SOURCES}")
   set(rest ${sources})
   list(FILTER rest INCLUDE REGEX "${METAMORPH_FUZZ_UNLINKED_SOURCES}")
+  # Item 5: a unity build here, the slowest files last (make builds the units from the last
+  # one down, so theirs start first rather than ending the build with one core idle).
+  set(slow ${core})
+  list(FILTER slow INCLUDE REGEX "${METAMORPH_FUZZ_SLOW_SOURCES}")
+  list(FILTER core EXCLUDE REGEX "${METAMORPH_FUZZ_SLOW_SOURCES}")
+  list(APPEND core ${slow})
   add_library(metamorph_fuzz_core STATIC ${core})
+  metamorph_unity_build(metamorph_fuzz_core 8)
   # The same compile settings and dependencies as metamorph_lib, whatever they are.
   foreach(property INCLUDE_DIRECTORIES COMPILE_DEFINITIONS COMPILE_OPTIONS COMPILE_FEATURES
                    LINK_LIBRARIES POSITION_INDEPENDENT_CODE PRECOMPILE_HEADERS
-                   UNITY_BUILD UNITY_BUILD_BATCH_SIZE
                    INTERFACE_INCLUDE_DIRECTORIES INTERFACE_COMPILE_DEFINITIONS
                    INTERFACE_COMPILE_OPTIONS INTERFACE_COMPILE_FEATURES INTERFACE_LINK_LIBRARIES)
     get_target_property(value metamorph_lib ${property})
@@ -83,7 +92,7 @@ endfunction()
 #    units of 16 and 15 files 55 s (both cores busy), against ~200 s as 31 programs. Working on
 #    one test file: -DMETAMORPH_UNITY_BUILD=OFF compiles each file alone (same program).
 #    The app's 15 files likewise (-O1 like the tests; 94 s of CPU apart, 17 s as one unit).
-#    The library likewise, 8 files to a unit (5. below).
+#    The fuzz build's library likewise, 8 files to a unit (5. below).
 # metamorph_unity_build(TARGET [BATCH_SIZE]): TARGET as a unity build (default 16 files a unit).
 function(metamorph_unity_build target)
   set(batch_size 16)
@@ -114,14 +123,18 @@ if(METAMORPH_CCACHE AND METAMORPH_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUN
       ${METAMORPH_CCACHE_PROGRAM})
 endif()
 
-# 5. The library as a unity build too, 8 files to a unit (metamorph_unity_build(metamorph_lib 8)
-#    in src/): the CPU time of a library file is mostly the instantiation and optimization of the
-#    same Eigen, CGAL and standard inline code that its neighbours instantiate again (the
-#    precompiled header only saves the parsing). Measured under clang + ASan + UBSan (the fuzz
-#    build), 8 correspondence files: 193 s of CPU apart, 135 s as one unit (-30 %). 8, not 16:
-#    the largest units are the critical path of a 2-core build. The files that carry their own
-#    compile settings (embedding.cpp's include folder, spectral_nearest.cpp's -ffp-contract=off)
-#    are compiled alone. Its cost: names at file scope (anonymous namespaces, statics) must differ
-#    between the library's files, since a unit's files share one scope, and which files share a
-#    unit shifts as files are added, so a clash shows up when a file is added, as a compile error.
-#    Working on the library: -DMETAMORPH_UNITY_BUILD=OFF compiles each file alone (same code).
+# 5. The fuzz build's library (metamorph_fuzz_core, item 2) as a unity build, 8 files to a
+#    unit: under clang + ASan + UBSan + coverage a library file's CPU time is mostly the
+#    instrumentation and optimization of the same Eigen, CGAL and standard inline code its
+#    neighbours instantiate again (the precompiled header only saves the parsing). Measured on
+#    8 correspondence files, both ways with the precompiled header, same load: 193 s of CPU
+#    apart, 135 s as one unit (-30 %). Not the plain gcc -O3 build: the same 8 files took
+#    86.5 s apart and 82.0 s as one unit (-5 %), too little for what a unity build costs there
+#    (its largest unit becomes the end of a 2-core build; a file added shifts the units).
+#    8, not 16: the largest units are the critical path on 2 cores. The files that carry their
+#    own compile settings (embedding.cpp's include folder, spectral_nearest.cpp's
+#    -ffp-contract=off) are compiled alone. Its cost: names at file scope (anonymous
+#    namespaces, statics) must differ between the library's files, since a unit's files share
+#    one scope, and which files share a unit shifts as files are added, so a clash shows up in
+#    the fuzz build (CI) when a file is added, as a compile error; -DMETAMORPH_UNITY_BUILD=OFF
+#    compiles each file alone.

@@ -162,7 +162,6 @@ target_link_libraries(metamorph_lib
           ${UMFPACK_LIBRARY} metamorph_warnings)
 target_compile_features(metamorph_lib PUBLIC cxx_std_20)
 metamorph_pch(metamorph_lib ${METAMORPH_PCH_HEADERS})  # cmake/build_speed.cmake
-metamorph_unity_build(metamorph_lib 8)                  # cmake/build_speed.cmake, item 5
 
 # The two processor clones of the spectral nearest-neighbour kernel must compute the same bits
 # (correspondence/spectral_nearest.cpp): no fused multiply-adds in the AVX2 clone.

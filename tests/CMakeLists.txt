@@ -207,3 +207,21 @@ set_tests_properties(Golden.OutputsAreByteIdentical PROPERTIES SKIP_RETURN_CODE 
 # file-size rule (over 500 lines only with a reason at the top): scripts/check_layers.
 add_test(NAME Layers.NoFileIncludesALayerAboveIt
          COMMAND /usr/bin/python3 ${CMAKE_SOURCE_DIR}/scripts/check_layers ${CMAKE_SOURCE_DIR})
+
+# The long tests first: `ctest -j` starts tests in descending COST, which it learns from earlier
+# runs (Testing/Temporary/CTestCostData.txt); a fresh build folder (CI's) has none, ran these in
+# file order, last, and left a core idle at the end (suite 276 s from scratch against 253 s with
+# the costs known, same tree). Seconds from a quiet 2-core run; only their order matters.
+set(metamorph_long_tests
+    VerifyMorph.RealPairsWithSharedTools 60 Viewer.PlaysAndPicksInChromium 58
+    PaperTables.RunsOnTheRealPairs 45 Render.VideoGifAndContactSheet 32
+    Gltf.BlenderImportsOneObjectPerFrame 23 VerifyMorph.HeadsWithThreeLoops 22
+    Blender.ImportsFramesWithTheReportedCounts 21 Layout.TrueLandmarkPairsLayOut 18
+    VerifyMorph.RealOpenHeadsWithNoFlags 17 Cli.InterruptedRunsLeaveNoPartialOutput 15
+    Gltf.ThreeJsPlaysExactlyTheFrames 12 Gltf.WritesTheTestFiles 8 Golden.OutputsAreByteIdentical 7)
+while(metamorph_long_tests)
+  list(POP_FRONT metamorph_long_tests name seconds)
+  if(TEST ${name})
+    set_tests_properties(${name} PROPERTIES COST ${seconds})
+  endif()
+endwhile()

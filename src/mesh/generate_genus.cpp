@@ -14,11 +14,12 @@
 namespace metamorph {
 namespace {
 
-using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, Kernel>;
-using Fb = CGAL::Constrained_triangulation_face_base_2<Kernel>;
+using GenusKernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, GenusKernel>;
+using Fb = CGAL::Constrained_triangulation_face_base_2<GenusKernel>;
 using Tds = CGAL::Triangulation_data_structure_2<Vb, Fb>;
-using Cdt = CGAL::Constrained_Delaunay_triangulation_2<Kernel, Tds, CGAL::Exact_predicates_tag>;
+using Cdt =
+    CGAL::Constrained_Delaunay_triangulation_2<GenusKernel, Tds, CGAL::Exact_predicates_tag>;
 using Point = Eigen::Vector2d;
 using Loop = std::vector<Point>;
 
@@ -160,7 +161,7 @@ DomainTriangulation triangulate_domain(const std::vector<Loop>& loops, int inter
   std::vector<Point>& point_of = dt.point_of;
   std::vector<char>& on_boundary = dt.on_boundary;
   auto insert = [&](const Point& p, bool rim) {
-    const Cdt::Vertex_handle v = cdt.insert(Kernel::Point_2(p.x(), p.y()));
+    const Cdt::Vertex_handle v = cdt.insert(GenusKernel::Point_2(p.x(), p.y()));
     v->info() = static_cast<int>(point_of.size());
     point_of.push_back(p);
     on_boundary.push_back(rim);

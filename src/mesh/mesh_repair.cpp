@@ -23,8 +23,8 @@ namespace metamorph {
 namespace {
 
 namespace PMP = CGAL::Polygon_mesh_processing;
-using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-using SoupPoint = Kernel::Point_3;
+using RepairKernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using SoupPoint = RepairKernel::Point_3;
 using Surface = CGAL::Surface_mesh<SoupPoint>;
 using Polygon = std::vector<std::size_t>;
 
