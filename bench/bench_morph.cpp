@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "closed_run.h"
+#include "core/stopwatch.h"
 #include "frames/frame_sequence.h"
 #include "io/mesh_io.h"
 #include "io/pairs_file.h"
@@ -54,10 +55,6 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
 struct Row {
   std::string name;
   int sv, se, tv, te, matched_v, matched_e, vro, vso, eso_vro, eso_first, eso_second;
@@ -71,17 +68,17 @@ Row run(const std::string& name, const InputMesh& source, const InputMesh& targe
   r.name = name;
   auto t0 = Clock::now();
   SurfacePair pair = embed_disk_pair(source, target, std::nullopt);
-  r.embed = since(t0);
+  r.embed = seconds_since(t0);
   t0 = Clock::now();
   match_patches(pair);
-  r.match = since(t0);
+  r.match = seconds_since(t0);
   t0 = Clock::now();
   const SurfaceMorph morph = make_surface_morph(pair, priority_control_preset("ease"));
   const MorphProblem& problem = morph.patches[0].problem;
-  r.prioritize = since(t0);
+  r.prioritize = seconds_since(t0);
   t0 = Clock::now();
   const Transformation tr = build_transformation(problem);
-  r.schedule = since(t0);
+  r.schedule = seconds_since(t0);
   t0 = Clock::now();
   std::vector<double> times;
   for (int i = 0; i <= frame_count; ++i)
@@ -107,7 +104,7 @@ Row run(const std::string& name, const InputMesh& source, const InputMesh& targe
     std::fprintf(stderr, "%s: end frame is not exact\n", name.c_str());
     std::exit(1);
   }
-  r.frames = since(t0);
+  r.frames = seconds_since(t0);
   if (r.min_v < std::min(m, n) || r.max_v > m + n - k) {
     std::fprintf(stderr, "%s: vertex count outside [min(m,n), m+n-k]\n", name.c_str());
     std::exit(1);
@@ -151,10 +148,10 @@ KernelRow kernel_row(const std::string& name, const std::filesystem::path& sourc
   row.name = name;
   auto t0 = Clock::now();
   build_surface_transformation(one, {}, 1);
-  row.ours_one_thread = since(t0);
+  row.ours_one_thread = seconds_since(t0);
   t0 = Clock::now();
   build_surface_transformation(all, {}, 0);
-  row.ours = since(t0);
+  row.ours = seconds_since(t0);
   row.operations = one.operation_count();
   if (all.operation_count() != row.operations) {
     std::fprintf(stderr, "%s: the log depends on the thread count\n", name.c_str());

@@ -98,8 +98,7 @@ std::vector<double> distances_from(const TriangleMesh& mesh,
 /// corners that are joined already on the glued surface, which no diagonal can split. Both
 /// meshes choose their own, beside the same boundary feature.
 std::vector<int> inside_neighbours(const CappedDisk& capped, const TriangleMesh& disk) {
-  std::vector<std::vector<int>> adjacent(disk.num_vertices());
-  for (const auto& [a, b] : unique_edges(disk)) adjacent[a].push_back(b), adjacent[b].push_back(a);
+  const std::vector<std::vector<int>> adjacent = vertex_neighbours(disk);
   std::vector<int> rings(disk.num_vertices(), -1), queue;  // rings from the boundary
   for (const auto& arc : capped.arcs)
     for (int v : arc) rings[v] = 0, queue.push_back(v);

@@ -96,8 +96,7 @@ std::vector<int> inverse_map(const std::vector<int>& dense, const TriangleMesh& 
   for (int v = 0; v < std::min<int>(sm.num_vertices(), static_cast<int>(dense.size())); ++v)
     if (dense[v] >= 0 && dense[v] < tm.num_vertices() && inverse[dense[v]] < 0)
       inverse[dense[v]] = v, queue.push_back(dense[v]);
-  std::vector<std::vector<int>> next(tm.num_vertices());
-  for (const auto& [a, b] : unique_edges(tm)) next[a].push_back(b), next[b].push_back(a);
+  const std::vector<std::vector<int>> next = vertex_neighbours(tm);
   for (std::size_t q = 0; q < queue.size(); ++q)
     for (int w : next[queue[q]])
       if (inverse[w] < 0) inverse[w] = inverse[queue[q]], queue.push_back(w);
