@@ -31,58 +31,71 @@ function(metamorph_pch target)
   endif()
 endfunction()
 
-# 2. The fuzz build (METAMORPH_FUZZ; scripts/fuzz builds only the 7 harnesses): the library's
-#    files that no harness links (the evaluation, the public API, the glb file, the
-#    correspondence files: read off the harnesses' link maps) make a second library there, and
-#    the harnesses link only the first, metamorph_fuzz_core, so scripts/fuzz does not compile
-#    the rest under clang and the sanitizers (the evaluation's CGAL files alone took ~50 s of
-#    CPU there). metamorph_lib links metamorph_fuzz_core, so everything else (scripts/sanitize's
-#    tests) still links the whole library. A harness that comes to need one of these files
-#    fails to link, which shows at once.
+# 2. The fuzz build (METAMORPH_FUZZ; scripts/fuzz builds only the harnesses) splits the library
+#    by what its harnesses link (read off their link maps), so scripts/fuzz compiles under clang
+#    and the sanitizers only what it runs:
+#    - metamorph_fuzz_readers: the files the six harnesses of the readers of user files link
+#      (mesh files, pairs/layout/priority files, the morph file and its replay): core/, io/,
+#      transform/, the frame path, input_mesh and its repair. 42 of the library's 134 files,
+#      a quarter of its compile time; what CI's fuzz stage builds (scripts/fuzz --readers).
+#    - metamorph_fuzz_core: the rest of what the pipeline harness links (layout, embedding,
+#      correspondence, ...); it links metamorph_fuzz_readers.
+#    - metamorph_lib: the files no harness links (the evaluation, the public API, the glb file,
+#      the correspondence files: the evaluation's CGAL files alone took ~50 s of CPU there); it
+#      links metamorph_fuzz_core, so everything else (scripts/sanitize's tests) still links the
+#      whole library.
+#    A harness that comes to need a file of a library it does not link fails to link, which
+#    shows at once (CI builds the readers' harnesses).
+set(METAMORPH_FUZZ_READER_SOURCES
+    "^(core/.*|io/.*|transform/.*|mesh/(mesh_repair|mesh_topology|polygon_triangulation)|pipeline/input_mesh|priority/priority_control|frames/(arap_carrier|edit_groups|fold_relaxation|frame_builder|geomorph|morph_file|morph_replay_check|overlay_glide|overlay_glide_limit|overlay_swap|second_pass_edge_swap|shape_trajectories|trajectory_ends))\\.cpp$")
 set(METAMORPH_FUZZ_UNLINKED_SOURCES
     "^(evaluation/.*|api/morph|frames/morph_glb|correspondence/correspondence_files)\\.cpp$")
-# The fuzz core's slowest files to compile under clang + ASan (CGAL's repair and Delaunay
-# templates: mesh_repair.cpp alone ~115 s of CPU), put last in its unity build (item 5).
-set(METAMORPH_FUZZ_SLOW_SOURCES "^mesh/(generate|generate_genus|mesh_repair)\\.cpp$")
 
-# metamorph_split_fuzz_core(): called in src/ after metamorph_lib is complete (the source file
-# properties set there apply only to targets made in that folder).
-function(metamorph_split_fuzz_core)
-  if(NOT METAMORPH_FUZZ)
-    return()
-  endif()
-  get_target_property(sources metamorph_lib SOURCES)
-  set(core ${sources})
-  list(FILTER core EXCLUDE REGEX "${METAMORPH_FUZZ_UNLINKED_SOURCES}")
-  set(rest ${sources})
-  list(FILTER rest INCLUDE REGEX "${METAMORPH_FUZZ_UNLINKED_SOURCES}")
-  # Item 5: a unity build here, the slowest files last (make builds the units from the last
-  # one down, so theirs start first rather than ending the build with one core idle).
-  set(slow ${core})
-  list(FILTER slow INCLUDE REGEX "${METAMORPH_FUZZ_SLOW_SOURCES}")
-  list(FILTER core EXCLUDE REGEX "${METAMORPH_FUZZ_SLOW_SOURCES}")
-  list(APPEND core ${slow})
-  add_library(metamorph_fuzz_core STATIC ${core})
-  metamorph_unity_build(metamorph_fuzz_core 8)
-  # The same compile settings and dependencies as metamorph_lib, whatever they are.
+# metamorph_fuzz_library(NAME SOURCES...): a static library of SOURCES with metamorph_lib's
+# compile settings and dependencies, whatever they are, as a unity build like metamorph_lib's
+# (item 5).
+function(metamorph_fuzz_library name)
+  add_library(${name} STATIC ${ARGN})
+  metamorph_library_unity_build(${name})
   foreach(property INCLUDE_DIRECTORIES COMPILE_DEFINITIONS COMPILE_OPTIONS COMPILE_FEATURES
-                   LINK_LIBRARIES POSITION_INDEPENDENT_CODE PRECOMPILE_HEADERS
+                   LINK_LIBRARIES POSITION_INDEPENDENT_CODE
                    INTERFACE_INCLUDE_DIRECTORIES INTERFACE_COMPILE_DEFINITIONS
                    INTERFACE_COMPILE_OPTIONS INTERFACE_COMPILE_FEATURES INTERFACE_LINK_LIBRARIES)
     get_target_property(value metamorph_lib ${property})
     if(value)
-      set_property(TARGET metamorph_fuzz_core PROPERTY ${property} "${value}")
+      set_property(TARGET ${name} PROPERTY ${property} "${value}")
     endif()
   endforeach()
+  install(TARGETS ${name} EXPORT metamorphTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+endfunction()
+
+# metamorph_split_fuzz_libraries(): called in src/ after metamorph_lib is complete (the source
+# file properties set there apply only to targets made in that folder).
+function(metamorph_split_fuzz_libraries)
+  if(NOT METAMORPH_FUZZ)
+    return()
+  endif()
+  get_target_property(sources metamorph_lib SOURCES)
+  set(readers ${sources})
+  list(FILTER readers INCLUDE REGEX "${METAMORPH_FUZZ_READER_SOURCES}")
+  set(core ${sources})
+  list(FILTER core EXCLUDE REGEX "${METAMORPH_FUZZ_READER_SOURCES}")
+  list(FILTER core EXCLUDE REGEX "${METAMORPH_FUZZ_UNLINKED_SOURCES}")
+  set(rest ${sources})
+  list(FILTER rest INCLUDE REGEX "${METAMORPH_FUZZ_UNLINKED_SOURCES}")
+  metamorph_fuzz_library(metamorph_fuzz_readers ${readers})
+  metamorph_fuzz_library(metamorph_fuzz_core ${core})
+  target_link_libraries(metamorph_fuzz_core PUBLIC metamorph_fuzz_readers)
   set_property(TARGET metamorph_lib PROPERTY SOURCES ${rest})
   target_link_libraries(metamorph_lib PUBLIC metamorph_fuzz_core)
+  # One precompiled header for the three (the readers' library is built first).
   get_target_property(pch metamorph_lib PRECOMPILE_HEADERS)
   if(pch)
+    set_property(TARGET metamorph_fuzz_readers PROPERTY PRECOMPILE_HEADERS "${pch}")
     set_property(TARGET metamorph_lib PROPERTY PRECOMPILE_HEADERS)
-    target_precompile_headers(metamorph_lib REUSE_FROM metamorph_fuzz_core)
+    target_precompile_headers(metamorph_fuzz_core REUSE_FROM metamorph_fuzz_readers)
+    target_precompile_headers(metamorph_lib REUSE_FROM metamorph_fuzz_readers)
   endif()
-  install(TARGETS metamorph_fuzz_core EXPORT metamorphTargets
-          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 
 # 3. The tests: one program (tests/metamorph_tests) compiled as a unity build, the test files
@@ -123,18 +136,30 @@ if(METAMORPH_CCACHE AND METAMORPH_CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUN
       ${METAMORPH_CCACHE_PROGRAM})
 endif()
 
-# 5. The fuzz build's library (metamorph_fuzz_core, item 2) as a unity build, 8 files to a
-#    unit: under clang + ASan + UBSan + coverage a library file's CPU time is mostly the
-#    instrumentation and optimization of the same Eigen, CGAL and standard inline code its
-#    neighbours instantiate again (the precompiled header only saves the parsing). Measured on
-#    8 correspondence files, both ways with the precompiled header, same load: 193 s of CPU
-#    apart, 135 s as one unit (-30 %). Not the plain gcc -O3 build: the same 8 files took
-#    86.5 s apart and 82.0 s as one unit (-5 %), too little for what a unity build costs there
-#    (its largest unit becomes the end of a 2-core build; a file added shifts the units).
-#    8, not 16: the largest units are the critical path on 2 cores. The files that carry their
-#    own compile settings (embedding.cpp's include folder, spectral_nearest.cpp's
-#    -ffp-contract=off) are compiled alone. Its cost: names at file scope (anonymous
-#    namespaces, statics) must differ between the library's files, since a unit's files share
-#    one scope, and which files share a unit shifts as files are added, so a clash shows up in
-#    the fuzz build (CI) when a file is added, as a compile error; -DMETAMORPH_UNITY_BUILD=OFF
+# 5. The library as a unity build, 8 files to a unit (metamorph_lib, and the fuzz build's three
+#    libraries, item 2): a library file's CPU time is mostly the instantiation and optimization
+#    (and under clang + ASan + UBSan + coverage the instrumentation) of the same Eigen, CGAL and
+#    standard inline code its neighbours instantiate again; the precompiled header only saves
+#    the parsing. Measured on 8 correspondence files, both ways with the precompiled header,
+#    same load: clang + sanitizers 193 s of CPU apart, 135 s as one unit (-30 %); gcc -O3 86.5
+#    s apart, 82.0 s as one unit (-5 %); the whole library with gcc -O3 (docs/reliability.md,
+#    2026-12-17): see there. 8, not 16: the largest units are the critical path on 2 cores. The
+#    slowest files (METAMORPH_SLOW_SOURCES) go last: make builds the units from the last one
+#    down, so theirs start first rather than ending the build with one core idle.
+#    spectral_nearest.cpp (its own -ffp-contract=off) is compiled alone. Its cost: names at file
+#    scope (anonymous namespaces, statics) must differ between the library's files, since a
+#    unit's files share one scope, and which files share a unit shifts as files are added, so a
+#    clash shows up when a file is added, as a compile error; -DMETAMORPH_UNITY_BUILD=OFF
 #    compiles each file alone.
+# The slowest files to compile (CGAL's repair and Delaunay templates: mesh_repair.cpp alone 75 s
+# of CPU with gcc -O3, ~115 s under clang + ASan).
+set(METAMORPH_SLOW_SOURCES "^mesh/(generate|generate_genus|mesh_repair)\\.cpp$")
+# metamorph_library_unity_build(TARGET): TARGET's sources, the slowest last, as a unity build.
+function(metamorph_library_unity_build target)
+  get_target_property(sources ${target} SOURCES)
+  set(slow ${sources})
+  list(FILTER slow INCLUDE REGEX "${METAMORPH_SLOW_SOURCES}")
+  list(FILTER sources EXCLUDE REGEX "${METAMORPH_SLOW_SOURCES}")
+  set_property(TARGET ${target} PROPERTY SOURCES ${sources} ${slow})
+  metamorph_unity_build(${target} 8)
+endfunction()

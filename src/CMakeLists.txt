@@ -153,9 +153,9 @@ find_package(zstd REQUIRED)
 # from Debian's libsuitesparse-dev (no CMake package there, hence the plain find).
 find_path(UMFPACK_INCLUDE_DIR umfpack.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(UMFPACK_LIBRARY umfpack REQUIRED)
-# (Files with their own compile settings are compiled alone in the unity build.)
-set_source_files_properties(embedding/embedding.cpp PROPERTIES INCLUDE_DIRECTORIES
-                            ${UMFPACK_INCLUDE_DIR} SKIP_UNITY_BUILD_INCLUSION ON)
+# (For the whole library rather than embedding.cpp alone, so that it joins a unity build unit:
+# SuiteSparse's header names, umfpack.h, cholmod.h, ..., are not ours.)
+target_include_directories(metamorph_lib SYSTEM PRIVATE ${UMFPACK_INCLUDE_DIR})
 target_link_libraries(metamorph_lib
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE CGAL::CGAL TinyGLTF::TinyGLTF meshoptimizer::meshoptimizer zstd::libzstd_shared
@@ -167,5 +167,7 @@ metamorph_pch(metamorph_lib ${METAMORPH_PCH_HEADERS})  # cmake/build_speed.cmake
 # (correspondence/spectral_nearest.cpp): no fused multiply-adds in the AVX2 clone.
 set_source_files_properties(correspondence/spectral_nearest.cpp PROPERTIES COMPILE_OPTIONS
                             -ffp-contract=off SKIP_UNITY_BUILD_INCLUSION ON)
+# A unity build, 8 files to a unit, the slowest last (cmake/build_speed.cmake, item 5).
+metamorph_library_unity_build(metamorph_lib)
 # The fuzz build compiles only what its harnesses link (cmake/build_speed.cmake).
-metamorph_split_fuzz_core()
+metamorph_split_fuzz_libraries()

@@ -120,12 +120,6 @@ void make_mirror_symmetric(const TriangleMesh& mesh, const CaseOptions& options,
   out.parameters["plane"] = {{"point", vec(plane.point)}, {"normal", vec(plane.normal)}};
 }
 
-double diagonal(const TriangleMesh& mesh) {
-  Vec3 lo = mesh.positions.front(), hi = lo;
-  for (const Vec3& p : mesh.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
-  return (hi - lo).norm();
-}
-
 /// How far the true images are from the target surface (0 up to rounding: they are built on
 /// it), relative to the target's diagonal; the evaluator refuses a case where this is not tiny.
 void record_truth_checks(GroundTruthCase& out) {
@@ -133,7 +127,7 @@ void record_truth_checks(GroundTruthCase& out) {
   double worst = 0.0;
   for (const Vec3& p : *out.true_map)
     worst = std::max(worst, (projector.closest(p).position - p).norm());
-  out.parameters["true_map_max_distance_to_target"] = worst / diagonal(out.target);
+  out.parameters["true_map_max_distance_to_target"] = worst / bounding_box_diagonal(out.target);
 }
 
 }  // namespace

@@ -8,13 +8,14 @@
 #include "embedding/principal_frame.h"
 
 namespace metamorph::ground_truth {
-namespace {
 
-double diagonal(const TriangleMesh& mesh) {
+double bounding_box_diagonal(const TriangleMesh& mesh) {
   Vec3 lo = mesh.positions.front(), hi = lo;
   for (const Vec3& p : mesh.positions) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
   return (hi - lo).norm();
 }
+
+namespace {
 
 /// Extent of the mesh along `direction` from `center`: {min, max}.
 std::pair<double, double> extent(const TriangleMesh& mesh, const Vec3& center,
@@ -57,7 +58,7 @@ Similarity random_similarity(const TriangleMesh& mesh, std::uint64_t seed) {
   out.rotation = q.toRotationMatrix();
   out.scale = std::pow(10.0, 2.0 * unit(rng) - 1.0);
   const Vec3 direction = Vec3(normal(rng), normal(rng), normal(rng)).normalized();
-  out.translation = direction * (2.0 * unit(rng) * out.scale * diagonal(mesh));
+  out.translation = direction * (2.0 * unit(rng) * out.scale * bounding_box_diagonal(mesh));
   return out;
 }
 

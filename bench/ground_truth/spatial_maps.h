@@ -11,6 +11,9 @@
 
 namespace metamorph::ground_truth {
 
+/// Length of the diagonal of `mesh`'s axis-aligned bounding box. \pre mesh has vertices.
+double bounding_box_diagonal(const TriangleMesh& mesh);
+
 /// p -> scale * rotation * p + translation.
 struct Similarity {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
