@@ -142,8 +142,9 @@ endif()
 #    standard inline code its neighbours instantiate again; the precompiled header only saves
 #    the parsing. Measured on 8 correspondence files, both ways with the precompiled header,
 #    same load: clang + sanitizers 193 s of CPU apart, 135 s as one unit (-30 %); gcc -O3 86.5
-#    s apart, 82.0 s as one unit (-5 %); the whole library with gcc -O3 (docs/reliability.md,
-#    2026-12-17): see there. 8, not 16: the largest units are the critical path on 2 cores. The
+#    s apart, 82.0 s as one unit (-5 %), but the whole library with gcc -O3 897 s apart and 614 s
+#    in units (-32 %; its CGAL and Eigen files gain most: docs/reliability.md, "Under 20 minutes
+#    again"). 8, not 16: the largest units are the critical path on 2 cores. The
 #    slowest files (METAMORPH_SLOW_SOURCES) go last: make builds the units from the last one
 #    down, so theirs start first rather than ending the build with one core idle.
 #    spectral_nearest.cpp (its own -ffp-contract=off) is compiled alone. Its cost: names at file
