@@ -27,6 +27,9 @@
 // --screen-steps N: its ZoomOut steps (4); --zoomout-samples S T: the candidates' ZoomOut
 // samples (ZoomOutOptions, 600 1200); --zoomout-step N: eigenfunctions added per step (4);
 // --eigenpairs N: the basis size (60); --proxy-vertices N: the proxies' size (2500).
+// --staged K B: the candidates' ZoomOut in two stages (CorrespondenceOptions::staged, off): all
+// to K eigenfunctions, those within B noise bands of the lowest distortion on to the end; with
+// --candidates each candidate's distortion after the first stage and its final basis size.
 
 #include <algorithm>
 #include <array>
@@ -86,6 +89,8 @@ int zoomout_samples[2] = {-1, -1};  // --zoomout-samples S T
 int zoomout_step = -1;              // --zoomout-step N
 int eigenpairs = -1;                // --eigenpairs N
 int proxy_vertices = -1;            // --proxy-vertices N
+int staged_size = -1;               // --staged K B
+double staged_bands = -1.0;
 
 std::string landmark_error(const Row& row, const std::vector<int>& dense) {
   if (row.landmarks.empty()) return "-";
@@ -142,6 +147,8 @@ void run(const Row& row, int runs) {
   if (zoomout_step > 0) options.zoomout.step = zoomout_step;
   if (eigenpairs > 0) options.shape.eigenpairs = eigenpairs;
   if (proxy_vertices > 0) options.shape.proxy.vertices = proxy_vertices;
+  if (staged_size >= 0) options.staged.size = staged_size;
+  if (staged_bands >= 0.0) options.staged.bands = staged_bands;
   for (int i = 0; i < seed_count && i < static_cast<int>(row.landmarks.size()); ++i)
     options.seeds.push_back(row.landmarks[i]);
   for (int r = 0; r < runs; ++r) {
@@ -163,10 +170,11 @@ void run(const Row& row, int runs) {
     for (const auto& k : best.candidates)
       std::printf(
           "|   flipped %.2f distortion %.3f descriptors %.3f rigid %.3f affine %.4f cues %.3f "
-          "refined residual %.3f strain %.4f displacement %.4f | | | | | | | %s -> %s | %s |\n",
+          "refined residual %.3f strain %.4f displacement %.4f stage %.3f basis %d | | | | | | | "
+          "%s -> %s | %s |\n",
           k.flipped, k.distortion, k.descriptor_error, k.rigid_residual, k.affine_residual,
           k.cue_error, k.refined_residual, k.refined_strain, k.refined_displacement,
-          landmark_error(row, k.dense).c_str(),
+          k.stage_distortion, k.basis, landmark_error(row, k.dense).c_str(),
           k.refined_dense.empty() ? "-" : landmark_error(row, k.refined_dense).c_str(),
           k.method.c_str());
   }
@@ -232,6 +240,8 @@ int main(int argc, char** argv) {
       eigenpairs = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--proxy-vertices") && i + 1 < argc)
       proxy_vertices = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--staged") && i + 2 < argc)
+      staged_size = std::atoi(argv[i + 1]), staged_bands = std::atof(argv[i + 2]), i += 2;
     else if (!std::strcmp(argv[i], "--generated") && i + 1 < argc)
       generated.push_back(std::atoi(argv[++i]));
     else if (!std::strcmp(argv[i], "--pair") && i + 3 < argc)
@@ -242,7 +252,7 @@ int main(int argc, char** argv) {
                    "[--candidates] [--symmetry] [--no-refine] [--cues] [--pair SOURCE TARGET "
                    "PAIRS]... [--generated N]... [--seeds N] [--starts N] [--intrinsic N] "
                    "[--screen-samples S T] [--screen-steps N] [--zoomout-samples S T] "
-                   "[--zoomout-step N] [--eigenpairs N] [--proxy-vertices N]\n");
+                   "[--zoomout-step N] [--eigenpairs N] [--proxy-vertices N] [--staged K B]\n");
       return 2;
     }
   }

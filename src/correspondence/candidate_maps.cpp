@@ -154,21 +154,79 @@ void evaluate(Candidate& c, const SpectralShape& src, const SpectralShape& tgt,
   if (!seeds.empty()) c.seed_error /= static_cast<double>(seeds.size());
 }
 
-/// ZoomOut from `initial`, the map on every source vertex (images among the target samples:
-/// the full-resolution map is made for the winner and the runner-up only), and its scores.
+/// The candidate's map on every source vertex from its functional map (images among the target
+/// samples: the full-resolution map is made for the winner and the runner-up only), and its
+/// scores.
+void map_and_evaluate(const MapContext& ctx, Candidate& c) {
+  c.map = pointwise_map(ctx.src.spectrum.vectors, ctx.source_rows, ctx.tgt.spectrum.vectors,
+                        ctx.target_rows, c.fmap, ctx.source_extra, ctx.target_extra);
+  evaluate(c, ctx.src, ctx.tgt, ctx.user_seeds);
+}
+
+/// The geodesic distortion of the functional map `c` read at the distortion's samples only (the
+/// same images as its map on every vertex has there: the same target rows).
+double sampled_distortion(const MapContext& ctx, const Eigen::MatrixXd& c) {
+  const std::vector<int>& samples = ctx.src.extremities.samples;
+  std::vector<int> map(ctx.src.spectrum.vectors.rows(), 0);
+  const std::vector<int> images =
+      pointwise_map(ctx.src.spectrum.vectors, samples, ctx.tgt.spectrum.vectors, ctx.target_rows, c,
+                    ctx.source_extra, ctx.target_extra);
+  for (std::size_t i = 0; i < samples.size(); ++i) map[samples[i]] = images[i];
+  return geodesic_distortion(ctx.src, ctx.tgt, map);
+}
+
+/// ZoomOut from `initial`, then map_and_evaluate. Staged (ctx.staging): only the first stage's
+/// steps and the stage distortion; finish_candidates does the rest.
 Candidate refined_candidate(const MapContext& ctx, const Eigen::MatrixXd& initial,
                             std::string method) {
   Candidate c;
   c.method = std::move(method);
-  c.fmap = initial.rows() == ctx.plan.initial_size
+  const bool planned = initial.rows() == ctx.plan.initial_size;
+  const std::size_t all = ctx.plan.phi_s.size();
+  const std::size_t first =
+      planned && ctx.staging.size > 0 ? steps_to_size(ctx.plan, ctx.staging.size) : all;
+  if (planned && first < all) {
+    c.fmap = zoomout_steps(initial, ctx.src.spectrum.vectors, ctx.tgt.spectrum.vectors, ctx.plan, 0,
+                           first, ctx.source_extra, ctx.target_extra);
+    c.zoom_steps = first;
+    c.stage_distortion = sampled_distortion(ctx, c.fmap);
+    return c;
+  }
+  c.fmap = planned
                ? zoomout(initial, ctx.src.spectrum.vectors, ctx.tgt.spectrum.vectors, ctx.plan,
                          ctx.source_extra, ctx.target_extra)
                : zoomout(initial, ctx.src.spectrum.vectors, ctx.src.mass, ctx.tgt.spectrum.vectors,
                          ctx.zoom, ctx.source_extra, ctx.target_extra);
-  c.map = pointwise_map(ctx.src.spectrum.vectors, ctx.source_rows, ctx.tgt.spectrum.vectors,
-                        ctx.target_rows, c.fmap, ctx.source_extra, ctx.target_extra);
-  evaluate(c, ctx.src, ctx.tgt, ctx.user_seeds);
+  c.zoom_steps = all;
+  map_and_evaluate(ctx, c);
   return c;
+}
+
+/// The rest of a staged candidate's ZoomOut, its map and scores.
+void refine_to_final_size(const MapContext& ctx, Candidate& c) {
+  c.fmap = zoomout_steps(c.fmap, ctx.src.spectrum.vectors, ctx.tgt.spectrum.vectors, ctx.plan,
+                         c.zoom_steps, ctx.plan.phi_s.size(), ctx.source_extra, ctx.target_extra);
+  c.zoom_steps = ctx.plan.phi_s.size();
+  map_and_evaluate(ctx, c);
+}
+
+/// A valid, scored candidate left at the stage size within the bands of the lowest valid
+/// distortion (among those that keep the seeds, when any does), or null.
+Candidate* stopped_within_bands(const MapContext& ctx, std::vector<Candidate>& candidates) {
+  auto eligible = [](const Candidate& c) { return !c.map.empty() && c.flipped < 0.5; };
+  auto keeps_seeds = [](const Candidate& c) { return c.seed_error < 0.1; };
+  const bool any_keeps = std::any_of(candidates.begin(), candidates.end(), [&](const Candidate& c) {
+    return eligible(c) && keeps_seeds(c);
+  });
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const Candidate& c : candidates)
+    if (eligible(c) && (keeps_seeds(c) || !any_keeps)) lowest = std::min(lowest, c.distortion);
+  const double bound = lowest + ctx.staging.bands * distortion_noise(lowest);
+  for (Candidate& c : candidates)
+    if (eligible(c) && (keeps_seeds(c) || !any_keeps) && !c.pointwise &&
+        c.zoom_steps < ctx.plan.phi_s.size() && c.distortion <= bound)
+      return &c;
+  return nullptr;
 }
 
 /// Per proxy vertex its distance to the mirror plane, in RMS radii: 0 along the profile (nose,
@@ -199,7 +257,9 @@ MapContext map_context(const SpectralShape& src, const SpectralShape& tgt,
                  affine_floor(tgt.proxy.mesh),
                  {},
                  {},
+                 {},
                  {}};
+  ctx.staging = options.staged;
   if (options.symmetry && src.symmetry.symmetric && tgt.symmetry.symmetric &&
       options.symmetry_weight > 0.0) {
     ctx.source_extra = plane_distances(src);
@@ -290,6 +350,7 @@ Candidate anchored_candidate(const MapContext& ctx, const ExtrinsicFit& start, d
     return out;
   };
   MapContext anchored = ctx;
+  anchored.staging = {};  // its own embedding: refined in one go
   anchored.source_extra = coordinates(ctx.source_extra, start.source);
   anchored.target_extra = coordinates(ctx.target_extra, start.target);
   // One factor for both: the source's mass-weighted RMS of the aligned coordinates weighs like
@@ -382,6 +443,25 @@ double affine_floor(const TriangleMesh& target) {
 }
 
 double distortion_noise(double distortion) { return std::max(0.1 * distortion, 0.01); }
+
+void finish_candidates(const MapContext& ctx, std::vector<Candidate>& candidates) {
+  auto pending = [](const Candidate& c) { return c.map.empty() && c.stage_distortion >= 0.0; };
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const Candidate& c : candidates)
+    lowest = std::min(lowest, pending(c)        ? c.stage_distortion
+                              : c.flipped < 0.5 ? c.distortion
+                                                : lowest);
+  const double bound = lowest + ctx.staging.bands * distortion_noise(lowest);
+  for (Candidate& c : candidates) {
+    if (!pending(c)) continue;
+    if (c.stage_distortion <= bound)
+      refine_to_final_size(ctx, c);
+    else
+      map_and_evaluate(ctx, c);
+  }
+  // A reflection (never chosen) can set the lowest above; the valid maps decide the bands.
+  while (Candidate* c = stopped_within_bands(ctx, candidates)) refine_to_final_size(ctx, *c);
+}
 
 /// Confidence of one map: 1 at no geodesic distortion, 1/e at a tenth of the diameter, 0 for
 /// a map that turns half of the triangles over.

@@ -52,6 +52,12 @@ struct Candidate {
   Eigen::MatrixXd source_extra, target_extra;
   /// The candidates' ZoomOut samples and least-squares factorizations, made once (zoomout.h).
   ZoomOutPlan plan;
+  /// Staged ZoomOut (ZoomOutStaging): of the plan's steps, those done so far (all of them: refined
+  /// to the final size), and the geodesic distortion of the map after the first stage's steps at
+  /// the distortion's samples (negative: not staged). A staged candidate whose `map` is still
+  /// empty waits for finish_candidates.
+  std::size_t zoom_steps = 0;
+  double stage_distortion = -1.0;
 };
 
 /// What every candidate map shares: the two shapes, the fit, the basis sizes, the samples and
@@ -71,6 +77,7 @@ struct MapContext {
   Eigen::MatrixXd source_extra, target_extra;
   /// The candidates' ZoomOut samples and least-squares factorizations, made once (zoomout.h).
   ZoomOutPlan plan;
+  ZoomOutStaging staging;  ///< the candidates' (off in anchored_candidate's own context)
 };
 
 MapContext map_context(const SpectralShape& src, const SpectralShape& tgt,
@@ -97,6 +104,14 @@ std::optional<Candidate> aligned_candidate(const MapContext& ctx, const Extrinsi
 /// start's pose (the bilateral cues' start, which every whole-shape score would turn away).
 Candidate anchored_candidate(const MapContext& ctx, const ExtrinsicFit& start, double weight,
                              std::string method);
+
+/// Staged ZoomOut (ctx.staging): maps and scores the candidates left after the first stage.
+/// Those whose stage distortion is within ctx.staging.bands noise bands of the lowest distortion
+/// known (theirs and the scored valid candidates') are refined to the final size first; then,
+/// as long as a valid candidate left at the stage size is within the bands of the lowest valid
+/// distortion (among the maps that keep the seeds, as rank() judges), it is refined too. So every
+/// map that rank() can call alike to the best, or runner_margin() near it, is at the final size.
+void finish_candidates(const MapContext& ctx, std::vector<Candidate>& candidates);
 
 /// How much two maps' geodesic distortions may differ by noise alone: a tenth of it, and at
 /// least a hundredth of the diameter (edge-graph geodesics of two different meshes disagree by

@@ -208,6 +208,7 @@ std::vector<Candidate> all_candidates(const MapContext& ctx, const std::vector<E
   for (std::size_t f = 0; f < symmetric.size(); ++f)
     candidates.push_back(extrinsic_candidate(
         ctx, symmetric[f], "symmetry-plane fit " + std::to_string(f + 1) + " + ZoomOut"));
+  finish_candidates(ctx, candidates);  // staged ZoomOut: the first batch's maps and scores
   auto mark = [&](std::size_t from) {
     for (std::size_t c = from; cues && c < candidates.size(); ++c)
       candidates[c].cue_error =
@@ -231,6 +232,7 @@ std::vector<Candidate> all_candidates(const MapContext& ctx, const std::vector<E
                          "extremities " + std::to_string(a + 1) + " + functional map + ZoomOut"));
     assignment_of.push_back(static_cast<int>(a));
   }
+  finish_candidates(ctx, candidates);
   mark(before_tips);
   return candidates;
 }
@@ -474,10 +476,13 @@ Correspondence find_correspondence(const TriangleMesh& source, const TriangleMes
   const SeedsVerdict seeds_verdict = judge_seeds(seeds, ranked, ctx, source, target, options);
   Correspondence out = shapes_report(shapes);
   if (options.report_candidates)
-    for (const Candidate& c : candidates)
+    for (const Candidate& c : candidates) {
       out.candidates.push_back({c.method, c.flipped, c.distortion, c.descriptor_error,
                                 c.rigid_residual, c.affine_residual, c.cue_error, -1, -1, -1,
                                 dense_map(source, target, src, tgt, c.map, false)});
+      out.candidates.back().stage_distortion = c.stage_distortion;
+      out.candidates.back().basis = static_cast<int>(c.fmap.rows());
+    }
   out.extrinsic_fit = std::move(full_fits.front());
   // With every candidate a reflection (nothing orientation-preserving fits), the least turned
   // one, flagged unsure below.

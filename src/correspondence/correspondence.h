@@ -70,6 +70,9 @@ struct CorrespondenceOptions {
   /// (anchored_candidate): without them ZoomOut turns it back into the elongations' pose.
   double cue_weight = 4.0;
   ZoomOutOptions zoomout;
+  /// The candidates' ZoomOut in two stages (zoomout.h, ZoomOutStaging; off by default:
+  /// docs/correspondence.md, "Staged ZoomOut").
+  ZoomOutStaging staged;
   StartScreenOptions screen;  ///< how the rigid starts are screened (start_screen.h)
   /// Deform the source onto the target from the chosen map and take where it lands
   /// (nonrigid_refinement.h): the map then follows differences in proportion inside each part.
@@ -131,6 +134,10 @@ struct Correspondence {
     double refined_residual = -1, refined_strain = -1, refined_displacement = -1;
     std::vector<int> dense;          ///< per full source vertex (nearest proxy vertex's image)
     std::vector<int> refined_dense;  ///< the same of its refinement, when it was refined
+    /// Staged ZoomOut (options.staged): its distortion after the first stage (negative: not
+    /// staged) and the eigenfunctions of its final functional map.
+    double stage_distortion = -1;
+    int basis = 0;
   };
   std::vector<CandidateReport> candidates;
   bool source_symmetric = false, target_symmetric = false;

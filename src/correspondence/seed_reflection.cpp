@@ -1,5 +1,8 @@
 #include "correspondence/seed_reflection.h"
 
+#include <utility>
+#include <vector>
+
 #include "layout/feature_selection.h"
 
 namespace metamorph {
@@ -15,8 +18,10 @@ Candidate reflected_candidate(const MapContext& ctx, const TriangleMesh& source,
   const std::vector<RigidStart> starts = rigid_starts(mirrored, target);
   ExtrinsicFit fit = refined_fit(mirrored, target, starts.front());
   fit.source_frame = fit.source_frame * mirror;  // applies to the unmirrored source
-  return extrinsic_candidate(ctx, fit_applied_to(fit, ctx.src.proxy.mesh, ctx.tgt.proxy.mesh),
-                             "reflected fit + ZoomOut");
+  std::vector<Candidate> one = {extrinsic_candidate(
+      ctx, fit_applied_to(fit, ctx.src.proxy.mesh, ctx.tgt.proxy.mesh), "reflected fit + ZoomOut")};
+  finish_candidates(ctx, one);  // staged: alone, it is its own lowest and goes to the final size
+  return std::move(one.front());
 }
 
 }  // namespace metamorph

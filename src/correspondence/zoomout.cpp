@@ -107,11 +107,19 @@ ZoomOutPlan zoomout_plan(const Eigen::MatrixXd& source_basis, Eigen::Index targe
   return plan;
 }
 
-Eigen::MatrixXd zoomout(const Eigen::MatrixXd& initial, const Eigen::MatrixXd& source_basis,
-                        const Eigen::MatrixXd& target_basis, const ZoomOutPlan& plan,
-                        const Eigen::MatrixXd& source_extra, const Eigen::MatrixXd& target_extra) {
+std::size_t steps_to_size(const ZoomOutPlan& plan, int size) {
+  for (std::size_t step = 0; step < plan.phi_s.size(); ++step)
+    if (plan.phi_s[step].cols() >= size) return step + 1;
+  return plan.phi_s.size();
+}
+
+Eigen::MatrixXd zoomout_steps(const Eigen::MatrixXd& initial, const Eigen::MatrixXd& source_basis,
+                              const Eigen::MatrixXd& target_basis, const ZoomOutPlan& plan,
+                              std::size_t first, std::size_t last,
+                              const Eigen::MatrixXd& source_extra,
+                              const Eigen::MatrixXd& target_extra) {
   Eigen::MatrixXd c = initial;
-  for (std::size_t step = 0; step < plan.phi_s.size(); ++step) {
+  for (std::size_t step = first; step < last; ++step) {
     const Eigen::MatrixXd& phi_s = plan.phi_s[step];
     const Eigen::Index k = phi_s.cols();
     const std::vector<int> map = pointwise_map(source_basis, plan.source_rows, target_basis,
@@ -123,6 +131,13 @@ Eigen::MatrixXd zoomout(const Eigen::MatrixXd& initial, const Eigen::MatrixXd& s
     c = plan.gram[step].solve(phi_s.transpose() * phi_t);
   }
   return c;
+}
+
+Eigen::MatrixXd zoomout(const Eigen::MatrixXd& initial, const Eigen::MatrixXd& source_basis,
+                        const Eigen::MatrixXd& target_basis, const ZoomOutPlan& plan,
+                        const Eigen::MatrixXd& source_extra, const Eigen::MatrixXd& target_extra) {
+  return zoomout_steps(initial, source_basis, target_basis, plan, 0, plan.phi_s.size(),
+                       source_extra, target_extra);
 }
 
 Eigen::MatrixXd zoomout(const Eigen::MatrixXd& initial, const Eigen::MatrixXd& source_basis,

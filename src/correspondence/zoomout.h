@@ -7,6 +7,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
+#include <cstddef>
 #include <vector>
 
 namespace metamorph {
@@ -19,6 +20,17 @@ struct ZoomOutOptions {
   /// final map is computed for every source vertex.
   int source_samples = 600;
   int target_samples = 1200;
+};
+
+/// A staged ZoomOut of the stage's candidate maps (candidate_maps.h; docs/correspondence.md,
+/// "Staged ZoomOut"): every candidate is refined to `size` eigenfunctions first and judged there
+/// by its geodesic distortion; only those within `bands` of the distortion's noise bands
+/// (distortion_noise) of the lowest go on to the final size, the others keep the map of `size`.
+/// The continued ones are the same bits as refined in one go (the steps are the same). Two bands
+/// by default: the runner-up margin (runner_margin) counts up to two, the ranking's "alike" one.
+struct ZoomOutStaging {
+  int size = 0;  ///< eigenfunctions of the first stage (0: off, every candidate to the end)
+  double bands = 2.0;
 };
 
 /// `count` of the rows 0 .. n-1 (all when fewer), drawn by a fixed-seed shuffle: evenly spread
@@ -75,6 +87,20 @@ Eigen::MatrixXd zoomout(const Eigen::MatrixXd& initial, const Eigen::MatrixXd& s
                         const ZoomOutOptions& options = {},
                         const Eigen::MatrixXd& source_extra = {},
                         const Eigen::MatrixXd& target_extra = {});
+
+/// The number of the plan's steps after which its maps have at least `size` eigenfunctions (all
+/// of them when no step reaches it).
+std::size_t steps_to_size(const ZoomOutPlan& plan, int size);
+
+/// The plan's steps [first, last) from `c` (of the size before step `first`: plan.initial_size
+/// for 0): zoomout() is all steps from 0; a run stopped after step s and continued from s gives
+/// the same bits.
+/// \pre first <= last <= plan.phi_s.size()
+Eigen::MatrixXd zoomout_steps(const Eigen::MatrixXd& c, const Eigen::MatrixXd& source_basis,
+                              const Eigen::MatrixXd& target_basis, const ZoomOutPlan& plan,
+                              std::size_t first, std::size_t last,
+                              const Eigen::MatrixXd& source_extra = {},
+                              const Eigen::MatrixXd& target_extra = {});
 
 /// The same with a plan made for this source basis (and its options); the same result.
 /// \pre initial is plan.initial_size square
