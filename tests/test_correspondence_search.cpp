@@ -179,6 +179,33 @@ TEST(ZoomOutPlan, OnePlanForManyStartsGivesThePerStepResultBitForBit) {
   }
 }
 
+/// The staged ZoomOut (ZoomOutStaging) stops a candidate after the steps to the stage size and
+/// continues the near-tied ones from there: that must be the run in one go, bit for bit, or the
+/// candidates it continues would no longer be those the unstaged stage scores.
+TEST(ZoomOutPlan, ARunStoppedAtAStageSizeAndContinuedIsTheRunInOneGo) {
+  const TriangleMesh a = make_random_closed(700, 3, ClosedShape::blobby);
+  const TriangleMesh b = make_random_closed(800, 9, ClosedShape::blobby);
+  const Spectrum sa = spectrum_of(a, 24), sb = spectrum_of(b, 24);
+  ZoomOutOptions options;
+  options.final_size = 24;
+  options.step = 3;  // 10 -> 13 -> 16 -> 19 -> 22 -> 24
+  options.source_samples = 300;
+  options.target_samples = 500;
+  const ZoomOutPlan plan = zoomout_plan(sa.vectors, sb.vectors.rows(), 10, options);
+  ASSERT_EQ(plan.phi_s.size(), 5u);
+  EXPECT_EQ(steps_to_size(plan, 16), 2u);  // on a step's size
+  EXPECT_EQ(steps_to_size(plan, 17), 3u);  // between two: the next one
+  EXPECT_EQ(steps_to_size(plan, 99), 5u);
+  Eigen::MatrixXd initial = Eigen::MatrixXd::Identity(10, 10);
+  initial(1, 1) = -1.0;
+  const Eigen::MatrixXd whole = zoomout(initial, sa.vectors, sb.vectors, plan);
+  const Eigen::MatrixXd stage = zoomout_steps(initial, sa.vectors, sb.vectors, plan, 0, 2);
+  ASSERT_EQ(stage.rows(), 16);
+  const Eigen::MatrixXd rest = zoomout_steps(stage, sa.vectors, sb.vectors, plan, 2, 5);
+  ASSERT_EQ(rest.rows(), 24);
+  EXPECT_TRUE((rest.array() == whole.array()).all());
+}
+
 TEST(OrientationOperators, MadeTogetherAreEachOperatorBitForBit) {
   const TriangleMesh mesh = make_random_closed(600, 5, ClosedShape::blobby);
   const Eigen::MatrixXd basis = spectrum_of(mesh, 8).vectors;
