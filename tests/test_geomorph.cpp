@@ -591,6 +591,40 @@ TEST(Geomorph, DerivedGlidesAreBuiltOnes) {
   EXPECT_GT(instant, 0);
 }
 
+// Geomorph::on_plain_trajectory reads one per-vertex window instead of both anchors; it must
+// answer as the anchors do at every window's own ends and just beside them (where < and <=
+// differ), for the plain glides and for the derived ones (with_overlay_removed re-indexes).
+TEST(Geomorph, PlainTrajectoryWindowsAnswerAsTheAnchorsDo) {
+  const ClosedRun run = generated_closed_run();
+  GeomorphOptions options;
+  options.overlay_min_jump = 0.0005;  // (overlay-removed vertices: removal windows of length 0)
+  const SurfaceGeomorph glides = compute_geomorphs(run.morph, options, 1);
+  auto by_anchors = [](const Geomorph& g, int v, double t) {
+    const SurfaceAnchor* in = g.insertion_anchor(v);
+    if (in && t < in->end) return false;
+    const SurfaceAnchor* out = g.removal_anchor(v);
+    return !out || (t < out->end && (t <= out->begin || out->end <= out->begin));
+  };
+  long long checked = 0, glides_under_way = 0;
+  for (std::size_t i = 0; i < glides.patches.size(); ++i) {
+    const Geomorph& g = glides.patches[i];
+    for (int v = 0; v < run.morph.patches[i].problem.morph_vertex_count(); ++v) {
+      std::vector<double> times{0.0, 0.5, 1.0};
+      for (const SurfaceAnchor* a : {g.insertion_anchor(v), g.removal_anchor(v)})
+        if (a)
+          for (double x : {a->begin, a->end})
+            times.insert(times.end(), {x, std::nextafter(x, -1.0), std::nextafter(x, 2.0)});
+      for (double t : times) {
+        ASSERT_EQ(g.on_plain_trajectory(v, t), by_anchors(g, v, t)) << i << " " << v << " " << t;
+        ++checked;
+        glides_under_way += !by_anchors(g, v, t);
+      }
+    }
+  }
+  EXPECT_GT(checked, 1000);
+  EXPECT_GT(glides_under_way, 100);
+}
+
 // The morph file's reader builds the plain glides in the replay that checks the log
 // (ReplayWatcher): they must be the ones the constructor builds without it, and the final glides
 // derived from them (compute_geomorphs with `plain`) the ones built with the overlay-removed

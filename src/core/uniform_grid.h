@@ -71,6 +71,11 @@ class UniformGrid {
     return {items_.data() + start_[c], static_cast<std::size_t>(start_[c + 1] - start_[c])};
   }
   bool empty() const { return items_.empty(); }
+  /// Every cell's items, cell after cell: bucket(x, y) is items()[bucket_begin(x, y), ...), so
+  /// a caller can keep per-item data in the same order and scan it contiguously.
+  std::span<const int> items() const { return items_; }
+  int bucket_begin(int x, int y) const { return start_[index(x, y)]; }
+  int bucket_end(int x, int y) const { return start_[index(x, y) + 1]; }
 
  private:
   /// Clamped before the conversion: a query far outside the box (or NaN) would overflow int,

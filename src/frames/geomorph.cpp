@@ -1,6 +1,8 @@
 #include "frames/geomorph.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <optional>
 
 #include "core/parallel.h"
@@ -156,6 +158,18 @@ Geomorph::Geomorph(const MorphProblem& problem, const OperationLog& log, Geomorp
       terms_[anchor.first_term + k].weight /= denominator;
   }
   if (watcher) watcher->finished(replay);
+  index_plain_windows();
+}
+
+void Geomorph::index_plain_windows() {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  plain_.assign(insertion_.size(), {-inf, inf});
+  for (std::size_t v = 0; v < plain_.size(); ++v) {
+    if (const SurfaceAnchor* in = insertion_anchor(static_cast<int>(v))) plain_[v][0] = in->end;
+    // t <= begin is t < the next double above begin.
+    if (const SurfaceAnchor* out = removal_anchor(static_cast<int>(v)))
+      plain_[v][1] = out->end <= out->begin ? out->end : std::nextafter(out->begin, inf);
+  }
 }
 
 Geomorph Geomorph::with_overlay_removed(const MorphProblem& problem, const OperationLog& log,
@@ -188,6 +202,7 @@ Geomorph Geomorph::with_overlay_removed(const MorphProblem& problem, const Opera
         ++anchor.term_count;
       }
   }
+  out.index_plain_windows();
   return out;
 }
 
@@ -342,11 +357,9 @@ Vec3 MotionAt::position(int v) {
 
 bool MotionAt::on_plain_trajectory(int v) const {
   // The cases in which evaluate(v, false) returns problem_.position_at(v, motion_, shapes_)
-  // unchanged.
-  const SurfaceAnchor* in = geomorph_->insertion_anchor(v);
-  if (in && t_ < in->end) return false;
-  const SurfaceAnchor* out = geomorph_->removal_anchor(v);
-  return !out || (t_ < out->end && (t_ <= out->begin || out->end <= out->begin));
+  // unchanged: t at or after the insertion glide's end, before the removal glide (t <= its
+  // begin, or t < its end when its window is empty).
+  return geomorph_->on_plain_trajectory(v, t_);
 }
 
 Vec3 MotionAt::resolve(int v) {

@@ -135,12 +135,27 @@ class Geomorph {
   std::span<const AnchorTerm> terms(const SurfaceAnchor& anchor) const {
     return {terms_.data() + anchor.first_term, anchor.term_count};
   }
+  /// Whether no glide of v's own is under way at t (finite): at or after its insertion glide's
+  /// end, and before its removal glide starts (at or before its begin; before its end when the
+  /// window is empty). The same as reading both anchors, from one array read per vertex.
+  bool on_plain_trajectory(int v, double t) const {
+    if (v >= static_cast<int>(plain_.size())) return true;
+    const std::array<double, 2>& w = plain_[v];
+    return t >= w[0] && t < w[1];
+  }
 
  private:
+  /// Fills plain_ from the anchors (after they change).
+  void index_plain_windows();
+
   std::vector<int> insertion_;  ///< per morph vertex: index into anchors_, or -1
   std::vector<int> removal_;
   std::vector<SurfaceAnchor> anchors_;
   std::vector<AnchorTerm> terms_;
+  /// Per morph vertex, [from, until) in which on_plain_trajectory holds: frames and the popping
+  /// measure ask it for every vertex they place, and the two anchor reads it replaces were
+  /// cache misses (~9 % of the 500k geomorph stage, 15 % of its popping measure).
+  std::vector<std::array<double, 2>> plain_;
 };
 
 /// The glides of every patch of a surface morph (patch i: patches[i], overlays[i]; overlays is

@@ -7,16 +7,23 @@
 
 namespace metamorph {
 
-PointGrid::PointGrid(const std::vector<Point2>& points, const std::function<bool(int)>& include)
-    : points_(points) {
+PointGrid::PointGrid(const std::vector<Point2>& points, const std::function<bool(int)>& include) {
+  std::vector<int> ids;  ///< indexed points; grid items are positions in this list
   for (int i = 0; i < static_cast<int>(points.size()); ++i)
-    if (include(i)) ids_.push_back(i);
-  grid_ = UniformGrid(static_cast<int>(ids_.size()), ids_.size() / 2,
-                      [&](int item, Point2& lo, Point2& hi) { lo = hi = points_[ids_[item]]; });
+    if (include(i)) ids.push_back(i);
+  grid_ = UniformGrid(static_cast<int>(ids.size()), ids.size() / 2,
+                      [&](int item, Point2& lo, Point2& hi) { lo = hi = points[ids[item]]; });
+  const std::span<const int> items = grid_.items();
+  cell_points_.reserve(items.size());
+  cell_ids_.reserve(items.size());
+  for (int item : items) {
+    cell_ids_.push_back(ids[item]);
+    cell_points_.push_back(points[ids[item]]);
+  }
 }
 
 int PointGrid::nearest(const Point2& q) const {
-  if (ids_.empty()) return -1;
+  if (cell_ids_.empty()) return -1;
   const int cx = grid_.cell_x(q.x), cy = grid_.cell_y(q.y);
   int best = -1;
   double best_d2 = std::numeric_limits<double>::infinity();
@@ -29,9 +36,9 @@ int PointGrid::nearest(const Point2& q) const {
       for (int x = cx - ring; x <= cx + ring; ++x) {
         if (x < 0 || x >= grid_.nx() || std::max(std::abs(x - cx), std::abs(y - cy)) != ring)
           continue;
-        for (int item : grid_.bucket(x, y)) {
-          const int i = ids_[item];
-          const double dx = points_[i].x - q.x, dy = points_[i].y - q.y;
+        for (int k = grid_.bucket_begin(x, y), end = grid_.bucket_end(x, y); k < end; ++k) {
+          const int i = cell_ids_[k];
+          const double dx = cell_points_[k].x - q.x, dy = cell_points_[k].y - q.y;
           const double d2 = dx * dx + dy * dy;
           if (d2 < best_d2 || (d2 == best_d2 && i < best)) best_d2 = d2, best = i;
         }

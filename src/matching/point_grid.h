@@ -17,9 +17,12 @@ class PointGrid {
   int nearest(const Point2& q) const;
 
  private:
-  const std::vector<Point2>& points_;
-  std::vector<int> ids_;  ///< indexed points; grid items are positions in this list
   UniformGrid grid_;
+  // The indexed points and their indices in the grid's item order (cell after cell): a query
+  // scans its cells' points contiguously instead of looking each one up in the caller's array
+  // (those random reads were half of the 500k matching's nearest-point time).
+  std::vector<Point2> cell_points_;
+  std::vector<int> cell_ids_;
 };
 
 }  // namespace metamorph

@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "core/parallel.h"
 #include "core/stopwatch.h"
 #include "pipeline/closed_preparation.h"
 #include "pipeline/disk_pair.h"
@@ -68,9 +69,40 @@ CorrespondenceSummary summarize(const Correspondence& c, bool pairs_given, bool 
   return s;
 }
 
+/// The map's stretch both ways (source laid on target, target on source), over every patch.
+/// Each patch's two directions on their own (in parallel, largest first: at 500k this measure
+/// was 2.6 s of serial work), then summed in patch order as one loop would.
+std::pair<MapStretch, MapStretch> map_stretch_both_ways(const SurfacePair& closed, int threads) {
+  const std::size_t count = closed.patches.size();
+  std::vector<MapStretch> stretch(2 * count);
+  std::vector<double> sizes(2 * count);
+  for (std::size_t k = 0; k < 2 * count; ++k) {
+    const PatchPair& p = closed.patches[k / 2];
+    sizes[k] = static_cast<double>(p.source_mesh.num_faces() + p.target_mesh.num_faces());
+  }
+  parallel_for_largest_first(sizes, threads, [&](std::size_t k) {
+    const PatchPair& p = closed.patches[k / 2];
+    if (k % 2 == 0)
+      add_map_stretch(p.source_mesh, p.matching.snapped_source, p.target_mesh,
+                      p.target_embedding.positions, stretch[k]);
+    else
+      add_map_stretch(p.target_mesh, p.target_embedding.positions, p.source_mesh,
+                      p.matching.snapped_source, stretch[k]);
+  });
+  MapStretch source_on_target, target_on_source;
+  for (std::size_t k = 0; k < 2 * count; ++k) {
+    MapStretch& sum = k % 2 == 0 ? source_on_target : target_on_source;
+    sum.triangles += stretch[k].triangles;
+    sum.against += stretch[k].against;
+    sum.aspects.insert(sum.aspects.end(), stretch[k].aspects.begin(), stretch[k].aspects.end());
+  }
+  return {std::move(source_on_target), std::move(target_on_source)};
+}
+
 /// `input_vertices`: the source mesh's, so the virtual caps' cones (several loops) are no
-/// corners of the result.
-void record_closed_layout(const SurfacePair& closed, int input_vertices, LayoutResult& layout) {
+/// corners of the result. `threads`: for the map stretch (0: one per core; same result).
+void record_closed_layout(const SurfacePair& closed, int input_vertices, int threads,
+                          LayoutResult& layout) {
   const PatchLayout& patches = closed.layout;
   for (const VertexPair& c : patches.features)
     if (c.source < input_vertices) layout.corners.push_back(c);
@@ -92,13 +124,7 @@ void record_closed_layout(const SurfacePair& closed, int input_vertices, LayoutR
   layout.target_face_patch = patches.target_face_patch;
   layout.source_steiner_vertices = patches.source_steiner_vertices;
   layout.target_steiner_vertices = patches.target_steiner_vertices;
-  MapStretch source_on_target, target_on_source;
-  for (const PatchPair& p : closed.patches) {
-    add_map_stretch(p.source_mesh, p.matching.snapped_source, p.target_mesh,
-                    p.target_embedding.positions, source_on_target);
-    add_map_stretch(p.target_mesh, p.target_embedding.positions, p.source_mesh,
-                    p.matching.snapped_source, target_on_source);
-  }
+  const auto [source_on_target, target_on_source] = map_stretch_both_ways(closed, threads);
   layout.source_on_target_against = source_on_target.against;
   layout.target_on_source_against = target_on_source.against;
   layout.source_on_target_aspect = median_of(source_on_target.aspects);
@@ -182,7 +208,7 @@ void make_morph(const SurfacePair& pair, const std::optional<CappedPair>& caps,
       layout.loop_correspondence.push_back({l, caps->target_loop_of[l]});
     layout.loops_automatic = caps->loops_automatic;
   }
-  record_closed_layout(pair, source.mesh.num_vertices(), layout);
+  record_closed_layout(pair, source.mesh.num_vertices(), options.threads, layout);
 }
 
 void record_counts(const SurfaceMorph& morph, MorphStats& stats) {
