@@ -1,7 +1,6 @@
 #include "frames/edit_groups.h"
 
 #include <algorithm>
-#include <map>
 
 namespace metamorph {
 
@@ -17,22 +16,28 @@ int EditGrouper::root(int i) {
 
 void EditGrouper::add(const OperationLog& log, std::size_t i) {
   const double time = log.entry(i).time;
-  const int local = static_cast<int>(ops_.size());
+  const int local = static_cast<int>(used_);
   parent_.push_back(local);
-  ops_.emplace_back();
-  ops_.back().time = time;
-  ops_.back().swap = log.entry(i).kind != OperationKind::vro &&
-                     log.entry(i).kind != OperationKind::vso && log.removed(i).size() == 2 &&
-                     log.added(i).size() == 2;
+  if (used_ == ops_.size()) ops_.emplace_back();
+  Op& o = ops_[used_++];
+  o.time = time;
+  o.swap = log.entry(i).kind != OperationKind::vro && log.entry(i).kind != OperationKind::vso &&
+           log.removed(i).size() == 2 && log.added(i).size() == 2;
+  o.removed_faces.clear();
+  o.old_ids.clear();
+  o.old_faces.clear();
+  o.old_created = -1.0;
+  o.new_ids.clear();
+  o.new_faces.clear();
+  o.kept.clear();
   for (int tri : log.removed(i)) {
-    ops_.back().removed_faces.push_back(replay_.triangle(tri).v);
+    o.removed_faces.push_back(replay_.triangle(tri).v);
     const auto [op, k] = made_[tri];
     if (op >= 0) {
       parent_[root(local)] = root(op);  // made at this stamp: one group
       ops_[static_cast<std::size_t>(op)].kept[static_cast<std::size_t>(k)] = 0;
       made_[tri] = {-1, -1};
     } else {
-      Op& o = ops_.back();
       o.old_ids.push_back(tri);
       o.old_faces.push_back(replay_.triangle(tri).v);
       o.old_created = std::max(o.old_created, created_[tri]);
@@ -44,7 +49,6 @@ void EditGrouper::add(const OperationLog& log, std::size_t i) {
     created_.resize(capacity, -1.0);
     made_.resize(capacity, {-1, -1});
   }
-  Op& o = ops_.back();
   const std::span<const Face> added = log.added(i);
   for (std::size_t k = 0; k < new_ids_.size(); ++k) {
     created_[new_ids_[k]] = time;
@@ -56,12 +60,18 @@ void EditGrouper::add(const OperationLog& log, std::size_t i) {
 }
 
 std::vector<EditGroup> EditGrouper::close() {
-  // One group per root, ordered by the root's op index.
-  std::map<int, EditGroup> groups;
-  std::map<int, bool> swaps_only;
-  for (int i = 0; i < static_cast<int>(ops_.size()); ++i) swaps_only[root(i)] = true;
-  for (int i = 0; i < static_cast<int>(ops_.size()); ++i) {
-    EditGroup& g = groups[root(i)];
+  // One group per root, ordered by the root's op index (a root is an op of the stamp).
+  const int n = static_cast<int>(used_);
+  slot_.assign(used_, -1);
+  for (int i = 0; i < n; ++i) slot_[root(i)] = 0;
+  int groups = 0;
+  for (int r = 0; r < n; ++r)
+    if (slot_[r] == 0) slot_[r] = ++groups;  // (1-based while counting)
+  std::vector<EditGroup> out(static_cast<std::size_t>(groups));
+  std::vector<char> swaps_only(out.size(), 1);
+  for (int i = 0; i < n; ++i) {
+    const std::size_t at = static_cast<std::size_t>(slot_[root(i)] - 1);
+    EditGroup& g = out[at];
     Op& o = ops_[static_cast<std::size_t>(i)];
     g.time = o.time;
     g.old_ids.insert(g.old_ids.end(), o.old_ids.begin(), o.old_ids.end());
@@ -71,16 +81,12 @@ std::vector<EditGroup> EditGrouper::close() {
       if (o.kept[k]) g.new_faces.push_back(o.new_faces[k]);
       made_[o.new_ids[k]] = {-1, -1};
     }
-    swaps_only[root(i)] &= o.swap;
+    swaps_only[at] = swaps_only[at] && o.swap;
     g.swaps.push_back({std::move(o.removed_faces), std::move(o.new_faces)});
   }
-  std::vector<EditGroup> out;
-  out.reserve(groups.size());
-  for (auto& [r, g] : groups) {
-    if (!swaps_only[r]) g.swaps.clear();
-    out.push_back(std::move(g));
-  }
-  ops_.clear();
+  for (std::size_t k = 0; k < out.size(); ++k)
+    if (!swaps_only[k]) out[k].swaps.clear();
+  used_ = 0;
   parent_.clear();
   return out;
 }

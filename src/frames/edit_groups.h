@@ -59,9 +59,14 @@ class EditGrouper {
   std::vector<double> created_;  ///< per triangle id its creation stamp (-1: the source's)
   /// Per triangle id made in the open stamp: the op (index in the stamp) and entry.
   std::vector<std::array<int, 2>> made_;
+  /// ops_[0, used_) are the open stamp's; the slots beyond keep their buffers for the next
+  /// stamps (a 500k morph has ~1M stamps: fresh vectors per operation were ~9 % of the
+  /// geomorph stage in malloc and free).
   std::vector<Op> ops_;
-  std::vector<int> parent_;  ///< union-find over ops_
+  std::size_t used_ = 0;
+  std::vector<int> parent_;  ///< union-find over ops_[0, used_)
   std::vector<int> new_ids_;
+  std::vector<int> slot_;  ///< close(): per root op, its group's index in the result
 };
 
 }  // namespace metamorph
