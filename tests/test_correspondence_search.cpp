@@ -159,16 +159,28 @@ Spectrum spectrum_of(const TriangleMesh& mesh, int k) {
   return laplace_spectrum(cotan_laplacian(mesh), k);
 }
 
-TEST(ZoomOutPlan, OnePlanForManyStartsGivesThePerStepResultBitForBit) {
-  const TriangleMesh a = make_random_closed(700, 3, ClosedShape::blobby);
-  const TriangleMesh b = make_random_closed(800, 9, ClosedShape::blobby);
-  const Spectrum sa = spectrum_of(a, 24), sb = spectrum_of(b, 24);
+/// Two blobs' spectra and a ZoomOut plan from 10 to 24 functions in steps of 3
+/// (10 -> 13 -> 16 -> 19 -> 22 -> 24: the last step is shorter).
+struct SmallZoomOutCase {
+  Spectrum sa, sb;
   ZoomOutOptions options;
-  options.final_size = 24;
-  options.step = 3;  // 10 -> 13 -> ... -> 22 -> 24: the last step is shorter
-  options.source_samples = 300;
-  options.target_samples = 500;
-  const ZoomOutPlan plan = zoomout_plan(sa.vectors, sb.vectors.rows(), 10, options);
+  ZoomOutPlan plan;
+};
+
+SmallZoomOutCase small_zoomout_case() {
+  SmallZoomOutCase c;
+  c.sa = spectrum_of(make_random_closed(700, 3, ClosedShape::blobby), 24);
+  c.sb = spectrum_of(make_random_closed(800, 9, ClosedShape::blobby), 24);
+  c.options.final_size = 24;
+  c.options.step = 3;
+  c.options.source_samples = 300;
+  c.options.target_samples = 500;
+  c.plan = zoomout_plan(c.sa.vectors, c.sb.vectors.rows(), 10, c.options);
+  return c;
+}
+
+TEST(ZoomOutPlan, OnePlanForManyStartsGivesThePerStepResultBitForBit) {
+  const auto [sa, sb, options, plan] = small_zoomout_case();
   for (int start = 0; start < 3; ++start) {  // three starts through the same plan
     Eigen::MatrixXd initial = Eigen::MatrixXd::Identity(10, 10);
     if (start > 0) initial(start, start) = -1.0;
@@ -183,15 +195,7 @@ TEST(ZoomOutPlan, OnePlanForManyStartsGivesThePerStepResultBitForBit) {
 /// continues the near-tied ones from there: that must be the run in one go, bit for bit, or the
 /// candidates it continues would no longer be those the unstaged stage scores.
 TEST(ZoomOutPlan, ARunStoppedAtAStageSizeAndContinuedIsTheRunInOneGo) {
-  const TriangleMesh a = make_random_closed(700, 3, ClosedShape::blobby);
-  const TriangleMesh b = make_random_closed(800, 9, ClosedShape::blobby);
-  const Spectrum sa = spectrum_of(a, 24), sb = spectrum_of(b, 24);
-  ZoomOutOptions options;
-  options.final_size = 24;
-  options.step = 3;  // 10 -> 13 -> 16 -> 19 -> 22 -> 24
-  options.source_samples = 300;
-  options.target_samples = 500;
-  const ZoomOutPlan plan = zoomout_plan(sa.vectors, sb.vectors.rows(), 10, options);
+  const auto [sa, sb, options, plan] = small_zoomout_case();
   ASSERT_EQ(plan.phi_s.size(), 5u);
   EXPECT_EQ(steps_to_size(plan, 16), 2u);  // on a step's size
   EXPECT_EQ(steps_to_size(plan, 17), 3u);  // between two: the next one

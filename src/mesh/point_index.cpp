@@ -7,17 +7,6 @@ namespace metamorph {
 
 namespace {
 
-/// nanoflann's dataset interface over the caller's points (no copy).
-struct Cloud {
-  const std::vector<Vec3>* points;
-  std::size_t kdtree_get_point_count() const { return points->size(); }
-  double kdtree_get_pt(std::size_t i, std::size_t dim) const { return (*points)[i][dim]; }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const {
-    return false;
-  }
-};
-
 /// nanoflann's result-set interface for one nearest point whose distance starts at a bound:
 /// a point replaces the best only when strictly nearer, as in KNNResultSet of size 1.
 struct BoundedNearest {
@@ -31,12 +20,23 @@ struct BoundedNearest {
   }
 };
 
-using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>,
-                                                   Cloud, 3, unsigned>;
-
 }  // namespace
 
+// Cloud and KdTree are members, not file-scope types: a class with a field of an anonymous
+// namespace's type draws -Wsubobject-linkage when the file is compiled inside a unity unit.
 struct PointIndex::Tree {
+  /// nanoflann's dataset interface over the caller's points (no copy).
+  struct Cloud {
+    const std::vector<Vec3>* points;
+    std::size_t kdtree_get_point_count() const { return points->size(); }
+    double kdtree_get_pt(std::size_t i, std::size_t dim) const { return (*points)[i][dim]; }
+    template <class Box>
+    bool kdtree_get_bbox(Box&) const {
+      return false;
+    }
+  };
+  using KdTree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>,
+                                                     Cloud, 3, unsigned>;
   Cloud cloud;
   KdTree tree;
   // Leaves of 10 points: nanoflann's default, a good balance of build and search time for the
