@@ -16,7 +16,7 @@
 #    (the static library's members are pulled in as needed; the Python module's LTO link, 8 s,
 #    is pybind11's own), about 8 s in all of CI.
 option(METAMORPH_PCH "A precompiled header for the library (faster builds)" ON)
-option(METAMORPH_UNITY_BUILD "The tests and the app as unity builds (faster from scratch)" ON)
+option(METAMORPH_UNITY_BUILD "The library, the tests, the app and the bench programs as unity builds (faster from scratch; OFF for day-to-day work on one file)" ON)
 
 # The headers of the library's precompiled header: those most of its files include (counted
 # over src/), and Eigen's Core, which metamorph/triangle_mesh.h brings into nearly every file.
