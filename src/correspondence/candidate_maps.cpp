@@ -210,21 +210,35 @@ void refine_to_final_size(const MapContext& ctx, Candidate& c) {
   map_and_evaluate(ctx, c);
 }
 
+bool keeps_the_seeds(const Candidate& c) { return c.seed_error < 0.1; }
+
+/// What the ranking judges the valid candidates against: the lowest distortion among those that
+/// keep the seeds (all when none does), and which candidates count for it.
+struct RankingReference {
+  bool any_keeps = false;
+  double lowest = std::numeric_limits<double>::infinity();
+  bool counts(const Candidate& c) const { return keeps_the_seeds(c) || !any_keeps; }
+};
+
+template <class Valid>
+RankingReference ranking_reference(const std::vector<Candidate>& candidates, Valid valid) {
+  RankingReference ref;
+  ref.any_keeps = std::any_of(candidates.begin(), candidates.end(),
+                              [&](const Candidate& c) { return valid(c) && keeps_the_seeds(c); });
+  for (const Candidate& c : candidates)
+    if (valid(c) && ref.counts(c)) ref.lowest = std::min(ref.lowest, c.distortion);
+  return ref;
+}
+
 /// A valid, scored candidate left at the stage size within the bands of the lowest valid
 /// distortion (among those that keep the seeds, when any does), or null.
 Candidate* stopped_within_bands(const MapContext& ctx, std::vector<Candidate>& candidates) {
   auto eligible = [](const Candidate& c) { return !c.map.empty() && c.flipped < 0.5; };
-  auto keeps_seeds = [](const Candidate& c) { return c.seed_error < 0.1; };
-  const bool any_keeps = std::any_of(candidates.begin(), candidates.end(), [&](const Candidate& c) {
-    return eligible(c) && keeps_seeds(c);
-  });
-  double lowest = std::numeric_limits<double>::infinity();
-  for (const Candidate& c : candidates)
-    if (eligible(c) && (keeps_seeds(c) || !any_keeps)) lowest = std::min(lowest, c.distortion);
-  const double bound = lowest + ctx.staging.bands * distortion_noise(lowest);
+  const RankingReference ref = ranking_reference(candidates, eligible);
+  const double bound = ref.lowest + ctx.staging.bands * distortion_noise(ref.lowest);
   for (Candidate& c : candidates)
-    if (eligible(c) && (keeps_seeds(c) || !any_keeps) && !c.pointwise &&
-        c.zoom_steps < ctx.plan.phi_s.size() && c.distortion <= bound)
+    if (eligible(c) && ref.counts(c) && !c.pointwise && c.zoom_steps < ctx.plan.phi_s.size() &&
+        c.distortion <= bound)
       return &c;
   return nullptr;
 }
@@ -370,16 +384,16 @@ Candidate anchored_candidate(const MapContext& ctx, const ExtrinsicFit& start, d
 /// within 20 % (with cues), then the distortion's noise (see the header), then the descriptor
 /// error among the alike, else the distortion.
 std::vector<const Candidate*> rank(const std::vector<Candidate>& candidates, double snap_floor) {
+  auto is_valid = [](const Candidate& c) { return c.flipped < 0.5; };
   std::vector<const Candidate*> valid;
   for (const Candidate& c : candidates)
-    if (c.flipped < 0.5) valid.push_back(&c);
-  auto keeps_seeds = [](const Candidate* c) { return c->seed_error < 0.1; };
+    if (is_valid(c)) valid.push_back(&c);
+  auto keeps_seeds = [](const Candidate* c) { return keeps_the_seeds(*c); };
   // The alike are judged against the best of the candidates that keep the seeds (all when none
   // does), so that the order is a strict weak one.
-  double lowest = std::numeric_limits<double>::infinity();
-  const bool any_keeps = std::any_of(valid.begin(), valid.end(), keeps_seeds);
-  for (const Candidate* c : valid)
-    if (keeps_seeds(c) || !any_keeps) lowest = std::min(lowest, c->distortion);
+  const RankingReference ref = ranking_reference(candidates, is_valid);
+  const bool any_keeps = ref.any_keeps;
+  const double lowest = ref.lowest;
   const double alike = lowest + distortion_noise(lowest);
   // Among the alike, the descriptors decide when they can be compared point by point (the
   // best map's signatures agree to within half their size: a near-isometric pair), else the

@@ -63,14 +63,13 @@ std::vector<EditGroup> EditGrouper::close() {
   // One group per root, ordered by the root's op index (a root is an op of the stamp).
   const int n = static_cast<int>(used_);
   slot_.assign(used_, -1);
-  for (int i = 0; i < n; ++i) slot_[root(i)] = 0;
   int groups = 0;
   for (int r = 0; r < n; ++r)
-    if (slot_[r] == 0) slot_[r] = ++groups;  // (1-based while counting)
+    if (root(r) == r) slot_[r] = groups++;
   std::vector<EditGroup> out(static_cast<std::size_t>(groups));
   std::vector<char> swaps_only(out.size(), 1);
   for (int i = 0; i < n; ++i) {
-    const std::size_t at = static_cast<std::size_t>(slot_[root(i)] - 1);
+    const std::size_t at = static_cast<std::size_t>(slot_[root(i)]);
     EditGroup& g = out[at];
     Op& o = ops_[static_cast<std::size_t>(i)];
     g.time = o.time;
